@@ -1,7 +1,13 @@
 # Tests: unit (cmocka, one executable per tests/unit/test_*.c), CLI (python, tests/cli/test_*.py,
 # run against the real binary), bad input corpus (tests/bad_input), fuzz corpus replay.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+# cmocka is a test-only dependency: `make build` / `make demo` do not install it, so without it
+# the tests are left out (`make test` installs it and reconfigures).
+pkg_check_modules(CMOCKA QUIET IMPORTED_TARGET cmocka)
+if(NOT CMOCKA_FOUND)
+  message(STATUS "cmocka not found: tests not built (make test installs libcmocka-dev)")
+  return()
+endif()
 
 add_library(pt_testutil STATIC testutil/testutil.c)
 target_include_directories(pt_testutil PUBLIC ${CMAKE_SOURCE_DIR}/tests/testutil ${CMAKE_SOURCE_DIR}/include)
