@@ -6,6 +6,7 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -361,17 +362,79 @@ static void test_recorder(void **state)
     unload(&f);
 }
 
-/* The backward run without a recorder goes through specialised loops (drive.c) for the default
- * conventional set-up and for a BEV; with a recorder it takes the general step code. The two
- * must give the same summary, bit for bit (the specialised loops repeat the general arithmetic),
- * on set-ups that exercise their hand-overs to the general code: a car too heavy to follow US06
- * (steps above full load, forced gear changes), a BEV beyond its current limit, wind (the
- * general road load), a grade, start/stop, fuel without cut-off, the Willans line. */
+/* The backward run without a recorder goes through lean loops (drive.c) for the default
+ * conventional set-up and for a BEV; with a recorder it takes the general step code. The lean loops
+ * make the general code's decisions with its formulas, so every count must be equal; their sums
+ * use fewer operations (maps from per-cell coefficients, local sums), so the continuous results
+ * agree to rounding: within 1e-12 of the run's energy scale for energies (a sum of <= 2000 terms,
+ * each within a few ulp of the general term, stays below 2000 x 4 x 2.2e-16 = 1.8e-12 of the
+ * largest term, and no term exceeds the scale), within 1e-12 relative for the other sums, 1e-12
+ * absolute for the state of charge and the shares. Checked on set-ups that exercise the hand-overs
+ * to the general code: a car too heavy to follow US06 (steps above full load, forced gear changes),
+ * a BEV beyond its current limit, wind (the general road load), a grade, start/stop, fuel without
+ * cut-off, the Willans line. */
 static int null_rec(void *ctx, const pt_run_sample *smp)
 {
     (void)ctx;
     (void)smp;
     return 0;
+}
+
+static int close_to(double a, double b, double tol)
+{
+    if (isnan(a) || isnan(b)) return isnan(a) && isnan(b);
+    if (isinf(a) || isinf(b)) return a == b;
+    return fabs(a - b) <= tol;
+}
+
+#define SAME(field, tol)                                                                                              \
+    do {                                                                                                              \
+        if (!close_to(fast->field, general->field, (tol))) {                                                          \
+            print_error("%s: %s fast %.17g general %.17g (tol %.3g)\n", what, #field, fast->field, general->field,     \
+                        (double)(tol));                                                                               \
+            fail();                                                                                                   \
+        }                                                                                                             \
+    } while (0)
+
+static double rel(double x) { return 1e-12 * fabs(x); }
+
+static void assert_same_run(const pt_run_summary *fast, const pt_run_summary *general, const char *what)
+{
+    /* counts: equal */
+    assert_int_equal(fast->trace_miss_steps, general->trace_miss_steps);
+    assert_int_equal(fast->fuel_map_out_of_range, general->fuel_map_out_of_range);
+    assert_int_equal(fast->motor_map_out_of_range, general->motor_map_out_of_range);
+    assert_int_equal(fast->above_full_load_steps, general->above_full_load_steps);
+    assert_int_equal(fast->shifts, general->shifts);
+    const pt_energy_audit *e = &general->energy;
+    double scale = fmax(fmax(fabs(e->fuel_j), fabs(e->battery_j)), fabs(general->tractive.positive_j));
+    double te = 1e-12 * scale;
+    SAME(energy.fuel_j, te);           SAME(energy.battery_j, te);     SAME(energy.aero_j, te);
+    SAME(energy.rolling_j, te);        SAME(energy.grade_j, te);       SAME(energy.kinetic_j, te);
+    SAME(energy.braking_j, te);        SAME(energy.driveline_loss_j, te);
+    SAME(energy.engine_loss_j, te);    SAME(energy.motor_loss_j, te);  SAME(energy.battery_loss_j, te);
+    SAME(energy.accessory_j, te);      SAME(energy.regen_j, te);       SAME(energy.residual_j, te);
+    SAME(battery_out_j, te);           SAME(battery_terminal_j, te);   SAME(wall_j, te);
+    SAME(tractive.positive_j, te);     SAME(tractive.negative_j, te);  SAME(tractive.braking_j, te);
+    SAME(tractive.positive_j_per_m, rel(general->tractive.positive_j_per_m));
+    SAME(tractive.negative_j_per_m, rel(general->tractive.negative_j_per_m));
+    SAME(tractive.share_aero, 1e-12);  SAME(tractive.share_rolling, 1e-12);
+    SAME(tractive.share_grade, 1e-12); SAME(tractive.share_kinetic, 1e-12);
+    SAME(duration_s, 0.0);
+    SAME(distance_m, rel(general->distance_m));
+    SAME(target_distance_m, rel(general->target_distance_m));
+    SAME(fuel_kg, rel(general->fuel_kg));
+    SAME(fuel_m3, rel(general->fuel_m3));
+    SAME(co2_kg, rel(general->co2_kg));
+    SAME(soc_start, 0.0);
+    SAME(soc_end, 1e-12);
+    SAME(usable_battery_j, 0.0);
+    SAME(range_m, rel(general->range_m));
+    SAME(trace_miss_max_mps, 0.0);
+    SAME(engine_on_s, rel(general->engine_on_s));
+    SAME(fuel_cutoff_s, rel(general->fuel_cutoff_s));
+    SAME(idle_s, rel(general->idle_s));
+    SAME(mean_engine_efficiency, rel(general->mean_engine_efficiency));
 }
 
 static void test_specialised_loops_match_general(void **state)
@@ -397,9 +460,16 @@ static void test_specialised_loops_match_general(void **state)
         load(cases[k].file, cases[k].sets, cases[k].n_sets, &f);
         for (int ci = 0; ci < 3; ci++) {
             pt_series *c = cycle(cycles[ci]);
-            for (int graded = 0; graded < 2; graded++) {
-                if (graded)
+            /* graded 0: the cycle as it is; 1: a grade; 2: level again, uneven steps (0.3 to
+             * 0.7 s: the loops' 1/dt path) */
+            for (int graded = 0; graded < 3; graded++) {
+                if (graded == 1)
                     for (int i = 0; i < c->n; i++) c->grade[i] = 0.03 * sin(0.01 * i);
+                if (graded == 2)
+                    for (int i = 0; i < c->n; i++) {
+                        c->grade[i] = 0.0;
+                        c->time_s[i] = 0.5 * i + 0.2 * (i % 3);
+                    }
                 for (int var = 0; var < 4; var++) {
                     pt_run_opts o = pt_run_opts_default();
                     if (var == 1) o.start_stop = 1;
@@ -410,12 +480,10 @@ static void test_specialised_loops_match_general(void **state)
                     pt_run_summary fast, general;
                     assert_int_equal(pt_drive_run(d, c, NULL, NULL, &fast, NULL), PT_OK);
                     assert_int_equal(pt_drive_run(d, c, null_rec, NULL, &general, NULL), PT_OK);
-                    assert_true(fast.fuel_kg == general.fuel_kg);
-                    assert_true(fast.battery_out_j == general.battery_out_j);
-                    assert_int_equal(fast.above_full_load_steps, general.above_full_load_steps);
-                    assert_int_equal(fast.fuel_map_out_of_range, general.fuel_map_out_of_range);
-                    assert_int_equal(fast.motor_map_out_of_range, general.motor_map_out_of_range);
-                    assert_int_equal(memcmp(&fast, &general, sizeof fast), 0);
+                    char what[160];
+                    snprintf(what, sizeof what, "%s case %zu, %s%s, variant %d", cases[k].file, k, cycles[ci],
+                             graded == 1 ? " graded" : graded == 2 ? " uneven steps" : "", var);
+                    assert_same_run(&fast, &general, what);
                     if (cases[k].expect_infeasible && ci == 1 && !graded && var == 0)
                         assert_true(fast.above_full_load_steps > 0);
                     pt_drive_destroy(d);

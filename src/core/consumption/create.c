@@ -4,7 +4,8 @@
  * coefficients on the flat, the EFCC (pt_efcc_compute, 48 powers) and the idle fuel rate; for a
  * battery-electric car the motor reduction, its mass factor, the battery's usable energy; for the
  * specialised loops of drive.c the lower bounds of the limit curves (full load, motor envelopes)
- * and bucket indexes over the fuel map's, the motor map's and the closed-throttle curve's axes.
+ * and the fuel and motor maps prepared for the lean loops (bucket indexes and per-cell
+ * coefficients, ptc_lmap_build), the battery's per-interval lines.
  * Everything a run needs is computed here once; pt_drive_run does not allocate.
  */
 #include "drive_internal.h"
@@ -18,17 +19,86 @@ void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix)
 {
     memset(ix, 0, sizeof *ix);
     if (n < 2 || n > 255) return;
-    double h = (axis[n - 1] - axis[0]) / PTC_BUCKETS;
-    if (!(h > 0.0) || !isfinite(h)) return;
-    ix->x0 = axis[0];
-    ix->inv_h = 1.0 / h;
-    int i = 0;
-    for (int b = 0; b < PTC_BUCKETS; b++) {
-        double xb = axis[0] + b * h;
-        while (i < n - 2 && axis[i + 1] <= xb) i++;
-        ix->idx[b] = (unsigned char)i;
+    for (int nb = 64; nb <= PTC_BUCKETS_MAX; nb *= 2) {
+        double h = (axis[n - 1] - axis[0]) / nb;
+        if (!(h > 0.0) || !isfinite(h)) return;
+        ix->x0 = axis[0];
+        ix->inv_h = 1.0 / h;
+        ix->nb = nb;
+        ix->one = 1;
+        int i = 0;
+        for (int b = 0; b < nb; b++) {
+            double xb = axis[0] + b * h;
+            while (i < n - 2 && axis[i + 1] <= xb) i++;
+            ix->idx[b] = (unsigned char)i;
+            /* a query in [xb, xb + h) lies in interval i or i + 1 */
+            if (i + 2 <= n - 1 && axis[i + 2] < xb + h) ix->one = 0;
+        }
+        ix->ok = 1;
+        if (ix->one) return;
     }
-    ix->ok = 1;
+}
+
+pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm)
+{
+    memset(lm, 0, sizeof *lm);
+    if (!t || t->nx < 2 || t->ny < 2) return PT_OK;
+    ptc_axis_index ix[2];
+    ptc_axis_index_build(t->x, t->nx, &ix[0]);
+    ptc_axis_index_build(t->y, t->ny, &ix[1]);
+    size_t nc = (size_t)(t->nx - 1) * (size_t)(t->ny - 1);
+    size_t nb = (size_t)ix[0].nb + (size_t)ix[1].nb;
+    /* one block: the cells, the next-breakpoint tables, the bucket indexes */
+    char *mem = malloc(nc * sizeof(ptc_cell) + nb * (sizeof(double) + 1));
+    if (!mem) return PT_ERR_NO_MEMORY;
+    ptc_cell *cells = (ptc_cell *)(void *)mem;
+    double *next = (double *)(void *)(mem + nc * sizeof(ptc_cell));
+    unsigned char *idx = (unsigned char *)(next + nb);
+    for (int i = 0; i + 1 < t->nx; i++) {
+        double hx = t->x[i + 1] - t->x[i];
+        for (int j = 0; j + 1 < t->ny; j++) {
+            double hy = t->y[j + 1] - t->y[j];
+            const double *r0 = t->z + (size_t)i * (size_t)t->ny + j, *r1 = r0 + t->ny;
+            ptc_cell *k = cells + (size_t)i * (size_t)(t->ny - 1) + j;
+            k->c0 = r0[0];
+            k->c1 = (r1[0] - r0[0]) / hx;
+            k->c2 = (r0[1] - r0[0]) / hy;
+            k->c3 = (r1[1] - r1[0] - r0[1] + r0[0]) / (hx * hy);
+        }
+    }
+    for (int a = 0; a < 2; a++) {
+        ptc_lmap_axis *ax = &lm->ax[a];
+        const double *axis = a ? t->y : t->x;
+        int n = a ? t->ny : t->nx;
+        ax->axis = axis;
+        ax->n = n;
+        ax->lo = axis[0];
+        ax->hi = axis[n - 1];
+        ax->nb = ix[a].ok ? ix[a].nb : 0;
+        ax->one = ix[a].ok && ix[a].one;
+        ax->x0 = ix[a].x0;
+        ax->inv_h = ix[a].inv_h;
+        for (int b = 0; b < ax->nb; b++) {
+            int i = ix[a].idx[b];
+            idx[b] = (unsigned char)i;
+            next[b] = i + 1 < n - 1 ? axis[i + 1] : (double)INFINITY;
+        }
+        ax->idx = idx;
+        ax->next = next;
+        idx += ax->nb;
+        next += ax->nb;
+    }
+    lm->t = t;
+    lm->ny1 = t->ny - 1;
+    lm->cells = cells;
+    lm->mem = mem;
+    return PT_OK;
+}
+
+void ptc_lmap_free(ptc_lmap *lm)
+{
+    free(lm->mem);
+    memset(lm, 0, sizeof *lm);
 }
 
 /* the lower bound of a limit table (ptc_floor): the smallest value less a relative margin of
@@ -149,6 +219,10 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         d->motor_eta_o = t->overrun_efficiency > 0.0 ? t->overrun_efficiency : t->efficiency;
         d->motor_gamma = 1.0 + (d->wheel_side_kgm2 + def->motor.inertia_kgm2 * d->motor_n * d->motor_n) /
                                    (d->m_kg * d->r_m * d->r_m);
+        d->inv_motor_n_eta = 1.0 / (d->motor_n * d->motor_eta);
+        d->motor_eta_o_n = d->motor_eta_o / d->motor_n;
+        d->inv_motor_eta_o = 1.0 / d->motor_eta_o;
+        d->h_over_lg = d->h_over_l / d->g_mps2;
         d->q_c = def->battery.capacity_ah * 3600.0;
         d->i_max_a = def->battery.max_current_a;
         if (!(d->i_max_a >= 0.0) || !isfinite(d->i_max_a)) {
@@ -172,13 +246,28 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         } else {
             d->regen_floor = d->env_floor;
         }
-        if (m->motor_eff) {
-            ptc_axis_index_build(m->motor_eff->x, m->motor_eff->nx, &d->mot_ix[0]);
-            ptc_axis_index_build(m->motor_eff->y, m->motor_eff->ny, &d->mot_ix[1]);
-        }
         d->batt_shared_axis = m->ocv && m->r_dis && m->r_chg && m->r_dis->n == m->ocv->n && m->r_chg->n == m->ocv->n;
         for (int i = 0; d->batt_shared_axis && i < m->ocv->n; i++)
             if (m->r_dis->x[i] != m->ocv->x[i] || m->r_chg->x[i] != m->ocv->x[i]) d->batt_shared_axis = 0;
+        d->inv_q_c = 1.0 / d->q_c;
+        int nb = d->batt_shared_axis ? m->ocv->n - 1 : 0;
+        if (nb > 0) d->batt_lines = malloc((size_t)nb * 8 * sizeof *d->batt_lines);
+        for (int i = 0; d->batt_lines && i < nb; i++) {
+            const pt_table1d *tab[3] = {m->ocv, m->r_dis, m->r_chg};
+            double *line = d->batt_lines + 8 * i;
+            line[0] = m->ocv->x[i];
+            line[1] = m->ocv->x[i + 1];
+            for (int k = 0; k < 3; k++) {
+                const double *x = tab[k]->x, *y = tab[k]->y;
+                double slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+                line[2 + 2 * k] = y[i] - slope * x[i];
+                line[3 + 2 * k] = slope;
+            }
+        }
+        if ((nb > 0 && !d->batt_lines) || ptc_lmap_build(m->motor_eff, &d->mot_lm) != PT_OK) {
+            pt_drive_destroy(d);
+            return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+        }
         *out = d;
         return PT_OK;
     }
@@ -201,11 +290,6 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     pt_model_engine_summary(m, &es);
     d->w_peak_power = es.peak_power_speed_radps;
     d->fl_floor = curve_floor(m->full_load, (double)INFINITY);
-    if (m->fuel_map) {
-        ptc_axis_index_build(m->fuel_map->x, m->fuel_map->nx, &d->fuel_ix[0]);
-        ptc_axis_index_build(m->fuel_map->y, m->fuel_map->ny, &d->fuel_ix[1]);
-    }
-    if (m->closed_throttle) ptc_axis_index_build(m->closed_throttle->x, m->closed_throttle->n, &d->ct_ix);
     d->cvt = t->kind == PT_TRANS_CVT && t->n_gears == 0;
     d->n_gears = t->n_gears;
     for (int g = 0; g < d->n_gears; g++) {
@@ -215,6 +299,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         d->gamma[g] = pt_model_mass_factor(m, g);
         d->k_d[g] = 1.0 / (d->ratio[g] * d->eta_d[g]);
         d->k_o[g] = d->eta_o[g] / d->ratio[g];
+        d->inv_eta_o[g] = 1.0 / d->eta_o[g];
         d->up_mps[g] = (g < o->n_shift_speeds) ? o->shift_speeds_mps[g] : d->w_up * d->r_m / d->ratio[g];
     }
     if (d->cvt) {
@@ -236,10 +321,21 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         io.fuel_cutoff = 0;
         d->idle_fuel_kgps = pt_engine_fuel_rate_kgps(m, &io, d->w_idle, d->acc_w / d->w_idle, NULL);
     }
+    if (ptc_lmap_build(m->fuel_map, &d->fuel_lm) != PT_OK) {
+        pt_drive_destroy(d);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
     *out = d;
     return PT_OK;
 }
 
-void pt_drive_destroy(pt_drive *d) { free(d); }
+void pt_drive_destroy(pt_drive *d)
+{
+    if (!d) return;
+    ptc_lmap_free(&d->fuel_lm);
+    ptc_lmap_free(&d->mot_lm);
+    free(d->batt_lines);
+    free(d);
+}
 const pt_efcc *pt_drive_efcc(const pt_drive *d) { return &d->efcc; }
 int pt_drive_is_electric(const pt_drive *d) { return d->electric; }

@@ -30,10 +30,9 @@
  *   = fuel power - brake power, motor loss = P_el - T w, battery I^2 R, accessories) and the
  *   residual sources - sinks is reported: it must be rounding.
  * Specialised loops: the backward run without a recorder takes run_conv_backward (a gearbox, the
- *   map or the Willans line, the engine-speed strategy) or run_bev_backward; they repeat the
- *   general step's arithmetic operation for operation (bit-identical results, checked by
- *   tests/unit/test_run_cycle.c) without its per-step record clearing and state copies, with the
- *   look-ups inlined and bucket-indexed, and skip the limit look-ups a demand clearly satisfies.
+ *   map or the Willans line, the engine-speed strategy) or run_bev_backward (the lean loops
+ *   below): the same decisions as the general step, the sums with fewer operations, results
+ *   equal to rounding (checked by tests/unit/test_run_cycle.c).
  */
 #include "drive_internal.h"
 #include "pt/pt_units.h"
@@ -425,194 +424,211 @@ static void tractive_finish(const tractive_acc *t, double dist, pt_tractive_ener
     }
 }
 
-/* ---- specialised backward loops ---------------------------------------------------------
- * Without a recorder, the backward method spends its time in per-step bookkeeping rather than in
- * the model, so the two common set-ups get a loop of their own: a conventional car with a
- * gearbox, the fuel map and the engine-speed shift strategy (the default), and a battery-electric
- * car. Each step repeats the general code's arithmetic operation for operation (so the results
- * are bit-identical: tests/unit/test_run_fuel.c compares both paths), without its per-step
- * clearing and copying of the step record and the run state, with the table look-ups inlined and
- * the trace's road load shared between the tractive-energy audit and the step. A step the
- * specialised code does not cover (a demand above full load, a forced gear change, the battery's
- * charge limit) is restored and handed to the general step_take/commit. */
+/* ---- lean backward loops ----------------------------------------------------------------
+ * Without a recorder, the backward method of the two common set-ups runs in a loop of its own:
+ * a conventional car with a gearbox, the fuel map or the Willans line and the engine-speed
+ * strategy (the default), and a battery-electric car. Its decisions (gear, dwell, clutch state,
+ * feasibility, regeneration share, limits) use the general step's formulas operation for
+ * operation, so it takes the steps the general code takes; the values it sums take fewer
+ * operations: the maps are evaluated from per-cell coefficients (create.c, ptc_cells_build)
+ * without divisions, the pack's OCV and resistance from per-interval slopes, the audit keeps local
+ * sums (the fuel energy, the engine loss and the accessory energy are formed once at the end),
+ * and the trace's road load is shared by the tractive-energy audit and the step. Results agree
+ * with the general code to rounding (tests/unit/test_run_cycle.c: every count equal, every sum
+ * within 1e-12 of its scale). A step the loop does not cover (a demand above full load, a forced
+ * gear change, a battery limit, a map query outside the bucket index) goes to the general
+ * step_take/commit, which also counts the trace miss; a step the loop takes reaches the trace. */
 
-/* the trace interval's road load and the tractive-energy audit (tractive_add, with the road load
- * kept for the step) */
-PTC_HOT void trace_interval(const pt_drive *d, double v0, double v1, double dt, double a, double grade,
-                           tractive_acc *t, step_out *rr)
+/* the lean loop's sums, folded into the run summary at the end */
+typedef struct lean_sums {
+    /* the vehicle's steps */
+    double aero_j, rolling_j, grade_j, kinetic_j, braking_j, driveline_j, distance_m;
+    double fuel_kg, engine_j, engine_neg_j, off_s, cutoff_s, idle_s, general_s;
+    double motor_el_j, motor_mech_j, battery_loss_j, regen_j;
+    long fuel_oor, motor_oor;
+    int shifts;
+    /* the trace itself: tractive energy (kinetic as the sum of a v dt), target distance */
+    double tr_pos_j, tr_neg_j, tr_aero_j, tr_roll_j, tr_grade_j, tr_av, target_m;
+} lean_sums;
+
+/* the loops work through the cycle in blocks: first the trace's intervals of a block (mean speed,
+ * acceleration, road load, the tractive-energy audit: independent of each other), then the
+ * vehicle's steps in order, then (conventional) the block's fuel-map queries, which depend on
+ * nothing the steps need and so run back to back instead of at the end of each step's chain */
+#define LEAN_BLOCK 64
+typedef struct lean_block {
+    int n;
+    double dt[LEAN_BLOCK], vm[LEAN_BLOCK], a[LEAN_BLOCK], fres[LEAN_BLOCK]; /* fres: road load */
+    /* fuel-map queries of the steps taken: engine speed, torque, step length */
+    int nq;
+    double qw[LEAN_BLOCK], qt[LEAN_BLOCK], qdt[LEAN_BLOCK];
+} lean_block;
+
+/* the interval of q on a prepared axis for lo <= q <= hi: one step from the bucket's interval,
+ * else a walk from it, else a bisection; at an interior breakpoint either neighbour may come back
+ * (the interpolant is continuous) */
+PTC_HOT int lean_interval(const ptc_lmap_axis *a, double q)
 {
-    rr->vm = 0.5 * (v0 + v1);
-    road(d, rr->vm, grade, rr);
-    double fi = d->m_kg * d->gamma_neutral * a;
-    double p = (rr->f_roll + rr->f_aero + rr->f_grade + fi) * rr->vm;
-    if (p > 0.0) {
-        t->pos_j += p * dt;
-        t->aero_j += rr->f_aero * rr->vm * dt;
-        t->roll_j += rr->f_roll * rr->vm * dt;
-        t->grade_j += rr->f_grade * rr->vm * dt;
-        t->kin_j += fi * rr->vm * dt;
-    } else {
-        t->neg_j += p * dt;
+    if (a->one) {
+        int b = (int)((q - a->x0) * a->inv_h);
+        if (b > a->nb - 1) b = a->nb - 1;
+        return a->idx[b] + (q >= a->next[b]);
     }
+    if (a->nb == 0) return pt_table_find_interval(a->axis, a->n, q, 0);
+    int b = (int)((q - a->x0) * a->inv_h);
+    if (b > a->nb - 1) b = a->nb - 1;
+    int i = a->idx[b];
+    while (i < a->n - 2 && a->axis[i + 1] <= q) i++;
+    return i;
 }
 
-/* pt_engine_fuel_rate_kgps for t >= 0 (and t = 0 only without cut-off): the map with the
- * inlined look-up, or the Willans line through the library function */
-PTC_HOT double fast_fuel_rate(const pt_drive *d, double w, double t, pt_table_hint *fh)
+/* a map value from its cells (ptc_cell); outside the axes the table's clamp as pt_table2d_eval
+ * does it, any other policy (and NaN) through pt_table2d_eval; every query outside counted in *oor */
+PTC_HOT double lean_map(const ptc_lmap *lm, double x, double y, long *oor)
 {
-    if (d->opts.fuel_model != PT_FUEL_MODEL_MAP) return pt_engine_fuel_rate_kgps(d->model, &d->opts, w, t, fh);
-    double f = ptc_table2d_ix(d->model->fuel_map, d->fuel_ix, w, t, fh);
-    return f > 0.0 ? f : 0.0;
-}
-
-/* the operating point in gear k (ptc_gear_eval with no reserve), fuel only when fuel != NULL */
-PTC_HOT void fast_gear_point(const pt_drive *d, int k, double a, double f_res, double w_w, run_state *s,
-                                   pt_table_hint *fh, gear_point *p)
-{
-    double t_w = (d->m_kg * d->gamma[k] * a + f_res) * d->r_m;
-    double w = w_w * d->ratio[k];
-    double t_in = t_w * (t_w >= 0.0 ? d->k_d[k] : d->k_o[k]);
-    p->slip = p->open = 0;
-    if (w < d->w_idle) {
-        if (t_w > 0.0) {
-            p->slip = 1;
-        } else {
-            p->open = 1;
-            t_in = 0.0;
+    const ptc_lmap_axis *ax = &lm->ax[0], *ay = &lm->ax[1];
+    if (!(x >= ax->lo && x <= ax->hi && y >= ay->lo && y <= ay->hi)) {
+        if (lm->t->policy != PT_OOR_CLAMP || isnan(x) || isnan(y)) {
+            pt_table_hint h;
+            pt_table_hint_init(&h);
+            double z = pt_table2d_eval(lm->t, x, y, &h);
+            *oor += h.out_of_range_count;
+            return z;
         }
-        w = d->w_idle;
+        ++*oor;
+        x = x < ax->lo ? ax->lo : x > ax->hi ? ax->hi : x;
+        y = y < ay->lo ? ay->lo : y > ay->hi ? ay->hi : y;
     }
-    p->w_e = w;
-    p->t_in = t_in;
-    p->t_e = t_in + d->acc_w / w;
-    /* below the full-load floor the torque fits without the look-up (t_max is then only known
-     * to be at least t_e: INFINITY stands for it) */
-    p->t_max = ptc_below_floor(&d->fl_floor, w, p->t_e) ? (double)INFINITY
-                                                         : ptc_table1d(d->model->full_load, w, &s->fl_hint);
-    p->ok = w <= d->w_max * (1.0 + 1e-9) && p->t_e <= p->t_max * (1.0 - 0.0);
-    if (fh && p->t_e > 0.0) {
-        p->fuel = fast_fuel_rate(d, w, p->t_e, fh);
-    } else {
-        p->fuel = 0.0;
-    }
+    int i = lean_interval(ax, x);
+    int j = lean_interval(ay, y);
+    const ptc_cell *c = lm->cells + (size_t)i * (size_t)lm->ny1 + (size_t)j;
+    double dx = x - ax->axis[i], dy = y - ay->axis[j];
+    return c->c0 + c->c2 * dy + dx * (c->c1 + c->c3 * dy);
 }
 
-/* one conventional step (step_conventional + ptc_choose_gear, engine-speed strategy, map) and its
- * commit; returns 0 when the step must go to the general code (state untouched then) */
-PTC_HOT int fast_conv_step(const pt_drive *d, run_state *s, double v0, double v1, double dt, double a,
-                          const step_out *rr, pt_run_summary *sum)
+/* counts a fuel-map query the general code makes but whose value the step does not use */
+PTC_HOT void lean_count_query(const pt_table2d *t, double x, double y, long *oor)
+{
+    *oor += !(x >= t->x[0] && x <= t->x[t->nx - 1] && y >= t->y[0] && y <= t->y[t->ny - 1]);
+}
+
+/* one conventional step (step_conventional with ptc_choose_gear's engine-speed strategy) and its
+ * sums, the fuel left as a query in the block; 0 hands the step to the general code (nothing
+ * changed then) */
+PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, double v0, double v1, double dt,
+                           double vm, double a, double f_res, lean_block *restrict B, lean_sums *restrict L)
 {
     const pt_run_opts *o = &d->opts;
-    double vm = rr->vm;
-    double f_roll = rr->f_roll, f_aero = rr->f_aero, f_grade = rr->f_grade;
-    double f_res = f_roll + f_aero + f_grade;
-    double f_inertia = 0.0, p_brake = 0.0, p_dl_loss = 0.0, fuel = 0.0, p_e = 0.0, p_acc = 0.0;
-    int engine_on = 0, cutoff = 0, idle = 0, gear;
     if (v0 == 0.0 && v1 == 0.0) {
-        gear = -1;
-        idle = 1;
+        /* standstill: idle, or engine off with start/stop (no road load, no motion) */
+        L->idle_s += dt;
         if (!o->start_stop) {
-            engine_on = 1;
-            p_e = d->acc_w;
-            p_acc = d->acc_w;
-            fuel = d->idle_fuel_kgps;
+            L->fuel_kg += d->idle_fuel_kgps * dt;
+            L->engine_j += d->acc_w * dt;
+        } else {
+            L->off_s += dt;
         }
+        s->gear = -1;
+        s->since_shift_s += dt;
+        return 1;
+    }
+    double w_w = vm * d->inv_r;
+    /* the engine-speed strategy with hysteresis and dwell (ptc_choose_gear) */
+    int g = s->gear < 0 ? 0 : s->gear;
+    int can_shift = s->since_shift_s >= o->min_dwell_s || s->gear < 0;
+    int k = g;
+    double w = w_w * d->ratio[g];
+    if (g + 1 < d->n_gears && w > d->w_up && w_w * d->ratio[g + 1] >= d->w_down) k = g + 1;
+    else if (g > 0 && w < d->w_down && w_w * d->ratio[g - 1] <= d->w_up) k = g - 1;
+    if (k != g && !can_shift) k = g;
+    while (k + 1 < d->n_gears && w_w * d->ratio[k] > d->w_max) k++;
+    /* the operating point in gear k (ptc_gear_eval, no reserve) */
+    double f_inertia = d->m_kg * d->gamma[k] * a;
+    double t_w = (f_inertia + f_res) * d->r_m;
+    double we = w_w * d->ratio[k];
+    double t_in = t_w * (t_w >= 0.0 ? d->k_d[k] : d->k_o[k]);
+    int open = 0;
+    if (we < d->w_idle) {
+        if (!(t_w > 0.0)) { /* else the clutch slips: the engine holds idle and passes the torque */
+            open = 1;
+            t_in = 0.0;
+        }
+        we = d->w_idle;
+    }
+    double t_e = t_in + d->acc_w / we;
+    double t_max = ptc_below_floor(&d->fl_floor, we, t_e) ? (double)INFINITY
+                                                           : ptc_table1d(d->model->full_load, we, &s->fl_hint);
+    int ok = we <= d->w_max * (1.0 + 1e-9) && t_e <= t_max;
+    if (!ok && t_in > 0.0) return 0; /* forced to the gear with the most torque: the general code */
+    double p_w = (f_inertia + f_res) * vm;
+    double p_dl = 0.0, q_t = -1.0; /* q_t >= 0: the fuel-map query's torque */
+    if (open) {
+        /* clutch open: the engine idles, the brake takes the whole demand */
+        if (t_e > 0.0 && d->opts.fuel_model == PT_FUEL_MODEL_MAP)
+            lean_count_query(d->model->fuel_map, we, t_e, &L->fuel_oor);
+        L->fuel_kg += d->idle_fuel_kgps * dt;
+        L->idle_s += dt;
+        if (p_w < 0.0) L->braking_j -= p_w * dt;
+        t_e = d->acc_w / we;
+    } else if (t_in >= 0.0) {
+        if (t_e > t_max * (1.0 + 1e-9) || we > d->w_max * (1.0 + 1e-9)) return 0;
+        if (t_e > 0.0) q_t = t_e;
+        p_dl = t_in * we - p_w;
     } else {
-        double w_w = vm * d->inv_r;
-        int g = s->gear < 0 ? 0 : s->gear;
-        int can_shift = s->since_shift_s >= o->min_dwell_s || s->gear < 0;
-        int want = g;
-        double w = w_w * d->ratio[g];
-        if (g + 1 < d->n_gears && w > d->w_up && w_w * d->ratio[g + 1] >= d->w_down) want = g + 1;
-        else if (g > 0 && w < d->w_down && w_w * d->ratio[g - 1] <= d->w_up) want = g - 1;
-        if (want != g && !can_shift) want = g;
-        while (want + 1 < d->n_gears && w_w * d->ratio[want] > d->w_max) want++;
-        pt_table_hint fh0 = s->fuel_hint, flh0 = s->fl_hint;
-        gear_point p;
-        if (want == g) {
-            fast_gear_point(d, g, a, f_res, w_w, s, &s->fuel_hint, &p);
+        /* overrun: fuelled while the accessories need more than the wheels give; else closed
+         * throttle down to the motoring torque, no fuel under cut-off, the brake for the rest */
+        if (t_e > 0.0) {
+            q_t = t_e;
         } else {
-            fast_gear_point(d, want, a, f_res, w_w, s, NULL, &p);
-            if (p.ok || p.t_in <= 0.0) {
-                if (p.t_e > 0.0) p.fuel = fast_fuel_rate(d, p.w_e, p.t_e, &s->fuel_hint);
-            }
+            double t_ct = d->model->closed_throttle ? ptc_table1d(d->model->closed_throttle, we, &s->ct_hint) : 0.0;
+            if (t_e < t_ct) t_e = t_ct;
+            if (o->fuel_cutoff) L->cutoff_s += dt;
+            else q_t = 0.0;
+            if (t_e < 0.0) L->engine_neg_j += t_e * we * dt; /* motoring: not brake output */
         }
-        if (!p.ok && p.t_in > 0.0) {
-            /* forced to the gear with the most torque: the general code */
-            s->fuel_hint = fh0;
-            s->fl_hint = flh0;
-            return 0;
-        }
-        gear = want;
-        double gamma = d->gamma[gear];
-        f_inertia = d->m_kg * gamma * a;
-        double p_w = (f_inertia + f_res) * vm;
-        engine_on = 1;
-        p_acc = d->acc_w;
-        double t_e;
-        if (p.open) {
-            t_e = d->acc_w / p.w_e;
-            fuel = d->idle_fuel_kgps;
-            idle = 1;
-            p_brake = p_w < 0.0 ? -p_w : 0.0;
-        } else if (p.t_in >= 0.0) {
-            t_e = p.t_e;
-            if (p.t_e > p.t_max * (1.0 + 1e-9) || p.w_e > d->w_max * (1.0 + 1e-9)) {
-                s->fuel_hint = fh0;
-                s->fl_hint = flh0;
-                return 0;
-            }
-            fuel = p.fuel;
-            double p_in = p.t_in * p.w_e;
-            p_dl_loss = p_in - p_w;
-        } else {
-            t_e = p.t_e;
-            if (t_e > 0.0) {
-                fuel = p.fuel;
-            } else {
-                double t_ct = d->model->closed_throttle ? ptc_table1d_ix(d->model->closed_throttle, &d->ct_ix, p.w_e, &s->ct_hint) : 0.0;
-                if (t_e < t_ct) t_e = t_ct;
-                if (o->fuel_cutoff) {
-                    cutoff = 1;
-                } else {
-                    fuel = fast_fuel_rate(d, p.w_e, 0.0, &s->fuel_hint); /* opts.fuel_cutoff is 0 here */
-                }
-            }
-            double p_in = (t_e - d->acc_w / p.w_e) * p.w_e;
-            double p_wheel_engine = p_in / d->eta_o[gear];
-            p_dl_loss = p_in - p_wheel_engine;
-            p_brake = p_wheel_engine - p_w;
-            if (p_brake < 0.0) p_brake = 0.0;
-        }
-        p_e = t_e * p.w_e;
+        double p_in = (t_e - d->acc_w / we) * we;
+        double p_wheel_engine = p_in * d->inv_eta_o[k];
+        p_dl = p_in - p_wheel_engine;
+        double p_brake = p_wheel_engine - p_w;
+        if (p_brake > 0.0) L->braking_j += p_brake * dt;
     }
-    /* commit (the conventional part) */
-    pt_energy_audit *e = &sum->energy;
-    e->aero_j += f_aero * vm * dt;
-    e->rolling_j += f_roll * vm * dt;
-    e->grade_j += f_grade * vm * dt;
-    e->kinetic_j += f_inertia * vm * dt;
-    e->braking_j += p_brake * dt;
-    e->driveline_loss_j += p_dl_loss * dt;
-    sum->distance_m += vm * dt;
-    double fj = fuel * d->lhv * dt;
-    e->fuel_j += fj;
-    sum->fuel_kg += fuel * dt;
-    if (engine_on) {
-        e->accessory_j += p_acc * dt;
-        e->engine_loss_j += fj - p_e * dt;
-        if (p_e > 0.0) sum->mean_engine_efficiency += p_e * dt;
-        sum->engine_on_s += dt;
+    if (q_t >= 0.0) {
+        B->qw[B->nq] = we;
+        B->qt[B->nq] = q_t;
+        B->qdt[B->nq] = dt;
+        B->nq++;
     }
-    if (cutoff) sum->fuel_cutoff_s += dt;
-    if (idle) sum->idle_s += dt;
-    if (gear >= 0 && s->gear >= 0 && gear != s->gear) {
-        sum->shifts++;
+    /* sums (the road load's and the distance come with the trace; the step's time, the accessory
+     * energy, the fuel energy and the engine loss are formed at the end) */
+    L->kinetic_j += f_inertia * vm * dt;
+    L->driveline_j += p_dl * dt;
+    L->engine_j += t_e * we * dt;
+    if (s->gear >= 0 && k != s->gear) {
+        L->shifts++;
         s->since_shift_s = 0.0;
     }
-    s->gear = gear;
+    s->gear = k;
     s->since_shift_s += dt;
     return 1;
+}
+
+/* the block's fuel: pt_engine_fuel_rate_kgps at each query (t >= 0; t = 0 only without cut-off) */
+PTC_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, const lean_block *restrict B,
+                             lean_sums *restrict L)
+{
+    double fuel_kg = 0.0;
+    if (d->opts.fuel_model == PT_FUEL_MODEL_MAP) {
+        long oor = 0;
+        for (int j = 0; j < B->nq; j++) {
+            double f = lean_map(&d->fuel_lm, B->qw[j], B->qt[j], &oor);
+            fuel_kg += (f > 0.0 ? f : 0.0) * B->qdt[j];
+        }
+        L->fuel_oor += oor;
+    } else {
+        for (int j = 0; j < B->nq; j++)
+            fuel_kg += pt_engine_fuel_rate_kgps(d->model, &d->opts, B->qw[j], B->qt[j], &s->fuel_hint) * B->qdt[j];
+    }
+    L->fuel_kg += fuel_kg;
 }
 
 /* motor torque envelope (pt_motor_envelope_torque_nm, with the inlined look-up) */
@@ -640,60 +656,44 @@ PTC_HOT double fast_regen_envelope(const pt_model *m, double w, pt_table_hint *h
     return fast_envelope(m, w, hint);
 }
 
-/* pt_motor_electric_power_w with the inlined look-up */
-PTC_HOT double fast_motor_power(const pt_drive *d, double w, double t, pt_table_hint *hint)
+/* pt_motor_electric_power_w with the map from its cells */
+PTC_HOT double lean_motor_power(const pt_drive *restrict d, double w, double t, long *oor)
 {
     const pt_model *m = d->model;
     double pm = t * w;
     if (pm == 0.0) return 0.0;
-    double eta = m->motor_eff ? ptc_table2d_ix(m->motor_eff, d->mot_ix, w, t, hint) : m->def.motor.efficiency;
+    double eta = m->motor_eff ? lean_map(&d->mot_lm, w, t, oor) : m->def.motor.efficiency;
     return pm > 0.0 ? pm / eta : pm * eta;
 }
 
-/* battery_state: with resistance tables on the OCV table's SOC axis, the interval and its
- * fraction found once (the same operations, so the same values) */
-PTC_HOT void fast_battery_state(const pt_drive *d, run_state *s, int discharging, double *voc, double *r)
+/* battery_state at the SOC soc from the per-interval lines (tables on one SOC axis, soc within
+ * it): OCV and resistance as A + S soc, two operations from the SOC; *bl is the interval's line
+ * (d->batt_lines + 8 i), kept from step to step */
+PTC_HOT void lean_battery_state(const pt_drive *restrict d, run_state *restrict s, double soc, const double **bl,
+                                int discharging, double *voc, double *r)
 {
-    const pt_model *m = d->model;
-    if (!d->batt_shared_axis) {
-        battery_state(d, s, discharging, voc, r);
-        return;
+    const double *k = *bl;
+    if (!(k && soc >= k[0] && soc <= k[1])) {
+        const pt_table1d *t = d->model->ocv;
+        if (!d->batt_lines || !(soc >= t->x[0] && soc <= t->x[t->n - 1])) {
+            s->soc = soc;
+            battery_state(d, s, discharging, voc, r); /* no tables, outside them, NaN: the general code */
+            return;
+        }
+        k = *bl = d->batt_lines + 8 * pt_table_find_interval(t->x, t->n, soc, 0);
     }
-    const pt_table1d *t = m->ocv;
-    double x = s->soc;
-    if (!(x >= t->x[0] && x <= t->x[t->n - 1]) && (t->policy != PT_OOR_CLAMP || isnan(x))) {
-        battery_state(d, s, discharging, voc, r); /* extrapolated, NaN: the general code */
-        return;
-    }
-    int i;
-    double q;
-    int outside = ptc_locate(t->x, t->n, x, t->policy, s->ocv_hint.ix, &i, &q);
-    s->ocv_hint.ix = i;
-    s->ocv_hint.out_of_range_count += outside;
-    double x0 = t->x[i], x1 = t->x[i + 1];
-    double f = (q - x0) / (x1 - x0);
-    *voc = t->y[i] + f * (t->y[i + 1] - t->y[i]);
-    const pt_table1d *rt = discharging ? m->r_dis : m->r_chg;
-    *r = rt->y[i] + f * (rt->y[i + 1] - rt->y[i]);
-}
-
-/* pt_battery_current_a without the limited flag */
-PTC_HOT double fast_battery_current(double voc, double r, double p)
-{
-    if (r <= 0.0) return voc > 0.0 ? p / voc : 0.0;
-    double disc = voc * voc - 4.0 * r * p;
-    if (disc < 0.0) return voc / (2.0 * r);
-    return 2.0 * p / (voc + sqrt(disc));
+    *voc = k[2] + k[3] * soc;
+    *r = discharging ? k[4] + k[5] * soc : k[6] + k[7] * soc;
 }
 
 /* 1 when the discharge power p_b > 0 is certainly within the battery's limits (the general
  * test p_b <= P_max (1 + 1e-9) then passes): below 0.999 of the matched-load power V^2/(4R)
  * and of the current-limited power V I_max - R I_max^2, and of the configured power limit,
  * tested without divisions; 0 sends the step to the exact test */
-PTC_HOT int fast_discharge_fits(const pt_drive *d, const run_state *s, double voc, double r, double p_b)
+PTC_HOT int fast_discharge_fits(const pt_drive *restrict d, double soc, double voc, double r, double p_b)
 {
     const pt_battery_def *b = &d->model->def.battery;
-    if (!(r > 0.0) || s->soc <= b->soc_min) return 0;
+    if (!(r > 0.0) || soc <= b->soc_min) return 0;
     if (!(4.0 * r * p_b < 0.999 * voc * voc)) return 0;
     double im = d->i_max_a;
     if (im > 0.0 && 2.0 * r * im < voc && !(p_b < 0.999 * (voc * im - r * im * im))) return 0;
@@ -701,16 +701,78 @@ PTC_HOT int fast_discharge_fits(const pt_drive *d, const run_state *s, double vo
     return 1;
 }
 
-/* one battery-electric step (step_electric) and its commit; returns 0 when the step must go to
- * the general code (a demand beyond the motor or battery limits, the charge limit) */
-PTC_HOT int fast_bev_step(const pt_drive *d, run_state *s, double dt, double a, const step_out *rr,
-                         pt_run_summary *sum)
+/* 1 when the charge power -p_b > 0 certainly fits (the general test -p_b <= C_max passes):
+ * within 0.999 V I_max (C_max = V I_max + R I_max^2 >= V I_max) and the configured limit */
+PTC_HOT int fast_charge_fits(const pt_drive *restrict d, double voc, double r, double p_b)
+{
+    const pt_battery_def *b = &d->model->def.battery;
+    double im = d->i_max_a;
+    if (im > 0.0 && !(r >= 0.0 && -p_b <= 0.999 * voc * im)) return 0;
+    if (b->max_charge_power_w > 0.0 && !(-p_b <= b->max_charge_power_w)) return 0;
+    return 1;
+}
+
+/* the battery part of a battery-electric step: the pack's state at *soc, the limits for the
+ * terminal power p_b (t_m: the motor torque, < 0 regenerating), the current and the new SOC, the
+ * battery's sums; 0 hands the step to the general code (nothing changed then) */
+PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double dt,
+                             double p_b, double t_m, lean_sums *restrict L)
+{
+    const pt_battery_def *b = &d->model->def.battery;
+    double x = *soc;
+    double voc, r_ohm;
+    const double *bl0 = *bl;
+    lean_battery_state(d, s, x, bl, p_b >= 0.0, &voc, &r_ohm);
+    if (p_b > 0.0 && !fast_discharge_fits(d, x, voc, r_ohm, p_b)) {
+        double pmax = pt_battery_max_discharge_w(voc, r_ohm, d->i_max_a);
+        if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < pmax) pmax = b->max_discharge_power_w;
+        if (x <= b->soc_min) pmax = 0.0;
+        if (p_b > pmax * (1.0 + 1e-9)) goto general;
+    } else if (p_b < 0.0 && t_m < 0.0 && !fast_charge_fits(d, voc, r_ohm, p_b)) {
+        double cmax = pt_battery_max_charge_w(voc, r_ohm, d->i_max_a);
+        if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < cmax) cmax = b->max_charge_power_w;
+        if (-p_b > cmax) goto general;
+    }
+    /* the current (pt_battery_current_a): the root of R I^2 - V I + P = 0 as (V - sqrt(D)) / (2R),
+     * the same root as the general 2P / (V + sqrt(D)) (a difference of rounding: the absolute
+     * error eps V / (2R) is far below a milliampere), so that the division by 2R runs beside the
+     * square root and the SOC, which the next step needs, follows the root by one multiply */
+    double i_a;
+    if (r_ohm > 0.0) {
+        double disc = voc * voc - 4.0 * r_ohm * p_b;
+        double inv_2r = 1.0 / (2.0 * r_ohm);
+        i_a = disc < 0.0 ? voc * inv_2r : (voc - sqrt(disc)) * inv_2r;
+    } else {
+        i_a = voc > 0.0 ? p_b / voc : 0.0;
+    }
+    *soc = x - i_a * (dt * d->inv_q_c);
+    /* the battery's sums: the terminal energy is that of the motor plus the accessories, the
+     * chemical energy V I the terminal energy plus the loss I^2 R (formed at the end) */
+    L->battery_loss_j += i_a * i_a * r_ohm * dt;
+    return 1;
+general:
+    *bl = bl0;
+    return 0;
+}
+
+/* the motor side of a battery-electric step (step_electric up to the battery): a function of the
+ * step's speeds alone, but for regeneration, which needs SOC < soc_max (below_max) */
+typedef struct lean_motor {
+    int status;  /* 1: within the envelope; 2: standstill; 0: beyond the envelope (the general code) */
+    int soc_dep; /* 1: the step regenerates, which it may only below soc_max */
+    long oor;    /* motor-map queries outside the map */
+    double t_m, p_el, p_m, p_dl, p_brake, f_inertia;
+} lean_motor;
+
+PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, double v0, double v1, double vm,
+                            double a, double f_res, int below_max, lean_motor *restrict M)
 {
     const pt_model *m = d->model;
-    const pt_battery_def *b = &m->def.battery;
-    double vm = rr->vm;
-    double f_roll = rr->f_roll, f_aero = rr->f_aero, f_grade = rr->f_grade;
-    double f_res = f_roll + f_aero + f_grade;
+    M->soc_dep = 0;
+    if (v0 == 0.0 && v1 == 0.0) { /* standstill: no wheel power, no motor torque, the accessories */
+        M->status = 2;
+        return;
+    }
     double f_inertia = d->m_kg * d->motor_gamma * a;
     double f = f_inertia + f_res;
     double w_w = vm * d->inv_r;
@@ -719,22 +781,27 @@ PTC_HOT int fast_bev_step(const pt_drive *d, run_state *s, double dt, double a, 
     double t_w = f * d->r_m;
     double t_m = 0.0;
     double p_w_motor = 0.0;
-    pt_table_hint env0 = s->env_hint, mot0 = s->mot_hint, ocv0 = s->ocv_hint;
+    M->status = 1;
     if (p_w > 0.0) {
-        t_m = t_w / (d->motor_n * d->motor_eta);
+        t_m = t_w * d->inv_motor_n_eta; /* t_w / (N eta) */
         if (!ptc_below_floor(&d->env_floor, w, t_m)) {
             double tmax = fast_envelope(m, w, &s->env_hint);
-            if (t_m > tmax * (1.0 + 1e-9)) goto general;
+            if (t_m > tmax * (1.0 + 1e-9)) {
+                M->status = 0;
+                return;
+            }
         }
         p_w_motor = p_w;
     } else if (p_w < 0.0) {
-        double decel = fmax(0.0, -a);
-        double front = d->front_static_share + d->h_over_l * decel / d->g_mps2;
+        double decel = a < 0.0 ? -a : 0.0;
+        double front = d->front_static_share + d->h_over_lg * decel; /* + h a / (g L) */
         if (front > 1.0) front = 1.0;
         double share = d->drive_axle == PT_DRIVE_FRONT ? front : d->drive_axle == PT_DRIVE_REAR ? 1.0 - front : 1.0;
-        if (vm < d->opts.regen_min_speed_mps || s->soc >= b->soc_max) share = 0.0;
+        if (vm < d->opts.regen_min_speed_mps) share = 0.0;
+        M->soc_dep = share > 0.0;
+        if (!below_max) share = 0.0;
         if (share > 0.0) {
-            double t_m_want = t_w * share * d->motor_eta_o / d->motor_n;
+            double t_m_want = t_w * share * d->motor_eta_o_n; /* t_w share eta_o / N */
             if (!ptc_below_floor(&d->regen_floor, w, -t_m_want)) {
                 double tr = fast_regen_envelope(m, w, &s->env_hint);
                 if (t_m_want < -tr) t_m_want = -tr;
@@ -742,115 +809,363 @@ PTC_HOT int fast_bev_step(const pt_drive *d, run_state *s, double dt, double a, 
             t_m = t_m_want;
         }
     }
-    double p_el = fast_motor_power(d, w, t_m, &s->mot_hint);
-    double p_b = p_el + d->acc_w;
-    double voc, r_ohm;
-    fast_battery_state(d, s, p_b >= 0.0, &voc, &r_ohm);
-    if (p_b > 0.0 && !fast_discharge_fits(d, s, voc, r_ohm, p_b)) {
-        double pmax = pt_battery_max_discharge_w(voc, r_ohm, d->i_max_a);
-        if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < pmax) pmax = b->max_discharge_power_w;
-        if (s->soc <= b->soc_min) pmax = 0.0;
-        if (p_b > pmax * (1.0 + 1e-9)) goto general;
-    } else if (p_b < 0.0 && t_m < 0.0) {
-        double cmax = pt_battery_max_charge_w(voc, r_ohm, d->i_max_a);
-        if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < cmax) cmax = b->max_charge_power_w;
-        if (-p_b > cmax) goto general;
-    }
-    if (t_m < 0.0) p_w_motor = t_m * w / d->motor_eta_o;
+    M->oor = 0;
+    M->p_el = lean_motor_power(d, w, t_m, &M->oor);
+    if (t_m < 0.0) p_w_motor = t_m * w * d->inv_motor_eta_o;
     double p_m = t_m * w;
-    double i_a = fast_battery_current(voc, r_ohm, p_b);
-    double p_dl_loss, p_brake = 0.0;
+    M->p_brake = 0.0;
     if (p_w > 0.0) {
-        p_dl_loss = p_m - p_w;
+        M->p_dl = p_m - p_w;
     } else {
-        p_dl_loss = p_m - p_w_motor;
-        p_brake = p_w_motor - p_w;
-        if (p_brake < 0.0) p_brake = 0.0;
+        M->p_dl = p_m - p_w_motor;
+        M->p_brake = p_w_motor - p_w;
     }
-    /* commit (the electric part) */
-    pt_energy_audit *e = &sum->energy;
-    e->aero_j += f_aero * vm * dt;
-    e->rolling_j += f_roll * vm * dt;
-    e->grade_j += f_grade * vm * dt;
-    e->kinetic_j += f_inertia * vm * dt;
-    e->braking_j += p_brake * dt;
-    e->driveline_loss_j += p_dl_loss * dt;
-    sum->distance_m += vm * dt;
-    e->accessory_j += d->acc_w * dt;
-    e->motor_loss_j += (p_el - p_m) * dt;
-    e->battery_loss_j += i_a * i_a * r_ohm * dt;
-    e->battery_j += voc * i_a * dt;
-    sum->battery_out_j += voc * i_a * dt;
-    sum->battery_terminal_j += p_b * dt;
-    if (p_el < 0.0) e->regen_j += -p_el * dt;
-    s->soc -= i_a * dt / d->q_c;
-    return 1;
-general:
-    s->env_hint = env0;
-    s->mot_hint = mot0;
-    s->ocv_hint = ocv0;
-    return 0;
+    M->t_m = t_m;
+    M->p_m = p_m;
+    M->f_inertia = f_inertia;
 }
 
-/* the backward loop of the specialised set-ups: a conventional car with a gearbox, the map and the
- * engine-speed strategy (bev = 0), or a battery-electric car (bev = 1). bev is a constant at each
- * call site below, so the compiler builds one loop per set-up. */
-PTC_HOT void run_fast_backward(const pt_drive *d, const pt_series *c, run_state *s_out, tractive_acc *tr_out,
-                               pt_run_summary *sum_out, int bev)
+/* the battery side and the sums of a battery-electric step whose motor side is M; *soc is the
+ * state of charge, *bl its interval's line; 0 hands the step to the general code (a battery limit) */
+PTC_HOT int lean_bev_commit(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl,
+                            double dt, double vm, const lean_motor *restrict M, lean_sums *restrict L)
 {
-    /* the run's state and sums as locals (copied back at the end): not aliased by the model's
-     * tables, so the compiler keeps them in registers */
-    run_state sl = *s_out;
-    pt_run_summary acc = *sum_out;
-    tractive_acc tl = *tr_out;
-    run_state *s = &sl;
-    pt_run_summary *sum = &acc;
-    tractive_acc *tr = &tl;
-    const double *t = c->time_s, *sp = c->speed_mps, *gr = c->grade;
-    double v = sp[0];
-    step_out r, rr;
-    for (int i = 0; i + 1 < c->n; i++) {
-        double dt = t[i + 1] - t[i];
-        double grade = 0.5 * (gr[i] + gr[i + 1]);
-        double inv_dt = dt == 1.0 ? 1.0 : 1.0 / dt;
-        sum->target_distance_m += 0.5 * (sp[i] + sp[i + 1]) * dt;
-        double a_tr = (sp[i + 1] - sp[i]) * inv_dt;
-        trace_interval(d, sp[i], sp[i + 1], dt, a_tr, grade, tr, &rr);
-        double v1 = sp[i + 1];
-        int done;
-        if (v == sp[i]) {
-            done = bev ? fast_bev_step(d, s, dt, a_tr, &rr, sum) : fast_conv_step(d, s, v, v1, dt, a_tr, &rr, sum);
-        } else {
-            step_out rv;
-            rv.vm = 0.5 * (v + v1);
-            road(d, rv.vm, grade, &rv);
-            double a_v = (v1 - v) * inv_dt;
-            done = bev ? fast_bev_step(d, s, dt, a_v, &rv, sum) : fast_conv_step(d, s, v, v1, dt, a_v, &rv, sum);
-        }
-        if (done) {
-            v = v1;
-        } else {
-            step_take(d, s, v, v1, dt, grade, &r);
-            commit(d, s, &r, sum);
-            v = r.v1;
-        }
-        miss(d, v1, v, sum);
+    if (M->status == 2) return lean_bev_battery(d, s, soc, bl, dt, d->acc_w, 0.0, L);
+    if (!lean_bev_battery(d, s, soc, bl, dt, M->p_el + d->acc_w, M->t_m, L)) return 0;
+    /* sums (the road load's and the distance come with the trace; the motor loss is the
+     * electrical less the mechanical energy, formed at the end) */
+    L->kinetic_j += M->f_inertia * vm * dt;
+    L->driveline_j += M->p_dl * dt;
+    if (M->p_brake > 0.0) L->braking_j += M->p_brake * dt;
+    L->motor_el_j += M->p_el * dt;
+    L->motor_mech_j += M->p_m * dt;
+    if (M->p_el < 0.0) L->regen_j -= M->p_el * dt;
+    L->motor_oor += M->oor;
+    return 1;
+}
+
+/* one battery-electric step from scratch (the motor side at the current SOC, then the battery) */
+PTC_HOT int lean_bev_step(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double v0,
+                          double v1, double dt, double vm, double a, double f_res, lean_sums *restrict L)
+{
+    lean_motor M;
+    lean_bev_motor(d, s, v0, v1, vm, a, f_res, *soc < d->model->def.battery.soc_max, &M);
+    return M.status && lean_bev_commit(d, s, soc, bl, dt, vm, &M, L);
+}
+
+/* the road load at the mean speed without a step record (road) */
+PTC_HOT void lean_road(const pt_drive *restrict d, double vm, double grade, double *fr, double *fa, double *fg)
+{
+    if (grade == 0.0 && d->still_air) {
+        *fr = d->roll0_n + (d->roll1_n_per_mps + d->roll2_n_per_mps2 * vm) * vm;
+        *fa = d->aero_n_per_mps2 * vm * vm;
+        *fg = 0.0;
+    } else {
+        pt_model_road_load(d->model, vm, grade, fr, fa, fg);
     }
+}
+
+/* lean_block_trace on a level road in still air: the road load from its coefficients, no grade
+ * terms; two intervals at a time where the compiler has two-lane vectors (GCC, Clang), the sums
+ * then kept per lane and added at the end (a difference of rounding) */
+#if defined(__GNUC__)
+typedef double lean_v2 __attribute__((vector_size(16)));
+typedef long long lean_m2 __attribute__((vector_size(16)));
+PTC_HOT lean_v2 lean_v2_load(const double *p)
+{
+    lean_v2 v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+PTC_HOT void lean_v2_store(double *p, lean_v2 v)
+{
+    memcpy(p, &v, sizeof v);
+}
+#endif
+
+PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const double *sp, lean_block *restrict B,
+                             lean_sums *restrict L)
+{
+    const double r0 = d->roll0_n, r1 = d->roll1_n_per_mps, r2 = d->roll2_n_per_mps2, ca = d->aero_n_per_mps2;
+    const double mgn = d->m_kg * d->gamma_neutral;
+    double pos = 0.0, neg = 0.0, ta = 0.0, tr = 0.0, tav = 0.0, dist = 0.0, aero = 0.0, roll = 0.0;
+    int k = 0;
+#if defined(__GNUC__)
+    {
+        const lean_v2 one = {1.0, 1.0}, half = {0.5, 0.5}, zero = {0.0, 0.0};
+        lean_v2 vpos = zero, vneg = zero, vta = zero, vtr = zero, vtav = zero, vdist = zero, vaero = zero,
+                vroll = zero;
+        for (; k + 1 < B->n; k += 2) {
+            lean_v2 t0 = lean_v2_load(t + k), t1 = lean_v2_load(t + k + 1);
+            lean_v2 s0 = lean_v2_load(sp + k), s1 = lean_v2_load(sp + k + 1);
+            lean_v2 dt = t1 - t0;
+            lean_v2 vm = half * (s0 + s1);
+            lean_v2 a = (s1 - s0) * (one / dt); /* 1 / dt is 1 for 1-s steps, as the scalar code */
+            lean_v2 fr = r0 + (r1 + r2 * vm) * vm, fa = ca * vm * vm;
+            lean_v2 f_res = fr + fa;
+            lean_v2_store(B->dt + k, dt);
+            lean_v2_store(B->vm + k, vm);
+            lean_v2_store(B->a + k, a);
+            lean_v2_store(B->fres + k, f_res);
+            lean_v2 u = vm * dt;
+            vaero += fa * u;
+            vroll += fr * u;
+            vdist += u;
+            lean_v2 q = (f_res + mgn * a) * u;
+            lean_m2 m = q > zero;
+            lean_v2 up = (lean_v2)((lean_m2)u & m), qp = (lean_v2)((lean_m2)q & m);
+            vpos += qp;
+            vneg += q - qp;
+            vta += fa * up;
+            vtr += fr * up;
+            vtav += a * up;
+        }
+        pos = vpos[0] + vpos[1];
+        neg = vneg[0] + vneg[1];
+        ta = vta[0] + vta[1];
+        tr = vtr[0] + vtr[1];
+        tav = vtav[0] + vtav[1];
+        dist = vdist[0] + vdist[1];
+        aero = vaero[0] + vaero[1];
+        roll = vroll[0] + vroll[1];
+    }
+#endif
+    for (; k < B->n; k++) {
+        double dt = t[k + 1] - t[k];
+        double vm = 0.5 * (sp[k] + sp[k + 1]);
+        double a = (sp[k + 1] - sp[k]) * (dt == 1.0 ? 1.0 : 1.0 / dt);
+        double fr = r0 + (r1 + r2 * vm) * vm, fa = ca * vm * vm;
+        double f_res = fr + fa;
+        B->dt[k] = dt;
+        B->vm[k] = vm;
+        B->a[k] = a;
+        B->fres[k] = f_res;
+        double u = vm * dt;
+        aero += fa * u;
+        roll += fr * u;
+        dist += u;
+        double q = (f_res + mgn * a) * u;
+        double up = q > 0.0 ? u : 0.0, qp = q > 0.0 ? q : 0.0;
+        pos += qp;
+        neg += q - qp;
+        ta += fa * up;
+        tr += fr * up;
+        tav += a * up;
+    }
+    L->tr_pos_j += pos;
+    L->tr_neg_j += neg;
+    L->tr_aero_j += ta;
+    L->tr_roll_j += tr;
+    L->tr_av += tav;
+    L->target_m += dist;
+    L->aero_j += aero;
+    L->rolling_j += roll;
+    L->distance_m += dist;
+}
+
+/* the trace's intervals i0 .. i0 + B->n - 1 of a block and their tractive energy (tractive_add);
+ * the road load's energies and the distance are summed here for every step, as the vehicle's: a
+ * step the vehicle takes off the trace exchanges them (lean_road_swap) */
+PTC_HOT void lean_block_trace(const pt_drive *restrict d, const pt_series *c, int i0, lean_block *restrict B,
+                              lean_sums *restrict L)
+{
+    const double *t = c->time_s + i0, *sp = c->speed_mps + i0, *gr = c->grade + i0;
+    double mgn = d->m_kg * d->gamma_neutral;
+    double pos = 0.0, neg = 0.0, ta = 0.0, tr = 0.0, tg = 0.0, tav = 0.0, dist = 0.0;
+    double aero = 0.0, roll = 0.0, grd = 0.0;
+    int flat = d->still_air;
+    for (int k = 0; flat && k <= B->n; k++) flat = gr[k] == 0.0;
+    if (flat) {
+        lean_trace_flat(d, t, sp, B, L);
+        return;
+    }
+    for (int k = 0; k < B->n; k++) {
+        double dt = t[k + 1] - t[k];
+        double grade = 0.5 * (gr[k] + gr[k + 1]);
+        double inv_dt = dt == 1.0 ? 1.0 : 1.0 / dt;
+        double vm = 0.5 * (sp[k] + sp[k + 1]);
+        double a = (sp[k + 1] - sp[k]) * inv_dt;
+        double fr, fa, fg;
+        lean_road(d, vm, grade, &fr, &fa, &fg);
+        double f_res = fr + fa + fg;
+        B->dt[k] = dt;
+        B->vm[k] = vm;
+        B->a[k] = a;
+        B->fres[k] = f_res;
+        double u = vm * dt;
+        aero += fa * u;
+        roll += fr * u;
+        grd += fg * u;
+        dist += u;
+        double q = (f_res + mgn * a) * vm * dt;
+        double up = q > 0.0 ? u : 0.0, qp = q > 0.0 ? q : 0.0;
+        pos += qp;
+        neg += q - qp;
+        ta += fa * up;
+        tr += fr * up;
+        tg += fg * up;
+        tav += a * up;
+    }
+    L->tr_pos_j += pos;
+    L->tr_neg_j += neg;
+    L->tr_aero_j += ta;
+    L->tr_roll_j += tr;
+    L->tr_grade_j += tg;
+    L->tr_av += tav;
+    L->target_m += dist;
+    L->aero_j += aero;
+    L->rolling_j += roll;
+    L->grade_j += grd;
+    L->distance_m += dist;
+}
+
+/* a step off the trace: its road-load energies and distance (speed vm_v, or none when the general
+ * code counted them) replace the trace's, which lean_block_trace summed */
+PTC_HOT void lean_road_swap(const pt_drive *restrict d, double vm_t, double vm_v, int vehicle, double grade, double dt,
+                            lean_sums *restrict L)
+{
+    double fr, fa, fg;
+    lean_road(d, vm_t, grade, &fr, &fa, &fg);
+    double u = vm_t * dt;
+    L->aero_j -= fa * u;
+    L->rolling_j -= fr * u;
+    L->grade_j -= fg * u;
+    L->distance_m -= u;
+    if (vehicle) {
+        lean_road(d, vm_v, grade, &fr, &fa, &fg);
+        u = vm_v * dt;
+        L->aero_j += fa * u;
+        L->rolling_j += fr * u;
+        L->grade_j += fg * u;
+        L->distance_m += u;
+    }
+}
+
+/* the lean backward loop: conventional (bev = 0) or battery-electric (bev = 1); bev is a
+ * constant at each call site, so the compiler builds one loop per set-up */
+PTC_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, run_state *s_out, tractive_acc *tr,
+                               pt_run_summary *sum, int bev)
+{
+    run_state sl = *s_out; /* a local copy: not aliased by the model's tables */
+    run_state *s = &sl;
+    lean_sums L;
+    memset(&L, 0, sizeof L);
+    lean_block B;
+    lean_motor M[LEAN_BLOCK];
+    const double *sp = c->speed_mps, *gr = c->grade;
+    double v = sp[0];
+    double soc = s->soc;     /* in a register: the one quantity a BEV step needs from the last */
+    const double *bl = NULL; /* the battery's line at soc */
+    step_out r;
+    for (int i0 = 0; i0 + 1 < c->n; i0 += LEAN_BLOCK) {
+        B.n = c->n - 1 - i0 < LEAN_BLOCK ? c->n - 1 - i0 : LEAN_BLOCK;
+        B.nq = 0;
+        lean_block_trace(d, c, i0, &B, &L);
+        /* a BEV's motor side along the trace for the whole block first: the motor-map look-ups
+         * then run back to back, and the SOC chain of the steps below waits on nothing else */
+        enum { SKEW = 4 };
+        for (int k = 0; bev && k < SKEW && k < B.n; k++)
+            lean_bev_motor(d, s, sp[i0 + k], sp[i0 + k + 1], B.vm[k], B.a[k], B.fres[k], 1, &M[k]);
+        for (int k = 0; k < B.n; k++) {
+            int i = i0 + k;
+            if (bev && k + SKEW < B.n) {
+                int q = k + SKEW;
+                lean_bev_motor(d, s, sp[i0 + q], sp[i0 + q + 1], B.vm[q], B.a[q], B.fres[q], 1, &M[q]);
+            }
+            double dt = B.dt[k], v1 = sp[i + 1];
+            int done;
+            if (v == sp[i] && bev) {
+                const lean_motor *mk = &M[k];
+                lean_motor again;
+                if (mk->soc_dep && !(soc < d->model->def.battery.soc_max)) { /* full: no regeneration */
+                    lean_bev_motor(d, s, v, v1, B.vm[k], B.a[k], B.fres[k], 0, &again);
+                    mk = &again;
+                }
+                done = mk->status && lean_bev_commit(d, s, &soc, &bl, dt, B.vm[k], mk, &L);
+            } else if (v == sp[i]) {
+                done = lean_conv_step(d, s, v, v1, dt, B.vm[k], B.a[k], B.fres[k], &B, &L);
+            } else {
+                /* after a miss: the step from the speed reached */
+                double grade = 0.5 * (gr[i] + gr[i + 1]);
+                double vmv = 0.5 * (v + v1), av = (v1 - v) * (dt == 1.0 ? 1.0 : 1.0 / dt), frv, fav, fgv;
+                lean_road(d, vmv, grade, &frv, &fav, &fgv);
+                double fres = frv + fav + fgv;
+                done = bev ? lean_bev_step(d, s, &soc, &bl, v, v1, dt, vmv, av, fres, &L)
+                           : lean_conv_step(d, s, v, v1, dt, vmv, av, fres, &B, &L);
+                if (done) lean_road_swap(d, B.vm[k], vmv, 1, grade, dt, &L);
+            }
+            if (done) {
+                v = v1;
+            } else {
+                double grade = 0.5 * (gr[i] + gr[i + 1]);
+                lean_road_swap(d, B.vm[k], 0.0, 0, grade, dt, &L);
+                s->soc = soc;
+                step_take(d, s, v, v1, dt, grade, &r);
+                commit(d, s, &r, sum);
+                soc = s->soc;
+                L.general_s += dt;
+                v = r.v1;
+                miss(d, v1, v, sum);
+            }
+        }
+        if (!bev) lean_block_fuel(d, s, &B, &L);
+    }
+    s->soc = soc;
     *s_out = sl;
-    *sum_out = acc;
-    *tr_out = tl;
+    /* fold the sums in */
+    const double *t = c->time_s;
+    pt_energy_audit *e = &sum->energy;
+    e->aero_j += L.aero_j;
+    e->rolling_j += L.rolling_j;
+    e->grade_j += L.grade_j;
+    e->kinetic_j += L.kinetic_j;
+    e->braking_j += L.braking_j;
+    e->driveline_loss_j += L.driveline_j;
+    sum->distance_m += L.distance_m;
+    sum->target_distance_m += L.target_m;
+    double lean_s = (t[c->n - 1] - t[0]) - L.general_s; /* the time of the steps taken here */
+    if (bev) {
+        double acc_j = d->acc_w * lean_s, terminal_j = L.motor_el_j + acc_j;
+        e->accessory_j += acc_j;
+        e->motor_loss_j += L.motor_el_j - L.motor_mech_j;
+        e->battery_loss_j += L.battery_loss_j;
+        e->battery_j += terminal_j + L.battery_loss_j;
+        sum->battery_out_j += terminal_j + L.battery_loss_j;
+        sum->battery_terminal_j += terminal_j;
+        e->regen_j += L.regen_j;
+        s_out->mot_hint.out_of_range_count += L.motor_oor;
+    } else {
+        double fuel_j = L.fuel_kg * d->lhv;
+        e->fuel_j += fuel_j;
+        sum->fuel_kg += L.fuel_kg;
+        double on_s = lean_s - L.off_s;
+        e->accessory_j += d->acc_w * on_s;
+        e->engine_loss_j += fuel_j - L.engine_j;
+        sum->mean_engine_efficiency += L.engine_j - L.engine_neg_j;
+        sum->engine_on_s += on_s;
+        sum->fuel_cutoff_s += L.cutoff_s;
+        sum->idle_s += L.idle_s;
+        sum->shifts += L.shifts;
+        s_out->fuel_hint.out_of_range_count += L.fuel_oor;
+    }
+    tr->pos_j += L.tr_pos_j;
+    tr->neg_j += L.tr_neg_j;
+    tr->aero_j += L.tr_aero_j;
+    tr->roll_j += L.tr_roll_j;
+    tr->grade_j += L.tr_grade_j;
+    tr->kin_j += d->m_kg * d->gamma_neutral * L.tr_av;
 }
 
 static void run_conv_backward(const pt_drive *d, const pt_series *c, run_state *s, tractive_acc *tr,
                               pt_run_summary *sum)
 {
-    run_fast_backward(d, c, s, tr, sum, 0);
+    run_lean_backward(d, c, s, tr, sum, 0);
 }
 
 static void run_bev_backward(const pt_drive *d, const pt_series *c, run_state *s, tractive_acc *tr,
                              pt_run_summary *sum)
 {
-    run_fast_backward(d, c, s, tr, sum, 1);
+    run_lean_backward(d, c, s, tr, sum, 1);
 }
 
 pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum,

@@ -28,15 +28,47 @@ static inline int ptc_below_floor(const ptc_floor *f, double x, double y)
     return y <= f->floor && x >= f->x_lo && x <= f->x_hi;
 }
 
-/* a uniform bucket index over a table axis (built in create.c): bucket b of width h from x0
- * holds the last interval starting at or below x0 + b h, so a query needs one multiply and
- * rarely more than one comparison instead of the hint's neighbour tests and bisection */
-#define PTC_BUCKETS 256
+/* a uniform bucket index over a table axis (built in create.c): nb buckets of width h from x0;
+ * bucket b holds the last interval starting at or below x0 + b h. nb is the smallest power of two
+ * from 64 to PTC_BUCKETS_MAX for which every bucket spans at most one breakpoint, so that a query
+ * needs one multiply, one load and one comparison, without a branch (one = 1); when no nb
+ * qualifies, one = 0 and the query walks on from the bucket's interval */
+#define PTC_BUCKETS_MAX 1024
 typedef struct ptc_axis_index {
-    int ok;         /* 0: not built (too many breakpoints): use the hint's search */
+    int ok;         /* 0: not built (fewer than 2 or more than 255 breakpoints): bisection */
+    int one;        /* 1: at most one step from the bucket's interval */
+    int nb;         /* buckets */
     double x0, inv_h;
-    unsigned char idx[PTC_BUCKETS];
+    unsigned char idx[PTC_BUCKETS_MAX];
 } ptc_axis_index;
+
+/* one cell of a bilinear table, [x_i, x_i+1] x [y_j, y_j+1], as the coefficients of
+ * z = c0 + c2 dy + dx (c1 + c3 dy) with dx = x - x_i, dy = y - y_j: the table's own interpolant
+ * without its two divisions (the same values to rounding) */
+typedef struct ptc_cell {
+    double c0, c1, c2, c3;
+} ptc_cell;
+
+/* a 2-D map prepared for the lean loops (create.c, ptc_lmap_build): per axis the bucket index
+ * and, per bucket, the breakpoint after its interval (+inf after the last), so that a query in
+ * range takes a multiply, two loads and a comparison per axis; the cells' coefficients */
+typedef struct ptc_lmap_axis {
+    double lo, hi;            /* the axis's range */
+    double x0, inv_h;         /* bucket origin and 1 / width */
+    int nb, one;              /* buckets (0: none, bisection); 1: at most one step from a bucket */
+    int n;                    /* breakpoints */
+    const double *axis;
+    const unsigned char *idx; /* nb: the last interval starting at or below the bucket's start */
+    const double *next;       /* nb: the breakpoint after that interval */
+} ptc_lmap_axis;
+
+typedef struct ptc_lmap {
+    const pt_table2d *t;      /* NULL: no map */
+    ptc_lmap_axis ax[2];
+    int ny1;                  /* cells per row: ny - 1 */
+    const ptc_cell *cells;
+    void *mem;                /* the one allocation behind idx, next and cells */
+} ptc_lmap;
 
 struct pt_drive {
     const pt_model *model;
@@ -65,8 +97,14 @@ struct pt_drive {
      * floor is within the limit without the look-up (the specialised loops in drive.c) */
     ptc_floor fl_floor, env_floor, regen_floor;
     int batt_shared_axis; /* the pack resistance tables have the OCV table's SOC axis */
-    ptc_axis_index fuel_ix[2], mot_ix[2]; /* the fuel map's and the motor map's two axes */
-    ptc_axis_index ct_ix;                 /* the closed-throttle curve's speed axis */
+    /* for the lean loops (drive.c): the fuel and motor maps prepared (ptc_lmap_build); the
+     * pack's OCV and resistances as lines A + S soc per SOC interval (8 per interval: its SOC
+     * range, then A and S of the OCV, the discharge and the charge resistance; NULL unless
+     * batt_shared_axis); reciprocals */
+    ptc_lmap fuel_lm, mot_lm;
+    double *batt_lines;
+    double inv_eta_o[PT_MAX_GEARS], inv_q_c;
+    double inv_motor_n_eta, motor_eta_o_n, inv_motor_eta_o, h_over_lg; /* 1/(N eta), eta_o/N, 1/eta_o, h/(L g) */
 };
 
 typedef struct run_state {
@@ -123,87 +161,15 @@ static inline double ptc_wheel_torque(const pt_drive *d, double gamma, double a,
 /* ---- table look-ups for the specialised loops (drive.c) ---------------------------------
  * The library's own inline evaluation (pt_table.h: pt_table*_eval_hinted), so that the
  * per-step loops do not pay two calls per look-up; the results are those of pt_table*_eval. */
-#define ptc_find_interval pt_table_find_interval
-#define ptc_locate pt_table_locate
 #define ptc_table1d pt_table1d_eval_hinted
 #define ptc_table2d pt_table2d_eval_hinted
 
-/* the interval of q on the axis for a query inside [axis[0], axis[n-1]]: the largest i <= n-2
- * with axis[i] <= q. That is the interval find_interval returns too, except when q is an interior
- * breakpoint: then the answer depends on the hint, and find_interval gives it. */
-PTC_HOT int ptc_index_interval(const ptc_axis_index *ix, const double *axis, int n, double q, int guess)
-{
-    int last = n - 2;
-    int b = (int)((q - ix->x0) * ix->inv_h);
-    if (b < 0) b = 0;
-    if (b > PTC_BUCKETS - 1) b = PTC_BUCKETS - 1;
-    int i = ix->idx[b];
-    i += (i < last) & (axis[i + 1] <= q);
-    while (i < last && axis[i + 1] <= q) i++;
-    /* the rare conditions first: these branches are then predictable */
-    while (axis[i] > q && i > 0) i--;
-    if (axis[i] == q && i > 0) return ptc_find_interval(axis, n, q, guess);
-    return i;
-}
-
-PTC_HOT int ptc_locate_ix(const ptc_axis_index *ix, const double *axis, int n, double q, pt_oor_policy policy,
-                                int guess, int *i, double *qq)
-{
-    if (!ix->ok) return ptc_locate(axis, n, q, policy, guess, i, qq);
-    if (q < axis[0]) {
-        *i = 0;
-        *qq = policy == PT_OOR_CLAMP ? axis[0] : q;
-        return 1;
-    }
-    if (q > axis[n - 1]) {
-        *i = n - 2;
-        *qq = policy == PT_OOR_CLAMP ? axis[n - 1] : q;
-        return 1;
-    }
-    *i = ptc_index_interval(ix, axis, n, q, guess);
-    *qq = q;
-    return 0;
-}
-
-/* ptc_table2d with the axes' bucket indexes (ix[0] for x, ix[1] for y): the same result */
-PTC_HOT double ptc_table2d_ix(const pt_table2d *t, const ptc_axis_index *ix, double x, double y,
-                                    pt_table_hint *hint)
-{
-    if (isnan(x) || isnan(y)) return NAN;
-    int i, j;
-    double qx, qy;
-    int out_x = ptc_locate_ix(&ix[0], t->x, t->nx, x, t->policy, hint->ix, &i, &qx);
-    int out_y = ptc_locate_ix(&ix[1], t->y, t->ny, y, t->policy, hint->iy, &j, &qy);
-    hint->ix = i;
-    hint->iy = j;
-    hint->out_of_range_count += (out_x | out_y);
-    if ((out_x | out_y) && t->policy == PT_OOR_ERROR) return NAN;
-    double sx = (qx - t->x[i]) / (t->x[i + 1] - t->x[i]);
-    double sy = (qy - t->y[j]) / (t->y[j + 1] - t->y[j]);
-    const double *r0 = t->z + (size_t)i * (size_t)t->ny + j;
-    const double *r1 = r0 + t->ny;
-    double a = r0[0] + sy * (r0[1] - r0[0]);
-    double b = r1[0] + sy * (r1[1] - r1[0]);
-    return a + sx * (b - a);
-}
-
-/* ptc_table1d with the axis's bucket index: the same result */
-PTC_HOT double ptc_table1d_ix(const pt_table1d *t, const ptc_axis_index *ix, double x, pt_table_hint *hint)
-{
-    if (isnan(x)) return NAN;
-    int i;
-    double q;
-    int outside = ptc_locate_ix(ix, t->x, t->n, x, t->policy, hint->ix, &i, &q);
-    hint->ix = i;
-    hint->out_of_range_count += outside;
-    if (outside && t->policy == PT_OOR_ERROR) return NAN;
-    double x0 = t->x[i], x1 = t->x[i + 1];
-    double s = (q - x0) / (x1 - x0);
-    return t->y[i] + s * (t->y[i + 1] - t->y[i]);
-}
-
 /* create.c */
 void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix);
+/* prepares t (may be NULL) for the lean loops; PT_ERR_NO_MEMORY when out of memory;
+ * ptc_lmap_free releases it */
+pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm);
+void ptc_lmap_free(ptc_lmap *lm);
 
 /* shift.c */
 void ptc_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k_d, double k_o, double reserve,
