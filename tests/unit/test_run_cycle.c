@@ -14,6 +14,7 @@
 #include "pt/pt_electric.h"
 #include "pt/pt_io.h"
 #include "pt/pt_units.h"
+#include "vehicle/model_internal.h" /* the pack tables, taken away for one case */
 
 typedef struct fixture {
     pt_vehicle_doc *doc;
@@ -448,16 +449,27 @@ static void test_specialised_loops_match_general(void **state)
         const char *const *sets;
         int n_sets;
         int expect_infeasible; /* on US06: the hand-over to the general code is exercised */
+        int no_tables;         /* the pack as a constant OCV and resistance */
     } cases[] = {
-        {"data/vehicles/compact_gasoline.yaml", NULL, 0, 0}, {"data/vehicles/compact_gasoline.yaml", heavy_car, 1, 1},
-        {"data/vehicles/compact_gasoline.yaml", windy, 1, 0}, {"data/vehicles/diesel_car.yaml", NULL, 0, 0},
-        {"data/vehicles/bev_compact.yaml", NULL, 0, 0},       {"data/vehicles/bev_compact.yaml", heavy_bev, 2, 1},
-        {"data/vehicles/bev_compact.yaml", windy, 1, 0},
+        {"data/vehicles/compact_gasoline.yaml", NULL, 0, 0, 0},
+        {"data/vehicles/compact_gasoline.yaml", heavy_car, 1, 1, 0},
+        {"data/vehicles/compact_gasoline.yaml", windy, 1, 0, 0},
+        {"data/vehicles/diesel_car.yaml", NULL, 0, 0, 0},
+        {"data/vehicles/bev_compact.yaml", NULL, 0, 0, 0},
+        {"data/vehicles/bev_compact.yaml", heavy_bev, 2, 1, 0},
+        {"data/vehicles/bev_compact.yaml", windy, 1, 0, 0},
+        {"data/vehicles/bev_compact.yaml", heavy_bev, 2, 1, 1},
     };
     const char *cycles[] = {"udds", "us06", "wltc_class3b"};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         fixture f;
         load(cases[k].file, cases[k].sets, cases[k].n_sets, &f);
+        pt_table1d *tables[3] = {f.model->ocv, f.model->r_dis, f.model->r_chg};
+        if (cases[k].no_tables) {
+            f.model->ocv = f.model->r_dis = f.model->r_chg = NULL;
+            f.model->def.battery.nominal_voltage_v = 360.0;
+            f.model->def.battery.resistance_ohm = 0.12;
+        }
         for (int ci = 0; ci < 3; ci++) {
             pt_series *c = cycle(cycles[ci]);
             /* graded 0: the cycle as it is; 1: a grade; 2: level again, uneven steps (0.3 to
@@ -491,6 +503,9 @@ static void test_specialised_loops_match_general(void **state)
             }
             pt_series_destroy(c);
         }
+        f.model->ocv = tables[0];
+        f.model->r_dis = tables[1];
+        f.model->r_chg = tables[2];
         unload(&f);
     }
 }

@@ -120,6 +120,62 @@ static ptc_floor curve_floor(const pt_table1d *t, double x_cap)
     return f;
 }
 
+/* d->batt_lines (PTC_BL_*): per SOC interval of the shared table axis, or one line over all SOC
+ * for a pack without tables; none when the tables have axes of their own */
+static pt_status batt_lines_build(const pt_model *m, pt_drive *d)
+{
+    const pt_battery_def *b = &m->def.battery;
+    int nb = m->ocv ? (d->batt_shared_axis ? m->ocv->n - 1 : 0) : 1;
+    if (nb <= 0) return PT_OK;
+    d->batt_lines = malloc((size_t)nb * PTC_BATT_LINE * sizeof *d->batt_lines);
+    if (!d->batt_lines) return PT_ERR_NO_MEMORY;
+    d->n_batt_lines = nb;
+    for (int i = 0; i < nb; i++) {
+        double *line = d->batt_lines + PTC_BATT_LINE * i;
+        if (!m->ocv) {
+            line[PTC_BL_LO] = -(double)INFINITY;
+            line[PTC_BL_HI] = (double)INFINITY;
+            line[PTC_BL_V0] = b->nominal_voltage_v;
+            line[PTC_BL_RD0] = line[PTC_BL_RC0] = b->resistance_ohm;
+            line[PTC_BL_VS] = line[PTC_BL_RDS] = line[PTC_BL_RCS] = 0.0;
+        } else {
+            const pt_table1d *tab[3] = {m->ocv, m->r_dis, m->r_chg};
+            line[PTC_BL_LO] = m->ocv->x[i];
+            line[PTC_BL_HI] = m->ocv->x[i + 1];
+            for (int k = 0; k < 3; k++) {
+                const double *x = tab[k]->x, *y = tab[k]->y;
+                double slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+                line[PTC_BL_V0 + 2 * k] = y[i] - slope * x[i];
+                line[PTC_BL_VS + 2 * k] = slope;
+            }
+        }
+        /* the limits are monotonic in the OCV (rising) and the resistance (falling on discharge,
+         * rising on charge), lines are monotonic in SOC: the interval's end values bound them */
+        double v_min, rd_min, rd_max, rc_min;
+        if (!m->ocv) {
+            v_min = b->nominal_voltage_v;
+            rd_min = rd_max = rc_min = b->resistance_ohm;
+        } else {
+            v_min = fmin(m->ocv->y[i], m->ocv->y[i + 1]);
+            rd_min = fmin(m->r_dis->y[i], m->r_dis->y[i + 1]);
+            rd_max = fmax(m->r_dis->y[i], m->r_dis->y[i + 1]);
+            rc_min = fmin(m->r_chg->y[i], m->r_chg->y[i + 1]);
+        }
+        double dis = 0.0, chg = 0.0;
+        if (v_min > 0.0 && rd_min > 0.0 && line[PTC_BL_LO] > b->soc_min) {
+            dis = 0.999 * pt_battery_max_discharge_w(v_min, rd_max, d->i_max_a);
+            if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < dis) dis = b->max_discharge_power_w;
+        }
+        if (v_min > 0.0 && rc_min >= 0.0) {
+            chg = 0.999 * pt_battery_max_charge_w(v_min, rc_min, d->i_max_a);
+            if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < chg) chg = b->max_charge_power_w;
+        }
+        line[PTC_BL_DIS_SAFE] = dis;
+        line[PTC_BL_CHG_SAFE] = chg;
+    }
+    return PT_OK;
+}
+
 pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **out, pt_diag *diag)
 {
     if (!m || !o || !out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
@@ -250,21 +306,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         for (int i = 0; d->batt_shared_axis && i < m->ocv->n; i++)
             if (m->r_dis->x[i] != m->ocv->x[i] || m->r_chg->x[i] != m->ocv->x[i]) d->batt_shared_axis = 0;
         d->inv_q_c = 1.0 / d->q_c;
-        int nb = d->batt_shared_axis ? m->ocv->n - 1 : 0;
-        if (nb > 0) d->batt_lines = malloc((size_t)nb * 8 * sizeof *d->batt_lines);
-        for (int i = 0; d->batt_lines && i < nb; i++) {
-            const pt_table1d *tab[3] = {m->ocv, m->r_dis, m->r_chg};
-            double *line = d->batt_lines + 8 * i;
-            line[0] = m->ocv->x[i];
-            line[1] = m->ocv->x[i + 1];
-            for (int k = 0; k < 3; k++) {
-                const double *x = tab[k]->x, *y = tab[k]->y;
-                double slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
-                line[2 + 2 * k] = y[i] - slope * x[i];
-                line[3 + 2 * k] = slope;
-            }
-        }
-        if ((nb > 0 && !d->batt_lines) || ptc_lmap_build(m->motor_eff, &d->mot_lm) != PT_OK) {
+        if (batt_lines_build(m, d) != PT_OK || ptc_lmap_build(m->motor_eff, &d->mot_lm) != PT_OK) {
             pt_drive_destroy(d);
             return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         }

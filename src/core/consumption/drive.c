@@ -666,73 +666,48 @@ PTC_HOT double lean_motor_power(const pt_drive *restrict d, double w, double t, 
     return pm > 0.0 ? pm / eta : pm * eta;
 }
 
-/* battery_state at the SOC soc from the per-interval lines (tables on one SOC axis, soc within
- * it): OCV and resistance as A + S soc, two operations from the SOC; *bl is the interval's line
- * (d->batt_lines + 8 i), kept from step to step */
-PTC_HOT void lean_battery_state(const pt_drive *restrict d, run_state *restrict s, double soc, const double **bl,
-                                int discharging, double *voc, double *r)
+/* the battery line (PTC_BL_*) of the SOC x: the next one on from *bl when x left it, NULL
+ * without lines, outside the tables or at NaN (the general battery_state then) */
+PTC_HOT const double *lean_batt_line(const pt_drive *restrict d, double x)
 {
-    const double *k = *bl;
-    if (!(k && soc >= k[0] && soc <= k[1])) {
-        const pt_table1d *t = d->model->ocv;
-        if (!d->batt_lines || !(soc >= t->x[0] && soc <= t->x[t->n - 1])) {
-            s->soc = soc;
-            battery_state(d, s, discharging, voc, r); /* no tables, outside them, NaN: the general code */
-            return;
-        }
-        k = *bl = d->batt_lines + 8 * pt_table_find_interval(t->x, t->n, soc, 0);
-    }
-    *voc = k[2] + k[3] * soc;
-    *r = discharging ? k[4] + k[5] * soc : k[6] + k[7] * soc;
+    if (!d->batt_lines) return NULL;
+    if (d->n_batt_lines == 1) return x >= d->batt_lines[PTC_BL_LO] && x <= d->batt_lines[PTC_BL_HI] ? d->batt_lines : NULL;
+    const pt_table1d *t = d->model->ocv;
+    if (!(x >= t->x[0] && x <= t->x[t->n - 1])) return NULL;
+    return d->batt_lines + PTC_BATT_LINE * pt_table_find_interval(t->x, t->n, x, 0);
 }
 
-/* 1 when the discharge power p_b > 0 is certainly within the battery's limits (the general
- * test p_b <= P_max (1 + 1e-9) then passes): below 0.999 of the matched-load power V^2/(4R)
- * and of the current-limited power V I_max - R I_max^2, and of the configured power limit,
- * tested without divisions; 0 sends the step to the exact test */
-PTC_HOT int fast_discharge_fits(const pt_drive *restrict d, double soc, double voc, double r, double p_b)
-{
-    const pt_battery_def *b = &d->model->def.battery;
-    if (!(r > 0.0) || soc <= b->soc_min) return 0;
-    if (!(4.0 * r * p_b < 0.999 * voc * voc)) return 0;
-    double im = d->i_max_a;
-    if (im > 0.0 && 2.0 * r * im < voc && !(p_b < 0.999 * (voc * im - r * im * im))) return 0;
-    if (b->max_discharge_power_w > 0.0 && !(p_b <= b->max_discharge_power_w)) return 0;
-    return 1;
-}
-
-/* 1 when the charge power -p_b > 0 certainly fits (the general test -p_b <= C_max passes):
- * within 0.999 V I_max (C_max = V I_max + R I_max^2 >= V I_max) and the configured limit */
-PTC_HOT int fast_charge_fits(const pt_drive *restrict d, double voc, double r, double p_b)
-{
-    const pt_battery_def *b = &d->model->def.battery;
-    double im = d->i_max_a;
-    if (im > 0.0 && !(r >= 0.0 && -p_b <= 0.999 * voc * im)) return 0;
-    if (b->max_charge_power_w > 0.0 && !(-p_b <= b->max_charge_power_w)) return 0;
-    return 1;
-}
-
-/* the battery part of a battery-electric step: the pack's state at *soc, the limits for the
- * terminal power p_b (t_m: the motor torque, < 0 regenerating), the current and the new SOC, the
- * battery's sums; 0 hands the step to the general code (nothing changed then) */
+/* the battery part of a battery-electric step: the pack's state at *soc (OCV and resistance from
+ * the SOC interval's line *bl, kept from step to step), the limits for the terminal power p_b
+ * (t_m: the motor torque, < 0 regenerating; the general test only where the line's safe powers
+ * do not settle it), the current and the new SOC, the battery's sums; 0 hands the step to the
+ * general code (nothing changed then) */
 PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double dt,
                              double p_b, double t_m, lean_sums *restrict L)
 {
     const pt_battery_def *b = &d->model->def.battery;
     double x = *soc;
     double voc, r_ohm;
-    const double *bl0 = *bl;
-    lean_battery_state(d, s, x, bl, p_b >= 0.0, &voc, &r_ohm);
-    if (p_b > 0.0 && !fast_discharge_fits(d, x, voc, r_ohm, p_b)) {
+    const double *k = *bl;
+    if (!(k && x >= k[PTC_BL_LO] && x <= k[PTC_BL_HI])) k = lean_batt_line(d, x);
+    if (k) {
+        voc = k[PTC_BL_V0] + k[PTC_BL_VS] * x;
+        r_ohm = p_b >= 0.0 ? k[PTC_BL_RD0] + k[PTC_BL_RDS] * x : k[PTC_BL_RC0] + k[PTC_BL_RCS] * x;
+    } else {
+        s->soc = x;
+        battery_state(d, s, p_b >= 0.0, &voc, &r_ohm);
+    }
+    if (p_b > 0.0 && !(k && p_b <= k[PTC_BL_DIS_SAFE])) {
         double pmax = pt_battery_max_discharge_w(voc, r_ohm, d->i_max_a);
         if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < pmax) pmax = b->max_discharge_power_w;
         if (x <= b->soc_min) pmax = 0.0;
-        if (p_b > pmax * (1.0 + 1e-9)) goto general;
-    } else if (p_b < 0.0 && t_m < 0.0 && !fast_charge_fits(d, voc, r_ohm, p_b)) {
+        if (p_b > pmax * (1.0 + 1e-9)) return 0;
+    } else if (p_b < 0.0 && t_m < 0.0 && !(k && -p_b <= k[PTC_BL_CHG_SAFE])) {
         double cmax = pt_battery_max_charge_w(voc, r_ohm, d->i_max_a);
         if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < cmax) cmax = b->max_charge_power_w;
-        if (-p_b > cmax) goto general;
+        if (-p_b > cmax) return 0;
     }
+    *bl = k;
     /* the current (pt_battery_current_a): the root of R I^2 - V I + P = 0 as (V - sqrt(D)) / (2R),
      * the same root as the general 2P / (V + sqrt(D)) (a difference of rounding: the absolute
      * error eps V / (2R) is far below a milliampere), so that the division by 2R runs beside the
@@ -750,9 +725,6 @@ PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, 
      * chemical energy V I the terminal energy plus the loss I^2 R (formed at the end) */
     L->battery_loss_j += i_a * i_a * r_ohm * dt;
     return 1;
-general:
-    *bl = bl0;
-    return 0;
 }
 
 /* the motor side of a battery-electric step (step_electric up to the battery): a function of the

@@ -98,13 +98,24 @@ struct pt_drive {
     ptc_floor fl_floor, env_floor, regen_floor;
     int batt_shared_axis; /* the pack resistance tables have the OCV table's SOC axis */
     /* for the lean loops (drive.c): the fuel and motor maps prepared (ptc_lmap_build); the
-     * pack's OCV and resistances as lines A + S soc per SOC interval (8 per interval: its SOC
-     * range, then A and S of the OCV, the discharge and the charge resistance; NULL unless
-     * batt_shared_axis); reciprocals */
+     * pack's OCV and resistances as lines A + S soc per SOC interval (PTC_BATT_LINE values per
+     * interval, see PTC_BL_*; one interval over all SOC without tables; NULL when the tables do
+     * not share the OCV's axis); reciprocals */
     ptc_lmap fuel_lm, mot_lm;
     double *batt_lines;
+    int n_batt_lines;
     double inv_eta_o[PT_MAX_GEARS], inv_q_c;
     double inv_motor_n_eta, motor_eta_o_n, inv_motor_eta_o, h_over_lg; /* 1/(N eta), eta_o/N, 1/eta_o, h/(L g) */
+};
+
+/* one SOC interval's battery line (d->batt_lines): the interval [LO, HI], the OCV V = V0 + VS soc,
+ * the discharge and charge resistances R = R0 + RS soc, and powers within the pack's limits
+ * anywhere in the interval: a discharge power <= DIS_SAFE and a charge power <= CHG_SAFE pass the
+ * general limit tests (below 0.999 of the limits at the interval's lowest OCV and highest
+ * resistance, within the configured limits; DIS_SAFE is 0 where SOC may reach soc_min) */
+enum {
+    PTC_BL_LO, PTC_BL_HI, PTC_BL_V0, PTC_BL_VS, PTC_BL_RD0, PTC_BL_RDS, PTC_BL_RC0, PTC_BL_RCS,
+    PTC_BL_DIS_SAFE, PTC_BL_CHG_SAFE, PTC_BATT_LINE
 };
 
 typedef struct run_state {
