@@ -712,15 +712,18 @@ PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, 
      * the same root as the general 2P / (V + sqrt(D)) (a difference of rounding: the absolute
      * error eps V / (2R) is far below a milliampere), so that the division by 2R runs beside the
      * square root and the SOC, which the next step needs, follows the root by one multiply */
-    double i_a;
+    double i_a, c = dt * d->inv_q_c;
     if (r_ohm > 0.0) {
         double disc = voc * voc - 4.0 * r_ohm * p_b;
         double inv_2r = 1.0 / (2.0 * r_ohm);
-        i_a = disc < 0.0 ? voc * inv_2r : (voc - sqrt(disc)) * inv_2r;
+        double root = disc < 0.0 ? 0.0 : sqrt(disc);
+        double g = c * inv_2r;
+        i_a = (voc - root) * inv_2r;
+        *soc = (x - voc * g) + root * g; /* x - c I with the root last: two operations after it */
     } else {
         i_a = voc > 0.0 ? p_b / voc : 0.0;
+        *soc = x - i_a * c;
     }
-    *soc = x - i_a * (dt * d->inv_q_c);
     /* the battery's sums: the terminal energy is that of the motor plus the accessories, the
      * chemical energy V I the terminal energy plus the loss I^2 R (formed at the end) */
     L->battery_loss_j += i_a * i_a * r_ohm * dt;
@@ -1028,6 +1031,7 @@ PTC_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
     double v = sp[0];
     double soc = s->soc;     /* in a register: the one quantity a BEV step needs from the last */
     const double *bl = NULL; /* the battery's line at soc */
+    const double soc_max = bev ? d->model->def.battery.soc_max : 0.0;
     step_out r;
     for (int i0 = 0; i0 + 1 < c->n; i0 += LEAN_BLOCK) {
         B.n = c->n - 1 - i0 < LEAN_BLOCK ? c->n - 1 - i0 : LEAN_BLOCK;
@@ -1049,7 +1053,7 @@ PTC_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
             if (v == sp[i] && bev) {
                 const lean_motor *mk = &M[k];
                 lean_motor again;
-                if (mk->soc_dep && !(soc < d->model->def.battery.soc_max)) { /* full: no regeneration */
+                if (mk->soc_dep && !(soc < soc_max)) { /* full: no regeneration */
                     lean_bev_motor(d, s, v, v1, B.vm[k], B.a[k], B.fres[k], 0, &again);
                     mk = &again;
                 }
