@@ -1,11 +1,18 @@
 #!/bin/sh
 # run.sh BUILD_DIR - runs every benchmark executable and prints their lines; record figures
 # worth keeping in bench/RESULTS.md with the machine (see its header).
+# BENCH_CPU=N pins the benchmarks to CPU N (taskset): on a shared virtual machine one core can be
+# much slower than the other (bench/RESULTS.md), and an unpinned run lands on either.
 set -eu
 build=${1:-build}
-echo "# ptsim benchmarks, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(uname -m), $(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2 | sed 's/^ //')"
+pin=""
+if [ -n "${BENCH_CPU:-}" ]; then
+  if command -v taskset >/dev/null 2>&1; then pin="taskset -c $BENCH_CPU"
+  else echo "run.sh: BENCH_CPU set but taskset not found; running unpinned" >&2; fi
+fi
+echo "# ptsim benchmarks, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(uname -m), $(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2 | sed 's/^ //')${pin:+, pinned to CPU $BENCH_CPU}"
 for b in "$build"/bench/bench_*; do
   [ -x "$b" ] || continue
   echo "## $(basename "$b")"
-  "$b"
+  $pin "$b"
 done
