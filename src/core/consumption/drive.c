@@ -840,6 +840,51 @@ PTC_HOT void lean_road(const pt_drive *restrict d, double vm, double grade, doub
     }
 }
 
+/* the trace's sums over a block: tractive energy (positive, negative; aero, rolling, grade and
+ * kinetic a v dt where positive) and the road load's energies and distance */
+typedef struct lean_trace_sums {
+    double pos, neg, ta, tr, tg, tav, dist, aero, roll, grd;
+} lean_trace_sums;
+
+/* one trace interval k of a block: its values in B and its sums in S (road load fr + fa + fg) */
+PTC_HOT void lean_trace_one(lean_block *restrict B, int k, double dt, double vm, double a, double fr, double fa,
+                            double fg, double mgn, lean_trace_sums *S)
+{
+    double f_res = fr + fa + fg;
+    B->dt[k] = dt;
+    B->vm[k] = vm;
+    B->a[k] = a;
+    B->fres[k] = f_res;
+    double u = vm * dt;
+    S->aero += fa * u;
+    S->roll += fr * u;
+    S->grd += fg * u;
+    S->dist += u;
+    double q = (f_res + mgn * a) * u;
+    double up = q > 0.0 ? u : 0.0, qp = q > 0.0 ? q : 0.0;
+    S->pos += qp;
+    S->neg += q - qp;
+    S->ta += fa * up;
+    S->tr += fr * up;
+    S->tg += fg * up;
+    S->tav += a * up;
+}
+
+PTC_HOT void lean_trace_fold(const lean_trace_sums *S, lean_sums *restrict L)
+{
+    L->tr_pos_j += S->pos;
+    L->tr_neg_j += S->neg;
+    L->tr_aero_j += S->ta;
+    L->tr_roll_j += S->tr;
+    L->tr_grade_j += S->tg;
+    L->tr_av += S->tav;
+    L->target_m += S->dist;
+    L->aero_j += S->aero;
+    L->rolling_j += S->roll;
+    L->grade_j += S->grd;
+    L->distance_m += S->dist;
+}
+
 /* lean_block_trace on a level road in still air: the road load from its coefficients, no grade
  * terms; two intervals at a time where the compiler has two-lane vectors (GCC, Clang), the sums
  * then kept per lane and added at the end (a difference of rounding) */
@@ -863,7 +908,7 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
 {
     const double r0 = d->roll0_n, r1 = d->roll1_n_per_mps, r2 = d->roll2_n_per_mps2, ca = d->aero_n_per_mps2;
     const double mgn = d->m_kg * d->gamma_neutral;
-    double pos = 0.0, neg = 0.0, ta = 0.0, tr = 0.0, tav = 0.0, dist = 0.0, aero = 0.0, roll = 0.0;
+    lean_trace_sums S = {0};
     int k = 0;
 #if defined(__GNUC__)
     {
@@ -895,47 +940,23 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
             vtr += fr * up;
             vtav += a * up;
         }
-        pos = vpos[0] + vpos[1];
-        neg = vneg[0] + vneg[1];
-        ta = vta[0] + vta[1];
-        tr = vtr[0] + vtr[1];
-        tav = vtav[0] + vtav[1];
-        dist = vdist[0] + vdist[1];
-        aero = vaero[0] + vaero[1];
-        roll = vroll[0] + vroll[1];
+        S.pos = vpos[0] + vpos[1];
+        S.neg = vneg[0] + vneg[1];
+        S.ta = vta[0] + vta[1];
+        S.tr = vtr[0] + vtr[1];
+        S.tav = vtav[0] + vtav[1];
+        S.dist = vdist[0] + vdist[1];
+        S.aero = vaero[0] + vaero[1];
+        S.roll = vroll[0] + vroll[1];
     }
 #endif
     for (; k < B->n; k++) {
         double dt = t[k + 1] - t[k];
         double vm = 0.5 * (sp[k] + sp[k + 1]);
         double a = (sp[k + 1] - sp[k]) * (dt == 1.0 ? 1.0 : 1.0 / dt);
-        double fr = r0 + (r1 + r2 * vm) * vm, fa = ca * vm * vm;
-        double f_res = fr + fa;
-        B->dt[k] = dt;
-        B->vm[k] = vm;
-        B->a[k] = a;
-        B->fres[k] = f_res;
-        double u = vm * dt;
-        aero += fa * u;
-        roll += fr * u;
-        dist += u;
-        double q = (f_res + mgn * a) * u;
-        double up = q > 0.0 ? u : 0.0, qp = q > 0.0 ? q : 0.0;
-        pos += qp;
-        neg += q - qp;
-        ta += fa * up;
-        tr += fr * up;
-        tav += a * up;
+        lean_trace_one(B, k, dt, vm, a, r0 + (r1 + r2 * vm) * vm, ca * vm * vm, 0.0, mgn, &S);
     }
-    L->tr_pos_j += pos;
-    L->tr_neg_j += neg;
-    L->tr_aero_j += ta;
-    L->tr_roll_j += tr;
-    L->tr_av += tav;
-    L->target_m += dist;
-    L->aero_j += aero;
-    L->rolling_j += roll;
-    L->distance_m += dist;
+    lean_trace_fold(&S, L);
 }
 
 /* the trace's intervals i0 .. i0 + B->n - 1 of a block and their tractive energy (tractive_add);
@@ -945,53 +966,24 @@ PTC_HOT void lean_block_trace(const pt_drive *restrict d, const pt_series *c, in
                               lean_sums *restrict L)
 {
     const double *t = c->time_s + i0, *sp = c->speed_mps + i0, *gr = c->grade + i0;
-    double mgn = d->m_kg * d->gamma_neutral;
-    double pos = 0.0, neg = 0.0, ta = 0.0, tr = 0.0, tg = 0.0, tav = 0.0, dist = 0.0;
-    double aero = 0.0, roll = 0.0, grd = 0.0;
     int flat = d->still_air;
     for (int k = 0; flat && k <= B->n; k++) flat = gr[k] == 0.0;
     if (flat) {
         lean_trace_flat(d, t, sp, B, L);
         return;
     }
+    double mgn = d->m_kg * d->gamma_neutral;
+    lean_trace_sums S = {0};
     for (int k = 0; k < B->n; k++) {
         double dt = t[k + 1] - t[k];
         double grade = 0.5 * (gr[k] + gr[k + 1]);
-        double inv_dt = dt == 1.0 ? 1.0 : 1.0 / dt;
         double vm = 0.5 * (sp[k] + sp[k + 1]);
-        double a = (sp[k + 1] - sp[k]) * inv_dt;
+        double a = (sp[k + 1] - sp[k]) * (dt == 1.0 ? 1.0 : 1.0 / dt);
         double fr, fa, fg;
         lean_road(d, vm, grade, &fr, &fa, &fg);
-        double f_res = fr + fa + fg;
-        B->dt[k] = dt;
-        B->vm[k] = vm;
-        B->a[k] = a;
-        B->fres[k] = f_res;
-        double u = vm * dt;
-        aero += fa * u;
-        roll += fr * u;
-        grd += fg * u;
-        dist += u;
-        double q = (f_res + mgn * a) * vm * dt;
-        double up = q > 0.0 ? u : 0.0, qp = q > 0.0 ? q : 0.0;
-        pos += qp;
-        neg += q - qp;
-        ta += fa * up;
-        tr += fr * up;
-        tg += fg * up;
-        tav += a * up;
+        lean_trace_one(B, k, dt, vm, a, fr, fa, fg, mgn, &S);
     }
-    L->tr_pos_j += pos;
-    L->tr_neg_j += neg;
-    L->tr_aero_j += ta;
-    L->tr_roll_j += tr;
-    L->tr_grade_j += tg;
-    L->tr_av += tav;
-    L->target_m += dist;
-    L->aero_j += aero;
-    L->rolling_j += roll;
-    L->grade_j += grd;
-    L->distance_m += dist;
+    lean_trace_fold(&S, L);
 }
 
 /* a step off the trace: its road-load energies and distance (speed vm_v, or none when the general
