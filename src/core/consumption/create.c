@@ -15,7 +15,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix)
+/* a uniform bucket index over a table axis (for ptc_lmap_build): nb buckets of width h from x0;
+ * bucket b holds the last interval starting at or below x0 + b h. nb is the smallest power of two
+ * from 64 to PTC_BUCKETS_MAX for which every bucket spans at most one breakpoint, so that a query
+ * needs one multiply, one load and one comparison, without a branch (one = 1); when no nb
+ * qualifies, one = 0 and the query walks on from the bucket's interval */
+#define PTC_BUCKETS_MAX 1024
+typedef struct ptc_axis_index {
+    int ok;         /* 0: not built (fewer than 2 or more than 255 breakpoints): bisection */
+    int one;        /* 1: at most one step from the bucket's interval */
+    int nb;         /* buckets */
+    double x0, inv_h;
+    unsigned char idx[PTC_BUCKETS_MAX];
+} ptc_axis_index;
+
+static void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix)
 {
     memset(ix, 0, sizeof *ix);
     if (n < 2 || n > 255) return;

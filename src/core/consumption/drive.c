@@ -464,48 +464,6 @@ typedef struct lean_block {
     double qw[LEAN_BLOCK], qt[LEAN_BLOCK], qdt[LEAN_BLOCK];
 } lean_block;
 
-/* the interval of q on a prepared axis for lo <= q <= hi: one step from the bucket's interval,
- * else a walk from it, else a bisection; at an interior breakpoint either neighbour may come back
- * (the interpolant is continuous) */
-PTC_HOT int lean_interval(const ptc_lmap_axis *a, double q)
-{
-    if (a->one) {
-        int b = (int)((q - a->x0) * a->inv_h);
-        if (b > a->nb - 1) b = a->nb - 1;
-        return a->idx[b] + (q >= a->next[b]);
-    }
-    if (a->nb == 0) return pt_table_find_interval(a->axis, a->n, q, 0);
-    int b = (int)((q - a->x0) * a->inv_h);
-    if (b > a->nb - 1) b = a->nb - 1;
-    int i = a->idx[b];
-    while (i < a->n - 2 && a->axis[i + 1] <= q) i++;
-    return i;
-}
-
-/* a map value from its cells (ptc_cell); outside the axes the table's clamp as pt_table2d_eval
- * does it, any other policy (and NaN) through pt_table2d_eval; every query outside counted in *oor */
-PTC_HOT double lean_map(const ptc_lmap *lm, double x, double y, long *oor)
-{
-    const ptc_lmap_axis *ax = &lm->ax[0], *ay = &lm->ax[1];
-    if (!(x >= ax->lo && x <= ax->hi && y >= ay->lo && y <= ay->hi)) {
-        if (lm->t->policy != PT_OOR_CLAMP || isnan(x) || isnan(y)) {
-            pt_table_hint h;
-            pt_table_hint_init(&h);
-            double z = pt_table2d_eval(lm->t, x, y, &h);
-            *oor += h.out_of_range_count;
-            return z;
-        }
-        ++*oor;
-        x = x < ax->lo ? ax->lo : x > ax->hi ? ax->hi : x;
-        y = y < ay->lo ? ay->lo : y > ay->hi ? ay->hi : y;
-    }
-    int i = lean_interval(ax, x);
-    int j = lean_interval(ay, y);
-    const ptc_cell *c = lm->cells + (size_t)i * (size_t)lm->ny1 + (size_t)j;
-    double dx = x - ax->axis[i], dy = y - ay->axis[j];
-    return c->c0 + c->c2 * dy + dx * (c->c1 + c->c3 * dy);
-}
-
 /* counts a fuel-map query the general code makes but whose value the step does not use */
 PTC_HOT void lean_count_query(const pt_table2d *t, double x, double y, long *oor)
 {
@@ -620,7 +578,7 @@ PTC_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, 
     if (d->opts.fuel_model == PT_FUEL_MODEL_MAP) {
         long oor = 0;
         for (int j = 0; j < B->nq; j++) {
-            double f = lean_map(&d->fuel_lm, B->qw[j], B->qt[j], &oor);
+            double f = ptc_lmap_eval(&d->fuel_lm, B->qw[j], B->qt[j], &oor);
             fuel_kg += (f > 0.0 ? f : 0.0) * B->qdt[j];
         }
         L->fuel_oor += oor;
@@ -662,7 +620,7 @@ PTC_HOT double lean_motor_power(const pt_drive *restrict d, double w, double t, 
     const pt_model *m = d->model;
     double pm = t * w;
     if (pm == 0.0) return 0.0;
-    double eta = m->motor_eff ? lean_map(&d->mot_lm, w, t, oor) : m->def.motor.efficiency;
+    double eta = m->motor_eff ? ptc_lmap_eval(&d->mot_lm, w, t, oor) : m->def.motor.efficiency;
     return pm > 0.0 ? pm / eta : pm * eta;
 }
 

@@ -28,20 +28,6 @@ static inline int ptc_below_floor(const ptc_floor *f, double x, double y)
     return y <= f->floor && x >= f->x_lo && x <= f->x_hi;
 }
 
-/* a uniform bucket index over a table axis (built in create.c): nb buckets of width h from x0;
- * bucket b holds the last interval starting at or below x0 + b h. nb is the smallest power of two
- * from 64 to PTC_BUCKETS_MAX for which every bucket spans at most one breakpoint, so that a query
- * needs one multiply, one load and one comparison, without a branch (one = 1); when no nb
- * qualifies, one = 0 and the query walks on from the bucket's interval */
-#define PTC_BUCKETS_MAX 1024
-typedef struct ptc_axis_index {
-    int ok;         /* 0: not built (fewer than 2 or more than 255 breakpoints): bisection */
-    int one;        /* 1: at most one step from the bucket's interval */
-    int nb;         /* buckets */
-    double x0, inv_h;
-    unsigned char idx[PTC_BUCKETS_MAX];
-} ptc_axis_index;
-
 /* one cell of a bilinear table, [x_i, x_i+1] x [y_j, y_j+1], as the coefficients of
  * z = c0 + c2 dy + dx (c1 + c3 dy) with dx = x - x_i, dy = y - y_j: the table's own interpolant
  * without its two divisions (the same values to rounding) */
@@ -175,8 +161,50 @@ static inline double ptc_wheel_torque(const pt_drive *d, double gamma, double a,
 #define ptc_table1d pt_table1d_eval_hinted
 #define ptc_table2d pt_table2d_eval_hinted
 
+/* ---- prepared maps (ptc_lmap) ------------------------------------------------------- */
+/* the interval of q on a prepared axis for lo <= q <= hi: one step from the bucket's interval,
+ * else a walk from it, else a bisection; at an interior breakpoint either neighbour may come back
+ * (the interpolant is continuous) */
+PTC_HOT int ptc_lmap_interval(const ptc_lmap_axis *a, double q)
+{
+    if (a->one) {
+        int b = (int)((q - a->x0) * a->inv_h);
+        if (b > a->nb - 1) b = a->nb - 1;
+        return a->idx[b] + (q >= a->next[b]);
+    }
+    if (a->nb == 0) return pt_table_find_interval(a->axis, a->n, q, 0);
+    int b = (int)((q - a->x0) * a->inv_h);
+    if (b > a->nb - 1) b = a->nb - 1;
+    int i = a->idx[b];
+    while (i < a->n - 2 && a->axis[i + 1] <= q) i++;
+    return i;
+}
+
+/* a map value from its cells (ptc_cell); outside the axes the table's clamp as pt_table2d_eval
+ * does it, any other policy (and NaN) through pt_table2d_eval; every query outside counted in *oor */
+PTC_HOT double ptc_lmap_eval(const ptc_lmap *lm, double x, double y, long *oor)
+{
+    const ptc_lmap_axis *ax = &lm->ax[0], *ay = &lm->ax[1];
+    if (!(x >= ax->lo && x <= ax->hi && y >= ay->lo && y <= ay->hi)) {
+        if (lm->t->policy != PT_OOR_CLAMP || isnan(x) || isnan(y)) {
+            pt_table_hint h;
+            pt_table_hint_init(&h);
+            double z = pt_table2d_eval(lm->t, x, y, &h);
+            *oor += h.out_of_range_count;
+            return z;
+        }
+        ++*oor;
+        x = x < ax->lo ? ax->lo : x > ax->hi ? ax->hi : x;
+        y = y < ay->lo ? ay->lo : y > ay->hi ? ay->hi : y;
+    }
+    int i = ptc_lmap_interval(ax, x);
+    int j = ptc_lmap_interval(ay, y);
+    const ptc_cell *c = lm->cells + (size_t)i * (size_t)lm->ny1 + (size_t)j;
+    double dx = x - ax->axis[i], dy = y - ay->axis[j];
+    return c->c0 + c->c2 * dy + dx * (c->c1 + c->c3 * dy);
+}
+
 /* create.c */
-void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix);
 /* prepares t (may be NULL) for the lean loops; PT_ERR_NO_MEMORY when out of memory;
  * ptc_lmap_free releases it */
 pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm);
