@@ -45,14 +45,14 @@
 
 /* road load at the mean speed (>= 0): on the flat in still air from the coefficients computed
  * at create (the same formulas as pt_model_road_load, without its trigonometry) */
-PTC_HOT void road(const pt_drive *d, double vm, double grade, step_out *r)
+PTC_HOT void road_load(const pt_drive *restrict d, double vm, double grade, double *fr, double *fa, double *fg)
 {
     if (grade == 0.0 && d->still_air) {
-        r->f_roll = d->roll0_n + (d->roll1_n_per_mps + d->roll2_n_per_mps2 * vm) * vm;
-        r->f_aero = d->aero_n_per_mps2 * vm * vm;
-        r->f_grade = 0.0;
+        *fr = d->roll0_n + (d->roll1_n_per_mps + d->roll2_n_per_mps2 * vm) * vm;
+        *fa = d->aero_n_per_mps2 * vm * vm;
+        *fg = 0.0;
     } else {
-        pt_model_road_load(d->model, vm, grade, &r->f_roll, &r->f_aero, &r->f_grade);
+        pt_model_road_load(d->model, vm, grade, fr, fa, fg);
     }
 }
 
@@ -65,7 +65,7 @@ static void step_begin(const pt_drive *d, double v0, double v1, double dt, doubl
     r->vm = 0.5 * (v0 + v1);
     r->a = (v1 - v0) * (dt == 1.0 ? 1.0 : 1.0 / dt); /* 1-s cycles: no division */
     r->feasible = 1;
-    road(d, r->vm, grade, r);
+    road_load(d, r->vm, grade, &r->f_roll, &r->f_aero, &r->f_grade);
 }
 
 static void step_conventional(const pt_drive *d, run_state *s, double v0, double v1, double dt, double grade,
@@ -390,17 +390,16 @@ typedef struct tractive_acc {
 static void tractive_add(const pt_drive *d, double v0, double v1, double dt, double a, double grade,
                          tractive_acc *t)
 {
-    step_out r;
-    r.vm = 0.5 * (v0 + v1);
-    road(d, r.vm, grade, &r);
+    double vm = 0.5 * (v0 + v1), fr, fa, fg;
+    road_load(d, vm, grade, &fr, &fa, &fg);
     double fi = d->m_kg * d->gamma_neutral * a;
-    double p = (r.f_roll + r.f_aero + r.f_grade + fi) * r.vm;
+    double p = (fr + fa + fg + fi) * vm;
     if (p > 0.0) {
         t->pos_j += p * dt;
-        t->aero_j += r.f_aero * r.vm * dt;
-        t->roll_j += r.f_roll * r.vm * dt;
-        t->grade_j += r.f_grade * r.vm * dt;
-        t->kin_j += fi * r.vm * dt;
+        t->aero_j += fa * vm * dt;
+        t->roll_j += fr * vm * dt;
+        t->grade_j += fg * vm * dt;
+        t->kin_j += fi * vm * dt;
     } else {
         t->neg_j += p * dt;
     }
@@ -428,16 +427,18 @@ static void tractive_finish(const tractive_acc *t, double dist, pt_tractive_ener
  * Without a recorder, the backward method of the two common set-ups runs in a loop of its own:
  * a conventional car with a gearbox, the fuel map or the Willans line and the engine-speed
  * strategy (the default), and a battery-electric car. Its decisions (gear, dwell, clutch state,
- * feasibility, regeneration share, limits) use the general step's formulas operation for
- * operation, so it takes the steps the general code takes; the values it sums take fewer
- * operations: the maps are evaluated from per-cell coefficients (create.c, ptc_cells_build)
- * without divisions, the pack's OCV and resistance from per-interval slopes, the audit keeps local
- * sums (the fuel energy, the engine loss and the accessory energy are formed once at the end),
- * and the trace's road load is shared by the tractive-energy audit and the step. Results agree
- * with the general code to rounding (tests/unit/test_run_cycle.c: every count equal, every sum
- * within 1e-12 of its scale). A step the loop does not cover (a demand above full load, a forced
- * gear change, a battery limit, a map query outside the bucket index) goes to the general
- * step_take/commit, which also counts the trace miss; a step the loop takes reaches the trace. */
+ * feasibility, regeneration share, limits) follow the general step's formulas, so it takes the
+ * steps the general code takes (where a division became a multiply by a stored reciprocal, a
+ * decision could differ only for a value within rounding of its threshold); the values it sums
+ * take fewer operations: the maps are evaluated from per-cell coefficients (ptc_lmap_eval)
+ * without divisions, the pack's OCV and resistance from per-interval lines whose safe powers
+ * settle the limit tests, the audit keeps local sums (the fuel energy, the engine loss and the
+ * accessory energy are formed once at the end), and the trace's road load is shared by the
+ * tractive-energy audit and the step. Results agree with the general code to rounding
+ * (tests/unit/test_run_cycle.c: every count equal, every sum within 1e-12 of its scale). A step
+ * the loop does not cover (a demand above full load or the motor envelope, a forced gear change,
+ * a battery limit) goes to the general step_take/commit, which also counts the trace miss; a step
+ * the loop takes reaches the trace. */
 
 /* the lean loop's sums, folded into the run summary at the end */
 typedef struct lean_sums {
@@ -456,6 +457,7 @@ typedef struct lean_sums {
  * vehicle's steps in order, then (conventional) the block's fuel-map queries, which depend on
  * nothing the steps need and so run back to back instead of at the end of each step's chain */
 #define LEAN_BLOCK 64
+#define LEAN_BEV_LEAD 4 /* steps: 2 to 8 run alike, 16 and more lose (bench/RESULTS.md) */
 typedef struct lean_block {
     int n;
     double dt[LEAN_BLOCK], vm[LEAN_BLOCK], a[LEAN_BLOCK], fres[LEAN_BLOCK]; /* fres: road load */
@@ -786,18 +788,6 @@ PTC_HOT int lean_bev_step(const pt_drive *restrict d, run_state *restrict s, dou
     return M.status && lean_bev_commit(d, s, soc, bl, dt, vm, &M, L);
 }
 
-/* the road load at the mean speed without a step record (road) */
-PTC_HOT void lean_road(const pt_drive *restrict d, double vm, double grade, double *fr, double *fa, double *fg)
-{
-    if (grade == 0.0 && d->still_air) {
-        *fr = d->roll0_n + (d->roll1_n_per_mps + d->roll2_n_per_mps2 * vm) * vm;
-        *fa = d->aero_n_per_mps2 * vm * vm;
-        *fg = 0.0;
-    } else {
-        pt_model_road_load(d->model, vm, grade, fr, fa, fg);
-    }
-}
-
 /* the trace's sums over a block: tractive energy (positive, negative; aero, rolling, grade and
  * kinetic a v dt where positive) and the road load's energies and distance */
 typedef struct lean_trace_sums {
@@ -938,7 +928,7 @@ PTC_HOT void lean_block_trace(const pt_drive *restrict d, const pt_series *c, in
         double vm = 0.5 * (sp[k] + sp[k + 1]);
         double a = (sp[k + 1] - sp[k]) * (dt == 1.0 ? 1.0 : 1.0 / dt);
         double fr, fa, fg;
-        lean_road(d, vm, grade, &fr, &fa, &fg);
+        road_load(d, vm, grade, &fr, &fa, &fg);
         lean_trace_one(B, k, dt, vm, a, fr, fa, fg, mgn, &S);
     }
     lean_trace_fold(&S, L);
@@ -950,14 +940,14 @@ PTC_HOT void lean_road_swap(const pt_drive *restrict d, double vm_t, double vm_v
                             lean_sums *restrict L)
 {
     double fr, fa, fg;
-    lean_road(d, vm_t, grade, &fr, &fa, &fg);
+    road_load(d, vm_t, grade, &fr, &fa, &fg);
     double u = vm_t * dt;
     L->aero_j -= fa * u;
     L->rolling_j -= fr * u;
     L->grade_j -= fg * u;
     L->distance_m -= u;
     if (vehicle) {
-        lean_road(d, vm_v, grade, &fr, &fa, &fg);
+        road_load(d, vm_v, grade, &fr, &fa, &fg);
         u = vm_v * dt;
         L->aero_j += fa * u;
         L->rolling_j += fr * u;
@@ -987,17 +977,17 @@ PTC_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
         B.n = c->n - 1 - i0 < LEAN_BLOCK ? c->n - 1 - i0 : LEAN_BLOCK;
         B.nq = 0;
         lean_block_trace(d, c, i0, &B, &L);
-        /* a BEV's motor side along the trace for the whole block first: the motor-map look-ups
-         * then run back to back, and the SOC chain of the steps below waits on nothing else */
-        enum { SKEW = 4 };
-        for (int k = 0; bev && k < SKEW && k < B.n; k++)
+        /* a BEV's motor side along the trace (no SOC: regeneration assumed allowed) runs
+         * LEAN_BEV_LEAD steps ahead of the step that uses it, in the same loop: the SOC chain of
+         * the step (line, OCV and resistance, square root, SOC) then overlaps the independent work
+         * of the next steps instead of waiting alone (bench/RESULTS.md, third pass) */
+        for (int k = 0; bev && k < LEAN_BEV_LEAD && k < B.n; k++)
             lean_bev_motor(d, s, sp[i0 + k], sp[i0 + k + 1], B.vm[k], B.a[k], B.fres[k], 1, &M[k]);
         for (int k = 0; k < B.n; k++) {
             int i = i0 + k;
-            if (bev && k + SKEW < B.n) {
-                int q = k + SKEW;
+            int q = k + LEAN_BEV_LEAD;
+            if (bev && q < B.n)
                 lean_bev_motor(d, s, sp[i0 + q], sp[i0 + q + 1], B.vm[q], B.a[q], B.fres[q], 1, &M[q]);
-            }
             double dt = B.dt[k], v1 = sp[i + 1];
             int done;
             if (v == sp[i] && bev) {
@@ -1014,7 +1004,7 @@ PTC_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
                 /* after a miss: the step from the speed reached */
                 double grade = 0.5 * (gr[i] + gr[i + 1]);
                 double vmv = 0.5 * (v + v1), av = (v1 - v) * (dt == 1.0 ? 1.0 : 1.0 / dt), frv, fav, fgv;
-                lean_road(d, vmv, grade, &frv, &fav, &fgv);
+                road_load(d, vmv, grade, &frv, &fav, &fgv);
                 double fres = frv + fav + fgv;
                 done = bev ? lean_bev_step(d, s, &soc, &bl, v, v1, dt, vmv, av, fres, &L)
                            : lean_conv_step(d, s, v, v1, dt, vmv, av, fres, &B, &L);
