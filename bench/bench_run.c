@@ -1,7 +1,8 @@
 /* bench_run.c - one drive-cycle run, alone (the vehicle, model, run set-up and cycle are loaded
  * and built before timing): UDDS with the conventional compact car and the native map-based
  * backward model (target <= 20 us), the same with the forward model, the EFCC shift strategy,
- * and the battery-electric car over UDDS (target <= 30 us). Prints medians and a checksum. */
+ * the torque-loss driveline (general code), and the battery-electric car over UDDS (target
+ * <= 30 us). Prints medians and a checksum. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,13 +27,14 @@ static void one_run(void *p)
     c->sum += s.fuel_kg + s.battery_out_j * 1e-9;
 }
 
-static void setup(const char *rel, pt_vehicle_doc **doc, pt_model **m)
+static void setup(const char *rel, const char *const *sets, int n_sets, pt_vehicle_doc **doc, pt_model **m)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/%s", PT_SOURCE_DIR, rel);
     pt_diag diag;
     pt_diag_clear(&diag);
-    if (pt_io_vehicle_load(path, NULL, doc, &diag) != PT_OK || pt_vehicle_doc_model(*doc, m, &diag) != PT_OK) {
+    pt_vehicle_load_opts lo = {sets, n_sets, 0};
+    if (pt_io_vehicle_load(path, &lo, doc, &diag) != PT_OK || pt_vehicle_doc_model(*doc, m, &diag) != PT_OK) {
         fprintf(stderr, "bench_run: cannot load %s (%s)\n", path, diag.field);
         exit(1);
     }
@@ -77,10 +79,12 @@ int main(int argc, char **argv)
     setenv("OPENBLAS_NUM_THREADS", "1", 0);
     pt_series *udds;
     if (pt_io_cycle_load("udds", &udds, NULL) != PT_OK) return 1;
-    pt_vehicle_doc *doc, *bdoc;
-    pt_model *m, *bm;
-    setup("data/vehicles/compact_gasoline.yaml", &doc, &m);
-    setup("data/vehicles/bev_compact.yaml", &bdoc, &bm);
+    pt_vehicle_doc *doc, *bdoc, *ldoc;
+    pt_model *m, *bm, *lm;
+    static const char *const lossy[] = {"transmission.loss_torque_nm=4", "transmission.loss_fraction=0.03"};
+    setup("data/vehicles/compact_gasoline.yaml", NULL, 0, &doc, &m);
+    setup("data/vehicles/bev_compact.yaml", NULL, 0, &bdoc, &bm);
+    setup("data/vehicles/compact_gasoline.yaml", lossy, 2, &ldoc, &lm);
     pt_run_opts o = pt_run_opts_default();
     bench("udds conventional, backward, map (per run)", m, &o, udds);
     o.shift = PT_SHIFT_EFCC;
@@ -91,6 +95,7 @@ int main(int argc, char **argv)
     o.fuel_model = PT_FUEL_MODEL_WILLANS;
     bench("udds conventional, backward, Willans", m, &o, udds);
     o = pt_run_opts_default();
+    bench("udds conventional, backward, torque-loss driveline (general code)", lm, &o, udds);
     o.method = PT_METHOD_FORWARD;
     bench("udds conventional, forward (0.1 s steps)", m, &o, udds);
     o = pt_run_opts_default();
@@ -99,6 +104,8 @@ int main(int argc, char **argv)
     bench("udds BEV, forward (0.1 s steps)", bm, &o, udds);
     pt_model_destroy(m);
     pt_model_destroy(bm);
+    pt_model_destroy(lm);
+    pt_vehicle_doc_destroy(ldoc);
     pt_vehicle_doc_destroy(doc);
     pt_vehicle_doc_destroy(bdoc);
     pt_series_destroy(udds);

@@ -164,7 +164,7 @@ const key_spec pt_vehicle_keys[] = {
     NUM("transmission.clutch.outer_radius_m", transmission.clutch_outer_radius_m, 1.0, "friction lining outer radius; m; 0; > inner"),
     INT("transmission.clutch.surfaces", transmission.clutch_surfaces, "friction surfaces; -; 0; >= 0"),
     NUM("transmission.clutch.clamp_force_n", transmission.clutch_clamp_force_n, 1.0, "spring clamp force; N; 0; >= 0"),
-    NUM("transmission.loss_torque_nm", transmission.loss_torque_nm, 1.0, "torque-loss driveline model: constant loss torque at the gearbox input (replaces the efficiencies in performance runs when any loss term is > 0); N m; 0; >= 0"),
+    NUM("transmission.loss_torque_nm", transmission.loss_torque_nm, 1.0, "torque-loss driveline model: constant loss torque at the gearbox input (replaces the efficiencies in performance and drive-cycle runs when any loss term is > 0); N m; 0; >= 0"),
     NUM("transmission.loss_nms_per_rad", transmission.loss_nms_per_rad, 1.0, "torque-loss model: loss torque per input speed; N m s/rad; 0; >= 0"),
     NUM("transmission.loss_fraction", transmission.loss_fraction, 1.0, "torque-loss model: loss torque per unit input torque; -; 0; 0 to < 1"),
 

@@ -438,6 +438,68 @@ static void assert_same_run(const pt_run_summary *fast, const pt_run_summary *ge
     SAME(mean_engine_efficiency, rel(general->mean_engine_efficiency));
 }
 
+/* the torque-loss driveline model (transmission.loss_*, perf's model) in a cycle run */
+static void run_file(const char *file, const char *const *sets, int n, const char *cyc, pt_run_method method,
+                     pt_run_summary *out)
+{
+    fixture f;
+    load(file, sets, n, &f);
+    pt_series *c = cycle(cyc);
+    pt_run_opts o = pt_run_opts_default();
+    o.method = method;
+    run(f.model, &o, c, out);
+    pt_series_destroy(c);
+    unload(&f);
+}
+
+static void test_loss_model(void **state)
+{
+    (void)state;
+    /* 1. a pure fraction f is the efficiency model with eta = 1 - f driving and 1 / (1 + f) on
+     * overrun (T_in = t_o / (1 - f), t_o = T_in (1 + f) for T_in < 0): the same run, to rounding
+     * (the two paths divide in a different order: 1e-9 relative covers ~1e4 steps of 1e-16) */
+    static const char *const eff[] = {"transmission.efficiency=0.9", "transmission.overrun_efficiency=0.9090909090909091"};
+    static const char *const frac[] = {"transmission.loss_fraction=0.1"};
+    const char *files[] = {"data/vehicles/compact_gasoline.yaml", "data/vehicles/bev_compact.yaml"};
+    for (int k = 0; k < 2; k++) {
+        for (int meth = 0; meth < 2; meth++) {
+            pt_run_method m = meth ? PT_METHOD_FORWARD : PT_METHOD_BACKWARD;
+            pt_run_summary a, b;
+            run_file(files[k], eff, 2, "udds", m, &a);
+            run_file(files[k], frac, 1, "udds", m, &b);
+            assert_int_equal(a.shifts, b.shifts);
+            assert_rel(b.energy.driveline_loss_j, a.energy.driveline_loss_j, 1e-9);
+            if (k == 0) assert_rel(b.fuel_kg, a.fuel_kg, 1e-9);
+            else assert_rel(b.battery_out_j, a.battery_out_j, 1e-9);
+        }
+    }
+    /* 2. constant and speed-proportional loss torques: the audit closes, every loss is a loss,
+     * and the consumption rises with the loss torque */
+    static const char *const lossy[] = {"transmission.loss_torque_nm=4", "transmission.loss_nms_per_rad=0.005",
+                                        "transmission.loss_fraction=0.03"};
+    static const char *const lossier[] = {"transmission.loss_torque_nm=8", "transmission.loss_nms_per_rad=0.005",
+                                          "transmission.loss_fraction=0.03"};
+    static const char *const cvt[] = {"hybrid.architecture=conventional", "transmission.loss_torque_nm=4",
+                                      "transmission.loss_fraction=0.03"};
+    for (int k = 0; k < 3; k++) {
+        const char *file = k == 2 ? "data/vehicles/prius_hybrid.yaml" : files[k];
+        for (int meth = 0; meth < 2; meth++) {
+            pt_run_method m = meth ? PT_METHOD_FORWARD : PT_METHOD_BACKWARD;
+            pt_run_summary a, b;
+            run_file(file, k == 2 ? cvt : lossy, 3, "wltc3b", m, &a);
+            const pt_energy_audit *e = &a.energy;
+            double in = e->fuel_j + e->battery_j;
+            assert_near(in - sinks(e), 0.0, 1e-9 * in);
+            assert_true(e->driveline_loss_j > 0.0 && e->braking_j >= 0.0);
+            if (k == 2) continue;
+            run_file(file, lossier, 3, "wltc3b", m, &b);
+            assert_true(b.energy.driveline_loss_j > e->driveline_loss_j);
+            if (k == 0) assert_true(b.fuel_kg > a.fuel_kg);
+            else assert_true(b.battery_out_j > a.battery_out_j);
+        }
+    }
+}
+
 static void test_specialised_loops_match_general(void **state)
 {
     (void)state;
@@ -517,7 +579,7 @@ int main(void)
         cmocka_unit_test(test_backward_forward_agree), cmocka_unit_test(test_trace_miss_reported),
         cmocka_unit_test(test_bev),                 cmocka_unit_test(test_shift_strategies),
         cmocka_unit_test(test_cvt_and_unsupported), cmocka_unit_test(test_recorder),
-        cmocka_unit_test(test_specialised_loops_match_general),
+        cmocka_unit_test(test_specialised_loops_match_general), cmocka_unit_test(test_loss_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

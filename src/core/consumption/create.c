@@ -283,6 +283,19 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         if (fabs(fr2 - fr) > 1e-9 * (fabs(fr) + 1.0) || fabs(fa2 - fa) > 1e-9 * (fabs(fa) + 1.0)) d->still_air = 0;
     }
     d->h_over_l = def->body.cg_height_m / l;
+    d->loss_t0_nm = t->loss_torque_nm;
+    d->loss_c_nms = t->loss_nms_per_rad;
+    d->loss_f = t->loss_fraction;
+    const char *bad_loss = !(d->loss_t0_nm >= 0.0)                    ? "transmission.loss_torque_nm"
+                           : !(d->loss_c_nms >= 0.0)                   ? "transmission.loss_nms_per_rad"
+                           : !(d->loss_f >= 0.0 && d->loss_f < 1.0) ? "transmission.loss_fraction"
+                                                                       : NULL;
+    if (bad_loss) {
+        free(d);
+        return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, bad_loss, "loss model terms must be >= 0, the fraction < 1",
+                            ">= 0");
+    }
+    d->loss_model = d->loss_t0_nm > 0.0 || d->loss_c_nms > 0.0 || d->loss_f > 0.0;
     if (electric) {
         d->motor_n = def->motor.gear_ratio * t->final_drive_ratio;
         d->motor_eta = t->efficiency;

@@ -148,7 +148,9 @@ static void step_conventional(const pt_drive *d, run_state *s, double v0, double
         }
         r->t_e = t_e;
         r->p_in = (t_e - d->acc_w / p.w_e) * p.w_e; /* <= 0: power flows from the wheels */
-        double p_wheel_engine = r->p_in / eta_o;    /* wheel power the driveline takes (<= 0) */
+        double p_wheel_engine = d->loss_model /* wheel power the driveline takes (<= 0) */
+                                    ? ptc_loss_output(d, t_e - d->acc_w / p.w_e, p.w_e) * p.w_e
+                                    : r->p_in / eta_o;
         r->p_dl_loss = r->p_in - p_wheel_engine;     /* >= 0 */
         r->p_brake = p_wheel_engine - p_w;           /* >= 0: the friction brake takes the rest */
         if (r->p_brake < 0.0) r->p_brake = 0.0;      /* rounding */
@@ -196,21 +198,25 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
     double t_w = f * d->r_m;
     double t_m = 0.0;
     double p_w_motor = 0.0; /* wheel power through the motor path */
-    if (p_w > 0.0) {
-        t_m = t_w / (d->motor_n * d->motor_eta);
+    /* with the loss model the motor drives whenever the wheels need more than the losses give */
+    int drive = d->loss_model ? ptc_loss_input(d, t_w / d->motor_n, w) > 0.0 : p_w > 0.0;
+    if (drive) {
+        t_m = d->loss_model ? ptc_loss_input(d, t_w / d->motor_n, w) : t_w / (d->motor_n * d->motor_eta);
         double tmax = pt_motor_envelope_torque_nm(m, w, &s->env_hint);
         if (t_m > tmax * (1.0 + 1e-9)) r->feasible = 0;
         p_w_motor = p_w;
         r->pedal = tmax > 0.0 ? fmin(1.0, t_m / tmax) : 1.0;
     } else if (p_w < 0.0) {
-        /* braking: the driven axle's share of the braking force, ideal distribution */
+        /* braking: the driven axle's share of the braking force, ideal distribution; with the
+         * loss model the motor takes what the share leaves after the losses (at most 0) */
         double decel = fmax(0.0, -r->a);
         double front = d->front_static_share + d->h_over_l * decel / d->g_mps2;
         if (front > 1.0) front = 1.0;
         double share = d->drive_axle == PT_DRIVE_FRONT ? front : d->drive_axle == PT_DRIVE_REAR ? 1.0 - front : 1.0;
         if (r->vm < d->opts.regen_min_speed_mps || s->soc >= b->soc_max) share = 0.0;
         if (share > 0.0) {
-            double t_m_want = t_w * share * d->motor_eta_o / d->motor_n; /* <= 0 */
+            double t_m_want = d->loss_model ? fmin(0.0, ptc_loss_input(d, t_w * share / d->motor_n, w))
+                                            : t_w * share * d->motor_eta_o / d->motor_n; /* <= 0 */
             double tr = pt_motor_envelope_regen_torque_nm(m, w, &s->env_hint);
             if (t_m_want < -tr) t_m_want = -tr;
             t_m = t_m_want;
@@ -245,7 +251,8 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
             if (p_b >= 0.0) battery_state(d, s, 1, &voc, &rr);
         }
     }
-    if (t_m < 0.0) p_w_motor = t_m * w / d->motor_eta_o; /* wheel power the motor path absorbs (< 0) */
+    if (d->loss_model && !drive) p_w_motor = ptc_loss_output(d, t_m, w) * w; /* <= 0 */
+    else if (t_m < 0.0) p_w_motor = t_m * w / d->motor_eta_o; /* wheel power the motor path absorbs (< 0) */
     r->t_m = t_m;
     r->p_m = t_m * w;
     r->p_el = p_el;
@@ -253,7 +260,7 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
     r->voc = voc;
     r->r_ohm = rr;
     r->i_a = pt_battery_current_a(voc, rr, p_b, NULL);
-    if (p_w > 0.0) {
+    if (drive) {
         r->p_dl_loss = r->p_m - p_w;
     } else {
         r->p_dl_loss = r->p_m - p_w_motor; /* |wheel| - |motor| >= 0 */
@@ -1116,7 +1123,7 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
     double integ = 0.0;
     tractive_acc tr;
     memset(&tr, 0, sizeof tr);
-    int backward_fast = d->opts.method == PT_METHOD_BACKWARD && !rec;
+    int backward_fast = d->opts.method == PT_METHOD_BACKWARD && !rec && !d->loss_model;
     int conv_fast = backward_fast && !d->electric && !d->cvt && d->n_gears > 0 &&
                     (d->opts.fuel_model == PT_FUEL_MODEL_MAP || d->opts.fuel_model == PT_FUEL_MODEL_WILLANS) &&
                     (d->opts.shift == PT_SHIFT_DEFAULT || d->opts.shift == PT_SHIFT_ENGINE_SPEED);

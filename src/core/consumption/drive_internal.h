@@ -62,6 +62,10 @@ struct pt_drive {
     int electric, cvt, n_gears;
     double ratio[PT_MAX_GEARS], eta_d[PT_MAX_GEARS], eta_o[PT_MAX_GEARS], gamma[PT_MAX_GEARS];
     double k_d[PT_MAX_GEARS], k_o[PT_MAX_GEARS]; /* 1/(N eta_d), eta_o/N */
+    /* the torque-loss driveline model (transmission.loss_*, as in perf): when loss_model, the
+     * loss torque T0 + c w_in + f |T_in| at the input replaces the efficiencies */
+    int loss_model;
+    double loss_t0_nm, loss_c_nms, loss_f;
     double up_mps[PT_MAX_GEARS];
     double gamma_neutral, wheel_side_kgm2, engine_side_kgm2;
     double cvt_n_min, cvt_n_max, cvt_eta, cvt_eta_o;
@@ -160,6 +164,23 @@ static inline double ptc_wheel_torque(const pt_drive *d, double gamma, double a,
  * per-step loops do not pay two calls per look-up; the results are those of pt_table*_eval. */
 #define ptc_table1d pt_table1d_eval_hinted
 #define ptc_table2d pt_table2d_eval_hinted
+
+/* ---- the torque-loss driveline model ----------------------------------------------------
+ * Wheel-side torque referred to the input, t_o = T_in - T_loss, T_loss = T0 + c w_in + f |T_in|
+ * (perf's model, src/core/perf/sim.c; no loss at rest). ptc_loss_input is its inverse: the input
+ * torque that gives t_o (T_in >= 0 exactly when t_o + T0 + c w_in >= 0, since f < 1). */
+static inline double ptc_loss_input(const pt_drive *d, double t_o, double w_in)
+{
+    if (!(w_in > 0.0)) return t_o;
+    double x = t_o + d->loss_t0_nm + d->loss_c_nms * w_in;
+    return x >= 0.0 ? x / (1.0 - d->loss_f) : x / (1.0 + d->loss_f);
+}
+
+static inline double ptc_loss_output(const pt_drive *d, double t_in, double w_in)
+{
+    if (!(w_in > 0.0)) return t_in;
+    return t_in - (d->loss_t0_nm + d->loss_c_nms * w_in + d->loss_f * fabs(t_in));
+}
 
 /* ---- prepared maps (ptc_lmap) ------------------------------------------------------- */
 /* the interval of q on a prepared axis for lo <= q <= hi: one step from the bucket's interval,

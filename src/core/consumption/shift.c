@@ -38,7 +38,7 @@ void ptc_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k
 {
     const pt_model *m = d->model;
     double w = w_w * n;
-    double t_in = t_w * (t_w >= 0.0 ? k_d : k_o);
+    double t_in = d->loss_model ? ptc_loss_input(d, t_w / n, w) : t_w * (t_w >= 0.0 ? k_d : k_o);
     p->slip = p->open = 0;
     if (w < d->w_idle) {
         if (t_w > 0.0) {
@@ -182,6 +182,8 @@ double ptc_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a
     double gamma0 = ptc_mass_factor_ratio(d, d->cvt_n_max, 0.0);
     double f = d->m_kg * gamma0 * a + f_res;
     double p_w = f * vm;
+    /* the engine power wanted, for the ratio target only: through the efficiency (with the
+     * torque-loss model too; the operating point itself then comes from ptc_gear_eval) */
     double p_e = (p_w > 0.0 ? p_w / d->cvt_eta : 0.0) + d->acc_w;
     pt_shift_strategy st = d->opts.shift;
     double w_t;
