@@ -27,3 +27,20 @@ const char *pt_test_path(const char *relative)
     snprintf(buf, sizeof buf, "%s/%s", PT_SOURCE_DIR, relative);
     return buf;
 }
+
+pt_model *pt_test_model(const pt_vehicle_def *def)
+{
+    pt_model *m = NULL;
+    assert_int_equal(pt_model_create(def, &m, NULL), PT_OK);
+    return m;
+}
+
+pt_perf_result pt_test_perf_run(const pt_model *m, const pt_perf_opts *o)
+{
+    pt_perf_sim *s;
+    assert_int_equal(pt_perf_sim_create(m, o, 0, &s, NULL), PT_OK);
+    pt_perf_result r;
+    assert_int_equal(pt_perf_run(s, &r, NULL), PT_OK);
+    pt_perf_sim_destroy(s);
+    return r;
+}

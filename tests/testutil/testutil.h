@@ -19,4 +19,12 @@ void pt_assert_rel(double a, double b, double rel, const char *ea, const char *e
 /* Path of a file in the source tree ("data/cycles/udds.csv"), in a static buffer. */
 const char *pt_test_path(const char *relative);
 
+#include "pt/pt_perf.h"
+#include "pt/pt_vehicle.h"
+
+/* The model of a def; fails the test unless pt_model_create succeeds. */
+pt_model *pt_test_model(const pt_vehicle_def *def);
+/* One performance run of m with o (a fresh simulator, no trace); fails the test on an error. */
+pt_perf_result pt_test_perf_run(const pt_model *m, const pt_perf_opts *o);
+
 #endif

@@ -39,9 +39,7 @@ static pt_model *road_load_car(double mass, double a, double b, double c)
     d.motor.max_power_w = 50000.0;
     d.motor.max_torque_nm = 200.0;
     d.motor.max_speed_radps = 1000.0;
-    pt_model *m = NULL;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
-    return m;
+    return pt_test_model(&d);
 }
 
 static pt_perf_opts ideal_opts(pt_perf_mode mode)
@@ -228,9 +226,7 @@ static pt_model *engine_car(void)
     d.transmission.final_drive_ratio = 4.06;
     d.transmission.efficiency = 0.94;
     d.transmission.shift_time_s = 0.3;
-    pt_model *m = NULL;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
-    return m;
+    return pt_test_model(&d);
 }
 
 static double wot_time(const pt_model *m, pt_perf_integrator integ, double tol)

@@ -51,9 +51,7 @@ static pt_model *road_load_car(double mass, double a, double b, double c)
     d.motor.max_power_w = 50000.0;
     d.motor.max_torque_nm = 200.0;
     d.motor.max_speed_radps = 1000.0;
-    pt_model *m = NULL;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
-    return m;
+    return pt_test_model(&d);
 }
 
 #define NMAX 4000

@@ -55,23 +55,6 @@ static pt_vehicle_def car_def(void)
     return d;
 }
 
-static pt_model *make(const pt_vehicle_def *d)
-{
-    pt_model *m = NULL;
-    assert_int_equal(pt_model_create(d, &m, NULL), PT_OK);
-    return m;
-}
-
-static pt_perf_result run(const pt_model *m, const pt_perf_opts *o)
-{
-    pt_perf_sim *s;
-    assert_int_equal(pt_perf_sim_create(m, o, 0, &s, NULL), PT_OK);
-    pt_perf_result r;
-    assert_int_equal(pt_perf_run(s, &r, NULL), PT_OK);
-    pt_perf_sim_destroy(s);
-    return r;
-}
-
 /* ---- part throttle ------------------------------------------------------------------------- */
 
 static double mt_formula(const pt_engine_def *e, double w, double th_pct)
@@ -83,7 +66,7 @@ static void test_part_throttle_models(void **state)
 {
     (void)state;
     pt_vehicle_def d = car_def();
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     const pt_engine_def *e = &pt_model_def(m)->engine;
     assert_true(pt_part_throttle_default(m) == pt_part_throttle_mt); /* the default model */
     for (int i = 0; i <= 20; i++) {
@@ -107,7 +90,7 @@ static void test_part_throttle_models(void **state)
     }
     pt_model_destroy(m);
     d.engine.part_throttle_model = PT_PART_THROTTLE_LINEAR;
-    m = make(&d);
+    m = pt_test_model(&d);
     assert_true(pt_part_throttle_default(m) == pt_part_throttle_linear);
     pt_model_destroy(m);
     d.engine.part_throttle_model = 7;
@@ -122,11 +105,11 @@ static void test_pcp_mt_not_faster_than_wot(void **state)
 {
     (void)state;
     pt_vehicle_def d = car_def();
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     o.sample_dt_s = 0.0;
     o.t_max_s = 40.0;
-    pt_perf_result wot = run(m, &o);
+    pt_perf_result wot = pt_test_perf_run(m, &o);
     double prev_x = 0.0, prev_v = 0.0;
     for (int k = 1; k <= 5; k++) {
         double u = 0.2 * k;
@@ -137,7 +120,7 @@ static void test_pcp_mt_not_faster_than_wot(void **state)
         p.mode = PT_PERF_PCP;
         p.throttle_by_time = thr;
         assert_true(p.part_throttle == NULL); /* the vehicle's default: mt */
-        pt_perf_result r = run(m, &p);
+        pt_perf_result r = pt_test_perf_run(m, &p);
         /* never faster than WOT; a wider pedal never slower. 1e-6: u = 1 is the WOT run integrated
          * with the pedal's restarts (rel_tol 1e-8 accumulated over the run, as test_perf_props) */
         assert_true(r.x_end_m <= wot.x_end_m * (1.0 + 1e-6));
@@ -163,11 +146,11 @@ static void test_pcp_mt_not_faster_than_wot(void **state)
     pt_perf_opts a = o, b = o;
     a.throttle = b.throttle = 0.5;
     b.part_throttle = pt_part_throttle_linear;
-    pt_perf_result ra = run(m, &a), rb = run(m, &b);
+    pt_perf_result ra = pt_test_perf_run(m, &a), rb = pt_test_perf_run(m, &b);
     assert_true(fabs(ra.x_end_m - rb.x_end_m) > 1.0);
     a.throttle = b.throttle = 1.0;
-    ra = run(m, &a);
-    rb = run(m, &b);
+    ra = pt_test_perf_run(m, &a);
+    rb = pt_test_perf_run(m, &b);
     assert_true(ra.x_end_m == rb.x_end_m);
     pt_model_destroy(m);
 }
@@ -188,7 +171,7 @@ static void test_rolling_power_law(void **state)
     d.body.rolling_pl_a = 0.0666;
     d.body.rolling_pl_b_h_per_km = 1.6e-5;
     d.body.rolling_pl_c_h2_per_km2 = 5.9e-7;
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     double mg = d.body.mass_kg * d.environment.gravity_mps2, z = mg / 4.0;
     for (int i = 0; i <= 12; i++) {
         double v = 5.0 * i, vk = 3.6 * v;
@@ -247,7 +230,7 @@ static void test_rolling_wong_and_constant(void **state)
     pt_vehicle_def d = car_def();
     d.body.rolling_model = PT_ROLLING_POLYNOMIAL;
     d.body.rolling_form = PT_ROLLING_FORM_WONG;
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     double mg = d.body.mass_kg * d.environment.gravity_mps2;
     for (int i = 0; i <= 12; i++) {
         double v = 5.0 * i, fr;
@@ -259,7 +242,7 @@ static void test_rolling_wong_and_constant(void **state)
     /* constant: the coefficient, although the section (polynomial) was given */
     d.body.rolling_form = PT_ROLLING_FORM_CONSTANT;
     d.body.rolling_resistance_coefficient = 0.013;
-    m = make(&d);
+    m = pt_test_model(&d);
     double fr;
     pt_model_road_load(m, 30.0, 0.0, &fr, NULL, NULL);
     assert_rel(fr, 0.013 * mg, 1e-15);
@@ -268,7 +251,7 @@ static void test_rolling_wong_and_constant(void **state)
     d.body.rolling_form = PT_ROLLING_FORM_AS_GIVEN;
     d.body.f0 = 0.009;
     d.body.f2_s2_per_m2 = 2e-6;
-    m = make(&d);
+    m = pt_test_model(&d);
     pt_model_road_load(m, 30.0, 0.0, &fr, NULL, NULL);
     assert_true(fr == (0.009 + 0.0 * 30.0 + 2e-6 * 30.0 * 30.0) * mg * cos(atan(0.0)));
     pt_model_destroy(m);
@@ -284,12 +267,12 @@ static void test_coastdown_power_law(void **state)
     d.body.rolling_pl_beta = 1.0; /* F = (a + b V + c V^2) m g with alpha = 0: f0 = a, ... */
     d.body.rolling_pl_a = 0.011;
     d.body.rolling_pl_c_h2_per_km2 = 1e-7;
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_vehicle_def q = car_def();
     q.body.rolling_model = PT_ROLLING_POLYNOMIAL;
     q.body.f0 = 0.011;
     q.body.f2_s2_per_m2 = 1e-7 * 3.6 * 3.6;
-    pt_model *mq = make(&q);
+    pt_model *mq = pt_test_model(&q);
     pt_coastdown_opts co = pt_coastdown_opts_default();
     double t1[400], v1[400], x1[400], t2[400], v2[400], x2[400];
     int n1, n2;
@@ -310,27 +293,27 @@ static void test_loss_keys(void **state)
     (void)state;
     pt_vehicle_def d = car_def();
     d.transmission.efficiency = 1.0;
-    pt_model *m0 = make(&d);
+    pt_model *m0 = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     o.sample_dt_s = 0.0;
     o.stop_speed_mps = pt_kmh_to_mps(100.0);
-    pt_perf_result base = run(m0, &o);
+    pt_perf_result base = pt_test_perf_run(m0, &o);
     pt_perf_opts ol = o;
     ol.loss_torque_nm = 4.0;
     ol.loss_nms_per_rad = 0.01;
     ol.loss_fraction = 0.05;
-    pt_perf_result by_opts = run(m0, &ol);
+    pt_perf_result by_opts = pt_test_perf_run(m0, &ol);
     d.transmission.loss_torque_nm = 4.0;
     d.transmission.loss_nms_per_rad = 0.01;
     d.transmission.loss_fraction = 0.05;
-    pt_model *m1 = make(&d);
-    pt_perf_result by_file = run(m1, &o);
+    pt_model *m1 = pt_test_model(&d);
+    pt_perf_result by_file = pt_test_perf_run(m1, &o);
     assert_true(by_file.t_0_100_kmh_s == by_opts.t_0_100_kmh_s); /* the same terms, the same run */
     assert_true(by_file.t_0_100_kmh_s > base.t_0_100_kmh_s);     /* losses slow the car */
     /* options >= 0 override the file: all three 0 switch the loss model off */
     pt_perf_opts off = o;
     off.loss_torque_nm = off.loss_nms_per_rad = off.loss_fraction = 0.0;
-    pt_perf_result r_off = run(m1, &off);
+    pt_perf_result r_off = pt_test_perf_run(m1, &off);
     assert_true(r_off.t_0_100_kmh_s == base.t_0_100_kmh_s);
     /* bad file values fail with their field */
     pt_diag diag;

@@ -50,23 +50,6 @@ static pt_vehicle_def car_def(const double *tq, int n, double max_rpm)
 static const double petrol_tq[6] = {110, 150, 170, 175, 165, 145};  /* 1000-6000 rpm */
 static const double diesel_tq[6] = {180, 250, 250, 210, 150, 100};  /* 1000-4500 rpm, falls steeply */
 
-static pt_model *make(const pt_vehicle_def *d)
-{
-    pt_model *m = NULL;
-    assert_int_equal(pt_model_create(d, &m, NULL), PT_OK);
-    return m;
-}
-
-static pt_perf_result run(const pt_model *m, const pt_perf_opts *o)
-{
-    pt_perf_sim *s;
-    assert_int_equal(pt_perf_sim_create(m, o, 0, &s, NULL), PT_OK);
-    pt_perf_result r;
-    assert_int_equal(pt_perf_run(s, &r, NULL), PT_OK);
-    pt_perf_sim_destroy(s);
-    return r;
-}
-
 static double audit_sum(const pt_perf_audit *a)
 {
     return a->driveline_loss_j + a->clutch_loss_j + a->slip_loss_j + a->shift_loss_j + a->aero_j + a->rolling_j +
@@ -77,18 +60,18 @@ static void test_audit_closes(void **state)
 {
     (void)state;
     pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     o.sample_dt_s = 0.0;
     o.grade = 0.03;
-    pt_perf_result r = run(m, &o);
+    pt_perf_result r = pt_test_perf_run(m, &o);
     assert_true(r.n_shifts >= 3);
     assert_true(r.audit.clutch_loss_j > 0.0 && r.audit.shift_loss_j > 0.0 && r.audit.grade_j > 0.0);
     assert_near(r.audit.engine_j, audit_sum(&r.audit), 1e-6 * r.audit.engine_j);
     /* zero shift time and no rotating masses */
     o.shift_time_s = 0.0;
     o.rotating_masses = 0;
-    r = run(m, &o);
+    r = pt_test_perf_run(m, &o);
     assert_near(r.audit.engine_j, audit_sum(&r.audit), 1e-6 * r.audit.engine_j);
     /* a pedal cycle: full pedal, lift, coast, pedal again */
     double tt[] = {0, 8, 9, 15, 16, 25}, uu[] = {1, 1, 0, 0, 0.6, 0.6};
@@ -98,7 +81,7 @@ static void test_audit_closes(void **state)
     p.mode = PT_PERF_PCP;
     p.throttle_by_time = thr;
     p.sample_dt_s = 0.0;
-    r = run(m, &p);
+    r = pt_test_perf_run(m, &p);
     assert_near(r.t_end_s, 25.0, 1e-9);
     assert_near(r.audit.engine_j, audit_sum(&r.audit), 1e-6 * fabs(r.audit.engine_j) + 1e-3);
     pt_table1d_destroy(thr);
@@ -112,22 +95,22 @@ static void test_mass_and_throttle_monotonic(void **state)
     for (double mass = 900.0; mass <= 2400.0; mass += 150.0) {
         pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
         d.body.mass_kg = mass;
-        pt_model *m = make(&d);
+        pt_model *m = pt_test_model(&d);
         pt_perf_opts o = pt_perf_opts_default();
         o.sample_dt_s = 0.0;
-        pt_perf_result r = run(m, &o);
+        pt_perf_result r = pt_test_perf_run(m, &o);
         assert_true(r.t_0_100_kmh_s > prev);
         prev = r.t_0_100_kmh_s;
         pt_model_destroy(m);
     }
     pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     prev = INFINITY;
     for (double u = 0.6; u <= 1.0 + 1e-12; u += 0.1) {
         pt_perf_opts o = pt_perf_opts_default();
         o.sample_dt_s = 0.0;
         o.throttle = u;
-        pt_perf_result r = run(m, &o);
+        pt_perf_result r = pt_test_perf_run(m, &o);
         assert_true(r.t_0_100_kmh_s < prev);
         prev = r.t_0_100_kmh_s;
     }
@@ -142,14 +125,14 @@ static void test_best_shift_not_slower(void **state)
     for (int k = 0; k < 2; k++) {
         for (int rot = 0; rot <= 1; rot++) {
             pt_vehicle_def d = car_def(curves[k], 6, max_rpm[k]);
-            pt_model *m = make(&d);
+            pt_model *m = pt_test_model(&d);
             pt_perf_opts o = pt_perf_opts_default();
             o.sample_dt_s = 0.0;
             o.shift_time_s = 0.0;
             o.rotating_masses = rot;
-            pt_perf_result a = run(m, &o);
+            pt_perf_result a = pt_test_perf_run(m, &o);
             o.shift = PT_SHIFT_BEST;
-            pt_perf_result b = run(m, &o);
+            pt_perf_result b = pt_test_perf_run(m, &o);
             /* 1e-7 s: event location and integration noise at rel_tol 1e-8 */
             assert_true(b.t_0_100_kmh_s <= a.t_0_100_kmh_s + 1e-7);
             assert_true(b.t_0_400_m_s <= a.t_0_400_m_s + 1e-7);
@@ -163,7 +146,7 @@ static void test_gradeability_and_top_speed(void **state)
 {
     (void)state;
     pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     o.traction_limit = 0;
     pt_perf_sim *s;
@@ -215,26 +198,26 @@ static void test_tables_match_constants(void **state)
 {
     (void)state;
     pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     o.sample_dt_s = 0.0;
     o.grade = 0.04;
-    pt_perf_result a = run(m, &o);
+    pt_perf_result a = pt_test_perf_run(m, &o);
     double x[2] = {0.0, 5000.0}, g[2] = {0.04, 0.04};
     pt_table1d *gt;
     assert_int_equal(pt_table1d_create(2, x, g, PT_OOR_CLAMP, &gt, NULL), PT_OK);
     o.grade = 0.0;
     o.grade_by_distance = gt;
-    pt_perf_result b = run(m, &o);
+    pt_perf_result b = pt_test_perf_run(m, &o);
     assert_rel(a.t_0_100_kmh_s, b.t_0_100_kmh_s, 1e-9);
     /* a grade that steepens after 100 m slows the car down */
     double x2[3] = {0.0, 100.0, 200.0}, g2[3] = {0.0, 0.0, 0.08};
     pt_table1d *gt2;
     assert_int_equal(pt_table1d_create(3, x2, g2, PT_OOR_CLAMP, &gt2, NULL), PT_OK);
     o.grade_by_distance = gt2;
-    pt_perf_result c = run(m, &o);
+    pt_perf_result c = pt_test_perf_run(m, &o);
     o.grade_by_distance = NULL;
-    pt_perf_result flat = run(m, &o);
+    pt_perf_result flat = pt_test_perf_run(m, &o);
     assert_true(c.t_0_400_m_s > flat.t_0_400_m_s);
     assert_rel(c.audit.grade_j, 1400.0 * 9.81 * (sin(atan(0.08)) * (c.x_end_m - 200.0) + 0.5 * 100.0 * 0.08 / sqrt(1 + 0.0064)), 0.05);
     /* full pedal as a history is the WOT run */
@@ -245,7 +228,7 @@ static void test_tables_match_constants(void **state)
     p.mode = PT_PERF_PCP;
     p.throttle_by_time = thr;
     p.sample_dt_s = 0.1;
-    pt_perf_result e = run(m, &p);
+    pt_perf_result e = pt_test_perf_run(m, &p);
     assert_rel(e.t_0_100_kmh_s, flat.t_0_100_kmh_s, 1e-6);
     pt_table1d_destroy(thr);
     pt_table1d_destroy(gt);
@@ -258,7 +241,7 @@ static void test_tyre_slip_run(void **state)
     (void)state;
     pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
     d.tyres.slip_model = PT_SLIP_MAGIC;
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     pt_perf_sim *s;
     assert_int_equal(pt_perf_sim_create(m, &o, 5000, &s, NULL), PT_OK);
@@ -282,17 +265,17 @@ static void test_loss_model(void **state)
 {
     (void)state;
     pt_vehicle_def d = car_def(petrol_tq, 6, 6000.0);
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_perf_opts o = pt_perf_opts_default();
     o.sample_dt_s = 0.0;
     o.stop_speed_mps = pt_kmh_to_mps(100.0);
-    pt_perf_result a = run(m, &o); /* efficiency 0.94 */
+    pt_perf_result a = pt_test_perf_run(m, &o); /* efficiency 0.94 */
     o.loss_fraction = 0.06;
-    pt_perf_result b = run(m, &o);
+    pt_perf_result b = pt_test_perf_run(m, &o);
     assert_rel(a.t_0_100_kmh_s, b.t_0_100_kmh_s, 1e-9);
     o.loss_torque_nm = 3.0;
     o.loss_nms_per_rad = 0.01;
-    pt_perf_result c = run(m, &o);
+    pt_perf_result c = pt_test_perf_run(m, &o);
     assert_true(c.t_0_100_kmh_s > b.t_0_100_kmh_s);
     assert_near(c.audit.engine_j, audit_sum(&c.audit), 1e-6 * c.audit.engine_j);
     o.loss_fraction = 1.5;

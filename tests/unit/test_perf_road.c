@@ -36,18 +36,11 @@ static pt_vehicle_def base_def(void)
     return d;
 }
 
-static pt_model *make(const pt_vehicle_def *d)
-{
-    pt_model *m = NULL;
-    assert_int_equal(pt_model_create(d, &m, NULL), PT_OK);
-    return m;
-}
-
 static void test_axle_loads(void **state)
 {
     (void)state;
     pt_vehicle_def d = base_def();
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     double w = 1500.0 * 9.81, f, r;
     pt_axle_loads(m, 0.0, 0.0, 0.0, &f, &r);
     assert_rel(f, w * (2.7 - 1.2) / 2.7, 1e-12);
@@ -68,11 +61,11 @@ static void test_traction_limit_gillespie(void **state)
     const double mu = 0.85, h = 0.55, L = 2.7, b = 1.2, c = L - b, w = 1500.0 * 9.81;
     pt_vehicle_def d = base_def();
     d.body.drive = PT_DRIVE_FRONT;
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     assert_rel(pt_traction_limit_n(m, 0.0, 0.0, 0.0, 1500.0), mu * w * (c / L) / (1.0 + mu * h / L), 1e-12);
     pt_model_destroy(m);
     d.body.drive = PT_DRIVE_REAR;
-    m = make(&d);
+    m = pt_test_model(&d);
     assert_rel(pt_traction_limit_n(m, 0.0, 0.0, 0.0, 1500.0), mu * w * (b / L) / (1.0 - mu * h / L), 1e-12);
     /* the limit is consistent: F = mu W_r(a(F)) */
     double fl = pt_traction_limit_n(m, 0.1, 300.0, 100.0, 1550.0);
@@ -80,7 +73,7 @@ static void test_traction_limit_gillespie(void **state)
     assert_rel(fl, mu * pt_driven_axle_load(m, a, 0.1, 100.0), 1e-12);
     pt_model_destroy(m);
     d.body.drive = PT_DRIVE_ALL;
-    m = make(&d);
+    m = pt_test_model(&d);
     assert_rel(pt_traction_limit_n(m, 0.0, 0.0, 0.0, 1500.0), mu * w, 1e-12);
     pt_model_destroy(m);
 }
@@ -97,7 +90,7 @@ static void test_rolling_correlations(void **state)
     /* beta = 1, alpha = 0: proportional to load */
     assert_near(pt_rolling_force_sae_j2452(220e3, 4000.0, 0.0, 1.0, 0.01, 0.0, 0.0, 0.0), 40.0, 1e-10);
     pt_vehicle_def d = base_def();
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     pt_road_forces rf;
     pt_road_forces_eval(m, 30.0, 0.0, &rf);
     assert_rel(rf.aero_n, 0.5 * 1.225 * 0.3 * 2.2 * 900.0, 1e-12);
@@ -106,12 +99,12 @@ static void test_rolling_correlations(void **state)
     pt_model_destroy(m);
     /* head wind of 5 m/s: air speed 35 m/s; tail wind 5 m/s: 25 m/s */
     d.environment.wind_speed_mps = 5.0;
-    m = make(&d);
+    m = pt_test_model(&d);
     pt_road_forces_eval(m, 30.0, 0.0, &rf);
     assert_rel(rf.aero_n, 0.5 * 1.225 * 0.3 * 2.2 * 35.0 * 35.0, 1e-12);
     pt_model_destroy(m);
     d.environment.wind_speed_mps = -5.0;
-    m = make(&d);
+    m = pt_test_model(&d);
     pt_road_forces_eval(m, 30.0, 0.0, &rf);
     assert_rel(rf.aero_n, 0.5 * 1.225 * 0.3 * 2.2 * 25.0 * 25.0, 1e-12);
     pt_model_destroy(m);
@@ -155,7 +148,7 @@ static void test_motor_and_throttle(void **state)
 {
     (void)state;
     pt_vehicle_def d = base_def();
-    pt_model *m = make(&d);
+    pt_model *m = pt_test_model(&d);
     double wb = 80000.0 / 250.0; /* base speed */
     assert_near(pt_motor_max_torque_nm(m, 0.5 * wb), 250.0, 1e-12);
     assert_rel(pt_motor_max_torque_nm(m, 2.0 * wb), 80000.0 / (2.0 * wb), 1e-12);
@@ -170,7 +163,7 @@ static void test_motor_and_throttle(void **state)
     d.engine.closed_throttle_torque.y[0] = -10.0, d.engine.closed_throttle_torque.y[1] = -30.0;
     d.transmission.n_gears = 1;
     d.transmission.gear_ratios[0] = 1.0;
-    m = make(&d);
+    m = pt_test_model(&d);
     assert_near(pt_part_throttle_linear(m, 350.0, 1.0, NULL), 125.0, 1e-12);
     assert_near(pt_part_throttle_linear(m, 350.0, 0.0, NULL), -20.0, 1e-12);
     assert_near(pt_part_throttle_linear(m, 350.0, 0.5, NULL), 52.5, 1e-12);

@@ -221,8 +221,6 @@ static void test_bev(void **state)
             /* independent: electrochemical energy = capacity x integral of OCV over the SOC
              * swing. The run evaluates OCV at the start of each step (explicit Euler), an
              * O(dSOC per step) = O(1e-4) relative error; 1e-3 is ample. */
-            double q = pt_model_def(f.model)->battery.capacity_ah * 3600.0;
-            (void)q;
             double ocv_int = pt_battery_usable_energy_j(f.model, s.soc_end, s.soc_start);
             assert_rel(s.battery_out_j, ocv_int, 1e-3);
             /* wall energy through the charger */

@@ -98,8 +98,7 @@ static void test_willans_line(void **state)
         d.engine.closed_throttle_torque.x[i] = x;
         d.engine.closed_throttle_torque.y[i] = -(8.0 + 0.03 * x + 1e-4 * x * x);
     }
-    pt_model *m;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
+    pt_model *m = pt_test_model(&d);
     pt_willans_def f = pt_willans_def_default(m);
     /* least squares on exact data: round-off of a 5x3 QR (1e-9 absolute is ample) */
     assert_near(f.loss_torque_nm, 8.0, 1e-9);
@@ -120,8 +119,7 @@ static void test_constant_speed_worked_example(void **state)
      *   gasoline 749 kg/m^3 -> 3.53063e-8 m^3/m = 3.5306 L/100 km. */
     pt_vehicle_def d = analytic_def();
     fill_constant_bsfc(pt_gpkwh_to_kgpj(250.0));
-    pt_model *m;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
+    pt_model *m = pt_test_model(&d);
     pt_run_opts o = pt_run_opts_default();
     o.accessory_power_w = 0.0;
     double kgpm, w, t;
@@ -167,8 +165,7 @@ static void test_efcc_analytic(void **state)
         for (int j = 0; j < NT; j++)
             g_z[i * NT + j] = c1 * g_w[i] * g_t[j] + c2 * (g_w[i] - w_opt) * (g_w[i] - w_opt);
     pt_vehicle_def d = analytic_def();
-    pt_model *m;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
+    pt_model *m = pt_test_model(&d);
     pt_run_opts o = pt_run_opts_default();
     pt_efcc e;
     assert_int_equal(pt_efcc_compute(m, &o, 32, &e, NULL), PT_OK);
@@ -244,8 +241,7 @@ static void test_battery_helpers(void **state)
         d.battery.r_discharge_ohm.y[k] = d.battery.r_charge_ohm.y[k] = 0.1;
     }
     d.hybrid.architecture = PT_ARCH_BEV;
-    pt_model *m;
-    assert_int_equal(pt_model_create(&d, &m, NULL), PT_OK);
+    pt_model *m = pt_test_model(&d);
     assert_rel(pt_battery_usable_energy_j(m, 0.2, 0.9), 50.0 * 3600.0 * 248.5, 1e-12);
     /* envelope without a table: T_max up to P_max / T_max = 250 rad/s, then P_max / w */
     assert_rel(pt_motor_envelope_torque_nm(m, 100.0, NULL), 200.0, 1e-12);
