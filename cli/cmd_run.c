@@ -4,6 +4,7 @@
  * the summary, and writes the time series and plots. */
 #include "cli.h"
 #include "commands.h"
+#include "run_fastsim.h"
 #include "pt/pt_consumption.h"
 #include "pt/pt_electric.h"
 #include "pt/pt_plot.h"
@@ -13,13 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- FASTSim dispatch: the FASTSim helper's cli/run_fastsim.h provides cli_run_fastsim ---- */
-#if defined(__has_include)
-#if __has_include("run_fastsim.h")
-#include "run_fastsim.h"
-#define PT_HAVE_RUN_FASTSIM 1
-#endif
-#endif
 
 typedef struct rec_buf {
     int n, cap;
@@ -602,15 +596,7 @@ int cmd_run(int argc, char **argv)
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
     if (rc) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     if (!cycle) return cli_usage_error("run: --cycle is required (a built-in name or a CSV file)");
-    if (strcmp(model, "fastsim") == 0) {
-        /* ---- FASTSim 1-s model: wired by the FASTSim part (cli/run_fastsim.c) ---- */
-#ifdef PT_HAVE_RUN_FASTSIM
-        return cli_run_fastsim(c.positional[0], cycle, &c, label);
-#else
-        fprintf(stderr, "ptsim: --model fastsim: not available in this build\n");
-        return CLI_BAD_INPUT;
-#endif
-    }
+    if (strcmp(model, "fastsim") == 0) return cli_run_fastsim(c.positional[0], cycle, &c, label);
     if (strcmp(model, "native") != 0)
         return cli_usage_error("run: --model: unknown model '%s' (expected native or fastsim)", model);
     pt_run_opts o = pt_run_opts_default();
