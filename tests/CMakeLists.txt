@@ -39,6 +39,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/run_bad_input.py)
   set_tests_properties(bad_input PROPERTIES LABELS bad_input TIMEOUT 600)
 endif()
 
+# agreement with published EPA label values and 0-60 mph times (docs/validation.md) stays
+# within its recorded bounds
+add_test(NAME validation.labels COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/validate_labels.py
+  $<TARGET_FILE:ptsim> --check)
+set_tests_properties(validation.labels PROPERTIES LABELS validation TIMEOUT 600)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
