@@ -107,16 +107,24 @@ static void test_audit_conventional(void **state)
     unload(&f);
 }
 
-static double fuel_with(const char *const *sets, int n, const char *cyc)
+/* one run of a shipped vehicle file with --set overrides */
+static void run_file(const char *file, const char *const *sets, int n, const char *cyc, pt_run_method method,
+                     pt_run_summary *out)
 {
     fixture f;
-    load("data/vehicles/compact_gasoline.yaml", sets, n, &f);
+    load(file, sets, n, &f);
     pt_series *c = cycle(cyc);
     pt_run_opts o = pt_run_opts_default();
-    pt_run_summary s;
-    run(f.model, &o, c, &s);
+    o.method = method;
+    run(f.model, &o, c, out);
     pt_series_destroy(c);
     unload(&f);
+}
+
+static double fuel_with(const char *const *sets, int n, const char *cyc)
+{
+    pt_run_summary s;
+    run_file("data/vehicles/compact_gasoline.yaml", sets, n, cyc, PT_METHOD_BACKWARD, &s);
     return s.fuel_kg;
 }
 
@@ -437,19 +445,6 @@ static void assert_same_run(const pt_run_summary *fast, const pt_run_summary *ge
 }
 
 /* the torque-loss driveline model (transmission.loss_*, perf's model) in a cycle run */
-static void run_file(const char *file, const char *const *sets, int n, const char *cyc, pt_run_method method,
-                     pt_run_summary *out)
-{
-    fixture f;
-    load(file, sets, n, &f);
-    pt_series *c = cycle(cyc);
-    pt_run_opts o = pt_run_opts_default();
-    o.method = method;
-    run(f.model, &o, c, out);
-    pt_series_destroy(c);
-    unload(&f);
-}
-
 static void test_loss_model(void **state)
 {
     (void)state;

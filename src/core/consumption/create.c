@@ -175,17 +175,10 @@ static pt_status batt_lines_build(const pt_model *m, pt_drive *d)
             rd_max = fmax(m->r_dis->y[i], m->r_dis->y[i + 1]);
             rc_min = fmin(m->r_chg->y[i], m->r_chg->y[i + 1]);
         }
-        double dis = 0.0, chg = 0.0;
-        if (v_min > 0.0 && rd_min > 0.0 && line[PTC_BL_LO] > b->soc_min) {
-            dis = 0.999 * pt_battery_max_discharge_w(v_min, rd_max, d->i_max_a);
-            if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < dis) dis = b->max_discharge_power_w;
-        }
-        if (v_min > 0.0 && rc_min >= 0.0) {
-            chg = 0.999 * pt_battery_max_charge_w(v_min, rc_min, d->i_max_a);
-            if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < chg) chg = b->max_charge_power_w;
-        }
-        line[PTC_BL_DIS_SAFE] = dis;
-        line[PTC_BL_CHG_SAFE] = chg;
+        /* the interval's lowest SOC stands for the whole interval in the soc_min test */
+        line[PTC_BL_DIS_SAFE] =
+            v_min > 0.0 && rd_min > 0.0 ? 0.999 * ptc_batt_discharge_limit_w(d, v_min, rd_max, line[PTC_BL_LO]) : 0.0;
+        line[PTC_BL_CHG_SAFE] = v_min > 0.0 && rc_min >= 0.0 ? 0.999 * ptc_batt_charge_limit_w(d, v_min, rc_min) : 0.0;
     }
     return PT_OK;
 }
@@ -286,15 +279,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     d->loss_t0_nm = t->loss_torque_nm;
     d->loss_c_nms = t->loss_nms_per_rad;
     d->loss_f = t->loss_fraction;
-    const char *bad_loss = !(d->loss_t0_nm >= 0.0)                    ? "transmission.loss_torque_nm"
-                           : !(d->loss_c_nms >= 0.0)                   ? "transmission.loss_nms_per_rad"
-                           : !(d->loss_f >= 0.0 && d->loss_f < 1.0) ? "transmission.loss_fraction"
-                                                                       : NULL;
-    if (bad_loss) {
-        free(d);
-        return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, bad_loss, "loss model terms must be >= 0, the fraction < 1",
-                            ">= 0");
-    }
+    /* validated with the def (pt_model_create): T0, c >= 0, 0 <= f < 1 */
     d->loss_model = d->loss_t0_nm > 0.0 || d->loss_c_nms > 0.0 || d->loss_f > 0.0;
     if (electric) {
         d->motor_n = def->motor.gear_ratio * t->final_drive_ratio;

@@ -229,13 +229,9 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
     double voc, rr;
     battery_state(d, s, p_b >= 0.0, &voc, &rr);
     if (p_b > 0.0) {
-        double pmax = pt_battery_max_discharge_w(voc, rr, d->i_max_a);
-        if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < pmax) pmax = b->max_discharge_power_w;
-        if (s->soc <= b->soc_min) pmax = 0.0;
-        if (p_b > pmax * (1.0 + 1e-9)) r->feasible = 0;
+        if (p_b > ptc_batt_discharge_limit_w(d, voc, rr, s->soc) * (1.0 + 1e-9)) r->feasible = 0;
     } else if (p_b < 0.0 && t_m < 0.0) {
-        double cmax = pt_battery_max_charge_w(voc, rr, d->i_max_a);
-        if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < cmax) cmax = b->max_charge_power_w;
+        double cmax = ptc_batt_charge_limit_w(d, voc, rr);
         if (-p_b > cmax) {
             /* reduce the regenerative torque until the charge power fits (bisection) */
             double lo = t_m, hi = 0.0;
@@ -652,7 +648,6 @@ PTC_HOT const double *lean_batt_line(const pt_drive *restrict d, double x)
 PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double dt,
                              double p_b, double t_m, lean_sums *restrict L)
 {
-    const pt_battery_def *b = &d->model->def.battery;
     double x = *soc;
     double voc, r_ohm;
     const double *k = *bl;
@@ -665,14 +660,9 @@ PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, 
         battery_state(d, s, p_b >= 0.0, &voc, &r_ohm);
     }
     if (p_b > 0.0 && !(k && p_b <= k[PTC_BL_DIS_SAFE])) {
-        double pmax = pt_battery_max_discharge_w(voc, r_ohm, d->i_max_a);
-        if (b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < pmax) pmax = b->max_discharge_power_w;
-        if (x <= b->soc_min) pmax = 0.0;
-        if (p_b > pmax * (1.0 + 1e-9)) return 0;
+        if (p_b > ptc_batt_discharge_limit_w(d, voc, r_ohm, x) * (1.0 + 1e-9)) return 0;
     } else if (p_b < 0.0 && t_m < 0.0 && !(k && -p_b <= k[PTC_BL_CHG_SAFE])) {
-        double cmax = pt_battery_max_charge_w(voc, r_ohm, d->i_max_a);
-        if (b->max_charge_power_w > 0.0 && b->max_charge_power_w < cmax) cmax = b->max_charge_power_w;
-        if (-p_b > cmax) return 0;
+        if (-p_b > ptc_batt_charge_limit_w(d, voc, r_ohm)) return 0;
     }
     *bl = k;
     /* the current (pt_battery_current_a): the root of R I^2 - V I + P = 0 as (V - sqrt(D)) / (2R),

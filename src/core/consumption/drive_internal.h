@@ -182,21 +182,35 @@ static inline double ptc_loss_output(const pt_drive *d, double t_in, double w_in
     return t_in - (d->loss_t0_nm + d->loss_c_nms * w_in + d->loss_f * fabs(t_in));
 }
 
+/* ---- the pack's power limits (step_electric, the lean loop, the battery lines) ----------
+ * At OCV voc and resistance r: the physical limit (pt_battery_max_*), within the configured one;
+ * no discharge at or below soc_min. */
+static inline double ptc_batt_discharge_limit_w(const pt_drive *d, double voc, double r, double soc)
+{
+    const pt_battery_def *b = &d->model->def.battery;
+    if (soc <= b->soc_min) return 0.0;
+    double p = pt_battery_max_discharge_w(voc, r, d->i_max_a);
+    return b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < p ? b->max_discharge_power_w : p;
+}
+
+static inline double ptc_batt_charge_limit_w(const pt_drive *d, double voc, double r)
+{
+    const pt_battery_def *b = &d->model->def.battery;
+    double c = pt_battery_max_charge_w(voc, r, d->i_max_a);
+    return b->max_charge_power_w > 0.0 && b->max_charge_power_w < c ? b->max_charge_power_w : c;
+}
+
 /* ---- prepared maps (ptc_lmap) ------------------------------------------------------- */
 /* the interval of q on a prepared axis for lo <= q <= hi: one step from the bucket's interval,
  * else a walk from it, else a bisection; at an interior breakpoint either neighbour may come back
  * (the interpolant is continuous) */
 PTC_HOT int ptc_lmap_interval(const ptc_lmap_axis *a, double q)
 {
-    if (a->one) {
-        int b = (int)((q - a->x0) * a->inv_h);
-        if (b > a->nb - 1) b = a->nb - 1;
-        return a->idx[b] + (q >= a->next[b]);
-    }
     if (a->nb == 0) return pt_table_find_interval(a->axis, a->n, q, 0);
     int b = (int)((q - a->x0) * a->inv_h);
     if (b > a->nb - 1) b = a->nb - 1;
     int i = a->idx[b];
+    if (a->one) return i + (q >= a->next[b]);
     while (i < a->n - 2 && a->axis[i + 1] <= q) i++;
     return i;
 }

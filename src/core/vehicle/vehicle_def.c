@@ -404,6 +404,12 @@ static pt_status check_transmission(const pt_transmission_def *t, pt_diag *diag)
     CHECK(need_nonneg(t->gearbox_inertia_kgm2, "transmission.gearbox_inertia_kgm2", diag));
     CHECK(need_nonneg(t->clutch_inertia_kgm2, "transmission.clutch_inertia_kgm2", diag));
     CHECK(need_nonneg(t->shift_time_s, "transmission.shift_time_s", diag));
+    CHECK(need_nonneg(t->loss_torque_nm, "transmission.loss_torque_nm", diag));
+    CHECK(need_nonneg(t->loss_nms_per_rad, "transmission.loss_nms_per_rad", diag));
+    CHECK(need_unit_interval(t->loss_fraction, "transmission.loss_fraction", diag));
+    if (t->loss_fraction == 1.0)
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.loss_fraction", "must be below 1",
+                                  t->loss_fraction, "0 <= value < 1");
     if (t->kind == PT_TRANS_CVT) {
         CHECK(need_positive(t->cvt_ratio_min, "transmission.cvt_ratio_min", diag));
         CHECK(need_positive(t->cvt_ratio_max, "transmission.cvt_ratio_max", diag));
