@@ -278,8 +278,15 @@ static void test_loss_model(void **state)
     pt_perf_result c = pt_test_perf_run(m, &o);
     assert_true(c.t_0_100_kmh_s > b.t_0_100_kmh_s);
     assert_near(c.audit.engine_j, audit_sum(&c.audit), 1e-6 * c.audit.engine_j);
-    o.loss_fraction = 1.5;
+    /* a loss that leaves less than the resistance: the run says the car cannot move off (it
+     * used to chatter at v = 0 without end when the loss vanished at rest) */
+    o.loss_fraction = 0.99;
     pt_perf_sim *s;
+    assert_int_equal(pt_perf_sim_create(m, &o, 0, &s, NULL), PT_OK);
+    pt_perf_result r;
+    assert_int_equal(pt_perf_run(s, &r, NULL), PT_ERR_INFEASIBLE);
+    pt_perf_sim_destroy(s);
+    o.loss_fraction = 1.5;
     assert_int_equal(pt_perf_sim_create(m, &o, 0, &s, NULL), PT_ERR_OUT_OF_RANGE);
     pt_model_destroy(m);
 }

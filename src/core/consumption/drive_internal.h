@@ -167,18 +167,16 @@ static inline double ptc_wheel_torque(const pt_drive *d, double gamma, double a,
 
 /* ---- the torque-loss driveline model ----------------------------------------------------
  * Wheel-side torque referred to the input, t_o = T_in - T_loss, T_loss = T0 + c w_in + f |T_in|
- * (perf's model, src/core/perf/sim.c; no loss at rest). ptc_loss_input is its inverse: the input
- * torque that gives t_o (T_in >= 0 exactly when t_o + T0 + c w_in >= 0, since f < 1). */
+ * (perf's model, src/core/perf/sim.c). ptc_loss_input is its inverse: the input torque that
+ * gives t_o (T_in >= 0 exactly when t_o + T0 + c w_in >= 0, since f < 1). */
 static inline double ptc_loss_input(const pt_drive *d, double t_o, double w_in)
 {
-    if (!(w_in > 0.0)) return t_o;
     double x = t_o + d->loss_t0_nm + d->loss_c_nms * w_in;
     return x >= 0.0 ? x / (1.0 - d->loss_f) : x / (1.0 + d->loss_f);
 }
 
 static inline double ptc_loss_output(const pt_drive *d, double t_in, double w_in)
 {
-    if (!(w_in > 0.0)) return t_in;
     return t_in - (d->loss_t0_nm + d->loss_c_nms * w_in + d->loss_f * fabs(t_in));
 }
 

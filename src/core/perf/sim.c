@@ -154,8 +154,11 @@ static void drive_at(const pt_perf_sim *s, ev *e, double v, double n, int phase,
             w_eval = s->m->def.engine.max_speed_radps;
         tq = src_torque(s, w_eval, e->u);
         if (s->loss_model) {
+            /* the same loss at rest as just above it (a loss that vanished at rest made the net
+             * force jump from positive at rest to negative when moving, and the integrator
+             * chatter at v = 0 without end); at rest a net backward force is held by the
+             * clamp a >= 0 in pt_perf_eval_ */
             double tl = s->o.loss_torque_nm + s->o.loss_nms_per_rad * wc + s->o.loss_fraction * fabs(tq);
-            if (wc <= 0.0) tl = 0.0; /* at rest the loss torque holds nothing back */
             fav = (tq - tl) * n / s->r;
         } else {
             double ed = s->kind == DT_GEARED ? s->eta_d[gear] : s->eta;
