@@ -1,26 +1,37 @@
 #!/usr/bin/env python3
 """Rewrites the key reference of docs/vehicle-format.md (between the BEGIN/END KEYS markers)
-from `ptsim format --json`, so the doc lists exactly the keys the loader accepts.
-usage: scripts/update_format_doc.py build/ptsim"""
+from `ptsim format --json`, so the doc lists exactly the keys the loader accepts with the
+defaults it loads (the def tables generate both). tests/cli/test_docs.py checks the result.
+usage: scripts/update_format_doc.py build/ptsim [--check]"""
 import json, os, subprocess, sys
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 doc = os.path.join(root, "docs", "vehicle-format.md")
-keys = json.loads(subprocess.run([sys.argv[1], "format", "--json"], capture_output=True, text=True, check=True).stdout)["keys"]
-rows = ["| key | meaning | unit | default | allowed |", "|---|---|---|---|---|"]
-for k in keys:
-    parts = [p.strip() for p in k["doc"].split(";")]
-    while len(parts) < 4:
-        parts.append("")
-    meaning, unit, default, allowed = parts[0], parts[1], parts[2], "; ".join(parts[3:])
-    if k.get("choices"):
-        allowed = " \\| ".join(k["choices"].split("|"))
-    if k["required"]:
-        default = "**required**" if default in ("required", "-", "") else default
-    rows.append(f"| `{k['key']}` | {meaning} | {unit} | {default} | {allowed} |")
-text = open(doc).read()
-begin, end = "<!-- BEGIN KEYS -->", "<!-- END KEYS -->"
-head, rest = text.split(begin)
-_, tail = rest.split(end)
-open(doc, "w").write(head + begin + "\n" + "\n".join(rows) + "\n" + end + tail)
-print(f"{len(keys)} keys written to {doc}")
+BEGIN, END = "<!-- BEGIN KEYS -->", "<!-- END KEYS -->"
+
+
+def rows(ptsim):
+    keys = json.loads(subprocess.run([ptsim, "format", "--json"], capture_output=True, text=True,
+                                     check=True).stdout)["keys"]
+    out = ["| key | meaning | unit | default | allowed |", "|---|---|---|---|---|"]
+    for k in keys:
+        default = "**required**" if k["required"] and k["default"] in ("required", "-", "") else k["default"]
+        allowed = " \\| ".join(k["choices"].split("|")) if k.get("choices") else k["range"]
+        out.append(f"| `{k['key']}` | {k['meaning']} | {k['unit']} | {default} | {allowed} |")
+    return out
+
+
+def reference(text):
+    head, rest = text.split(BEGIN)
+    body, tail = rest.split(END)
+    return head, body.strip("\n").split("\n"), tail
+
+
+if __name__ == "__main__":
+    text = open(doc).read()
+    head, _, tail = reference(text)
+    new = rows(sys.argv[1])
+    if len(sys.argv) > 2 and sys.argv[2] == "--check":
+        sys.exit(0 if reference(text)[1] == new else 1)
+    open(doc, "w").write(head + BEGIN + "\n" + "\n".join(new) + "\n" + END + tail)
+    print(f"{len(new) - 2} keys written to {doc}")

@@ -21,13 +21,154 @@
 #ifndef PT_ENGINE_H
 #define PT_ENGINE_H
 
+#include "pt/pt_def.h"
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
-#include "pt/pt_vehicle.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* ---- the engine def (the `engine:` section of a vehicle file) ------------------------------- */
+
+#define PT_MAX_CYLINDERS 16
+
+typedef enum pt_engine_layout { PT_LAYOUT_INLINE = 0, PT_LAYOUT_V = 1, PT_LAYOUT_BOXER = 2 } pt_engine_layout;
+typedef enum pt_fuel_kind { PT_FUEL_GASOLINE = 0, PT_FUEL_DIESEL = 1, PT_FUEL_E10 = 2 } pt_fuel_kind;
+typedef enum pt_ignition { PT_IGNITION_SPARK = 0, PT_IGNITION_COMPRESSION = 1 } pt_ignition;
+
+typedef struct pt_engine_def {
+    /* maps */
+    pt_curve full_load_torque;     /* x speed_radps, y torque_nm; n = 0: no engine */
+    pt_curve closed_throttle_torque; /* x speed_radps, y torque_nm (<= 0); optional */
+    pt_grid fuel_map;              /* x speed_radps, y torque_nm, z fuel_rate_kgps; optional */
+    pt_fuel_kind fuel;
+    pt_ignition ignition;
+    double idle_speed_radps;       /* default 800 rpm */
+    double max_speed_radps;        /* default: last full-load speed */
+    double idle_fuel_rate_kgps;    /* 0: from the map at idle speed and zero torque */
+    double inertia_kgm2;           /* crank + flywheel, default 0 */
+    double accessory_power_w;      /* constant accessory load, default 0 */
+    /* geometry and masses (chapter 2) */
+    int cylinders;                 /* 0: geometry not given */
+    pt_engine_layout layout;
+    double bank_angle_rad;
+    int n_firing_order;
+    int firing_order[PT_MAX_CYLINDERS];       /* 1-based cylinder numbers */
+    int n_crank_angles;
+    double crank_angles_rad[PT_MAX_CYLINDERS]; /* optional explicit crank throws */
+    double bore_m, stroke_m, conrod_length_m, compression_ratio;
+    double reciprocating_mass_kg;  /* per cylinder: piston, pin, rings */
+    double conrod_mass_kg;
+    double conrod_cg_from_big_end_m;
+    double conrod_inertia_kgm2;    /* about its centre of gravity */
+    int strokes;                   /* 4 or 2, default 4 */
+    /* engine chapter models (include/pt/pt_engine.h; defaults in pt_engine_def_default) */
+    double cylinder_spacing_m;     /* pitch along the crank; 0: 1.2 x bore */
+    double combustion_start_rad;   /* Wiebe start relative to firing TDC (negative = before), -15 deg */
+    double combustion_duration_rad; /* Wiebe duration, 60 deg */
+    double wiebe_a, wiebe_m;       /* Wiebe efficiency and form factors, 5 and 2 */
+    double polytropic_exponent;    /* compression and expansion, 1.32 */
+    double heat_release_j;         /* per cylinder per cycle; 0: 2.8 kJ per litre swept at 100 kPa inlet */
+    double cylinder_inlet_pressure_pa;   /* cylinder pressure at inlet BDC, 100 kPa */
+    double cylinder_exhaust_pressure_pa; /* during the exhaust stroke, 105 kPa */
+    double fmep_a_pa, fmep_b_pa_per_radps, fmep_c_pa_per_radps2; /* fmep = a + b w + c w^2 */
+    double accessory_torque_nm;    /* speed-proportional accessory load (power = torque x speed) */
+    double mt_a, mt_b_per_pct, mt_c, mt_d; /* MT part-throttle constants */
+    int part_throttle_model;       /* engine.part_throttle_model: 0 mt (default), 1 linear (pt_perf.h) */
+} pt_engine_def;
+
+/* The keys of the `engine:` section (form: pt_def.h). The friction defaults are the Barnes-Moss
+ * SI correlation (Heywood ch. 13): fmep = 0.97 + 0.15 (N/1000) + 0.05 (N/1000)^2 bar, N in rpm. */
+#define PT_ENGINE_DEF_FIELDS(X)                                                                                        \
+    X(CURVE_X, full_load_torque, "full_load_torque.speed_rpm", "rpm", PT_DEF_RPM, 0, PT_NO_DEFAULT, "-",               \
+      "increasing", _, "full-load curve speeds")                                                                       \
+    X(CURVE_Y, full_load_torque, "full_load_torque.torque_nm", "N m", 1, 0, PT_NO_DEFAULT, "-", ">= 0", _,             \
+      "full-load torque")                                                                                              \
+    X(FILE, _, "full_load_torque_file", "path", 1, 0, PT_NO_DEFAULT, "", "", FULL_LOAD,                               \
+      "full-load (and closed-throttle) curve CSV: speed_rpm, max_torque_nm [, closed_throttle_torque_nm]")             \
+    X(CURVE_X, closed_throttle_torque, "closed_throttle_torque.speed_rpm", "rpm", PT_DEF_RPM, 0, PT_NO_DEFAULT,        \
+      "-", "increasing", _, "motoring curve speeds")                                                                   \
+    X(CURVE_Y, closed_throttle_torque, "closed_throttle_torque.torque_nm", "N m", 1, 0, PT_NO_DEFAULT, "-",            \
+      "<= 0", _, "motoring torque")                                                                                    \
+    X(FILE, _, "fuel_map_file", "path", 1, 0, PT_NO_DEFAULT, "", "", FUEL_MAP,                                        \
+      "fuel map CSV: speed_rpm, torque_nm, fuel_g_per_s (or bsfc_g_per_kwh) over a full grid")                         \
+    X(ENUM, fuel, "fuel", "-", 1, PT_FUEL_GASOLINE, PT_DEFAULT, NULL, "", "gasoline|diesel|e10", "fuel")               \
+    X(ENUM, ignition, "ignition", "-", 1, PT_IGNITION_SPARK, PT_DEFAULT, NULL, "", "spark|compression",                \
+      "ignition")                                                                                                      \
+    X(NUM, idle_speed_radps, "idle_speed_rpm", "rpm", PT_DEF_RPM, 800, PT_DEFAULT, NULL, "> 0", _, "idle speed")       \
+    X(NUM, max_speed_radps, "max_speed_rpm", "rpm", PT_DEF_RPM, 0, PT_DERIVED, "last full-load speed", "> 0",          \
+      _, "maximum speed")                                                                                              \
+    X(NUM, idle_fuel_rate_kgps, "idle_fuel_rate_gps", "g/s", 1e-3, 0, PT_DERIVED, "from the map", ">= 0", _,           \
+      "fuel rate at idle")                                                                                             \
+    X(NUM, inertia_kgm2, "inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                  \
+      "crankshaft and flywheel inertia")                                                                               \
+    X(NUM, accessory_power_w, "accessory_power_w", "W", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                             \
+      "constant accessory load")                                                                                       \
+    X(INT, cylinders, "cylinders", "-", 1, 0, PT_DEFAULT, "no geometry", "1 to 16", _, "number of cylinders")          \
+    X(ENUM, layout, "layout", "-", 1, PT_LAYOUT_INLINE, PT_DEFAULT, NULL, "", "inline|v|boxer",                        \
+      "cylinder layout")                                                                                               \
+    X(NUM, bank_angle_rad, "bank_angle_deg", "deg", PT_DEF_DEG, 0, PT_DEFAULT, NULL, "0 to 180 for v", _,              \
+      "V angle between banks")                                                                                         \
+    X(ILIST, firing_order, "firing_order", "-", 1, 0, PT_DERIVED, "1..n in order", "each cylinder once",               \
+      n_firing_order, "firing order, 1-based cylinder numbers")                                                        \
+    X(NLIST, crank_angles_rad, "crank_angles_deg", "deg", PT_DEF_DEG, 0, PT_DERIVED, "from layout",                    \
+      "one per cylinder", n_crank_angles, "crank throw angle of each cylinder")                                        \
+    X(NUM, bore_m, "bore_m", "m", 1, 0, PT_NO_DEFAULT, "-", "> 0", _, "cylinder bore")                                 \
+    X(NUM, stroke_m, "stroke_m", "m", 1, 0, PT_NO_DEFAULT, "-", "> 0", _, "piston stroke")                             \
+    X(NUM, conrod_length_m, "conrod_length_m", "m", 1, 0, PT_NO_DEFAULT, "-", "> stroke/2", _,                         \
+      "connecting rod length, centre to centre")                                                                       \
+    X(NUM, compression_ratio, "compression_ratio", "-", 1, 0, PT_NO_DEFAULT, "-", "> 1", _, "compression ratio")       \
+    X(NUM, reciprocating_mass_kg, "reciprocating_mass_kg", "kg", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                    \
+      "piston, pin and rings of one cylinder")                                                                         \
+    X(NUM, conrod_mass_kg, "conrod_mass_kg", "kg", 1, 0, PT_DEFAULT, NULL, ">= 0", _, "connecting rod mass")           \
+    X(NUM, conrod_cg_from_big_end_m, "conrod_cg_from_big_end_m", "m", 1, 0, PT_DEFAULT, NULL,                          \
+      "0 to conrod_length_m", _, "rod centre of gravity from the big end")                                             \
+    X(NUM, conrod_inertia_kgm2, "conrod_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                    \
+      "rod inertia about its centre of gravity")                                                                       \
+    X(INT, strokes, "strokes", "-", 1, 4, PT_DEFAULT, NULL, "2 or 4", _, "strokes per cycle")                          \
+    X(NUM, cylinder_spacing_m, "cylinder_spacing_m", "m", 1, 0, PT_DERIVED, "1.2 x bore", ">= 0", _,                   \
+      "cylinder pitch along the crankshaft")                                                                           \
+    X(NUM, combustion_start_rad, "combustion_start_deg", "deg", PT_DEF_DEG, -15, PT_DEFAULT, NULL, "-90 to 90",        \
+      _, "Wiebe start of combustion from firing TDC (negative before TDC)")                                            \
+    X(NUM, combustion_duration_rad, "combustion_duration_deg", "deg", PT_DEF_DEG, 60, PT_DEFAULT, NULL,                \
+      "1 to 180", _, "Wiebe combustion duration")                                                                      \
+    X(NUM, wiebe_a, "wiebe_a", "-", 1, 5, PT_DEFAULT, NULL, "> 0", _, "Wiebe efficiency factor a")                     \
+    X(NUM, wiebe_m, "wiebe_m", "-", 1, 2, PT_DEFAULT, NULL, ">= 0", _, "Wiebe form factor m")                          \
+    X(NUM, polytropic_exponent, "polytropic_exponent", "-", 1, 1.32, PT_DEFAULT, NULL, "1 to 1.67", _,                 \
+      "compression and expansion exponent")                                                                            \
+    X(NUM, heat_release_j, "heat_release_j", "J", 1, 0, PT_DERIVED, "2.8 kJ per litre swept at 100 kPa inlet",         \
+      ">= 0", _, "heat released per cylinder per cycle")                                                               \
+    X(NUM, cylinder_inlet_pressure_pa, "cylinder_inlet_pressure_pa", "Pa", 1, 100000, PT_DEFAULT, NULL, "> 0",         \
+      _, "cylinder pressure during intake (at inlet BDC)")                                                             \
+    X(NUM, cylinder_exhaust_pressure_pa, "cylinder_exhaust_pressure_pa", "Pa", 1, 105000, PT_DEFAULT, NULL,            \
+      "> 0", _, "cylinder pressure during the exhaust stroke")                                                         \
+    X(NUM, fmep_a_pa, "fmep_a_pa", "Pa", 1, 97000, PT_DEFAULT, NULL, ">= 0", _,                                        \
+      "friction mep, constant term (fmep = a + b w + c w^2)")                                                          \
+    X(NUM, fmep_b_pa_per_radps, "fmep_b_pa_per_radps", "Pa/(rad/s)", 1, (0.15e5 * 30.0 / (1000.0 * PT_PI)),            \
+      PT_DEFAULT, NULL, "any", _, "friction mep, linear term")                                                         \
+    X(NUM, fmep_c_pa_per_radps2, "fmep_c_pa_per_radps2", "Pa/(rad/s)^2", 1,                                            \
+      (0.05e5 * (30.0 / (1000.0 * PT_PI)) * (30.0 / (1000.0 * PT_PI))), PT_DEFAULT, NULL, "any", _,                    \
+      "friction mep, quadratic term")                                                                                  \
+    X(NUM, accessory_torque_nm, "accessory_torque_nm", "N m", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                       \
+      "speed-proportional accessory load (power = torque x speed)")                                                    \
+    X(NUM, mt_a, "mt_a", "-", 1, 5, PT_DEFAULT, NULL, "any", _, "MT part-throttle constant A")                         \
+    X(NUM, mt_b_per_pct, "mt_b_per_pct", "1/%", 1, 0.12, PT_DEFAULT, NULL, "> 0", _,                                   \
+      "MT part-throttle constant B")                                                                                   \
+    X(NUM, mt_c, "mt_c", "-", 1, 0.05, PT_DEFAULT, NULL, "> 0", _,                                                     \
+      "MT part-throttle constant C (speed in rad/s)")                                                                  \
+    X(NUM, mt_d, "mt_d", "-", 1, 0.5, PT_DEFAULT, NULL, ">= 0", _, "MT part-throttle speed exponent D")                \
+    X(ENUM, part_throttle_model, "part_throttle_model", "-", 1, 0, PT_DEFAULT, NULL, "mt or linear",                   \
+      "mt|linear",                                                                                                     \
+      "part-throttle torque in performance runs: mt (the MT formula) or linear between closed throttle and full load")
+
+/* An engine def with every default of PT_ENGINE_DEF_FIELDS (no curve, no geometry). */
+pt_engine_def pt_engine_def_default(void);
+
+/* Validates an engine def (the engine section of a vehicle, or an engine-only file). Errors
+ * name the field path of the YAML format ("engine.idle_speed_rpm", "engine.firing_order[2]"). */
+pt_status pt_engine_def_validate(const pt_engine_def *def, pt_diag *diag);
+
 
 /* ---- 1. air-standard cycles (Heywood ch. 5; Cengel & Boles ch. 9) -------------------------- */
 

@@ -8,8 +8,8 @@
  * limit, and a damped-Newton solve for the achieved speed when the driveline cannot deliver
  * the demand (trace miss; the shortfall carries into the next step).
  *
- * Where its parameters come from: the `fastsim:` section of the vehicle file (pt_fastsim_def,
- * a member of pt_vehicle_def) holds every FASTSim parameter that has no native key; body and
+ * Where its parameters come from: the `fastsim:` section of the vehicle file (pt_fastsim_def in
+ * pt_fastsim_def.h, a member of pt_vehicle_def) holds every FASTSim parameter that has no native key; body and
  * tyre data come from the native keys (vehicle.mass_kg, vehicle.drag_coefficient,
  * vehicle.frontal_area_m2, vehicle.rolling_resistance_coefficient, vehicle.cg_height_m,
  * vehicle.wheelbase_m, vehicle.tyre_road_friction, tyres.rolling_radius_m,
@@ -26,15 +26,15 @@
 #ifndef PT_FASTSIM_H
 #define PT_FASTSIM_H
 
+#include "pt/pt_fastsim_def.h"
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
+#include "pt/pt_vehicle.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define PT_FASTSIM_FC_POINTS 12  /* engine efficiency map points (fcPwrOutPerc) */
-#define PT_FASTSIM_MC_POINTS 11  /* motor efficiency map points (mcPwrOutPerc) */
 #define PT_FASTSIM_FC_GRID 100   /* engine table on the fixed power-fraction grid */
 #define PT_FASTSIM_MC_GRID 101   /* motor table on the 1 % grid */
 
@@ -44,74 +44,6 @@ extern "C" {
 #define PT_FASTSIM_KWH_PER_GGE 33.7
 #define PT_FASTSIM_CHARGER_EFF 0.86 /* params.chgEff, used by the label procedure */
 #define PT_FASTSIM_MAX_EPA_ADJ 0.3  /* BEV label: adjustment capped at 30 % */
-
-typedef enum pt_fastsim_powertrain {
-    PT_FASTSIM_NONE = 0, /* no fastsim section */
-    PT_FASTSIM_CONV = 1,
-    PT_FASTSIM_HEV = 2,  /* read, not yet simulated */
-    PT_FASTSIM_PHEV = 3, /* read, not yet simulated */
-    PT_FASTSIM_BEV = 4
-} pt_fastsim_powertrain;
-
-typedef enum pt_fastsim_fc_type {
-    PT_FASTSIM_FC_SI = 0, PT_FASTSIM_FC_ATKINSON = 1, PT_FASTSIM_FC_DIESEL = 2, PT_FASTSIM_FC_H2FC = 3,
-    PT_FASTSIM_FC_HD_DIESEL = 4
-} pt_fastsim_fc_type;
-
-/* The `fastsim:` section. FASTSim names (fastsim-2 snake_case) in the comments. Efficiency maps
- * with n = 0 take FASTSim's built-ins (engine curve by fc_eff_type; motor curve blended by size). */
-typedef struct pt_fastsim_def {
-    pt_fastsim_powertrain powertrain; /* veh_pt_type; NONE: the section is absent */
-    pt_fastsim_fc_type fc_eff_type;   /* fc_eff_type, picks the built-in engine curve */
-    int veh_year;                     /* veh_year; picks the EPA adjustment set (< 2017: "2008") */
-    /* fuel storage */
-    double fs_max_w;                  /* fs_max_kw */
-    double fs_secs_to_peak_s;         /* fs_secs_to_peak_pwr */
-    double fs_energy_j;               /* fs_kwh (tank energy, used for range only) */
-    /* fuel converter */
-    double fc_max_w;                  /* fc_max_kw */
-    double fc_secs_to_peak_s;         /* fc_sec_to_peak_pwr: ramp time 0 to peak */
-    int n_fc_eff;
-    double fc_eff[PT_FASTSIM_FC_POINTS];       /* fc_eff_map; n = 0: built-in for fc_eff_type */
-    int n_fc_pwr_out_frac;
-    double fc_pwr_out_frac[PT_FASTSIM_FC_POINTS]; /* fc_pwr_out_perc; n = 0: FASTSim's fixed points */
-    double min_fc_time_on_s;          /* min_fc_time_on (hybrids) */
-    double idle_fc_w;                 /* idle_fc_kw (hybrids) */
-    /* motor */
-    double mc_max_w;                  /* mc_max_kw */
-    double mc_secs_to_peak_s;         /* mc_sec_to_peak_pwr */
-    int n_mc_eff;
-    double mc_eff[PT_FASTSIM_MC_POINTS];       /* mc_eff_map; n = 0: size-blended default */
-    int n_mc_pwr_out_frac;
-    double mc_pwr_out_frac[PT_FASTSIM_MC_POINTS]; /* mc_pwr_out_perc; n = 0: FASTSim's fixed points */
-    /* battery */
-    double ess_max_w;                 /* ess_max_kw */
-    double ess_energy_j;              /* ess_max_kwh */
-    double ess_round_trip_eff;        /* ess_round_trip_eff; sqrt applied each way */
-    double min_soc, max_soc;          /* min_soc, max_soc */
-    /* hybrid rules (kept for hybrids; not used by Conv / BEV) */
-    double ess_dischg_to_fc_max_eff_frac; /* ess_dischg_to_fc_max_eff_perc */
-    double ess_chg_to_fc_max_eff_frac;    /* ess_chg_to_fc_max_eff_perc */
-    double max_accel_buffer_mph;          /* max_accel_buffer_mph (FASTSim's mph, 2.2369 per m/s) */
-    double max_accel_buffer_frac_of_useable_soc; /* max_accel_buffer_perc_of_useable_soc */
-    double frac_high_acc_buf;             /* perc_high_acc_buf */
-    double mph_fc_on;                     /* mph_fc_on (FASTSim's mph) */
-    double kw_demand_fc_on_w;             /* kw_demand_fc_on */
-    double ess_to_fuel_ok_error;          /* ess_to_fuel_ok_error */
-    /* other */
-    double max_regen;                 /* max_regen: asymptote of the regen share */
-    int stop_start;                   /* stop_start: 1 caps the motor's motoring power at 0 */
-    int force_aux_on_fc;              /* force_aux_on_fc */
-    double alt_eff;                   /* alt_eff: alternator, when the engine carries the aux load */
-    double chg_eff;                   /* chg_eff: charger, wall to battery (run reports) */
-    double aux_w;                     /* aux_kw */
-    double drive_axle_weight_frac;    /* drive_axle_weight_frac (traction limit) */
-    double veh_cg_m;                  /* veh_cg_m when it cannot be vehicle.cg_height_m (FASTSim allows
-                                       * <= 0, e.g. -0.445 m for the Model S row); 0: use cg_height_m */
-} pt_fastsim_def;
-
-/* A def with FASTSim's template defaults for the optional members and powertrain NONE. */
-pt_fastsim_def pt_fastsim_def_default(void);
 
 /* ---- the model --------------------------------------------------------------------------- */
 
@@ -143,9 +75,8 @@ pt_status pt_fastsim_create(const pt_fastsim_def *def, const pt_fastsim_body *bo
                             pt_diag *diag);
 void pt_fastsim_destroy(pt_fastsim *model);
 
-/* Builds the body figures from a whole vehicle def (declared in pt_vehicle.h). */
-struct pt_vehicle_def;
-void pt_fastsim_body_from_vehicle(const struct pt_vehicle_def *vehicle, pt_fastsim_body *out);
+/* Builds the body figures from a whole vehicle def. */
+void pt_fastsim_body_from_vehicle(const pt_vehicle_def *vehicle, pt_fastsim_body *out);
 
 /* The powertrain the model simulates. */
 pt_fastsim_powertrain pt_fastsim_powertrain_of(const pt_fastsim *model);

@@ -15,33 +15,21 @@
 #ifndef PT_VEHICLE_H
 #define PT_VEHICLE_H
 
+#include "pt/pt_def.h"
+#include "pt/pt_engine.h"
+#include "pt/pt_fastsim_def.h"
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
-#include "pt/pt_fastsim.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 #define PT_MAX_GEARS 16
-#define PT_MAX_CURVE 64
-#define PT_MAX_CYLINDERS 16
 #define PT_NAME_MAX 128
 
-/* A curve y(x) with at most PT_MAX_CURVE points; n = 0 means absent. */
-typedef struct pt_curve {
-    int n;
-    double x[PT_MAX_CURVE];
-    double y[PT_MAX_CURVE];
-} pt_curve;
-
-/* A rectangular grid z(x, y), x-major: z[i*ny + j]. Not owned by the def. */
-typedef struct pt_grid {
-    int nx, ny;
-    const double *x;
-    const double *y;
-    const double *z;
-} pt_grid;
+/* Each def below is followed by its table of keys (form: pt_def.h); the *_def_default functions
+ * fill from these tables, the YAML loader reads by them and `ptsim format` prints them. */
 
 typedef struct pt_environment_def {
     double air_density_kg_m3;   /* default 1.225 (ISA sea level, 15 C) */
@@ -50,6 +38,19 @@ typedef struct pt_environment_def {
     double ambient_temperature_k; /* default 298.15 */
     double wind_speed_mps;      /* along the road, positive = head wind; default 0 */
 } pt_environment_def;
+
+/* The keys of the `environment:` section. */
+#define PT_ENVIRONMENT_DEF_FIELDS(X)                                                                   \
+    X(NUM, air_density_kg_m3, "air_density_kg_m3", "kg/m^3", 1, 1.225, PT_DEFAULT, NULL, "> 0", _,     \
+      "air density")                                                                                   \
+    X(NUM, gravity_mps2, "gravity_mps2", "m/s^2", 1, 9.81, PT_DEFAULT, NULL, "> 0", _,                 \
+      "gravitational acceleration")                                                                    \
+    X(NUM, ambient_pressure_pa, "ambient_pressure_pa", "Pa", 1, 101325, PT_DEFAULT, NULL, "> 0", _,    \
+      "ambient pressure")                                                                              \
+    X(NUM, ambient_temperature_k, "ambient_temperature_k", "K", 1, 298.15, PT_DEFAULT, NULL, "> 0", _, \
+      "ambient temperature")                                                                           \
+    X(NUM, wind_speed_mps, "wind_speed_mps", "m/s", 1, 0, PT_DEFAULT, NULL, "any", _,                  \
+      "wind along the road, positive against the vehicle")
 
 typedef enum pt_rolling_model {
     PT_ROLLING_CONSTANT = 0,   /* F = c_r m g cos(theta) */
@@ -89,6 +90,60 @@ typedef struct pt_body_def {
     double rolling_pl_a, rolling_pl_b_h_per_km, rolling_pl_c_h2_per_km2; /* a + b V + c V^2, V km/h */
 } pt_body_def;
 
+/* The keys of the `vehicle:` section. */
+#define PT_BODY_DEF_FIELDS(X)                                                                                                     \
+    X(NUM, mass_kg, "mass_kg", "kg", 1, 0, PT_REQUIRED, "required", "> 0", _,                                                     \
+      "test mass, driver and payload included")                                                                                   \
+    X(NUM, frontal_area_m2, "frontal_area_m2", "m^2", 1, 0, PT_REQUIRED_UNLESS_ROAD_LOAD,                                         \
+      "required unless road_load", "> 0", _, "frontal area")                                                                      \
+    X(NUM, drag_coefficient, "drag_coefficient", "-", 1, 0, PT_REQUIRED_UNLESS_ROAD_LOAD,                                         \
+      "required unless road_load", "0 to 3", _, "aerodynamic drag coefficient Cd")                                                \
+    X(NUM, rolling_resistance_coefficient, "rolling_resistance_coefficient", "-", 1, 0.01, PT_DEFAULT, NULL,                      \
+      "0 to 0.5", _, "constant rolling resistance coefficient")                                                                   \
+    X(NUM, f0, "rolling_resistance.f0", "-", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                   \
+      "speed-dependent rolling resistance, constant term")                                                                        \
+    X(NUM, f1_s_per_m, "rolling_resistance.f1_s_per_m", "s/m", 1, 0, PT_DEFAULT, NULL, "any", _, "linear term")                   \
+    X(NUM, f2_s2_per_m2, "rolling_resistance.f2_s2_per_m2", "s^2/m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                         \
+      "quadratic term")                                                                                                           \
+    X(NUM, road_load_a_n, "road_load.a_n", "N", 1, 0, PT_NO_DEFAULT, "-", ">= 0", _,                                              \
+      "road-load A (replaces rolling and aero)")                                                                                  \
+    X(NUM, road_load_b_n_per_mps, "road_load.b_n_per_mps", "N/(m/s)", 1, 0, PT_DEFAULT, NULL, "any", _,                           \
+      "road-load B")                                                                                                              \
+    X(NUM, road_load_c_n_per_mps2, "road_load.c_n_per_mps2", "N/(m/s)^2", 1, 0, PT_NO_DEFAULT, "-", ">= 0", _,                    \
+      "road-load C")                                                                                                              \
+    X(NUM, road_load_a_n, "road_load.a_lbf", "lbf", PT_N_PER_LBF, 0, PT_NO_DEFAULT, "-", ">= 0", _,                               \
+      "road-load A in EPA units")                                                                                                 \
+    X(NUM, road_load_b_n_per_mps, "road_load.b_lbf_per_mph", "lbf/mph", PT_N_PER_LBF / PT_MPS_PER_MPH, 0,                         \
+      PT_DEFAULT, NULL, "any", _, "road-load B in EPA units")                                                                     \
+    X(NUM, road_load_c_n_per_mps2, "road_load.c_lbf_per_mph2", "lbf/mph^2",                                                       \
+      PT_N_PER_LBF / (PT_MPS_PER_MPH * PT_MPS_PER_MPH), 0, PT_NO_DEFAULT, "-", ">= 0", _,                                         \
+      "road-load C in EPA units")                                                                                                 \
+    X(NUM, cg_height_m, "cg_height_m", "m", 1, 0.5, PT_DEFAULT, NULL, "> 0", _,                                                   \
+      "height of the centre of gravity")                                                                                          \
+    X(NUM, wheelbase_m, "wheelbase_m", "m", 1, 2.6, PT_DEFAULT, NULL, "> 0", _, "wheelbase")                                      \
+    X(NUM, cg_to_front_axle_m, "cg_to_front_axle_m", "m", 1, 0, PT_DERIVED, "wheelbase/2", "0 to wheelbase", _,                   \
+      "distance from the front axle to the centre of gravity")                                                                    \
+    X(ENUM, drive, "drive", "-", 1, PT_DRIVE_FRONT, PT_DEFAULT, NULL, "", "front|rear|all", "driven axle")                        \
+    X(NUM, tyre_road_friction, "tyre_road_friction", "-", 1, 0.9, PT_DEFAULT, NULL, "> 0", _,                                     \
+      "peak tyre-road adhesion coefficient")                                                                                      \
+    X(ENUM, rolling_form, "rolling_resistance.model", "-", 1, PT_ROLLING_FORM_AS_GIVEN, PT_DEFAULT, NULL, "",                     \
+      "polynomial|constant|power_law|wong",                                                                                       \
+      "rolling-resistance form: polynomial (f0, f1, f2), constant (rolling_resistance_coefficient), power_law (SAE J2452), wong") \
+    X(NUM, rolling_tyre_pressure_pa, "rolling_resistance.tyre_pressure_kpa", "kPa", 1000.0, 0, PT_NO_DEFAULT,                     \
+      "-", "> 0 when alpha != 0", _, "power_law: tyre inflation pressure p")                                                      \
+    X(INT, rolling_tyre_count, "rolling_resistance.tyre_count", "-", 1, 0, PT_DERIVED, "4", "1 to 32", _,                         \
+      "power_law: tyres sharing the weight (Z = m g / n)")                                                                        \
+    X(NUM, rolling_pl_alpha, "rolling_resistance.alpha", "-", 1, 0, PT_DEFAULT, NULL, "any", _,                                   \
+      "power_law: pressure exponent (F = n p^alpha Z^beta (a + b V + c V^2))")                                                    \
+    X(NUM, rolling_pl_beta, "rolling_resistance.beta", "-", 1, 0, PT_DEFAULT, NULL, "any", _,                                     \
+      "power_law: load exponent")                                                                                                 \
+    X(NUM, rolling_pl_a, "rolling_resistance.a", "-", 1, 0, PT_DERIVED, "required with power_law", "> 0", _,                      \
+      "power_law: constant term (p kPa, Z N, V km/h)")                                                                            \
+    X(NUM, rolling_pl_b_h_per_km, "rolling_resistance.b_h_per_km", "h/km", 1, 0, PT_DEFAULT, NULL, "any", _,                      \
+      "power_law: linear term")                                                                                                   \
+    X(NUM, rolling_pl_c_h2_per_km2, "rolling_resistance.c_h2_per_km2", "h^2/km^2", 1, 0, PT_DEFAULT, NULL,                        \
+      ">= 0", _, "power_law: quadratic term")
+
 typedef enum pt_slip_model { PT_SLIP_NONE = 0, PT_SLIP_LINEAR = 1, PT_SLIP_MAGIC = 2 } pt_slip_model;
 
 typedef struct pt_tyre_def {
@@ -99,50 +154,19 @@ typedef struct pt_tyre_def {
     double magic_b, magic_c, magic_e; /* Magic Formula shape (D = friction x normal load) */
 } pt_tyre_def;
 
-typedef enum pt_engine_layout { PT_LAYOUT_INLINE = 0, PT_LAYOUT_V = 1, PT_LAYOUT_BOXER = 2 } pt_engine_layout;
-typedef enum pt_fuel_kind { PT_FUEL_GASOLINE = 0, PT_FUEL_DIESEL = 1, PT_FUEL_E10 = 2 } pt_fuel_kind;
-typedef enum pt_ignition { PT_IGNITION_SPARK = 0, PT_IGNITION_COMPRESSION = 1 } pt_ignition;
-
-typedef struct pt_engine_def {
-    /* maps */
-    pt_curve full_load_torque;     /* x speed_radps, y torque_nm; n = 0: no engine */
-    pt_curve closed_throttle_torque; /* x speed_radps, y torque_nm (<= 0); optional */
-    pt_grid fuel_map;              /* x speed_radps, y torque_nm, z fuel_rate_kgps; optional */
-    pt_fuel_kind fuel;
-    pt_ignition ignition;
-    double idle_speed_radps;       /* default 800 rpm */
-    double max_speed_radps;        /* default: last full-load speed */
-    double idle_fuel_rate_kgps;    /* 0: from the map at idle speed and zero torque */
-    double inertia_kgm2;           /* crank + flywheel, default 0 */
-    double accessory_power_w;      /* constant accessory load, default 0 */
-    /* geometry and masses (chapter 2) */
-    int cylinders;                 /* 0: geometry not given */
-    pt_engine_layout layout;
-    double bank_angle_rad;
-    int n_firing_order;
-    int firing_order[PT_MAX_CYLINDERS];       /* 1-based cylinder numbers */
-    int n_crank_angles;
-    double crank_angles_rad[PT_MAX_CYLINDERS]; /* optional explicit crank throws */
-    double bore_m, stroke_m, conrod_length_m, compression_ratio;
-    double reciprocating_mass_kg;  /* per cylinder: piston, pin, rings */
-    double conrod_mass_kg;
-    double conrod_cg_from_big_end_m;
-    double conrod_inertia_kgm2;    /* about its centre of gravity */
-    int strokes;                   /* 4 or 2, default 4 */
-    /* engine chapter models (include/pt/pt_engine.h; defaults in pt_engine_def_default) */
-    double cylinder_spacing_m;     /* pitch along the crank; 0: 1.2 x bore */
-    double combustion_start_rad;   /* Wiebe start relative to firing TDC (negative = before), -15 deg */
-    double combustion_duration_rad; /* Wiebe duration, 60 deg */
-    double wiebe_a, wiebe_m;       /* Wiebe efficiency and form factors, 5 and 2 */
-    double polytropic_exponent;    /* compression and expansion, 1.32 */
-    double heat_release_j;         /* per cylinder per cycle; 0: 2.8 kJ per litre swept at 100 kPa inlet */
-    double cylinder_inlet_pressure_pa;   /* cylinder pressure at inlet BDC, 100 kPa */
-    double cylinder_exhaust_pressure_pa; /* during the exhaust stroke, 105 kPa */
-    double fmep_a_pa, fmep_b_pa_per_radps, fmep_c_pa_per_radps2; /* fmep = a + b w + c w^2 */
-    double accessory_torque_nm;    /* speed-proportional accessory load (power = torque x speed) */
-    double mt_a, mt_b_per_pct, mt_c, mt_d; /* MT part-throttle constants */
-    int part_throttle_model;       /* engine.part_throttle_model: 0 mt (default), 1 linear (pt_perf.h) */
-} pt_engine_def;
+/* The keys of the `tyres:` section. */
+#define PT_TYRE_DEF_FIELDS(X)                                                                                \
+    X(NUM, rolling_radius_m, "rolling_radius_m", "m", 1, 0, PT_REQUIRED, "required", "0 to 3", _,            \
+      "effective rolling radius")                                                                            \
+    X(NUM, wheels_inertia_kgm2, "wheels_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,          \
+      "inertia of all wheels together")                                                                      \
+    X(ENUM, slip_model, "slip_model", "-", 1, PT_SLIP_NONE, PT_DEFAULT, NULL, "", "none|linear|magic",       \
+      "longitudinal slip model")                                                                             \
+    X(NUM, slip_stiffness, "slip_stiffness", "-", 1, 10, PT_DEFAULT, NULL, "> 0", _,                         \
+      "linear model: force per load per unit slip")                                                          \
+    X(NUM, magic_b, "magic_b", "-", 1, 10, PT_DEFAULT, NULL, "> 0", _, "Magic Formula stiffness factor B")   \
+    X(NUM, magic_c, "magic_c", "-", 1, 1.9, PT_DEFAULT, NULL, "> 0", _, "Magic Formula shape factor C")      \
+    X(NUM, magic_e, "magic_e", "-", 1, 0.97, PT_DEFAULT, NULL, "any", _, "Magic Formula curvature factor E")
 
 typedef enum pt_transmission_kind {
     PT_TRANS_MANUAL = 0, PT_TRANS_AMT = 1, PT_TRANS_DCT = 2, PT_TRANS_AUTOMATIC = 3, PT_TRANS_CVT = 4
@@ -172,6 +196,48 @@ typedef struct pt_transmission_def {
     double loss_torque_nm, loss_nms_per_rad, loss_fraction;
 } pt_transmission_def;
 
+/* The keys of the `transmission:` section. */
+#define PT_TRANSMISSION_DEF_FIELDS(X)                                                                                                                                     \
+    X(ENUM, kind, "type", "-", 1, PT_TRANS_MANUAL, PT_DEFAULT, NULL, "", "manual|amt|dct|automatic|cvt",                                                                  \
+      "transmission type")                                                                                                                                                \
+    X(NLIST, gear_ratios, "gear_ratios", "-", 1, 0, PT_DERIVED, "required with an engine", "> 0", n_gears,                                                                \
+      "gear ratios, first gear first (input/output speed)")                                                                                                               \
+    X(NUM, final_drive_ratio, "final_drive_ratio", "-", 1, 0, PT_REQUIRED, "required", "> 0", _,                                                                          \
+      "final drive ratio")                                                                                                                                                \
+    X(NUM, efficiency, "efficiency", "-", 1, 1, PT_DEFAULT, NULL, "0 to 1", _,                                                                                            \
+      "driveline efficiency when driving")                                                                                                                                \
+    X(NLIST, gear_efficiencies, "gear_efficiencies", "-", 1, 0, PT_NO_DEFAULT, "-", "0 to 1",                                                                             \
+      n_gear_efficiencies, "efficiency in each gear (overrides efficiency)")                                                                                              \
+    X(NUM, overrun_efficiency, "overrun_efficiency", "-", 1, 0, PT_DERIVED, "same as efficiency", "0 to 1", _,                                                            \
+      "efficiency when the wheels drive the engine")                                                                                                                      \
+    X(NLIST, gear_inertias_kgm2, "gear_inertias_kgm2", "kg m^2", 1, 0, PT_DERIVED, "0", ">= 0",                                                                           \
+      n_gear_inertias, "gearbox inertia in each gear at the input shaft")                                                                                                 \
+    X(NUM, gearbox_inertia_kgm2, "gearbox_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                     \
+      "input-side gearbox inertia common to all gears")                                                                                                                   \
+    X(NUM, clutch_inertia_kgm2, "clutch_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                       \
+      "clutch inertia")                                                                                                                                                   \
+    X(NUM, shift_time_s, "shift_time_s", "s", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                                          \
+      "torque interruption per shift")                                                                                                                                    \
+    X(NUM, cvt_ratio_min, "cvt_ratio_min", "-", 1, 0, PT_NO_DEFAULT, "-", "> 0", _,                                                                                       \
+      "CVT lowest ratio (overdrive end)")                                                                                                                                 \
+    X(NUM, cvt_ratio_max, "cvt_ratio_max", "-", 1, 0, PT_NO_DEFAULT, "-", "> min", _,                                                                                     \
+      "CVT highest ratio (launch end)")                                                                                                                                   \
+    X(NUM, clutch_friction_coefficient, "clutch.friction_coefficient", "-", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                            \
+      "dry clutch friction coefficient")                                                                                                                                  \
+    X(NUM, clutch_inner_radius_m, "clutch.inner_radius_m", "m", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                        \
+      "friction lining inner radius")                                                                                                                                     \
+    X(NUM, clutch_outer_radius_m, "clutch.outer_radius_m", "m", 1, 0, PT_DEFAULT, NULL, "> inner", _,                                                                     \
+      "friction lining outer radius")                                                                                                                                     \
+    X(INT, clutch_surfaces, "clutch.surfaces", "-", 1, 0, PT_DEFAULT, NULL, ">= 0", _, "friction surfaces")                                                               \
+    X(NUM, clutch_clamp_force_n, "clutch.clamp_force_n", "N", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                          \
+      "spring clamp force")                                                                                                                                               \
+    X(NUM, loss_torque_nm, "loss_torque_nm", "N m", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                                    \
+      "torque-loss driveline model: constant loss torque at the gearbox input (replaces the efficiencies in performance and drive-cycle runs when any loss term is > 0)") \
+    X(NUM, loss_nms_per_rad, "loss_nms_per_rad", "N m s/rad", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                                          \
+      "torque-loss model: loss torque per input speed")                                                                                                                   \
+    X(NUM, loss_fraction, "loss_fraction", "-", 1, 0, PT_DEFAULT, NULL, "0 to < 1", _,                                                                                    \
+      "torque-loss model: loss torque per unit input torque")
+
 typedef struct pt_driveline_def {
     double propshaft_inertia_kgm2;
     double axle_inertia_kgm2;           /* final drive and half-shafts, at the wheels */
@@ -180,6 +246,21 @@ typedef struct pt_driveline_def {
     double shaft_stiffness_nm_per_rad;  /* drive shafts; 0 = rigid */
     double shaft_damping_nms_per_rad;
 } pt_driveline_def;
+
+/* The keys of the `driveline:` section. */
+#define PT_DRIVELINE_DEF_FIELDS(X)                                                                              \
+    X(NUM, propshaft_inertia_kgm2, "propshaft_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,       \
+      "propeller shaft inertia")                                                                                \
+    X(NUM, axle_inertia_kgm2, "axle_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                 \
+      "final drive and half-shaft inertia at the wheels")                                                       \
+    X(NUM, clutch_stiffness_nm_per_rad, "clutch_stiffness_nm_per_rad", "N m/rad", 1, 0, PT_DEFAULT, "rigid",    \
+      ">= 0", _, "clutch torsional damper stiffness")                                                           \
+    X(NUM, clutch_damping_nms_per_rad, "clutch_damping_nms_per_rad", "N m s/rad", 1, 0, PT_DEFAULT, NULL,       \
+      ">= 0", _, "clutch damper damping")                                                                       \
+    X(NUM, shaft_stiffness_nm_per_rad, "shaft_stiffness_nm_per_rad", "N m/rad", 1, 0, PT_DEFAULT, "rigid",      \
+      ">= 0", _, "drive shaft torsional stiffness")                                                             \
+    X(NUM, shaft_damping_nms_per_rad, "shaft_damping_nms_per_rad", "N m s/rad", 1, 0, PT_DEFAULT, NULL, ">= 0", \
+      _, "drive shaft damping")
 
 typedef struct pt_motor_def {
     double max_power_w;               /* 0 and no envelope: no motor */
@@ -192,6 +273,24 @@ typedef struct pt_motor_def {
     double inertia_kgm2;
     double gear_ratio;                 /* motor to the transmission input or wheels, default 1 */
 } pt_motor_def;
+
+/* The keys of the `motor:` section. The generator (`hybrid.generator:`) has the rows marked X;
+ * rows marked M are the traction motor's only. */
+#define PT_MOTOR_DEF_FIELDS(X, M)                                                                           \
+    X(NUM, max_power_w, "max_power_w", "W", 1, 0, PT_DEFAULT, "absent", ">= 0", _, "peak mechanical power") \
+    X(NUM, max_torque_nm, "max_torque_nm", "N m", 1, 0, PT_NO_DEFAULT, "-", "> 0", _,                       \
+      "peak torque (constant up to base speed)")                                                            \
+    X(NUM, max_speed_radps, "max_speed_rpm", "rpm", PT_DEF_RPM, 0, PT_NO_DEFAULT, "-", "> 0", _,            \
+      "maximum speed")                                                                                      \
+    X(FILE, _, "map_file", "path", 1, 0, PT_NO_DEFAULT, "", "", MOTOR_MAP,                                 \
+      "efficiency map CSV: speed_rpm, torque_nm, efficiency")                                               \
+    X(FILE, _, "envelope_file", "path", 1, 0, PT_NO_DEFAULT, "", "", MOTOR_ENVELOPE,                       \
+      "torque envelope CSV: speed_rpm, max_torque_nm [, max_regen_torque_nm]")                              \
+    X(NUM, efficiency, "efficiency", "-", 1, 0.9, PT_DEFAULT, NULL, "0 to 1", _,                            \
+      "constant efficiency when no map")                                                                    \
+    X(NUM, inertia_kgm2, "inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _, "rotor inertia")      \
+    M(NUM, gear_ratio, "gear_ratio", "-", 1, 1, PT_DEFAULT, NULL, "> 0", _,                                 \
+      "reduction from the motor to its output shaft")
 
 typedef struct pt_battery_def {
     double capacity_ah;                /* pack capacity; 0 and no table: no battery */
@@ -208,6 +307,32 @@ typedef struct pt_battery_def {
     double temperature_k;              /* cell temperature, default 298.15 (picks the table) */
 } pt_battery_def;
 
+/* The keys of the `battery:` section. */
+#define PT_BATTERY_DEF_FIELDS(X)                                                                              \
+    X(FILE, _, "file", "path", 1, 0, PT_NO_DEFAULT, "", "", BATTERY,                                         \
+      "module table CSV (data/components/batteries format)")                                                  \
+    X(NUM, temperature_k, "temperature_k", "K", 1, 298.15, PT_DEFAULT, NULL, "> 0", _,                        \
+      "cell temperature, picks the nearest table")                                                            \
+    X(INT, modules_series, "modules_series", "-", 1, 1, PT_DEFAULT, NULL, ">= 1", _, "modules in series")     \
+    X(INT, strings_parallel, "strings_parallel", "-", 1, 1, PT_DEFAULT, NULL, ">= 1", _, "parallel strings")  \
+    X(NUM, capacity_ah, "capacity_ah", "A h", 1, 0, PT_DERIVED, "from the table", "> 0", _, "pack capacity")  \
+    X(NUM, nominal_voltage_v, "nominal_voltage_v", "V", 1, 0, PT_NO_DEFAULT, "-", "> 0", _,                   \
+      "pack voltage when no table")                                                                           \
+    X(NUM, resistance_ohm, "resistance_ohm", "ohm", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                        \
+      "pack resistance when no table")                                                                        \
+    X(NUM, soc_initial, "soc_initial", "-", 1, 0.9, PT_DEFAULT, NULL, "0 to 1", _,                            \
+      "state of charge at the start")                                                                         \
+    X(NUM, soc_min, "soc_min", "-", 1, 0.1, PT_DEFAULT, NULL, "0 to 1", _, "lowest usable state of charge")   \
+    X(NUM, soc_max, "soc_max", "-", 1, 0.95, PT_DEFAULT, NULL, "0 to 1", _, "highest usable state of charge") \
+    X(NUM, max_discharge_power_w, "max_discharge_power_w", "W", 1, 0, PT_DEFAULT, "none", ">= 0", _,          \
+      "discharge power limit")                                                                                \
+    X(NUM, max_charge_power_w, "max_charge_power_w", "W", 1, 0, PT_DEFAULT, "none", ">= 0", _,                \
+      "charge power limit")                                                                                   \
+    X(NUM, max_current_a, "max_current_a", "A", 1, 0, PT_DEFAULT, "none", ">= 0", _,                          \
+      "pack current limit, discharge and charge")                                                             \
+    X(NUM, charger_efficiency, "charger_efficiency", "-", 1, 0.9, PT_DEFAULT, NULL, "0 to 1", _,              \
+      "wall-to-battery efficiency")
+
 typedef enum pt_architecture {
     PT_ARCH_CONVENTIONAL = 0, PT_ARCH_BEV = 1, PT_ARCH_SERIES = 2, PT_ARCH_PARALLEL = 3,
     PT_ARCH_POWER_SPLIT = 4
@@ -218,6 +343,15 @@ typedef struct pt_hybrid_def {
     int ring_teeth, sun_teeth;         /* power-split planetary */
     pt_motor_def generator;            /* second machine (series generator, MG1) */
 } pt_hybrid_def;
+
+/* The keys of the `hybrid:` section; `hybrid.generator:` takes the X rows of PT_MOTOR_DEF_FIELDS. */
+#define PT_HYBRID_DEF_FIELDS(X)                                                                           \
+    X(ENUM, architecture, "architecture", "-", 1, PT_ARCH_CONVENTIONAL, PT_DERIVED, "from the parts", "", \
+      "conventional|bev|series|parallel|power_split", "powertrain architecture")                          \
+    X(INT, ring_teeth, "ring_teeth", "-", 1, 0, PT_DEFAULT, NULL, "> 0", _,                               \
+      "power-split planetary ring gear teeth")                                                            \
+    X(INT, sun_teeth, "sun_teeth", "-", 1, 0, PT_DEFAULT, NULL, "> 0", _,                                 \
+      "power-split planetary sun gear teeth")
 
 typedef struct pt_vehicle_def {
     char name[PT_NAME_MAX];
@@ -230,19 +364,19 @@ typedef struct pt_vehicle_def {
     pt_motor_def motor;
     pt_battery_def battery;
     pt_hybrid_def hybrid;
-    pt_fastsim_def fastsim;            /* the `fastsim:` section (pt_fastsim.h); powertrain NONE when absent */
+    pt_fastsim_def fastsim;            /* the `fastsim:` section (pt_fastsim_def.h); powertrain NONE when absent */
 } pt_vehicle_def;
 
-/* A def with every default set and the required members at 0 (mass, radius): fill those. */
+/* A def with every table default set (each section's *_DEF_FIELDS; the fastsim section from
+ * pt_fastsim_def_default, powertrain NONE) and the required members at 0 (mass, radius): fill
+ * those. The engine's default and validation are in pt_engine.h. */
 pt_vehicle_def pt_vehicle_def_default(void);
-pt_engine_def pt_engine_def_default(void);
 pt_motor_def pt_motor_def_default(void);
 pt_battery_def pt_battery_def_default(void);
 
 /* Validates a def without building a model. Errors name the field path of the YAML format
  * ("vehicle.mass_kg", "transmission.gear_ratios[2]"). */
 pt_status pt_vehicle_def_validate(const pt_vehicle_def *def, pt_diag *diag);
-pt_status pt_engine_def_validate(const pt_engine_def *def, pt_diag *diag);
 
 /* ------------------------------------------------------------------------------------------ */
 /* The validated, immutable model. */

@@ -6,7 +6,8 @@
  * the sorted unique values of each axis and checking that every (x, y) pair appears exactly
  * once. Column names may be the data/components ones (torque_Nm, speed_rad_s, fuel_g_per_s) or
  * the SI-suffixed ones of ptsim (torque_nm, speed_radps, fuel_rate_kgps); rpm columns are
- * converted here.
+ * converted here. Each reader returns what it allocates to its caller (the vehicle loader keeps
+ * a doc's maps); nothing here knows about the doc.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "io_internal.h"
@@ -90,14 +91,15 @@ static int index_of(const double *axis, int n, double v)
     return -1;
 }
 
-/* Builds a grid from columns (kx, ky, kz) with scales; z_fn converts a row to the stored value
- * when not NULL. Arrays are handed to the doc when doc != NULL, else to the caller. */
+/* Builds a grid from columns (kx, ky) with scales; value converts a row to the stored value.
+ * The axes and values go into one allocation, *block (= out->x), owned by the caller. */
 typedef double (*row_value_fn)(const pt_csv *c, int row, const int *cols, double speed_scale);
 
-static pt_status build_grid(pt_vehicle_doc *doc, const pt_csv *c, int kx, double sx, int ky, double sy,
-                            row_value_fn value, const int *cols, pt_grid *out, pt_diag *diag)
+static pt_status build_grid(const pt_csv *c, int kx, double sx, int ky, double sy, row_value_fn value,
+                            const int *cols, pt_grid *out, double **block, pt_diag *diag)
 {
-    double *x = NULL, *y = NULL, *z = NULL;
+    double *x = NULL, *y = NULL, *all = NULL;
+    char *seen = NULL;
     int nx = unique_axis(c, kx, sx, &x);
     int ny = nx < 0 ? -1 : unique_axis(c, ky, sy, &y);
     if (nx < 0 || ny < 0) goto oom;
@@ -117,56 +119,57 @@ static pt_status build_grid(pt_vehicle_doc *doc, const pt_csv *c, int kx, double
         }
         return PT_ERR_PARSE;
     }
-    z = malloc((size_t)nx * (size_t)ny * sizeof *z);
-    char *seen = calloc((size_t)nx * (size_t)ny, 1);
-    if (!z || !seen) {
-        free(seen);
-        goto oom;
-    }
+    all = malloc(((size_t)nx + (size_t)ny + (size_t)nx * (size_t)ny) * sizeof *all);
+    seen = calloc((size_t)nx * (size_t)ny, 1);
+    if (!all || !seen) goto oom;
+    double *z = all + nx + ny;
     for (int r = 0; r < c->nrows; r++) {
         int i = index_of(x, nx, pt_csv_at(c, r, kx) * sx);
         int j = index_of(y, ny, pt_csv_at(c, r, ky) * sy);
         double v = value(c, r, cols, sx);
         if (i < 0 || j < 0 || seen[i * ny + j] || !isfinite(v)) {
+            pt_status e;
+            if (i < 0 || j < 0) /* an empty axis cell (NaN) is not found on the axis */
+                e = map_fail_at(diag, c, c->row_line[r], pt_csv_cell_column(c, r, i < 0 ? kx : ky),
+                                c->names[i < 0 ? kx : ky], "axis value missing", "a number");
+            else if (!isfinite(v))
+                e = map_fail_at(diag, c, c->row_line[r], pt_csv_cell_column(c, r, cols[0]), c->names[cols[0]],
+                                "map value missing or not finite", "a finite number");
+            else {
+                e = map_fail(diag, c, c->row_line[r], c->names[kx], "grid point listed twice", "each point once");
+                if (diag) {
+                    char got[96];
+                    snprintf(got, sizeof got, "%s %.10g, %s %.10g again", c->names[kx], pt_csv_at(c, r, kx),
+                             c->names[ky], pt_csv_at(c, r, ky));
+                    pt_diag_set_got_text(diag, got);
+                }
+            }
             free(seen);
             free(x);
             free(y);
-            free(z);
-            if (i < 0 || j < 0) /* an empty axis cell (NaN) is not found on the axis */
-                return map_fail_at(diag, c, c->row_line[r], pt_csv_cell_column(c, r, i < 0 ? kx : ky),
-                                   c->names[i < 0 ? kx : ky], "axis value missing", "a number");
-            if (!isfinite(v))
-                return map_fail_at(diag, c, c->row_line[r], pt_csv_cell_column(c, r, cols[0]), c->names[cols[0]],
-                                   "map value missing or not finite", "a finite number");
-            pt_status e = map_fail(diag, c, c->row_line[r], c->names[kx], "grid point listed twice", "each point once");
-            if (diag) {
-                char got[96];
-                snprintf(got, sizeof got, "%s %.10g, %s %.10g again", c->names[kx], pt_csv_at(c, r, kx), c->names[ky],
-                         pt_csv_at(c, r, ky));
-                pt_diag_set_got_text(diag, got);
-            }
+            free(all);
             return e;
         }
         seen[i * ny + j] = 1;
         z[i * ny + j] = v;
     }
     free(seen);
-    if (doc) {
-        if (!pt_vehicle_doc_keep(doc, x)) x = NULL;
-        if (!pt_vehicle_doc_keep(doc, y)) y = NULL;
-        if (!pt_vehicle_doc_keep(doc, z)) z = NULL;
-        if (!x || !y || !z) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-    }
-    out->nx = nx;
-    out->ny = ny;
-    out->x = x;
-    out->y = y;
-    out->z = z;
-    return PT_OK;
-oom:
+    memcpy(all, x, (size_t)nx * sizeof *all);
+    memcpy(all + nx, y, (size_t)ny * sizeof *all);
     free(x);
     free(y);
-    free(z);
+    out->nx = nx;
+    out->ny = ny;
+    out->x = all;
+    out->y = all + nx;
+    out->z = z;
+    *block = all;
+    return PT_OK;
+oom:
+    free(seen);
+    free(x);
+    free(y);
+    free(all);
     return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
 }
 
@@ -210,7 +213,7 @@ static pt_status missing_cols(pt_diag *diag, const pt_csv *c, const char *reason
     return map_fail(diag, c, c->header_line > 0 ? c->header_line : 1, "header", reason, expected);
 }
 
-pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag)
+pt_status pt_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
@@ -232,7 +235,7 @@ pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *ou
         st = missing_cols(diag, c, "a fuel map needs speed, torque and fuel columns",
                           "speed_rpm or speed_radps, torque_nm, fuel_g_per_s or fuel_rate_kgps or bsfc_g_per_kwh");
     } else {
-        st = build_grid(doc, c, ks, ss, kt, 1.0, fn, cols, out, diag);
+        st = build_grid(c, ks, ss, kt, 1.0, fn, cols, out, block, diag);
     }
     pt_csv_destroy(c);
     return st;
@@ -279,7 +282,7 @@ static double eff_value(const pt_csv *c, int r, const int *cols, double sx)
     return pt_csv_at(c, r, cols[0]);
 }
 
-pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag)
+pt_status pt_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
@@ -292,7 +295,7 @@ pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *o
         st = missing_cols(diag, c, "a motor map needs speed, torque and efficiency columns",
                           "speed_rpm or speed_radps, torque_nm, efficiency");
     else
-        st = build_grid(doc, c, ks, ss, kt, 1.0, eff_value, cols, out, diag);
+        st = build_grid(c, ks, ss, kt, 1.0, eff_value, cols, out, block, diag);
     pt_csv_destroy(c);
     return st;
 }

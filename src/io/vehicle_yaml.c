@@ -59,7 +59,9 @@ typedef struct walker {
 
 /* ---- bookkeeping ---------------------------------------------------------------------- */
 
-int pt_vehicle_doc_keep(pt_vehicle_doc *doc, void *p)
+/* Hands an allocation to the doc, which frees it on destroy. Returns 0 (and frees p) when the
+ * bookkeeping itself cannot grow. */
+static int doc_keep(pt_vehicle_doc *doc, void *p)
 {
     if (doc->n_owned == doc->cap_owned) {
         int cap = doc->cap_owned ? doc->cap_owned * 2 : 16;
@@ -73,6 +75,32 @@ int pt_vehicle_doc_keep(pt_vehicle_doc *doc, void *p)
     }
     doc->owned[doc->n_owned++] = p;
     return 1;
+}
+
+/* The maps of a doc: maps.c reads the file into one allocation, the doc keeps it. Without a doc
+ * the caller owns it (free(out->x) frees the grid). */
+static pt_status keep_grid(pt_vehicle_doc *doc, pt_status st, double *block, pt_grid *out, pt_diag *diag)
+{
+    if (st != PT_OK || !doc) return st;
+    if (!doc_keep(doc, block)) {
+        memset(out, 0, sizeof *out);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    return PT_OK;
+}
+
+pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag)
+{
+    double *block = NULL;
+    pt_status st = pt_map_read_fuel(path, out, &block, diag);
+    return keep_grid(doc, st, block, out, diag);
+}
+
+pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag)
+{
+    double *block = NULL;
+    pt_status st = pt_map_read_efficiency(path, out, &block, diag);
+    return keep_grid(doc, st, block, out, diag);
 }
 
 static int add_location(walker *w, const char *path, const yaml_node_t *node)
@@ -738,33 +766,34 @@ static pt_status load_files(pt_vehicle_doc *doc, pt_diag *diag)
         pt_status st = PT_OK;
         pt_diag sub;
         pt_diag_clear(&sub);
+        /* the row's offset is the section's def the map file fills */
+        char *section = (char *)d + f->key->offset;
         switch (f->key->loader) {
         case FL_FUEL_MAP:
-            st = pt_io_load_fuel_map(doc, path, &d->engine.fuel_map, &sub);
+            st = pt_io_load_fuel_map(doc, path, &((pt_engine_def *)section)->fuel_map, &sub);
             break;
-        case FL_FULL_LOAD:
-            st = pt_io_load_full_load(path, &d->engine.full_load_torque,
+        case FL_FULL_LOAD: {
+            pt_engine_def *e = (pt_engine_def *)section;
+            st = pt_io_load_full_load(path, &e->full_load_torque,
                                       pt_vehicle_doc_has(doc, "engine.closed_throttle_torque.speed_rpm")
                                           ? NULL
-                                          : &d->engine.closed_throttle_torque,
+                                          : &e->closed_throttle_torque,
                                       &sub);
             break;
+        }
         case FL_MOTOR_MAP:
-            st = pt_io_load_motor_map(doc, path, &d->motor.efficiency_map, &sub);
+            st = pt_io_load_motor_map(doc, path, &((pt_motor_def *)section)->efficiency_map, &sub);
             break;
-        case FL_MOTOR_ENVELOPE:
-            st = pt_io_load_motor_envelope(path, &d->motor.envelope_torque, &d->motor.envelope_regen_torque, &sub);
+        case FL_MOTOR_ENVELOPE: {
+            pt_motor_def *m = (pt_motor_def *)section;
+            st = pt_io_load_motor_envelope(path, &m->envelope_torque, &m->envelope_regen_torque, &sub);
             break;
-        case FL_GEN_MAP:
-            st = pt_io_load_motor_map(doc, path, &d->hybrid.generator.efficiency_map, &sub);
+        }
+        case FL_BATTERY: {
+            pt_battery_def *b = (pt_battery_def *)section;
+            st = pt_io_load_battery(path, b->temperature_k - 273.15, b, &sub);
             break;
-        case FL_GEN_ENVELOPE:
-            st = pt_io_load_motor_envelope(path, &d->hybrid.generator.envelope_torque,
-                                           &d->hybrid.generator.envelope_regen_torque, &sub);
-            break;
-        case FL_BATTERY:
-            st = pt_io_load_battery(path, d->battery.temperature_k - 273.15, &d->battery, &sub);
-            break;
+        }
         case FL_NONE:
             break;
         }

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The docs agree with the code: every key of `ptsim format` is in docs/vehicle-format.md's
-reference, the annotated example of that page loads, every command of `ptsim --help` has a
+reference with the default and range it prints, the annotated example of that page loads, every command of `ptsim --help` has a
 section in docs/cli.md, and the README shows the two quick-start commands."""
 import json, os, re, subprocess, sys, tempfile
 
@@ -21,6 +21,10 @@ keys = json.loads(subprocess.run([ptsim, "format", "--json"], capture_output=Tru
 check("format lists keys", len(keys) > 50)
 for k in keys:
     check("key documented: " + k["key"], f"| `{k['key']}` |" in fmt, "(run scripts/update_format_doc.py build/ptsim)")
+# the whole reference, row by row, is what `ptsim format` prints now (defaults included)
+r = subprocess.run([sys.executable, os.path.join(src, "scripts", "update_format_doc.py"), ptsim, "--check"])
+check("vehicle-format.md reference matches `ptsim format`", r.returncode == 0,
+      "(run scripts/update_format_doc.py build/ptsim)")
 
 example = re.search(r"```yaml\n(.*?)```", fmt, re.S).group(1)
 example = example.replace("../components/", os.path.join(src, "data", "components") + "/")

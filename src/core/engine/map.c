@@ -27,6 +27,12 @@
 /* log(1 + exp(x)) without overflow */
 static double softplus(double x) { return x > 30.0 ? x : log1p(exp(x)); }
 
+pt_mt_params pt_mt_from_def(const pt_engine_def *d)
+{
+    pt_mt_params p = {d->mt_a, d->mt_b_per_pct, d->mt_c, d->mt_d};
+    return p;
+}
+
 double pt_mt_fraction(const pt_mt_params *mt, double w, double th)
 {
     double k = mt->c * pow(fmax(w, 0.0), mt->d);

@@ -1,4 +1,5 @@
-/* fastsim_model.c - FASTSim's vehicle: defaults, validation and the derived tables.
+/* fastsim_model.c - FASTSim's vehicle: defaults (from PT_FASTSIM_DEF_FIELDS), validation and the
+ * derived tables.
  *
  * Source: NREL FASTSim (fastsim-1 v1.3.2 vehicle.py / parameters.py, checked against fastsim-2),
  * as written up in ../shared/docs/FASTSIM_MODEL.md section 2. No FASTSim code is copied.
@@ -17,6 +18,8 @@
 #include "fastsim_internal.h"
 
 #include "pt/pt_vehicle.h"
+
+#include "../base/def_check.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -43,28 +46,13 @@ static const double mc_small_baseline[PT_FASTSIM_MC_POINTS] = {0.12, 0.16, 0.21,
 
 pt_fastsim_def pt_fastsim_def_default(void)
 {
-    pt_fastsim_def d;
-    memset(&d, 0, sizeof d);
-    d.powertrain = PT_FASTSIM_NONE;
-    d.fc_eff_type = PT_FASTSIM_FC_SI;
-    d.fs_secs_to_peak_s = 1.0;
-    d.fc_secs_to_peak_s = 6.0;
-    d.mc_secs_to_peak_s = 4.0;
-    d.ess_round_trip_eff = 0.97;
-    d.min_soc = 0.4;
-    d.max_soc = 0.8;
-    d.max_regen = 0.98;
-    d.alt_eff = 1.0;
-    d.chg_eff = 0.86;
-    d.ess_to_fuel_ok_error = 0.005;
-    d.drive_axle_weight_frac = 0.59;
-    d.min_fc_time_on_s = 30.0;
-    d.max_accel_buffer_mph = 60.0;
-    d.max_accel_buffer_frac_of_useable_soc = 0.2;
-    return d;
+    pt_fastsim_def pt_def_;
+    memset(&pt_def_, 0, sizeof pt_def_);
+    PT_FASTSIM_DEF_FIELDS(PT_DEF_FILL)
+    return pt_def_;
 }
 
-void pt_fastsim_body_from_vehicle(const struct pt_vehicle_def *v, pt_fastsim_body *out)
+void pt_fastsim_body_from_vehicle(const pt_vehicle_def *v, pt_fastsim_body *out)
 {
     memset(out, 0, sizeof *out);
     out->mass_kg = v->body.mass_kg;
@@ -123,20 +111,6 @@ static void fc_grid(double *x)
     for (int i = 0; i < 9; i++) x[k++] = (60.0 + i * 5.0) / 100.0;
 }
 
-static pt_status need_range(double v, double lo, double hi, const char *field, const char *expected, pt_diag *diag)
-{
-    if (!isfinite(v)) return pt_diag_fail_value(diag, PT_ERR_NOT_FINITE, field, "must be a finite number", v, expected);
-    if (v < lo || v > hi) return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, field, "out of range", v, expected);
-    return PT_OK;
-}
-
-static pt_status need_pos(double v, const char *field, pt_diag *diag)
-{
-    if (!isfinite(v)) return pt_diag_fail_value(diag, PT_ERR_NOT_FINITE, field, "must be a finite number", v, "> 0");
-    if (!(v > 0.0)) return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, field, "must be positive", v, "> 0");
-    return PT_OK;
-}
-
 #define TRY(expr)                                                                                \
     do {                                                                                         \
         pt_status st_ = (expr);                                                                  \
@@ -160,38 +134,41 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
     if (d->fc_eff_type == PT_FASTSIM_FC_H2FC)
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "fastsim.fc_eff_type",
                             "fuel-cell vehicles are not yet simulated by the fastsim model", "si, atkinson, diesel");
-    TRY(need_pos(b->mass_kg, "vehicle.mass_kg", diag));
-    TRY(need_pos(b->drag_coefficient, "vehicle.drag_coefficient", diag));
-    TRY(need_pos(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
-    TRY(need_range(b->rolling_resistance_coefficient, 0.0, 0.5, "vehicle.rolling_resistance_coefficient", "0 to 0.5", diag));
-    if (d->veh_cg_m == 0.0) TRY(need_pos(b->cg_height_m, "vehicle.cg_height_m", diag));
-    TRY(need_range(d->veh_cg_m, -1e3, 1e3, "fastsim.veh_cg_m", "a height in m", diag));
-    TRY(need_pos(b->wheelbase_m, "vehicle.wheelbase_m", diag));
-    TRY(need_pos(b->tyre_road_friction, "vehicle.tyre_road_friction", diag));
+    TRY(ptc_need_positive(b->mass_kg, "vehicle.mass_kg", diag));
+    TRY(ptc_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
+    TRY(ptc_need_positive(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
+    TRY(ptc_need_range(b->rolling_resistance_coefficient, 0.0, 0.5, "vehicle.rolling_resistance_coefficient", "0 to 0.5", diag));
+    if (d->veh_cg_m == 0.0) TRY(ptc_need_positive(b->cg_height_m, "vehicle.cg_height_m", diag));
+    TRY(ptc_need_range(d->veh_cg_m, -1e3, 1e3, "fastsim.veh_cg_m", "a height in m", diag));
+    TRY(ptc_need_positive(b->wheelbase_m, "vehicle.wheelbase_m", diag));
+    TRY(ptc_need_positive(b->tyre_road_friction, "vehicle.tyre_road_friction", diag));
     {
         double cg = d->veh_cg_m != 0.0 ? d->veh_cg_m : b->cg_height_m;
         if (!(1.0 + cg * b->tyre_road_friction / b->wheelbase_m > 0.0))
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.veh_cg_m",
                                       "the traction limit needs 1 + h mu / L > 0", cg, "> -L / mu");
     }
-    TRY(need_pos(b->wheel_radius_m, "tyres.rolling_radius_m", diag));
-    TRY(need_range(b->wheels_inertia_kgm2, 0.0, 1e6, "tyres.wheels_inertia_kgm2", ">= 0", diag));
-    TRY(need_range(b->trans_eff, 1e-6, 1.0, "transmission.efficiency", "0 < value <= 1", diag));
-    TRY(need_pos(b->air_density_kg_m3, "environment.air_density_kg_m3", diag));
-    TRY(need_pos(b->gravity_mps2, "environment.gravity_mps2", diag));
+    TRY(ptc_need_positive(b->wheel_radius_m, "tyres.rolling_radius_m", diag));
+    TRY(ptc_need_range(b->wheels_inertia_kgm2, 0.0, 1e6, "tyres.wheels_inertia_kgm2", ">= 0", diag));
+    TRY(ptc_need_range(b->trans_eff, 1e-6, 1.0, "transmission.efficiency", "0 < value <= 1", diag));
+    TRY(ptc_need_positive(b->air_density_kg_m3, "environment.air_density_kg_m3", diag));
+    TRY(ptc_need_positive(b->gravity_mps2, "environment.gravity_mps2", diag));
 
-    TRY(need_range(d->fs_max_w, 0.0, 1e12, "fastsim.fs_max_kw", ">= 0", diag));
-    TRY(need_range(d->fs_energy_j, 0.0, 1e15, "fastsim.fs_kwh", ">= 0", diag));
-    TRY(need_range(d->fc_max_w, 0.0, 1e12, "fastsim.fc_max_kw", ">= 0", diag));
-    TRY(need_range(d->mc_max_w, 0.0, 1e12, "fastsim.mc_max_kw", ">= 0", diag));
-    TRY(need_range(d->ess_max_w, 0.0, 1e12, "fastsim.ess_max_kw", ">= 0", diag));
-    TRY(need_range(d->ess_energy_j, 0.0, 1e15, "fastsim.ess_max_kwh", ">= 0", diag));
-    TRY(need_range(d->aux_w, 0.0, 1e12, "fastsim.aux_kw", ">= 0", diag));
-    TRY(need_range(d->max_regen, 0.0, 1.0, "fastsim.max_regen", "0 to 1", diag));
-    TRY(need_range(d->drive_axle_weight_frac, 0.0, 1.0, "fastsim.drive_axle_weight_frac", "0 to 1", diag));
-    TRY(need_range(d->min_soc, 0.0, 1.0, "fastsim.min_soc", "0 to 1", diag));
-    TRY(need_range(d->max_soc, 0.0, 1.0, "fastsim.max_soc", "0 to 1", diag));
-    if (d->fs_max_w > 0.0) TRY(need_pos(d->fs_secs_to_peak_s, "fastsim.fs_secs_to_peak_pwr_s", diag));
+    TRY(ptc_need_range(d->fs_max_w, 0.0, 1e12, "fastsim.fs_max_kw", ">= 0", diag));
+    TRY(ptc_need_range(d->fs_energy_j, 0.0, 1e15, "fastsim.fs_kwh", ">= 0", diag));
+    TRY(ptc_need_range(d->fc_max_w, 0.0, 1e12, "fastsim.fc_max_kw", ">= 0", diag));
+    TRY(ptc_need_range(d->mc_max_w, 0.0, 1e12, "fastsim.mc_max_kw", ">= 0", diag));
+    TRY(ptc_need_range(d->ess_max_w, 0.0, 1e12, "fastsim.ess_max_kw", ">= 0", diag));
+    TRY(ptc_need_range(d->ess_energy_j, 0.0, 1e15, "fastsim.ess_max_kwh", ">= 0", diag));
+    TRY(ptc_need_range(d->aux_w, 0.0, 1e12, "fastsim.aux_kw", ">= 0", diag));
+    TRY(ptc_need_range(d->max_regen, 0.0, 1.0, "fastsim.max_regen", "0 to 1", diag));
+    TRY(ptc_need_range(d->drive_axle_weight_frac, 0.0, 1.0, "fastsim.drive_axle_weight_frac", "0 to 1", diag));
+    if (d->drive_axle_weight_frac == 0.0) /* no weight on the driven axle: no traction, the car cannot move */
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.drive_axle_weight_frac",
+                                  "the driven axle must carry some of the weight", 0.0, "0 < value <= 1");
+    TRY(ptc_need_range(d->min_soc, 0.0, 1.0, "fastsim.min_soc", "0 to 1", diag));
+    TRY(ptc_need_range(d->max_soc, 0.0, 1.0, "fastsim.max_soc", "0 to 1", diag));
+    if (d->fs_max_w > 0.0) TRY(ptc_need_positive(d->fs_secs_to_peak_s, "fastsim.fs_secs_to_peak_pwr_s", diag));
     if (d->n_fc_eff != 0 && d->n_fc_eff != PT_FASTSIM_FC_POINTS)
         return pt_diag_fail_value(diag, PT_ERR_SIZE, "fastsim.fc_eff_map", "needs 12 values", d->n_fc_eff, "12");
     if (d->n_fc_pwr_out_frac != 0 && d->n_fc_pwr_out_frac != PT_FASTSIM_FC_POINTS)
@@ -218,9 +195,9 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
     TRY(pt_axis_validate(d->fc_pwr_out_frac, d->n_fc_pwr_out_frac, "fastsim.fc_pwr_out_frac", diag));
     TRY(pt_axis_validate(d->mc_pwr_out_frac, d->n_mc_pwr_out_frac, "fastsim.mc_pwr_out_frac", diag));
     if (d->powertrain == PT_FASTSIM_CONV) {
-        TRY(need_pos(d->fc_max_w, "fastsim.fc_max_kw", diag));
-        TRY(need_pos(d->fc_secs_to_peak_s, "fastsim.fc_sec_to_peak_pwr_s", diag));
-        TRY(need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
+        TRY(ptc_need_positive(d->fc_max_w, "fastsim.fc_max_kw", diag));
+        TRY(ptc_need_positive(d->fc_secs_to_peak_s, "fastsim.fc_sec_to_peak_pwr_s", diag));
+        TRY(ptc_need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
         if (d->mc_max_w != 0.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.mc_max_kw",
                                       "a conventional vehicle has no motor", d->mc_max_w, "0");
@@ -234,16 +211,16 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
         if (d->fs_max_w != 0.0 || d->fs_energy_j != 0.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.fs_kwh", "a BEV has no fuel storage",
                                       d->fs_energy_j, "0");
-        TRY(need_pos(d->mc_max_w, "fastsim.mc_max_kw", diag));
-        TRY(need_pos(d->mc_secs_to_peak_s, "fastsim.mc_sec_to_peak_pwr_s", diag));
-        TRY(need_pos(d->ess_max_w, "fastsim.ess_max_kw", diag));
-        TRY(need_pos(d->ess_energy_j, "fastsim.ess_max_kwh", diag));
-        TRY(need_range(d->ess_round_trip_eff, 1e-6, 1.0, "fastsim.ess_round_trip_eff", "0 < value <= 1", diag));
-        TRY(need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
+        TRY(ptc_need_positive(d->mc_max_w, "fastsim.mc_max_kw", diag));
+        TRY(ptc_need_positive(d->mc_secs_to_peak_s, "fastsim.mc_sec_to_peak_pwr_s", diag));
+        TRY(ptc_need_positive(d->ess_max_w, "fastsim.ess_max_kw", diag));
+        TRY(ptc_need_positive(d->ess_energy_j, "fastsim.ess_max_kwh", diag));
+        TRY(ptc_need_range(d->ess_round_trip_eff, 1e-6, 1.0, "fastsim.ess_round_trip_eff", "0 < value <= 1", diag));
+        TRY(ptc_need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
         if (!(d->min_soc < d->max_soc))
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.min_soc", "must be below max_soc", d->min_soc,
                                       "< max_soc");
-        TRY(need_pos(d->max_accel_buffer_mph, "fastsim.max_accel_buffer_mph", diag));
+        TRY(ptc_need_positive(d->max_accel_buffer_mph, "fastsim.max_accel_buffer_mph", diag));
     }
     return PT_OK;
 }
