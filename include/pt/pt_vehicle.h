@@ -137,7 +137,7 @@ typedef struct pt_body_def {
       "power_law: pressure exponent (F = n p^alpha Z^beta (a + b V + c V^2))")                                                    \
     X(NUM, rolling_pl_beta, "rolling_resistance.beta", "-", 1, 0, PT_DEFAULT, NULL, "any", _,                                     \
       "power_law: load exponent")                                                                                                 \
-    X(NUM, rolling_pl_a, "rolling_resistance.a", "-", 1, 0, PT_DERIVED, "required with power_law", "> 0", _,                      \
+    X(NUM, rolling_pl_a, "rolling_resistance.a", "-", 1, 0, PT_NO_DEFAULT, "required with power_law", "> 0", _,                      \
       "power_law: constant term (p kPa, Z N, V km/h)")                                                                            \
     X(NUM, rolling_pl_b_h_per_km, "rolling_resistance.b_h_per_km", "h/km", 1, 0, PT_DEFAULT, NULL, "any", _,                      \
       "power_law: linear term")                                                                                                   \
@@ -200,7 +200,7 @@ typedef struct pt_transmission_def {
 #define PT_TRANSMISSION_DEF_FIELDS(X)                                                                                                                                     \
     X(ENUM, kind, "type", "-", 1, PT_TRANS_MANUAL, PT_DEFAULT, NULL, "", "manual|amt|dct|automatic|cvt",                                                                  \
       "transmission type")                                                                                                                                                \
-    X(NLIST, gear_ratios, "gear_ratios", "-", 1, 0, PT_DERIVED, "required with an engine", "> 0", n_gears,                                                                \
+    X(NLIST, gear_ratios, "gear_ratios", "-", 1, 0, PT_NO_DEFAULT, "required with an engine", "> 0", n_gears,                                                                \
       "gear ratios, first gear first (input/output speed)")                                                                                                               \
     X(NUM, final_drive_ratio, "final_drive_ratio", "-", 1, 0, PT_REQUIRED, "required", "> 0", _,                                                                          \
       "final drive ratio")                                                                                                                                                \
