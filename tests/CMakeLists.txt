@@ -1,6 +1,9 @@
 # Tests: unit (cmocka, one executable per tests/unit/test_*.c), CLI (python, tests/cli/test_*.py,
 # run against the real binary), bad input corpus (tests/bad_input), fuzz corpus replay.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# layers without cycles: no header circle, no two library sources calling each other
+add_test(NAME layers.includes COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_includes.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(layers.includes PROPERTIES LABELS layers TIMEOUT 60)
 # cmocka is a test-only dependency: `make build` / `make demo` do not install it, so without it
 # the tests are left out (`make test` installs it and reconfigures).
 pkg_check_modules(CMOCKA QUIET IMPORTED_TARGET cmocka)
