@@ -44,11 +44,11 @@ typedef struct pt_engine_def {
     pt_grid fuel_map;              /* x speed_radps, y torque_nm, z fuel_rate_kgps; optional */
     pt_fuel_kind fuel;
     pt_ignition ignition;
-    double idle_speed_radps;       /* default 800 rpm */
+    double idle_speed_radps;
     double max_speed_radps;        /* default: last full-load speed */
     double idle_fuel_rate_kgps;    /* 0: from the map at idle speed and zero torque */
-    double inertia_kgm2;           /* crank + flywheel, default 0 */
-    double accessory_power_w;      /* constant accessory load, default 0 */
+    double inertia_kgm2;           /* crank + flywheel */
+    double accessory_power_w;      /* constant accessory load */
     /* geometry and masses (chapter 2) */
     int cylinders;                 /* 0: geometry not given */
     pt_engine_layout layout;
@@ -62,7 +62,7 @@ typedef struct pt_engine_def {
     double conrod_mass_kg;
     double conrod_cg_from_big_end_m;
     double conrod_inertia_kgm2;    /* about its centre of gravity */
-    int strokes;                   /* 4 or 2, default 4 */
+    int strokes;                   /* 4 or 2 */
     /* engine chapter models (include/pt/pt_engine.h; defaults in pt_engine_def_default) */
     double cylinder_spacing_m;     /* pitch along the crank; 0: 1.2 x bore */
     double combustion_start_rad;   /* Wiebe start relative to firing TDC (negative = before), -15 deg */

@@ -28,28 +28,29 @@ extern "C" {
 #define PT_MAX_GEARS 16
 #define PT_NAME_MAX 128
 
-/* Each def below is followed by its table of keys (form: pt_def.h); the *_def_default functions
- * fill from these tables, the YAML loader reads by them and `ptsim format` prints them. */
+/* Each def below is followed by its table of keys (form: pt_def.h), which holds the defaults: the
+ * *_def_default functions fill from these tables, the YAML loader reads by them and `ptsim format`
+ * prints them. */
 
 typedef struct pt_environment_def {
-    double air_density_kg_m3;   /* default 1.225 (ISA sea level, 15 C) */
-    double gravity_mps2;        /* default 9.81 */
-    double ambient_pressure_pa; /* default 101325 */
-    double ambient_temperature_k; /* default 298.15 */
-    double wind_speed_mps;      /* along the road, positive = head wind; default 0 */
+    double air_density_kg_m3;
+    double gravity_mps2;
+    double ambient_pressure_pa;
+    double ambient_temperature_k;
+    double wind_speed_mps;      /* along the road, positive = head wind */
 } pt_environment_def;
 
 /* The keys of the `environment:` section. */
-#define PT_ENVIRONMENT_DEF_FIELDS(X)                                                                   \
-    X(NUM, air_density_kg_m3, "air_density_kg_m3", "kg/m^3", 1, 1.225, PT_DEFAULT, NULL, "> 0", _,     \
-      "air density")                                                                                   \
-    X(NUM, gravity_mps2, "gravity_mps2", "m/s^2", 1, 9.81, PT_DEFAULT, NULL, "> 0", _,                 \
-      "gravitational acceleration")                                                                    \
-    X(NUM, ambient_pressure_pa, "ambient_pressure_pa", "Pa", 1, 101325, PT_DEFAULT, NULL, "> 0", _,    \
-      "ambient pressure")                                                                              \
-    X(NUM, ambient_temperature_k, "ambient_temperature_k", "K", 1, 298.15, PT_DEFAULT, NULL, "> 0", _, \
-      "ambient temperature")                                                                           \
-    X(NUM, wind_speed_mps, "wind_speed_mps", "m/s", 1, 0, PT_DEFAULT, NULL, "any", _,                  \
+#define PT_ENVIRONMENT_DEF_FIELDS(X)                                                                      \
+    X(NUM, air_density_kg_m3, "air_density_kg_m3", "kg/m^3", 1, 1.225, PT_DEFAULT, "ISA sea level, 15 C", \
+      "> 0", _, "air density")                                                                            \
+    X(NUM, gravity_mps2, "gravity_mps2", "m/s^2", 1, 9.81, PT_DEFAULT, NULL, "> 0", _,                    \
+      "gravitational acceleration")                                                                       \
+    X(NUM, ambient_pressure_pa, "ambient_pressure_pa", "Pa", 1, 101325, PT_DEFAULT, NULL, "> 0", _,       \
+      "ambient pressure")                                                                                 \
+    X(NUM, ambient_temperature_k, "ambient_temperature_k", "K", 1, 298.15, PT_DEFAULT, NULL, "> 0", _,    \
+      "ambient temperature")                                                                              \
+    X(NUM, wind_speed_mps, "wind_speed_mps", "m/s", 1, 0, PT_DEFAULT, NULL, "any", _,                     \
       "wind along the road, positive against the vehicle")
 
 typedef enum pt_rolling_model {
@@ -78,12 +79,12 @@ typedef struct pt_body_def {
     double rolling_resistance_coefficient; /* constant model */
     double f0, f1_s_per_m, f2_s2_per_m2;    /* polynomial model */
     double road_load_a_n, road_load_b_n_per_mps, road_load_c_n_per_mps2; /* road-load model */
-    double cg_height_m;          /* default 0.5 */
-    double wheelbase_m;          /* default 2.6 */
-    double cg_to_front_axle_m;   /* default wheelbase / 2 when 0 */
-    pt_drive_axle drive;         /* default front */
-    double tyre_road_friction;   /* peak adhesion coefficient, default 0.9 */
-    pt_rolling_form rolling_form; /* vehicle.rolling_resistance.model, default as given */
+    double cg_height_m;
+    double wheelbase_m;
+    double cg_to_front_axle_m;   /* 0: wheelbase / 2 */
+    pt_drive_axle drive;
+    double tyre_road_friction;   /* peak adhesion coefficient */
+    pt_rolling_form rolling_form; /* vehicle.rolling_resistance.model */
     double rolling_tyre_pressure_pa; /* power law: inflation pressure p (> 0 when alpha != 0) */
     int rolling_tyre_count;          /* power law: n tyres sharing the weight, Z = m g / n; 0 = 4 */
     double rolling_pl_alpha, rolling_pl_beta; /* power law exponents of p [kPa] and Z [N] */
@@ -137,7 +138,7 @@ typedef struct pt_body_def {
       "power_law: pressure exponent (F = n p^alpha Z^beta (a + b V + c V^2))")                                                    \
     X(NUM, rolling_pl_beta, "rolling_resistance.beta", "-", 1, 0, PT_DEFAULT, NULL, "any", _,                                     \
       "power_law: load exponent")                                                                                                 \
-    X(NUM, rolling_pl_a, "rolling_resistance.a", "-", 1, 0, PT_NO_DEFAULT, "required with power_law", "> 0", _,                      \
+    X(NUM, rolling_pl_a, "rolling_resistance.a", "-", 1, 0, PT_NO_DEFAULT, "required with power_law", "> 0", _,                   \
       "power_law: constant term (p kPa, Z N, V km/h)")                                                                            \
     X(NUM, rolling_pl_b_h_per_km, "rolling_resistance.b_h_per_km", "h/km", 1, 0, PT_DEFAULT, NULL, "any", _,                      \
       "power_law: linear term")                                                                                                   \
@@ -148,9 +149,9 @@ typedef enum pt_slip_model { PT_SLIP_NONE = 0, PT_SLIP_LINEAR = 1, PT_SLIP_MAGIC
 
 typedef struct pt_tyre_def {
     double rolling_radius_m;      /* effective rolling radius, required, > 0 */
-    double wheels_inertia_kgm2;   /* all wheels together, default 0 */
-    pt_slip_model slip_model;     /* default none */
-    double slip_stiffness;        /* linear model: force / (normal load x slip), default 10 */
+    double wheels_inertia_kgm2;   /* all wheels together */
+    pt_slip_model slip_model;
+    double slip_stiffness;        /* linear model: force / (normal load x slip) */
     double magic_b, magic_c, magic_e; /* Magic Formula shape (D = friction x normal load) */
 } pt_tyre_def;
 
@@ -177,7 +178,7 @@ typedef struct pt_transmission_def {
     int n_gears;
     double gear_ratios[PT_MAX_GEARS];     /* input / output speed, first gear first */
     double final_drive_ratio;             /* required when there are gears or a motor drives through it */
-    double efficiency;                    /* overall driveline efficiency when driving, default 1 */
+    double efficiency;                    /* overall driveline efficiency when driving */
     int n_gear_efficiencies;
     double gear_efficiencies[PT_MAX_GEARS]; /* optional per gear, overrides efficiency */
     double overrun_efficiency;            /* when the wheels drive the engine; 0 = same as efficiency */
@@ -185,7 +186,7 @@ typedef struct pt_transmission_def {
     double gear_inertias_kgm2[PT_MAX_GEARS]; /* gearbox inertia per gear, at the input shaft */
     double gearbox_inertia_kgm2;          /* input-side inertia common to all gears */
     double clutch_inertia_kgm2;
-    double shift_time_s;                  /* torque interruption per shift, default 0 */
+    double shift_time_s;                  /* torque interruption per shift */
     double cvt_ratio_min, cvt_ratio_max;  /* CVT only */
     /* dry clutch (chapter 4) */
     double clutch_friction_coefficient, clutch_inner_radius_m, clutch_outer_radius_m;
@@ -200,7 +201,7 @@ typedef struct pt_transmission_def {
 #define PT_TRANSMISSION_DEF_FIELDS(X)                                                                                                                                     \
     X(ENUM, kind, "type", "-", 1, PT_TRANS_MANUAL, PT_DEFAULT, NULL, "", "manual|amt|dct|automatic|cvt",                                                                  \
       "transmission type")                                                                                                                                                \
-    X(NLIST, gear_ratios, "gear_ratios", "-", 1, 0, PT_NO_DEFAULT, "required with an engine", "> 0", n_gears,                                                                \
+    X(NLIST, gear_ratios, "gear_ratios", "-", 1, 0, PT_NO_DEFAULT, "required with an engine", "> 0", n_gears,                                                             \
       "gear ratios, first gear first (input/output speed)")                                                                                                               \
     X(NUM, final_drive_ratio, "final_drive_ratio", "-", 1, 0, PT_REQUIRED, "required", "> 0", _,                                                                          \
       "final drive ratio")                                                                                                                                                \
@@ -269,9 +270,9 @@ typedef struct pt_motor_def {
     pt_curve envelope_torque;          /* x speed_radps, y max motoring torque; optional */
     pt_curve envelope_regen_torque;    /* x speed_radps, y max generating torque (>= 0); optional */
     pt_grid efficiency_map;            /* x speed_radps, y torque_nm, z efficiency; optional */
-    double efficiency;                 /* constant efficiency when no map, default 0.9 */
+    double efficiency;                 /* constant efficiency when no map */
     double inertia_kgm2;
-    double gear_ratio;                 /* motor to the transmission input or wheels, default 1 */
+    double gear_ratio;                 /* motor to the transmission input or wheels */
 } pt_motor_def;
 
 /* The keys of the `motor:` section. The generator (`hybrid.generator:`) has the rows marked X;
@@ -282,9 +283,9 @@ typedef struct pt_motor_def {
       "peak torque (constant up to base speed)")                                                            \
     X(NUM, max_speed_radps, "max_speed_rpm", "rpm", PT_DEF_RPM, 0, PT_NO_DEFAULT, "-", "> 0", _,            \
       "maximum speed")                                                                                      \
-    X(FILE, _, "map_file", "path", 1, 0, PT_NO_DEFAULT, "", "", MOTOR_MAP,                                 \
+    X(FILE, _, "map_file", "path", 1, 0, PT_NO_DEFAULT, "", "", MOTOR_MAP,                                  \
       "efficiency map CSV: speed_rpm, torque_nm, efficiency")                                               \
-    X(FILE, _, "envelope_file", "path", 1, 0, PT_NO_DEFAULT, "", "", MOTOR_ENVELOPE,                       \
+    X(FILE, _, "envelope_file", "path", 1, 0, PT_NO_DEFAULT, "", "", MOTOR_ENVELOPE,                        \
       "torque envelope CSV: speed_rpm, max_torque_nm [, max_regen_torque_nm]")                              \
     X(NUM, efficiency, "efficiency", "-", 1, 0.9, PT_DEFAULT, NULL, "0 to 1", _,                            \
       "constant efficiency when no map")                                                                    \
@@ -299,17 +300,17 @@ typedef struct pt_battery_def {
     pt_curve ocv_v;                    /* x soc, y pack open-circuit voltage */
     pt_curve r_discharge_ohm;          /* x soc, y pack resistance when discharging */
     pt_curve r_charge_ohm;             /* x soc, y pack resistance when charging */
-    int modules_series, strings_parallel; /* pack built from module tables, default 1 x 1 */
+    int modules_series, strings_parallel; /* pack built from module tables */
     double soc_initial, soc_min, soc_max;
     double max_discharge_power_w, max_charge_power_w; /* 0 = no limit */
     double max_current_a;              /* pack current limit, both directions; 0 = no limit */
-    double charger_efficiency;         /* wall to battery, default 0.9 */
-    double temperature_k;              /* cell temperature, default 298.15 (picks the table) */
+    double charger_efficiency;         /* wall to battery */
+    double temperature_k;              /* cell temperature, picks the table */
 } pt_battery_def;
 
 /* The keys of the `battery:` section. */
 #define PT_BATTERY_DEF_FIELDS(X)                                                                              \
-    X(FILE, _, "file", "path", 1, 0, PT_NO_DEFAULT, "", "", BATTERY,                                         \
+    X(FILE, _, "file", "path", 1, 0, PT_NO_DEFAULT, "", "", BATTERY,                                          \
       "module table CSV (data/components/batteries format)")                                                  \
     X(NUM, temperature_k, "temperature_k", "K", 1, 298.15, PT_DEFAULT, NULL, "> 0", _,                        \
       "cell temperature, picks the nearest table")                                                            \
