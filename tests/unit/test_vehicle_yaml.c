@@ -484,6 +484,28 @@ static void test_map_loading(void **state)
     assert_int_equal(e->closed_throttle_torque.n, 3);
     assert_near(e->closed_throttle_torque.y[2], -30, 0);
     pt_vehicle_doc_destroy(doc);
+    /* the same map read without a doc: one allocation the caller owns (ASan checks the free) */
+    char fuel_path[256];
+    snprintf(fuel_path, sizeof fuel_path, "%s/fuel.csv", tmpdir);
+    pt_grid g;
+    assert_int_equal(pt_io_load_fuel_map(NULL, fuel_path, &g, NULL), PT_OK);
+    assert_int_equal(g.nx, 3);
+    assert_int_equal(g.ny, 2);
+    assert_rel(g.z[1 * 2 + 1], 2.0e-3, 1e-12);
+    void *block;
+    memcpy(&block, &g.x, sizeof block);
+    free(block);
+    /* a map file key fills the section it is in: the generator's map lands in the generator */
+    write_text("eff.csv", "speed_rpm,torque_nm,efficiency\n0,0,0.8\n0,50,0.85\n6000,0,0.9\n6000,50,0.92\n");
+    char gen[2048];
+    snprintf(gen, sizeof gen, "%shybrid:\n  generator: {max_power_w: 15000, max_torque_nm: 50, max_speed_rpm: 6000,"
+             " map_file: eff.csv}\n", base_yaml);
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_io_vehicle_parse(gen, strlen(gen), "test.yaml", tmpdir, NULL, &doc, &diag), PT_OK);
+    assert_int_equal(pt_vehicle_doc_def(doc)->hybrid.generator.efficiency_map.nx, 2);
+    assert_rel(pt_vehicle_doc_def(doc)->hybrid.generator.efficiency_map.z[3], 0.92, 1e-15);
+    assert_int_equal(pt_vehicle_doc_def(doc)->motor.efficiency_map.nx, 0);
+    pt_vehicle_doc_destroy(doc);
     /* a map that is not a full grid, a missing map, a directory */
     write_text("hole.csv", "speed_rpm,torque_nm,fuel_g_per_s\n1000,0,0.1\n1000,100,1.0\n2000,0,0.3\n");
     char *hole = replace(t, "fuel.csv", "hole.csv");
@@ -502,8 +524,8 @@ static void test_map_loading(void **state)
     free(hole);
     free(missing);
     free(dir);
-    const char *names[] = {"fuel.csv", "wot.csv", "hole.csv"};
-    for (int i = 0; i < 3; i++) {
+    const char *names[] = {"fuel.csv", "wot.csv", "hole.csv", "eff.csv"};
+    for (int i = 0; i < 4; i++) {
         char path[256];
         snprintf(path, sizeof path, "%s/%s", tmpdir, names[i]);
         unlink(path);
