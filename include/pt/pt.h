@@ -7,6 +7,8 @@
 #include "pt/pt_table.h"
 #include "pt/pt_series.h"
 #include "pt/pt_ode.h"
+#include "pt/pt_def.h"
+#include "pt/pt_fastsim_def.h"
 #include "pt/pt_vehicle.h"
 #include "pt/pt_fastsim.h"
 #include "pt/pt_io.h"
