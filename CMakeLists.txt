@@ -4,17 +4,27 @@ project(ptsim VERSION 0.1.0 LANGUAGES C)
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
 
 option(PTSIM_WERROR "Treat warnings as errors" OFF)
 option(PTSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PTSIM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(PTSIM_BENCH "Build the benchmarks" ON)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
+# ABI version of the shared libraries: 0.MINOR while the major version is 0, then MAJOR
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(PTSIM_SOVERSION 0.${PROJECT_VERSION_MINOR})
+else()
+  set(PTSIM_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-include(CTest)
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+endif()
 find_package(PkgConfig REQUIRED)
 
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
@@ -42,7 +52,7 @@ endif()
 
 # ---- embedded driving cycles -----------------------------------------------------------
 add_executable(pt_embed_files tools/embed_files.c)
-file(GLOB PT_CYCLE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/cycles/*.csv)
+file(GLOB PT_CYCLE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/cycles/*.csv)
 list(SORT PT_CYCLE_FILES)
 set(PT_EMBED_ARGS)
 foreach(f IN LISTS PT_CYCLE_FILES)
@@ -50,48 +60,72 @@ foreach(f IN LISTS PT_CYCLE_FILES)
   list(APPEND PT_EMBED_ARGS "${n}=${f}")
 endforeach()
 add_custom_command(
-  OUTPUT ${CMAKE_BINARY_DIR}/generated/embedded_cycles.c
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/generated
-  COMMAND pt_embed_files ${CMAKE_BINARY_DIR}/generated/embedded_cycles.c ${PT_EMBED_ARGS}
+  OUTPUT ${PROJECT_BINARY_DIR}/generated/embedded_cycles.c
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated
+  COMMAND pt_embed_files ${PROJECT_BINARY_DIR}/generated/embedded_cycles.c ${PT_EMBED_ARGS}
   DEPENDS pt_embed_files ${PT_CYCLE_FILES}
-  COMMENT "Embedding ${CMAKE_SOURCE_DIR}/data/cycles"
+  COMMENT "Embedding ${PROJECT_SOURCE_DIR}/data/cycles"
   VERBATIM)
 
+# ---- sources, per domain (listed, not globbed: a new file is added here) -----------------
+include(cmake/sources.cmake)
+
+# Each library is compiled once into an object library with hidden visibility: only what the
+# public headers mark PT_API (include/pt/pt_export.h) is exported from the shared library. The
+# same objects also make a static archive, pt_*_internal, through which the tests and
+# benchmarks reach internal functions (never installed).
+function(pt_library name output objects)
+  add_library(${name} $<TARGET_OBJECTS:${objects}>)
+  add_library(ptsim::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME ${output} VERSION ${PROJECT_VERSION}
+    SOVERSION ${PTSIM_SOVERSION} C_VISIBILITY_PRESET hidden)
+  add_library(${name}_internal STATIC EXCLUDE_FROM_ALL $<TARGET_OBJECTS:${objects}>)
+  target_include_directories(${name}_internal PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  set_target_properties(${name}_internal PROPERTIES OUTPUT_NAME ${output}_internal)
+endfunction()
+
 # ---- pt_core: pure numerics ------------------------------------------------------------
-file(GLOB_RECURSE PT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/core/*.c)
-add_library(pt_core ${PT_CORE_SOURCES})
-target_include_directories(pt_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${LAPACKE_INCLUDE})
-target_compile_options(pt_core PRIVATE ${PT_WARNINGS})
-target_link_libraries(pt_core PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-  SUNDIALS::sunlinsoldense PkgConfig::NLOPT ${LAPACKE_LIB} PUBLIC ${MATH_LIB})
-set_target_properties(pt_core PROPERTIES OUTPUT_NAME ptsim_core POSITION_INDEPENDENT_CODE ON)
+add_library(pt_core_objects OBJECT ${PT_CORE_SOURCES})
+target_include_directories(pt_core_objects PRIVATE ${PROJECT_SOURCE_DIR}/include ${LAPACKE_INCLUDE})
+target_compile_options(pt_core_objects PRIVATE ${PT_WARNINGS})
+target_compile_definitions(pt_core_objects PRIVATE PT_BUILDING_LIBRARY)
+set_target_properties(pt_core_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_link_libraries(pt_core_objects PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
+  SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense PkgConfig::NLOPT)
+pt_library(pt_core ptsim_core pt_core_objects)
+foreach(t pt_core pt_core_internal)
+  target_link_libraries(${t} PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+    SUNDIALS::sunlinsoldense PkgConfig::NLOPT ${LAPACKE_LIB} PUBLIC ${MATH_LIB})
+endforeach()
 
 # ---- pt_io: files and formats ----------------------------------------------------------
-file(GLOB PT_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/io/*.c)
-add_library(pt_io ${PT_IO_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_cycles.c)
-target_include_directories(pt_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_SOURCE_DIR}/src/io ${CSV_INCLUDE})
-target_compile_options(pt_io PRIVATE ${PT_WARNINGS})
-set_source_files_properties(${CMAKE_BINARY_DIR}/generated/embedded_cycles.c PROPERTIES COMPILE_OPTIONS "-w")
+add_library(pt_io_objects OBJECT ${PT_IO_SOURCES} ${PROJECT_BINARY_DIR}/generated/embedded_cycles.c)
+target_include_directories(pt_io_objects PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src/io
+  ${CSV_INCLUDE})
+target_compile_options(pt_io_objects PRIVATE ${PT_WARNINGS})
+target_compile_definitions(pt_io_objects PRIVATE PT_BUILDING_LIBRARY)
+set_source_files_properties(${PROJECT_BINARY_DIR}/generated/embedded_cycles.c PROPERTIES COMPILE_OPTIONS "-w")
+set_target_properties(pt_io_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_link_libraries(pt_io_objects PRIVATE PkgConfig::YAML PkgConfig::CJSON PkgConfig::PLPLOT)
+pt_library(pt_io ptsim_io pt_io_objects)
 target_link_libraries(pt_io PUBLIC pt_core PRIVATE PkgConfig::YAML PkgConfig::CJSON PkgConfig::PLPLOT ${CSV_LIB})
-set_target_properties(pt_io PROPERTIES OUTPUT_NAME ptsim_io POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(pt_io_internal PUBLIC pt_core_internal PRIVATE PkgConfig::YAML PkgConfig::CJSON
+  PkgConfig::PLPLOT ${CSV_LIB})
 
 # ---- ptsim: the command line -----------------------------------------------------------
-file(GLOB PT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(ptsim ${PT_CLI_SOURCES})
-target_include_directories(ptsim PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src/io)
+target_include_directories(ptsim PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_options(ptsim PRIVATE ${PT_WARNINGS})
 target_compile_definitions(ptsim PRIVATE PTSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptsim PRIVATE pt_io pt_core PkgConfig::CJSON)
 
-# ---- tests, fuzzers, benchmarks, examples ----------------------------------------------
-if(BUILD_TESTING)
+# ---- tests, fuzzers, benchmarks, examples (only when ptsim is the top-level project) ------
+if(PROJECT_IS_TOP_LEVEL AND BUILD_TESTING)
   add_subdirectory(tests)
 endif()
-if(PTSIM_BENCH)
+if(PROJECT_IS_TOP_LEVEL AND PTSIM_BENCH)
   add_subdirectory(bench)
 endif()
 
@@ -103,10 +137,10 @@ install(DIRECTORY include/pt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ptsim)
 install(EXPORT ptsimTargets NAMESPACE ptsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ptsim)
 include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/ptsimConfig.cmake.in ${CMAKE_BINARY_DIR}/ptsimConfig.cmake
+configure_package_config_file(cmake/ptsimConfig.cmake.in ${PROJECT_BINARY_DIR}/ptsimConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ptsim)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/ptsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/ptsimConfig.cmake ${CMAKE_BINARY_DIR}/ptsimConfigVersion.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ptsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ptsimConfig.cmake ${PROJECT_BINARY_DIR}/ptsimConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ptsim)
-configure_file(cmake/ptsim.pc.in ${CMAKE_BINARY_DIR}/ptsim.pc @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/ptsim.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_file(cmake/ptsim.pc.in ${PROJECT_BINARY_DIR}/ptsim.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ptsim.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

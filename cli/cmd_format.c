@@ -4,8 +4,6 @@
 
 #include <string.h>
 
-#include "vehicle_schema.h"
-
 int cmd_format(int argc, char **argv)
 {
     static const cli_command_info info = {"format", "[--json]",
@@ -17,16 +15,18 @@ int cmd_format(int argc, char **argv)
     if (c.json) {
         cJSON *o = cJSON_CreateObject();
         cJSON *keys = cJSON_AddArrayToObject(o, "keys");
-        for (int i = 0; i < pt_vehicle_key_count; i++) {
+        pt_vehicle_key_info ki;
+        for (int i = 0; pt_io_vehicle_key(i, &ki); i++) {
             cJSON *k = cJSON_CreateObject();
-            cJSON_AddStringToObject(k, "key", pt_vehicle_keys[i].path);
-            cJSON_AddStringToObject(k, "doc", pt_vehicle_keys[i].doc);
-            if (pt_vehicle_keys[i].enum_names) cJSON_AddStringToObject(k, "choices", pt_vehicle_keys[i].enum_names);
-            cJSON_AddBoolToObject(k, "required", pt_vehicle_keys[i].required != 0);
+            cJSON_AddStringToObject(k, "key", ki.path);
+            cJSON_AddStringToObject(k, "doc", ki.doc);
+            if (ki.choices) cJSON_AddStringToObject(k, "choices", ki.choices);
+            cJSON_AddBoolToObject(k, "required", ki.required != 0);
             cJSON_AddItemToArray(keys, k);
         }
         return cli_print_json(o);
     }
-    for (int i = 0; i < pt_vehicle_key_count; i++) printf("%-44s %s\n", pt_vehicle_keys[i].path, pt_vehicle_keys[i].doc);
+    pt_vehicle_key_info ki;
+    for (int i = 0; pt_io_vehicle_key(i, &ki); i++) printf("%-44s %s\n", ki.path, ki.doc);
     return CLI_OK;
 }

@@ -10,16 +10,16 @@ if(NOT CMOCKA_FOUND)
 endif()
 
 add_library(pt_testutil STATIC testutil/testutil.c)
-target_include_directories(pt_testutil PUBLIC ${CMAKE_SOURCE_DIR}/tests/testutil ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(pt_testutil PUBLIC PkgConfig::CMOCKA pt_io pt_core)
-target_compile_definitions(pt_testutil PUBLIC PT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(pt_testutil PUBLIC ${PROJECT_SOURCE_DIR}/tests/testutil ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(pt_testutil PUBLIC PkgConfig::CMOCKA pt_io_internal)
+target_compile_definitions(pt_testutil PUBLIC PT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB PT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src IN LISTS PT_UNIT_TESTS)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${PT_WARNINGS} -Wno-missing-prototypes)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src/core ${CMAKE_SOURCE_DIR}/src/io)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/core ${PROJECT_SOURCE_DIR}/src/io)
   target_link_libraries(${name} PRIVATE pt_testutil)
   add_test(NAME unit.${name} COMMAND ${name})
   set_tests_properties(unit.${name} PROPERTIES LABELS unit TIMEOUT 300)
@@ -30,7 +30,7 @@ foreach(src IN LISTS PT_CLI_TESTS)
   get_filename_component(name ${src} NAME_WE)
   add_test(NAME cli.${name} COMMAND ${Python3_EXECUTABLE} ${src} $<TARGET_FILE:ptsim>)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600
-    ENVIRONMENT "PTSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    ENVIRONMENT "PTSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_input/run_bad_input.py)
@@ -41,10 +41,28 @@ endif()
 
 # agreement with published EPA label values and 0-60 mph times (docs/validation.md) stays
 # within its recorded bounds
-add_test(NAME validation.labels COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/validate_labels.py
+add_test(NAME validation.labels COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/validate_labels.py
   $<TARGET_FILE:ptsim> --check)
 set_tests_properties(validation.labels PROPERTIES LABELS validation TIMEOUT 600)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
+endif()
+
+# the build itself: the shared libraries export exactly the public API; every source is listed;
+# ptsim builds as a CMake subproject (the normal build only: it compiles the library once more)
+add_test(NAME build.sources COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_sources.py
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(build.sources PROPERTIES LABELS build)
+if(BUILD_SHARED_LIBS)
+  add_test(NAME build.exports COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_exports.py
+    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:pt_core> $<TARGET_FILE:pt_io>)
+  set_tests_properties(build.exports PROPERTIES LABELS build)
+endif()
+if(NOT PTSIM_SANITIZE AND NOT PTSIM_FUZZ)
+  add_test(NAME build.subproject COMMAND ${CMAKE_COMMAND}
+    -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/build/subproject -DPTSIM_DIR=${PROJECT_SOURCE_DIR}
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/subproject -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/subproject/run.cmake)
+  set_tests_properties(build.subproject PROPERTIES LABELS build TIMEOUT 900)
 endif()

@@ -17,6 +17,8 @@
 #ifndef PT_CONSUMPTION_H
 #define PT_CONSUMPTION_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
@@ -35,12 +37,12 @@ typedef struct pt_fuel_props {
 } pt_fuel_props;
 
 /* Properties of a fuel (sources in src/core/consumption/fuel.c). Unknown kinds give gasoline. */
-pt_fuel_props pt_fuel_properties(pt_fuel_kind kind);
+PT_API pt_fuel_props pt_fuel_properties(pt_fuel_kind kind);
 
 /* Brake efficiency from BSFC: eta = 1 / (bsfc * LHV) (bsfc in kg/J). 0 for bsfc <= 0. */
-double pt_bsfc_to_efficiency(double bsfc_kg_per_j, double lhv_j_per_kg);
+PT_API double pt_bsfc_to_efficiency(double bsfc_kg_per_j, double lhv_j_per_kg);
 /* BSFC from brake efficiency: bsfc = 1 / (eta * LHV), kg/J. 0 for eta <= 0. */
-double pt_efficiency_to_bsfc(double efficiency, double lhv_j_per_kg);
+PT_API double pt_efficiency_to_bsfc(double efficiency, double lhv_j_per_kg);
 
 /* ---- map-free engine: the Willans line ------------------------------------------------ */
 
@@ -56,10 +58,10 @@ typedef struct pt_willans_def {
 /* Defaults: e = 0.38 (spark ignition) and a friction torque polynomial taken from the engine's
  * closed-throttle curve when it has one (least squares over its points), else t0 = 10 N m,
  * t1 = 0.02, t2 = 0 (sources in fuel.c). model may be NULL (then the constants). */
-pt_willans_def pt_willans_def_default(const pt_model *model);
+PT_API pt_willans_def pt_willans_def_default(const pt_model *model);
 
 /* Fuel power of the Willans engine at speed w delivering brake power p_e, in W (>= 0). */
-double pt_willans_fuel_power_w(const pt_willans_def *w, double speed_radps, double power_w);
+PT_API double pt_willans_fuel_power_w(const pt_willans_def *w, double speed_radps, double power_w);
 
 /* ---- run options ---------------------------------------------------------------------- */
 
@@ -84,8 +86,8 @@ typedef enum pt_shift_strategy {
 
 /* Name of a strategy ("speed", "engine_speed", "load", "economy", "efcc", "agc", "default");
  * pt_shift_strategy_parse returns -1 for an unknown name. */
-const char *pt_shift_strategy_name(pt_shift_strategy s);
-int pt_shift_strategy_parse(const char *name);
+PT_API const char *pt_shift_strategy_name(pt_shift_strategy s);
+PT_API int pt_shift_strategy_parse(const char *name);
 
 typedef struct pt_run_opts {
     pt_run_method method;
@@ -117,7 +119,7 @@ typedef struct pt_run_opts {
 /* Defaults as documented above (method backward, map fuel model, default shifting). The
  * Willans constants are the model-free defaults; pt_drive_create fills them from the model
  * when willans.efficiency is 0. */
-pt_run_opts pt_run_opts_default(void);
+PT_API pt_run_opts pt_run_opts_default(void);
 
 /* ---- results -------------------------------------------------------------------------- */
 
@@ -206,12 +208,12 @@ typedef struct pt_efcc {
  * powers (2 <= n <= PT_EFCC_MAX); each point is searched over speed in 200 steps and refined
  * by golden section. Errors: PT_ERR_MISSING (no engine, or no fuel map for the map model),
  * PT_ERR_SIZE. */
-pt_status pt_efcc_compute(const pt_model *model, const pt_run_opts *opts, int n, pt_efcc *out, pt_diag *diag);
+PT_API pt_status pt_efcc_compute(const pt_model *model, const pt_run_opts *opts, int n, pt_efcc *out, pt_diag *diag);
 
 /* Fuel rate of the engine model at (w, T), kg/s: the map (clamped, counted in hint) or the
  * Willans line; 0 for T <= 0 when fuel_cutoff. A helper shared by the run and the tests. */
-double pt_engine_fuel_rate_kgps(const pt_model *model, const pt_run_opts *opts, double speed_radps,
-                                double torque_nm, pt_table_hint *hint);
+PT_API double pt_engine_fuel_rate_kgps(const pt_model *model, const pt_run_opts *opts, double speed_radps,
+                                       double torque_nm, pt_table_hint *hint);
 
 /* ---- runs ----------------------------------------------------------------------------- */
 
@@ -221,30 +223,30 @@ typedef struct pt_drive pt_drive;
  * "engine.fuel_map_file" (map model without a map), "battery" (BEV without a battery),
  * PT_ERR_UNSUPPORTED with field "hybrid.architecture" (hybrids: a later issue),
  * PT_ERR_OUT_OF_RANGE with the option's name for a bad option value, PT_ERR_NO_MEMORY. */
-pt_status pt_drive_create(const pt_model *model, const pt_run_opts *opts, pt_drive **out, pt_diag *diag);
-void pt_drive_destroy(pt_drive *drive);
+PT_API pt_status pt_drive_create(const pt_model *model, const pt_run_opts *opts, pt_drive **out, pt_diag *diag);
+PT_API void pt_drive_destroy(pt_drive *drive);
 
 /* The EFCC the set-up computed (n = 0 for a BEV or without a map and Willans). */
-const pt_efcc *pt_drive_efcc(const pt_drive *drive);
+PT_API const pt_efcc *pt_drive_efcc(const pt_drive *drive);
 /* 1 for a battery-electric set-up. */
-int pt_drive_is_electric(const pt_drive *drive);
+PT_API int pt_drive_is_electric(const pt_drive *drive);
 
 /* Runs the cycle. recorder may be NULL. Infeasible demands are counted in the summary (trace
  * misses, above_full_load_steps); with opts.strict they make the run return PT_ERR_INFEASIBLE
  * after filling the summary. Errors: PT_ERR_INVALID_ARG (NULL, or the recorder stopped). */
-pt_status pt_drive_run(const pt_drive *drive, const pt_series *cycle, pt_run_recorder recorder, void *ctx,
-                       pt_run_summary *out, pt_diag *diag);
+PT_API pt_status pt_drive_run(const pt_drive *drive, const pt_series *cycle, pt_run_recorder recorder, void *ctx,
+                              pt_run_summary *out, pt_diag *diag);
 
 /* Tractive energy of a trace for the model (pt_tractive_energy), with the neutral mass factor
  * (wheels, axles and propeller shaft; pt_model_mass_factor(model, -1)). pt_drive_run fills the
  * same figures in its summary. Returns PT_ERR_INVALID_ARG for NULL pointers. */
-pt_status pt_tractive_energy_compute(const pt_model *model, const pt_series *cycle, pt_tractive_energy *out);
+PT_API pt_status pt_tractive_energy_compute(const pt_model *model, const pt_series *cycle, pt_tractive_energy *out);
 
 /* Constant-speed fuel consumption on the flat in gear g (0-based): P_e = F_RL v / eta + P_acc;
  * fuel per distance in kg/m. Returns PT_ERR_INFEASIBLE when the engine speed is outside
  * [idle, max] or the torque above full load (then *kg_per_m = NaN). */
-pt_status pt_constant_speed_fuel(const pt_model *model, const pt_run_opts *opts, double speed_mps, int gear,
-                                 double *kg_per_m, double *engine_speed_radps, double *engine_torque_nm);
+PT_API pt_status pt_constant_speed_fuel(const pt_model *model, const pt_run_opts *opts, double speed_mps, int gear,
+                                        double *kg_per_m, double *engine_speed_radps, double *engine_torque_nm);
 
 #ifdef __cplusplus
 }

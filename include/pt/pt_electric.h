@@ -10,6 +10,8 @@
 #ifndef PT_ELECTRIC_H
 #define PT_ELECTRIC_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_table.h"
 #include "pt/pt_vehicle.h"
 
@@ -23,31 +25,31 @@ extern "C" {
  *   charge    I = (V_oc - sqrt(V_oc^2 - 4 R P)) / (2 R) as well (P < 0, always real).
  * Returns the current in A; for a discharge power beyond V_oc^2/(4R) returns the current at the
  * maximum-power point V_oc/(2R) and sets *limited = 1 (limited may be NULL). */
-double pt_battery_current_a(double voc_v, double r_ohm, double power_w, int *limited);
+PT_API double pt_battery_current_a(double voc_v, double r_ohm, double power_w, int *limited);
 
 /* Largest discharge terminal power (W) within the current limit i_max_a (0 = none) and the
  * matched-load limit V_oc^2 / (4R); and the largest charge power magnitude within i_max_a
  * (0 = none) and the voltage rise V_oc + R I <= v_max_v (v_max_v = 0: none). */
-double pt_battery_max_discharge_w(double voc_v, double r_ohm, double i_max_a);
-double pt_battery_max_charge_w(double voc_v, double r_ohm, double i_max_a);
+PT_API double pt_battery_max_discharge_w(double voc_v, double r_ohm, double i_max_a);
+PT_API double pt_battery_max_charge_w(double voc_v, double r_ohm, double i_max_a);
 
 /* Usable energy of the model's battery between soc_lo and soc_hi: capacity x integral of
  * V_oc(SOC) dSOC (trapezoidal on the table, exact for the piecewise-linear OCV), J. */
-double pt_battery_usable_energy_j(const pt_model *model, double soc_lo, double soc_hi);
+PT_API double pt_battery_usable_energy_j(const pt_model *model, double soc_lo, double soc_hi);
 
 /* Pack open-circuit voltage (V) and resistance (ohm; discharge for current > 0) at soc. */
-void pt_battery_state(const pt_model *model, double soc, int discharging, pt_table_hint *hint, double *voc_v,
-                      double *r_ohm);
+PT_API void pt_battery_state(const pt_model *model, double soc, int discharging, pt_table_hint *hint, double *voc_v,
+                             double *r_ohm);
 
 /* Maximum motoring torque (>= 0) and maximum generating torque magnitude (>= 0) of the traction
  * motor at speed w >= 0; 0 beyond its maximum speed. */
-double pt_motor_envelope_torque_nm(const pt_model *model, double speed_radps, pt_table_hint *hint);
-double pt_motor_envelope_regen_torque_nm(const pt_model *model, double speed_radps, pt_table_hint *hint);
+PT_API double pt_motor_envelope_torque_nm(const pt_model *model, double speed_radps, pt_table_hint *hint);
+PT_API double pt_motor_envelope_regen_torque_nm(const pt_model *model, double speed_radps, pt_table_hint *hint);
 
 /* Electrical power (W, > 0 drawn) of the traction motor at speed w >= 0 and torque T
  * (> 0 motoring, < 0 generating), with its efficiency map (bilinear, table policy, counted in
  * hint) or its constant efficiency. */
-double pt_motor_electric_power_w(const pt_model *model, double speed_radps, double torque_nm, pt_table_hint *hint);
+PT_API double pt_motor_electric_power_w(const pt_model *model, double speed_radps, double torque_nm, pt_table_hint *hint);
 
 #ifdef __cplusplus
 }

@@ -21,6 +21,8 @@
 #ifndef PT_ENGINE_H
 #define PT_ENGINE_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
 #include "pt/pt_vehicle.h"
@@ -46,7 +48,7 @@ typedef struct pt_air_cycle_def {
     double gas_constant_j_per_kgk; /* default 287 */
 } pt_air_cycle_def;
 
-pt_air_cycle_def pt_air_cycle_def_default(void);
+PT_API pt_air_cycle_def pt_air_cycle_def_default(void);
 
 /* States 1..5: 1 inlet BDC, 2 end of compression, 3 end of constant-volume heat addition,
  * 4 end of constant-pressure heat addition, 5 end of expansion (index 0..4). Otto has 3 = 4,
@@ -67,13 +69,13 @@ typedef struct pt_air_cycle_result {
 /* Computes the cycle. Errors (diag field = option name): PT_ERR_OUT_OF_RANGE for r <= 1,
  * ratios < 1, non-positive pressures, temperatures, gamma <= 1, or a heat input that is
  * negative; PT_ERR_INVALID_ARG for NULL pointers or an unknown kind. */
-pt_status pt_air_cycle_compute(const pt_air_cycle_def *def, pt_air_cycle_result *out, pt_diag *diag);
+PT_API pt_status pt_air_cycle_compute(const pt_air_cycle_def *def, pt_air_cycle_result *out, pt_diag *diag);
 
 /* Fills the p-V diagram (specific volume, pressure) with n_per_process points on each of the
  * compression, heat-addition and expansion processes and the pumping loop; returns the number
  * of points written (at most cap; 6 * n_per_process + 2 suffice). */
-int pt_air_cycle_pv(const pt_air_cycle_def *def, const pt_air_cycle_result *res, int n_per_process,
-                    double *v_m3_per_kg, double *p_pa, int cap);
+PT_API int pt_air_cycle_pv(const pt_air_cycle_def *def, const pt_air_cycle_result *res, int n_per_process,
+                           double *v_m3_per_kg, double *p_pa, int cap);
 
 /* ---- 2. slider-crank kinematics (Heywood ch. 2; MODELS.md 2.1) ----------------------------- */
 
@@ -90,8 +92,8 @@ typedef struct pt_kinematics {
 
 /* Exact (approximate = 0) or two-term (approximate = 1) kinematics at crank angle theta_rad
  * (from TDC) and constant crank speed omega_radps, for crank radius r and rod length l > r. */
-void pt_slider_crank(double crank_radius_m, double conrod_length_m, double theta_rad, double omega_radps,
-                     int approximate, pt_kinematics *out);
+PT_API void pt_slider_crank(double crank_radius_m, double conrod_length_m, double theta_rad, double omega_radps,
+                            int approximate, pt_kinematics *out);
 
 /* ---- the engine: geometry, masses, layout (built once from a pt_engine_def) ----------------- */
 
@@ -121,23 +123,23 @@ typedef struct pt_engine {
  * its layout) into firing order, throws, axes and firing phases. Errors: PT_ERR_OUT_OF_RANGE
  * with field engine.firing_order when the firing order does not match the crank layout (two
  * cylinders would fire within a cycle out of order, or the order does not fit in one cycle). */
-pt_status pt_engine_layout_resolve(const pt_engine_def *def, int *firing_order, double *throw_rad,
-                                   double *axis_rad, double *phase_rad, pt_diag *diag);
+PT_API pt_status pt_engine_layout_resolve(const pt_engine_def *def, int *firing_order, double *throw_rad,
+                                          double *axis_rad, double *phase_rad, pt_diag *diag);
 
 /* Validation of the chapter-2 keys of an engine with geometry (called by pt_engine_def_validate):
  * the layout above and the gas, friction and MT constants. */
-pt_status pt_engine_chapter_validate(const pt_engine_def *def, pt_diag *diag);
+PT_API pt_status pt_engine_chapter_validate(const pt_engine_def *def, pt_diag *diag);
 
 /* Fills *out from def. Errors: PT_ERR_MISSING (engine.cylinders) when def has no geometry, and
  * every error of pt_engine_def_validate. */
-pt_status pt_engine_build(const pt_engine_def *def, pt_engine *out, pt_diag *diag);
+PT_API pt_status pt_engine_build(const pt_engine_def *def, pt_engine *out, pt_diag *diag);
 
 /* Sets cylinders, layout, bank angle, firing order and crank throws of a named layout:
  * inline1 .. inline6, v6-60, v6-90, v8-cross, v8-flat, boxer4, boxer6.
  * Returns PT_ERR_INVALID_ARG for an unknown name. */
-pt_status pt_engine_layout_preset(const char *name, pt_engine_def *def);
+PT_API pt_status pt_engine_layout_preset(const char *name, pt_engine_def *def);
 /* Names of the presets, NULL-terminated. */
-extern const char *const pt_engine_layout_presets[];
+PT_API extern const char *const pt_engine_layout_presets[];
 
 /* ---- 3. single-cylinder pressure, forces and torque ----------------------------------------- */
 
@@ -146,14 +148,14 @@ extern const char *const pt_engine_layout_presets[];
  * dp/dtheta = (n-1)/V dQ/dtheta - n p/V dV/dtheta, integrated by RK4 on the closed part (inlet
  * BDC to exhaust BDC); constant pressures on the exhaust and intake strokes. load scales the
  * heat release (1 = full load). Errors: PT_ERR_SIZE (n < 8), PT_ERR_INVALID_ARG. */
-pt_status pt_engine_pressure_model(const pt_engine *eng, double load, int n, double *p_pa, pt_diag *diag);
+PT_API pt_status pt_engine_pressure_model(const pt_engine *eng, double load, int n, double *p_pa, pt_diag *diag);
 
 /* Resamples a measured p(theta) table (angles in rad from firing TDC, strictly increasing,
  * spanning less than one cycle; treated as periodic) onto the n-point cycle grid by periodic
  * linear interpolation. Errors: PT_ERR_SIZE, PT_ERR_NOT_MONOTONIC ("crank_deg[i]"),
  * PT_ERR_NOT_FINITE, PT_ERR_OUT_OF_RANGE (negative pressure "pressure_pa[i]", span >= cycle). */
-pt_status pt_engine_pressure_resample(const pt_engine *eng, int n_in, const double *theta_rad,
-                                      const double *p_in_pa, int n, double *p_pa, pt_diag *diag);
+PT_API pt_status pt_engine_pressure_resample(const pt_engine *eng, int n_in, const double *theta_rad,
+                                             const double *p_in_pa, int n, double *p_pa, pt_diag *diag);
 
 typedef struct pt_cylinder_forces {
     double gas_force_n;            /* (p - p_crankcase) A, toward the crank */
@@ -172,23 +174,23 @@ typedef struct pt_cylinder_forces {
 /* Forces and torque of one cylinder at crank angle theta_rad (from firing TDC), constant speed
  * omega_radps, cylinder pressure p_pa; the crankcase is at PT_ENGINE_CRANKCASE_PA. */
 #define PT_ENGINE_CRANKCASE_PA 100000.0
-void pt_engine_cylinder_forces(const pt_engine *eng, double theta_rad, double omega_radps, double p_pa,
-                               pt_cylinder_forces *out);
+PT_API void pt_engine_cylinder_forces(const pt_engine *eng, double theta_rad, double omega_radps, double p_pa,
+                                      pt_cylinder_forces *out);
 
 /* Torque of one cylinder over the cycle grid (n points, p_pa from the two functions above):
  * gas, inertia (reciprocating masses plus the rod correction) and their sum; any output may be
  * NULL. Exact kinematics; sin/cos by rotation recurrence and one square root per point of a
  * revolution. Errors: PT_ERR_SIZE (n < 8), PT_ERR_INVALID_ARG. */
-pt_status pt_engine_cylinder_torque(const pt_engine *eng, double omega_radps, int n, const double *p_pa,
-                                    double *gas_nm, double *inertia_nm, double *total_nm);
+PT_API pt_status pt_engine_cylinder_torque(const pt_engine *eng, double omega_radps, int n, const double *p_pa,
+                                           double *gas_nm, double *inertia_nm, double *total_nm);
 
 /* ---- 5. multi-cylinder ---------------------------------------------------------------------- */
 
 /* Total torque T(theta) = sum_i T1(theta - phase_i) on the cycle grid (periodic; linear
  * interpolation when a phase falls between grid points). per_cylinder (n cylinders x n, row
  * per cylinder) may be NULL. */
-pt_status pt_engine_multi_torque(const pt_engine *eng, int n, const double *t1_nm, double *total_nm,
-                                 double *per_cylinder_nm);
+PT_API pt_status pt_engine_multi_torque(const pt_engine *eng, int n, const double *t1_nm, double *total_nm,
+                                        double *per_cylinder_nm);
 
 typedef struct pt_balance {
     double primary_force_n, secondary_force_n;   /* amplitudes (max over a revolution) */
@@ -199,9 +201,9 @@ typedef struct pt_balance {
 /* Shaking forces and moments of the reciprocating masses (rotating masses assumed balanced by
  * counterweights). Instantaneous vectors at crank angle theta (of cylinder 1's throw frame):
  * force (x horizontal, y vertical) and moment (about x, about y); any may be NULL. */
-void pt_engine_shaking(const pt_engine *eng, double theta_rad, double omega_radps, double primary_n[2],
-                       double secondary_n[2], double primary_nm[2], double secondary_nm[2]);
-void pt_engine_balance(const pt_engine *eng, double omega_radps, pt_balance *out);
+PT_API void pt_engine_shaking(const pt_engine *eng, double theta_rad, double omega_radps, double primary_n[2],
+                              double secondary_n[2], double primary_nm[2], double secondary_nm[2]);
+PT_API void pt_engine_balance(const pt_engine *eng, double omega_radps, pt_balance *out);
 
 /* ---- torque statistics and flywheel (MODELS.md 2.4) ------------------------------------------ */
 
@@ -213,11 +215,11 @@ typedef struct pt_torque_stats {
 } pt_torque_stats;
 
 /* Statistics of a periodic torque sampled at n equal steps over cycle_rad. */
-void pt_torque_stats_compute(int n, const double *torque_nm, double cycle_rad, pt_torque_stats *out);
+PT_API void pt_torque_stats_compute(int n, const double *torque_nm, double cycle_rad, pt_torque_stats *out);
 
 /* Required inertia I = dE / (C_s omega^2) and speed ripple C_s = dE / (I omega^2). */
-double pt_flywheel_required_inertia(double energy_fluctuation_j, double speed_fluctuation, double omega_radps);
-double pt_flywheel_ripple(double energy_fluctuation_j, double inertia_kgm2, double omega_radps);
+PT_API double pt_flywheel_required_inertia(double energy_fluctuation_j, double speed_fluctuation, double omega_radps);
+PT_API double pt_flywheel_ripple(double energy_fluctuation_j, double inertia_kgm2, double omega_radps);
 
 typedef struct pt_flywheel_sim {
     double omega_min_radps, omega_max_radps, omega_mean_radps;
@@ -230,9 +232,9 @@ typedef struct pt_flywheel_sim {
  * SUNDIALS (pt_ode), from theta 0 at omega0, for `cycles` cycles; T_gas and g = T_inertia /
  * omega_ref^2 are periodic tables on the cycle grid (n points). theta_out / omega_out (n_out
  * points over the last cycle, may be NULL). Errors: PT_ERR_INVALID_ARG, PT_ERR_SOLVER. */
-pt_status pt_flywheel_simulate(int n, const double *gas_nm, const double *inertia_per_omega2, double cycle_rad,
-                               double inertia_kgm2, double omega0_radps, double load_nm, int cycles, int n_out,
-                               double *theta_out, double *omega_out, pt_flywheel_sim *out, pt_diag *diag);
+PT_API pt_status pt_flywheel_simulate(int n, const double *gas_nm, const double *inertia_per_omega2, double cycle_rad,
+                                      double inertia_kgm2, double omega0_radps, double load_nm, int cycles, int n_out,
+                                      double *theta_out, double *omega_out, pt_flywheel_sim *out, pt_diag *diag);
 
 /* ---- 6. quasi-steady torque, maps, MT part-throttle formula ---------------------------------- */
 
@@ -241,20 +243,20 @@ typedef struct pt_mt_params {
 } pt_mt_params;
 
 /* The MT constants of an engine def. */
-pt_mt_params pt_mt_from_def(const pt_engine_def *def);
+PT_API pt_mt_params pt_mt_from_def(const pt_engine_def *def);
 
 /* MT substitute (MODELS.md 2.7, book form unknown): fraction of the full-load torque
  * F(w, th) = [1 + exp(A - B th)]^(-C w^D), th throttle in % (0..100), w in rad/s. */
-double pt_mt_fraction(const pt_mt_params *mt, double omega_radps, double throttle_pct);
+PT_API double pt_mt_fraction(const pt_mt_params *mt, double omega_radps, double throttle_pct);
 /* T = T_ct + (T_wot - T_ct) F; t_closed_nm may be 0 (no motoring curve). */
-double pt_mt_torque(const pt_mt_params *mt, double t_wot_nm, double t_closed_nm, double omega_radps,
-                    double throttle_pct);
+PT_API double pt_mt_torque(const pt_mt_params *mt, double t_wot_nm, double t_closed_nm, double omega_radps,
+                           double throttle_pct);
 /* Inverse in closed form: throttle (%) giving torque_nm at omega. PT_ERR_OUT_OF_RANGE when the
  * torque lies outside [T(0 %), T(100 %)] (the nearest end is written). */
-pt_status pt_mt_throttle_for_torque(const pt_mt_params *mt, double t_wot_nm, double t_closed_nm, double omega_radps,
-                                    double torque_nm, double *throttle_pct);
+PT_API pt_status pt_mt_throttle_for_torque(const pt_mt_params *mt, double t_wot_nm, double t_closed_nm, double omega_radps,
+                                           double torque_nm, double *throttle_pct);
 /* B > 0, C > 0, D >= 0, all finite; fields engine.mt_*. */
-pt_status pt_mt_validate(const pt_mt_params *mt, pt_diag *diag);
+PT_API pt_status pt_mt_validate(const pt_mt_params *mt, pt_diag *diag);
 
 typedef struct pt_mt_fit_result {
     pt_mt_params params;
@@ -266,20 +268,20 @@ typedef struct pt_mt_fit_result {
  * full-load torque at each point's speed is t_wot_nm[i] (t_closed_nm may be NULL), with NLopt
  * (BOBYQA, bounded, from `start` or the defaults when NULL). Errors: PT_ERR_SIZE (n < 4),
  * PT_ERR_NOT_FINITE, PT_ERR_SOLVER. */
-pt_status pt_mt_fit(int n, const double *omega_radps, const double *throttle_pct, const double *torque_nm,
-                    const double *t_wot_nm, const double *t_closed_nm, const pt_mt_params *start,
-                    pt_mt_fit_result *out, pt_diag *diag);
+PT_API pt_status pt_mt_fit(int n, const double *omega_radps, const double *throttle_pct, const double *torque_nm,
+                           const double *t_wot_nm, const double *t_closed_nm, const pt_mt_params *start,
+                           pt_mt_fit_result *out, pt_diag *diag);
 
 /* Builds a 2-D table from long-form rows (x, y, z), which must cover the full grid of their
  * distinct x and y values once each. Errors: PT_ERR_SIZE (fewer than 2 x 2), PT_ERR_MISSING
  * (a grid point absent: field "row"), PT_ERR_INVALID_ARG (a point given twice), PT_ERR_NOT_FINITE. */
-pt_status pt_grid_from_rows(int n, const double *x, const double *y, const double *z, pt_oor_policy policy,
-                            pt_table2d **out, pt_diag *diag);
+PT_API pt_status pt_grid_from_rows(int n, const double *x, const double *y, const double *z, pt_oor_policy policy,
+                                   pt_table2d **out, pt_diag *diag);
 
 /* Throttle (second axis) at which a speed x throttle -> torque table gives torque_nm at
  * omega, by bisection (the table must rise with throttle). PT_ERR_OUT_OF_RANGE outside. */
-pt_status pt_map_throttle_for_torque(const pt_table2d *map, double omega_radps, double torque_nm,
-                                     double *throttle_pct);
+PT_API pt_status pt_map_throttle_for_torque(const pt_table2d *map, double omega_radps, double torque_nm,
+                                            double *throttle_pct);
 
 typedef struct pt_curve_stats {
     double peak_torque_nm, peak_torque_speed_radps;
@@ -291,20 +293,20 @@ typedef struct pt_curve_stats {
 } pt_curve_stats;
 
 /* Peak torque and power of a piecewise-linear curve (searched on 200 points per interval). */
-void pt_curve_stats_compute(int n, const double *omega_radps, const double *torque_nm, pt_curve_stats *out);
+PT_API void pt_curve_stats_compute(int n, const double *omega_radps, const double *torque_nm, pt_curve_stats *out);
 
 /* Full-load (brake) torque from the cycle model: indicated mean torque of the pressure model
  * minus friction, at each speed. indicated_nm may be NULL. */
-pt_status pt_engine_full_load_from_cycle(const pt_engine *eng, int n, const double *omega_radps, double *brake_nm,
-                                         double *indicated_nm, pt_diag *diag);
+PT_API pt_status pt_engine_full_load_from_cycle(const pt_engine *eng, int n, const double *omega_radps, double *brake_nm,
+                                                double *indicated_nm, pt_diag *diag);
 
 /* ---- 8. friction and net power (Heywood ch. 13; MODELS.md 2.6, 2.8) ------------------------- */
 
 /* fmep = a + b w + c w^2 (defaults: Barnes-Moss SI correlation, see docs/engine.md). */
-double pt_engine_fmep_pa(const pt_engine_def *def, double omega_radps);
+PT_API double pt_engine_fmep_pa(const pt_engine_def *def, double omega_radps);
 /* Mean torque of a mean effective pressure: T = mep V_d / (2 pi n_R), n_R = strokes / 2. */
-double pt_engine_mep_to_torque(const pt_engine *eng, double mep_pa);
-double pt_engine_torque_to_mep(const pt_engine *eng, double torque_nm);
+PT_API double pt_engine_mep_to_torque(const pt_engine *eng, double mep_pa);
+PT_API double pt_engine_torque_to_mep(const pt_engine *eng, double torque_nm);
 
 typedef struct pt_net_point {
     double indicated_torque_nm, friction_torque_nm, gross_torque_nm;
@@ -315,8 +317,8 @@ typedef struct pt_net_point {
 
 /* From the gross (bare-engine brake) torque at speed omega and the friction mep: indicated =
  * gross + friction; accessories = accessory_power_w + accessory_torque_nm w. */
-void pt_engine_net_point(const pt_engine *eng, double omega_radps, double gross_torque_nm, double fmep_pa,
-                         pt_net_point *out);
+PT_API void pt_engine_net_point(const pt_engine *eng, double omega_radps, double gross_torque_nm, double fmep_pa,
+                                pt_net_point *out);
 
 /* ---- 9. ambient correction (SAE J1349, DIN 70020, ISO 1585 / 80/1269/EEC) ------------------- */
 
@@ -340,15 +342,15 @@ typedef struct pt_correction_opts {
 } pt_correction_opts;
 
 /* Saturation vapour pressure of water over water (Magnus form, Alduchov & Eskridge 1996). */
-double pt_vapour_pressure_pa(double temperature_k);
+PT_API double pt_vapour_pressure_pa(double temperature_k);
 /* ISA barometric pressure at altitude (troposphere). */
-double pt_isa_pressure_pa(double altitude_m);
+PT_API double pt_isa_pressure_pa(double altitude_m);
 
 /* Correction factor CF (corrected = CF x observed) and the dry-air pressure used. Errors
  * (PT_ERR_OUT_OF_RANGE): pressure or temperature not positive, humidity outside 0..1, vapour
  * pressure above the barometric; fields "pressure_kpa", "temperature_c", "humidity_pct". */
-pt_status pt_correction_factor(pt_correction_standard standard, const pt_correction_opts *opts,
-                               const pt_ambient *ambient, double *cf, double *dry_pressure_pa, pt_diag *diag);
+PT_API pt_status pt_correction_factor(pt_correction_standard standard, const pt_correction_opts *opts,
+                                      const pt_ambient *ambient, double *cf, double *dry_pressure_pa, pt_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -26,6 +26,8 @@
 #ifndef PT_FASTSIM_H
 #define PT_FASTSIM_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
 
@@ -111,7 +113,7 @@ typedef struct pt_fastsim_def {
 } pt_fastsim_def;
 
 /* A def with FASTSim's template defaults for the optional members and powertrain NONE. */
-pt_fastsim_def pt_fastsim_def_default(void);
+PT_API pt_fastsim_def pt_fastsim_def_default(void);
 
 /* ---- the model --------------------------------------------------------------------------- */
 
@@ -139,16 +141,16 @@ typedef struct pt_fastsim_body {
  * PT_ERR_MISSING (no fastsim section), PT_ERR_UNSUPPORTED (HEV, PHEV, fuel cell: not yet
  * simulated), PT_ERR_OUT_OF_RANGE / PT_ERR_NOT_FINITE (a bad value), PT_ERR_INVALID_ARG,
  * PT_ERR_NO_MEMORY. *out is owned by the caller (pt_fastsim_destroy). */
-pt_status pt_fastsim_create(const pt_fastsim_def *def, const pt_fastsim_body *body, pt_fastsim **out,
-                            pt_diag *diag);
-void pt_fastsim_destroy(pt_fastsim *model);
+PT_API pt_status pt_fastsim_create(const pt_fastsim_def *def, const pt_fastsim_body *body, pt_fastsim **out,
+                                   pt_diag *diag);
+PT_API void pt_fastsim_destroy(pt_fastsim *model);
 
 /* Builds the body figures from a whole vehicle def (declared in pt_vehicle.h). */
 struct pt_vehicle_def;
-void pt_fastsim_body_from_vehicle(const struct pt_vehicle_def *vehicle, pt_fastsim_body *out);
+PT_API void pt_fastsim_body_from_vehicle(const struct pt_vehicle_def *vehicle, pt_fastsim_body *out);
 
 /* The powertrain the model simulates. */
-pt_fastsim_powertrain pt_fastsim_powertrain_of(const pt_fastsim *model);
+PT_API pt_fastsim_powertrain pt_fastsim_powertrain_of(const pt_fastsim *model);
 
 /* Read-only views of the derived tables (for tests and plots). The arrays point into the model
  * and are in kW, FASTSim's internal unit (see the header comment); the scalars are SI. */
@@ -162,14 +164,14 @@ typedef struct pt_fastsim_tables {
     double mc_max_elec_in_w; /* largest electrical input */
     double max_trac_accel_mps2; /* traction acceleration limit */
 } pt_fastsim_tables;
-void pt_fastsim_get_tables(const pt_fastsim *model, pt_fastsim_tables *out);
+PT_API void pt_fastsim_get_tables(const pt_fastsim *model, pt_fastsim_tables *out);
 
 /* FASTSim's engine look-up: efficiency at output power p_w by the "floor" rule (largest grid
  * power <= p, the last element when p >= the maximum). Exposed for tests. */
-double pt_fastsim_fc_eff_at(const pt_fastsim *model, double p_w);
+PT_API double pt_fastsim_fc_eff_at(const pt_fastsim *model, double p_w);
 /* FASTSim's motor look-up on the output-power grid (floor index, clamped to >= 1; the last
  * element at exactly the rated power). Exposed for tests. */
-double pt_fastsim_mc_eff_at(const pt_fastsim *model, double p_w);
+PT_API double pt_fastsim_mc_eff_at(const pt_fastsim *model, double p_w);
 
 /* One step's values, passed to the recorder (powers in W, positive = out of the component). */
 typedef struct pt_fastsim_step {
@@ -220,8 +222,8 @@ typedef struct pt_fastsim_result {
 /* Runs the cycle. init_soc: NaN picks FASTSim's choice (Conv: mid-window, BEV: max_soc).
  * recorder may be NULL. Errors: PT_ERR_INVALID_ARG (NULL pointers, a cycle with < 2 samples).
  * A trace the vehicle cannot follow is not an error: see the trace-miss figures. */
-pt_status pt_fastsim_run(const pt_fastsim *model, const pt_series *cycle, double init_soc,
-                         pt_fastsim_recorder recorder, void *ctx, pt_fastsim_result *out);
+PT_API pt_status pt_fastsim_run(const pt_fastsim *model, const pt_series *cycle, double init_soc,
+                                pt_fastsim_recorder recorder, void *ctx, pt_fastsim_result *out);
 
 /* ---- label fuel economy (simdrivelabel.get_label_fe) -------------------------------------- */
 
@@ -242,12 +244,12 @@ typedef struct pt_fastsim_label {
  * combined = 1/(0.55/city + 0.45/highway) for mpgge (0.55 city + 0.45 highway for kWh/mi),
  * adjusted = 1/(a + b/lab) with the 2008 or 2017 coefficients, BEV adjustment capped at 30 %,
  * wall energy through the 0.86 charger. Errors as pt_fastsim_run. */
-pt_status pt_fastsim_label_run(const pt_fastsim *model, const pt_series *udds, const pt_series *hwfet,
-                               pt_fastsim_label *out);
+PT_API pt_status pt_fastsim_label_run(const pt_fastsim *model, const pt_series *udds, const pt_series *hwfet,
+                                      pt_fastsim_label *out);
 
 /* The EPA adjustment alone: 1/(intercept + slope/lab) with the set for the model year;
  * highway = 0 for city. For tests and reports. */
-double pt_fastsim_epa_adjust(double lab_mpgge, int veh_year, int highway);
+PT_API double pt_fastsim_epa_adjust(double lab_mpgge, int veh_year, int highway);
 
 #ifdef __cplusplus
 }

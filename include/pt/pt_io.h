@@ -9,6 +9,8 @@
 #ifndef PT_IO_H
 #define PT_IO_H
 
+#include "pt/pt_export.h"
+
 #include <stddef.h>
 
 #include "pt/pt_series.h"
@@ -26,22 +28,22 @@ extern "C" {
 
 /* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with free()).
  * Errors (PT_ERR_IO): missing, a directory, unreadable, larger than max_bytes. */
-pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag);
+PT_API pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag);
 
 /* Writes data to dir/name through a temporary file and a rename, so the target is either the
  * old file or the complete new one. Creates dir (and its parents) when missing. */
-pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag);
+PT_API pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag);
 
 /* Creates a directory and its parents (mode 0777 before umask); exists already is success. */
-pt_status pt_io_mkdirs(const char *dir, pt_diag *diag);
+PT_API pt_status pt_io_mkdirs(const char *dir, pt_diag *diag);
 
 /* Edit distance between two short strings (for "did you mean" hints): insertions, deletions,
  * substitutions and swaps of adjacent characters count one each; 99 for strings over 63
  * characters. */
-int pt_edit_distance(const char *a, const char *b);
+PT_API int pt_edit_distance(const char *a, const char *b);
 
 /* Renders the diagnostic as one line (no newline) into buf of cap bytes. */
-void pt_io_format_diag(const pt_diag *diag, char *buf, size_t cap);
+PT_API void pt_io_format_diag(const pt_diag *diag, char *buf, size_t cap);
 
 /* A growable text buffer for building output in memory. */
 typedef struct pt_strbuf {
@@ -49,14 +51,14 @@ typedef struct pt_strbuf {
     size_t len, cap;
     int failed; /* an allocation failed; the content is incomplete */
 } pt_strbuf;
-void pt_strbuf_init(pt_strbuf *sb);
-void pt_strbuf_free(pt_strbuf *sb);
-void pt_strbuf_append(pt_strbuf *sb, const char *text);
-void pt_strbuf_printf(pt_strbuf *sb, const char *fmt, ...)
+PT_API void pt_strbuf_init(pt_strbuf *sb);
+PT_API void pt_strbuf_free(pt_strbuf *sb);
+PT_API void pt_strbuf_append(pt_strbuf *sb, const char *text);
+PT_API void pt_strbuf_printf(pt_strbuf *sb, const char *fmt, ...)
 #if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
+           __attribute__((format(printf, 2, 3)))
 #endif
-    ;
+           ;
 
 /* ---- CSV ------------------------------------------------------------------------------ */
 
@@ -79,13 +81,13 @@ typedef struct pt_csv {
 
 /* Parses CSV text. Errors: PT_ERR_PARSE (quoting, binary data, empty file, ragged rows,
  * a cell that is not a number), PT_ERR_NO_MEMORY. */
-pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv **out, pt_diag *diag);
-pt_status pt_csv_load(const char *path, pt_csv **out, pt_diag *diag);
-void pt_csv_destroy(pt_csv *csv);
+PT_API pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv **out, pt_diag *diag);
+PT_API pt_status pt_csv_load(const char *path, pt_csv **out, pt_diag *diag);
+PT_API void pt_csv_destroy(pt_csv *csv);
 /* Index of a column by exact name, or -1. */
-int pt_csv_column(const pt_csv *csv, const char *name);
+PT_API int pt_csv_column(const pt_csv *csv, const char *name);
 /* Value of a metadata key, or NULL. */
-const char *pt_csv_meta(const pt_csv *csv, const char *key);
+PT_API const char *pt_csv_meta(const pt_csv *csv, const char *key);
 /* 1-based source column of cell (row, col), for messages. */
 static inline int pt_csv_cell_column(const pt_csv *csv, int row, int col) { return csv->cell_col[row * csv->ncols + col]; }
 /* Value at (row, col). */
@@ -95,17 +97,17 @@ static inline double pt_csv_at(const pt_csv *csv, int row, int col) { return csv
 
 /* Parses a cycle CSV: a time_s column, exactly one of speed_mps / speed_kmh / speed_mph, and
  * optionally grade (fraction) or grade_pct. Other columns are errors listing those accepted. */
-pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, pt_series **out, pt_diag *diag);
+PT_API pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, pt_series **out, pt_diag *diag);
 
 /* Loads a built-in cycle by name (see pt_io_builtin_cycle_name) or, when the argument names an
  * existing file or ends in .csv, a cycle file. An unknown name lists the built-in ones. */
-pt_status pt_io_cycle_load(const char *name_or_path, pt_series **out, pt_diag *diag);
+PT_API pt_status pt_io_cycle_load(const char *name_or_path, pt_series **out, pt_diag *diag);
 
 /* The built-in (embedded) cycles, in alphabetical order. Aliases are not listed. */
-int pt_io_builtin_cycle_count(void);
-const char *pt_io_builtin_cycle_name(int index);
+PT_API int pt_io_builtin_cycle_count(void);
+PT_API const char *pt_io_builtin_cycle_name(int index);
 /* Returns 1 when name is a built-in cycle or an alias (wltc3b, wltc3a). */
-int pt_io_builtin_cycle_exists(const char *name);
+PT_API int pt_io_builtin_cycle_exists(const char *name);
 
 /* ---- vehicle files -------------------------------------------------------------------- */
 
@@ -119,37 +121,51 @@ typedef struct pt_vehicle_load_opts {
 } pt_vehicle_load_opts;
 
 /* Parses a YAML vehicle file from memory; base_dir resolves map file paths (NULL = "."). */
-pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source, const char *base_dir,
-                              const pt_vehicle_load_opts *opts, pt_vehicle_doc **out, pt_diag *diag);
+PT_API pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source, const char *base_dir,
+                                     const pt_vehicle_load_opts *opts, pt_vehicle_doc **out, pt_diag *diag);
 /* Reads and parses a vehicle file. */
-pt_status pt_io_vehicle_load(const char *path, const pt_vehicle_load_opts *opts, pt_vehicle_doc **out,
-                             pt_diag *diag);
-void pt_vehicle_doc_destroy(pt_vehicle_doc *doc);
+PT_API pt_status pt_io_vehicle_load(const char *path, const pt_vehicle_load_opts *opts, pt_vehicle_doc **out,
+                                    pt_diag *diag);
+PT_API void pt_vehicle_doc_destroy(pt_vehicle_doc *doc);
 
 /* The description; valid while the doc lives (it owns the map arrays). */
-const pt_vehicle_def *pt_vehicle_doc_def(const pt_vehicle_doc *doc);
+PT_API const pt_vehicle_def *pt_vehicle_doc_def(const pt_vehicle_doc *doc);
 /* Mutable access, for programs that adjust a loaded description before building a model. */
-pt_vehicle_def *pt_vehicle_doc_def_mut(pt_vehicle_doc *doc);
+PT_API pt_vehicle_def *pt_vehicle_doc_def_mut(pt_vehicle_doc *doc);
 
 /* Builds the model; a validation error gets the file, line and column of the offending key. */
-pt_status pt_vehicle_doc_model(const pt_vehicle_doc *doc, pt_model **out, pt_diag *diag);
+PT_API pt_status pt_vehicle_doc_model(const pt_vehicle_doc *doc, pt_model **out, pt_diag *diag);
 
 /* Fills diag's file, line and column from its field path (the key's place in the file). */
-void pt_vehicle_doc_locate(const pt_vehicle_doc *doc, pt_diag *diag);
+PT_API void pt_vehicle_doc_locate(const pt_vehicle_doc *doc, pt_diag *diag);
 
 /* 1 when the key path was given in the file or by an override. */
-int pt_vehicle_doc_has(const pt_vehicle_doc *doc, const char *path);
+PT_API int pt_vehicle_doc_has(const pt_vehicle_doc *doc, const char *path);
+
+/* The keys of the vehicle format, in the order `ptsim format` lists them: the YAML path, one
+ * line of documentation ("meaning; unit; default; allowed range"), the allowed words of an
+ * enumerated key (NULL otherwise) and whether the key is required. pt_io_vehicle_key returns 0
+ * for an index outside 0 .. pt_io_vehicle_key_count() - 1. */
+typedef struct pt_vehicle_key_info {
+    const char *path;
+    const char *doc;
+    const char *choices; /* "a|b|c", or NULL */
+    int required;        /* 1 when a vehicle file must give it */
+} pt_vehicle_key_info;
+
+PT_API int pt_io_vehicle_key_count(void);
+PT_API int pt_io_vehicle_key(int index, pt_vehicle_key_info *out);
 
 /* ---- component maps (data/components format, or the same columns in SI names) ---------- */
 
 /* Each loader reads a long-form rectangular grid and fills the def member. The arrays are
  * owned by the pt_vehicle_doc given (they live as long as it). */
-pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
-pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag);
-pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
-pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_curve *generating, pt_diag *diag);
+PT_API pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
+PT_API pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag);
+PT_API pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
+PT_API pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_curve *generating, pt_diag *diag);
 /* Battery module table at the temperature nearest temperature_c; scaled to the pack. */
-pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_def *battery, pt_diag *diag);
+PT_API pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_def *battery, pt_diag *diag);
 
 /* ---- FASTSim vehicle database (src/io/fastsim_import.c) ------------------------------- */
 
@@ -157,13 +173,13 @@ pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_
  * text. Errors: PT_ERR_IO, PT_ERR_PARSE (quoting, ragged rows, no rows), PT_ERR_MISSING (a
  * FASTSim column is absent), PT_ERR_SIZE, PT_ERR_NO_MEMORY. */
 typedef struct pt_fastsim_db pt_fastsim_db;
-pt_status pt_io_fastsim_db_parse(const char *data, size_t size, const char *source, pt_fastsim_db **out, pt_diag *diag);
-pt_status pt_io_fastsim_db_load(const char *path, pt_fastsim_db **out, pt_diag *diag);
-void pt_fastsim_db_destroy(pt_fastsim_db *db);
-int pt_fastsim_db_count(const pt_fastsim_db *db);
-int pt_fastsim_db_id(const pt_fastsim_db *db, int row);            /* the Selection column */
-const char *pt_fastsim_db_name(const pt_fastsim_db *db, int row);  /* Scenario name */
-int pt_fastsim_db_find(const pt_fastsim_db *db, int id);           /* row of a Selection id, or -1 */
+PT_API pt_status pt_io_fastsim_db_parse(const char *data, size_t size, const char *source, pt_fastsim_db **out, pt_diag *diag);
+PT_API pt_status pt_io_fastsim_db_load(const char *path, pt_fastsim_db **out, pt_diag *diag);
+PT_API void pt_fastsim_db_destroy(pt_fastsim_db *db);
+PT_API int pt_fastsim_db_count(const pt_fastsim_db *db);
+PT_API int pt_fastsim_db_id(const pt_fastsim_db *db, int row);            /* the Selection column */
+PT_API const char *pt_fastsim_db_name(const pt_fastsim_db *db, int row);  /* Scenario name */
+PT_API int pt_fastsim_db_find(const pt_fastsim_db *db, int id);           /* row of a Selection id, or -1 */
 
 /* What the import computed besides the def. */
 typedef struct pt_fastsim_import_info {
@@ -179,11 +195,11 @@ typedef struct pt_fastsim_import_info {
 /* Converts one row into a vehicle def: the native keys where they map, synthesized native parts
  * (engine curve, gears, motor torque, battery voltage) so the file passes `ptsim check`, and the
  * fastsim section. Errors (PT_ERR_PARSE) name the FASTSim column, the line and the column. */
-pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_def *out, pt_fastsim_import_info *info,
-                                   pt_diag *diag);
+PT_API pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_def *out, pt_fastsim_import_info *info,
+                                          pt_diag *diag);
 /* Appends the vehicle file (YAML) for a def made by pt_io_fastsim_db_vehicle. */
-pt_status pt_io_fastsim_vehicle_yaml(const pt_vehicle_def *def, const pt_fastsim_import_info *info, const char *db_source,
-                                     pt_strbuf *out);
+PT_API pt_status pt_io_fastsim_vehicle_yaml(const pt_vehicle_def *def, const pt_fastsim_import_info *info, const char *db_source,
+                                            pt_strbuf *out);
 
 #ifdef __cplusplus
 }

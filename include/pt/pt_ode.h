@@ -13,6 +13,8 @@
 #ifndef PT_ODE_H
 #define PT_ODE_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_status.h"
 
 #ifdef __cplusplus
@@ -37,7 +39,7 @@ typedef struct pt_ode_opts {
     long max_steps;       /* steps allowed per advance call, default 100000 */
 } pt_ode_opts;
 
-pt_ode_opts pt_ode_opts_default(void);
+PT_API pt_ode_opts pt_ode_opts_default(void);
 
 typedef struct pt_ode pt_ode;
 
@@ -45,24 +47,24 @@ typedef struct pt_ode pt_ode;
  * The callbacks and user pointer are kept and called during pt_ode_advance.
  * Errors: PT_ERR_INVALID_ARG (n < 1, NULL rhs, non-finite y0 or tolerances), PT_ERR_NO_MEMORY,
  * PT_ERR_SOLVER. */
-pt_status pt_ode_create(int n, double t0_s, const double *y0, pt_ode_rhs_fn rhs, int n_events,
-                        pt_ode_event_fn event, void *user, const pt_ode_opts *opts, pt_ode **out,
-                        pt_diag *diag);
-void pt_ode_destroy(pt_ode *ode);
+PT_API pt_status pt_ode_create(int n, double t0_s, const double *y0, pt_ode_rhs_fn rhs, int n_events,
+                               pt_ode_event_fn event, void *user, const pt_ode_opts *opts, pt_ode **out,
+                               pt_diag *diag);
+PT_API void pt_ode_destroy(pt_ode *ode);
 
 /* Integrates towards t_out_s. On return *t_s is the time reached and y (n values) the state.
  * When an event stops the integration first, *event is the index of the event function that
  * crossed zero and *direction its sign of change (+1 rising, -1 falling); otherwise *event is
  * -1. event and direction may be NULL. Errors: PT_ERR_SOLVER (the step failed, too many steps,
  * or a callback returned < 0). */
-pt_status pt_ode_advance(pt_ode *ode, double t_out_s, double *t_s, double *y, int *event,
-                         int *direction, pt_diag *diag);
+PT_API pt_status pt_ode_advance(pt_ode *ode, double t_out_s, double *t_s, double *y, int *event,
+                                int *direction, pt_diag *diag);
 
 /* Restarts the integration from (t_s, y), for instance after a discontinuity. */
-pt_status pt_ode_reset(pt_ode *ode, double t_s, const double *y, pt_diag *diag);
+PT_API pt_status pt_ode_reset(pt_ode *ode, double t_s, const double *y, pt_diag *diag);
 
 /* Number of internal steps and right-hand-side evaluations since creation. */
-void pt_ode_counts(const pt_ode *ode, long *steps, long *rhs_evals);
+PT_API void pt_ode_counts(const pt_ode *ode, long *steps, long *rhs_evals);
 
 #ifdef __cplusplus
 }

@@ -21,6 +21,8 @@
 #ifndef PT_PERF_H
 #define PT_PERF_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
 #include "pt/pt_vehicle.h"
@@ -32,22 +34,22 @@ extern "C" {
 /* ---- resistive forces ----------------------------------------------------------------- */
 
 /* Wong's passenger-car correlation f_r = 0.01 (1 + V/160), V in km/h (Wong eq. 1.xx). */
-double pt_rolling_coefficient_wong(double speed_mps);
+PT_API double pt_rolling_coefficient_wong(double speed_mps);
 
 /* Gillespie's form f_r = f0 + 3.24 fs (V/100)^2.5, V in mph (Gillespie eq. 4-xx). */
-double pt_rolling_coefficient_gillespie(double f0, double fs, double speed_mps);
+PT_API double pt_rolling_coefficient_gillespie(double f0, double fs, double speed_mps);
 
 /* SAE J2452 power-law rolling force of one tyre: F = p^alpha Z^beta (a + b V + c V^2) with the
  * standard's units p [kPa], Z [N], V [km/h]; the arguments are SI and converted inside. */
-double pt_rolling_force_sae_j2452(double pressure_pa, double load_n, double alpha, double beta,
-                                  double a, double b, double c, double speed_mps);
+PT_API double pt_rolling_force_sae_j2452(double pressure_pa, double load_n, double alpha, double beta,
+                                         double a, double b, double c, double speed_mps);
 
 /* Road-load forces at one speed and grade (wind from environment.wind_speed_mps). */
 typedef struct pt_road_forces {
     double rolling_n, aero_n, grade_n, total_n;
     double power_w; /* total_n x speed */
 } pt_road_forces;
-void pt_road_forces_eval(const pt_model *model, double speed_mps, double grade, pt_road_forces *out);
+PT_API void pt_road_forces_eval(const pt_model *model, double speed_mps, double grade, pt_road_forces *out);
 
 /* ---- axle loads and traction ---------------------------------------------------------- */
 
@@ -55,36 +57,36 @@ void pt_road_forces_eval(const pt_model *model, double speed_mps, double grade, 
  * aero drag acting at the CG height):
  *   W_f = (W c cos(th) - (m a + W sin(th) + F_a) h) / L,  W_r = W cos(th) - W_f,
  * c = L - cg_to_front_axle (CG to rear axle). a is the translational acceleration (m/s^2). */
-void pt_axle_loads(const pt_model *model, double accel_mps2, double grade, double aero_n, double *front_n,
-                   double *rear_n);
+PT_API void pt_axle_loads(const pt_model *model, double accel_mps2, double grade, double aero_n, double *front_n,
+                          double *rear_n);
 
 /* Normal load on the driven axle(s) (both axles for all-wheel drive). */
-double pt_driven_axle_load(const pt_model *model, double accel_mps2, double grade, double aero_n);
+PT_API double pt_driven_axle_load(const pt_model *model, double accel_mps2, double grade, double aero_n);
 
 /* Adhesion-limited tractive force: the F that satisfies F = mu W_driven(a(F)) with
  * a = (F - resist_n) / mass_eff_kg (closed form, the load transfer being linear in F).
  * resist_n: rolling + aero + grade; aero_n: its aero part; mu: tyre_road_friction. */
-double pt_traction_limit_n(const pt_model *model, double grade, double resist_n, double aero_n,
-                           double mass_eff_kg);
+PT_API double pt_traction_limit_n(const pt_model *model, double grade, double resist_n, double aero_n,
+                                  double mass_eff_kg);
 
 /* ---- tyres ---------------------------------------------------------------------------- */
 
 /* SAE longitudinal slip, traction positive: (w r - v)/max(|v|, |w r|), blended to a linear
  * (w r - v)/v_blend below v_blend = 0.5 m/s so it stays finite at standstill. */
-double pt_tyre_slip(double wheel_speed_radps, double rolling_radius_m, double speed_mps);
+PT_API double pt_tyre_slip(double wheel_speed_radps, double rolling_radius_m, double speed_mps);
 
 /* Longitudinal force for a slip and normal load: linear F = k Fz s (capped at mu Fz) or the
  * Magic Formula F = D sin(C atan(B s - E (B s - atan(B s)))), D = mu Fz (Pacejka). Slip model
  * NONE gives mu Fz sign(s) (a rigid tyre saturates at once). */
-double pt_tyre_force_n(const pt_tyre_def *tyre, double mu, double slip, double normal_n);
+PT_API double pt_tyre_force_n(const pt_tyre_def *tyre, double mu, double slip, double normal_n);
 
 /* Peak force and the slip where it occurs (Magic Formula: searched numerically). */
-void pt_tyre_peak(const pt_tyre_def *tyre, double mu, double normal_n, double *force_n, double *slip);
+PT_API void pt_tyre_peak(const pt_tyre_def *tyre, double mu, double normal_n, double *force_n, double *slip);
 
 /* The slip that carries force_n (>= 0) on the rising branch. PT_ERR_INFEASIBLE (and the peak
  * slip in *slip) when force_n exceeds the peak force. */
-pt_status pt_tyre_slip_for_force(const pt_tyre_def *tyre, double mu, double force_n, double normal_n,
-                                 double *slip);
+PT_API pt_status pt_tyre_slip_for_force(const pt_tyre_def *tyre, double mu, double force_n, double normal_n,
+                                        double *slip);
 
 /* ---- torque generators ---------------------------------------------------------------- */
 
@@ -94,12 +96,12 @@ typedef double (*pt_part_throttle_fn)(const pt_model *model, double speed_radps,
 
 /* Full-load torque with a governor: the curve (clamped below its first speed) up to the
  * engine's max speed, then falling linearly to 0 over the next 2 %. 0 without an engine. */
-double pt_engine_full_load_nm(const pt_model *model, double speed_radps);
+PT_API double pt_engine_full_load_nm(const pt_model *model, double speed_radps);
 
 /* Linear part-throttle model (engine.part_throttle_model: linear): T = T_ct + u (T_fl - T_ct),
  * between the closed-throttle (motoring, 0 when the table is absent) and the full-load torque;
  * user is unused. */
-double pt_part_throttle_linear(const pt_model *model, double speed_radps, double throttle, void *user);
+PT_API double pt_part_throttle_linear(const pt_model *model, double speed_radps, double throttle, void *user);
 
 /* Values of engine.part_throttle_model (pt_engine_def.part_throttle_model). */
 enum { PT_PART_THROTTLE_MT = 0, PT_PART_THROTTLE_LINEAR = 1 };
@@ -108,14 +110,14 @@ enum { PT_PART_THROTTLE_MT = 0, PT_PART_THROTTLE_LINEAR = 1 };
  * formula (pt_mt_fraction in pt_engine.h, constants engine.mt_*) normalised so full throttle
  * gives the full-load curve: T = T_ct + (T_fl - T_ct) F(w, 100 u) / F(w, 100). Rises with u
  * (B > 0, C > 0); u = 1 returns pt_engine_full_load_nm exactly; user is unused. */
-double pt_part_throttle_mt(const pt_model *model, double speed_radps, double throttle, void *user);
+PT_API double pt_part_throttle_mt(const pt_model *model, double speed_radps, double throttle, void *user);
 
 /* The part-throttle function the vehicle's engine.part_throttle_model names. */
-pt_part_throttle_fn pt_part_throttle_default(const pt_model *model);
+PT_API pt_part_throttle_fn pt_part_throttle_default(const pt_model *model);
 
 /* Motor maximum motoring torque at the motor shaft: the envelope when given, else constant
  * max_torque up to the base speed P/T, then P/w, and 0 above max speed. */
-double pt_motor_max_torque_nm(const pt_model *model, double speed_radps);
+PT_API double pt_motor_max_torque_nm(const pt_model *model, double speed_radps);
 
 /* ---- performance runs ----------------------------------------------------------------- */
 
@@ -175,7 +177,7 @@ typedef struct pt_perf_opts {
     void *part_throttle_user;
 } pt_perf_opts;
 
-pt_perf_opts pt_perf_opts_default(void);
+PT_API pt_perf_opts pt_perf_opts_default(void);
 
 typedef struct pt_perf_sample {
     double time_s, speed_mps, accel_mps2, distance_m;
@@ -219,28 +221,28 @@ typedef struct pt_perf_sim pt_perf_sim;
  * max_samples (0 = none). Errors: PT_ERR_INVALID_ARG / PT_ERR_OUT_OF_RANGE (field "perf.x"),
  * PT_ERR_UNSUPPORTED (no torque source for the mode: no engine and no motor, or gears needed),
  * PT_ERR_MISSING (PCP without a throttle history), PT_ERR_NO_MEMORY, PT_ERR_SOLVER. */
-pt_status pt_perf_sim_create(const pt_model *model, const pt_perf_opts *opts, int max_samples,
-                             pt_perf_sim **out, pt_diag *diag);
-void pt_perf_sim_destroy(pt_perf_sim *sim);
+PT_API pt_status pt_perf_sim_create(const pt_model *model, const pt_perf_opts *opts, int max_samples,
+                                    pt_perf_sim **out, pt_diag *diag);
+PT_API void pt_perf_sim_destroy(pt_perf_sim *sim);
 
 /* Replaces the ratio overrides (design sweeps) without reallocating. */
-pt_status pt_perf_sim_set_ratios(pt_perf_sim *sim, int n_gears, const double *gear_ratios,
-                                 double final_drive_ratio, pt_diag *diag);
+PT_API pt_status pt_perf_sim_set_ratios(pt_perf_sim *sim, int n_gears, const double *gear_ratios,
+                                        double final_drive_ratio, pt_diag *diag);
 
 /* Runs the simulation from the options' initial state. Does not allocate.
  * Errors: PT_ERR_SOLVER, PT_ERR_INFEASIBLE (the vehicle cannot move off). */
-pt_status pt_perf_run(pt_perf_sim *sim, pt_perf_result *out, pt_diag *diag);
+PT_API pt_status pt_perf_run(pt_perf_sim *sim, pt_perf_result *out, pt_diag *diag);
 
 /* The trace of the last run (owned by the sim). */
-const pt_perf_sample *pt_perf_trace(const pt_perf_sim *sim, int *n);
+PT_API const pt_perf_sample *pt_perf_trace(const pt_perf_sim *sim, int *n);
 
 /* Number of discrete gears the sim uses (0: continuous ratio or single reduction). */
-int pt_perf_gear_count(const pt_perf_sim *sim);
+PT_API int pt_perf_gear_count(const pt_perf_sim *sim);
 
 /* Steady tractive force at the wheels in gear g (0-based; -1 continuous ratio / single
  * ratio) at speed v, at the options' throttle, without the adhesion limit; also the engine
  * speed. Negative beyond the governor is not produced: 0 there. */
-double pt_perf_tractive_force_n(const pt_perf_sim *sim, int gear, double speed_mps, double *engine_speed_radps);
+PT_API double pt_perf_tractive_force_n(const pt_perf_sim *sim, int gear, double speed_mps, double *engine_speed_radps);
 
 /* Static analyses on the options' grade (flat when a grade table is given). */
 typedef struct pt_perf_static {
@@ -257,42 +259,42 @@ typedef struct pt_perf_static {
     double best_shift_speed_mps[PT_MAX_GEARS]; /* acceleration curves of g and g+1 cross; 0 none */
 } pt_perf_static;
 
-pt_status pt_perf_static_analysis(const pt_perf_sim *sim, pt_perf_static *out, pt_diag *diag);
+PT_API pt_status pt_perf_static_analysis(const pt_perf_sim *sim, pt_perf_static *out, pt_diag *diag);
 
 /* The figures of a design sweep, cheaper than the full analysis: the top speed over the two
  * highest gears (where it lies for a geared car; the single ratio otherwise) and the
  * gradeability in first gear at its best speed. Errors: none beyond the sim's. */
-pt_status pt_perf_design_figures(const pt_perf_sim *sim, double *v_max_mps, double *gradeability, pt_diag *diag);
+PT_API pt_status pt_perf_design_figures(const pt_perf_sim *sim, double *v_max_mps, double *gradeability, pt_diag *diag);
 
 /* Steepest steady grade in gear g at speed v (power-limited and, with traction_limit,
  * adhesion-limited); *traction_limited says which bound was active. */
-double pt_perf_gradeability_at(const pt_perf_sim *sim, int gear, double speed_mps, int *traction_limited);
+PT_API double pt_perf_gradeability_at(const pt_perf_sim *sim, int gear, double speed_mps, int *traction_limited);
 
 /* ---- closed forms ---------------------------------------------------------------------- */
 
 /* CPP without resistance from rest: t = m v^2 / (2 P), x = m v^3 / (3 P). */
-double pt_cpp_time_no_resistance_s(double mass_kg, double power_w, double speed_mps);
-double pt_cpp_distance_no_resistance_m(double mass_kg, double power_w, double speed_mps);
+PT_API double pt_cpp_time_no_resistance_s(double mass_kg, double power_w, double speed_mps);
+PT_API double pt_cpp_distance_no_resistance_m(double mass_kg, double power_w, double speed_mps);
 
 /* CPP with F0 + C v^2 from rest (MODELS.md 3.4, partial fractions); INFINITY at or beyond the
  * maximum speed; the maximum speed (real root of P - F0 v - C v^3) in *v_max_mps (may be NULL). */
-double pt_cpp_time_s(double mass_kg, double power_w, double f0_n, double c_n_per_mps2, double speed_mps,
-                     double *v_max_mps);
+PT_API double pt_cpp_time_s(double mass_kg, double power_w, double f0_n, double c_n_per_mps2, double speed_mps,
+                            double *v_max_mps);
 
 /* CTP with K = F - F0 > 0: t = m / sqrt(K C) atanh(v sqrt(C/K)); x = -(m / (2C)) ln(1 - C v^2/K). */
-double pt_ctp_time_s(double mass_kg, double force_n, double f0_n, double c_n_per_mps2, double speed_mps);
-double pt_ctp_distance_m(double mass_kg, double force_n, double f0_n, double c_n_per_mps2, double speed_mps);
+PT_API double pt_ctp_time_s(double mass_kg, double force_n, double f0_n, double c_n_per_mps2, double speed_mps);
+PT_API double pt_ctp_distance_m(double mass_kg, double force_n, double f0_n, double c_n_per_mps2, double speed_mps);
 
 /* Coast-down with F0 + C v^2: v(t) = sqrt(F0/C) tan(atan(v0 sqrt(C/F0)) - t sqrt(F0 C)/m), 0 after
  * the stop; stop time and distance. */
-double pt_coastdown_speed_mps(double mass_kg, double f0_n, double c_n_per_mps2, double v0_mps, double time_s);
-double pt_coastdown_stop_time_s(double mass_kg, double f0_n, double c_n_per_mps2, double v0_mps);
-double pt_coastdown_stop_distance_m(double mass_kg, double f0_n, double c_n_per_mps2, double v0_mps);
+PT_API double pt_coastdown_speed_mps(double mass_kg, double f0_n, double c_n_per_mps2, double v0_mps, double time_s);
+PT_API double pt_coastdown_stop_time_s(double mass_kg, double f0_n, double c_n_per_mps2, double v0_mps);
+PT_API double pt_coastdown_stop_distance_m(double mass_kg, double f0_n, double c_n_per_mps2, double v0_mps);
 
 /* Constant engine power that gives a 0-to-speed time of target_s in CPP mode with the sim's
  * resistances, traction limit and mass options (bisection on P, 1e-6 relative). */
-pt_status pt_cpp_power_for_time(const pt_model *model, const pt_perf_opts *opts, double speed_mps,
-                                double target_s, double *power_w, pt_diag *diag);
+PT_API pt_status pt_cpp_power_for_time(const pt_model *model, const pt_perf_opts *opts, double speed_mps,
+                                       double target_s, double *power_w, pt_diag *diag);
 
 /* ---- coast-down ---------------------------------------------------------------------- */
 
@@ -303,14 +305,14 @@ typedef struct pt_coastdown_opts {
     double grade;            /* default 0 */
     double sample_dt_s;      /* default 0.5 */
 } pt_coastdown_opts;
-pt_coastdown_opts pt_coastdown_opts_default(void);
+PT_API pt_coastdown_opts pt_coastdown_opts_default(void);
 
 /* Simulates a coast-down in neutral with the model's road load (any rolling model, wind).
  * time_s/speed_mps/distance_m arrays of max_samples; *n_samples written. Errors:
  * PT_ERR_SIZE (max_samples < 2 or too small for the run), PT_ERR_SOLVER. */
-pt_status pt_coastdown_simulate(const pt_model *model, const pt_coastdown_opts *opts, int max_samples,
-                                double *time_s, double *speed_mps, double *distance_m, int *n_samples,
-                                pt_diag *diag);
+PT_API pt_status pt_coastdown_simulate(const pt_model *model, const pt_coastdown_opts *opts, int max_samples,
+                                       double *time_s, double *speed_mps, double *distance_m, int *n_samples,
+                                       pt_diag *diag);
 
 typedef struct pt_coastdown_fit {
     double a_n, b_n_per_mps, c_n_per_mps2;
@@ -327,9 +329,9 @@ typedef struct pt_coastdown_fit {
  * spread is sqrt(diag(s^2 (J^T J)^-1)). fit_b = 0 fixes B = 0 (then A, C only).
  * Errors: PT_ERR_SIZE (fewer than 5 points), PT_ERR_INVALID_ARG (not increasing, non-positive
  * speed or mass), PT_ERR_SOLVER. */
-pt_status pt_coastdown_fit_data(const double *time_s, const double *speed_mps, int n, double mass_eff_kg,
-                                int fit_b, double gravity_mps2, double air_density_kg_m3,
-                                pt_coastdown_fit *out, pt_diag *diag);
+PT_API pt_status pt_coastdown_fit_data(const double *time_s, const double *speed_mps, int n, double mass_eff_kg,
+                                       int fit_b, double gravity_mps2, double air_density_kg_m3,
+                                       pt_coastdown_fit *out, pt_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -7,6 +7,8 @@
 #ifndef PT_PLOT_H
 #define PT_PLOT_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
 
@@ -47,7 +49,7 @@ typedef struct pt_plot_spec {
 
 /* Writes dir/name.svg and dir/name.png. Errors: PT_ERR_IO (cannot write), PT_ERR_INVALID_ARG
  * (no data). */
-pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag);
+PT_API pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag);
 
 #ifdef __cplusplus
 }

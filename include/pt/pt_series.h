@@ -8,6 +8,8 @@
 #ifndef PT_SERIES_H
 #define PT_SERIES_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_status.h"
 
 #ifdef __cplusplus
@@ -26,12 +28,12 @@ typedef struct pt_series {
  * Errors: PT_ERR_SIZE (n < 2), PT_ERR_NOT_FINITE, PT_ERR_NOT_MONOTONIC (time_s[i] not above
  * time_s[i-1]), PT_ERR_OUT_OF_RANGE (negative speed, |grade| > 1), PT_ERR_NO_MEMORY.
  * The diag field is "time_s[i]", "speed_mps[i]" or "grade[i]" (0-based sample index). */
-pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
-                           const double *grade, pt_series **out, pt_diag *diag);
-void pt_series_destroy(pt_series *series);
+PT_API pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
+                                  const double *grade, pt_series **out, pt_diag *diag);
+PT_API void pt_series_destroy(pt_series *series);
 
 /* Duration (last minus first time), in s. */
-double pt_series_duration_s(const pt_series *series);
+PT_API double pt_series_duration_s(const pt_series *series);
 
 /* Speed below which a vehicle counts as stopped in the statistics, m/s. */
 #define PT_CYCLE_STOP_SPEED_MPS 0.01
@@ -58,12 +60,12 @@ typedef struct pt_cycle_stats {
 } pt_cycle_stats;
 
 /* Computes the statistics of a cycle. Returns PT_ERR_INVALID_ARG for NULL pointers. */
-pt_status pt_cycle_stats_compute(const pt_series *cycle, pt_cycle_stats *out);
+PT_API pt_status pt_cycle_stats_compute(const pt_series *cycle, pt_cycle_stats *out);
 
 /* Speed and grade at time t by linear interpolation (clamped outside the time range).
  * hint may be NULL; it holds the last interval index for O(1) sequential access. */
-void pt_series_eval(const pt_series *series, double t_s, int *hint, double *speed_mps,
-                    double *grade);
+PT_API void pt_series_eval(const pt_series *series, double t_s, int *hint, double *speed_mps,
+                           double *grade);
 
 #ifdef __cplusplus
 }

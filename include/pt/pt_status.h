@@ -11,6 +11,8 @@
 #ifndef PT_STATUS_H
 #define PT_STATUS_H
 
+#include "pt/pt_export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -41,10 +43,10 @@ typedef enum pt_status {
 } pt_status;
 
 /* Returns the fixed English message of a status; never NULL (unknown codes give "unknown status"). */
-const char *pt_status_message(pt_status status);
+PT_API const char *pt_status_message(pt_status status);
 
 /* Returns the enumerator's name ("PT_ERR_RANGE"), for logs and tests; never NULL. */
-const char *pt_status_name(pt_status status);
+PT_API const char *pt_status_name(pt_status status);
 
 #define PT_DIAG_FIELD_MAX 160
 #define PT_DIAG_FILE_MAX 512
@@ -68,29 +70,29 @@ typedef struct pt_diag {
 } pt_diag;
 
 /* Resets every member. diag may be NULL. */
-void pt_diag_clear(pt_diag *diag);
+PT_API void pt_diag_clear(pt_diag *diag);
 
 /* Records a failure and returns status, so that "return pt_diag_fail(...)" reads naturally.
  * diag may be NULL (then only status is returned). field, reason and expected may be NULL;
  * reason and expected must have static storage. Existing file/line/column are kept. */
-pt_status pt_diag_fail(pt_diag *diag, pt_status status, const char *field, const char *reason,
-                       const char *expected);
+PT_API pt_status pt_diag_fail(pt_diag *diag, pt_status status, const char *field, const char *reason,
+                              const char *expected);
 
 /* As pt_diag_fail, and records the offending number. */
-pt_status pt_diag_fail_value(pt_diag *diag, pt_status status, const char *field,
-                             const char *reason, double got, const char *expected);
+PT_API pt_status pt_diag_fail_value(pt_diag *diag, pt_status status, const char *field,
+                                    const char *reason, double got, const char *expected);
 
 /* Sets the field path to prefix + "[" index "]" + suffix (any of prefix/suffix may be NULL). */
-void pt_diag_set_field_index(pt_diag *diag, const char *prefix, int index, const char *suffix);
+PT_API void pt_diag_set_field_index(pt_diag *diag, const char *prefix, int index, const char *suffix);
 
 /* Prepends "prefix." to the field path (used when a sub-model is validated inside a larger one). */
-void pt_diag_prefix_field(pt_diag *diag, const char *prefix);
+PT_API void pt_diag_prefix_field(pt_diag *diag, const char *prefix);
 
 /* Copies text (truncated) into got_text. */
-void pt_diag_set_got_text(pt_diag *diag, const char *text);
+PT_API void pt_diag_set_got_text(pt_diag *diag, const char *text);
 
 /* Copies text (truncated) into hint. */
-void pt_diag_set_hint(pt_diag *diag, const char *text);
+PT_API void pt_diag_set_hint(pt_diag *diag, const char *text);
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,8 @@
 #ifndef PT_TABLE_H
 #define PT_TABLE_H
 
+#include "pt/pt_export.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -64,36 +66,36 @@ static inline void pt_table_hint_init(pt_table_hint *hint)
 /* Creates a 1-D table from n >= 2 points, copying x and y. *out receives the table (owned by
  * the caller, free with pt_table1d_destroy). Returns PT_ERR_SIZE (n < 2), PT_ERR_NOT_FINITE,
  * PT_ERR_NOT_MONOTONIC (the field is "x[i]" or "y[i]"), PT_ERR_INVALID_ARG, PT_ERR_NO_MEMORY. */
-pt_status pt_table1d_create(int n, const double *x, const double *y, pt_oor_policy policy,
-                            pt_table1d **out, pt_diag *diag);
-void pt_table1d_destroy(pt_table1d *table);
+PT_API pt_status pt_table1d_create(int n, const double *x, const double *y, pt_oor_policy policy,
+                                   pt_table1d **out, pt_diag *diag);
+PT_API void pt_table1d_destroy(pt_table1d *table);
 
 /* Linear interpolation at x. hint may be NULL (then every call bisects and nothing is counted).
  * Under PT_OOR_ERROR an out-of-range query returns NaN. */
-double pt_table1d_eval(const pt_table1d *table, double x, pt_table_hint *hint);
+PT_API double pt_table1d_eval(const pt_table1d *table, double x, pt_table_hint *hint);
 
 /* As pt_table1d_eval; returns PT_ERR_OUT_OF_RANGE under PT_OOR_ERROR and PT_ERR_NOT_FINITE for a
  * NaN query, PT_OK otherwise. */
-pt_status pt_table1d_eval_checked(const pt_table1d *table, double x, pt_table_hint *hint,
-                                  double *out);
+PT_API pt_status pt_table1d_eval_checked(const pt_table1d *table, double x, pt_table_hint *hint,
+                                         double *out);
 
 /* Creates a 2-D table; z is x-major: z[i*ny + j]. Same validation and errors as 1-D, with the
  * field "x[i]", "y[j]" or "z[i][j]". */
-pt_status pt_table2d_create(int nx, const double *x, int ny, const double *y, const double *z,
-                            pt_oor_policy policy, pt_table2d **out, pt_diag *diag);
-void pt_table2d_destroy(pt_table2d *table);
+PT_API pt_status pt_table2d_create(int nx, const double *x, int ny, const double *y, const double *z,
+                                   pt_oor_policy policy, pt_table2d **out, pt_diag *diag);
+PT_API void pt_table2d_destroy(pt_table2d *table);
 
 /* Bilinear interpolation at (x, y). */
-double pt_table2d_eval(const pt_table2d *table, double x, double y, pt_table_hint *hint);
-pt_status pt_table2d_eval_checked(const pt_table2d *table, double x, double y,
-                                  pt_table_hint *hint, double *out);
+PT_API double pt_table2d_eval(const pt_table2d *table, double x, double y, pt_table_hint *hint);
+PT_API pt_status pt_table2d_eval_checked(const pt_table2d *table, double x, double y,
+                                         pt_table_hint *hint, double *out);
 
 /* Smallest and largest value of the table (for plots and validation). */
-void pt_table2d_range(const pt_table2d *table, double *min_value, double *max_value);
+PT_API void pt_table2d_range(const pt_table2d *table, double *min_value, double *max_value);
 
 /* Validates that an axis of n values is finite and strictly increasing. On failure the field
  * is name[i]. Used by every model that keeps its own breakpoints. */
-pt_status pt_axis_validate(const double *axis, int n, const char *name, pt_diag *diag);
+PT_API pt_status pt_axis_validate(const double *axis, int n, const char *name, pt_diag *diag);
 
 /* ---- inline evaluation -------------------------------------------------------------------
  * The implementation of pt_table1d_eval and pt_table2d_eval, exposed for hot loops that want

@@ -15,6 +15,8 @@
 #ifndef PT_VEHICLE_H
 #define PT_VEHICLE_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
 #include "pt/pt_fastsim.h"
@@ -234,15 +236,15 @@ typedef struct pt_vehicle_def {
 } pt_vehicle_def;
 
 /* A def with every default set and the required members at 0 (mass, radius): fill those. */
-pt_vehicle_def pt_vehicle_def_default(void);
-pt_engine_def pt_engine_def_default(void);
-pt_motor_def pt_motor_def_default(void);
-pt_battery_def pt_battery_def_default(void);
+PT_API pt_vehicle_def pt_vehicle_def_default(void);
+PT_API pt_engine_def pt_engine_def_default(void);
+PT_API pt_motor_def pt_motor_def_default(void);
+PT_API pt_battery_def pt_battery_def_default(void);
 
 /* Validates a def without building a model. Errors name the field path of the YAML format
  * ("vehicle.mass_kg", "transmission.gear_ratios[2]"). */
-pt_status pt_vehicle_def_validate(const pt_vehicle_def *def, pt_diag *diag);
-pt_status pt_engine_def_validate(const pt_engine_def *def, pt_diag *diag);
+PT_API pt_status pt_vehicle_def_validate(const pt_vehicle_def *def, pt_diag *diag);
+PT_API pt_status pt_engine_def_validate(const pt_engine_def *def, pt_diag *diag);
 
 /* ------------------------------------------------------------------------------------------ */
 /* The validated, immutable model. */
@@ -250,16 +252,16 @@ pt_status pt_engine_def_validate(const pt_engine_def *def, pt_diag *diag);
 typedef struct pt_model pt_model;
 
 /* Validates def and builds the model (tables, derived quantities). *out owned by the caller. */
-pt_status pt_model_create(const pt_vehicle_def *def, pt_model **out, pt_diag *diag);
-void pt_model_destroy(pt_model *model);
+PT_API pt_status pt_model_create(const pt_vehicle_def *def, pt_model **out, pt_diag *diag);
+PT_API void pt_model_destroy(pt_model *model);
 
 /* The def the model was built from (a validated copy; grid pointers point into the model). */
-const pt_vehicle_def *pt_model_def(const pt_model *model);
+PT_API const pt_vehicle_def *pt_model_def(const pt_model *model);
 
 /* Tables built by create; NULL when the part is absent. */
-const pt_table1d *pt_model_full_load(const pt_model *model);     /* torque_nm(speed_radps) */
-const pt_table1d *pt_model_closed_throttle(const pt_model *model); /* torque_nm(speed_radps) */
-const pt_table2d *pt_model_fuel_map(const pt_model *model);      /* fuel_rate_kgps(speed, torque) */
+PT_API const pt_table1d *pt_model_full_load(const pt_model *model);     /* torque_nm(speed_radps) */
+PT_API const pt_table1d *pt_model_closed_throttle(const pt_model *model); /* torque_nm(speed_radps) */
+PT_API const pt_table2d *pt_model_fuel_map(const pt_model *model);      /* fuel_rate_kgps(speed, torque) */
 
 typedef struct pt_engine_summary {
     int present;
@@ -271,40 +273,40 @@ typedef struct pt_engine_summary {
 
 /* Peak torque and power (searched on the full-load curve at 1 rpm resolution between its
  * breakpoints, exact for a piecewise-linear curve at the breakpoints), minimum BSFC. */
-void pt_model_engine_summary(const pt_model *model, pt_engine_summary *out);
+PT_API void pt_model_engine_summary(const pt_model *model, pt_engine_summary *out);
 
 /* Road-load force at speed v on a grade (rise/run), without inertia: rolling + aero + grade.
  * Aero uses the air speed v + wind. Outputs may be NULL. */
-void pt_model_road_load(const pt_model *model, double speed_mps, double grade, double *rolling_n,
-                        double *aero_n, double *grade_n);
+PT_API void pt_model_road_load(const pt_model *model, double speed_mps, double grade, double *rolling_n,
+                               double *aero_n, double *grade_n);
 
 /* The same with the road angle given by its cosine and sine (callers on a fixed grade avoid
  * the trigonometry in a time loop); pt_model_road_load calls this with cos/sin(atan(grade)). */
-void pt_model_road_load_angle(const pt_model *model, double speed_mps, double cos_theta, double sin_theta,
-                              double *rolling_n, double *aero_n, double *grade_n);
+PT_API void pt_model_road_load_angle(const pt_model *model, double speed_mps, double cos_theta, double sin_theta,
+                                     double *rolling_n, double *aero_n, double *grade_n);
 
 /* Equivalent road-load coefficients A, B, C (F = A + B v + C v^2 on the flat, still air). */
-void pt_model_road_load_coefficients(const pt_model *model, double *a_n, double *b_n_per_mps,
-                                     double *c_n_per_mps2);
+PT_API void pt_model_road_load_coefficients(const pt_model *model, double *a_n, double *b_n_per_mps,
+                                            double *c_n_per_mps2);
 
 /* Overall ratio (gear x final drive) of gear index g (0-based); 0 for an invalid gear. */
-double pt_model_overall_ratio(const pt_model *model, int gear);
+PT_API double pt_model_overall_ratio(const pt_model *model, int gear);
 
 /* Driveline efficiency of gear g for the direction of torque flow (drive = 1 when the engine
  * drives the wheels, 0 on overrun). */
-double pt_model_driveline_efficiency(const pt_model *model, int gear, int drive);
+PT_API double pt_model_driveline_efficiency(const pt_model *model, int gear, int drive);
 
 /* Mass factor (1 + rotating inertia reflected to the wheels / (m r^2)) in gear g; g = -1 gives
  * neutral (wheels and axle only). */
-double pt_model_mass_factor(const pt_model *model, int gear);
+PT_API double pt_model_mass_factor(const pt_model *model, int gear);
 
 /* Number of gears (0 for a single fixed ratio or no transmission). */
-int pt_model_gear_count(const pt_model *model);
+PT_API int pt_model_gear_count(const pt_model *model);
 
 /* 1 when the part is present. */
-int pt_model_has_engine(const pt_model *model);
-int pt_model_has_motor(const pt_model *model);
-int pt_model_has_battery(const pt_model *model);
+PT_API int pt_model_has_engine(const pt_model *model);
+PT_API int pt_model_has_motor(const pt_model *model);
+PT_API int pt_model_has_battery(const pt_model *model);
 
 #ifdef __cplusplus
 }

@@ -7,6 +7,7 @@
 #include "vehicle_schema.h"
 
 #include "pt/pt_units.h"
+#include "pt/pt_io.h"
 #include "pt/pt_vehicle.h"
 
 #define OFF(member) offsetof(pt_vehicle_def, member)
@@ -269,3 +270,16 @@ const key_spec pt_vehicle_keys[] = {
 };
 
 const int pt_vehicle_key_count = (int)(sizeof pt_vehicle_keys / sizeof pt_vehicle_keys[0]);
+
+int pt_io_vehicle_key_count(void) { return pt_vehicle_key_count; }
+
+int pt_io_vehicle_key(int index, pt_vehicle_key_info *out)
+{
+    if (index < 0 || index >= pt_vehicle_key_count || !out) return 0;
+    const key_spec *k = &pt_vehicle_keys[index];
+    out->path = k->path;
+    out->doc = k->doc;
+    out->choices = k->enum_names;
+    out->required = k->required != 0;
+    return 1;
+}
