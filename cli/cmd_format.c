@@ -5,8 +5,6 @@
 
 #include <string.h>
 
-#include "vehicle_schema.h"
-
 int cmd_format(int argc, char **argv)
 {
     static const cli_command_info info = {"format", "[--json]",
@@ -15,31 +13,24 @@ int cmd_format(int argc, char **argv)
     cli_common c;
     int rc = cli_parse(argc, argv, &info, NULL, 0, &c);
     if (rc) return rc;
-    char doc[1024], dflt[160], range[160];
+    pt_vehicle_key_info ki;
     if (c.json) {
         cJSON *o = cJSON_CreateObject();
         cJSON *keys = cJSON_AddArrayToObject(o, "keys");
-        for (int i = 0; i < pt_vehicle_key_count; i++) {
-            const key_spec *ks = &pt_vehicle_keys[i];
+        for (int i = 0; pt_io_vehicle_key(i, &ki); i++) {
             cJSON *k = cJSON_CreateObject();
-            pt_vehicle_key_doc(ks, doc, sizeof doc);
-            pt_vehicle_key_default_text(ks, dflt, sizeof dflt);
-            pt_vehicle_key_range_text(ks, range, sizeof range);
-            cJSON_AddStringToObject(k, "key", ks->path);
-            cJSON_AddStringToObject(k, "doc", doc);
-            cJSON_AddStringToObject(k, "meaning", ks->meaning);
-            cJSON_AddStringToObject(k, "unit", ks->unit);
-            cJSON_AddStringToObject(k, "default", dflt);
-            cJSON_AddStringToObject(k, "range", range);
-            if (ks->enum_names) cJSON_AddStringToObject(k, "choices", ks->enum_names);
-            cJSON_AddBoolToObject(k, "required", ks->required != 0);
+            cJSON_AddStringToObject(k, "key", ki.path);
+            cJSON_AddStringToObject(k, "doc", ki.doc);
+            cJSON_AddStringToObject(k, "meaning", ki.meaning);
+            cJSON_AddStringToObject(k, "unit", ki.unit);
+            cJSON_AddStringToObject(k, "default", ki.default_text);
+            cJSON_AddStringToObject(k, "range", ki.range);
+            if (ki.choices) cJSON_AddStringToObject(k, "choices", ki.choices);
+            cJSON_AddBoolToObject(k, "required", ki.required != 0);
             cJSON_AddItemToArray(keys, k);
         }
         return cli_print_json(o);
     }
-    for (int i = 0; i < pt_vehicle_key_count; i++) {
-        pt_vehicle_key_doc(&pt_vehicle_keys[i], doc, sizeof doc);
-        printf("%-44s %s\n", pt_vehicle_keys[i].path, doc);
-    }
+    for (int i = 0; pt_io_vehicle_key(i, &ki); i++) printf("%-44s %s\n", ki.path, ki.doc);
     return CLI_OK;
 }

@@ -16,6 +16,8 @@
 #ifndef PT_FASTSIM_DEF_H
 #define PT_FASTSIM_DEF_H
 
+#include "pt/pt_export.h"
+
 #include "pt/pt_def.h"
 
 #ifdef __cplusplus
@@ -164,7 +166,7 @@ typedef struct pt_fastsim_def {
       "FASTSim centre-of-gravity height when not positive (traction limit only)")
 
 /* A def with every default of PT_FASTSIM_DEF_FIELDS and powertrain NONE. */
-pt_fastsim_def pt_fastsim_def_default(void);
+PT_API pt_fastsim_def pt_fastsim_def_default(void);
 
 #ifdef __cplusplus
 }

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pt/pt_io.h"
 #include "pt/pt_units.h"
 #include "pt/pt_vehicle.h"
 
@@ -201,4 +202,24 @@ void pt_vehicle_key_doc(const key_spec *k, char *buf, size_t cap)
         snprintf(buf, cap, "%s; %s; %s", k->meaning, k->unit, dflt);
     else
         snprintf(buf, cap, "%s; %s", k->meaning, k->unit);
+}
+
+int pt_io_vehicle_key_count(void) { return pt_vehicle_key_count; }
+
+int pt_io_vehicle_key(int index, pt_vehicle_key_info *out)
+{
+    if (index < 0 || index >= pt_vehicle_key_count || !out) return 0;
+    const key_spec *k = &pt_vehicle_keys[index];
+    memset(out, 0, sizeof *out);
+    out->path = k->path;
+    out->meaning = k->meaning;
+    out->unit = k->unit;
+    pt_vehicle_key_default_text(k, out->default_text, sizeof out->default_text);
+    pt_vehicle_key_range_text(k, out->range, sizeof out->range);
+    pt_vehicle_key_doc(k, out->doc, sizeof out->doc);
+    out->choices = k->enum_names;
+    out->required = k->required != 0;
+    out->has_default = k->dkind == PT_DEFAULT && k->type != KT_STR && k->type != KT_FILE && k->type != KT_IGNORED;
+    out->default_value = k->dflt;
+    return 1;
 }
