@@ -10,6 +10,7 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
+#include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 #include "pt/pt_plot.h"
 

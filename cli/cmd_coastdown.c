@@ -30,7 +30,7 @@ static void fit_json(cJSON *o, const pt_coastdown_fit *f)
 
 static int plot_fit(const char *dir, const double *t, const double *v, int n, double mass, const pt_coastdown_fit *f)
 {
-    double *buf = malloc((size_t)n * 3 * sizeof *buf);
+    double *buf = pt_malloc((size_t)n * 3 * sizeof *buf);
     if (!buf) return CLI_RUN_FAILED;
     double *vk = buf, *fk = buf + n, *res = buf + 2 * n;
     /* the fitted curve integrated with small RK4 steps from the first measured speed */
@@ -69,7 +69,7 @@ static int plot_fit(const char *dir, const double *t, const double *v, int n, do
         sp.n_series = 3;
         if (cli_write_plot(dir, "coastdown_fit", &sp) != CLI_OK) rc = CLI_RUN_FAILED;
     }
-    free(buf);
+    pt_free(buf);
     return rc;
 }
 
@@ -91,7 +91,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
         return CLI_BAD_INPUT;
     }
     int n = csv->nrows;
-    double *buf = malloc((size_t)(n > 0 ? n : 1) * 2 * sizeof *buf);
+    double *buf = pt_malloc((size_t)(n > 0 ? n : 1) * 2 * sizeof *buf);
     if (!buf) {
         pt_csv_destroy(csv);
         return CLI_RUN_FAILED;
@@ -105,7 +105,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
                     !(v[i] > 0.0) ? "speed must be positive (expected > 0; cut the data before the stop)"
                                   : "times must increase (expected > previous time)",
                     t[i], v[i]);
-            free(buf);
+            pt_free(buf);
             pt_csv_destroy(csv);
             return CLI_BAD_INPUT;
         }
@@ -136,7 +136,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
             if (c->out_dir) printf("wrote %s/coastdown_fit.csv, coastdown_fit (.svg, .png)\n", c->out_dir);
         }
     }
-    free(buf);
+    pt_free(buf);
     pt_csv_destroy(csv);
     return rc;
 }
@@ -194,7 +194,7 @@ int cmd_coastdown(int argc, char **argv)
     o.rotating_masses = !no_rot;
     o.grade = grade_pct / 100.0;
     o.sample_dt_s = dt;
-    double *buf = malloc((size_t)CD_MAX_SAMPLES * 3 * sizeof *buf);
+    double *buf = pt_malloc((size_t)CD_MAX_SAMPLES * 3 * sizeof *buf);
     if (!buf) {
         pt_model_destroy(m);
         pt_vehicle_doc_destroy(doc);
@@ -225,7 +225,7 @@ int cmd_coastdown(int argc, char **argv)
         pt_strbuf sb;
         pt_strbuf_init(&sb);
         pt_strbuf_append(&sb, "time_s,speed_mps,speed_kmh,distance_m\n");
-        double *vk = malloc((size_t)(n > 0 ? n : 1) * sizeof *vk);
+        double *vk = pt_malloc((size_t)(n > 0 ? n : 1) * sizeof *vk);
         for (int i = 0; i < n; i++) {
             pt_strbuf_printf(&sb, "%.6g,%.8g,%.6g,%.6g\n", t[i], v[i], pt_mps_to_kmh(v[i]), x[i]);
             if (vk) vk[i] = pt_mps_to_kmh(v[i]);
@@ -243,7 +243,7 @@ int cmd_coastdown(int argc, char **argv)
             if (cli_write_plot(c.out_dir, "coastdown", &sp) != CLI_OK) rc = CLI_RUN_FAILED;
         }
         if (!vk) rc = CLI_RUN_FAILED;
-        free(vk);
+        pt_free(vk);
     }
     if (rc == CLI_OK) {
         double tt = n ? t[n - 1] : 0.0, xx = n ? x[n - 1] : 0.0;
@@ -273,7 +273,7 @@ int cmd_coastdown(int argc, char **argv)
             if (c.out_dir) printf("wrote %s/coastdown.csv, coastdown (.svg, .png)\n", c.out_dir);
         }
     }
-    free(buf);
+    pt_free(buf);
     pt_model_destroy(m);
     pt_vehicle_doc_destroy(doc);
     return rc;

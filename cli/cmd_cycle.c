@@ -59,7 +59,7 @@ static int write_cycle_outputs(const char *dir, const char *name, const pt_serie
     int rc = cli_write_output(dir, "cycle.csv", &sb);
     pt_strbuf_free(&sb);
     if (rc) return rc;
-    double *kmh = malloc((size_t)s->n * sizeof *kmh);
+    double *kmh = pt_malloc((size_t)s->n * sizeof *kmh);
     if (!kmh) return CLI_RUN_FAILED;
     for (int i = 0; i < s->n; i++) kmh[i] = pt_mps_to_kmh(s->speed_mps[i]);
     pt_plot_series ps[2] = {{s->time_s, kmh, s->n, s->has_grade ? "speed" : NULL, PT_PLOT_LINE, 0},
@@ -74,7 +74,7 @@ static int write_cycle_outputs(const char *dir, const char *name, const pt_serie
     spec.series = ps;
     spec.n_series = s->has_grade ? 2 : 1;
     rc = cli_write_plot(dir, "cycle_speed", &spec);
-    free(kmh);
+    pt_free(kmh);
     return rc;
 }
 

@@ -91,7 +91,7 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
         return CLI_BAD_INPUT;
     }
     int m = csv->nrows;
-    double *th = malloc((size_t)(m > 0 ? m : 1) * sizeof *th), *pp = malloc((size_t)(m > 0 ? m : 1) * sizeof *pp);
+    double *th = pt_malloc((size_t)(m > 0 ? m : 1) * sizeof *th), *pp = pt_malloc((size_t)(m > 0 ? m : 1) * sizeof *pp);
     int rc = CLI_OK;
     if (!th || !pp) rc = CLI_RUN_FAILED;
     for (int i = 0; rc == CLI_OK && i < m; i++) {
@@ -116,8 +116,8 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
         cli_report(&d);
         rc = CLI_BAD_INPUT;
     }
-    free(th);
-    free(pp);
+    pt_free(th);
+    pt_free(pp);
     pt_csv_destroy(csv);
     return rc;
 }
@@ -818,9 +818,9 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
         snprintf(names[2], 64, "%s", csv->names[cz]);
     }
     int m = csv->nrows;
-    *x = malloc((size_t)(m + 1) * sizeof **x);
-    *y = malloc((size_t)(m + 1) * sizeof **y);
-    *z = malloc((size_t)(m + 1) * sizeof **z);
+    *x = pt_malloc((size_t)(m + 1) * sizeof **x);
+    *y = pt_malloc((size_t)(m + 1) * sizeof **y);
+    *z = pt_malloc((size_t)(m + 1) * sizeof **z);
     int rc = (*x && *y && *z) ? CLI_OK : CLI_RUN_FAILED;
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         (*x)[i] = pt_csv_at(csv, i, cx), (*y)[i] = pt_csv_at(csv, i, cy), (*z)[i] = pt_csv_at(csv, i, cz);
@@ -833,7 +833,7 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
     *n = m;
     pt_csv_destroy(csv);
     if (rc) {
-        free(*x), free(*y), free(*z);
+        pt_free(*x), pt_free(*y), pt_free(*z);
         *x = *y = *z = NULL;
     }
     return rc;
@@ -890,7 +890,7 @@ static int engine_map(int argc, char **argv)
         }
         for (int i = 0; i < m; i++) x[i] = pt_rpm_to_radps(x[i]);
         pt_status st = pt_grid_from_rows(m, x, y, z, PT_OOR_CLAMP, &map, &d);
-        free(x), free(y), free(z);
+        pt_free(x), pt_free(y), pt_free(z);
         if (st != PT_OK) {
             snprintf(d.file, sizeof d.file, "%s", mapf);
             pt_table1d_destroy(fl);
@@ -1042,14 +1042,14 @@ static int engine_fit_mt(int argc, char **argv)
         pt_diag_clear(&d);
         pt_vehicle_load_opts lo = {c.sets, c.n_sets, 1};
         if (pt_io_vehicle_load(engf, &lo, &doc, &d) != PT_OK) {
-            free(x), free(y), free(z);
+            pt_free(x), pt_free(y), pt_free(z);
             return report_plain(&d, CLI_BAD_INPUT);
         }
         const pt_curve *cu = &pt_vehicle_doc_def(doc)->engine.full_load_torque;
         if (cu->n >= 2) pt_table1d_create(cu->n, cu->x, cu->y, PT_OOR_CLAMP, &fl, NULL);
         pt_vehicle_doc_destroy(doc);
     }
-    double *tw = malloc((size_t)(m + 1) * sizeof *tw), *wr = malloc((size_t)(m + 1) * sizeof *wr);
+    double *tw = pt_malloc((size_t)(m + 1) * sizeof *tw), *wr = pt_malloc((size_t)(m + 1) * sizeof *wr);
     rc = tw && wr ? CLI_OK : CLI_RUN_FAILED;
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         wr[i] = pt_rpm_to_radps(x[i]);
@@ -1083,16 +1083,16 @@ static int engine_fit_mt(int argc, char **argv)
         }
         rc = cli_write_output(c.out_dir, "mt_fit.csv", &sb);
         pt_strbuf_free(&sb);
-        double *fz = malloc((size_t)(m + 1) * sizeof *fz);
+        double *fz = pt_malloc((size_t)(m + 1) * sizeof *fz);
         if (!rc && fz) {
             for (int i = 0; i < m; i++) fz[i] = pt_mt_torque(&fr.params, tw[i], 0.0, wr[i], y[i]);
             pt_plot_series s[] = {{z, fz, m, "points", PT_PLOT_POINTS, 0}, {z, z, m, "perfect fit", PT_PLOT_LINE, 0}};
             rc = plot(c.out_dir, "mt_fit", "MT fit: fitted against measured torque", "measured torque [N m]",
                       "fitted torque [N m]", NULL, s, 2);
         }
-        free(fz);
+        pt_free(fz);
     }
-    free(x), free(y), free(z), free(tw), free(wr);
+    pt_free(x), pt_free(y), pt_free(z), pt_free(tw), pt_free(wr);
     if (rc) return rc;
     if (c.json) {
         cJSON *o = cJSON_CreateObject();
@@ -1144,7 +1144,7 @@ static int engine_table(int argc, char **argv)
     pt_diag d;
     pt_diag_clear(&d);
     pt_status st = pt_grid_from_rows(m, x, y, z, PT_OOR_CLAMP, &t, &d);
-    free(x), free(y), free(z);
+    pt_free(x), pt_free(y), pt_free(z);
     if (st != PT_OK) {
         snprintf(d.file, sizeof d.file, "%s", c.positional[0]);
         return report_plain(&d, CLI_BAD_INPUT);

@@ -111,10 +111,10 @@ static int fastsim_batch(int argc, char **argv)
             pt_fastsim_db_destroy(db);
             return CLI_RUN_FAILED;
         }
-    pt_fastsim **models = calloc((size_t)nrows, sizeof *models);
-    int *model_row = calloc((size_t)nrows, sizeof *model_row);
-    char (*why)[200] = calloc((size_t)nrows, sizeof *why);
-    batch_item *items = calloc((size_t)nrows * BATCH_CYCLES, sizeof *items);
+    pt_fastsim **models = pt_calloc((size_t)nrows, sizeof *models);
+    int *model_row = pt_calloc((size_t)nrows, sizeof *model_row);
+    char (*why)[200] = pt_calloc((size_t)nrows, sizeof *why);
+    batch_item *items = pt_calloc((size_t)nrows * BATCH_CYCLES, sizeof *items);
     if (!models || !model_row || !why || !items) {
         fprintf(stderr, "ptsim: out of memory\n");
         rc = CLI_RUN_FAILED;
@@ -246,10 +246,10 @@ static int fastsim_batch(int argc, char **argv)
     if (rc == CLI_OK && failed) rc = CLI_RUN_FAILED;
 done:
     for (int k = 0; models && k < nrows; k++) pt_fastsim_destroy(models[k]);
-    free(models);
-    free(model_row);
-    free(why);
-    free(items);
+    pt_free(models);
+    pt_free(model_row);
+    pt_free(why);
+    pt_free(items);
     for (int k = 0; k < BATCH_CYCLES; k++) pt_series_destroy(cycles[k]);
     pt_fastsim_db_destroy(db);
     return rc;

@@ -41,7 +41,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
         pt_csv_destroy(csv);
         return CLI_BAD_INPUT;
     }
-    double *x = malloc((size_t)(csv->nrows > 0 ? csv->nrows : 1) * 2 * sizeof *x);
+    double *x = pt_malloc((size_t)(csv->nrows > 0 ? csv->nrows : 1) * 2 * sizeof *x);
     if (!x) {
         pt_csv_destroy(csv);
         return CLI_RUN_FAILED;
@@ -53,7 +53,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
         if (!isfinite(x[i]) || !isfinite(y[i])) {
             fprintf(stderr, "%s:%d:1: %s: empty or non-finite cell (expected a number)\n", path, csv->row_line[i],
                     !isfinite(x[i]) ? xname : ynames[k]);
-            free(x);
+            pt_free(x);
             pt_csv_destroy(csv);
             return CLI_BAD_INPUT;
         }
@@ -66,7 +66,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
         cli_report(&diag);
     }
     if (which) *which = k;
-    free(x);
+    pt_free(x);
     pt_csv_destroy(csv);
     return st == PT_OK ? CLI_OK : CLI_BAD_INPUT;
 }
@@ -80,7 +80,7 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *
     pt_strbuf_init(&sb);
     pt_strbuf_append(&sb, "time_s,speed_kmh,accel_mps2,distance_m,gear,engine_speed_rpm,engine_torque_nm,"
                           "tractive_force_n,resist_n,throttle,slip,overall_ratio\n");
-    double *buf = malloc((size_t)n * 5 * sizeof *buf);
+    double *buf = pt_malloc((size_t)n * 5 * sizeof *buf);
     if (!buf) {
         pt_strbuf_free(&sb);
         return CLI_RUN_FAILED;
@@ -127,7 +127,7 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *
         se.n_series = 1;
         if (rc == CLI_OK) rc = cli_write_plot(dir, "perf_engine_speed", &se);
     }
-    free(buf);
+    pt_free(buf);
     if (rc == CLI_OK) rc = roadload_traction_diagram(m, sim, dir, "traction_diagram");
     return rc;
 }
@@ -137,13 +137,13 @@ static int write_gradeability(const char *dir, const pt_model *m, const pt_perf_
 {
     enum { NV = 80 };
     int ng = pt_perf_gear_count(sim), nc = ng > 0 ? ng : 1;
-    double *buf = malloc((size_t)(nc + 1) * NV * sizeof *buf);
-    pt_plot_series *ps = calloc((size_t)nc, sizeof *ps);
-    char (*labels)[24] = calloc((size_t)nc, sizeof *labels);
+    double *buf = pt_malloc((size_t)(nc + 1) * NV * sizeof *buf);
+    pt_plot_series *ps = pt_calloc((size_t)nc, sizeof *ps);
+    char (*labels)[24] = pt_calloc((size_t)nc, sizeof *labels);
     if (!buf || !ps || !labels) {
-        free(buf);
-        free(ps);
-        free(labels);
+        pt_free(buf);
+        pt_free(ps);
+        pt_free(labels);
         return CLI_RUN_FAILED;
     }
     const pt_vehicle_def *d = pt_model_def(m);
@@ -154,7 +154,7 @@ static int write_gradeability(const char *dir, const pt_model *m, const pt_perf_
     pt_strbuf_append(&sb, "speed_kmh");
     for (int g = 0; g < nc; g++) pt_strbuf_printf(&sb, ",gear%d_grade_pct,gear%d_traction_limited", g + 1, g + 1);
     pt_strbuf_append(&sb, "\n");
-    int *tl = calloc((size_t)nc * NV, sizeof *tl);
+    int *tl = pt_calloc((size_t)nc * NV, sizeof *tl);
     for (int g = 0; g < nc && tl; g++) {
         double *y = buf + (size_t)(g + 1) * NV;
         for (int i = 0; i < NV; i++) {
@@ -190,10 +190,10 @@ static int write_gradeability(const char *dir, const pt_model *m, const pt_perf_
         sp.n_series = nc;
         if (cli_write_plot(dir, "gradeability", &sp) != CLI_OK) rc = CLI_RUN_FAILED;
     }
-    free(tl);
-    free(buf);
-    free(ps);
-    free(labels);
+    pt_free(tl);
+    pt_free(buf);
+    pt_free(ps);
+    pt_free(labels);
     return rc;
 }
 

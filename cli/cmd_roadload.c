@@ -31,13 +31,13 @@ int roadload_traction_diagram(const pt_model *m, const pt_perf_sim *sim, const c
     double v_top = stat.v_max_mps * 1.15;
     if (!(v_top > 5.0)) v_top = 60.0;
     int nser = ncurves + TD_GRADES;
-    double *buf = malloc((size_t)(nser + 1) * TD_N * sizeof *buf);
-    pt_plot_series *ps = calloc((size_t)nser, sizeof *ps);
-    char (*labels)[32] = calloc((size_t)nser, sizeof *labels);
+    double *buf = pt_malloc((size_t)(nser + 1) * TD_N * sizeof *buf);
+    pt_plot_series *ps = pt_calloc((size_t)nser, sizeof *ps);
+    char (*labels)[32] = pt_calloc((size_t)nser, sizeof *labels);
     if (!buf || !ps || !labels) {
-        free(buf);
-        free(ps);
-        free(labels);
+        pt_free(buf);
+        pt_free(ps);
+        pt_free(labels);
         return CLI_RUN_FAILED;
     }
     double *x = buf;
@@ -115,15 +115,15 @@ int roadload_traction_diagram(const pt_model *m, const pt_perf_sim *sim, const c
         if (spec.y_max == 0.0) spec.x_min = spec.x_max = 0.0;
         if (cli_write_plot(dir, name, &spec) != CLI_OK) rc = CLI_RUN_FAILED;
     }
-    free(buf);
-    free(ps);
-    free(labels);
+    pt_free(buf);
+    pt_free(ps);
+    pt_free(labels);
     return rc;
 }
 
 static int write_roadload(const pt_model *m, const char *dir, double grade, double v_max)
 {
-    double *buf = malloc(6 * RL_N * sizeof *buf);
+    double *buf = pt_malloc(6 * RL_N * sizeof *buf);
     if (!buf) return CLI_RUN_FAILED;
     double *x = buf, *fr = buf + RL_N, *fa = buf + 2 * RL_N, *fg = buf + 3 * RL_N, *ft = buf + 4 * RL_N,
            *pk = buf + 5 * RL_N;
@@ -162,7 +162,7 @@ static int write_roadload(const pt_model *m, const char *dir, double grade, doub
         sp.n_series = 1;
         if (rc == CLI_OK) rc = cli_write_plot(dir, "roadload_power", &sp);
     }
-    free(buf);
+    pt_free(buf);
     return rc;
 }
 

@@ -26,7 +26,7 @@ static int record(void *ctx, const pt_run_sample *s)
     rec_buf *b = ctx;
     if (b->n == b->cap) {
         int nc = b->cap ? 2 * b->cap : 2048;
-        pt_run_sample *ns = realloc(b->s, (size_t)nc * sizeof *ns);
+        pt_run_sample *ns = pt_realloc(b->s, (size_t)nc * sizeof *ns);
         if (!ns) {
             b->failed = 1;
             return 1;
@@ -181,7 +181,7 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     const pt_table1d *fl = pt_model_full_load(m);
     if (!fm || !fl) return CLI_OK;
     int nx = fm->nx, ny = fm->ny;
-    double *x = malloc((size_t)(nx + ny + nx * ny) * sizeof *x);
+    double *x = pt_malloc((size_t)(nx + ny + nx * ny) * sizeof *x);
     if (!x) return CLI_RUN_FAILED;
     double *y = x + nx, *z = y + ny;
     /* BSFC in g/kWh over rpm x N m; points above full load or at T <= 0 get a ceiling value */
@@ -204,11 +204,11 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_table2d_create(nx, x, ny, y, z, PT_OOR_CLAMP, &bt, &diag) != PT_OK) {
-        free(x);
+        pt_free(x);
         cli_report(&diag);
         return CLI_RUN_FAILED;
     }
-    free(x);
+    pt_free(x);
     int n = b->n, k = 0;
     double *pw = work, *pt = work + n;
     for (int i = 0; i < n; i++)
@@ -257,14 +257,14 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
 {
     const pt_grid *g = &pt_model_def(m)->motor.efficiency_map;
     if (g->nx < 2 || g->ny < 2) return CLI_OK;
-    double *x = malloc((size_t)g->nx * sizeof *x);
+    double *x = pt_malloc((size_t)g->nx * sizeof *x);
     if (!x) return CLI_RUN_FAILED;
     for (int i = 0; i < g->nx; i++) x[i] = pt_radps_to_rpm(g->x[i]);
     pt_table2d *t = NULL;
     pt_diag diag;
     pt_diag_clear(&diag);
     pt_status st = pt_table2d_create(g->nx, x, g->ny, g->y, g->z, PT_OOR_CLAMP, &t, &diag);
-    free(x);
+    pt_free(x);
     if (st != PT_OK) {
         cli_report(&diag);
         return CLI_RUN_FAILED;
@@ -345,14 +345,14 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_drive *d, 
 {
     int rc = write_csv(dir, b);
     if (rc) return rc;
-    double *work = malloc((size_t)(5 * b->n + 1) * sizeof *work);
+    double *work = pt_malloc((size_t)(5 * b->n + 1) * sizeof *work);
     if (!work) return CLI_RUN_FAILED;
     int el = pt_drive_is_electric(d);
     rc = plot_speed(dir, b, title, el, work);
     if (!rc && !el) rc = plot_map(dir, m, d, b, work);
     if (!rc && el) rc = plot_motor_map(dir, m, b, work);
     if (!rc) rc = plot_energy(dir, &s->energy, el);
-    free(work);
+    pt_free(work);
     return rc;
 }
 
@@ -680,7 +680,7 @@ int cmd_run(int argc, char **argv)
         }
     }
     cJSON_Delete(root);
-    free(b.s);
+    pt_free(b.s);
     pt_drive_destroy(d);
 done_cycle:
     pt_series_destroy(cyc);

@@ -195,7 +195,7 @@ int cli_print_json(cJSON *obj)
     }
     fputs(text, stdout);
     fputc('\n', stdout);
-    free(text);
+    cJSON_free(text); /* cJSON allocated it */
     return CLI_OK;
 }
 

@@ -29,7 +29,7 @@ static void rec_free(recording *r)
     double **cols[] = {&r->t, &r->v_target, &r->v, &r->fc_out, &r->fc_in, &r->mc_mech, &r->mc_elec,
                        &r->ess_out, &r->soc, &r->trans_out, &r->fric, &r->regen, &r->drag, &r->aux};
     for (size_t k = 0; k < sizeof cols / sizeof cols[0]; k++) {
-        free(*cols[k]);
+        pt_free(*cols[k]);
         *cols[k] = NULL;
     }
 }
@@ -41,7 +41,7 @@ static int rec_alloc(recording *r, int cap)
     double **cols[] = {&r->t, &r->v_target, &r->v, &r->fc_out, &r->fc_in, &r->mc_mech, &r->mc_elec,
                        &r->ess_out, &r->soc, &r->trans_out, &r->fric, &r->regen, &r->drag, &r->aux};
     for (size_t k = 0; k < sizeof cols / sizeof cols[0]; k++) {
-        *cols[k] = calloc((size_t)cap, sizeof(double));
+        *cols[k] = pt_calloc((size_t)cap, sizeof(double));
         if (!*cols[k]) {
             rec_free(r);
             return -1;
@@ -86,13 +86,13 @@ static int write_outputs(const char *dir, const recording *r, int bev, const cha
     pt_strbuf_free(&sb);
     if (rc) return rc;
 
-    double *kmh_t = malloc((size_t)r->n * sizeof *kmh_t), *kmh = malloc((size_t)r->n * sizeof *kmh);
-    double *kw_a = malloc((size_t)r->n * sizeof *kw_a), *kw_b = malloc((size_t)r->n * sizeof *kw_b);
+    double *kmh_t = pt_malloc((size_t)r->n * sizeof *kmh_t), *kmh = pt_malloc((size_t)r->n * sizeof *kmh);
+    double *kw_a = pt_malloc((size_t)r->n * sizeof *kw_a), *kw_b = pt_malloc((size_t)r->n * sizeof *kw_b);
     if (!kmh_t || !kmh || !kw_a || !kw_b) {
-        free(kmh_t);
-        free(kmh);
-        free(kw_a);
-        free(kw_b);
+        pt_free(kmh_t);
+        pt_free(kmh);
+        pt_free(kw_a);
+        pt_free(kw_b);
         fprintf(stderr, "ptsim: out of memory while plotting\n");
         return CLI_RUN_FAILED;
     }
@@ -125,10 +125,10 @@ static int write_outputs(const char *dir, const recording *r, int bev, const cha
         spec.n_series = bev ? 3 : 2;
         rc = cli_write_plot(dir, "fastsim_power", &spec);
     }
-    free(kmh_t);
-    free(kmh);
-    free(kw_a);
-    free(kw_b);
+    pt_free(kmh_t);
+    pt_free(kmh);
+    pt_free(kw_a);
+    pt_free(kw_b);
     return rc;
 }
 

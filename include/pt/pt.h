@@ -3,6 +3,7 @@
 #define PT_H
 
 #include "pt/pt_status.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 #include "pt/pt_table.h"
 #include "pt/pt_series.h"

@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "pt/pt_alloc.h"
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
 #include "pt/pt_vehicle.h"
@@ -26,7 +27,7 @@ extern "C" {
 #define PT_IO_MAX_TEXT_BYTES (256u * 1024u * 1024u) /* CSV and cycle files */
 #define PT_IO_MAX_YAML_BYTES (4u * 1024u * 1024u)   /* vehicle files */
 
-/* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with free()).
+/* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with pt_free()).
  * Errors (PT_ERR_IO): missing, a directory, unreadable, larger than max_bytes. */
 PT_API pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag);
 

@@ -7,6 +7,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_io.h"
+#include "pt/pt_alloc.h"
 
 #include <csv.h>
 #include <ctype.h>
@@ -34,7 +35,7 @@ typedef struct parse_state {
 
 static char *dup_text(const char *s, size_t n)
 {
-    char *p = malloc(n + 1);
+    char *p = pt_malloc(n + 1);
     if (p) {
         memcpy(p, s, n);
         p[n] = '\0';
@@ -121,14 +122,14 @@ static void on_row(int term, void *user)
         return;
     }
     if (!c->names) {
-        c->names = calloc((size_t)nf, sizeof *c->names);
+        c->names = pt_calloc((size_t)nf, sizeof *c->names);
         if (!c->names) {
             ps->status = pt_diag_fail(ps->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             return;
         }
         c->ncols = nf;
         c->header_line = ps->row_line;
-        c->header_col = calloc((size_t)nf, sizeof *c->header_col);
+        c->header_col = pt_calloc((size_t)nf, sizeof *c->header_col);
         if (!c->header_col) {
             ps->status = pt_diag_fail(ps->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             return;
@@ -166,19 +167,19 @@ static void on_row(int term, void *user)
     }
     if ((size_t)c->nrows == ps->cap_rows) {
         size_t cap = ps->cap_rows ? ps->cap_rows * 2 : 1024;
-        double *v = realloc(c->values, cap * (size_t)c->ncols * sizeof *v);
+        double *v = pt_realloc(c->values, cap * (size_t)c->ncols * sizeof *v);
         if (!v) {
             ps->status = pt_diag_fail(ps->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             return;
         }
         c->values = v;
-        int *l = realloc(c->row_line, cap * sizeof *l);
+        int *l = pt_realloc(c->row_line, cap * sizeof *l);
         if (!l) {
             ps->status = pt_diag_fail(ps->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             return;
         }
         c->row_line = l;
-        int *cc = realloc(c->cell_col, cap * (size_t)c->ncols * sizeof *cc);
+        int *cc = pt_realloc(c->cell_col, cap * (size_t)c->ncols * sizeof *cc);
         if (!cc) {
             ps->status = pt_diag_fail(ps->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             return;
@@ -224,17 +225,17 @@ static int add_meta(pt_csv *c, const char *line, size_t len)
     while (i < len && line[i] == ' ') i++;
     size_t v1 = len;
     while (v1 > i && isspace((unsigned char)line[v1 - 1])) v1--;
-    char **keys = realloc(c->meta_keys, (size_t)(c->n_meta + 1) * sizeof *keys);
+    char **keys = pt_realloc(c->meta_keys, (size_t)(c->n_meta + 1) * sizeof *keys);
     if (!keys) return 0;
     c->meta_keys = keys;
-    char **vals = realloc(c->meta_values, (size_t)(c->n_meta + 1) * sizeof *vals);
+    char **vals = pt_realloc(c->meta_values, (size_t)(c->n_meta + 1) * sizeof *vals);
     if (!vals) return 0;
     c->meta_values = vals;
     keys[c->n_meta] = dup_text(line + k0, k1 - k0);
     vals[c->n_meta] = dup_text(line + i, v1 - i);
     if (!keys[c->n_meta] || !vals[c->n_meta]) {
-        free(keys[c->n_meta]);
-        free(vals[c->n_meta]);
+        pt_free(keys[c->n_meta]);
+        pt_free(vals[c->n_meta]);
         return 0;
     }
     c->n_meta++;
@@ -244,11 +245,11 @@ static int add_meta(pt_csv *c, const char *line, size_t len)
 pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv **out, pt_diag *diag)
 {
     *out = NULL;
-    pt_csv *c = calloc(1, sizeof *c);
-    parse_state *ps = calloc(1, sizeof *ps);
+    pt_csv *c = pt_calloc(1, sizeof *c);
+    parse_state *ps = pt_calloc(1, sizeof *ps);
     if (!c || !ps) {
-        free(c);
-        free(ps);
+        pt_free(c);
+        pt_free(ps);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
     size_t sn = strlen(source ? source : "");
@@ -329,7 +330,7 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
     if (ps->status == PT_OK && c->nrows == 0) fail_at(ps, line > 0 ? line : 1, 1, "", "no data rows after the header", NULL, NULL);
 done:;
     pt_status st = ps->status;
-    free(ps);
+    pt_free(ps);
     if (st != PT_OK) {
         if (diag && !diag->file[0]) {
             size_t n = strlen(c->source);
@@ -350,26 +351,26 @@ pt_status pt_csv_load(const char *path, pt_csv **out, pt_diag *diag)
     pt_status st = pt_io_read_file(path, PT_IO_MAX_TEXT_BYTES, &data, &size, diag);
     if (st != PT_OK) return st;
     st = pt_csv_parse(data, size, path, out, diag);
-    free(data);
+    pt_free(data);
     return st;
 }
 
 void pt_csv_destroy(pt_csv *c)
 {
     if (!c) return;
-    for (int k = 0; c->names && k < c->ncols; k++) free(c->names[k]);
-    free(c->names);
+    for (int k = 0; c->names && k < c->ncols; k++) pt_free(c->names[k]);
+    pt_free(c->names);
     for (int k = 0; k < c->n_meta; k++) {
-        free(c->meta_keys[k]);
-        free(c->meta_values[k]);
+        pt_free(c->meta_keys[k]);
+        pt_free(c->meta_values[k]);
     }
-    free(c->meta_keys);
-    free(c->meta_values);
-    free(c->values);
-    free(c->row_line);
-    free(c->cell_col);
-    free(c->header_col);
-    free(c);
+    pt_free(c->meta_keys);
+    pt_free(c->meta_values);
+    pt_free(c->values);
+    pt_free(c->row_line);
+    pt_free(c->cell_col);
+    pt_free(c->header_col);
+    pt_free(c);
 }
 
 int pt_csv_column(const pt_csv *c, const char *name)

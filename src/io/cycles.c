@@ -7,6 +7,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "embedded.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 #include "pt/pt_units.h"
 
@@ -74,12 +75,12 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
         return e;
     }
     int n = c->nrows;
-    double *t = malloc((size_t)n * sizeof *t), *v = malloc((size_t)n * sizeof *v);
-    double *g = cg >= 0 ? malloc((size_t)n * sizeof *g) : NULL;
+    double *t = pt_malloc((size_t)n * sizeof *t), *v = pt_malloc((size_t)n * sizeof *v);
+    double *g = cg >= 0 ? pt_malloc((size_t)n * sizeof *g) : NULL;
     if (!t || !v || (cg >= 0 && !g)) {
-        free(t);
-        free(v);
-        free(g);
+        pt_free(t);
+        pt_free(v);
+        pt_free(g);
         pt_csv_destroy(c);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
@@ -117,9 +118,9 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
             diag->column = (idx >= 0 && idx < n && kc >= 0) ? pt_csv_cell_column(c, idx, kc) : 1;
         }
     }
-    free(t);
-    free(v);
-    free(g);
+    pt_free(t);
+    pt_free(v);
+    pt_free(g);
     pt_csv_destroy(c);
     return st;
 }
@@ -167,6 +168,6 @@ pt_status pt_io_cycle_load(const char *arg, pt_series **out, pt_diag *diag)
     pt_status st = pt_io_read_file(arg, PT_IO_MAX_TEXT_BYTES, &data, &size, diag);
     if (st != PT_OK) return st;
     st = pt_io_cycle_parse(data, size, arg, out, diag);
-    free(data);
+    pt_free(data);
     return st;
 }

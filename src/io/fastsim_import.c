@@ -16,6 +16,7 @@
  * native models can run it; they are marked in the file and never used by the fastsim model.
  */
 #include "io_internal.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 #include "pt/pt_units.h"
 
@@ -89,7 +90,7 @@ typedef struct db_parse {
 
 static char *dup_n(const char *s, size_t n)
 {
-    char *d = malloc(n + 1);
+    char *d = pt_malloc(n + 1);
     if (!d) return NULL;
     memcpy(d, s, n);
     d[n] = '\0';
@@ -114,7 +115,7 @@ static void on_field(void *field, size_t len, void *ctx)
 
 static void free_row(db_parse *ps)
 {
-    for (int k = 0; k < ps->nfield; k++) free(ps->row[k]);
+    for (int k = 0; k < ps->nfield; k++) pt_free(ps->row[k]);
     ps->nfield = 0;
 }
 
@@ -132,7 +133,7 @@ static void on_row(int c, void *ctx)
         return;
     }
     if (!db->header) {
-        db->header = malloc((size_t)ps->nfield * sizeof *db->header);
+        db->header = pt_malloc((size_t)ps->nfield * sizeof *db->header);
         if (!db->header) {
             ps->failed = 3;
             free_row(ps);
@@ -154,7 +155,7 @@ static void on_row(int c, void *ctx)
         free_row(ps);
         return;
     }
-    char **cells = realloc(db->cells, (size_t)(db->nrows + 1) * (size_t)db->ncols * sizeof *cells);
+    char **cells = pt_realloc(db->cells, (size_t)(db->nrows + 1) * (size_t)db->ncols * sizeof *cells);
     if (!cells) {
         ps->failed = 3;
         free_row(ps);
@@ -169,11 +170,11 @@ static void on_row(int c, void *ctx)
 void pt_fastsim_db_destroy(pt_fastsim_db *db)
 {
     if (!db) return;
-    for (int k = 0; db->header && k < db->ncols; k++) free(db->header[k]);
-    for (size_t k = 0; db->cells && k < (size_t)db->nrows * (size_t)db->ncols; k++) free(db->cells[k]);
-    free(db->header);
-    free(db->cells);
-    free(db);
+    for (int k = 0; db->header && k < db->ncols; k++) pt_free(db->header[k]);
+    for (size_t k = 0; db->cells && k < (size_t)db->nrows * (size_t)db->ncols; k++) pt_free(db->cells[k]);
+    pt_free(db->header);
+    pt_free(db->cells);
+    pt_free(db);
 }
 
 static int find_col(const pt_fastsim_db *db, col_id c)
@@ -186,7 +187,7 @@ static int find_col(const pt_fastsim_db *db, col_id c)
 pt_status pt_io_fastsim_db_parse(const char *data, size_t size, const char *source, pt_fastsim_db **out, pt_diag *diag)
 {
     *out = NULL;
-    pt_fastsim_db *db = calloc(1, sizeof *db);
+    pt_fastsim_db *db = pt_calloc(1, sizeof *db);
     if (!db) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     snprintf(db->source, sizeof db->source, "%s", source ? source : "");
     db_parse ps;
@@ -251,7 +252,7 @@ pt_status pt_io_fastsim_db_load(const char *path, pt_fastsim_db **out, pt_diag *
     pt_status st = pt_io_read_file(path, PT_IO_MAX_TEXT_BYTES, &data, &size, diag);
     if (st != PT_OK) return st;
     st = pt_io_fastsim_db_parse(data, size, path, out, diag);
-    free(data);
+    pt_free(data);
     return st;
 }
 

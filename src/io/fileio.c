@@ -5,6 +5,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_io.h"
+#include "pt/pt_alloc.h"
 
 #include <errno.h>
 #include <math.h>
@@ -51,7 +52,7 @@ pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_
     FILE *f = fopen(path, "rb");
     if (!f) return io_fail(diag, path, "cannot open file", strerror(errno));
     size_t cap = (size_t)sb.st_size + 1;
-    char *buf = malloc(cap);
+    char *buf = pt_malloc(cap);
     if (!buf) {
         fclose(f);
         pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -62,7 +63,7 @@ pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_
     int err = ferror(f);
     fclose(f);
     if (err) {
-        free(buf);
+        pt_free(buf);
         return io_fail(diag, path, "cannot read file", NULL);
     }
     buf[n] = '\0';
@@ -194,7 +195,7 @@ void pt_strbuf_init(pt_strbuf *sb)
 
 void pt_strbuf_free(pt_strbuf *sb)
 {
-    free(sb->data);
+    pt_free(sb->data);
     pt_strbuf_init(sb);
 }
 
@@ -204,7 +205,7 @@ static int reserve(pt_strbuf *sb, size_t extra)
     if (sb->len + extra + 1 <= sb->cap) return 1;
     size_t cap = sb->cap ? sb->cap : 256;
     while (cap < sb->len + extra + 1) cap *= 2;
-    char *p = realloc(sb->data, cap);
+    char *p = pt_realloc(sb->data, cap);
     if (!p) {
         sb->failed = 1;
         return 0;

@@ -11,6 +11,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "io_internal.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -66,7 +67,7 @@ static int cmp_double(const void *a, const void *b)
 /* unique sorted values of column k; returns count, or -1 on allocation failure */
 static int unique_axis(const pt_csv *c, int k, double scale, double **out)
 {
-    double *v = malloc((size_t)c->nrows * sizeof *v);
+    double *v = pt_malloc((size_t)c->nrows * sizeof *v);
     if (!v) return -1;
     for (int i = 0; i < c->nrows; i++) v[i] = pt_csv_at(c, i, k) * scale;
     qsort(v, (size_t)c->nrows, sizeof *v, cmp_double);
@@ -104,13 +105,13 @@ static pt_status build_grid(const pt_csv *c, int kx, double sx, int ky, double s
     int ny = nx < 0 ? -1 : unique_axis(c, ky, sy, &y);
     if (nx < 0 || ny < 0) goto oom;
     if (nx < 2 || ny < 2) {
-        free(x);
-        free(y);
+        pt_free(x);
+        pt_free(y);
         return map_fail(diag, c, c->row_line[0], "", "a map needs at least 2 values on each axis", ">= 2 x 2 grid");
     }
     if ((long)nx * ny != c->nrows) {
-        free(x);
-        free(y);
+        pt_free(x);
+        pt_free(y);
         map_fail(diag, c, c->row_line[0], "", "the rows do not form a full rectangular grid", NULL);
         if (diag) {
             char got[96];
@@ -119,8 +120,8 @@ static pt_status build_grid(const pt_csv *c, int kx, double sx, int ky, double s
         }
         return PT_ERR_PARSE;
     }
-    all = malloc(((size_t)nx + (size_t)ny + (size_t)nx * (size_t)ny) * sizeof *all);
-    seen = calloc((size_t)nx * (size_t)ny, 1);
+    all = pt_malloc(((size_t)nx + (size_t)ny + (size_t)nx * (size_t)ny) * sizeof *all);
+    seen = pt_calloc((size_t)nx * (size_t)ny, 1);
     if (!all || !seen) goto oom;
     double *z = all + nx + ny;
     for (int r = 0; r < c->nrows; r++) {
@@ -144,20 +145,20 @@ static pt_status build_grid(const pt_csv *c, int kx, double sx, int ky, double s
                     pt_diag_set_got_text(diag, got);
                 }
             }
-            free(seen);
-            free(x);
-            free(y);
-            free(all);
+            pt_free(seen);
+            pt_free(x);
+            pt_free(y);
+            pt_free(all);
             return e;
         }
         seen[i * ny + j] = 1;
         z[i * ny + j] = v;
     }
-    free(seen);
+    pt_free(seen);
     memcpy(all, x, (size_t)nx * sizeof *all);
     memcpy(all + nx, y, (size_t)ny * sizeof *all);
-    free(x);
-    free(y);
+    pt_free(x);
+    pt_free(y);
     out->nx = nx;
     out->ny = ny;
     out->x = all;
@@ -166,10 +167,10 @@ static pt_status build_grid(const pt_csv *c, int kx, double sx, int ky, double s
     *block = all;
     return PT_OK;
 oom:
-    free(seen);
-    free(x);
-    free(y);
-    free(all);
+    pt_free(seen);
+    pt_free(x);
+    pt_free(y);
+    pt_free(all);
     return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
 }
 

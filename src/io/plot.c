@@ -7,6 +7,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_plot.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 
 #include <math.h>
@@ -74,10 +75,10 @@ static void draw_series(const pt_plot_series *p, int colour)
 {
     if (p->n <= 0) return;
     plcol0(colour);
-    PLFLT *x = malloc((size_t)p->n * 2 * sizeof *x), *y = malloc((size_t)p->n * 2 * sizeof *y);
+    PLFLT *x = pt_malloc((size_t)p->n * 2 * sizeof *x), *y = pt_malloc((size_t)p->n * 2 * sizeof *y);
     if (!x || !y) {
-        free(x);
-        free(y);
+        pt_free(x);
+        pt_free(y);
         return;
     }
     int m = 0;
@@ -106,8 +107,8 @@ static void draw_series(const pt_plot_series *p, int colour)
             plptex(p->x[i], p->y[i] >= 0.0 ? p->y[i] + lift : p->y[i] - 3.0 * lift, 1.0, 0.0, 0.5, text);
             plschr(0.0, 0.9);
         }
-        free(x);
-        free(y);
+        pt_free(x);
+        pt_free(y);
         return;
     }
     if (p->style == PT_PLOT_POINTS) {
@@ -120,8 +121,8 @@ static void draw_series(const pt_plot_series *p, int colour)
         pllsty(1);
         plwidth(1.0);
     }
-    free(x);
-    free(y);
+    pt_free(x);
+    pt_free(y);
 }
 
 static void draw_contour(const pt_plot_spec *s)
@@ -135,10 +136,10 @@ static void draw_contour(const pt_plot_spec *s)
     cg.ny = ny;
     cg.nz = 0;
     cg.zg = NULL;
-    cg.xg = malloc((size_t)nx * sizeof(PLFLT));
-    cg.yg = malloc((size_t)ny * sizeof(PLFLT));
+    cg.xg = pt_malloc((size_t)nx * sizeof(PLFLT));
+    cg.yg = pt_malloc((size_t)ny * sizeof(PLFLT));
     int nl = s->n_levels > 1 ? s->n_levels : 12;
-    PLFLT *lev = malloc((size_t)nl * sizeof *lev);
+    PLFLT *lev = pt_malloc((size_t)nl * sizeof *lev);
     if (!cg.xg || !cg.yg || !lev) goto done;
     for (int i = 0; i < nx; i++) cg.xg[i] = t->x[i];
     for (int j = 0; j < ny; j++) cg.yg[j] = t->y[j];
@@ -157,9 +158,9 @@ static void draw_contour(const pt_plot_spec *s)
     plcont((PLFLT_MATRIX)z, nx, ny, 1, nx, 1, ny, lev, nl, pltr1, &cg);
     pl_setcontlabelparam(0.006, 0.45, 0.35, 0);
 done:
-    free(cg.xg);
-    free(cg.yg);
-    free(lev);
+    pt_free(cg.xg);
+    pt_free(cg.yg);
+    pt_free(lev);
     plFree2dGrid(z, nx, ny);
 }
 

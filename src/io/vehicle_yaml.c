@@ -10,6 +10,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "io_internal.h"
+#include "pt/pt_alloc.h"
 #include "vehicle_schema.h"
 
 #include <ctype.h>
@@ -65,9 +66,9 @@ static int doc_keep(pt_vehicle_doc *doc, void *p)
 {
     if (doc->n_owned == doc->cap_owned) {
         int cap = doc->cap_owned ? doc->cap_owned * 2 : 16;
-        void **o = realloc(doc->owned, (size_t)cap * sizeof *o);
+        void **o = pt_realloc(doc->owned, (size_t)cap * sizeof *o);
         if (!o) {
-            free(p);
+            pt_free(p);
             return 0;
         }
         doc->owned = o;
@@ -108,7 +109,7 @@ static int add_location(walker *w, const char *path, const yaml_node_t *node)
     pt_vehicle_doc *d = w->doc;
     if (d->n_locs == d->cap_locs) {
         int cap = d->cap_locs ? d->cap_locs * 2 : 64;
-        location *l = realloc(d->locs, (size_t)cap * sizeof *l);
+        location *l = pt_realloc(d->locs, (size_t)cap * sizeof *l);
         if (!l) return 0;
         d->locs = l;
         d->cap_locs = cap;
@@ -906,7 +907,7 @@ pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source,
                               const pt_vehicle_load_opts *opts, pt_vehicle_doc **out, pt_diag *diag)
 {
     *out = NULL;
-    pt_vehicle_doc *doc = calloc(1, sizeof *doc);
+    pt_vehicle_doc *doc = pt_calloc(1, sizeof *doc);
     if (!doc) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     doc->def = pt_vehicle_def_default();
     snprintf(doc->file, sizeof doc->file, "%s", source ? source : "<memory>");
@@ -992,17 +993,17 @@ pt_status pt_io_vehicle_load(const char *path, const pt_vehicle_load_opts *opts,
     else
         dir[0] = '\0';
     st = pt_io_vehicle_parse(data, size, path, dir, opts, out, diag);
-    free(data);
+    pt_free(data);
     return st;
 }
 
 void pt_vehicle_doc_destroy(pt_vehicle_doc *doc)
 {
     if (!doc) return;
-    for (int i = 0; i < doc->n_owned; i++) free(doc->owned[i]);
-    free(doc->owned);
-    free(doc->locs);
-    free(doc);
+    for (int i = 0; i < doc->n_owned; i++) pt_free(doc->owned[i]);
+    pt_free(doc->owned);
+    pt_free(doc->locs);
+    pt_free(doc);
 }
 
 const pt_vehicle_def *pt_vehicle_doc_def(const pt_vehicle_doc *doc) { return &doc->def; }

@@ -267,7 +267,7 @@ static void test_label_vs_excel(void **state)
     pt_series_destroy(udds);
     pt_series_destroy(hwfet);
     pt_fastsim_db_destroy(db);
-    free(json);
+    pt_free(json);
 }
 
 int main(void)

@@ -166,7 +166,7 @@ static void test_bad_input(void **state)
     pt_diag_clear(&diag);
     assert_int_equal(pt_io_fastsim_db_parse(data, size, "db.csv", &db, &diag), PT_ERR_PARSE);
     assert_null(db);
-    free(data);
+    pt_free(data);
     /* binary */
     char bin[8] = {'a', 0, 'b', ',', 'c', '\n', 0, 0};
     assert_int_equal(pt_io_fastsim_db_parse(bin, sizeof bin, "b.csv", &db, &diag), PT_ERR_PARSE);

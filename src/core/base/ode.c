@@ -6,6 +6,7 @@
  * nothing to any stream; the caller gets a pt_status and a diag.
  */
 #include "pt/pt_ode.h"
+#include "pt/pt_alloc.h"
 
 #include <cvode/cvode.h>
 #include <math.h>
@@ -65,8 +66,8 @@ void pt_ode_destroy(pt_ode *o)
     if (o->jac) SUNMatDestroy(o->jac);
     if (o->y) N_VDestroy(o->y);
     if (o->ctx) SUNContext_Free(&o->ctx);
-    free(o->roots);
-    free(o);
+    pt_free(o->roots);
+    pt_free(o);
 }
 
 pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, int n_events,
@@ -86,7 +87,7 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
             return pt_diag_fail(diag, PT_ERR_NOT_FINITE, "ode.y0", "initial state must be finite",
                                 "finite");
 
-    pt_ode *s = calloc(1, sizeof *s);
+    pt_ode *s = pt_calloc(1, sizeof *s);
     if (!s) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     s->n = n;
     s->n_events = n_events;
@@ -114,7 +115,7 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     if (!s->ls) goto solver_fail;
     if (CVodeSetLinearSolver(s->cvode, s->ls, s->jac) != CV_SUCCESS) goto solver_fail;
     if (n_events > 0) {
-        s->roots = calloc((size_t)n_events, sizeof *s->roots);
+        s->roots = pt_calloc((size_t)n_events, sizeof *s->roots);
         if (!s->roots) {
             pt_ode_destroy(s);
             return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);

@@ -12,6 +12,7 @@
  *   stops         = moving intervals followed by a sample at standstill
  */
 #include "pt/pt_series.h"
+#include "pt/pt_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -56,13 +57,13 @@ pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
                            "grade is a fraction (rise/run), not a percentage", grade[i],
                            "-1 <= grade <= 1");
     }
-    pt_series *s = calloc(1, sizeof *s);
+    pt_series *s = pt_calloc(1, sizeof *s);
     if (!s) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     size_t bytes = (size_t)n * sizeof(double);
     s->n = n;
-    s->time_s = malloc(bytes);
-    s->speed_mps = malloc(bytes);
-    s->grade = calloc((size_t)n, sizeof(double));
+    s->time_s = pt_malloc(bytes);
+    s->speed_mps = pt_malloc(bytes);
+    s->grade = pt_calloc((size_t)n, sizeof(double));
     if (!s->time_s || !s->speed_mps || !s->grade) {
         pt_series_destroy(s);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -80,10 +81,10 @@ pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
 void pt_series_destroy(pt_series *s)
 {
     if (!s) return;
-    free(s->time_s);
-    free(s->speed_mps);
-    free(s->grade);
-    free(s);
+    pt_free(s->time_s);
+    pt_free(s->speed_mps);
+    pt_free(s->grade);
+    pt_free(s);
 }
 
 double pt_series_duration_s(const pt_series *s) { return s->time_s[s->n - 1] - s->time_s[0]; }

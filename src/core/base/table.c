@@ -11,6 +11,7 @@
  * answered with NaN according to the table's policy.
  */
 #include "pt/pt_table.h"
+#include "pt/pt_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -48,7 +49,7 @@ static pt_status check_values(const double *v, int n, const char *name, pt_diag 
 
 static double *copy_array(const double *src, int n)
 {
-    double *dst = malloc((size_t)n * sizeof *dst);
+    double *dst = pt_malloc((size_t)n * sizeof *dst);
     if (dst) memcpy(dst, src, (size_t)n * sizeof *dst);
     return dst;
 }
@@ -69,7 +70,7 @@ pt_status pt_table1d_create(int n, const double *x, const double *y, pt_oor_poli
     if (st == PT_OK) st = check_values(y, n, "y", diag);
     if (st != PT_OK) return st;
 
-    pt_table1d *t = calloc(1, sizeof *t);
+    pt_table1d *t = pt_calloc(1, sizeof *t);
     if (!t) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     t->n = n;
     t->policy = policy;
@@ -86,9 +87,9 @@ pt_status pt_table1d_create(int n, const double *x, const double *y, pt_oor_poli
 void pt_table1d_destroy(pt_table1d *table)
 {
     if (!table) return;
-    free(table->x);
-    free(table->y);
-    free(table);
+    pt_free(table->x);
+    pt_free(table->y);
+    pt_free(table);
 }
 
 double pt_table1d_eval(const pt_table1d *t, double x, pt_table_hint *hint)
@@ -140,7 +141,7 @@ pt_status pt_table2d_create(int nx, const double *x, int ny, const double *y, co
             }
         }
     }
-    pt_table2d *t = calloc(1, sizeof *t);
+    pt_table2d *t = pt_calloc(1, sizeof *t);
     if (!t) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     t->nx = nx;
     t->ny = ny;
@@ -159,10 +160,10 @@ pt_status pt_table2d_create(int nx, const double *x, int ny, const double *y, co
 void pt_table2d_destroy(pt_table2d *table)
 {
     if (!table) return;
-    free(table->x);
-    free(table->y);
-    free(table->z);
-    free(table);
+    pt_free(table->x);
+    pt_free(table->y);
+    pt_free(table->z);
+    pt_free(table);
 }
 
 double pt_table2d_eval(const pt_table2d *t, double x, double y, pt_table_hint *hint)

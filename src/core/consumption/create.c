@@ -9,6 +9,7 @@
  * Everything a run needs is computed here once; pt_drive_run does not allocate.
  */
 #include "drive_internal.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -63,7 +64,7 @@ pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm)
     size_t nc = (size_t)(t->nx - 1) * (size_t)(t->ny - 1);
     size_t nb = (size_t)ix[0].nb + (size_t)ix[1].nb;
     /* one block: the cells, the next-breakpoint tables, the bucket indexes */
-    char *mem = malloc(nc * sizeof(ptc_cell) + nb * (sizeof(double) + 1));
+    char *mem = pt_malloc(nc * sizeof(ptc_cell) + nb * (sizeof(double) + 1));
     if (!mem) return PT_ERR_NO_MEMORY;
     ptc_cell *cells = (ptc_cell *)(void *)mem;
     double *next = (double *)(void *)(mem + nc * sizeof(ptc_cell));
@@ -111,7 +112,7 @@ pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm)
 
 void ptc_lmap_free(ptc_lmap *lm)
 {
-    free(lm->mem);
+    pt_free(lm->mem);
     memset(lm, 0, sizeof *lm);
 }
 
@@ -141,7 +142,7 @@ static pt_status batt_lines_build(const pt_model *m, pt_drive *d)
     const pt_battery_def *b = &m->def.battery;
     int nb = m->ocv ? (d->batt_shared_axis ? m->ocv->n - 1 : 0) : 1;
     if (nb <= 0) return PT_OK;
-    d->batt_lines = malloc((size_t)nb * PTC_BATT_LINE * sizeof *d->batt_lines);
+    d->batt_lines = pt_malloc((size_t)nb * PTC_BATT_LINE * sizeof *d->batt_lines);
     if (!d->batt_lines) return PT_ERR_NO_MEMORY;
     d->n_batt_lines = nb;
     for (int i = 0; i < nb; i++) {
@@ -224,7 +225,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         !(o->willans.efficiency > 0.0 && o->willans.efficiency <= 1.0))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "willans.efficiency", "must be a fraction",
                                   o->willans.efficiency, "0 < e <= 1");
-    pt_drive *d = calloc(1, sizeof *d);
+    pt_drive *d = pt_calloc(1, sizeof *d);
     if (!d) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     d->model = m;
     d->opts = *o;
@@ -294,7 +295,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         d->q_c = def->battery.capacity_ah * 3600.0;
         d->i_max_a = def->battery.max_current_a;
         if (!(d->i_max_a >= 0.0) || !isfinite(d->i_max_a)) {
-            free(d);
+            pt_free(d);
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "battery.max_current_a", "must not be negative",
                                       def->battery.max_current_a, ">= 0");
         }
@@ -335,7 +336,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     d->w_up_fl = o->upshift_speed_full_load_radps > 0.0 ? o->upshift_speed_full_load_radps : 0.85 * d->w_max;
     if (d->w_down < d->w_idle) d->w_down = d->w_idle;
     if (!(d->w_up > d->w_down) || !(d->w_up <= d->w_max) || !(d->w_up_fl >= d->w_up)) {
-        free(d);
+        pt_free(d);
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "upshift_speed_rpm",
                                   "shift speeds must satisfy idle <= down < up <= up at full load <= max",
                                   pt_radps_to_rpm(o->upshift_speed_radps), NULL);
@@ -365,7 +366,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     pt_run_opts eo = d->opts;
     pt_status st = pt_efcc_compute(m, &eo, 48, &d->efcc, diag);
     if (st != PT_OK) {
-        free(d);
+        pt_free(d);
         return st;
     }
     if (e->idle_fuel_rate_kgps > 0.0) {
@@ -388,8 +389,8 @@ void pt_drive_destroy(pt_drive *d)
     if (!d) return;
     ptc_lmap_free(&d->fuel_lm);
     ptc_lmap_free(&d->mot_lm);
-    free(d->batt_lines);
-    free(d);
+    pt_free(d->batt_lines);
+    pt_free(d);
 }
 const pt_efcc *pt_drive_efcc(const pt_drive *d) { return &d->efcc; }
 int pt_drive_is_electric(const pt_drive *d) { return d->electric; }

@@ -17,6 +17,7 @@
  * w(P_max) / w(T_max).
  */
 #include "pt/pt_engine.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -195,7 +196,7 @@ pt_status pt_grid_from_rows(int n, const double *x, const double *y, const doubl
         }
     }
     if (n < 4) return pt_diag_fail_value(diag, PT_ERR_SIZE, "rows", "a map needs at least 2 x 2 points", (double)n, ">= 4 rows");
-    double *xs = malloc((size_t)n * sizeof *xs), *ys = malloc((size_t)n * sizeof *ys);
+    double *xs = pt_malloc((size_t)n * sizeof *xs), *ys = pt_malloc((size_t)n * sizeof *ys);
     double *zz = NULL;
     pt_status st = PT_OK;
     if (!xs || !ys) {
@@ -210,7 +211,7 @@ pt_status pt_grid_from_rows(int n, const double *x, const double *y, const doubl
                                 (double)(nx < ny ? nx : ny), ">= 2");
         goto done;
     }
-    zz = malloc((size_t)nx * (size_t)ny * sizeof *zz);
+    zz = pt_malloc((size_t)nx * (size_t)ny * sizeof *zz);
     if (!zz) {
         st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         goto done;
@@ -234,9 +235,9 @@ pt_status pt_grid_from_rows(int n, const double *x, const double *y, const doubl
     }
     st = pt_table2d_create(nx, xs, ny, ys, zz, policy, out, diag);
 done:
-    free(xs);
-    free(ys);
-    free(zz);
+    pt_free(xs);
+    pt_free(ys);
+    pt_free(zz);
     return st;
 }
 

@@ -16,6 +16,7 @@
  * Traction: a_trac = mu w_drive g / (1 + h_cg mu / L_wb).
  */
 #include "fastsim_internal.h"
+#include "pt/pt_alloc.h"
 
 #include "pt/pt_vehicle.h"
 
@@ -230,7 +231,7 @@ pt_status pt_fastsim_create(const pt_fastsim_def *d, const pt_fastsim_body *b, p
     if (!out || !d || !b) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
     *out = NULL;
     TRY(validate(d, b, diag));
-    pt_fastsim *m = calloc(1, sizeof *m);
+    pt_fastsim *m = pt_calloc(1, sizeof *m);
     if (!m) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
 
     m->powertrain = d->powertrain;
@@ -332,7 +333,7 @@ pt_status pt_fastsim_create(const pt_fastsim_def *d, const pt_fastsim_body *b, p
     if (m->powertrain == PT_FASTSIM_BEV) {
         for (int k = 1; k < PT_FASTSIM_MC_GRID; k++)
             if (!(m->mc_full_eff[k] > 0.0)) {
-                free(m);
+                pt_free(m);
                 return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, "fastsim.mc_eff_map",
                                     "motor efficiency must be positive above zero power", "> 0");
             }
@@ -396,7 +397,7 @@ pt_status pt_fastsim_create(const pt_fastsim_def *d, const pt_fastsim_body *b, p
     return PT_OK;
 }
 
-void pt_fastsim_destroy(pt_fastsim *model) { free(model); }
+void pt_fastsim_destroy(pt_fastsim *model) { pt_free(model); }
 
 pt_fastsim_powertrain pt_fastsim_powertrain_of(const pt_fastsim *model) { return model->powertrain; }
 

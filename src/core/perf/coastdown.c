@@ -13,6 +13,7 @@
  * is reported with f2 = 0, and f0 = A/(m g).
  */
 #include "../vehicle/model_internal.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_ode.h"
 #include "pt/pt_perf.h"
 #include "pt/pt_units.h"
@@ -174,7 +175,7 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
     const int np = fit_b ? 4 : 3;
     fit_ctx c = {t, v, n, meff, fit_b};
     size_t nn = (size_t)(n + np);
-    double *work = malloc((nn * (size_t)np * 2 + nn * 2 + (size_t)n * 4) * sizeof *work);
+    double *work = pt_malloc((nn * (size_t)np * 2 + nn * 2 + (size_t)n * 4) * sizeof *work);
     if (!work) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     double *jac = work;                                  /* (n + np) x np, row-major */
     double *rhs = jac + (size_t)(n + np) * (size_t)np;   /* n + np */
@@ -200,7 +201,7 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         }
         lapack_int info = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', rows, cols, 1, a, cols, b, 1);
         if (info != 0) {
-            free(work);
+            pt_free(work);
             return pt_diag_fail(diag, PT_ERR_SOLVER, "coastdown.fit", "the linear start failed (degenerate data)", NULL);
         }
         double q0[4];
@@ -311,6 +312,6 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             out->cda_m2 = rho > 0.0 ? 2.0 * out->c_n_per_mps2 / rho : 0.0;
         }
     }
-    free(work);
+    pt_free(work);
     return st;
 }

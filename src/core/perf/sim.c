@@ -29,6 +29,7 @@
  * counted at the no-slip speeds the mass factor uses, and the lock-up jump is clutch work).
  */
 #include "perf_internal.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -442,7 +443,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "perf.rel_tol", "tolerance out of range", o.rel_tol, "0 to 1e-2");
     if (o.mode == PT_PERF_PCP && !o.throttle_by_time)
         return pt_diag_fail(diag, PT_ERR_MISSING, "perf.pedal", "pedal-cycle mode needs a throttle history", NULL);
-    pt_perf_sim *s = calloc(1, sizeof *s);
+    pt_perf_sim *s = pt_calloc(1, sizeof *s);
     if (!s) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     s->m = m;
     s->o = o;
@@ -462,11 +463,11 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     if (d->transmission.final_drive_ratio > 0.0 || o.final_drive_ratio > 0.0 || o.n_gears > 0)
         st = setup_ratios(s, o.n_gears, o.gear_ratios, o.final_drive_ratio, diag);
     if (st != PT_OK) {
-        free(s);
+        pt_free(s);
         return st;
     }
     if (!has_e && !has_m && !((o.mode == PT_PERF_CPP && o.power_w > 0.0) || (o.mode == PT_PERF_CTP && o.torque_nm > 0.0))) {
-        free(s);
+        pt_free(s);
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "engine", "the vehicle has neither an engine nor a motor",
                             "an engine full-load curve or motor.max_power_w");
     }
@@ -512,7 +513,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         s->gear_ratio[0] = 1.0;
         s->i_gs[0] = 0.0;
     } else {
-        free(s);
+        pt_free(s);
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "transmission.gear_ratios",
                             "fixed-throttle runs need gear ratios (or a CVT ratio range) and a final drive",
                             "gear_ratios and final_drive_ratio; or use --mode cpp / ctp");
@@ -526,16 +527,16 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     s->o.loss_nms_per_rad = o.loss_nms_per_rad;
     s->o.loss_fraction = o.loss_fraction;
     if (!(o.loss_torque_nm >= 0.0 && o.loss_nms_per_rad >= 0.0 && o.loss_fraction >= 0.0 && o.loss_fraction < 1.0)) {
-        free(s->trace);
-        free(s);
+        pt_free(s->trace);
+        pt_free(s);
         return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, "perf.loss", "loss model terms must be >= 0 (fraction < 1)", ">= 0");
     }
     s->loss_model = (o.loss_torque_nm > 0.0 || o.loss_nms_per_rad > 0.0 || o.loss_fraction > 0.0) &&
                     (s->kind == DT_GEARED || s->kind == DT_ELECTRIC || s->kind == DT_CVT);
     if (max_samples > 0) {
-        s->trace = malloc((size_t)max_samples * sizeof *s->trace);
+        s->trace = pt_malloc((size_t)max_samples * sizeof *s->trace);
         if (!s->trace) {
-            free(s);
+            pt_free(s);
             return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         }
         s->cap = max_samples;
@@ -553,8 +554,8 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         if (!(o.tyre_slip && d->tyres.slip_model != PT_SLIP_NONE)) s->dp5.hlim = step_limit;
     }
     if (st != PT_OK) {
-        free(s->trace);
-        free(s);
+        pt_free(s->trace);
+        pt_free(s);
         return st;
     }
     *out = s;
@@ -565,8 +566,8 @@ void pt_perf_sim_destroy(pt_perf_sim *s)
 {
     if (!s) return;
     pt_ode_destroy(s->ode);
-    free(s->trace);
-    free(s);
+    pt_free(s->trace);
+    pt_free(s);
 }
 
 const pt_perf_sample *pt_perf_trace(const pt_perf_sim *s, int *n)

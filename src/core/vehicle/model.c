@@ -20,6 +20,7 @@
  *   / (m r^2), where N is the overall ratio and inertias are at their own shafts.
  */
 #include "model_internal.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -153,7 +154,7 @@ pt_status pt_model_create(const pt_vehicle_def *def, pt_model **out, pt_diag *di
     *out = NULL;
     pt_status st = pt_vehicle_def_validate(def, diag);
     if (st != PT_OK) return st;
-    pt_model *m = calloc(1, sizeof *m);
+    pt_model *m = pt_calloc(1, sizeof *m);
     if (!m) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     m->def = *def;
     pt_vehicle_def *d = &m->def;
@@ -208,7 +209,7 @@ void pt_model_destroy(pt_model *m)
     pt_table1d_destroy(m->ocv);
     pt_table1d_destroy(m->r_dis);
     pt_table1d_destroy(m->r_chg);
-    free(m);
+    pt_free(m);
 }
 
 const pt_vehicle_def *pt_model_def(const pt_model *m) { return &m->def; }
