@@ -48,7 +48,7 @@ typedef struct pt_plot_spec {
 } pt_plot_spec;
 
 /* Writes dir/name.svg and dir/name.png. Errors: PT_ERR_IO (cannot write), PT_ERR_INVALID_ARG
- * (no data). */
+ * (no data), PT_ERR_NO_MEMORY (a part of the plot could not be drawn; that file is not written). */
 PT_API pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag);
 
 #ifdef __cplusplus

@@ -71,15 +71,16 @@ static void range_of(const pt_plot_spec *s, int right, double *lo, double *hi, i
     }
 }
 
-static void draw_series(const pt_plot_series *p, int colour)
+/* Returns 0, or -1 when its scratch cannot be allocated (the series is not drawn). */
+static int draw_series(const pt_plot_series *p, int colour)
 {
-    if (p->n <= 0) return;
+    if (p->n <= 0) return 0;
     plcol0(colour);
     PLFLT *x = pt_malloc((size_t)p->n * 2 * sizeof *x), *y = pt_malloc((size_t)p->n * 2 * sizeof *y);
     if (!x || !y) {
         pt_free(x);
         pt_free(y);
-        return;
+        return -1;
     }
     int m = 0;
     for (int i = 0; i < p->n; i++) {
@@ -109,7 +110,7 @@ static void draw_series(const pt_plot_series *p, int colour)
         }
         pt_free(x);
         pt_free(y);
-        return;
+        return 0;
     }
     if (p->style == PT_PLOT_POINTS) {
         plssym(0.0, 0.6);
@@ -123,9 +124,11 @@ static void draw_series(const pt_plot_series *p, int colour)
     }
     pt_free(x);
     pt_free(y);
+    return 0;
 }
 
-static void draw_contour(const pt_plot_spec *s)
+/* Returns 0, or -1 when its scratch cannot be allocated (the contours are not drawn). */
+static int draw_contour(const pt_plot_spec *s)
 {
     const pt_table2d *t = s->contour;
     int nx = t->nx, ny = t->ny;
@@ -140,6 +143,7 @@ static void draw_contour(const pt_plot_spec *s)
     cg.yg = pt_malloc((size_t)ny * sizeof(PLFLT));
     int nl = s->n_levels > 1 ? s->n_levels : 12;
     PLFLT *lev = pt_malloc((size_t)nl * sizeof *lev);
+    int rc = -1;
     if (!cg.xg || !cg.yg || !lev) goto done;
     for (int i = 0; i < nx; i++) cg.xg[i] = t->x[i];
     for (int j = 0; j < ny; j++) cg.yg[j] = t->y[j];
@@ -157,15 +161,19 @@ static void draw_contour(const pt_plot_spec *s)
     pl_setcontlabelparam(0.006, 0.45, 0.35, 1);
     plcont((PLFLT_MATRIX)z, nx, ny, 1, nx, 1, ny, lev, nl, pltr1, &cg);
     pl_setcontlabelparam(0.006, 0.45, 0.35, 0);
+    rc = 0;
 done:
     pt_free(cg.xg);
     pt_free(cg.yg);
     pt_free(lev);
     plFree2dGrid(z, nx, ny);
+    return rc;
 }
 
+/* Draws the plot into file; returns -1 when some part could not be drawn for lack of memory. */
 static int draw(const pt_plot_spec *s, const char *device, const char *file)
 {
+    int rc = 0;
     plsstrm(0);
     plsdev(device);
     plsfnam(file);
@@ -201,12 +209,12 @@ static int draw(const pt_plot_spec *s, const char *device, const char *file)
         plmtex("b", k % 2 ? 2.6 : 1.2, pos, 0.5, s->x_categories[k]); /* two rows so long labels fit */
     }
     pllab(s->x_label ? s->x_label : "", s->y_label ? s->y_label : "", s->title ? s->title : "");
-    if (s->contour) draw_contour(s);
+    if (s->contour) rc |= draw_contour(s);
     int colour = FIRST_SERIES_COLOUR, n_legend = 0;
     int colours[64];
     for (int k = 0; k < s->n_series && k < 64; k++) {
         colours[k] = FIRST_SERIES_COLOUR + k % N_SERIES_COLOURS;
-        if (!s->series[k].right_axis) draw_series(&s->series[k], colours[k]);
+        if (!s->series[k].right_axis) rc |= draw_series(&s->series[k], colours[k]);
         if (s->series[k].label) n_legend++;
     }
     (void)colour;
@@ -218,7 +226,7 @@ static int draw(const pt_plot_spec *s, const char *device, const char *file)
         plbox("", 0.0, 0, "cmstv", 0.0, 0);
         plmtex("r", 3.5, 0.5, 0.5, s->y2_label ? s->y2_label : "");
         for (int k = 0; k < s->n_series && k < 64; k++)
-            if (s->series[k].right_axis) draw_series(&s->series[k], colours[k]);
+            if (s->series[k].right_axis) rc |= draw_series(&s->series[k], colours[k]);
     }
     if (n_legend > 0 && n_legend <= 32) {
         PLINT opt[32], tcol[32], lcol[32], lsty[32], scol[32], snum[32];
@@ -246,7 +254,7 @@ static int draw(const pt_plot_spec *s, const char *device, const char *file)
                  sscale, snum, sym);
     }
     plend1();
-    return 0;
+    return rc;
 }
 
 pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag)
@@ -259,7 +267,10 @@ pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *s
         char tmp[4200], path[4200];
         snprintf(tmp, sizeof tmp, "%s/.%s.%s.tmp.%ld", dir, name, devices[d][1], (long)getpid());
         snprintf(path, sizeof path, "%s/%s.%s", dir, name, devices[d][1]);
-        draw(spec, devices[d][0], tmp);
+        if (draw(spec, devices[d][0], tmp) != 0) {
+            remove(tmp);
+            return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+        }
         FILE *f = fopen(tmp, "rb");
         long size = 0;
         if (f) {
