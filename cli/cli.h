@@ -57,6 +57,13 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
 /* Prints the diagnostic as one line on stderr, prefixed "ptsim: " when it names no file. */
 void cli_report(const pt_diag *diag);
 
+/* Reports the diagnostic and returns code, or CLI_RUN_FAILED when the failure is
+ * PT_ERR_NO_MEMORY (running out of memory is not bad input). */
+int cli_fail(const pt_diag *diag, int code);
+
+/* Prints "ptsim: out of memory" on stderr and returns CLI_RUN_FAILED. */
+int cli_out_of_memory(void);
+
 /* Prints "ptsim: message" on stderr and returns CLI_BAD_INPUT. */
 int cli_usage_error(const char *fmt, ...)
 #if defined(__GNUC__)

@@ -31,7 +31,7 @@ static void fit_json(cJSON *o, const pt_coastdown_fit *f)
 static int plot_fit(const char *dir, const double *t, const double *v, int n, double mass, const pt_coastdown_fit *f)
 {
     double *buf = pt_malloc((size_t)n * 3 * sizeof *buf);
-    if (!buf) return CLI_RUN_FAILED;
+    if (!buf) return cli_out_of_memory();
     double *vk = buf, *fk = buf + n, *res = buf + 2 * n;
     /* the fitted curve integrated with small RK4 steps from the first measured speed */
     double vv = v[0];
@@ -79,8 +79,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_csv_load(path, &csv, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     int ct = pt_csv_column(csv, "time_s"), cv = pt_csv_column(csv, "speed_mps"), ck = pt_csv_column(csv, "speed_kmh");
     int cm = pt_csv_column(csv, "speed_mph");
@@ -94,7 +93,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
     double *buf = pt_malloc((size_t)(n > 0 ? n : 1) * 2 * sizeof *buf);
     if (!buf) {
         pt_csv_destroy(csv);
-        return CLI_RUN_FAILED;
+        return cli_out_of_memory();
     }
     double *t = buf, *v = buf + n;
     for (int i = 0; i < n; i++) {
@@ -198,15 +197,14 @@ int cmd_coastdown(int argc, char **argv)
     if (!buf) {
         pt_model_destroy(m);
         pt_vehicle_doc_destroy(doc);
-        return CLI_RUN_FAILED;
+        return cli_out_of_memory();
     }
     double *t = buf, *v = buf + CD_MAX_SAMPLES, *x = buf + 2 * CD_MAX_SAMPLES;
     int n = 0;
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_coastdown_simulate(m, &o, CD_MAX_SAMPLES, t, v, x, &n, &diag) != PT_OK) {
-        cli_report(&diag);
-        rc = CLI_RUN_FAILED;
+        rc = cli_fail(&diag, CLI_RUN_FAILED);
     }
     double meff = pt_model_def(m)->body.mass_kg * (o.rotating_masses ? pt_model_mass_factor(m, -1) : 1.0);
     double a, b, cc;
@@ -218,19 +216,22 @@ int cmd_coastdown(int argc, char **argv)
         /* the last sample is the end-speed event; v_end may be 0 */
         int nf = n;
         while (nf > 0 && !(v[nf - 1] > 0.0)) nf--;
-        fit_ok = pt_coastdown_fit_data(t, v, nf, meff, 1, pt_model_def(m)->environment.gravity_mps2,
-                                       pt_model_def(m)->environment.air_density_kg_m3, &f, NULL) == PT_OK;
+        pt_status fs = pt_coastdown_fit_data(t, v, nf, meff, 1, pt_model_def(m)->environment.gravity_mps2,
+                                             pt_model_def(m)->environment.air_density_kg_m3, &f, NULL);
+        fit_ok = fs == PT_OK;
+        if (fs == PT_ERR_NO_MEMORY) rc = cli_out_of_memory();
     }
     if (rc == CLI_OK && c.out_dir) {
         pt_strbuf sb;
         pt_strbuf_init(&sb);
         pt_strbuf_append(&sb, "time_s,speed_mps,speed_kmh,distance_m\n");
         double *vk = pt_malloc((size_t)(n > 0 ? n : 1) * sizeof *vk);
+        if (!vk) rc = cli_out_of_memory();
         for (int i = 0; i < n; i++) {
             pt_strbuf_printf(&sb, "%.6g,%.8g,%.6g,%.6g\n", t[i], v[i], pt_mps_to_kmh(v[i]), x[i]);
             if (vk) vk[i] = pt_mps_to_kmh(v[i]);
         }
-        rc = cli_write_output(c.out_dir, "coastdown.csv", &sb);
+        if (rc == CLI_OK) rc = cli_write_output(c.out_dir, "coastdown.csv", &sb);
         pt_strbuf_free(&sb);
         if (rc == CLI_OK && vk) {
             pt_plot_series ps[1] = {{t, vk, n, "simulated coast-down", PT_PLOT_LINE, 0}};
@@ -242,7 +243,6 @@ int cmd_coastdown(int argc, char **argv)
             sp.n_series = 1;
             if (cli_write_plot(c.out_dir, "coastdown", &sp) != CLI_OK) rc = CLI_RUN_FAILED;
         }
-        if (!vk) rc = CLI_RUN_FAILED;
         pt_free(vk);
     }
     if (rc == CLI_OK) {

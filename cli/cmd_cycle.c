@@ -60,7 +60,7 @@ static int write_cycle_outputs(const char *dir, const char *name, const pt_serie
     pt_strbuf_free(&sb);
     if (rc) return rc;
     double *kmh = pt_malloc((size_t)s->n * sizeof *kmh);
-    if (!kmh) return CLI_RUN_FAILED;
+    if (!kmh) return cli_out_of_memory();
     for (int i = 0; i < s->n; i++) kmh[i] = pt_mps_to_kmh(s->speed_mps[i]);
     pt_plot_series ps[2] = {{s->time_s, kmh, s->n, s->has_grade ? "speed" : NULL, PT_PLOT_LINE, 0},
                             {s->time_s, s->grade, s->n, "grade", PT_PLOT_DASHED, 1}};
@@ -95,8 +95,7 @@ static int cycle_stats(int argc, char **argv)
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_io_cycle_load(c.positional[0], &s, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     pt_cycle_stats st;
     pt_cycle_stats_compute(s, &st);

@@ -26,25 +26,20 @@ static int load_engine(const char *path, const cli_common *c, pt_vehicle_doc **d
     pt_vehicle_load_opts opts = {c->sets, c->n_sets, 1};
     *doc = NULL;
     if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     if (pt_engine_build(&pt_vehicle_doc_def(*doc)->engine, eng, &diag) != PT_OK) {
         pt_vehicle_doc_locate(*doc, &diag);
         if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", path);
-        cli_report(&diag);
+        int rc = cli_fail(&diag, CLI_BAD_INPUT);
         pt_vehicle_doc_destroy(*doc);
         *doc = NULL;
-        return CLI_BAD_INPUT;
+        return rc;
     }
     return CLI_OK;
 }
 
-static int report_plain(const pt_diag *d, int rc)
-{
-    cli_report(d);
-    return rc;
-}
+static int report_plain(const pt_diag *d, int rc) { return cli_fail(d, rc); }
 
 static int plot(const char *dir, const char *name, const char *title, const char *xl, const char *yl, const char *y2l,
                 const pt_plot_series *s, int ns)
@@ -93,7 +88,7 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
     int m = csv->nrows;
     double *th = pt_malloc((size_t)(m > 0 ? m : 1) * sizeof *th), *pp = pt_malloc((size_t)(m > 0 ? m : 1) * sizeof *pp);
     int rc = CLI_OK;
-    if (!th || !pp) rc = CLI_RUN_FAILED;
+    if (!th || !pp) rc = cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         th[i] = pt_deg_to_rad(pt_csv_at(csv, i, ca));
         pp[i] = pt_csv_at(csv, i, cp) * scale;
@@ -113,8 +108,7 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
         snprintf(d.file, sizeof d.file, "%s", file);
         d.line = 1;
         d.column = 1;
-        cli_report(&d);
-        rc = CLI_BAD_INPUT;
+        rc = cli_fail(&d, CLI_BAD_INPUT);
     }
     pt_free(th);
     pt_free(pp);
@@ -821,7 +815,7 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
     *x = pt_malloc((size_t)(m + 1) * sizeof **x);
     *y = pt_malloc((size_t)(m + 1) * sizeof **y);
     *z = pt_malloc((size_t)(m + 1) * sizeof **z);
-    int rc = (*x && *y && *z) ? CLI_OK : CLI_RUN_FAILED;
+    int rc = (*x && *y && *z) ? CLI_OK : cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         (*x)[i] = pt_csv_at(csv, i, cx), (*y)[i] = pt_csv_at(csv, i, cy), (*z)[i] = pt_csv_at(csv, i, cz);
         if (!isfinite((*x)[i]) || !isfinite((*y)[i]) || !isfinite((*z)[i])) {
@@ -1050,7 +1044,7 @@ static int engine_fit_mt(int argc, char **argv)
         pt_vehicle_doc_destroy(doc);
     }
     double *tw = pt_malloc((size_t)(m + 1) * sizeof *tw), *wr = pt_malloc((size_t)(m + 1) * sizeof *wr);
-    rc = tw && wr ? CLI_OK : CLI_RUN_FAILED;
+    rc = tw && wr ? CLI_OK : cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         wr[i] = pt_rpm_to_radps(x[i]);
         tw[i] = NAN;
@@ -1069,8 +1063,7 @@ static int engine_fit_mt(int argc, char **argv)
     pt_diag_clear(&d);
     if (rc == CLI_OK && pt_mt_fit(m, wr, y, z, tw, NULL, NULL, &fr, &d) != PT_OK) {
         snprintf(d.file, sizeof d.file, "%s", c.positional[0]);
-        cli_report(&d);
-        rc = d.status == PT_ERR_SOLVER ? CLI_RUN_FAILED : CLI_BAD_INPUT;
+        rc = cli_fail(&d, d.status == PT_ERR_SOLVER ? CLI_RUN_FAILED : CLI_BAD_INPUT);
     }
     pt_table1d_destroy(fl);
     if (rc == CLI_OK && c.out_dir) {
@@ -1084,7 +1077,8 @@ static int engine_fit_mt(int argc, char **argv)
         rc = cli_write_output(c.out_dir, "mt_fit.csv", &sb);
         pt_strbuf_free(&sb);
         double *fz = pt_malloc((size_t)(m + 1) * sizeof *fz);
-        if (!rc && fz) {
+        if (!rc && !fz) rc = cli_out_of_memory();
+        if (!rc) {
             for (int i = 0; i < m; i++) fz[i] = pt_mt_torque(&fr.params, tw[i], 0.0, wr[i], y[i]);
             pt_plot_series s[] = {{z, fz, m, "points", PT_PLOT_POINTS, 0}, {z, z, m, "perfect fit", PT_PLOT_LINE, 0}};
             rc = plot(c.out_dir, "mt_fit", "MT fit: fitted against measured torque", "measured torque [N m]",

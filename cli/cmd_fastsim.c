@@ -99,8 +99,7 @@ static int fastsim_batch(int argc, char **argv)
     pt_diag_clear(&diag);
     pt_fastsim_db *db = NULL;
     if (pt_io_fastsim_db_load(c.positional[0], &db, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     int nrows = pt_fastsim_db_count(db);
     pt_series *cycles[BATCH_CYCLES] = {NULL, NULL, NULL};
@@ -116,8 +115,7 @@ static int fastsim_batch(int argc, char **argv)
     char (*why)[200] = pt_calloc((size_t)nrows, sizeof *why);
     batch_item *items = pt_calloc((size_t)nrows * BATCH_CYCLES, sizeof *items);
     if (!models || !model_row || !why || !items) {
-        fprintf(stderr, "ptsim: out of memory\n");
-        rc = CLI_RUN_FAILED;
+        rc = cli_out_of_memory();
         goto done;
     }
     int nmodels = 0;
@@ -126,6 +124,7 @@ static int fastsim_batch(int argc, char **argv)
         pt_fastsim_import_info inf;
         pt_diag_clear(&diag);
         if (pt_io_fastsim_db_vehicle(db, r, &d, &inf, &diag) != PT_OK) {
+            if (diag.status == PT_ERR_NO_MEMORY) break; /* not a reason to skip a vehicle */
             pt_io_format_diag(&diag, why[r], sizeof why[r]);
             continue;
         }
@@ -136,10 +135,15 @@ static int fastsim_batch(int argc, char **argv)
         pt_fastsim_body body;
         pt_fastsim_body_from_vehicle(&d, &body);
         if (pt_fastsim_create(&d.fastsim, &body, &models[nmodels], &diag) != PT_OK) {
+            if (diag.status == PT_ERR_NO_MEMORY) break;
             pt_io_format_diag(&diag, why[r], sizeof why[r]);
             continue;
         }
         model_row[nmodels++] = r;
+    }
+    if (diag.status == PT_ERR_NO_MEMORY) {
+        rc = cli_fail(&diag, CLI_RUN_FAILED);
+        goto done;
     }
     int n_items = nmodels * BATCH_CYCLES;
     for (int k = 0; k < n_items; k++) {

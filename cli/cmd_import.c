@@ -38,8 +38,7 @@ static int import_fastsim(int argc, char **argv)
     pt_diag_clear(&diag);
     pt_fastsim_db *db = NULL;
     if (pt_io_fastsim_db_load(c.positional[0], &db, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     if (list) {
         cJSON *arr = c.json ? cJSON_CreateArray() : NULL;
@@ -83,9 +82,9 @@ static int import_fastsim(int argc, char **argv)
     pt_vehicle_def d;
     pt_fastsim_import_info inf;
     if (pt_io_fastsim_db_vehicle(db, row, &d, &inf, &diag) != PT_OK) {
-        cli_report(&diag);
+        rc = cli_fail(&diag, CLI_BAD_INPUT);
         pt_fastsim_db_destroy(db);
-        return CLI_BAD_INPUT;
+        return rc;
     }
     pt_strbuf sb;
     pt_strbuf_init(&sb);

@@ -23,8 +23,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_csv_load(path, &csv, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     int cx = pt_csv_column(csv, xname), cy = -1, k;
     for (k = 0; k < ny && cy < 0; k++) cy = pt_csv_column(csv, ynames[k]);
@@ -44,7 +43,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
     double *x = pt_malloc((size_t)(csv->nrows > 0 ? csv->nrows : 1) * 2 * sizeof *x);
     if (!x) {
         pt_csv_destroy(csv);
-        return CLI_RUN_FAILED;
+        return cli_out_of_memory();
     }
     double *y = x + csv->nrows;
     for (int i = 0; i < csv->nrows; i++) {
@@ -68,7 +67,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
     if (which) *which = k;
     pt_free(x);
     pt_csv_destroy(csv);
-    return st == PT_OK ? CLI_OK : CLI_BAD_INPUT;
+    return st == PT_OK ? CLI_OK : st == PT_ERR_NO_MEMORY ? CLI_RUN_FAILED : CLI_BAD_INPUT;
 }
 
 static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *sim)
@@ -83,7 +82,7 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *
     double *buf = pt_malloc((size_t)n * 5 * sizeof *buf);
     if (!buf) {
         pt_strbuf_free(&sb);
-        return CLI_RUN_FAILED;
+        return cli_out_of_memory();
     }
     double *t = buf, *v = buf + n, *a = buf + 2 * n, *g = buf + 3 * n, *we = buf + 4 * n;
     for (int i = 0; i < n; i++) {
@@ -144,7 +143,7 @@ static int write_gradeability(const char *dir, const pt_model *m, const pt_perf_
         pt_free(buf);
         pt_free(ps);
         pt_free(labels);
-        return CLI_RUN_FAILED;
+        return cli_out_of_memory();
     }
     const pt_vehicle_def *d = pt_model_def(m);
     double *x = buf;
@@ -172,7 +171,7 @@ static int write_gradeability(const char *dir, const pt_model *m, const pt_perf_
         while (i1 < NV && !isnan(y[i1])) i1++;
         ps[g] = (pt_plot_series){x + i0, y + i0, i1 - i0, labels[g], PT_PLOT_LINE, 0};
     }
-    int rc = tl ? CLI_OK : CLI_RUN_FAILED;
+    int rc = tl ? CLI_OK : cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < NV; i++) {
         pt_strbuf_printf(&sb, "%.6g", x[i]);
         for (int g = 0; g < nc; g++)
@@ -342,14 +341,12 @@ int cmd_perf(int argc, char **argv)
         if (pt_perf_sim_create(m, &po, c.out_dir ? PERF_MAX_SAMPLES : 0, &sim, &diag) != PT_OK) {
             pt_vehicle_doc_locate(doc, &diag);
             if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", c.positional[0]);
-            cli_report(&diag);
-            rc = CLI_BAD_INPUT;
+            rc = cli_fail(&diag, CLI_BAD_INPUT);
         }
     }
     if (rc == CLI_OK) {
         if (pt_perf_run(sim, &r, &diag) != PT_OK || pt_perf_static_analysis(sim, &st, &diag) != PT_OK) {
-            cli_report(&diag);
-            rc = CLI_RUN_FAILED;
+            rc = cli_fail(&diag, CLI_RUN_FAILED);
         }
     }
     /* in-gear elasticity 80-120 km/h in top gear */
@@ -362,15 +359,18 @@ int cmd_perf(int argc, char **argv)
         eo.sample_dt_s = 0.0;
         pt_perf_sim *es;
         pt_perf_result er;
-        if (pt_perf_sim_create(m, &eo, 0, &es, NULL) == PT_OK) {
-            if (pt_perf_run(es, &er, NULL) == PT_OK && er.v_end_mps >= eo.stop_speed_mps * (1 - 1e-9)) t_elast = er.t_end_s;
+        /* a top gear that cannot reach 120 km/h has no figure; running out of memory is a failure */
+        pt_status est = pt_perf_sim_create(m, &eo, 0, &es, NULL);
+        if (est == PT_OK) {
+            est = pt_perf_run(es, &er, NULL);
+            if (est == PT_OK && er.v_end_mps >= eo.stop_speed_mps * (1 - 1e-9)) t_elast = er.t_end_s;
             pt_perf_sim_destroy(es);
         }
+        if (est == PT_ERR_NO_MEMORY) rc = cli_out_of_memory();
     }
     if (rc == CLI_OK && target_s > 0.0) {
         if (pt_cpp_power_for_time(m, &po, pt_kmh_to_mps(100.0), target_s, &p_target, &diag) != PT_OK) {
-            cli_report(&diag);
-            rc = CLI_RUN_FAILED;
+            rc = cli_fail(&diag, CLI_RUN_FAILED);
         }
     }
     if (rc == CLI_OK && c.out_dir) rc = write_outputs(c.out_dir, m, sim);

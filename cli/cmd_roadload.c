@@ -38,7 +38,7 @@ int roadload_traction_diagram(const pt_model *m, const pt_perf_sim *sim, const c
         pt_free(buf);
         pt_free(ps);
         pt_free(labels);
-        return CLI_RUN_FAILED;
+        return cli_out_of_memory();
     }
     double *x = buf;
     pt_strbuf sb;
@@ -124,7 +124,7 @@ int roadload_traction_diagram(const pt_model *m, const pt_perf_sim *sim, const c
 static int write_roadload(const pt_model *m, const char *dir, double grade, double v_max)
 {
     double *buf = pt_malloc(6 * RL_N * sizeof *buf);
-    if (!buf) return CLI_RUN_FAILED;
+    if (!buf) return cli_out_of_memory();
     double *x = buf, *fr = buf + RL_N, *fa = buf + 2 * RL_N, *fg = buf + 3 * RL_N, *ft = buf + 4 * RL_N,
            *pk = buf + 5 * RL_N;
     pt_strbuf sb;

@@ -182,7 +182,7 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     if (!fm || !fl) return CLI_OK;
     int nx = fm->nx, ny = fm->ny;
     double *x = pt_malloc((size_t)(nx + ny + nx * ny) * sizeof *x);
-    if (!x) return CLI_RUN_FAILED;
+    if (!x) return cli_out_of_memory();
     double *y = x + nx, *z = y + ny;
     /* BSFC in g/kWh over rpm x N m; points above full load or at T <= 0 get a ceiling value */
     for (int i = 0; i < nx; i++) x[i] = pt_radps_to_rpm(fm->x[i]);
@@ -205,8 +205,7 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     pt_diag_clear(&diag);
     if (pt_table2d_create(nx, x, ny, y, z, PT_OOR_CLAMP, &bt, &diag) != PT_OK) {
         pt_free(x);
-        cli_report(&diag);
-        return CLI_RUN_FAILED;
+        return cli_fail(&diag, CLI_RUN_FAILED);
     }
     pt_free(x);
     int n = b->n, k = 0;
@@ -258,7 +257,7 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
     const pt_grid *g = &pt_model_def(m)->motor.efficiency_map;
     if (g->nx < 2 || g->ny < 2) return CLI_OK;
     double *x = pt_malloc((size_t)g->nx * sizeof *x);
-    if (!x) return CLI_RUN_FAILED;
+    if (!x) return cli_out_of_memory();
     for (int i = 0; i < g->nx; i++) x[i] = pt_radps_to_rpm(g->x[i]);
     pt_table2d *t = NULL;
     pt_diag diag;
@@ -266,8 +265,7 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
     pt_status st = pt_table2d_create(g->nx, x, g->ny, g->y, g->z, PT_OOR_CLAMP, &t, &diag);
     pt_free(x);
     if (st != PT_OK) {
-        cli_report(&diag);
-        return CLI_RUN_FAILED;
+        return cli_fail(&diag, CLI_RUN_FAILED);
     }
     int n = b->n, k = 0;
     double *pw = work, *pt = work + n;
@@ -346,7 +344,7 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_drive *d, 
     int rc = write_csv(dir, b);
     if (rc) return rc;
     double *work = pt_malloc((size_t)(5 * b->n + 1) * sizeof *work);
-    if (!work) return CLI_RUN_FAILED;
+    if (!work) return cli_out_of_memory();
     int el = pt_drive_is_electric(d);
     rc = plot_speed(dir, b, title, el, work);
     if (!rc && !el) rc = plot_map(dir, m, d, b, work);
@@ -363,8 +361,7 @@ static int load_cycle(const char *name, pt_series **s)
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_io_cycle_load(name, s, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     return CLI_OK;
 }
@@ -375,8 +372,7 @@ static int drive_create(const pt_model *m, const pt_run_opts *o, pt_vehicle_doc 
     pt_diag_clear(&diag);
     if (pt_drive_create(m, o, d, &diag) != PT_OK) {
         pt_vehicle_doc_locate(doc, &diag);
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     return CLI_OK;
 }
@@ -387,8 +383,8 @@ static int run_once(const pt_drive *d, const pt_series *c, rec_buf *b, pt_run_su
     pt_diag_clear(&diag);
     pt_status st = pt_drive_run(d, c, b ? record : NULL, b, s, &diag);
     if (st != PT_OK && st != PT_ERR_INFEASIBLE) {
-        if (b && b->failed) fprintf(stderr, "ptsim: out of memory while recording the run\n");
-        else cli_report(&diag);
+        if (!(b && b->failed)) return cli_fail(&diag, CLI_RUN_FAILED);
+        fprintf(stderr, "ptsim: out of memory while recording the run\n");
         return CLI_RUN_FAILED;
     }
     return CLI_OK;

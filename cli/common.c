@@ -165,6 +165,18 @@ void cli_report(const pt_diag *diag)
         fprintf(stderr, "ptsim: %s\n", line);
 }
 
+int cli_fail(const pt_diag *diag, int code)
+{
+    cli_report(diag);
+    return diag->status == PT_ERR_NO_MEMORY ? CLI_RUN_FAILED : code;
+}
+
+int cli_out_of_memory(void)
+{
+    fprintf(stderr, "ptsim: out of memory\n");
+    return CLI_RUN_FAILED;
+}
+
 int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, pt_model **model)
 {
     pt_diag diag;
@@ -172,15 +184,12 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
     pt_vehicle_load_opts opts = {c->sets, c->n_sets, 0};
     *doc = NULL;
     *model = NULL;
-    if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
-    }
+    if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) return cli_fail(&diag, CLI_BAD_INPUT);
     if (pt_vehicle_doc_model(*doc, model, &diag) != PT_OK) {
-        cli_report(&diag);
+        int rc = cli_fail(&diag, CLI_BAD_INPUT);
         pt_vehicle_doc_destroy(*doc);
         *doc = NULL;
-        return CLI_BAD_INPUT;
+        return rc;
     }
     return CLI_OK;
 }
@@ -223,8 +232,7 @@ int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
         return CLI_RUN_FAILED;
     }
     if (pt_io_write_file(dir, name, text->data ? text->data : "", text->len, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_RUN_FAILED;
+        return cli_fail(&diag, CLI_RUN_FAILED);
     }
     return CLI_OK;
 }
@@ -234,8 +242,7 @@ int cli_write_plot(const char *dir, const char *name, const pt_plot_spec *spec)
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pt_plot_write(dir, name, spec, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_RUN_FAILED;
+        return cli_fail(&diag, CLI_RUN_FAILED);
     }
     return CLI_OK;
 }

@@ -1,9 +1,64 @@
 /* main.c - the ptsim command: dispatch to one file per subcommand. No physics here. */
 #include "cli.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "commands.h"
+
+/* ---- test hook: PTSIM_FAIL_ALLOC=k makes the k-th allocation fail (docs/testing.md) ---------
+ * Counts the requests that reach the library's allocator (pt_alloc.h) and refuses the k-th;
+ * the others go to the C library. After the command, a failure that was injected but not
+ * reported (exit code 0) is itself reported, so a test sweeping k can stop at the first k that
+ * the command no longer reaches. */
+static long fail_at, fail_calls;
+
+static int fail_refuse(void) { return ++fail_calls == fail_at; }
+
+static void *fail_malloc(size_t n, void *ctx)
+{
+    (void)ctx;
+    return fail_refuse() ? NULL : malloc(n);
+}
+
+static void *fail_calloc(size_t count, size_t n, void *ctx)
+{
+    (void)ctx;
+    return fail_refuse() ? NULL : calloc(count, n);
+}
+
+static void *fail_realloc(void *p, size_t n, void *ctx)
+{
+    (void)ctx;
+    return fail_refuse() ? NULL : realloc(p, n);
+}
+
+static void fail_free(void *p, void *ctx)
+{
+    (void)ctx;
+    free(p);
+}
+
+static void install_fail_hook(void)
+{
+    const char *k = getenv("PTSIM_FAIL_ALLOC");
+    if (!k || !*k) return;
+    char *end;
+    long v = strtol(k, &end, 10);
+    if (*end || v < 1) return;
+    static const pt_allocator a = {fail_malloc, fail_calloc, fail_realloc, fail_free, NULL};
+    fail_at = v;
+    pt_set_allocator(&a);
+}
+
+static int check_fail_hook(int rc)
+{
+    if (fail_at > 0 && fail_calls >= fail_at && rc == CLI_OK) {
+        fprintf(stderr, "ptsim: test hook: allocation %ld failed but the command succeeded\n", fail_at);
+        return CLI_RUN_FAILED;
+    }
+    return rc;
+}
 
 typedef struct command {
     const char *name;
@@ -45,12 +100,13 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         if (strcmp(commands[i].name, name) == 0) {
+            install_fail_hook();
             int rc = commands[i].run(argc - 2, argv + 2);
             if (fflush(stdout) != 0) {
                 fprintf(stderr, "ptsim: cannot write to standard output\n");
                 return CLI_RUN_FAILED;
             }
-            return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
+            return check_fail_hook(rc == CLI_HELP_SHOWN ? CLI_OK : rc);
         }
     }
     const char *best = NULL;

@@ -148,8 +148,7 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
     pt_vehicle_load_opts opts = {c->sets, c->n_sets, 0};
     pt_vehicle_doc *doc = NULL;
     if (pt_io_vehicle_load(vehicle_path, &opts, &doc, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     const pt_vehicle_def *def = pt_vehicle_doc_def(doc);
     pt_fastsim_body body;
@@ -158,9 +157,9 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
     if (pt_fastsim_create(&def->fastsim, &body, &m, &diag) != PT_OK) {
         pt_vehicle_doc_locate(doc, &diag);
         if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", vehicle_path);
-        cli_report(&diag);
+        int rc = cli_fail(&diag, CLI_BAD_INPUT);
         pt_vehicle_doc_destroy(doc);
-        return CLI_BAD_INPUT;
+        return rc;
     }
     pt_series *cyc = NULL;
     if (pt_io_cycle_load(cycle_arg, &cyc, &diag) != PT_OK) {
@@ -187,8 +186,7 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
     if (rc == CLI_OK && label) {
         pt_series *udds = NULL, *hwfet = NULL;
         if (pt_io_cycle_load("udds", &udds, &diag) != PT_OK || pt_io_cycle_load("hwfet", &hwfet, &diag) != PT_OK) {
-            cli_report(&diag);
-            rc = CLI_RUN_FAILED;
+            rc = cli_fail(&diag, CLI_RUN_FAILED);
         } else if (pt_fastsim_label_run(m, udds, hwfet, &lab) != PT_OK) {
             fprintf(stderr, "ptsim: the label runs failed\n");
             rc = CLI_RUN_FAILED;
