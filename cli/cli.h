@@ -75,6 +75,9 @@ int cli_usage_error(const char *fmt, ...)
  * CLI_BAD_INPUT. */
 int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, pt_model **model);
 
+/* Makes cJSON allocate through pt_malloc / pt_free (called once by main). */
+void cli_json_init(void);
+
 /* Prints a JSON object on stdout and frees it. Returns CLI_OK, or CLI_RUN_FAILED when the object
  * could not be printed. */
 int cli_print_json(cJSON *obj);

@@ -194,8 +194,30 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
     return CLI_OK;
 }
 
+/* cJSON allocates through the library's allocator (pt_alloc.h). A refused request while a
+ * document is built makes cJSON_Add* drop that member silently, so it is remembered here and
+ * cli_print_json prints no incomplete document. */
+static int json_alloc_failed;
+
+static void *json_malloc(size_t size)
+{
+    void *p = pt_malloc(size);
+    if (!p) json_alloc_failed = 1;
+    return p;
+}
+
+void cli_json_init(void)
+{
+    cJSON_Hooks h = {json_malloc, pt_free};
+    cJSON_InitHooks(&h);
+}
+
 int cli_print_json(cJSON *obj)
 {
+    if (json_alloc_failed || !obj) {
+        cJSON_Delete(obj);
+        return cli_out_of_memory();
+    }
     char *text = cJSON_Print(obj);
     cJSON_Delete(obj);
     if (!text) {
@@ -204,7 +226,7 @@ int cli_print_json(cJSON *obj)
     }
     fputs(text, stdout);
     fputc('\n', stdout);
-    cJSON_free(text); /* cJSON allocated it */
+    cJSON_free(text);
     return CLI_OK;
 }
 

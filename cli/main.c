@@ -101,6 +101,7 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         if (strcmp(commands[i].name, name) == 0) {
             install_fail_hook();
+            cli_json_init();
             int rc = commands[i].run(argc - 2, argv + 2);
             if (fflush(stdout) != 0) {
                 fprintf(stderr, "ptsim: cannot write to standard output\n");

@@ -103,8 +103,8 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
         pt_diag tmp;
         pt_diag_clear(&tmp);
         st = pt_series_create(n, t, v, g, out, &tmp);
-        if (st != PT_OK && diag) {
-            *diag = tmp;
+        if (st != PT_OK && diag) *diag = tmp;
+        if (st != PT_OK && st != PT_ERR_NO_MEMORY && diag) {
             /* the core names the sample index; point at the CSV line and the column name */
             const char *br = strchr(tmp.field, '[');
             int idx = br ? atoi(br + 1) : 0;

@@ -55,6 +55,7 @@ commands = [
     ["perf", small],
     ["coastdown", small],
     ["roadload", small],
+    ["coastdown", small, "--json"],  # cJSON allocates through the same hook
 ]
 # Slower ones: the batch reads a database of ~90 text columns (about 300 allocations), --out
 # draws plots (0.1 s a run). Under the sanitizer build (make test-asan sets ASAN_OPTIONS) a

@@ -107,7 +107,8 @@ static long sweep_mode(const char *name, sequence_fn seq, int from)
         if (st != PT_ERR_NO_MEMORY)
             fail_msg("%s: allocation %ld failed (%s), but the status is %s (field '%s')", name, k,
                      from ? "from" : "once", pt_status_name(st), diag.field);
-        if (diag.status != PT_OK && diag.status != PT_ERR_NO_MEMORY)
+        /* the command line turns the diagnostic into its message and exit code */
+        if (diag.status != PT_ERR_NO_MEMORY)
             fail_msg("%s: allocation %ld failed, but the diagnostic says %s", name, k, pt_status_name(diag.status));
     }
 }
@@ -495,6 +496,7 @@ static pt_status seq_import(pt_diag *diag)
     pt_fastsim_import_info inf;
     if (st == PT_OK) st = pt_io_fastsim_db_vehicle(db, row, &d, &inf, diag);
     if (st == PT_OK) st = pt_io_fastsim_vehicle_yaml(&d, &inf, "db.csv", &sb);
+    if (st == PT_ERR_NO_MEMORY) pt_diag_fail(diag, st, "", NULL, NULL); /* it takes no diagnostic */
     /* the file must load back */
     pt_vehicle_doc *doc = NULL;
     pt_vehicle_load_opts o = {NULL, 0, 0};
