@@ -1040,8 +1040,12 @@ static int engine_fit_mt(int argc, char **argv)
             return report_plain(&d, CLI_BAD_INPUT);
         }
         const pt_curve *cu = &pt_vehicle_doc_def(doc)->engine.full_load_torque;
-        if (cu->n >= 2) pt_table1d_create(cu->n, cu->x, cu->y, PT_OOR_CLAMP, &fl, NULL);
+        pt_status fst = cu->n >= 2 ? pt_table1d_create(cu->n, cu->x, cu->y, PT_OOR_CLAMP, &fl, NULL) : PT_OK;
         pt_vehicle_doc_destroy(doc);
+        if (fst == PT_ERR_NO_MEMORY) {
+            pt_free(x), pt_free(y), pt_free(z);
+            return cli_out_of_memory();
+        }
     }
     double *tw = pt_malloc((size_t)(m + 1) * sizeof *tw), *wr = pt_malloc((size_t)(m + 1) * sizeof *wr);
     rc = tw && wr ? CLI_OK : cli_out_of_memory();

@@ -56,6 +56,8 @@ commands = [
     ["coastdown", small],
     ["roadload", small],
     ["coastdown", small, "--json"],  # cJSON allocates through the same hook
+    ["engine", "fit-mt", os.path.join(src, "data", "components", "engines", "example_part_throttle_map.csv"),
+     "--engine", small],
 ]
 # Slower ones: the batch reads a database of ~90 text columns (about 300 allocations), --out
 # draws plots (0.1 s a run). Under the sanitizer build (make test-asan sets ASAN_OPTIONS) a

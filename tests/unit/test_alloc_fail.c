@@ -162,6 +162,7 @@ static size_t db2_size;
 static pt_vehicle_doc *gasoline_doc; /* its def feeds pt_model_create */
 static pt_strbuf corolla_yaml;       /* Selection 1 imported, for the FASTSim run */
 static pt_model *gasoline_model;     /* for the sequences that start from a model */
+static pt_vehicle_doc *corolla_doc;  /* corolla_yaml loaded: its fastsim def */
 static char plot_dir[64];            /* a temporary directory for the plots */
 
 static int setup(void **state)
@@ -185,6 +186,8 @@ static int setup(void **state)
     pt_strbuf_init(&corolla_yaml);
     assert_int_equal(pt_io_fastsim_vehicle_yaml(&d, &inf, "db.csv", &corolla_yaml), PT_OK);
     pt_fastsim_db_destroy(db);
+    assert_int_equal(pt_io_vehicle_parse(corolla_yaml.data, corolla_yaml.len, "corolla.yaml", NULL, NULL, &corolla_doc, NULL),
+                     PT_OK);
     assert_int_equal(pt_vehicle_doc_model(gasoline_doc, &gasoline_model, NULL), PT_OK);
     snprintf(plot_dir, sizeof plot_dir, "/tmp/pt_alloc_plot.XXXXXX");
     assert_non_null(mkdtemp(plot_dir));
@@ -198,6 +201,7 @@ static int teardown(void **state)
     pt_free(db_csv);
     free(db2);
     pt_model_destroy(gasoline_model);
+    pt_vehicle_doc_destroy(corolla_doc);
     pt_vehicle_doc_destroy(gasoline_doc);
     pt_strbuf_free(&corolla_yaml);
     char path[128];
@@ -313,6 +317,35 @@ static pt_status seq_model_create(pt_diag *diag)
     pt_model *m = NULL;
     pt_status st = pt_model_create(pt_vehicle_doc_def(gasoline_doc), &m, diag);
     pt_model_destroy(m);
+    return st;
+}
+
+static pt_status seq_drive_create(pt_diag *diag)
+{
+    pt_run_opts o = pt_run_opts_default();
+    pt_drive *d = NULL;
+    pt_status st = pt_drive_create(gasoline_model, &o, &d, diag);
+    pt_drive_destroy(d);
+    return st;
+}
+
+static pt_status seq_perf_sim_create(pt_diag *diag)
+{
+    pt_perf_opts o = pt_perf_opts_default();
+    pt_perf_sim *s = NULL;
+    pt_status st = pt_perf_sim_create(gasoline_model, &o, 100, &s, diag);
+    pt_perf_sim_destroy(s);
+    return st;
+}
+
+static pt_status seq_fastsim_create(pt_diag *diag)
+{
+    const pt_vehicle_def *d = pt_vehicle_doc_def(corolla_doc);
+    pt_fastsim_body body;
+    pt_fastsim_body_from_vehicle(d, &body);
+    pt_fastsim *m = NULL;
+    pt_status st = pt_fastsim_create(&d->fastsim, &body, &m, diag);
+    pt_fastsim_destroy(m);
     return st;
 }
 
@@ -583,6 +616,9 @@ SWEEP_TEST(cycle_parse)
 SWEEP_TEST(vehicle_parse)
 SWEEP_TEST(fastsim_db_parse)
 SWEEP_TEST(model_create)
+SWEEP_TEST(drive_create)
+SWEEP_TEST(perf_sim_create)
+SWEEP_TEST(fastsim_create)
 SWEEP_TEST(run_conventional)
 SWEEP_TEST(run_bev)
 SWEEP_TEST(run_efcc)
@@ -635,6 +671,9 @@ int main(void)
         cmocka_unit_test(test_vehicle_parse),
         cmocka_unit_test(test_fastsim_db_parse),
         cmocka_unit_test(test_model_create),
+        cmocka_unit_test(test_drive_create),
+        cmocka_unit_test(test_perf_sim_create),
+        cmocka_unit_test(test_fastsim_create),
         cmocka_unit_test(test_run_conventional),
         cmocka_unit_test(test_run_bev),
         cmocka_unit_test(test_run_efcc),
