@@ -2,6 +2,7 @@
 # CMakeLists.txt; tests/check_sources.py checks that every .c file under src/ and cli/ is listed).
 
 set(PT_CORE_BASE_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/base/alloc.c
   ${PROJECT_SOURCE_DIR}/src/core/base/def_check.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode.c
   ${PROJECT_SOURCE_DIR}/src/core/base/series.c

@@ -20,6 +20,7 @@
 
 #include <stddef.h>
 
+#include "pt/pt_export.h"
 #include "pt/pt_status.h"
 
 #ifdef __cplusplus
@@ -41,14 +42,14 @@ typedef struct pt_allocator {
 /* Installs a copy of *allocator as the process-wide allocator; NULL restores the C library's.
  * Call it before any other ptsim call (see the top of this header). Returns PT_ERR_INVALID_ARG
  * (and changes nothing) when malloc_fn, realloc_fn or free_fn is NULL. */
-pt_status pt_set_allocator(const pt_allocator *allocator);
+PT_API pt_status pt_set_allocator(const pt_allocator *allocator);
 
 /* Allocation through the installed allocator, with the C library's semantics (a request for 0
  * bytes allocates 1; pt_calloc returns NULL when count * size overflows). */
-void *pt_malloc(size_t size);
-void *pt_calloc(size_t count, size_t size);
-void *pt_realloc(void *ptr, size_t size);
-void pt_free(void *ptr);
+PT_API void *pt_malloc(size_t size);
+PT_API void *pt_calloc(size_t count, size_t size);
+PT_API void *pt_realloc(void *ptr, size_t size);
+PT_API void pt_free(void *ptr);
 
 #ifdef __cplusplus
 }
