@@ -7,13 +7,14 @@
 #include "commands.h"
 
 /* ---- test hook: PTSIM_FAIL_ALLOC=k makes the k-th allocation fail (docs/testing.md) ---------
- * Counts the requests that reach the library's allocator (pt_alloc.h) and refuses the k-th;
- * the others go to the C library. After the command, a failure that was injected but not
+ * Counts the requests that reach the library's allocator (pt_alloc.h) and refuses the k-th and
+ * every later one (so a callee that answers a refusal by asking again, as libcsv does, fails
+ * too); the others go to the C library. After the command, a failure that was injected but not
  * reported (exit code 0) is itself reported, so a test sweeping k can stop at the first k that
  * the command no longer reaches. */
 static long fail_at, fail_calls;
 
-static int fail_refuse(void) { return ++fail_calls == fail_at; }
+static int fail_refuse(void) { return ++fail_calls >= fail_at; }
 
 static void *fail_malloc(size_t n, void *ctx)
 {

@@ -7,10 +7,10 @@
  * thread-safe to change while any ptsim object exists or any ptsim call runs, and memory must be
  * freed by the allocator that allocated it.
  *
- * Every allocation of pt_core and pt_io goes through it, and buffers the library hands to the
- * caller (pt_io_read_file) are freed with pt_free. Third-party libraries that ptsim calls
- * (libyaml, SUNDIALS, NLopt, PLplot, libcsv) keep their own allocation; their failures still
- * come back as PT_ERR_NO_MEMORY (or the library's own error status).
+ * Every allocation of pt_core and pt_io goes through it (libcsv's buffers too), and buffers the
+ * library hands to the caller (pt_io_read_file) are freed with pt_free. The other third-party
+ * libraries that ptsim calls (libyaml, SUNDIALS, NLopt, PLplot) allocate with the C library;
+ * their allocation failures still come back as PT_ERR_NO_MEMORY (or the library's error status).
  *
  * When an allocation fails, the function that needed it frees what it had allocated and returns
  * PT_ERR_NO_MEMORY; no object is left half-built.

@@ -286,6 +286,9 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
         ps->status = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         goto done;
     }
+    /* libcsv's field buffer comes from the library's allocator too */
+    csv_set_realloc_func(&p, pt_realloc);
+    csv_set_free_func(&p, pt_free);
     int line = 0;
     while (pos < size && ps->status == PT_OK) {
         size_t end = pos;
@@ -312,7 +315,8 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
             ps->line_len = end - pos;
         }
         if (csv_parse(&p, data + pos, len, on_field, on_row, ps) != len) {
-            fail_at(ps, line, 1, "", csv_strerror(csv_error(&p)), NULL, NULL);
+            if (csv_error(&p) == CSV_ENOMEM) ps->status = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+            else fail_at(ps, line, 1, "", csv_strerror(csv_error(&p)), NULL, NULL);
             break;
         }
         pos += len;

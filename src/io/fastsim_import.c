@@ -198,11 +198,14 @@ pt_status pt_io_fastsim_db_parse(const char *data, size_t size, const char *sour
         pt_fastsim_db_destroy(db);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
+    csv_set_realloc_func(&p, pt_realloc); /* libcsv's field buffer from the library's allocator */
+    csv_set_free_func(&p, pt_free);
     pt_status st = PT_OK;
     if (memchr(data, '\0', size)) {
         st = pt_diag_fail(diag, PT_ERR_PARSE, "", "binary data, not a CSV file", "text");
     } else if (csv_parse(&p, data, size, on_field, on_row, &ps) != size) {
-        st = pt_diag_fail(diag, PT_ERR_PARSE, "", csv_strerror(csv_error(&p)), NULL);
+        st = csv_error(&p) == CSV_ENOMEM ? pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL)
+                                         : pt_diag_fail(diag, PT_ERR_PARSE, "", csv_strerror(csv_error(&p)), NULL);
     } else {
         csv_fini(&p, on_field, on_row, &ps);
     }

@@ -573,6 +573,7 @@ static pt_status walk_node(walker *w, const yaml_node_t *n, const char *path, in
 static pt_status yaml_fail(walker *w, const yaml_parser_t *p, const char *data, size_t size)
 {
     pt_diag *d = w->diag;
+    if (p->error == YAML_MEMORY_ERROR) return pt_diag_fail(d, PT_ERR_NO_MEMORY, "", NULL, NULL); /* libyaml's own */
     pt_diag_fail(d, PT_ERR_PARSE, "", "YAML syntax error", NULL);
     if (!d) return PT_ERR_PARSE;
     yaml_mark_t at = p->problem_mark;

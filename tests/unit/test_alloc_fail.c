@@ -88,36 +88,49 @@ static const pt_allocator fault_allocator = {f_malloc, f_calloc, f_realloc, f_fr
 
 typedef pt_status (*sequence_fn)(pt_diag *diag);
 
-/* Runs seq with allocation k failing, for k = 1, 2, ... until it completes untouched; returns
- * the number of allocations of the complete run. */
+/* One run of seq with allocation fail_at refused (0: none); returns its status. */
+static pt_status run_once(sequence_fn seq, long fail_at, int from, pt_diag *diag)
+{
+    pt_diag_clear(diag);
+    F = (fault_state){0, fail_at, from, 0, 0};
+    assert_int_equal(pt_set_allocator(&fault_allocator), PT_OK);
+    pt_status st = seq(diag);
+    assert_int_equal(pt_set_allocator(NULL), PT_OK);
+    return st;
+}
+
+/* Runs seq once clean (n allocations), then with allocation k failing for k = 1 .. n. A
+ * failing run must return PT_ERR_NO_MEMORY, except in "once" mode when the callee asked again
+ * and recovered: libcsv answers a refused buffer growth by asking for half as much, so such a
+ * run succeeds with more requests than the clean one. A failure that is swallowed succeeds with
+ * no extra request (and in "from" mode, where the retry fails too, cannot succeed at all). */
 static long sweep_mode(const char *name, sequence_fn seq, int from)
 {
-    for (long k = 1;; k++) {
-        pt_diag diag;
-        pt_diag_clear(&diag);
-        F = (fault_state){0, k, from, 0, 0};
-        assert_int_equal(pt_set_allocator(&fault_allocator), PT_OK);
-        pt_status st = seq(&diag);
-        assert_int_equal(pt_set_allocator(NULL), PT_OK);
-        if (F.live != 0) fail_msg("%s: allocation %ld failed (%s): %ld blocks leaked", name, k, from ? "from" : "once", F.live);
-        if (F.failed == 0) {
-            if (st != PT_OK) fail_msg("%s: no allocation failed, but %s", name, pt_status_name(st));
-            return F.calls;
-        }
+    pt_diag diag;
+    pt_status st = run_once(seq, 0, from, &diag);
+    long n = F.calls;
+    if (st != PT_OK) fail_msg("%s: no allocation failed, but %s", name, pt_status_name(st));
+    if (F.live != 0) fail_msg("%s: %ld blocks leaked by the clean run", name, F.live);
+    const char *mode = from ? "from" : "once";
+    for (long k = 1; k <= n; k++) {
+        st = run_once(seq, k, from, &diag);
+        if (F.live != 0) fail_msg("%s: allocation %ld failed (%s): %ld blocks leaked", name, k, mode, F.live);
+        if (F.failed == 0) fail_msg("%s: allocation %ld was never asked for (the sequence is not deterministic)", name, k);
+        if (st == PT_OK && !from && F.calls > n) continue; /* recovered by asking again */
         if (st != PT_ERR_NO_MEMORY)
-            fail_msg("%s: allocation %ld failed (%s), but the status is %s (field '%s')", name, k,
-                     from ? "from" : "once", pt_status_name(st), diag.field);
+            fail_msg("%s: allocation %ld failed (%s), but the status is %s (field '%s')", name, k, mode,
+                     pt_status_name(st), diag.field);
         /* the command line turns the diagnostic into its message and exit code */
         if (diag.status != PT_ERR_NO_MEMORY)
             fail_msg("%s: allocation %ld failed, but the diagnostic says %s", name, k, pt_status_name(diag.status));
     }
+    return n;
 }
 
 static void sweep(const char *name, sequence_fn seq)
 {
     long n = sweep_mode(name, seq, 0);
-    long n2 = sweep_mode(name, seq, 1);
-    assert_int_equal(n, n2); /* the sequence is deterministic */
+    sweep_mode(name, seq, 1);
     if (n < 1) fail_msg("%s: the sequence allocates nothing, so the test checks nothing", name);
     print_message("%-24s %5ld allocations, each failed in turn\n", name, n);
 }
