@@ -10,19 +10,9 @@ import os, shutil, subprocess, sys, tempfile
 
 exe = sys.argv[1]
 src = os.environ.get("PTSIM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-veh = lambda name: os.path.join(src, "data", "vehicles", name)
-passed = failed = 0
 MAX_K = 5000  # far above the allocations of any command below
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name} {detail}")
-
+runs = 0
+failures = []
 
 tmp = tempfile.mkdtemp(prefix="pt_alloc_")
 # a 30 s trace, so that each run is short
@@ -81,12 +71,17 @@ for args in commands:
             break
         lines = p.stderr.splitlines()
         ok = p.returncode == 1 and len(lines) == 1 and "test hook" not in p.stderr
-        check(f"{name}: allocation {k} fails cleanly", ok, f"exit {p.returncode}, stderr: {p.stderr.strip()[:600]}")
+        runs += 1
+        if not ok:
+            failures.append(f"{name}: allocation {k}: exit {p.returncode}, stderr: {p.stderr.strip()[:600]}")
         if not ok or k >= MAX_K:
             break
-    check(f"{name}: succeeds once no allocation fails", p.returncode == 0 and k > 1, f"k = {k}")
+    if not (p.returncode == 0 and k > 1):
+        failures.append(f"{name}: no clean run after {k} (exit {p.returncode})")
     print(f"{name}: {k - 1} allocations, each failed in turn")
 
 shutil.rmtree(tmp, ignore_errors=True)
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+for f in failures:
+    print("FAIL", f)
+print(f"{runs} failing runs checked, {len(failures)} failed")
+sys.exit(1 if failures else 0)
