@@ -45,16 +45,17 @@ commands = [
     ["perf", small],
     ["coastdown", small],
     ["roadload", small],
-    ["coastdown", small, "--json"],  # cJSON allocates through the same hook
-    ["engine", "fit-mt", os.path.join(src, "data", "components", "engines", "example_part_throttle_map.csv"),
-     "--engine", small],
 ]
-# Slower ones: the batch reads a database of ~90 text columns (about 300 allocations), --out
-# draws plots (0.1 s a run). Under the sanitizer build (make test-asan sets ASAN_OPTIONS) a
-# process costs 0.1 to 0.7 s, so these are swept in the normal build only; test_alloc_fail.c
-# sweeps the same library sequences (database, batch, plots) under ASan.
+# More allocations: --json (cJSON allocates through the same hook), the engine fit, the batch
+# (a database of ~90 text columns, about 300 allocations), --out (plots, 0.1 s a run). Under the
+# sanitizer build (make test-asan sets ASAN_OPTIONS) a process costs 0.1 to 0.7 s, so these are
+# swept in the normal build only; test_alloc_fail.c sweeps the same library sequences (database,
+# batch, plots) under ASan.
 if "ASAN_OPTIONS" not in os.environ:
     commands += [
+        ["coastdown", small, "--json"],
+        ["engine", "fit-mt", os.path.join(src, "data", "components", "engines", "example_part_throttle_map.csv"),
+         "--engine", small],
         ["fastsim", "batch", db, "--jobs", "1"],
         ["run", small, "--cycle", cycle, "--fuel-model", "willans", "--out", out],
     ]
