@@ -168,7 +168,8 @@ PT_API int pt_io_vehicle_key(int index, pt_vehicle_key_info *out);
 /* ---- component maps (data/components format, or the same columns in SI names) ---------- */
 
 /* Each loader reads a long-form rectangular grid and fills the def member. The arrays are
- * owned by the pt_vehicle_doc given (they live as long as it). */
+ * owned by the pt_vehicle_doc given (they live as long as it); with doc NULL they are one block
+ * that the caller frees with pt_free(out->x). */
 PT_API pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
 PT_API pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag);
 PT_API pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);

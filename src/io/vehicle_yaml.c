@@ -79,7 +79,7 @@ static int doc_keep(pt_vehicle_doc *doc, void *p)
 }
 
 /* The maps of a doc: maps.c reads the file into one allocation, the doc keeps it. Without a doc
- * the caller owns it (free(out->x) frees the grid). */
+ * the caller owns it (pt_free(out->x) frees the grid). */
 static pt_status keep_grid(pt_vehicle_doc *doc, pt_status st, double *block, pt_grid *out, pt_diag *diag)
 {
     if (st != PT_OK || !doc) return st;

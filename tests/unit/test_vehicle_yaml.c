@@ -494,7 +494,7 @@ static void test_map_loading(void **state)
     assert_rel(g.z[1 * 2 + 1], 2.0e-3, 1e-12);
     void *block;
     memcpy(&block, &g.x, sizeof block);
-    free(block);
+    pt_free(block);
     /* a map file key fills the section it is in: the generator's map lands in the generator */
     write_text("eff.csv", "speed_rpm,torque_nm,efficiency\n0,0,0.8\n0,50,0.85\n6000,0,0.9\n6000,50,0.92\n");
     char gen[2048];
