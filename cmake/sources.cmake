@@ -4,6 +4,7 @@
 set(PT_CORE_BASE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/base/def_check.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode.c
+  ${PROJECT_SOURCE_DIR}/src/core/base/ode_dp5.c
   ${PROJECT_SOURCE_DIR}/src/core/base/series.c
   ${PROJECT_SOURCE_DIR}/src/core/base/status.c
   ${PROJECT_SOURCE_DIR}/src/core/base/table.c)
@@ -31,7 +32,6 @@ set(PT_CORE_PERF_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/perf/analysis.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/closed_forms.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/coastdown.c
-  ${PROJECT_SOURCE_DIR}/src/core/perf/dp5.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/road.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/sim.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/torque.c

@@ -1,10 +1,14 @@
-/* ode.c - the ODE layer over SUNDIALS CVODE (6.x API).
+/* ode.c - the ODE layer: SUNDIALS CVODE (6.x API) or the explicit Dormand-Prince method of
+ * ode_dp5.c, behind pt_ode.h.
  *
- * The pt_ode object owns the SUNDIALS context, the state vector, the dense matrix and linear
- * solver, and a root-info buffer. Everything is allocated in create. CVODE's own error printer
- * is replaced by a handler that only records that an error happened, so the core writes
- * nothing to any stream; the caller gets a pt_status and a diag.
+ * For CVODE the pt_ode object owns the SUNDIALS context, the state vector, the dense matrix and
+ * linear solver, and a root-info buffer; for DP5 one block of scratch doubles. Everything is
+ * allocated in create. CVODE's own error printer is replaced by a handler that only records
+ * that an error happened, so the core writes nothing to any stream; the caller gets a pt_status
+ * and a diag. CVODE zeroes its counters on every re-initialisation; the object adds them up
+ * across pt_ode_reset so that both methods count since create or pt_ode_reinit.
  */
+#include "ode_internal.h"
 #include "pt/pt_ode.h"
 
 #include <cvode/cvode.h>
@@ -17,6 +21,13 @@
 
 struct pt_ode {
     int n, n_events;
+    pt_ode_method method;
+    /* DP5 */
+    pt_dp5 dp5;
+    double *dp5_mem;
+    int dp5_started;             /* 0: the first advance starts from the create's state */
+    /* CVODE */
+    long steps_base, rhs_base;   /* counts before the last CVodeReInit */
     pt_ode_rhs_fn rhs;
     pt_ode_event_fn event;
     void *user;
@@ -31,7 +42,8 @@ struct pt_ode {
 
 pt_ode_opts pt_ode_opts_default(void)
 {
-    pt_ode_opts o = {PT_ODE_ADAMS, 1e-8, 1e-10, 0.0, 0.0, 100000};
+    pt_ode_opts o = {.method = PT_ODE_ADAMS, .rel_tol = 1e-8, .abs_tol = 1e-10, .max_step_s = 0.0,
+                     .init_step_s = 0.0, .max_steps = 100000, .n_controlled = 0, .step_limit = NULL};
     return o;
 }
 
@@ -66,7 +78,36 @@ void pt_ode_destroy(pt_ode *o)
     if (o->y) N_VDestroy(o->y);
     if (o->ctx) SUNContext_Free(&o->ctx);
     free(o->roots);
+    free(o->dp5_mem);
     free(o);
+}
+
+static pt_status dp5_create(pt_ode *s, double t0, const double *y0, const pt_ode_opts *o, pt_diag *diag)
+{
+    s->dp5_mem = calloc(pt_dp5_doubles_(s->n, s->n_events), sizeof *s->dp5_mem);
+    if (!s->dp5_mem) {
+        pt_ode_destroy(s);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    pt_dp5_init_(&s->dp5, s->dp5_mem, s->n, s->n_events, o->n_controlled > 0 ? o->n_controlled : s->n, o->rel_tol,
+                 o->abs_tol, s->rhs, s->event, s->user);
+    s->dp5.h_max = o->max_step_s;
+    s->dp5.h_init = o->init_step_s;
+    s->dp5.max_attempts = o->max_steps > 0 ? o->max_steps : 100000;
+    s->dp5.hlim = o->step_limit;
+    s->dp5.t = t0;
+    for (int i = 0; i < s->n; i++) s->dp5.y[i] = y0[i];
+    return PT_OK;
+}
+
+/* a DP5 return code as a status */
+static pt_status dp5_fail(int rc, double t, pt_diag *diag)
+{
+    const char *why = rc == PT_DP5_RHS_FAIL     ? "the model's right-hand side failed"
+                      : rc == PT_DP5_EVENT_FAIL ? "an event function failed"
+                      : rc == PT_DP5_TOO_MANY   ? "too many steps before the output time"
+                                                : "the step size fell below the minimum (stiff or discontinuous model)";
+    return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", why, t, NULL);
 }
 
 pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, int n_events,
@@ -81,6 +122,15 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     if (!(o.rel_tol > 0.0) || !(o.abs_tol > 0.0) || !isfinite(o.rel_tol) || !isfinite(o.abs_tol))
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "ode.tolerance", "tolerances must be positive",
                             "> 0");
+    if (o.method != PT_ODE_ADAMS && o.method != PT_ODE_BDF && o.method != PT_ODE_DP5)
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "ode.method", "unknown method", (double)o.method,
+                                  NULL);
+    if (o.n_controlled < 0 || o.n_controlled > n)
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "ode.n_controlled", "out of range", o.n_controlled,
+                                  "0 .. number of states");
+    if (o.method != PT_ODE_DP5 && ((o.n_controlled != 0 && o.n_controlled != n) || o.step_limit))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "ode.method",
+                            "n_controlled and step_limit need the DP5 method", NULL);
     for (int i = 0; i < n; i++)
         if (!isfinite(y0[i]) || !isfinite(t0))
             return pt_diag_fail(diag, PT_ERR_NOT_FINITE, "ode.y0", "initial state must be finite",
@@ -93,6 +143,12 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     s->rhs = rhs;
     s->event = event;
     s->user = user;
+    s->method = o.method;
+    if (o.method == PT_ODE_DP5) {
+        pt_status st = dp5_create(s, t0, y0, &o, diag);
+        if (st == PT_OK) *out = s;
+        return st;
+    }
     if (SUNContext_Create(NULL, &s->ctx) != 0) goto solver_fail;
     s->y = N_VNew_Serial(n, s->ctx);
     if (!s->y) goto solver_fail;
@@ -135,6 +191,23 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
     sunrealtype t = 0.0;
     if (event) *event = -1;
     if (direction) *direction = 0;
+    if (o->method == PT_ODE_DP5) {
+        pt_dp5 *d = &o->dp5;
+        int ev = -1, rc = 0;
+        if (!o->dp5_started) {
+            rc = pt_dp5_reset_(d, d->t, d->y);
+            o->dp5_started = rc == 0;
+        }
+        if (rc == 0) rc = pt_dp5_advance_(d, t_out, &t, y, &ev, direction);
+        if (rc != 0) {
+            for (int i = 0; i < o->n; i++) y[i] = d->y[i];
+            if (t_s) *t_s = d->t;
+            return dp5_fail(rc, d->t, diag);
+        }
+        if (t_s) *t_s = t;
+        if (event) *event = ev;
+        return PT_OK;
+    }
     int flag = CVode(o->cvode, t_out, o->y, &t, CV_NORMAL);
     const double *yv = N_VGetArrayPointer(o->y);
     for (int i = 0; i < o->n; i++) y[i] = yv[i];
@@ -162,24 +235,56 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
     return PT_OK;
 }
 
-pt_status pt_ode_reset(pt_ode *o, double t_s, const double *y, pt_diag *diag)
+static void cvode_counts(const pt_ode *o, long *steps, long *rhs_evals)
 {
-    double *yv = N_VGetArrayPointer(o->y);
-    for (int i = 0; i < o->n; i++) {
+    long ns = 0, nf = 0;
+    CVodeGetNumSteps(o->cvode, &ns);
+    CVodeGetNumRhsEvals(o->cvode, &nf);
+    *steps = ns;
+    *rhs_evals = nf;
+}
+
+static pt_status restart(pt_ode *o, double t_s, const double *y, int fresh, pt_diag *diag)
+{
+    for (int i = 0; i < o->n; i++)
         if (!isfinite(y[i]))
             return pt_diag_fail(diag, PT_ERR_NOT_FINITE, "ode.y", "state must be finite", "finite");
-        yv[i] = y[i];
+    if (o->method == PT_ODE_DP5) {
+        pt_dp5 *d = &o->dp5;
+        if (fresh) {
+            d->steps = d->nrhs = 0;
+            d->h_prev = 0.0;
+        }
+        int rc = pt_dp5_reset_(d, t_s, y);
+        o->dp5_started = rc == 0;
+        return rc == 0 ? PT_OK : dp5_fail(rc, t_s, diag);
     }
+    long ns, nf;
+    cvode_counts(o, &ns, &nf);
+    o->steps_base = fresh ? 0 : o->steps_base + ns;
+    o->rhs_base = fresh ? 0 : o->rhs_base + nf;
+    double *yv = N_VGetArrayPointer(o->y);
+    for (int i = 0; i < o->n; i++) yv[i] = y[i];
     if (CVodeReInit(o->cvode, t_s, o->y) != CV_SUCCESS)
         return pt_diag_fail(diag, PT_ERR_SOLVER, "ode", "the integrator could not restart", NULL);
     return PT_OK;
 }
 
+pt_status pt_ode_reset(pt_ode *o, double t_s, const double *y, pt_diag *diag) { return restart(o, t_s, y, 0, diag); }
+
+pt_status pt_ode_reinit(pt_ode *o, double t_s, const double *y, pt_diag *diag) { return restart(o, t_s, y, 1, diag); }
+
 void pt_ode_counts(const pt_ode *o, long *steps, long *rhs_evals)
 {
-    long ns = 0, nf = 0;
-    CVodeGetNumSteps(o->cvode, &ns);
-    CVodeGetNumRhsEvals(o->cvode, &nf);
+    long ns, nf;
+    if (o->method == PT_ODE_DP5) {
+        ns = o->dp5.steps;
+        nf = o->dp5.nrhs;
+    } else {
+        cvode_counts(o, &ns, &nf);
+        ns += o->steps_base;
+        nf += o->rhs_base;
+    }
     if (steps) *steps = ns;
     if (rhs_evals) *rhs_evals = nf;
 }

@@ -14,33 +14,6 @@ enum { EV_PHASE, EV_V100, EV_V60MPH, EV_V80, EV_V120, EV_X400, EV_X1000, EV_STOP
 
 #define CPP_V_START_MPS 0.01
 
-/* ---- the explicit integrator (dp5.c) ---- */
-#define PT_DP5_MAX 12
-#define PT_DP5_MAX_EV 12
-typedef int (*pt_dp5_rhs)(double t, const double *y, double *ydot, void *user);
-typedef int (*pt_dp5_ev)(double t, const double *y, double *g, void *user);
-/* Largest step allowed from (t, y) with derivative ydot (to land just past a known kink). */
-typedef double (*pt_dp5_hlim)(double t, const double *y, const double *ydot, void *user);
-typedef struct pt_dp5 {
-    int n, n_ev, n_ctrl;           /* states, events, leading states under error control */
-    double rtol, atol, h, h_max, h_prev;
-    double t, y[PT_DP5_MAX];
-    double k[7][PT_DP5_MAX];       /* stages; k[0] is f(t, y) */
-    double g[PT_DP5_MAX_EV];       /* event values at t */
-    double y0[PT_DP5_MAX], y1[PT_DP5_MAX], hs, ts; /* last accepted step, for the dense output */
-    long steps, nrhs;
-    pt_dp5_rhs rhs;
-    pt_dp5_ev ev;
-    pt_dp5_hlim hlim;              /* may be NULL */
-    void *user;
-} pt_dp5;
-void pt_dp5_init_(pt_dp5 *d, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_dp5_rhs rhs, pt_dp5_ev evf,
-                  void *user);
-/* Restarts at (t, y). Returns 0, or -1 when the right-hand side fails. */
-int pt_dp5_reset_(pt_dp5 *d, double t, const double *y);
-/* Integrates to t_out or the first event (index in *event, -1 if none). 0 or -1 (failure). */
-int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction);
-
 struct pt_perf_sim {
     const pt_model *m;
     pt_perf_opts o;
@@ -66,9 +39,7 @@ struct pt_perf_sim {
     int phase, gear, next_gear;
     double t_shift_end;
     double target_t[NEV];
-    pt_ode *ode;                 /* CVODE, when opts.integrator = PT_PERF_INTEGRATOR_CVODE */
-    pt_dp5 dp5;                  /* the explicit integrator otherwise */
-    long steps_total, rhs_total;
+    pt_ode *ode;                 /* DP5, or CVODE when opts.integrator = PT_PERF_INTEGRATOR_CVODE */
     double kink_lo, kink_hi;     /* torque-curve breakpoints around the engine speed (DP5) */
     pt_perf_sample *trace;
     int n_trace, cap;

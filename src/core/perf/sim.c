@@ -18,7 +18,7 @@
  * Mass factor: m_eff = m + [I_wheels + I_axle + I_prop n_f^2 + (I_e + I_clutch + I_gbox + I_gear)
  * N^2] / r^2 in LOCKED; the engine term drops out in LAUNCH (engine at constant speed) and the
  * whole input side in SHIFT / NEUTRAL / CPP / CVT. Efficiency is not applied to inertia terms.
- * Integration: the explicit Dormand-Prince 5(4) of dp5.c (default) or CVODE (pt_ode.h), both
+ * Integration: the ODE layer (pt_ode.h), explicit Dormand-Prince 5(4) (default) or CVODE, both
  * locating events on their dense output. Events: upshift (engine speed reaches the shift speed, or the
  * acceleration of the next gear overtakes this one), clutch lock-up, target speeds (100 km/h,
  * 60 mph, 80 and 120 km/h), distances (400 m, 1000 m), a stop speed, PCP downshifts, and (DP5)
@@ -317,7 +317,7 @@ static int events(double t, const double *y, double *g, void *user)
     if (s->target_t[EV_X400] < 0.0) g[EV_X400] = x - 400.0;
     if (s->target_t[EV_X1000] < 0.0) g[EV_X1000] = x - 1000.0;
     if (s->o.stop_speed_mps > 0.0) g[EV_STOP] = v - s->o.stop_speed_mps;
-    if (s->phase == PH_LOCKED && s->kind == DT_GEARED && s->src == SRC_ENGINE && !s->ode) {
+    if (s->phase == PH_LOCKED && s->kind == DT_GEARED && s->src == SRC_ENGINE && s->o.integrator != PT_PERF_INTEGRATOR_CVODE) {
         double we = v * slip_f * s->ratio[s->gear] / s->r;
         g[EV_KINK] = (we - s->kink_lo) * (s->kink_hi - we);
     }
@@ -541,17 +541,17 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         s->cap = max_samples;
     }
     double y0[NY] = {0};
-    if (o.integrator == PT_PERF_INTEGRATOR_CVODE) {
-        pt_ode_opts oo = pt_ode_opts_default();
-        oo.rel_tol = o.rel_tol;
-        oo.abs_tol = o.rel_tol * 1e-2;
-        oo.max_steps = 200000;
-        st = pt_ode_create(NY, 0.0, y0, rhs, NEV, events, s, &oo, &s->ode, diag);
-    } else {
+    pt_ode_opts oo = pt_ode_opts_default();
+    oo.rel_tol = o.rel_tol;
+    oo.abs_tol = o.rel_tol * 1e-2;
+    oo.max_steps = 200000;
+    if (o.integrator != PT_PERF_INTEGRATOR_CVODE) {
         /* error control on speed and distance; the energies are quadratures riding along */
-        pt_dp5_init_(&s->dp5, NY, NEV, 2, o.rel_tol, o.rel_tol * 1e-2, rhs, events, s);
-        if (!(o.tyre_slip && d->tyres.slip_model != PT_SLIP_NONE)) s->dp5.hlim = step_limit;
+        oo.method = PT_ODE_DP5;
+        oo.n_controlled = 2;
+        if (!(o.tyre_slip && d->tyres.slip_model != PT_SLIP_NONE)) oo.step_limit = step_limit;
     }
+    st = pt_ode_create(NY, 0.0, y0, rhs, NEV, events, s, &oo, &s->ode, diag);
     if (st != PT_OK) {
         free(s->trace);
         free(s);
@@ -658,7 +658,7 @@ static void set_kinks(pt_perf_sim *s, double t, const double *y)
 {
     s->kink_lo = -HUGE_VAL;
     s->kink_hi = HUGE_VAL;
-    if (!(s->phase == PH_LOCKED && s->kind == DT_GEARED && s->src == SRC_ENGINE) || s->ode) return;
+    if (!(s->phase == PH_LOCKED && s->kind == DT_GEARED && s->src == SRC_ENGINE) || s->o.integrator == PT_PERF_INTEGRATOR_CVODE) return;
     double v = y[0] > 0.0 ? y[0] : 0.0, slip_f = 1.0;
     if (s->o.tyre_slip && s->m->def.tyres.slip_model != PT_SLIP_NONE) {
         ev e;
@@ -697,34 +697,20 @@ static double step_limit(double t, const double *y, const double *yd, void *user
     return 1.02 * h + 1e-6;
 }
 
-static pt_status integ_reset(pt_perf_sim *s, double t, const double *y, pt_diag *diag)
+/* fresh: the start of a run (counts from 0, no step size carried over) */
+static pt_status integ_reset(pt_perf_sim *s, double t, const double *y, int fresh, pt_diag *diag)
 {
     set_kinks(s, t, y);
-    if (s->ode) {
-        long steps, nf;
-        pt_ode_counts(s->ode, &steps, &nf);
-        s->steps_total += steps;
-        s->rhs_total += nf;
-        return pt_ode_reset(s->ode, t, y, diag);
-    }
-    if (pt_dp5_reset_(&s->dp5, t, y) != 0)
-        return pt_diag_fail_value(diag, PT_ERR_SOLVER, "perf", "the model's right-hand side failed", t, NULL);
-    return PT_OK;
+    return fresh ? pt_ode_reinit(s->ode, t, y, diag) : pt_ode_reset(s->ode, t, y, diag);
 }
 
 static pt_status integ_advance(pt_perf_sim *s, double t_out, double *t, double *y, int *evk, int *dir, pt_diag *diag)
 {
-    if (s->ode) return pt_ode_advance(s->ode, t_out, t, y, evk, dir, diag);
-    if (pt_dp5_advance_(&s->dp5, t_out, t, y, evk, dir) != 0)
-        return pt_diag_fail_value(diag, PT_ERR_SOLVER, "perf", "the integration failed (step size underflow)", s->dp5.t, NULL);
-    return PT_OK;
+    return pt_ode_advance(s->ode, t_out, t, y, evk, dir, diag);
 }
 
 pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
 {
-    s->steps_total = s->rhs_total = 0;
-    s->dp5.steps = s->dp5.nrhs = 0;
-    s->dp5.h_prev = 0.0;
     memset(r, 0, sizeof *r);
     for (int k = 0; k < NEV; k++) s->target_t[k] = -1.0;
     {
@@ -766,7 +752,7 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
     /* a PCP history defines the run length */
     double t_end = s->o.t_max_s;
     if (s->o.mode == PT_PERF_PCP) t_end = s->o.throttle_by_time->x[s->o.throttle_by_time->n - 1];
-    pt_status st = integ_reset(s, t, y, diag);
+    pt_status st = integ_reset(s, t, y, 1, diag);
     if (st != PT_OK) return st;
     double shift_loss = 0.0, lock_loss = 0.0;
     double dt = s->o.sample_dt_s;
@@ -898,7 +884,7 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
         }
         if (s->o.mode == PT_PERF_PCP) restart = 1; /* kinks of the pedal history */
         if (restart) {
-            st = integ_reset(s, t, y, diag);
+            st = integ_reset(s, t, y, 0, diag);
             if (st != PT_OK) return st;
         }
         if (dt > 0.0 && t >= t_next_sample - 1e-12) {
@@ -919,15 +905,7 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
             if (t > 5.0 && e.a <= 0.0 && y[0] <= 1e-6) done = 1;
         }
     }
-    if (s->ode) {
-        long steps, nf;
-        pt_ode_counts(s->ode, &steps, &nf);
-        r->steps = s->steps_total + steps;
-        r->rhs_evals = s->rhs_total + nf;
-    } else {
-        r->steps = s->dp5.steps;
-        r->rhs_evals = s->dp5.nrhs;
-    }
+    pt_ode_counts(s->ode, &r->steps, &r->rhs_evals);
     double nanv = NAN;
     r->t_0_100_kmh_s = s->target_t[EV_V100] >= 0.0 ? s->target_t[EV_V100] : nanv;
     r->t_0_60_mph_s = s->target_t[EV_V60MPH] >= 0.0 ? s->target_t[EV_V60MPH] : nanv;

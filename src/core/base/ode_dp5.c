@@ -1,5 +1,5 @@
-/* dp5.c - an explicit Dormand-Prince 5(4) integrator with dense output and event location,
- * for the small non-stiff systems of the performance runs.
+/* ode_dp5.c - the ODE layer's explicit method (PT_ODE_DP5): Dormand-Prince 5(4) with dense
+ * output and event location, for small non-stiff systems (the performance runs).
  *
  * Method: Dormand & Prince, "A family of embedded Runge-Kutta formulae", J. Comp. Appl. Math. 6
  * (1980); step-size control and the 4th-order continuous extension as in Hairer, Norsett &
@@ -8,11 +8,14 @@
  * step the event functions are evaluated at its end; a sign change is located on the dense
  * output by the Illinois variant of regula falsi to 1e-13 of the step, and the earliest root
  * ends the advance at the point just past it (so the event cannot fire twice).
- * Why not CVODE here: with its dense Newton solver each short segment between shifts pays
- * Jacobian set-up and factorisation; the explicit method needs only right-hand sides, and the
- * tests show it agrees with CVODE at tight tolerances (test_perf_closed).
+ * Why beside CVODE: with its dense Newton solver each short segment between discontinuities
+ * pays Jacobian set-up and factorisation; the explicit method needs only right-hand sides, and
+ * the tests show it agrees with CVODE at tight tolerances (test_perf_closed, test_ode).
+ * Callbacks follow pt_ode.h: the right-hand side returns 0, > 0 (the step is retried at a
+ * quarter of its size) or < 0 (stop); an event function returning non-zero stops.
+ * Memory: one block of (11 n + 3 n_ev) doubles, allocated by ode.c at create.
  */
-#include "perf_internal.h"
+#include "ode_internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -33,8 +36,11 @@ static const double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32
                     d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
                     d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
 
-void pt_dp5_init_(pt_dp5 *d, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_dp5_rhs rhs, pt_dp5_ev evf,
-                  void *user)
+
+size_t pt_dp5_doubles_(int n, int n_ev) { return (size_t)n * 11 + (size_t)n_ev * 3; }
+
+void pt_dp5_init_(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_ode_rhs_fn rhs,
+                  pt_ode_event_fn evf, void *user)
 {
     memset(d, 0, sizeof *d);
     d->n = n;
@@ -45,23 +51,44 @@ void pt_dp5_init_(pt_dp5 *d, int n, int n_ev, int n_ctrl, double rtol, double at
     d->rhs = rhs;
     d->ev = evf;
     d->user = user;
+    d->y = mem;
+    for (int s = 0; s < 7; s++) d->k[s] = mem + (size_t)n * (size_t)(1 + s);
+    d->y0 = mem + (size_t)n * 8;
+    d->y1 = mem + (size_t)n * 9;
+    d->tmp = mem + (size_t)n * 10;
+    d->g = mem + (size_t)n * 11;
+    d->gnew = d->g + n_ev;
+    d->gt = d->gnew + n_ev;
 }
+
+/* rhs call with the step-retry convention: 0 ok, > 0 retry smaller, < 0 stop */
+#define DP5_RHS(tt, yy, out)                                                                       \
+    do {                                                                                           \
+        int rc_ = d->rhs((tt), (yy), (out), d->user);                                             \
+        if (rc_ < 0) return PT_DP5_RHS_FAIL;                                                       \
+        if (rc_ > 0) goto retry;                                                                   \
+    } while (0)
 
 int pt_dp5_reset_(pt_dp5 *d, double t, const double *y)
 {
     d->t = t;
     memcpy(d->y, y, (size_t)d->n * sizeof *y);
-    if (d->rhs(t, d->y, d->k[0], d->user) != 0) return -1;
+    if (d->rhs(t, d->y, d->k[0], d->user) != 0) return PT_DP5_RHS_FAIL;
     d->nrhs++;
-    if (d->n_ev) d->ev(t, d->y, d->g, d->user);
+    if (d->n_ev && d->ev(t, d->y, d->g, d->user) != 0) return PT_DP5_EVENT_FAIL;
     /* initial step from the derivative scale (Hairer's simple estimate) */
-    double s0 = 0.0, s1 = 0.0;
-    for (int i = 0; i < d->n_ctrl; i++) {
-        double sc = d->atol + d->rtol * fabs(d->y[i]);
-        s0 += (d->y[i] / sc) * (d->y[i] / sc);
-        s1 += (d->k[0][i] / sc) * (d->k[0][i] / sc);
+    double h;
+    if (d->h_init > 0.0) {
+        h = d->h_init;
+    } else {
+        double s0 = 0.0, s1 = 0.0;
+        for (int i = 0; i < d->n_ctrl; i++) {
+            double sc = d->atol + d->rtol * fabs(d->y[i]);
+            s0 += (d->y[i] / sc) * (d->y[i] / sc);
+            s1 += (d->k[0][i] / sc) * (d->k[0][i] / sc);
+        }
+        h = (s0 < 1e-10 || s1 < 1e-10) ? 1e-6 : 0.01 * sqrt(s0 / s1);
     }
-    double h = (s0 < 1e-10 || s1 < 1e-10) ? 1e-6 : 0.01 * sqrt(s0 / s1);
     if (d->h_prev > 0.0 && d->h_prev < h) h = d->h_prev;
     d->h = h > 1e-6 ? h : 1e-6;
     return 0;
@@ -69,12 +96,13 @@ int pt_dp5_reset_(pt_dp5 *d, double t, const double *y)
 
 static void dense(const pt_dp5 *d, double theta, double *out)
 {
+    double *const *k = d->k;
     for (int i = 0; i < d->n; i++) {
         double r1 = d->y0[i], r2 = d->y1[i] - d->y0[i];
-        double r3 = d->hs * d->k[0][i] - r2;
-        double r4 = r2 - d->hs * d->k[6][i] - r3;
-        double r5 = d->hs * (d1 * d->k[0][i] + d3 * d->k[2][i] + d4 * d->k[3][i] + d5 * d->k[4][i] + d6 * d->k[5][i] +
-                             d7 * d->k[6][i]);
+        double r3 = d->hs * k[0][i] - r2;
+        double r4 = r2 - d->hs * k[6][i] - r3;
+        double r5 = d->hs * (d1 * k[0][i] + d3 * k[2][i] + d4 * k[3][i] + d5 * k[4][i] + d6 * k[5][i] +
+                             d7 * k[6][i]);
         out[i] = r1 + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
     }
 }
@@ -82,15 +110,17 @@ static void dense(const pt_dp5 *d, double theta, double *out)
 int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction)
 {
     int n = d->n;
-    double tmp[PT_DP5_MAX], gnew[PT_DP5_MAX_EV];
+    double *tmp = d->tmp, *gnew = d->gnew, *y1 = d->y1;
+    double *const *k = d->k;
     *event = -1;
     if (direction) *direction = 0;
-    for (long guard = 0; guard < 1000000; guard++) {
-        if (d->t >= t_out) break;
+    long attempts = 0;
+    while (d->t < t_out) {
+        if (++attempts > d->max_attempts) return PT_DP5_TOO_MANY;
         double h = d->h, h_nominal = d->h;
         if (d->h_max > 0.0 && h > d->h_max) h = d->h_max;
         if (d->hlim) {
-            double hl = d->hlim(d->t, d->y, d->k[0], d->user);
+            double hl = d->hlim(d->t, d->y, k[0], d->user);
             if (hl < h) h = hl > 1e-9 ? hl : 1e-9;
         }
         int last = 0;
@@ -100,22 +130,20 @@ int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event,
         }
         double t = d->t;
         const double *y0 = d->y;
-        double(*k)[PT_DP5_MAX] = d->k;
         for (int i = 0; i < n; i++) tmp[i] = y0[i] + h * a21 * k[0][i];
-        if (d->rhs(t + c2 * h, tmp, k[1], d->user)) return -1;
+        DP5_RHS(t + c2 * h, tmp, k[1]);
         for (int i = 0; i < n; i++) tmp[i] = y0[i] + h * (a31 * k[0][i] + a32 * k[1][i]);
-        if (d->rhs(t + c3 * h, tmp, k[2], d->user)) return -1;
+        DP5_RHS(t + c3 * h, tmp, k[2]);
         for (int i = 0; i < n; i++) tmp[i] = y0[i] + h * (a41 * k[0][i] + a42 * k[1][i] + a43 * k[2][i]);
-        if (d->rhs(t + c4 * h, tmp, k[3], d->user)) return -1;
+        DP5_RHS(t + c4 * h, tmp, k[3]);
         for (int i = 0; i < n; i++) tmp[i] = y0[i] + h * (a51 * k[0][i] + a52 * k[1][i] + a53 * k[2][i] + a54 * k[3][i]);
-        if (d->rhs(t + c5 * h, tmp, k[4], d->user)) return -1;
+        DP5_RHS(t + c5 * h, tmp, k[4]);
         for (int i = 0; i < n; i++)
             tmp[i] = y0[i] + h * (a61 * k[0][i] + a62 * k[1][i] + a63 * k[2][i] + a64 * k[3][i] + a65 * k[4][i]);
-        if (d->rhs(t + h, tmp, k[5], d->user)) return -1;
-        double y1[PT_DP5_MAX];
+        DP5_RHS(t + h, tmp, k[5]);
         for (int i = 0; i < n; i++)
             y1[i] = y0[i] + h * (a71 * k[0][i] + a73 * k[2][i] + a74 * k[3][i] + a75 * k[4][i] + a76 * k[5][i]);
-        if (d->rhs(t + h, y1, k[6], d->user)) return -1;
+        DP5_RHS(t + h, y1, k[6]);
         d->nrhs += 6;
         double err = 0.0;
         for (int i = 0; i < d->n_ctrl; i++) {
@@ -129,31 +157,28 @@ int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event,
         if (!(err <= 1.0)) {
             d->h = h * (fac < 1.0 ? fac : 0.5);
             if (!isfinite(err)) d->h = 0.1 * h;
-            if (d->h < 1e-14 * (1.0 + fabs(t))) return -1;
+            if (d->h < 1e-14 * (1.0 + fabs(t))) return PT_DP5_STEP_UNDERFLOW;
             continue;
         }
-        /* accepted: keep the step for the dense output */
+        /* accepted: keep the step for the dense output (y1 already holds its end) */
         d->steps++;
         memcpy(d->y0, y0, (size_t)n * sizeof *y0);
-        memcpy(d->y1, y1, (size_t)n * sizeof *y1);
         d->hs = h;
-        d->ts = t;
         int ev_k = -1;
         double theta_ev = 2.0;
         if (d->n_ev) {
-            d->ev(t + h, y1, gnew, d->user);
+            if (d->ev(t + h, y1, gnew, d->user) != 0) return PT_DP5_EVENT_FAIL;
             for (int e = 0; e < d->n_ev; e++) {
                 if (!((d->g[e] < 0.0 && gnew[e] >= 0.0) || (d->g[e] > 0.0 && gnew[e] <= 0.0))) continue;
                 /* Illinois on theta in [0, 1] */
                 double lo = 0.0, hi = 1.0, glo = d->g[e], ghi = gnew[e];
                 int side = 0;
-                double gt[PT_DP5_MAX_EV];
                 for (int it = 0; it < 100 && hi - lo > 1e-13; it++) {
                     double th = (lo * ghi - hi * glo) / (ghi - glo);
                     if (!(th > lo && th < hi)) th = 0.5 * (lo + hi);
                     dense(d, th, tmp);
-                    d->ev(t + th * h, tmp, gt, d->user);
-                    double gm = gt[e];
+                    if (d->ev(t + th * h, tmp, d->gt, d->user) != 0) return PT_DP5_EVENT_FAIL;
+                    double gm = d->gt[e];
                     if ((gm < 0.0) == (glo < 0.0) && gm != 0.0) {
                         lo = th, glo = gm;
                         if (side == -1) ghi *= 0.5;
@@ -179,9 +204,9 @@ int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event,
             d->h = h * fac;
             memcpy(d->y, tmp, (size_t)n * sizeof *tmp);
             d->t = te;
-            if (d->rhs(te, d->y, k[0], d->user)) return -1;
+            if (d->rhs(te, d->y, k[0], d->user) != 0) return PT_DP5_RHS_FAIL;
             d->nrhs++;
-            d->ev(te, d->y, d->g, d->user);
+            if (d->ev(te, d->y, d->g, d->user) != 0) return PT_DP5_EVENT_FAIL;
             *event = ev_k;
             break;
         }
@@ -192,6 +217,11 @@ int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event,
         d->h_prev = h;
         d->h = last ? fmax(h_nominal, h * fac) : h * fac;
         if (last) break;
+        continue;
+    retry:
+        /* the right-hand side asked for a smaller step (pt_ode.h convention) */
+        d->h = 0.25 * h;
+        if (d->h < 1e-14 * (1.0 + fabs(t))) return PT_DP5_STEP_UNDERFLOW;
     }
     *t_s = d->t;
     memcpy(y, d->y, (size_t)n * sizeof *y);
