@@ -24,6 +24,7 @@
  */
 #include "pt/pt_consumption.h"
 #include "../vehicle/model_internal.h"
+#include "pt/pt_optimize.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -155,6 +156,18 @@ static double efcc_cost(const pt_model *m, const pt_run_opts *o, double p, doubl
     return pt_engine_fuel_rate_kgps(m, &oc, w, t, NULL);
 }
 
+typedef struct efcc_at {
+    const pt_model *m;
+    const pt_run_opts *o;
+    double p;
+} efcc_at;
+
+static double efcc_cost_at(double w, void *user)
+{
+    const efcc_at *c = user;
+    return efcc_cost(c->m, c->o, c->p, w);
+}
+
 pt_status pt_efcc_compute(const pt_model *m, const pt_run_opts *o, int n, pt_efcc *out, pt_diag *diag)
 {
     if (!m || !o || !out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
@@ -195,34 +208,10 @@ pt_status pt_efcc_compute(const pt_model *m, const pt_run_opts *o, int n, pt_efc
             /* golden section between the neighbours (clamped to the speed range) */
             double a = w_lo + (w_hi - w_lo) * (bj > 0 ? bj - 1 : 0) / NG;
             double b = w_lo + (w_hi - w_lo) * (bj < NG ? bj + 1 : NG) / NG;
-            const double gr = 0.6180339887498949;
-            double c1 = b - gr * (b - a), c2 = a + gr * (b - a);
-            double f1 = efcc_cost(m, o, p, c1), f2 = efcc_cost(m, o, p, c2);
             /* keep the best point evaluated: at the full-load boundary one side is infeasible */
-            for (int it = 0; it < 40; it++) {
-                if (f1 < best) {
-                    best = f1;
-                    bw = c1;
-                }
-                if (f2 < best) {
-                    best = f2;
-                    bw = c2;
-                }
-                if (f1 < f2) {
-                    b = c2;
-                    c2 = c1;
-                    f2 = f1;
-                    c1 = b - gr * (b - a);
-                    f1 = efcc_cost(m, o, p, c1);
-                } else {
-                    a = c1;
-                    c1 = c2;
-                    f1 = f2;
-                    c2 = a + gr * (b - a);
-                    f2 = efcc_cost(m, o, p, c2);
-                }
-            }
-            double wm = 0.5 * (a + b), fm = efcc_cost(m, o, p, wm);
+            efcc_at at = {m, o, p};
+            double wm = pt_golden_section(efcc_cost_at, &at, 0, 40, &a, &b, &bw, &best);
+            double fm = efcc_cost(m, o, p, wm);
             if (fm < best) {
                 best = fm;
                 bw = wm;

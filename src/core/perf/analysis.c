@@ -14,6 +14,7 @@
  * tractive force when rotating masses are off: the crossing of the traction-diagram curves).
  */
 #include "perf_internal.h"
+#include "pt/pt_optimize.h"
 
 #include <math.h>
 #include <string.h>
@@ -316,6 +317,17 @@ pt_status pt_cpp_power_for_time(const pt_model *m, const pt_perf_opts *opts, dou
     return PT_OK;
 }
 
+typedef struct grade_at {
+    const pt_perf_sim *s;
+    int g;
+} grade_at;
+
+static double grade_at_speed(double v, void *user)
+{
+    const grade_at *c = user;
+    return pt_perf_gradeability_at(c->s, c->g, v, NULL);
+}
+
 /* best gradeability of gear g over its speed range: a coarse scan, then golden section */
 static double best_grade_in_gear(const pt_perf_sim *s, int g, int n, int iters, double *v_best, int *tl_out)
 {
@@ -332,20 +344,10 @@ static double best_grade_in_gear(const pt_perf_sim *s, int g, int n, int iters, 
         if (gr > best) best = gr, bv = v, bi = i;
     }
     double a = lo + (hi - lo) * (bi > 0 ? bi - 1 : 0) / n, b = lo + (hi - lo) * (bi < n ? bi + 1 : n) / n;
-    const double gr_ = 0.6180339887498949;
-    double x1 = b - gr_ * (b - a), x2 = a + gr_ * (b - a);
-    double f1 = pt_perf_gradeability_at(s, g, x1, NULL), f2 = pt_perf_gradeability_at(s, g, x2, NULL);
-    for (int k = 0; k < iters; k++) {
-        if (f1 < f2) {
-            a = x1, x1 = x2, f1 = f2, x2 = a + gr_ * (b - a);
-            f2 = pt_perf_gradeability_at(s, g, x2, NULL);
-        } else {
-            b = x2, x2 = x1, f2 = f1, x1 = b - gr_ * (b - a);
-            f1 = pt_perf_gradeability_at(s, g, x1, NULL);
-        }
-    }
+    grade_at at = {s, g};
+    double vr = pt_golden_section(grade_at_speed, &at, 1, iters, &a, &b, NULL, NULL);
     int tl = 0;
-    double vr = 0.5 * (a + b), gref = pt_perf_gradeability_at(s, g, vr, &tl);
+    double gref = pt_perf_gradeability_at(s, g, vr, &tl);
     if (gref > best) {
         best = gref, bv = vr;
     } else {

@@ -14,6 +14,7 @@
  */
 #include "../vehicle/model_internal.h"
 #include "pt/pt_ode.h"
+#include "pt/pt_optimize.h"
 #include "pt/pt_perf.h"
 #include "pt/pt_units.h"
 
@@ -108,6 +109,7 @@ typedef struct fit_ctx {
     int n;
     double meff;
     int fit_b;
+    double *vs; /* n model speeds, scratch of the Jacobian's residual calls */
 } fit_ctx;
 
 static double cd_accel(const double *p, double v, double meff)
@@ -153,6 +155,23 @@ static void expand(const fit_ctx *c, const double *q, double *p)
     }
 }
 
+/* the residual of the free parameters q, for pt_lsq_jacobian_fd */
+static int free_residuals(const double *q, double *r, void *user)
+{
+    const fit_ctx *c = user;
+    double p[4];
+    expand(c, q, p);
+    residuals(c, p, c->vs, r);
+    return 0;
+}
+
+/* forward-difference steps: 1e-6 of each parameter's size (v0 on a 1 m/s scale, the force
+ * coefficients on a scale from A) */
+static void fd_steps(const double *q, int np, double *h)
+{
+    for (int k = 0; k < np; k++) h[k] = 1e-6 * (fabs(q[k]) + (k == np - 1 ? 1.0 : 1e-2 * fabs(q[0]) + 1e-3));
+}
+
 pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double meff, int fit_b, double g,
                                 double rho, pt_coastdown_fit *out, pt_diag *diag)
 {
@@ -172,7 +191,7 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         }
     }
     const int np = fit_b ? 4 : 3;
-    fit_ctx c = {t, v, n, meff, fit_b};
+    fit_ctx c = {t, v, n, meff, fit_b, NULL};
     size_t nn = (size_t)(n + np);
     double *work = malloc((nn * (size_t)np * 2 + nn * 2 + (size_t)n * 4) * sizeof *work);
     if (!work) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -184,6 +203,7 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
     double *rp = vp + n;                                  /* n */
     double *am = rp + n;                                  /* (n + np) x np, damped system */
     double *bm = am + nn * (size_t)np;                    /* n + np */
+    c.vs = vp;
     pt_status st = PT_OK;
     /* 1. linear start: -meff dv/dt = A + B v + C v^2 on central differences */
     {
@@ -214,16 +234,9 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         int it;
         for (it = 0; it < 200; it++) {
             /* forward-difference Jacobian */
-            for (int k = 0; k < np; k++) {
-                double qk[4];
-                memcpy(qk, q, sizeof qk);
-                double h = 1e-6 * (fabs(q[k]) + (k == np - 1 ? 1.0 : 1e-2 * fabs(q[0]) + 1e-3));
-                qk[k] += h;
-                double pk[4];
-                expand(&c, qk, pk);
-                residuals(&c, pk, vp, rp);
-                for (int i = 0; i < n; i++) jac[(size_t)i * (size_t)np + (size_t)k] = (rp[i] - r[i]) / h;
-            }
+            double h[4], qw[4];
+            fd_steps(q, np, h);
+            pt_lsq_jacobian_fd(free_residuals, &c, n, np, q, r, h, qw, rp, jac);
             /* column scales for the damping */
             double dcol[4];
             for (int k = 0; k < np; k++) {
@@ -274,16 +287,9 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             out->c_n_per_mps2 = p[2];
             out->rms_residual_mps = sqrt(ss / n);
             /* spread: s^2 (J^T J)^-1 at the solution */
-            for (int k = 0; k < np; k++) {
-                double qk[4];
-                memcpy(qk, q, sizeof qk);
-                double h = 1e-6 * (fabs(q[k]) + (k == np - 1 ? 1.0 : 1e-2 * fabs(q[0]) + 1e-3));
-                qk[k] += h;
-                double pk[4];
-                expand(&c, qk, pk);
-                residuals(&c, pk, vp, rp);
-                for (int i = 0; i < n; i++) jac[(size_t)i * (size_t)np + (size_t)k] = (rp[i] - r[i]) / h;
-            }
+            double h[4], qw[4];
+            fd_steps(q, np, h);
+            pt_lsq_jacobian_fd(free_residuals, &c, n, np, q, r, h, qw, rp, jac);
             double jtj[16] = {0};
             for (int a1 = 0; a1 < np; a1++)
                 for (int b1 = 0; b1 < np; b1++) {

@@ -6,6 +6,7 @@
  * E (B s - atan(B s)))), D = mu Fz; its slip stiffness at s = 0 is B C D. The inverse (slip for a
  * force) is taken on the rising branch up to the peak, by bisection (the branch is monotonic).
  */
+#include "pt/pt_optimize.h"
 #include "pt/pt_perf.h"
 
 #include <math.h>
@@ -40,6 +41,13 @@ double pt_tyre_force_n(const pt_tyre_def *t, double mu, double s, double fz)
     return s > 0.0 ? d : (s < 0.0 ? -d : 0.0);
 }
 
+typedef struct tyre_at {
+    const pt_tyre_def *t;
+} tyre_at;
+
+/* the normalised curve (peak 1) at slip s */
+static double magic_unit(double s, void *user) { return magic(((const tyre_at *)user)->t, 1.0, s); }
+
 void pt_tyre_peak(const pt_tyre_def *t, double mu, double fz, double *force, double *slip)
 {
     double d = mu * fz;
@@ -55,25 +63,8 @@ void pt_tyre_peak(const pt_tyre_def *t, double mu, double fz, double *force, dou
     }
     /* golden-section search of the first maximum on (0, 1] (unimodal on the rising part) */
     double lo = 0.0, hi = 1.0;
-    const double gr = 0.6180339887498949;
-    double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
-    double f1 = magic(t, 1.0, x1), f2 = magic(t, 1.0, x2);
-    for (int i = 0; i < 80; i++) {
-        if (f1 < f2) {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + gr * (hi - lo);
-            f2 = magic(t, 1.0, x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - gr * (hi - lo);
-            f1 = magic(t, 1.0, x1);
-        }
-    }
-    double s = 0.5 * (lo + hi);
+    tyre_at at = {t};
+    double s = pt_golden_section(magic_unit, &at, 1, 80, &lo, &hi, NULL, NULL);
     if (force) *force = magic(t, d, s);
     if (slip) *slip = s;
 }
