@@ -1,8 +1,8 @@
 /* fastsim_bev_lean.inc - the battery-electric vehicle's time loop for the common case (every step
  * 1 s, no recorder), included once by fastsim_run.c. Not a header: no include guard.
  *
- * The same operations as the reference path (set_limits, set_power, set_electric for a vehicle
- * without an engine) and as fastsim_bev_loop.inc with dt = 1, so the same bits
+ * The step's formulas are fastsim_step.h's, the reference path's (set_limits, set_power,
+ * set_electric for a vehicle without an engine) with dt = 1, so the same bits
  * (tests/unit/test_fastsim_model.c compares them exactly). What differs is where the work is
  * done. Each block of BEV_BLOCK steps goes through three passes:
  *  1. lean_prepass: every step at the target speeds, as if the previous target had been met
@@ -32,46 +32,13 @@
 #define FS_NOINLINE
 #endif
 
-/* floor index on the motor output grid (mc_out_idx), without a search: the grid is
- * mc_max k/100, so the guess key/mc_max*100 is within one of the floor (the rounding of both is
- * ~1e-15 relative, far below one grid step) and one comparison on each side makes it exact */
-static inline int mc_out_idx_direct(const pt_fastsim *m, double x)
-{
-    double key = pmin(m->mc_max_kw - 0.01, x);
-    double g = key * m->inv_mc_max_kw * 100.0;
-    int k = g > 0.0 ? (g < 99.0 ? (int)g : 99) : 0;
-    k += (m->mc_kw_out[k + 1] <= key) - (m->mc_kw_out[k] > key);
-    return k < 1 ? 1 : k;
-}
+/* out-of-line calls of the step's functions: what the time loop rarely needs (exp, the motor
+ * look-ups, the Newton solve) stays out of its registers */
+static FS_NOINLINE double regen_perc_slow(const pt_fastsim *m, double mph, double v0) { return fs_regen_perc(m, mph, v0); }
 
-/* FASTSim's regen share at the target (mph) with the previous achieved speed v0 */
-static inline double regen_perc(const pt_fastsim *m, double mph, double v0)
-{
-    return m->max_regen / (1.0 + m->regen_a * regen_exp(-m->regen_b * ((mph + v0 * PT_FASTSIM_MPH_PER_MPS) / 2.0 + 1.0)));
-}
+static FS_NOINLINE double lean_lim_in(const pt_fastsim *m, double cur_elec) { return fs_mc_elec_in_limit_kw(m, cur_elec); }
 
-static FS_NOINLINE double regen_perc_slow(const pt_fastsim *m, double mph, double v0) { return regen_perc(m, mph, v0); }
-
-/* the motor's electrical input limit (mc_elec_in_lim_kw) for the electrical power available */
-static FS_NOINLINE double lean_lim_in(const pt_fastsim *m, double cur_elec)
-{
-    if (!(cur_elec > 0.0)) return 0.0;
-    double max_in = m->mc_max_elec_in_kw, avail = pmin(cur_elec, max_in);
-    if (avail == max_in) return pmin(m->mc_kw_out[MC_LAST], m->mc_max_kw);
-    int k = mc_in_floor(m, pmin(max_in - 0.01, avail));
-    if (k < 0) k = MC_LAST; /* numpy index -1 */
-    return pmin(m->mc_kw_out[k], m->mc_max_kw);
-}
-
-/* the regen acceptance (cur_max_mech_mc_kw_in) for the battery's charge limit */
-static FS_NOINLINE double lean_cmmi(const pt_fastsim *m, double cur_chg)
-{
-    double mc_max = m->mc_max_kw;
-    return pmin(cur_chg == 0.0    ? 0.0
-                : mc_max == cur_chg ? pmin(mc_max, cur_chg * m->inv_mc_eff[MC_LAST])
-                                    : pmin(mc_max, cur_chg * m->inv_mc_eff[mc_out_idx_direct(m, cur_chg)]),
-                mc_max);
-}
+static FS_NOINLINE double lean_cmmi(const pt_fastsim *m, double cur_chg) { return fs_regen_acceptance_kw(m, cur_chg); }
 
 /* sin and cos of atan(grade) */
 static FS_NOINLINE void lean_grade(double grade, double *sin_g, double *cos_g)
@@ -81,18 +48,11 @@ static FS_NOINLINE void lean_grade(double grade, double *sin_g, double *cos_g)
     *cos_g = cos(th);
 }
 
-/* the achieved speed of a missed step (newton_speed with dt = 1) */
+/* the achieved speed of a missed step (dt = 1) */
 static FS_NOINLINE double lean_newton(const pt_fastsim *m, double v0, double sin_g, double cos_g, double cmt)
 {
-    step_vals ns;
-    prev_state np;
     int iters = 0;
-    np.mps_ach = v0;
-    ns.dt = 1.0;
-    ns.sin_g = sin_g;
-    ns.cos_g = cos_g;
-    ns.cur_max_trans_kw_out = cmt;
-    return newton_speed(m, &np, &ns, &iters);
+    return newton_speed(m, v0, 1.0, sin_g, cos_g, cmt, &iters);
 }
 
 /* the motor power when the step cannot run all-electric (the rare branch of the BEV loop) */
@@ -154,54 +114,27 @@ static inline double lean_cmmi_memo(const pt_fastsim *m, bev_state *st, double c
     return st->memo_cmmi;
 }
 
-/* the battery's charge limit (cur_max_ess_chg_kw) at the SOC of the previous step, dt = 1; only
- * braking and the full step need it */
-static inline double charge_limit(const pt_fastsim *m, double soc0)
-{
-    return pmin(pmax((m->max_soc - soc0) * m->kwh_3600_over_sqrt_rte, 0.0), m->ess_max_kw);
-}
-
-/* the battery's side of a step: SOC update and loss; ess_out per FASTSim */
-static inline double lean_ess_step(const pt_fastsim *m, double ess_out, double *el)
-{
-    if (ess_out < 0.0) {
-        *el = -ess_out - (-ess_out * m->sqrt_rte);
-        return ess_out * (1.0 / 3.6e3) * m->sqrt_rte;
-    }
-    *el = ess_out * m->inv_sqrt_rte - ess_out;
-    return ess_out * (1.0 / 3.6e3) * m->inv_sqrt_rte;
-}
-
 /* one full step (every rule, any previous speed), for the steps the fast test refuses */
 static FS_NOINLINE void lean_full_step(const pt_fastsim *m, bev_state *st, bev_block *b, int k, double vt, int high,
                                        double cur_ess_max, double cur_chg, double cur_elec, double lim_in, double cmmo,
                                        double cmt)
 {
-    const double te = m->trans_eff, inv_te = m->inv_trans_eff, aux = m->aux_in_kw;
-    const double mc_max = m->mc_max_kw, max_in = m->mc_max_elec_in_kw;
-    const double v0 = st->v0, v0sq = v0 * v0, w0 = v0 * m->inv_wheel_radius, w0sq = w0 * w0;
-    const double g_sin = m->g_kg * b->sin_g[k], g_cos = m->kg_g_crr * b->cos_g[k];
-    double v = vt, drag, ascent, rr, tire, whl, regen, fric, trans_out;
+    const double te = m->trans_eff;
+    const double v0 = st->v0;
+    double v = vt, regen, fric, trans_out;
+    fs_road r;
     int met;
     for (int pass = 0;; pass++) {
-        const double vbar = (v0 + v) * 0.5, w = v * m->inv_wheel_radius;
-        drag = m->half_rho_cda * (vbar * vbar * vbar) * 1e-3;
-        const double accel = m->half_kg * (v * v - v0sq) * 1e-3;
-        ascent = g_sin * vbar * 1e-3;
-        rr = g_cos * vbar * 1e-3;
-        tire = m->half_iw * (w * w - w0sq) * 1e-3;
-        whl = drag + accel + ascent + rr + tire;
+        r = fs_road_load(m, v0, v, 1.0, fs_ascent_n(m, b->sin_g[k]), fs_rolling_n(m, b->cos_g[k]));
+        const double whl = r.whl;
         double req = whl;
         regen = 0.0;
         fric = 0.0;
         if (whl < 0.0) {
             /* with no braking demand fric = -0 and req = whl exactly; here the full rule */
             const double regen_cap = lean_cmmi_memo(m, st, cur_chg) * te;
-            if (regen_cap != 0.0) {
-                const double perc = regen_perc_slow(m, vt * PT_FASTSIM_MPH_PER_MPS, v0);
-                regen = pmax(pmin(regen_cap, perc * -whl), 0.0);
-            }
-            fric = -pmin(regen + whl, 0.0);
+            if (regen_cap != 0.0) regen = fs_regen_kw(regen_cap, regen_perc_slow(m, vt * PT_FASTSIM_MPH_PER_MPS, v0), whl);
+            fric = fs_fric_kw(regen, whl);
             req = whl + fric;
         }
         met = req <= cmt;
@@ -210,16 +143,14 @@ static FS_NOINLINE void lean_full_step(const pt_fastsim *m, bev_state *st, bev_b
         v = lean_newton(m, v0, b->sin_g[k], b->cos_g[k], cmt);
         st->miss_steps++;
     }
-    const double trans_in = trans_out * (trans_out > 0.0 ? inv_te : te);
+    const double trans_in = fs_trans_in_kw(m, trans_out);
 
     /* motor, battery, SOC (set_hybrid_cont_calcs .. set_hybrid_cont_decisions for no engine) */
     double mc_mech;
     if (trans_in <= 0.0) {
-        const double c = lean_cmmi_memo(m, st, cur_chg);
-        mc_mech = pmin(-pmin(c, -trans_in), -trans_in);
+        mc_mech = fs_mc_regen_mech_kw(lean_cmmi_memo(m, st, cur_chg), trans_in);
     } else {
-        const double accel_buff_soc =
-            pmin(pmax((m->vb2 - vt * vt) * m->inv_vb2 * m->accel_buf_frac + m->min_soc, m->min_soc), m->max_soc);
+        const double accel_buff_soc = fs_accel_buff_soc(m, vt);
         if (accel_buff_soc < st->soc0 && (trans_in - 1e-6) <= cmmo) {
             mc_mech = trans_in;
         } else {
@@ -239,23 +170,16 @@ static FS_NOINLINE void lean_full_step(const pt_fastsim *m, bev_state *st, bev_b
             mc_mech = lean_rare_mc(m, &q);
         }
     }
-    double mc_elec;
-    if (mc_mech == 0.0)
-        mc_elec = 0.0;
-    else if (mc_mech < 0.0)
-        mc_elec = mc_mech * -1.0 == max_in ? mc_mech * m->mc_full_eff[MC_LAST]
-                                           : mc_mech * m->mc_full_eff[mc_in_idx(m, mc_mech * -1.0)];
-    else
-        mc_elec = mc_max == mc_mech ? mc_mech * m->inv_mc_eff[MC_LAST] : mc_mech * m->inv_mc_eff[mc_out_idx_direct(m, mc_mech)];
-    const double ess_out = (high || m->no_elec_aux) ? mc_elec : mc_elec + aux;
+    const double mc_elec = fs_mc_elec_kw(m, mc_mech);
+    const double ess_out = fs_ess_out_kw(m, mc_elec, high || m->no_elec_aux);
     double el;
-    st->ess_kwh = st->ess_kwh - lean_ess_step(m, ess_out, &el);
+    st->ess_kwh = st->ess_kwh - fs_ess_kwh_used(m, ess_out, 1.0, &el);
 
     b->v[k] = v;
-    b->drag[k] = drag;
-    b->ascent[k] = ascent;
-    b->rr[k] = rr;
-    b->tire[k] = tire;
+    b->drag[k] = r.drag;
+    b->ascent[k] = r.ascent;
+    b->rr[k] = r.rr;
+    b->tire[k] = r.tire;
     b->fric[k] = fric;
     b->regen[k] = regen;
     b->trans[k] = trans_in - trans_out;
@@ -281,75 +205,62 @@ static int lean_prepass(const pt_fastsim *restrict m, const double *restrict t, 
                         double *sin_g, double *cos_g)
 {
     int unit = 1;
-    const double te = m->trans_eff, inv_te = m->inv_trans_eff, aux = m->aux_in_kw, mc_max = m->mc_max_kw;
-    const double max_in = m->mc_max_elec_in_kw;
     const int aux_on_fc = m->no_elec_aux;
     double lg = *last_grade, sg = *sin_g, cg = *cos_g;
-    double g_sin = m->g_kg * sg, g_cos = m->kg_g_crr * cg;
+    double f_ascent = fs_ascent_n(m, sg), f_rolling = fs_rolling_n(m, cg);
     for (int i = i0; i < i1; i++) {
         const int k = i - i0;
         unit &= t[i] - t[i - 1] == 1.0;
         if (gr[i] != lg) {
             lean_grade(gr[i], &sg, &cg);
-            g_sin = m->g_kg * sg;
-            g_cos = m->kg_g_crr * cg;
+            f_ascent = fs_ascent_n(m, sg);
+            f_rolling = fs_rolling_n(m, cg);
             lg = gr[i];
         }
         b->sin_g[k] = sg;
         b->cos_g[k] = cg;
         const double vp = vc[i - 1], vt = vc[i];
-        const double vbar = (vp + vt) * 0.5, w = vt * m->inv_wheel_radius, wp = vp * m->inv_wheel_radius;
-        const double drag = m->half_rho_cda * (vbar * vbar * vbar) * 1e-3;
-        const double accel = m->half_kg * (vt * vt - vp * vp) * 1e-3;
-        const double ascent = g_sin * vbar * 1e-3;
-        const double rr = g_cos * vbar * 1e-3;
-        const double tire = m->half_iw * (w * w - wp * wp) * 1e-3;
-        const double whl = drag + accel + ascent + rr + tire;
-        double req, tin, mcm = 0.0, mce = 0.0, fric = 0.0, regen = 0.0;
+        const fs_road r = fs_road_load(m, vp, vt, 1.0, f_ascent, f_rolling);
+        const double whl = r.whl;
+        double req, fric = 0.0, regen = 0.0;
         int kind;
         if (whl < 0.0) {
-            /* braking: regen below the acceptance (tested in the loop), then the motor takes
-             * trans_in when -trans_in is below the acceptance (tested in the loop) */
-            const double pw = regen_perc(m, vt * PT_FASTSIM_MPH_PER_MPS, vp) * -whl;
+            /* braking: the regen share below the acceptance (tested in the loop: then
+             * fs_regen_kw's min with the acceptance is the share), and the motor takes trans_in
+             * when -trans_in is below the acceptance (tested in the loop) */
+            const double pw = fs_regen_perc(m, vt * PT_FASTSIM_MPH_PER_MPS, vp) * -whl;
             b->pw[k] = pw;
             regen = pmax(pw, 0.0);
-            fric = -pmin(regen + whl, 0.0);
+            fric = fs_fric_kw(regen, whl);
             req = whl + fric;
-            tin = req * (req > 0.0 ? inv_te : te);
-            kind = tin <= 0.0 ? KIND_BRAKE : KIND_FULL;
-            mcm = tin;
-            if (tin == 0.0)
-                mce = 0.0;
-            else if (tin < 0.0)
-                mce = tin * -1.0 == max_in ? tin * m->mc_full_eff[MC_LAST] : tin * m->mc_full_eff[mc_in_idx(m, tin * -1.0)];
         } else {
             req = whl;
-            tin = whl * (whl > 0.0 ? inv_te : te);
-            mcm = tin;
-            if (tin <= 0.0) {
-                /* standing still: the motor power is a zero whatever the acceptance */
-                kind = KIND_IDLE;
-                mce = 0.0;
-            } else {
-                kind = KIND_TRACTION;
-                b->abs_soc[k] =
-                    pmin(pmax((m->vb2 - vt * vt) * m->inv_vb2 * m->accel_buf_frac + m->min_soc, m->min_soc), m->max_soc);
-                b->tin_m[k] = tin - 1e-6;
-                mce = mc_max == tin ? tin * m->inv_mc_eff[MC_LAST] : tin * m->inv_mc_eff[mc_out_idx_direct(m, tin)];
-            }
         }
-        const double ess_out = aux_on_fc ? mce : mce + aux;
+        const double tin = fs_trans_in_kw(m, req);
+        if (whl < 0.0) {
+            kind = tin <= 0.0 ? KIND_BRAKE : KIND_FULL;
+        } else if (tin <= 0.0) {
+            /* standing still: the motor power is a zero whatever the acceptance */
+            kind = KIND_IDLE;
+        } else {
+            kind = KIND_TRACTION;
+            b->abs_soc[k] = fs_accel_buff_soc(m, vt);
+            b->tin_m[k] = tin - 1e-6;
+        }
+        /* the motor takes the driveline's input in every kind the loop may accept */
+        const double mcm = tin, mce = fs_mc_elec_kw(m, tin);
+        const double ess_out = fs_ess_out_kw(m, mce, aux_on_fc);
         double el;
-        b->d[k] = lean_ess_step(m, ess_out, &el);
+        b->d[k] = fs_ess_kwh_used(m, ess_out, 1.0, &el);
         b->kind[k] = (unsigned char)kind;
         b->req[k] = req;
         b->tin[k] = tin;
         b->mcm[k] = mcm;
         b->v[k] = vt;
-        b->drag[k] = drag;
-        b->ascent[k] = ascent;
-        b->rr[k] = rr;
-        b->tire[k] = tire;
+        b->drag[k] = r.drag;
+        b->ascent[k] = r.ascent;
+        b->rr[k] = r.rr;
+        b->tire[k] = r.tire;
         b->fric[k] = fric;
         b->regen[k] = regen;
         b->trans[k] = tin - req;
@@ -365,10 +276,8 @@ static int lean_prepass(const pt_fastsim *restrict m, const double *restrict t, 
 /* returns 0, with *r unspecified, as soon as it finds a step that is not 1 s long */
 static int run_bev_lean(const pt_fastsim *restrict m, const pt_series *cyc, double init_soc, run_sums *restrict r)
 {
-    const double te = m->trans_eff, inv_te = m->inv_trans_eff, aux = m->aux_in_kw;
-    const double mc_max = m->mc_max_kw, stop_cap = (m->stop_start ? 0.0 : 1.0) * mc_max;
+    const double te = m->trans_eff, aux = m->aux_in_kw;
     const int aux_on_fc = m->no_elec_aux;
-    const double min_soc = m->min_soc, high_off_soc = m->min_soc + m->perc_high_acc_buf;
     const double *restrict vc = cyc->speed_mps, *restrict gr = cyc->grade;
     const int n = cyc->n;
     bev_state st;
@@ -398,18 +307,17 @@ static int run_bev_lean(const pt_fastsim *restrict m, const pt_series *cyc, doub
         for (int i = i0; i < i1; i++) {
             const int k = i - i0;
             /* limits (set_misc_calcs, set_comp_lims) */
-            const int high = soc0 < min_soc || (high_prev && soc0 < high_off_soc);
-            const double cap_dischg = soc0 < min_soc ? 0.0 : m->kwh_sqrt_rte_3600 * (soc0 - min_soc);
-            const double cur_ess_max = pmin(m->ess_max_kw, cap_dischg);
+            const int high = fs_high_acc_fc_on(m, soc0, high_prev);
+            const double cur_ess_max = fs_ess_discharge_limit_kw(m, soc0, 1.0);
             const double cur_elec = cur_ess_max - aux;
             if (cur_elec != st.memo_elec) {
                 st.memo_lim_in = lean_lim_in(m, cur_elec);
                 st.memo_elec = cur_elec;
             }
             const double lim_in = st.memo_lim_in;
-            const double cmmo = pmax(pmin(pmin(lim_in, fabs(mc_prev) + m->mc_rate_kw_per_s), stop_cap), -mc_max);
+            const double cmmo = fs_mc_out_limit_kw(m, lim_in, mc_prev, 1.0);
             const double x = (aux_on_fc || high) ? aux : pmin(cur_elec, 0.0);
-            const double cmt = pmin((cmmo + 0.0 - x) * te, m->trac_kw_per_mps * (v0 + m->max_trac_mps2) * inv_te);
+            const double cmt = fs_trans_limit_kw(m, cmmo, 0.0, x, v0, 1.0);
 
             /* the pass's step is this step when the previous speed was the target, the trace is
              * met, the SOC needs no high-acceleration help (it drops the accessories from the
@@ -420,7 +328,7 @@ static int run_bev_lean(const pt_fastsim *restrict m, const pt_series *cyc, doub
                 if (kind == KIND_TRACTION) {
                     fast = b.abs_soc[k] < soc0 && b.tin_m[k] <= cmmo;
                 } else if (kind == KIND_BRAKE) {
-                    const double c = lean_cmmi_memo(m, &st, charge_limit(m, soc0));
+                    const double c = lean_cmmi_memo(m, &st, fs_ess_charge_limit_kw(m, soc0, 1.0));
                     fast = b.pw[k] < c * te && -b.tin[k] < c;
                 }
             }
@@ -436,8 +344,8 @@ static int run_bev_lean(const pt_fastsim *restrict m, const pt_series *cyc, doub
                 st.ess_kwh = ess_kwh;
                 st.mc_prev = mc_prev;
                 st.high_prev = high_prev;
-                lean_full_step(m, &st, &b, k, vc[i], high, cur_ess_max, charge_limit(m, soc0), cur_elec, lim_in, cmmo,
-                               cmt);
+                lean_full_step(m, &st, &b, k, vc[i], high, cur_ess_max, fs_ess_charge_limit_kw(m, soc0, 1.0), cur_elec,
+                               lim_in, cmmo, cmt);
                 v0 = st.v0;
                 soc0 = st.soc0;
                 ess_kwh = st.ess_kwh;

@@ -1,12 +1,12 @@
 /* fastsim_conv_loop.inc - the conventional vehicle's time loop of fastsim_run.c, included twice:
  * once with CONV_LOOP_UNIT_DT 1 (every step 1 s: the multiplications by dt and 1/dt vanish, exactly)
- * and once with 0 (any steps). See fastsim_run.c for the model. Not a header: no include guard. */
+ * and once with 0 (any steps). The step's formulas are fastsim_step.h's, as in the reference path;
+ * see fastsim_run.c for the model. Not a header: no include guard. */
 static void CONV_LOOP_NAME(const pt_fastsim *m, const pt_series *cyc, pt_fastsim_recorder recorder, void *ctx,
                            run_sums *r)
 {
     const int unit_dt = CONV_LOOP_UNIT_DT;
-    const double te = m->trans_eff, inv_te = m->inv_trans_eff, aux = m->aux_in_kw;
-    const double fc_max = m->fc_max_kw, fc_rate = m->fc_rate_kw_per_s, trac = m->trac_kw_per_mps, a_trac = m->max_trac_mps2;
+    const double aux = m->aux_in_kw;
     const double *t = cyc->time_s, *vc = cyc->speed_mps, *gr = cyc->grade;
     double v0 = vc[0], fc_prev = 0.0;
     double last_dt = -1.0, inv_dt = 0.0, last_grade = 0.0, sin_g = 0.0, cos_g = 1.0;
@@ -29,30 +29,17 @@ static void CONV_LOOP_NAME(const pt_fastsim *m, const pt_series *cyc, pt_fastsim
             last_grade = gr[i];
         }
         double vt = vc[i];
-        double cur_max_fc = pmin(fc_max, fc_prev + fc_rate * dt);
-        double cur_max_trans = pmin((0.0 + cur_max_fc - aux) * te, trac * (v0 + a_trac * dt) * inv_te);
+        double cur_max_fc = fs_fc_limit_kw(m, fc_prev, dt);
+        double cur_max_trans = fs_trans_limit_kw(m, 0.0, cur_max_fc, aux, v0, dt);
         conv_power c = conv_power_at(m, v0, vt, inv_dt, sin_g, cos_g, cur_max_trans);
         double v = vt;
         int iters = 0;
         if (!c.met) {
-            step_vals s;
-            prev_state p;
-            p.mps_ach = v0;
-            s.dt = dt;
-            s.sin_g = sin_g;
-            s.cos_g = cos_g;
-            s.cur_max_trans_kw_out = cur_max_trans;
-            v = newton_speed(m, &p, &s, &iters);
+            v = newton_speed(m, v0, dt, sin_g, cos_g, cur_max_trans, &iters);
             c = conv_power_at(m, v0, v, inv_dt, sin_g, cos_g, cur_max_trans);
             miss_steps++;
         }
-        double fc_out = pmin(cur_max_fc, pmax(0.0, c.trans_in - 0.0 + aux)), fc_in = 0.0;
-        if (fc_out != 0.0) {
-            double key = pmin(fc_out, fc_max);
-            int k = floor_from_guess(m->fc_kw_out, PT_FASTSIM_FC_GRID, fc_guess(m, key), key);
-            if (k < 0) k = PT_FASTSIM_FC_GRID - 1; /* numpy index -1 */
-            fc_in = fc_out * m->inv_fc_eff[k];
-        }
+        double fc_out = fs_fc_out_kw(cur_max_fc, c.trans_in, 0.0, aux), fc_in = fs_fc_in_kw(m, fc_out);
         double dm = v * dt;
         dist_m += dm;
         dist_mi += dm * (1.0 / PT_FASTSIM_M_PER_MILE);

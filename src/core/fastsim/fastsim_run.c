@@ -29,21 +29,19 @@
  * by reciprocals precomputed at create, and the engine and motor grids are indexed in O(1)
  * (a guess from the power fraction, corrected against the stored grid, so the floor index is
  * exactly FASTSim's). Results therefore agree with FASTSim to round-off (~1e-15 relative)
- * rather than bit for bit (tests/unit/test_fastsim_agreement.c). The BEV's common case (1-s
- * steps, no recorder) runs in blocks: the steps at the target speeds first, then the time loop
- * that checks whether each precomputed step is the real one, then the sums
- * (fastsim_bev_lean.inc); it gives the reference path's bits.
+ * rather than bit for bit (tests/unit/test_fastsim_agreement.c).
+ * One physics: the step's formulas are written once, in fastsim_step.h. Three time loops call
+ * them: the reference path below (FASTSim's step functions in order; every vehicle, and a BEV
+ * run with a recorder or uneven steps), the conventional vehicle's loop (fastsim_conv_loop.inc)
+ * and the BEV's common case (1-s steps, no recorder), which runs in blocks: the steps at the
+ * target speeds first, then the time loop that checks whether each precomputed step is the real
+ * one, then the sums (fastsim_bev_lean.inc). They give the reference path's bits.
  * No allocation: the state of one step is a few scalars on the stack (a block's terms too).
  */
-#include "fastsim_internal.h"
+#include "fastsim_step.h"
 
 #include <math.h>
 #include <string.h>
-
-static inline double pmax(double a, double b) { return b > a ? b : a; }
-static inline double pmin(double a, double b) { return b < a ? b : a; }
-
-#define MC_LAST (PT_FASTSIM_MC_GRID - 1)
 #define NEWTON_GAIN 0.9
 #define NEWTON_MAX_ITER 100
 #define NEWTON_XTOL 1e-9
@@ -75,101 +73,21 @@ typedef struct step_vals {
     double fc_out, fc_in;
 } step_vals;
 
-/* largest k with a[k] <= key on an increasing grid, from a guess g (-1: none, as FASTSim's
- * argmax(a > key) - 1 before its wrap-around) */
-static inline int floor_from_guess(const double *a, int n, int g, double key)
-{
-    if (g < 0) g = 0;
-    if (g > n - 1) g = n - 1;
-    if (g + 1 < n && a[g + 1] <= key) {
-        do g++;
-        while (g + 1 < n && a[g + 1] <= key);
-    } else {
-        while (g >= 0 && a[g] > key) g--;
-    }
-    return g;
-}
-
-/* the engine grid's index guess from a table at 0.1 % of power (no branches on the regime) */
-static inline int fc_guess(const pt_fastsim *m, double p_kw)
-{
-    double x = p_kw * m->inv_fc_max_kw * PT_FASTSIM_FC_GUESS;
-    int j = x > 0.0 ? (x < PT_FASTSIM_FC_GUESS ? (int)x : PT_FASTSIM_FC_GUESS) : 0;
-    return m->fc_guess[j];
-}
-
-/* index of the "floor" of x on the motor output grid, clamped to >= 1 */
-static inline int mc_out_idx(const pt_fastsim *m, double x)
-{
-    double key = pmin(m->mc_max_kw - 0.01, x);
-    double g = key * m->inv_mc_max_kw * 100.0;
-    int k = floor_from_guess(m->mc_kw_out, PT_FASTSIM_MC_GRID, g > 0.0 ? (g < 100.0 ? (int)g : 100) : 0, key);
-    /* k == 100 cannot happen (key < mc_max); k == -1 means no grid point <= key: FASTSim gives 1 */
-    return k < 1 ? 1 : k;
-}
-
-/* first index with a[k] > x on an increasing array, or 0 when none (numpy argmax of the mask) */
-static inline int first_above_sorted(const double *a, int n, double x)
-{
-    int lo = 0, len = n;
-    while (len > 0) {
-        int half = len / 2;
-        if (a[lo + half] <= x) {
-            lo += half + 1;
-            len -= half + 1;
-        } else {
-            len = half;
-        }
-    }
-    return lo < n ? lo : 0;
-}
-
-/* argmax(mc_kw_in > key) - 1 (before numpy's wrap of -1): the largest k with mc_kw_in[k] <= key
- * when the grid increases (bucket start, then corrected against the grid: exact), else a scan */
-static inline int mc_in_floor(const pt_fastsim *m, double key)
-{
-    if (!m->mc_kw_in_sorted) return pt_fastsim_first_above(m->mc_kw_in, PT_FASTSIM_MC_GRID, 0, key) - 1;
-    double b = key * m->in_bucket_scale;
-    int g = b > 0.0 ? (b < PT_FASTSIM_IN_BUCKETS ? m->in_bucket[(int)b] : m->in_bucket[PT_FASTSIM_IN_BUCKETS]) : 0;
-    g = floor_from_guess(m->mc_kw_in, PT_FASTSIM_MC_GRID, g, key);
-    /* no element above the key: numpy's argmax is 0, so the index is -1 */
-    return g == PT_FASTSIM_MC_GRID - 1 ? -1 : g;
-}
-
-/* the same on the motor input grid (generating paths), clamped to >= 1 */
-static inline int mc_in_idx(const pt_fastsim *m, double x)
-{
-    int k = mc_in_floor(m, pmin(m->mc_max_elec_in_kw - 0.01, x));
-    return k < 1 ? 1 : k;
-}
-
-/* exp of the regen curve's argument; below -50 the term 500 exp(x) < 1e-19 no longer changes
- * 1 + 500 exp(x) (half an ulp of 1 is 1.1e-16), so 0 gives the identical result without exp */
-static inline double regen_exp(double x) { return x < -50.0 ? 0.0 : exp(x); }
-
 /* the regen acceptance of the motor and battery (cur_max_mech_mc_kw_in), computed when needed */
 static inline double cmmi(const pt_fastsim *m, step_vals *s)
 {
     if (!s->cmmi_ready) {
-        double regen_lim;
-        if (s->cur_max_ess_chg_kw == 0.0)
-            regen_lim = 0.0;
-        else if (m->mc_max_kw == s->cur_max_ess_chg_kw)
-            regen_lim = pmin(m->mc_max_kw, s->cur_max_ess_chg_kw * m->inv_mc_eff[MC_LAST]);
-        else
-            regen_lim = pmin(m->mc_max_kw, s->cur_max_ess_chg_kw * m->inv_mc_eff[mc_out_idx(m, s->cur_max_ess_chg_kw)]);
-        s->cur_max_mech_mc_kw_in = pmin(regen_lim, m->mc_max_kw);
+        s->cur_max_mech_mc_kw_in = fs_regen_acceptance_kw(m, s->cur_max_ess_chg_kw);
         s->cmmi_ready = 1;
     }
     return s->cur_max_mech_mc_kw_in;
 }
 
-/* the electrical input at the motor's limit (cur_max_mc_elec_kw_in), only for the hybrid rules */
+/* the electrical input at the motor's limit (cur_max_mc_elec_kw_in), only for the hybrid rules
+ * (the limit is >= 0: every term of fs_mc_out_limit_kw is) */
 static inline double cur_max_mc_elec_in(const pt_fastsim *m, const step_vals *s)
 {
-    if (s->cur_max_mc_kw_out == 0.0) return 0.0;
-    if (s->cur_max_mc_kw_out == m->mc_max_kw) return s->cur_max_mc_kw_out * m->inv_mc_eff[MC_LAST];
-    return s->cur_max_mc_kw_out * m->inv_mc_eff[mc_out_idx(m, s->cur_max_mc_kw_out)];
+    return fs_mc_elec_kw(m, s->cur_max_mc_kw_out);
 }
 
 /* misc calcs and component limits (set_misc_calcs, set_comp_lims) */
@@ -177,13 +95,11 @@ static void set_limits(const pt_fastsim *m, const prev_state *p, step_vals *s)
 {
     double dt = s->dt;
     s->aux_in = m->aux_in_kw;
-    int reached_buff = !(p->soc < m->min_soc + m->perc_high_acc_buf);
-    s->high_acc_fc_on = p->soc < m->min_soc || (p->high_acc_fc_on && !reached_buff);
+    s->high_acc_fc_on = fs_high_acc_fc_on(m, p->soc, p->high_acc_fc_on);
     s->max_trac_mps = p->mps_ach + m->max_trac_mps2 * dt;
 
     s->cur_max_fs_kw_out = pmin(m->fs_max_kw, p->fs_kw_out + m->fs_rate_kw_per_s * dt);
-    double fc_trans_lim = p->fc_kw_out + m->fc_rate_kw_per_s * dt;
-    s->cur_max_fc_kw_out = pmin(pmin(m->fc_max_kw, m->fc_max_kw), fc_trans_lim);
+    s->cur_max_fc_kw_out = fs_fc_limit_kw(m, p->fc_kw_out, dt);
 
     if (m->no_elec_sys) {
         /* no battery or no motor: every electrical limit is 0 (FASTSim computes the same zeros) */
@@ -197,85 +113,64 @@ static void set_limits(const pt_fastsim *m, const prev_state *p, step_vals *s)
         s->cur_max_mech_mc_kw_in = 0.0;
         s->cmmi_ready = 1;
     } else {
-        double cap_dischg = (m->ess_max_kwh == 0.0 || p->soc < m->min_soc)
-                                ? 0.0
-                                : m->kwh_sqrt_rte_3600 * (p->soc - m->min_soc) * s->inv_dt;
-        s->cur_ess_max_kw_out = pmin(m->ess_max_kw, cap_dischg);
-        double cap_chg = pmax((m->max_soc - p->soc) * m->kwh_3600_over_sqrt_rte * s->inv_dt, 0.0);
-        s->cur_max_ess_chg_kw = pmin(cap_chg, m->ess_max_kw);
+        s->cur_ess_max_kw_out = fs_ess_discharge_limit_kw(m, p->soc, s->inv_dt);
+        s->cur_max_ess_chg_kw = fs_ess_charge_limit_kw(m, p->soc, s->inv_dt);
         s->cur_max_elec_kw = s->cur_ess_max_kw_out - s->aux_in;
-        double avail = pmin(s->cur_max_elec_kw, m->mc_max_elec_in_kw);
-        if (s->cur_max_elec_kw > 0.0) {
-            if (avail == m->mc_max_elec_in_kw) {
-                s->mc_elec_in_lim_kw = pmin(m->mc_kw_out[MC_LAST], m->mc_max_kw);
-            } else {
-                int k = mc_in_floor(m, pmin(m->mc_max_elec_in_kw - 0.01, avail));
-                if (k < 0) k = MC_LAST; /* numpy index -1 */
-                s->mc_elec_in_lim_kw = pmin(m->mc_kw_out[k], m->mc_max_kw);
-            }
-        } else {
-            s->mc_elec_in_lim_kw = 0.0;
-        }
-        double transi = fabs(p->mc_mech_kw_out) + m->mc_rate_kw_per_s * dt;
-        s->cur_max_mc_kw_out = pmax(pmin(pmin(s->mc_elec_in_lim_kw, transi), (m->stop_start ? 0.0 : 1.0) * m->mc_max_kw),
-                                    -m->mc_max_kw);
+        s->mc_elec_in_lim_kw = fs_mc_elec_in_limit_kw(m, s->cur_max_elec_kw);
+        s->cur_max_mc_kw_out = fs_mc_out_limit_kw(m, s->mc_elec_in_lim_kw, p->mc_mech_kw_out, dt);
         s->cmmi_ready = 0; /* cur_max_mech_mc_kw_in and cur_max_mc_elec_kw_in: on demand */
     }
     s->cur_max_trac_kw = m->trac_kw_per_mps * s->max_trac_mps;
     double x = (m->no_elec_sys || m->no_elec_aux || s->high_acc_fc_on) ? s->aux_in : pmin(s->cur_max_elec_kw, 0.0);
-    s->cur_max_trans_kw_out =
-        pmin((s->cur_max_mc_kw_out + s->cur_max_fc_kw_out - x) * m->trans_eff, s->cur_max_trac_kw * m->inv_trans_eff);
+    s->cur_max_trans_kw_out = fs_trans_limit_kw(m, s->cur_max_mc_kw_out, s->cur_max_fc_kw_out, x, p->mps_ach, dt);
 }
 
 /* road load, braking and the trace check at the achieved speed v (set_power_calcs) */
 static inline void set_power(const pt_fastsim *m, const prev_state *p, step_vals *s, double v)
 {
     double v0 = p->mps_ach;
-    double vbar = (v0 + v) * 0.5;
-    s->drag = m->half_rho_cda * (vbar * vbar * vbar) * 1e-3;
-    s->accel = m->half_kg * s->inv_dt * (v * v - v0 * v0) * 1e-3;
-    s->ascent = m->g_kg * s->sin_g * vbar * 1e-3;
-    s->rr = m->kg_g_crr * s->cos_g * vbar * 1e-3;
-    double w = v * m->inv_wheel_radius, w0 = v0 * m->inv_wheel_radius;
-    s->tire = m->half_iw * s->inv_dt * (w * w - w0 * w0) * 1e-3;
-    s->whl_req = s->drag + s->accel + s->ascent + s->rr + s->tire;
+    fs_road r = fs_road_load(m, v0, v, s->inv_dt, fs_ascent_n(m, s->sin_g), fs_rolling_n(m, s->cos_g));
+    s->drag = r.drag;
+    s->accel = r.accel;
+    s->ascent = r.ascent;
+    s->rr = r.rr;
+    s->tire = r.tire;
+    s->whl_req = r.whl;
     /* with no braking demand (whl_req >= 0) the regen share cannot matter: max(min(cap, <= 0), 0) = 0 */
     double regen_cap = s->whl_req < 0.0 ? cmmi(m, s) * m->trans_eff : 0.0;
-    if (regen_cap != 0.0) {
-        double perc = m->max_regen /
-                      (1.0 + m->regen_a * regen_exp(-m->regen_b * ((s->cyc_mph + v0 * PT_FASTSIM_MPH_PER_MPS) / 2.0 + 1.0)));
-        s->regen = pmax(pmin(regen_cap, perc * -s->whl_req), 0.0);
-    } else {
+    if (regen_cap != 0.0)
+        s->regen = fs_regen_kw(regen_cap, fs_regen_perc(m, s->cyc_mph, v0), s->whl_req);
+    else
         s->regen = 0.0; /* max(min(0, y), 0) = 0 for any finite y, and y <= 0 without braking */
-    }
-    s->fric = -pmin(s->regen + s->whl_req, 0.0);
+    s->fric = fs_fric_kw(s->regen, s->whl_req);
     s->trans_out_req = s->whl_req + s->fric;
     s->met = s->trans_out_req <= s->cur_max_trans_kw_out;
     s->trans_out = s->met ? s->trans_out_req : s->cur_max_trans_kw_out;
-    s->trans_in = s->trans_out * (s->trans_out > 0.0 ? m->inv_trans_eff : m->trans_eff);
+    s->trans_in = fs_trans_in_kw(m, s->trans_out);
 }
 
 /* the achieved speed when the trace is missed: root of the cubic road load = P_trans,max */
-static double newton_speed(const pt_fastsim *m, const prev_state *p, const step_vals *s, int *iters)
+static double newton_speed(const pt_fastsim *m, double v0, double dt, double sin_g, double cos_g, double trans_max_kw,
+                           int *iters)
 {
-    double dt = s->dt, v0 = p->mps_ach, rho_cda = m->air_density * m->drag_coef * m->frontal_area_m2;
+    double rho_cda = m->air_density * m->drag_coef * m->frontal_area_m2;
     double kg = m->veh_kg, g = m->gravity, r2 = m->wheel_radius_m * m->wheel_radius_m, iw = m->wheels_inertia_kgm2;
     double drag3 = 1.0 / 16.0 * rho_cda;
     double accel2 = 0.5 * kg / dt;
     double drag2 = 3.0 / 16.0 * rho_cda * v0;
     double wheel2 = 0.5 * iw / (dt * r2);
     double drag1 = 3.0 / 16.0 * rho_cda * v0 * v0;
-    double roll1 = 0.5 * kg * g * m->wheel_rr_coef * s->cos_g;
-    double ascent1 = 0.5 * g * s->sin_g * kg;
+    double roll1 = 0.5 * kg * g * m->wheel_rr_coef * cos_g;
+    double ascent1 = 0.5 * g * sin_g * kg;
     double accel0 = -0.5 * kg * v0 * v0 / dt;
     double drag0 = 1.0 / 16.0 * rho_cda * v0 * v0 * v0;
-    double roll0 = 0.5 * kg * g * m->wheel_rr_coef * s->cos_g * v0;
-    double ascent0 = 0.5 * g * s->sin_g * kg * v0;
+    double roll0 = 0.5 * kg * g * m->wheel_rr_coef * cos_g * v0;
+    double ascent0 = 0.5 * g * sin_g * kg * v0;
     double wheel0 = -0.5 * iw * v0 * v0 / (dt * r2);
     double t3 = drag3 / 1000.0;
     double t2 = (accel2 + drag2 + wheel2) / 1000.0;
     double t1 = (drag1 + roll1 + ascent1) / 1000.0;
-    double t0 = (accel0 + drag0 + roll0 + ascent0 + wheel0) / 1000.0 - s->cur_max_trans_kw_out;
+    double t0 = (accel0 + drag0 + roll0 + ascent0 + wheel0) / 1000.0 - trans_max_kw;
 
     double x = pmax(1.0, v0);
     double y = t3 * x * x * x + t2 * x * x + t1 * x + t0;
@@ -336,8 +231,7 @@ static double mc_if_fc_req(const pt_fastsim *m, const prev_state *p, step_vals *
         if (gap == m->mc_max_kw) {
             mc_elec_in_for_max_fc_eff = m->mc_kw_in[MC_LAST];
         } else {
-            double key = pmin(m->mc_max_kw - 0.01, gap), g = key * m->inv_mc_max_kw * 100.0;
-            int k = floor_from_guess(m->mc_kw_out, PT_FASTSIM_MC_GRID, g > 0.0 ? (g < 100.0 ? (int)g : 100) : 0, key);
+            int k = mc_out_floor(m, pmin(m->mc_max_kw - 0.01, gap));
             if (k < 0) k = MC_LAST; /* numpy index -1 */
             mc_elec_in_for_max_fc_eff = m->mc_kw_in[k];
         }
@@ -374,21 +268,12 @@ static double mc_if_fc_req(const pt_fastsim *m, const prev_state *p, step_vals *
 static inline void set_electric(const pt_fastsim *m, const prev_state *p, step_vals *s)
 {
     double dt = s->dt, soc0 = p->soc;
-    double v2 = s->cyc_mps * s->cyc_mps;
-    double accel_buff_soc = pmin(pmax((m->vb2 - v2) * m->inv_vb2 * m->accel_buf_frac + m->min_soc, m->min_soc), m->max_soc);
+    double accel_buff_soc = fs_accel_buff_soc(m, s->cyc_mps);
     int can_all_elec;
     if (m->fc_max_kw == 0.0) {
         can_all_elec = accel_buff_soc < soc0 && (s->trans_in - 1e-6) <= s->cur_max_mc_kw_out;
     } else {
-        double elec_kw_req_4ae;
-        if (s->trans_in > 0.0) {
-            if (s->trans_in == m->mc_max_kw)
-                elec_kw_req_4ae = s->trans_in * m->inv_mc_eff[MC_LAST] + s->aux_in;
-            else
-                elec_kw_req_4ae = s->trans_in * m->inv_mc_eff[mc_out_idx(m, s->trans_in)] + s->aux_in;
-        } else {
-            elec_kw_req_4ae = 0.0;
-        }
+        double elec_kw_req_4ae = s->trans_in > 0.0 ? fs_mc_elec_kw(m, s->trans_in) + s->aux_in : 0.0;
         can_all_elec = accel_buff_soc < soc0 && (s->trans_in - 1e-6) <= s->cur_max_mc_kw_out &&
                        elec_kw_req_4ae < s->cur_max_elec_kw && (s->cyc_mph - 1e-6) <= m->mph_fc_on &&
                        elec_kw_req_4ae <= m->kw_demand_fc_on;
@@ -406,7 +291,7 @@ static inline void set_electric(const pt_fastsim *m, const prev_state *p, step_v
             else
                 s->mc_mech = pmin(-pmin(c, -s->trans_in), pmax(-s->cur_max_fc_kw_out, mc_if_fc_req(m, p, s, accel_buff_soc)));
         } else {
-            s->mc_mech = pmin(-pmin(c, -s->trans_in), -s->trans_in);
+            s->mc_mech = fs_mc_regen_mech_kw(c, s->trans_in);
         }
     } else if (can_all_elec) {
         s->mc_mech = s->trans_in;
@@ -416,25 +301,12 @@ static inline void set_electric(const pt_fastsim *m, const prev_state *p, step_v
         s->mc_mech = pmax(min_mc_2help_fc, mc_if_fc_req(m, p, s, accel_buff_soc));
     }
 
-    if (s->mc_mech == 0.0)
-        s->mc_elec = 0.0;
-    else if (s->mc_mech < 0.0)
-        s->mc_elec = s->mc_mech * -1.0 == m->mc_max_elec_in_kw ? s->mc_mech * m->mc_full_eff[MC_LAST]
-                                                               : s->mc_mech * m->mc_full_eff[mc_in_idx(m, s->mc_mech * -1.0)];
-    else
-        s->mc_elec = m->mc_max_kw == s->mc_mech ? s->mc_mech * m->inv_mc_eff[MC_LAST]
-                                                : s->mc_mech * m->inv_mc_eff[mc_out_idx(m, s->mc_mech)];
-
-    if (m->ess_max_kw == 0.0 || m->ess_max_kwh == 0.0)
-        s->ess_out = 0.0;
-    else if (s->high_acc_fc_on || m->no_elec_aux)
-        s->ess_out = s->mc_elec - 0.0;
-    else
-        s->ess_out = s->mc_elec + s->aux_in - 0.0;
-    if (s->ess_out < 0.0)
-        s->ess_cur_kwh = p->ess_cur_kwh - s->ess_out * dt * (1.0 / 3.6e3) * m->sqrt_rte;
-    else
-        s->ess_cur_kwh = p->ess_cur_kwh - s->ess_out * dt * (1.0 / 3.6e3) * m->inv_sqrt_rte;
+    s->mc_elec = fs_mc_elec_kw(m, s->mc_mech);
+    s->ess_out = (m->ess_max_kw == 0.0 || m->ess_max_kwh == 0.0)
+                     ? 0.0
+                     : fs_ess_out_kw(m, s->mc_elec, s->high_acc_fc_on || m->no_elec_aux);
+    double loss;
+    s->ess_cur_kwh = p->ess_cur_kwh - fs_ess_kwh_used(m, s->ess_out, dt, &loss);
     s->soc = s->ess_cur_kwh * m->inv_kwh;
     /* the engine output of this step is still 0 when FASTSim tests it here */
     s->fc_time_on = (can_all_elec && !fc_forced_on) ? 0.0 : p->fc_time_on + dt;
@@ -446,24 +318,18 @@ static void set_fc(const pt_fastsim *m, step_vals *s)
     if (m->fc_max_kw == 0.0)
         s->fc_out = 0.0;
     else if (m->no_elec_sys || m->no_elec_aux || s->high_acc_fc_on)
-        s->fc_out = pmin(s->cur_max_fc_kw_out, pmax(0.0, s->trans_in - s->mc_mech + s->aux_in));
+        s->fc_out = fs_fc_out_kw(s->cur_max_fc_kw_out, s->trans_in, s->mc_mech, s->aux_in);
     else
-        s->fc_out = pmin(s->cur_max_fc_kw_out, pmax(0.0, s->trans_in - s->mc_mech));
-    if (s->fc_out == 0.0) {
-        s->fc_in = 0.0;
-    } else {
-        double key = pmin(s->fc_out, m->fc_max_kw);
-        int k = floor_from_guess(m->fc_kw_out, PT_FASTSIM_FC_GRID, fc_guess(m, key), key);
-        if (k < 0) k = PT_FASTSIM_FC_GRID - 1; /* numpy index -1 */
-        s->fc_in = s->fc_out * m->inv_fc_eff[k]; /* 0 where the efficiency is 0, as FASTSim */
-    }
+        s->fc_out = fs_fc_out_kw(s->cur_max_fc_kw_out, s->trans_in, s->mc_mech, 0.0);
+    s->fc_in = fs_fc_in_kw(m, s->fc_out);
 }
 
 static double ess_loss_kw(const pt_fastsim *m, double ess_out)
 {
     if (m->ess_max_kw == 0.0 || m->ess_max_kwh == 0.0) return 0.0;
-    if (ess_out < 0.0) return -ess_out - (-ess_out * m->sqrt_rte);
-    return ess_out * m->inv_sqrt_rte - ess_out;
+    double loss;
+    fs_ess_kwh_used(m, ess_out, 1.0, &loss);
+    return loss;
 }
 
 /* sums of one run (set_post_scalars) */
@@ -484,19 +350,18 @@ static inline conv_power conv_power_at(const pt_fastsim *m, double v0, double v,
                                        double cos_g, double cur_max_trans)
 {
     conv_power c;
-    double vbar = (v0 + v) * 0.5;
-    c.drag = m->half_rho_cda * (vbar * vbar * vbar) * 1e-3;
-    c.accel = m->half_kg * inv_dt * (v * v - v0 * v0) * 1e-3;
-    c.ascent = m->g_kg * sin_g * vbar * 1e-3;
-    c.rr = m->kg_g_crr * cos_g * vbar * 1e-3;
-    double w = v * m->inv_wheel_radius, w0 = v0 * m->inv_wheel_radius;
-    c.tire = m->half_iw * inv_dt * (w * w - w0 * w0) * 1e-3;
-    c.whl = c.drag + c.accel + c.ascent + c.rr + c.tire;
-    c.fric = -pmin(0.0 + c.whl, 0.0);
+    fs_road r = fs_road_load(m, v0, v, inv_dt, fs_ascent_n(m, sin_g), fs_rolling_n(m, cos_g));
+    c.drag = r.drag;
+    c.accel = r.accel;
+    c.ascent = r.ascent;
+    c.rr = r.rr;
+    c.tire = r.tire;
+    c.whl = r.whl;
+    c.fric = fs_fric_kw(0.0, c.whl);
     double req = c.whl + c.fric;
     c.met = req <= cur_max_trans;
     c.trans_out = c.met ? req : cur_max_trans;
-    c.trans_in = c.trans_out * (c.trans_out > 0.0 ? m->inv_trans_eff : m->trans_eff);
+    c.trans_in = fs_trans_in_kw(m, c.trans_out);
     return c;
 }
 
@@ -566,7 +431,7 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
         if (s.met) {
             s.mps_ach = s.cyc_mps;
         } else {
-            s.mps_ach = newton_speed(m, &p, &s, &s.newton_iters);
+            s.mps_ach = newton_speed(m, p.mps_ach, s.dt, s.sin_g, s.cos_g, s.cur_max_trans_kw_out, &s.newton_iters);
             set_power(m, &p, &s, s.mps_ach);
             miss_steps++;
         }
@@ -667,23 +532,6 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
     r->v_end = p.mps_ach;
 }
 
-#define BEV_LOOP_NAME run_bev_unit_dt
-#define BEV_LOOP_UNIT_DT 1
-#include "fastsim_bev_loop.inc"
-#undef BEV_LOOP_NAME
-#undef BEV_LOOP_UNIT_DT
-#define BEV_LOOP_NAME run_bev_any_dt
-#define BEV_LOOP_UNIT_DT 0
-#include "fastsim_bev_loop.inc"
-#undef BEV_LOOP_NAME
-#undef BEV_LOOP_UNIT_DT
-
-static int unit_steps(const pt_series *cyc)
-{
-    for (int i = 1; i < cyc->n; i++)
-        if (cyc->time_s[i] - cyc->time_s[i - 1] != 1.0) return 0;
-    return 1;
-}
 
 static pt_status run_impl(const pt_fastsim *m, const pt_series *cyc, double init_soc, pt_fastsim_recorder recorder,
                           void *ctx, pt_fastsim_result *out, int reference)
@@ -699,20 +547,15 @@ static pt_status run_impl(const pt_fastsim *m, const pt_series *cyc, double init
     memset(&rs, 0, sizeof rs);
     int conv = m->no_elec_sys && m->mc_max_kw == 0.0;
     int bev = !m->no_elec_sys && m->fc_max_kw == 0.0 && m->ess_max_kwh > 0.0;
-    if (reference || (!conv && !bev))
-        run_reference(m, cyc, init_soc, recorder, ctx, &rs);
-    else if (conv)
+    /* a BEV's 1-s run without a recorder takes the block loop, which checks the steps as it goes
+     * and gives up on the first that is not 1 s; with a recorder or uneven steps the reference */
+    if (conv && !reference) {
         run_conv(m, cyc, recorder, ctx, &rs);
-    else if (!recorder) {
-        /* the lean loop checks the steps as it goes and gives up on the first that is not 1 s */
-        if (!run_bev_lean(m, cyc, init_soc, &rs)) {
-            memset(&rs, 0, sizeof rs);
-            run_bev_any_dt(m, cyc, init_soc, recorder, ctx, &rs);
-        }
-    } else if (unit_steps(cyc)) {
-        run_bev_unit_dt(m, cyc, init_soc, recorder, ctx, &rs);
+    } else if (bev && !reference && !recorder && run_bev_lean(m, cyc, init_soc, &rs)) {
+        /* done */
     } else {
-        run_bev_any_dt(m, cyc, init_soc, recorder, ctx, &rs);
+        memset(&rs, 0, sizeof rs);
+        run_reference(m, cyc, init_soc, recorder, ctx, &rs);
     }
     double v_first = cyc->speed_mps[0];
     prev_state p;
