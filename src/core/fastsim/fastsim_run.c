@@ -63,7 +63,8 @@ typedef struct step_vals {
     double cur_max_fs_kw_out, cur_max_fc_kw_out;
     double cur_ess_max_kw_out, cur_max_ess_chg_kw, cur_max_elec_kw, mc_elec_in_lim_kw;
     double cur_max_mc_kw_out, cur_max_mc_elec_kw_in, cur_max_mech_mc_kw_in, cur_max_trac_kw, cur_max_trans_kw_out;
-    double drag, accel, ascent, rr, tire, whl_req, regen, fric, trans_out_req, trans_out, trans_in;
+    fs_road road; /* the road load at the achieved speed */
+    double regen, fric, trans_out_req, trans_out, trans_in;
     int met;
     double min_mc_kw_2help_fc;
     double mps_ach;
@@ -129,21 +130,15 @@ static void set_limits(const pt_fastsim *m, const prev_state *p, step_vals *s)
 static inline void set_power(const pt_fastsim *m, const prev_state *p, step_vals *s, double v)
 {
     double v0 = p->mps_ach;
-    fs_road r = fs_road_load(m, v0, v, s->inv_dt, fs_ascent_n(m, s->sin_g), fs_rolling_n(m, s->cos_g));
-    s->drag = r.drag;
-    s->accel = r.accel;
-    s->ascent = r.ascent;
-    s->rr = r.rr;
-    s->tire = r.tire;
-    s->whl_req = r.whl;
+    s->road = fs_road_load(m, v0, v, s->inv_dt, fs_ascent_n(m, s->sin_g), fs_rolling_n(m, s->cos_g));
     /* with no braking demand (whl_req >= 0) the regen share cannot matter: max(min(cap, <= 0), 0) = 0 */
-    double regen_cap = s->whl_req < 0.0 ? cmmi(m, s) * m->trans_eff : 0.0;
+    double regen_cap = s->road.whl < 0.0 ? cmmi(m, s) * m->trans_eff : 0.0;
     if (regen_cap != 0.0)
-        s->regen = fs_regen_kw(regen_cap, fs_regen_perc(m, s->cyc_mph, v0), s->whl_req);
+        s->regen = fs_regen_kw(regen_cap, fs_regen_perc(m, s->cyc_mph, v0), s->road.whl);
     else
         s->regen = 0.0; /* max(min(0, y), 0) = 0 for any finite y, and y <= 0 without braking */
-    s->fric = fs_fric_kw(s->regen, s->whl_req);
-    s->trans_out_req = s->whl_req + s->fric;
+    s->fric = fs_fric_kw(s->regen, s->road.whl);
+    s->trans_out_req = s->road.whl + s->fric;
     s->met = s->trans_out_req <= s->cur_max_trans_kw_out;
     s->trans_out = s->met ? s->trans_out_req : s->cur_max_trans_kw_out;
     s->trans_in = fs_trans_in_kw(m, s->trans_out);
@@ -342,7 +337,8 @@ typedef struct run_sums {
 
 /* road load of a conventional vehicle at speed v (set_power_calcs without regen: no motor) */
 typedef struct conv_power {
-    double drag, accel, ascent, rr, tire, whl, fric, trans_out, trans_in;
+    fs_road road;
+    double fric, trans_out, trans_in;
     int met;
 } conv_power;
 
@@ -350,15 +346,9 @@ static inline conv_power conv_power_at(const pt_fastsim *m, double v0, double v,
                                        double cos_g, double cur_max_trans)
 {
     conv_power c;
-    fs_road r = fs_road_load(m, v0, v, inv_dt, fs_ascent_n(m, sin_g), fs_rolling_n(m, cos_g));
-    c.drag = r.drag;
-    c.accel = r.accel;
-    c.ascent = r.ascent;
-    c.rr = r.rr;
-    c.tire = r.tire;
-    c.whl = r.whl;
-    c.fric = fs_fric_kw(0.0, c.whl);
-    double req = c.whl + c.fric;
+    c.road = fs_road_load(m, v0, v, inv_dt, fs_ascent_n(m, sin_g), fs_rolling_n(m, cos_g));
+    c.fric = fs_fric_kw(0.0, c.road.whl);
+    double req = c.road.whl + c.fric;
     c.met = req <= cur_max_trans;
     c.trans_out = c.met ? req : cur_max_trans;
     c.trans_in = fs_trans_in_kw(m, c.trans_out);
@@ -454,10 +444,10 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
         cyc_dist_m += s.cyc_mps * s.dt;
         fs_kwh += s.fc_in * s.dt * (1.0 / 3.6e3);
         fuel_kj += s.fc_in * s.dt;
-        drag_kj += s.drag * s.dt;
-        ascent_kj += s.ascent * s.dt;
-        rr_kj += s.rr * s.dt;
-        tire_kj += s.tire * s.dt;
+        drag_kj += s.road.drag * s.dt;
+        ascent_kj += s.road.ascent * s.dt;
+        rr_kj += s.road.rr * s.dt;
+        tire_kj += s.road.tire * s.dt;
         brake_kj += s.fric * s.dt;
         regen_kj += s.regen * s.dt;
         trans_kj += (s.trans_in - s.trans_out) * s.dt;
@@ -477,12 +467,12 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
             st.speed_target_mps = s.cyc_mps;
             st.speed_mps = s.mps_ach;
             st.trace_met = s.newton_iters == 0;
-            st.drag_w = s.drag * 1000.0;
-            st.accel_w = s.accel * 1000.0;
-            st.ascent_w = s.ascent * 1000.0;
-            st.rolling_w = s.rr * 1000.0;
-            st.wheel_inertia_w = s.tire * 1000.0;
-            st.wheel_w = s.whl_req * 1000.0;
+            st.drag_w = s.road.drag * 1000.0;
+            st.accel_w = s.road.accel * 1000.0;
+            st.ascent_w = s.road.ascent * 1000.0;
+            st.rolling_w = s.road.rr * 1000.0;
+            st.wheel_inertia_w = s.road.tire * 1000.0;
+            st.wheel_w = s.road.whl * 1000.0;
             st.regen_brake_w = s.regen * 1000.0;
             st.friction_brake_w = s.fric * 1000.0;
             st.trans_out_w = s.trans_out * 1000.0;
