@@ -5,6 +5,7 @@ set(PT_CORE_BASE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/base/def_check.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode_dp5.c
+  ${PROJECT_SOURCE_DIR}/src/core/base/optimize.c
   ${PROJECT_SOURCE_DIR}/src/core/base/series.c
   ${PROJECT_SOURCE_DIR}/src/core/base/status.c
   ${PROJECT_SOURCE_DIR}/src/core/base/table.c)

@@ -8,6 +8,8 @@
 #ifndef PT_OPTIMIZE_H
 #define PT_OPTIMIZE_H
 
+#include "pt/pt_export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -27,8 +29,8 @@ typedef double (*pt_scalar_fn)(double x, void *user);
  * interior points compared before each reduction (strictly better only: the earlier point
  * wins ties). This keeps a good point when part of the bracket is infeasible (f = +-INFINITY
  * there) and the search is not unimodal. */
-double pt_golden_section(pt_scalar_fn f, void *user, int maximize, int iters, double *a, double *b,
-                         double *best_x, double *best_f);
+PT_API double pt_golden_section(pt_scalar_fn f, void *user, int maximize, int iters, double *a, double *b,
+                                double *best_x, double *best_f);
 
 /* Residuals r (n_res values) of the parameters p; returns 0, or non-zero to stop. */
 typedef int (*pt_residual_fn)(const double *p, double *r, void *user);
@@ -38,8 +40,8 @@ typedef int (*pt_residual_fn)(const double *p, double *r, void *user);
  * is the caller's choice (for instance 1e-6 (|p_k| + scale_k), about the square root of the
  * machine epsilon relative). p_work (n_par) and r_work (n_res) are scratch. n_par residual
  * calls. Returns 0 or the first non-zero return of the residual. */
-int pt_lsq_jacobian_fd(pt_residual_fn res, void *user, int n_res, int n_par, const double *p, const double *r0,
-                       const double *h, double *p_work, double *r_work, double *jac);
+PT_API int pt_lsq_jacobian_fd(pt_residual_fn res, void *user, int n_res, int n_par, const double *p, const double *r0,
+                              const double *h, double *p_work, double *r_work, double *jac);
 
 #ifdef __cplusplus
 }
