@@ -6,7 +6,7 @@
  * E (B s - atan(B s)))), D = mu Fz; its slip stiffness at s = 0 is B C D. The inverse (slip for a
  * force) is taken on the rising branch up to the peak, by bisection (the branch is monotonic).
  */
-#include "pt/pt_optimize.h"
+#include "../base/optimize_internal.h"
 #include "pt/pt_perf.h"
 
 #include <math.h>
@@ -64,7 +64,7 @@ void pt_tyre_peak(const pt_tyre_def *t, double mu, double fz, double *force, dou
     /* golden-section search of the first maximum on (0, 1] (unimodal on the rising part) */
     double lo = 0.0, hi = 1.0;
     tyre_at at = {t};
-    double s = pt_golden_section(magic_unit, &at, 1, 80, &lo, &hi, NULL, NULL);
+    double s = pt_golden_section_(magic_unit, &at, 1, 80, &lo, &hi, NULL, NULL);
     if (force) *force = magic(t, d, s);
     if (slip) *slip = s;
 }
