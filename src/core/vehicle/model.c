@@ -181,13 +181,25 @@ pt_status pt_model_create(const pt_vehicle_def *def, pt_model **out, pt_diag *di
         if (st == PT_OK)
             st = table_from_curve(&def->battery.r_charge_ohm, PT_OOR_CLAMP, &m->r_chg, "battery.r_charge", diag);
     }
+    const pt_motor_def *gd = &def->hybrid.generator;
+    if (st == PT_OK && gd->efficiency_map.nx)
+        st = table_from_grid(&gd->efficiency_map, PT_OOR_CLAMP, &m->gen_eff, "hybrid.generator.map_file", diag);
+    if (st == PT_OK && gd->envelope_torque.n)
+        st = table_from_curve(&gd->envelope_torque, PT_OOR_CLAMP, &m->gen_envelope, "hybrid.generator.envelope",
+                              diag);
+    if (st == PT_OK && gd->envelope_regen_torque.n)
+        st = table_from_curve(&gd->envelope_regen_torque, PT_OOR_CLAMP, &m->gen_regen_envelope,
+                              "hybrid.generator.envelope", diag);
     if (st != PT_OK) {
         pt_model_destroy(m);
         return st;
     }
     point_grid(&d->engine.fuel_map, m->fuel_map);
     point_grid(&d->motor.efficiency_map, m->motor_eff);
-    memset(&d->hybrid.generator.efficiency_map, 0, sizeof d->hybrid.generator.efficiency_map);
+    point_grid(&d->hybrid.generator.efficiency_map, m->gen_eff);
+    /* the machines as components: each def with the tables built from it */
+    m->motor = (ptm_machine){&d->motor, m->motor_envelope, m->motor_regen_envelope, m->motor_eff};
+    m->generator = (ptm_machine){&d->hybrid.generator, m->gen_envelope, m->gen_regen_envelope, m->gen_eff};
     if (d->engine.full_load_torque.n && d->engine.max_speed_radps == 0.0)
         d->engine.max_speed_radps = d->engine.full_load_torque.x[d->engine.full_load_torque.n - 1];
     if (d->body.cg_to_front_axle_m == 0.0) d->body.cg_to_front_axle_m = 0.5 * d->body.wheelbase_m;
@@ -208,6 +220,9 @@ void pt_model_destroy(pt_model *m)
     pt_table1d_destroy(m->ocv);
     pt_table1d_destroy(m->r_dis);
     pt_table1d_destroy(m->r_chg);
+    pt_table1d_destroy(m->gen_envelope);
+    pt_table1d_destroy(m->gen_regen_envelope);
+    pt_table2d_destroy(m->gen_eff);
     free(m);
 }
 
@@ -316,66 +331,38 @@ void pt_model_road_load_angle(const pt_model *m, double v, double c, double s, d
     if (grade_n) *grade_n = mg * s;
 }
 
-void pt_model_road_load_coefficients(const pt_model *m, double *a, double *b, double *c)
+void pt_model_road_load_split_(const pt_model *m, double *r0, double *r1, double *r2, double *ca)
 {
     const pt_vehicle_def *d = &m->def;
     double mg = d->body.mass_kg * d->environment.gravity_mps2;
-    double half_rho_cda = 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2;
-    double aa = 0.0, bb = 0.0, cc = 0.0;
+    double a = 0.0, b = 0.0, c = 0.0;
     switch (d->body.rolling_model) {
     case PT_ROLLING_CONSTANT:
-        aa = d->body.rolling_resistance_coefficient * mg;
-        cc = half_rho_cda;
+        a = d->body.rolling_resistance_coefficient * mg;
         break;
     case PT_ROLLING_POLYNOMIAL:
-        aa = d->body.f0 * mg;
-        bb = d->body.f1_s_per_m * mg;
-        cc = d->body.f2_s2_per_m2 * mg + half_rho_cda;
+        a = d->body.f0 * mg;
+        b = d->body.f1_s_per_m * mg;
+        c = d->body.f2_s2_per_m2 * mg;
         break;
     case PT_ROLLING_ROAD_LOAD:
-        aa = d->body.road_load_a_n;
-        bb = d->body.road_load_b_n_per_mps;
-        cc = d->body.road_load_c_n_per_mps2;
+        a = d->body.road_load_a_n;
+        b = d->body.road_load_b_n_per_mps;
         break;
     }
-    if (a) *a = aa;
-    if (b) *b = bb;
-    if (c) *c = cc;
+    *r0 = a;
+    *r1 = b;
+    *r2 = c;
+    *ca = d->body.rolling_model == PT_ROLLING_ROAD_LOAD
+              ? d->body.road_load_c_n_per_mps2
+              : 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2;
 }
 
-double pt_model_overall_ratio(const pt_model *m, int gear)
+void pt_model_road_load_coefficients(const pt_model *m, double *a, double *b, double *c)
 {
-    const pt_transmission_def *t = &m->def.transmission;
-    if (gear < 0 || gear >= t->n_gears) return 0.0;
-    return t->gear_ratios[gear] * t->final_drive_ratio;
-}
-
-double pt_model_driveline_efficiency(const pt_model *m, int gear, int drive)
-{
-    const pt_transmission_def *t = &m->def.transmission;
-    double eta = t->efficiency;
-    if (t->n_gear_efficiencies && gear >= 0 && gear < t->n_gear_efficiencies) eta = t->gear_efficiencies[gear];
-    if (!drive) {
-        /* overrun: scale a per-gear efficiency by the overrun-to-drive ratio of the overall values */
-        eta *= t->overrun_efficiency / t->efficiency;
-        if (eta > 1.0) eta = 1.0;
-    }
-    return eta;
-}
-
-double pt_model_mass_factor(const pt_model *m, int gear)
-{
-    const pt_vehicle_def *d = &m->def;
-    const pt_transmission_def *t = &d->transmission;
-    double r = d->tyres.rolling_radius_m;
-    double wheel_side = d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2 +
-                        d->driveline.propshaft_inertia_kgm2 * t->final_drive_ratio * t->final_drive_ratio;
-    double engine_side = 0.0;
-    if (gear >= 0 && gear < t->n_gears) {
-        double n = pt_model_overall_ratio(m, gear);
-        double ig = t->gearbox_inertia_kgm2 + t->clutch_inertia_kgm2 + d->engine.inertia_kgm2;
-        if (t->n_gear_inertias) ig += t->gear_inertias_kgm2[gear];
-        engine_side = ig * n * n;
-    }
-    return 1.0 + (wheel_side + engine_side) / (d->body.mass_kg * r * r);
+    double r0, r1, r2, ca;
+    pt_model_road_load_split_(m, &r0, &r1, &r2, &ca);
+    if (a) *a = r0;
+    if (b) *b = r1;
+    if (c) *c = r2 + ca;
 }

@@ -1,0 +1,52 @@
+/* pt_component.h - the powertrain components as functions of a model (the component layer).
+ *
+ * Each part is computed by one function that every analysis calls (perf, the cycle run, later
+ * the hybrid controllers); the functions below, and those of pt_electric.h (machine, battery),
+ * pt_perf.h (engine full load, part throttle) and pt_vehicle.h (overall ratio, driveline
+ * efficiency, mass factor, road load), are the public entry points of that layer. All are pure
+ * and allocation-free; SI units throughout.
+ */
+#ifndef PT_COMPONENT_H
+#define PT_COMPONENT_H
+
+#include "pt/pt_vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Driveline of gear (0-based; any index for a single reduction or CVT: the overall efficiency)
+ * with the model's loss description: the output torque referred to the input shaft for input
+ * torque t_in_nm at input speed w_in_radps (both power-flow directions: t_in < 0 overrun), and
+ * the exact inverse. With transmission.loss_* set, the loss-torque model
+ * T_out = T_in - (T0 + c w_in + f |T_in|); else drive T_in eta_d, overrun T_in / eta_o. */
+double pt_driveline_output_nm(const pt_model *model, int gear, double t_in_nm, double w_in_radps);
+double pt_driveline_input_nm(const pt_model *model, int gear, double t_out_nm, double w_in_radps);
+
+/* Mass factor of the single-reduction electric drive: wheel side plus the motor's inertia
+ * through motor.gear_ratio x final drive (Gillespie eq. 2-8). */
+double pt_model_motor_mass_factor(const pt_model *model);
+
+/* Closed-throttle (motoring) torque of the engine at speed w (<= 0; 0 without a curve). */
+double pt_engine_closed_throttle_nm(const pt_model *model, double speed_radps);
+
+/* The pack's discharge limit (W) at OCV voc_v, resistance r_ohm and soc: the matched load and the
+ * current limit, within battery.max_discharge_power_w; 0 at or below soc_min. The charge limit
+ * magnitude (W): the current limit within battery.max_charge_power_w; 0 at or above soc_max. */
+double pt_battery_discharge_limit_w(const pt_model *model, double voc_v, double r_ohm, double soc);
+double pt_battery_charge_limit_w(const pt_model *model, double voc_v, double r_ohm, double soc);
+
+/* Clutch state of a quasi-static step: 0 locked (w_in >= w_idle), 1 slipping (below idle with a
+ * driving wheel torque t_wheel_nm > 0), 2 open (below idle otherwise). */
+int pt_clutch_state(double w_in_radps, double w_idle_radps, double t_wheel_nm);
+
+/* The engine-speed shift schedule from gear (0-based) at wheel speed: one gear up or down by the
+ * thresholds with hysteresis, then up while the engine would exceed max_radps (no dwell time:
+ * the cycle run holds a gear for min_dwell_s before this decision). overall_ratio[n_gears]. */
+int pt_shift_engine_speed(int gear, int n_gears, const double *overall_ratio, double wheel_speed_radps,
+                          double upshift_radps, double downshift_radps, double max_radps);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,301 @@
+/* components_inline.h - the component layer's laws as static inline functions (not installed).
+ *
+ * Every analysis (perf, the cycle run's general step and its lean loops, later the hybrid
+ * controllers) computes a powertrain part through the one function here; the out-of-line public
+ * functions (pt_electric.h, pt_vehicle.h, pt_perf.h) are one-line wrappers over the same inline
+ * function, so a fast path never carries a second copy of a formula. One file per kind holds the
+ * out-of-line side and the model comment of its part:
+ *   machine.c   electric machine: envelope (motoring, generating), speed limit, efficiency,
+ *               electrical power in the four quadrants (traction motor and generator alike);
+ *   battery.c   Rint pack: current from terminal power, power limits, SOC window, usable energy;
+ *   driveline.c torque transfer both ways: efficiencies or the loss-torque model, forward and
+ *               exact inverse; per-gear efficiency; gearbox, CVT, final drive, single reduction;
+ *   inertia.c   reflected inertia and the mass factor (engine, gearbox, wheels, machines);
+ *   engine.c    full load with governor, closed throttle, part throttle (MT, linear);
+ *   clutch.c    clutch state (open, slipping, locked) at the engine's idle speed;
+ *   shift.c     the engine-speed shift decision with hysteresis and the over-speed rule.
+ * Sign conventions: torque > 0 drives the vehicle (motoring), < 0 is braking/generating; speeds
+ * >= 0 in the cycle run, either sign in perf (the envelope is symmetric in speed).
+ */
+#ifndef PT_COMPONENTS_INLINE_H
+#define PT_COMPONENTS_INLINE_H
+
+#include "pt/pt_table.h"
+#include "pt/pt_vehicle.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#if defined(__GNUC__)
+#define PTM_INLINE static inline __attribute__((always_inline))
+#else
+#define PTM_INLINE static inline
+#endif
+
+/* a table look-up through the inline evaluation (pt_table1d_eval's result, bit for bit); hint may
+ * be NULL (a local hint then, as pt_table1d_eval does) */
+PTM_INLINE double ptm_table1d(const pt_table1d *t, double x, pt_table_hint *hint)
+{
+    if (hint) return pt_table1d_eval_hinted(t, x, hint);
+    pt_table_hint h;
+    pt_table_hint_init(&h);
+    return pt_table1d_eval_hinted(t, x, &h);
+}
+
+PTM_INLINE double ptm_table2d(const pt_table2d *t, double x, double y, pt_table_hint *hint)
+{
+    if (hint) return pt_table2d_eval_hinted(t, x, y, hint);
+    pt_table_hint h;
+    pt_table_hint_init(&h);
+    return pt_table2d_eval_hinted(t, x, y, &h);
+}
+
+/* ---- electric machine (machine.c) ------------------------------------------------------ */
+
+/* A machine: its def (traction motor or hybrid generator) and the model's tables built from it. */
+typedef struct ptm_machine {
+    const pt_motor_def *def;
+    const pt_table1d *envelope;       /* max motoring torque_nm(speed_radps); NULL: min(T_max, P_max / w) */
+    const pt_table1d *regen_envelope; /* max generating torque magnitude; NULL: the motoring envelope */
+    const pt_table2d *eff;            /* efficiency(speed_radps, torque_nm); NULL: def->efficiency */
+} ptm_machine;
+
+/* The machine's maximum speed: motor.max_speed_rpm, else the envelope table's last speed (as the
+ * engine's maximum speed defaults to the last full-load speed); no torque above it. */
+PTM_INLINE double ptm_machine_max_speed_radps(const ptm_machine *mc)
+{
+    if (mc->def->max_speed_radps > 0.0) return mc->def->max_speed_radps;
+    return mc->envelope ? mc->envelope->x[mc->envelope->n - 1] : 0.0;
+}
+
+/* the speed above which a table envelope gives 0: the given maximum speed, else the table's end */
+PTM_INLINE double ptm_envelope_end_radps(const ptm_machine *mc, const pt_table1d *t)
+{
+    return mc->def->max_speed_radps > 0.0 ? mc->def->max_speed_radps : t->x[t->n - 1];
+}
+
+/* Maximum motoring torque (>= 0) at speed |w|: the envelope table (clamped), or the constant
+ * torque T_max up to the base speed P_max / T_max and constant power above; 0 beyond the maximum
+ * speed (a relative margin of 1e-9 keeps the end point itself). */
+PTM_INLINE double ptm_machine_envelope_nm(const ptm_machine *mc, double w, pt_table_hint *hint)
+{
+    w = fabs(w);
+    if (w > ptm_machine_max_speed_radps(mc) * (1.0 + 1e-9)) return 0.0;
+    if (mc->envelope) return fmax(0.0, ptm_table1d(mc->envelope, w, hint));
+    const pt_motor_def *d = mc->def;
+    double t = d->max_torque_nm;
+    if (d->max_power_w > 0.0 && w * t > d->max_power_w) t = d->max_power_w / w;
+    return t;
+}
+
+/* Maximum generating torque magnitude (>= 0) at speed |w|: the regenerative envelope table up to
+ * the maximum speed (its own last speed when none is given), else the motoring envelope. */
+PTM_INLINE double ptm_machine_regen_envelope_nm(const ptm_machine *mc, double w, pt_table_hint *hint)
+{
+    if (!mc->regen_envelope) return ptm_machine_envelope_nm(mc, w, hint);
+    w = fabs(w);
+    if (w > ptm_envelope_end_radps(mc, mc->regen_envelope) * (1.0 + 1e-9)) return 0.0;
+    return fmax(0.0, ptm_table1d(mc->regen_envelope, w, hint));
+}
+
+/* Electrical power (W, > 0 drawn) for mechanical power t w at efficiency eta (motor and
+ * inverter): P_el = T w / eta motoring (T w > 0), T w eta generating; 0 at T w = 0 (stall losses
+ * are not modelled). The four quadrants follow from the sign of T w. */
+PTM_INLINE double ptm_machine_power_at_eta_w(double w, double t, double eta)
+{
+    double pm = t * w;
+    if (pm == 0.0) return 0.0;
+    return pm > 0.0 ? pm / eta : pm * eta;
+}
+
+PTM_INLINE double ptm_machine_efficiency(const ptm_machine *mc, double w, double t, pt_table_hint *hint)
+{
+    return mc->eff ? ptm_table2d(mc->eff, w, t, hint) : mc->def->efficiency;
+}
+
+PTM_INLINE double ptm_machine_electric_power_w(const ptm_machine *mc, double w, double t, pt_table_hint *hint)
+{
+    if (t * w == 0.0) return 0.0;
+    return ptm_machine_power_at_eta_w(w, t, ptm_machine_efficiency(mc, w, t, hint));
+}
+
+/* ---- battery (battery.c) --------------------------------------------------------------- */
+
+/* Current (A, > 0 discharging) for terminal power p (W, > 0 discharging) at OCV voc and
+ * resistance r: the root I = 2 P / (V_oc + sqrt(V_oc^2 - 4 R P)) of R I^2 - V_oc I + P = 0 (the
+ * numerically stable form of (V_oc - sqrt(D)) / (2R)); beyond the matched load V_oc^2 / (4R) the
+ * current at the maximum-power point V_oc / (2R), *limited = 1 (limited may be NULL). */
+PTM_INLINE double ptm_battery_current_a(double voc, double r, double p, int *limited)
+{
+    if (limited) *limited = 0;
+    if (r <= 0.0) return voc > 0.0 ? p / voc : 0.0;
+    double disc = voc * voc - 4.0 * r * p;
+    if (disc < 0.0) {
+        if (limited) *limited = 1;
+        return voc / (2.0 * r);
+    }
+    return 2.0 * p / (voc + sqrt(disc));
+}
+
+/* Largest discharge terminal power within the current limit i_max (0 = none) and the matched load. */
+PTM_INLINE double ptm_battery_max_discharge_w(double voc, double r, double i_max)
+{
+    double p = r > 0.0 ? voc * voc / (4.0 * r) : (double)INFINITY;
+    if (i_max > 0.0) {
+        double i = r > 0.0 ? fmin(i_max, voc / (2.0 * r)) : i_max;
+        double pi = voc * i - r * i * i;
+        if (pi < p) p = pi;
+    }
+    return p;
+}
+
+/* Largest charge power magnitude within the current limit i_max (0 = none). */
+PTM_INLINE double ptm_battery_max_charge_w(double voc, double r, double i_max)
+{
+    if (i_max > 0.0) return voc * i_max + r * i_max * i_max;
+    return (double)INFINITY;
+}
+
+/* The pack's discharge limit (W) at soc: the physical limit within max_discharge_power_w, and
+ * none at or below soc_min (the SOC window's lower edge). */
+PTM_INLINE double ptm_battery_discharge_limit_w(const pt_battery_def *b, double voc, double r, double soc)
+{
+    if (soc <= b->soc_min) return 0.0;
+    double p = ptm_battery_max_discharge_w(voc, r, b->max_current_a);
+    return b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < p ? b->max_discharge_power_w : p;
+}
+
+/* The pack's charge limit magnitude (W): the current limit within max_charge_power_w. (The SOC
+ * window's upper edge, soc_max, stops regeneration at the caller: ptm_battery_may_charge.) */
+PTM_INLINE double ptm_battery_charge_limit_w(const pt_battery_def *b, double voc, double r)
+{
+    double c = ptm_battery_max_charge_w(voc, r, b->max_current_a);
+    return b->max_charge_power_w > 0.0 && b->max_charge_power_w < c ? b->max_charge_power_w : c;
+}
+
+PTM_INLINE int ptm_battery_may_charge(const pt_battery_def *b, double soc) { return soc < b->soc_max; }
+
+/* SOC after a current i_a (A) for dt_s from a pack of capacity q_c (A s): dSOC = -I dt / Q. */
+PTM_INLINE double ptm_battery_soc_next(double soc, double i_a, double dt_s, double q_c)
+{
+    return soc - i_a * dt_s / q_c;
+}
+
+/* ---- driveline (driveline.c) ----------------------------------------------------------- */
+
+/* The torque-loss model: T_loss = T0 + c w_in + f |T_in| at the input (0 <= f < 1). */
+typedef struct ptm_loss {
+    double t0_nm, c_nms, f;
+} ptm_loss;
+
+PTM_INLINE int ptm_loss_active(const ptm_loss *l) { return l->t0_nm > 0.0 || l->c_nms > 0.0 || l->f > 0.0; }
+
+/* Output torque (referred to the input shaft) for input torque t_in at input speed w_in:
+ * t_out = T_in - T_loss, either direction of power flow. */
+PTM_INLINE double ptm_loss_output_nm(const ptm_loss *l, double t_in, double w_in)
+{
+    return t_in - (l->t0_nm + l->c_nms * w_in + l->f * fabs(t_in));
+}
+
+/* The exact inverse: the input torque that gives t_out (T_in >= 0 exactly when
+ * t_out + T0 + c w_in >= 0, since f < 1). */
+PTM_INLINE double ptm_loss_input_nm(const ptm_loss *l, double t_out, double w_in)
+{
+    double x = t_out + l->t0_nm + l->c_nms * w_in;
+    return x >= 0.0 ? x / (1.0 - l->f) : x / (1.0 + l->f);
+}
+
+/* Efficiency transfer referred to the input: drive (t_in >= 0) t_out = t_in eta_d, overrun
+ * t_out = t_in / eta_o (the wheels drive the input, which receives eta_o of their power). */
+PTM_INLINE double ptm_eff_output_nm(double t_in, double eta_d, double eta_o)
+{
+    return t_in >= 0.0 ? t_in * eta_d : t_in / eta_o;
+}
+
+/* its inverse: t_in = t_out / eta_d (drive), t_out eta_o (overrun) */
+PTM_INLINE double ptm_eff_input_nm(double t_out, double eta_d, double eta_o)
+{
+    return t_out >= 0.0 ? t_out / eta_d : t_out * eta_o;
+}
+
+/* the wheel-to-input torque factors of a ratio n (wheel torque x factor = input torque): drive
+ * 1 / (n eta_d), overrun eta_o / n; the cycle run's per-gear constants */
+PTM_INLINE double ptm_drive_factor(double n, double eta_d) { return 1.0 / (n * eta_d); }
+PTM_INLINE double ptm_overrun_factor(double n, double eta_o) { return eta_o / n; }
+
+/* ---- inertia (inertia.c) --------------------------------------------------------------- */
+
+/* Inertia on the wheel side of the final drive, at the wheels: wheels + axles + propshaft n_f^2. */
+PTM_INLINE double ptm_wheel_side_inertia_kgm2(const pt_vehicle_def *d, double final_drive_ratio)
+{
+    return d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2 +
+           d->driveline.propshaft_inertia_kgm2 * final_drive_ratio * final_drive_ratio;
+}
+
+/* Inertia at the gearbox input of gear g (0-based; < 0: none): gearbox + clutch + that gear's. */
+PTM_INLINE double ptm_gear_inertia_kgm2(const pt_transmission_def *t, int gear)
+{
+    double ig = t->gearbox_inertia_kgm2 + t->clutch_inertia_kgm2;
+    if (t->n_gear_inertias && gear >= 0 && gear < t->n_gear_inertias) ig += t->gear_inertias_kgm2[gear];
+    return ig;
+}
+
+/* A machine's inertia referred to the transmission input through its own reduction. */
+PTM_INLINE double ptm_machine_inertia_kgm2(const pt_motor_def *m) { return m->inertia_kgm2 * m->gear_ratio * m->gear_ratio; }
+
+/* Mass factor (Gillespie eq. 2-8): gamma = 1 + (I_wheel_side + I_input n^2) / (m r^2), with the
+ * input-side inertia I_input turning at n times the wheel speed. */
+PTM_INLINE double ptm_mass_factor(double mass_kg, double r_m, double wheel_side_kgm2, double input_kgm2, double n)
+{
+    return 1.0 + (wheel_side_kgm2 + input_kgm2 * n * n) / (mass_kg * r_m * r_m);
+}
+
+/* ---- road load (coefficients, vehicle/model.c) -------------------------------------------
+ * On the flat in still air: F_roll = r0 + (r1 + r2 v) v, F_aero = c_a v^2. A macro, so that the
+ * vectorised trace loop of the cycle run evaluates the same expression on two lanes. */
+#define PTM_ROLL_N(r0, r1, r2, v) ((r0) + ((r1) + (r2) * (v)) * (v))
+#define PTM_AERO_N(ca, v) ((ca) * (v) * (v))
+
+/* ---- engine (engine.c) ------------------------------------------------------------------ */
+
+/* closed-throttle (motoring) torque at w, 0 without a curve */
+PTM_INLINE double ptm_engine_closed_throttle_nm(const pt_table1d *closed_throttle, double w, pt_table_hint *hint)
+{
+    return closed_throttle ? ptm_table1d(closed_throttle, w, hint) : 0.0;
+}
+
+/* ---- clutch (clutch.c) ------------------------------------------------------------------ */
+
+typedef enum ptm_clutch_state { PTM_CLUTCH_LOCKED = 0, PTM_CLUTCH_SLIPPING = 1, PTM_CLUTCH_OPEN = 2 } ptm_clutch_state;
+
+/* The launch clutch of a quasi-static step: locked while the input shaft turns at or above the
+ * engine's idle speed w_idle; below it, slipping when the wheels need driving torque (t_w > 0:
+ * the engine holds idle and passes the torque, the slip power a loss), else open (coast,
+ * braking: the engine idles). */
+PTM_INLINE ptm_clutch_state ptm_clutch_state_at(double w_in, double w_idle, double t_w)
+{
+    if (w_in >= w_idle) return PTM_CLUTCH_LOCKED;
+    return t_w > 0.0 ? PTM_CLUTCH_SLIPPING : PTM_CLUTCH_OPEN;
+}
+
+/* ---- shift schedule (shift.c) ----------------------------------------------------------- */
+
+/* The engine-speed schedule: from gear g (0-based) at wheel speed w_w, up when the engine turns
+ * above w_up and the next gear keeps it at or above w_down, down when it turns below w_down and
+ * the lower gear keeps it at or below w_up; ratio[] overall ratios. */
+PTM_INLINE int ptm_shift_engine_speed(int g, int n_gears, const double *ratio, double w_w, double w_up, double w_down)
+{
+    double w = w_w * ratio[g];
+    if (g + 1 < n_gears && w > w_up && w_w * ratio[g + 1] >= w_down) return g + 1;
+    if (g > 0 && w < w_down && w_w * ratio[g - 1] <= w_up) return g - 1;
+    return g;
+}
+
+/* The over-speed rule: the lowest gear from k up that keeps the engine at or below w_max. */
+PTM_INLINE int ptm_shift_no_overspeed(int k, int n_gears, const double *ratio, double w_w, double w_max)
+{
+    while (k + 1 < n_gears && w_w * ratio[k] > w_max) k++;
+    return k;
+}
+
+#endif
