@@ -177,8 +177,8 @@ static pt_status batt_lines_build(const pt_model *m, pt_drive *d)
         }
         /* the interval's lowest SOC stands for the whole interval in the soc_min test */
         line[PTC_BL_DIS_SAFE] =
-            v_min > 0.0 && rd_min > 0.0 ? 0.999 * ptc_batt_discharge_limit_w(d, v_min, rd_max, line[PTC_BL_LO]) : 0.0;
-        line[PTC_BL_CHG_SAFE] = v_min > 0.0 && rc_min >= 0.0 ? 0.999 * ptc_batt_charge_limit_w(d, v_min, rc_min) : 0.0;
+            v_min > 0.0 && rd_min > 0.0 ? 0.999 * ptm_battery_discharge_limit_w(b, v_min, rd_max, line[PTC_BL_LO]) : 0.0;
+        line[PTC_BL_CHG_SAFE] = v_min > 0.0 && rc_min >= 0.0 ? 0.999 * ptm_battery_charge_limit_w(b, v_min, rc_min) : 0.0;
     }
     return PT_OK;
 }
@@ -238,8 +238,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     d->g_mps2 = def->environment.gravity_mps2;
     d->mg = d->m_kg * d->g_mps2;
     const pt_transmission_def *t = &def->transmission;
-    d->wheel_side_kgm2 = def->tyres.wheels_inertia_kgm2 + def->driveline.axle_inertia_kgm2 +
-                         def->driveline.propshaft_inertia_kgm2 * t->final_drive_ratio * t->final_drive_ratio;
+    d->wheel_side_kgm2 = ptm_wheel_side_inertia_kgm2(def, t->final_drive_ratio);
     d->gamma_neutral = pt_model_mass_factor(m, -1);
     d->acc_w = o->accessory_power_w >= 0.0 ? o->accessory_power_w : def->engine.accessory_power_w;
     d->fuel = pt_fuel_properties(def->engine.fuel);
@@ -247,50 +246,30 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     d->drive_axle = def->body.drive;
     double l = def->body.wheelbase_m, lf = def->body.cg_to_front_axle_m;
     d->front_static_share = (l - lf) / l;
-    /* road-load coefficients, as in pt_model_road_load (model.c) */
+    /* road-load coefficients on the flat (the model's, pt_model_road_load_split_) */
     d->still_air = def->environment.wind_speed_mps == 0.0;
-    switch (def->body.rolling_model) {
-    case PT_ROLLING_CONSTANT:
-        d->roll0_n = def->body.rolling_resistance_coefficient * d->mg;
-        break;
-    case PT_ROLLING_POLYNOMIAL:
-        d->roll0_n = def->body.f0 * d->mg;
-        d->roll1_n_per_mps = def->body.f1_s_per_m * d->mg;
-        d->roll2_n_per_mps2 = def->body.f2_s2_per_m2 * d->mg;
-        break;
-    case PT_ROLLING_ROAD_LOAD:
-        d->roll0_n = def->body.road_load_a_n;
-        d->roll1_n_per_mps = def->body.road_load_b_n_per_mps;
-        break;
-    }
-    d->aero_n_per_mps2 = def->body.rolling_model == PT_ROLLING_ROAD_LOAD
-                             ? def->body.road_load_c_n_per_mps2
-                             : 0.5 * def->environment.air_density_kg_m3 * def->body.drag_coefficient *
-                                   def->body.frontal_area_m2;
+    pt_model_road_load_split_(m, &d->roll0_n, &d->roll1_n_per_mps, &d->roll2_n_per_mps2, &d->aero_n_per_mps2);
     /* the fast path must agree with the model's own road load (which owns the definitions);
      * when it does not (a rolling form this file does not know), use the model's every step */
     for (int k = 1; k <= 4 && d->still_air; k++) {
         double v = 10.0 * k, fr, fa, fg;
         pt_model_road_load(m, v, 0.0, &fr, &fa, &fg);
-        double fr2 = d->roll0_n + (d->roll1_n_per_mps + d->roll2_n_per_mps2 * v) * v, fa2 = d->aero_n_per_mps2 * v * v;
+        double fr2 = PTM_ROLL_N(d->roll0_n, d->roll1_n_per_mps, d->roll2_n_per_mps2, v);
+        double fa2 = PTM_AERO_N(d->aero_n_per_mps2, v);
         if (fabs(fr2 - fr) > 1e-9 * (fabs(fr) + 1.0) || fabs(fa2 - fa) > 1e-9 * (fabs(fa) + 1.0)) d->still_air = 0;
     }
     d->h_over_l = def->body.cg_height_m / l;
-    d->loss_t0_nm = t->loss_torque_nm;
-    d->loss_c_nms = t->loss_nms_per_rad;
-    d->loss_f = t->loss_fraction;
+    d->h_over_lg = d->h_over_l / d->g_mps2;
     /* validated with the def (pt_model_create): T0, c >= 0, 0 <= f < 1 */
-    d->loss_model = d->loss_t0_nm > 0.0 || d->loss_c_nms > 0.0 || d->loss_f > 0.0;
+    d->loss = pt_model_loss_(m);
+    d->loss_model = ptm_loss_active(&d->loss);
     if (electric) {
         d->motor_n = def->motor.gear_ratio * t->final_drive_ratio;
         d->motor_eta = t->efficiency;
         d->motor_eta_o = t->overrun_efficiency > 0.0 ? t->overrun_efficiency : t->efficiency;
-        d->motor_gamma = 1.0 + (d->wheel_side_kgm2 + def->motor.inertia_kgm2 * d->motor_n * d->motor_n) /
-                                   (d->m_kg * d->r_m * d->r_m);
-        d->inv_motor_n_eta = 1.0 / (d->motor_n * d->motor_eta);
-        d->motor_eta_o_n = d->motor_eta_o / d->motor_n;
-        d->inv_motor_eta_o = 1.0 / d->motor_eta_o;
-        d->h_over_lg = d->h_over_l / d->g_mps2;
+        d->motor_gamma = pt_model_motor_mass_factor(m);
+        d->motor_k_d = ptm_drive_factor(d->motor_n, d->motor_eta);
+        d->motor_k_o = ptm_overrun_factor(d->motor_n, d->motor_eta_o);
         d->q_c = def->battery.capacity_ah * 3600.0;
         d->i_max_a = def->battery.max_current_a;
         if (!(d->i_max_a >= 0.0) || !isfinite(d->i_max_a)) {
@@ -299,21 +278,12 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
                                       def->battery.max_current_a, ">= 0");
         }
         d->usable_j = pt_battery_usable_energy_j(m, def->battery.soc_min, def->battery.soc_max);
-        /* the envelopes' floors, below the speed where they drop to 0 (electric.c) */
-        const pt_motor_def *md = &def->motor;
-        if (m->motor_envelope) {
-            double wmax = md->max_speed_radps > 0.0 ? md->max_speed_radps : m->motor_envelope->x[m->motor_envelope->n - 1];
-            d->env_floor = curve_floor(m->motor_envelope, wmax);
-        } else {
-            d->env_floor = curve_floor(NULL, 0.0);
-        }
-        if (m->motor_regen_envelope) {
-            double wmax = md->max_speed_radps > 0.0 ? md->max_speed_radps
-                                                    : m->motor_regen_envelope->x[m->motor_regen_envelope->n - 1];
-            d->regen_floor = curve_floor(m->motor_regen_envelope, wmax);
-        } else {
-            d->regen_floor = d->env_floor;
-        }
+        /* the envelopes' floors, below the speed where they drop to 0 (the machine component) */
+        d->env_floor = m->motor_envelope ? curve_floor(m->motor_envelope, ptm_machine_max_speed_radps(&m->motor))
+                                         : curve_floor(NULL, 0.0);
+        d->regen_floor = m->motor_regen_envelope
+                             ? curve_floor(m->motor_regen_envelope, ptm_envelope_end_radps(&m->motor, m->motor_regen_envelope))
+                             : d->env_floor;
         d->batt_shared_axis = m->ocv && m->r_dis && m->r_chg && m->r_dis->n == m->ocv->n && m->r_chg->n == m->ocv->n;
         for (int i = 0; d->batt_shared_axis && i < m->ocv->n; i++)
             if (m->r_dis->x[i] != m->ocv->x[i] || m->r_chg->x[i] != m->ocv->x[i]) d->batt_shared_axis = 0;
@@ -326,7 +296,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         return PT_OK;
     }
     const pt_engine_def *e = &def->engine;
-    d->engine_side_kgm2 = t->gearbox_inertia_kgm2 + t->clutch_inertia_kgm2 + e->inertia_kgm2;
+    d->engine_side_kgm2 = ptm_gear_inertia_kgm2(t, -1) + e->inertia_kgm2;
     d->w_idle = e->idle_speed_radps;
     d->w_max = e->max_speed_radps;
     int ci = e->ignition == PT_IGNITION_COMPRESSION;
@@ -351,9 +321,8 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         d->eta_d[g] = pt_model_driveline_efficiency(m, g, 1);
         d->eta_o[g] = pt_model_driveline_efficiency(m, g, 0);
         d->gamma[g] = pt_model_mass_factor(m, g);
-        d->k_d[g] = 1.0 / (d->ratio[g] * d->eta_d[g]);
-        d->k_o[g] = d->eta_o[g] / d->ratio[g];
-        d->inv_eta_o[g] = 1.0 / d->eta_o[g];
+        d->k_d[g] = ptm_drive_factor(d->ratio[g], d->eta_d[g]);
+        d->k_o[g] = ptm_overrun_factor(d->ratio[g], d->eta_o[g]);
         d->up_mps[g] = (g < o->n_shift_speeds) ? o->shift_speeds_mps[g] : d->w_up * d->r_m / d->ratio[g];
     }
     if (d->cvt) {

@@ -48,8 +48,8 @@
 PTC_HOT void road_load(const pt_drive *restrict d, double vm, double grade, double *fr, double *fa, double *fg)
 {
     if (grade == 0.0 && d->still_air) {
-        *fr = d->roll0_n + (d->roll1_n_per_mps + d->roll2_n_per_mps2 * vm) * vm;
-        *fa = d->aero_n_per_mps2 * vm * vm;
+        *fr = PTM_ROLL_N(d->roll0_n, d->roll1_n_per_mps, d->roll2_n_per_mps2, vm);
+        *fa = PTM_AERO_N(d->aero_n_per_mps2, vm);
         *fg = 0.0;
     } else {
         pt_model_road_load(d->model, vm, grade, fr, fa, fg);
@@ -135,8 +135,7 @@ static void step_conventional(const pt_drive *d, run_state *s, double v0, double
         if (t_e > 0.0) {
             r->fuel_kgps = p.fuel;
         } else {
-            double t_ct =
-                d->model->closed_throttle ? pt_table1d_eval(d->model->closed_throttle, p.w_e, &s->ct_hint) : 0.0;
+            double t_ct = ptm_engine_closed_throttle_nm(d->model->closed_throttle, p.w_e, &s->ct_hint);
             if (t_e < t_ct) t_e = t_ct;
             if (o->fuel_cutoff) {
                 r->cutoff = 1;
@@ -149,8 +148,8 @@ static void step_conventional(const pt_drive *d, run_state *s, double v0, double
         r->t_e = t_e;
         r->p_in = (t_e - d->acc_w / p.w_e) * p.w_e; /* <= 0: power flows from the wheels */
         double p_wheel_engine = d->loss_model /* wheel power the driveline takes (<= 0) */
-                                    ? ptc_loss_output(d, t_e - d->acc_w / p.w_e, p.w_e) * p.w_e
-                                    : r->p_in / eta_o;
+                                    ? ptm_loss_output_nm(&d->loss, t_e - d->acc_w / p.w_e, p.w_e) * p.w_e
+                                    : ptm_eff_output_nm(r->p_in, 1.0, eta_o);
         r->p_dl_loss = r->p_in - p_wheel_engine;     /* >= 0 */
         r->p_brake = p_wheel_engine - p_w;           /* >= 0: the friction brake takes the rest */
         if (r->p_brake < 0.0) r->p_brake = 0.0;      /* rounding */
@@ -199,63 +198,60 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
     double t_m = 0.0;
     double p_w_motor = 0.0; /* wheel power through the motor path */
     /* with the loss model the motor drives whenever the wheels need more than the losses give */
-    int drive = d->loss_model ? ptc_loss_input(d, t_w / d->motor_n, w) > 0.0 : p_w > 0.0;
+    int drive = d->loss_model ? ptm_loss_input_nm(&d->loss, t_w / d->motor_n, w) > 0.0 : p_w > 0.0;
     if (drive) {
-        t_m = d->loss_model ? ptc_loss_input(d, t_w / d->motor_n, w) : t_w / (d->motor_n * d->motor_eta);
-        double tmax = pt_motor_envelope_torque_nm(m, w, &s->env_hint);
+        t_m = d->loss_model ? ptm_loss_input_nm(&d->loss, t_w / d->motor_n, w) : t_w * d->motor_k_d;
+        double tmax = ptm_machine_envelope_nm(&m->motor, w, &s->env_hint);
         if (t_m > tmax * (1.0 + 1e-9)) r->feasible = 0;
         p_w_motor = p_w;
         r->pedal = tmax > 0.0 ? fmin(1.0, t_m / tmax) : 1.0;
     } else if (p_w < 0.0) {
         /* braking: the driven axle's share of the braking force, ideal distribution; with the
          * loss model the motor takes what the share leaves after the losses (at most 0) */
-        double decel = fmax(0.0, -r->a);
-        double front = d->front_static_share + d->h_over_l * decel / d->g_mps2;
-        if (front > 1.0) front = 1.0;
-        double share = d->drive_axle == PT_DRIVE_FRONT ? front : d->drive_axle == PT_DRIVE_REAR ? 1.0 - front : 1.0;
-        if (r->vm < d->opts.regen_min_speed_mps || s->soc >= b->soc_max) share = 0.0;
+        double share = ptc_brake_share(d, fmax(0.0, -r->a));
+        if (r->vm < d->opts.regen_min_speed_mps || !ptm_battery_may_charge(b, s->soc)) share = 0.0;
         if (share > 0.0) {
-            double t_m_want = d->loss_model ? fmin(0.0, ptc_loss_input(d, t_w * share / d->motor_n, w))
-                                            : t_w * share * d->motor_eta_o / d->motor_n; /* <= 0 */
-            double tr = pt_motor_envelope_regen_torque_nm(m, w, &s->env_hint);
+            double t_m_want = d->loss_model ? fmin(0.0, ptm_loss_input_nm(&d->loss, t_w * share / d->motor_n, w))
+                                            : t_w * share * d->motor_k_o; /* <= 0 */
+            double tr = ptm_machine_regen_envelope_nm(&m->motor, w, &s->env_hint);
             if (t_m_want < -tr) t_m_want = -tr;
             t_m = t_m_want;
         }
         r->pedal = fmax(-1.0, f / (d->m_kg * d->opts.max_brake_decel_mps2));
     }
     /* battery power and its limits */
-    double p_el = pt_motor_electric_power_w(m, w, t_m, &s->mot_hint);
+    double p_el = ptm_machine_electric_power_w(&m->motor, w, t_m, &s->mot_hint);
     double p_b = p_el + d->acc_w;
     double voc, rr;
     battery_state(d, s, p_b >= 0.0, &voc, &rr);
     if (p_b > 0.0) {
-        if (p_b > ptc_batt_discharge_limit_w(d, voc, rr, s->soc) * (1.0 + 1e-9)) r->feasible = 0;
+        if (p_b > ptm_battery_discharge_limit_w(b, voc, rr, s->soc) * (1.0 + 1e-9)) r->feasible = 0;
     } else if (p_b < 0.0 && t_m < 0.0) {
-        double cmax = ptc_batt_charge_limit_w(d, voc, rr);
+        double cmax = ptm_battery_charge_limit_w(b, voc, rr);
         if (-p_b > cmax) {
             /* reduce the regenerative torque until the charge power fits (bisection) */
             double lo = t_m, hi = 0.0;
             for (int it = 0; it < 40; it++) {
                 double mid = 0.5 * (lo + hi);
-                double pb = pt_motor_electric_power_w(m, w, mid, NULL) + d->acc_w;
+                double pb = ptm_machine_electric_power_w(&m->motor, w, mid, NULL) + d->acc_w;
                 if (-pb > cmax) lo = mid;
                 else hi = mid;
             }
             t_m = hi;
-            p_el = pt_motor_electric_power_w(m, w, t_m, NULL);
+            p_el = ptm_machine_electric_power_w(&m->motor, w, t_m, NULL);
             p_b = p_el + d->acc_w;
             if (p_b >= 0.0) battery_state(d, s, 1, &voc, &rr);
         }
     }
-    if (d->loss_model && !drive) p_w_motor = ptc_loss_output(d, t_m, w) * w; /* <= 0 */
-    else if (t_m < 0.0) p_w_motor = t_m * w / d->motor_eta_o; /* wheel power the motor path absorbs (< 0) */
+    if (d->loss_model && !drive) p_w_motor = ptm_loss_output_nm(&d->loss, t_m, w) * w; /* <= 0 */
+    else if (t_m < 0.0) p_w_motor = ptm_eff_output_nm(t_m * w, 1.0, d->motor_eta_o); /* wheel power the motor path absorbs (< 0) */
     r->t_m = t_m;
     r->p_m = t_m * w;
     r->p_el = p_el;
     r->p_batt = p_b;
     r->voc = voc;
     r->r_ohm = rr;
-    r->i_a = pt_battery_current_a(voc, rr, p_b, NULL);
+    r->i_a = ptm_battery_current_a(voc, rr, p_b, NULL);
     if (drive) {
         r->p_dl_loss = r->p_m - p_w;
     } else {
@@ -319,7 +315,7 @@ static void commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_su
         sum->battery_out_j += r->voc * r->i_a * dt;
         sum->battery_terminal_j += r->p_batt * dt;
         if (r->p_el < 0.0) e->regen_j += -r->p_el * dt;
-        s->soc -= r->i_a * dt / d->q_c;
+        s->soc = ptm_battery_soc_next(s->soc, r->i_a, dt, d->q_c);
     } else {
         double fj = r->fuel_kgps * d->lhv * dt;
         e->fuel_j += fj;
@@ -499,25 +495,18 @@ PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
     /* the engine-speed strategy with hysteresis and dwell (ptc_choose_gear) */
     int g = s->gear < 0 ? 0 : s->gear;
     int can_shift = s->since_shift_s >= o->min_dwell_s || s->gear < 0;
-    int k = g;
-    double w = w_w * d->ratio[g];
-    if (g + 1 < d->n_gears && w > d->w_up && w_w * d->ratio[g + 1] >= d->w_down) k = g + 1;
-    else if (g > 0 && w < d->w_down && w_w * d->ratio[g - 1] <= d->w_up) k = g - 1;
+    int k = ptm_shift_engine_speed(g, d->n_gears, d->ratio, w_w, d->w_up, d->w_down);
     if (k != g && !can_shift) k = g;
-    while (k + 1 < d->n_gears && w_w * d->ratio[k] > d->w_max) k++;
+    k = ptm_shift_no_overspeed(k, d->n_gears, d->ratio, w_w, d->w_max);
     /* the operating point in gear k (ptc_gear_eval, no reserve) */
     double f_inertia = d->m_kg * d->gamma[k] * a;
     double t_w = (f_inertia + f_res) * d->r_m;
     double we = w_w * d->ratio[k];
     double t_in = t_w * (t_w >= 0.0 ? d->k_d[k] : d->k_o[k]);
-    int open = 0;
-    if (we < d->w_idle) {
-        if (!(t_w > 0.0)) { /* else the clutch slips: the engine holds idle and passes the torque */
-            open = 1;
-            t_in = 0.0;
-        }
-        we = d->w_idle;
-    }
+    ptm_clutch_state cl = ptm_clutch_state_at(we, d->w_idle, t_w);
+    int open = cl == PTM_CLUTCH_OPEN; /* slipping: the engine holds idle and passes the torque */
+    if (open) t_in = 0.0;
+    if (cl != PTM_CLUTCH_LOCKED) we = d->w_idle;
     double t_e = t_in + d->acc_w / we;
     double t_max = ptc_below_floor(&d->fl_floor, we, t_e) ? (double)INFINITY
                                                            : ptc_table1d(d->model->full_load, we, &s->fl_hint);
@@ -543,14 +532,14 @@ PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
         if (t_e > 0.0) {
             q_t = t_e;
         } else {
-            double t_ct = d->model->closed_throttle ? ptc_table1d(d->model->closed_throttle, we, &s->ct_hint) : 0.0;
+            double t_ct = ptm_engine_closed_throttle_nm(d->model->closed_throttle, we, &s->ct_hint);
             if (t_e < t_ct) t_e = t_ct;
             if (o->fuel_cutoff) L->cutoff_s += dt;
             else q_t = 0.0;
             if (t_e < 0.0) L->engine_neg_j += t_e * we * dt; /* motoring: not brake output */
         }
         double p_in = (t_e - d->acc_w / we) * we;
-        double p_wheel_engine = p_in * d->inv_eta_o[k];
+        double p_wheel_engine = ptm_eff_output_nm(p_in, 1.0, d->eta_o[k]);
         p_dl = p_in - p_wheel_engine;
         double p_brake = p_wheel_engine - p_w;
         if (p_brake > 0.0) L->braking_j += p_brake * dt;
@@ -594,39 +583,13 @@ PTC_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, 
     L->fuel_kg += fuel_kg;
 }
 
-/* motor torque envelope (pt_motor_envelope_torque_nm, with the inlined look-up) */
-PTC_HOT double fast_envelope(const pt_model *m, double w, pt_table_hint *hint)
-{
-    const pt_motor_def *md = &m->def.motor;
-    double wmax = md->max_speed_radps > 0.0 ? md->max_speed_radps
-                  : (m->motor_envelope ? m->motor_envelope->x[m->motor_envelope->n - 1] : 0.0);
-    if (w > wmax * (1.0 + 1e-9)) return 0.0;
-    if (m->motor_envelope) return fmax(0.0, ptc_table1d(m->motor_envelope, w, hint));
-    double t = md->max_torque_nm;
-    if (md->max_power_w > 0.0 && w * t > md->max_power_w) t = md->max_power_w / w;
-    return t;
-}
-
-PTC_HOT double fast_regen_envelope(const pt_model *m, double w, pt_table_hint *hint)
-{
-    if (m->motor_regen_envelope) {
-        const pt_motor_def *md = &m->def.motor;
-        double wmax = md->max_speed_radps > 0.0 ? md->max_speed_radps
-                                                : m->motor_regen_envelope->x[m->motor_regen_envelope->n - 1];
-        if (w > wmax * (1.0 + 1e-9)) return 0.0;
-        return fmax(0.0, ptc_table1d(m->motor_regen_envelope, w, hint));
-    }
-    return fast_envelope(m, w, hint);
-}
-
 /* pt_motor_electric_power_w with the map from its cells */
 PTC_HOT double lean_motor_power(const pt_drive *restrict d, double w, double t, long *oor)
 {
     const pt_model *m = d->model;
-    double pm = t * w;
-    if (pm == 0.0) return 0.0;
+    if (t * w == 0.0) return 0.0;
     double eta = m->motor_eff ? ptc_lmap_eval(&d->mot_lm, w, t, oor) : m->def.motor.efficiency;
-    return pm > 0.0 ? pm / eta : pm * eta;
+    return ptm_machine_power_at_eta_w(w, t, eta);
 }
 
 /* the battery line (PTC_BL_*) of the SOC x: the next one on from *bl when x left it, NULL
@@ -660,9 +623,9 @@ PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, 
         battery_state(d, s, p_b >= 0.0, &voc, &r_ohm);
     }
     if (p_b > 0.0 && !(k && p_b <= k[PTC_BL_DIS_SAFE])) {
-        if (p_b > ptc_batt_discharge_limit_w(d, voc, r_ohm, x) * (1.0 + 1e-9)) return 0;
+        if (p_b > ptm_battery_discharge_limit_w(&d->model->def.battery, voc, r_ohm, x) * (1.0 + 1e-9)) return 0;
     } else if (p_b < 0.0 && t_m < 0.0 && !(k && -p_b <= k[PTC_BL_CHG_SAFE])) {
-        if (-p_b > ptc_batt_charge_limit_w(d, voc, r_ohm)) return 0;
+        if (-p_b > ptm_battery_charge_limit_w(&d->model->def.battery, voc, r_ohm)) return 0;
     }
     *bl = k;
     /* the current (pt_battery_current_a): the root of R I^2 - V I + P = 0 as (V - sqrt(D)) / (2R),
@@ -715,9 +678,9 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
     double p_w_motor = 0.0;
     M->status = 1;
     if (p_w > 0.0) {
-        t_m = t_w * d->inv_motor_n_eta; /* t_w / (N eta) */
+        t_m = t_w * d->motor_k_d; /* t_w / (N eta) */
         if (!ptc_below_floor(&d->env_floor, w, t_m)) {
-            double tmax = fast_envelope(m, w, &s->env_hint);
+            double tmax = ptm_machine_envelope_nm(&m->motor, w, &s->env_hint);
             if (t_m > tmax * (1.0 + 1e-9)) {
                 M->status = 0;
                 return;
@@ -725,17 +688,14 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
         }
         p_w_motor = p_w;
     } else if (p_w < 0.0) {
-        double decel = a < 0.0 ? -a : 0.0;
-        double front = d->front_static_share + d->h_over_lg * decel; /* + h a / (g L) */
-        if (front > 1.0) front = 1.0;
-        double share = d->drive_axle == PT_DRIVE_FRONT ? front : d->drive_axle == PT_DRIVE_REAR ? 1.0 - front : 1.0;
+        double share = ptc_brake_share(d, a < 0.0 ? -a : 0.0);
         if (vm < d->opts.regen_min_speed_mps) share = 0.0;
         M->soc_dep = share > 0.0;
         if (!below_max) share = 0.0;
         if (share > 0.0) {
-            double t_m_want = t_w * share * d->motor_eta_o_n; /* t_w share eta_o / N */
+            double t_m_want = t_w * share * d->motor_k_o; /* t_w share eta_o / N */
             if (!ptc_below_floor(&d->regen_floor, w, -t_m_want)) {
-                double tr = fast_regen_envelope(m, w, &s->env_hint);
+                double tr = ptm_machine_regen_envelope_nm(&m->motor, w, &s->env_hint);
                 if (t_m_want < -tr) t_m_want = -tr;
             }
             t_m = t_m_want;
@@ -743,7 +703,7 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
     }
     M->oor = 0;
     M->p_el = lean_motor_power(d, w, t_m, &M->oor);
-    if (t_m < 0.0) p_w_motor = t_m * w * d->inv_motor_eta_o;
+    if (t_m < 0.0) p_w_motor = ptm_eff_output_nm(t_m * w, 1.0, d->motor_eta_o);
     double p_m = t_m * w;
     M->p_brake = 0.0;
     if (p_w > 0.0) {
@@ -866,7 +826,7 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
             lean_v2 dt = t1 - t0;
             lean_v2 vm = half * (s0 + s1);
             lean_v2 a = (s1 - s0) * (one / dt); /* 1 / dt is 1 for 1-s steps, as the scalar code */
-            lean_v2 fr = r0 + (r1 + r2 * vm) * vm, fa = ca * vm * vm;
+            lean_v2 fr = PTM_ROLL_N(r0, r1, r2, vm), fa = PTM_AERO_N(ca, vm);
             lean_v2 f_res = fr + fa;
             lean_v2_store(B->dt + k, dt);
             lean_v2_store(B->vm + k, vm);
@@ -899,7 +859,7 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
         double dt = t[k + 1] - t[k];
         double vm = 0.5 * (sp[k] + sp[k + 1]);
         double a = (sp[k + 1] - sp[k]) * (dt == 1.0 ? 1.0 : 1.0 / dt);
-        lean_trace_one(B, k, dt, vm, a, r0 + (r1 + r2 * vm) * vm, ca * vm * vm, 0.0, mgn, &S);
+        lean_trace_one(B, k, dt, vm, a, PTM_ROLL_N(r0, r1, r2, vm), PTM_AERO_N(ca, vm), 0.0, mgn, &S);
     }
     lean_trace_fold(&S, L);
 }

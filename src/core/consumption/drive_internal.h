@@ -8,6 +8,7 @@
 #define PT_DRIVE_INTERNAL_H
 
 #include "pt/pt_consumption.h"
+#include "pt/pt_component.h"
 #include "pt/pt_electric.h"
 #include "../vehicle/model_internal.h"
 
@@ -62,10 +63,10 @@ struct pt_drive {
     int electric, cvt, n_gears;
     double ratio[PT_MAX_GEARS], eta_d[PT_MAX_GEARS], eta_o[PT_MAX_GEARS], gamma[PT_MAX_GEARS];
     double k_d[PT_MAX_GEARS], k_o[PT_MAX_GEARS]; /* 1/(N eta_d), eta_o/N */
-    /* the torque-loss driveline model (transmission.loss_*, as in perf): when loss_model, the
-     * loss torque T0 + c w_in + f |T_in| at the input replaces the efficiencies */
+    /* the torque-loss driveline model (transmission.loss_*, the driveline component): when
+     * loss_model, the loss torque T0 + c w_in + f |T_in| at the input replaces the efficiencies */
     int loss_model;
-    double loss_t0_nm, loss_c_nms, loss_f;
+    ptm_loss loss;
     double up_mps[PT_MAX_GEARS];
     double gamma_neutral, wheel_side_kgm2, engine_side_kgm2;
     double cvt_n_min, cvt_n_max, cvt_eta, cvt_eta_o;
@@ -76,6 +77,7 @@ struct pt_drive {
     pt_efcc efcc;
     /* electric */
     double motor_n, motor_eta, motor_eta_o, motor_gamma;
+    double motor_k_d, motor_k_o; /* wheel-to-motor torque factors 1/(N eta), eta_o/N (ptm_drive_factor) */
     double front_static_share, h_over_l;
     double q_c, i_max_a;
     double usable_j;
@@ -94,8 +96,8 @@ struct pt_drive {
     ptc_lmap fuel_lm, mot_lm;
     double *batt_lines;
     int n_batt_lines;
-    double inv_eta_o[PT_MAX_GEARS], inv_q_c;
-    double inv_motor_n_eta, motor_eta_o_n, inv_motor_eta_o, h_over_lg; /* 1/(N eta), eta_o/N, 1/eta_o, h/(L g) */
+    double inv_q_c;
+    double h_over_lg; /* h/(L g) */
 };
 
 /* one SOC interval's battery line (d->batt_lines): the interval [LO, HI], the OCV V = V0 + VS soc,
@@ -143,7 +145,7 @@ typedef struct gear_point {
 
 static inline double ptc_mass_factor_ratio(const pt_drive *d, double n, double extra_kgm2)
 {
-    return 1.0 + (d->wheel_side_kgm2 + (d->engine_side_kgm2 + extra_kgm2) * n * n) / (d->m_kg * d->r_m * d->r_m);
+    return ptm_mass_factor(d->m_kg, d->r_m, d->wheel_side_kgm2, d->engine_side_kgm2 + extra_kgm2, n);
 }
 
 /* wheel torque in gear g for the step */
@@ -165,37 +167,13 @@ static inline double ptc_wheel_torque(const pt_drive *d, double gamma, double a,
 #define ptc_table1d pt_table1d_eval_hinted
 #define ptc_table2d pt_table2d_eval_hinted
 
-/* ---- the torque-loss driveline model ----------------------------------------------------
- * Wheel-side torque referred to the input, t_o = T_in - T_loss, T_loss = T0 + c w_in + f |T_in|
- * (perf's model, src/core/perf/sim.c). ptc_loss_input is its inverse: the input torque that
- * gives t_o (T_in >= 0 exactly when t_o + T0 + c w_in >= 0, since f < 1). */
-static inline double ptc_loss_input(const pt_drive *d, double t_o, double w_in)
+/* the driven axle's share of a braking force at deceleration decel_mps2 >= 0 (ideal
+ * distribution: front share (l_r + h a/g) / L, at most 1), the regeneration share of a BEV step */
+static inline double ptc_brake_share(const pt_drive *d, double decel_mps2)
 {
-    double x = t_o + d->loss_t0_nm + d->loss_c_nms * w_in;
-    return x >= 0.0 ? x / (1.0 - d->loss_f) : x / (1.0 + d->loss_f);
-}
-
-static inline double ptc_loss_output(const pt_drive *d, double t_in, double w_in)
-{
-    return t_in - (d->loss_t0_nm + d->loss_c_nms * w_in + d->loss_f * fabs(t_in));
-}
-
-/* ---- the pack's power limits (step_electric, the lean loop, the battery lines) ----------
- * At OCV voc and resistance r: the physical limit (pt_battery_max_*), within the configured one;
- * no discharge at or below soc_min. */
-static inline double ptc_batt_discharge_limit_w(const pt_drive *d, double voc, double r, double soc)
-{
-    const pt_battery_def *b = &d->model->def.battery;
-    if (soc <= b->soc_min) return 0.0;
-    double p = pt_battery_max_discharge_w(voc, r, d->i_max_a);
-    return b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < p ? b->max_discharge_power_w : p;
-}
-
-static inline double ptc_batt_charge_limit_w(const pt_drive *d, double voc, double r)
-{
-    const pt_battery_def *b = &d->model->def.battery;
-    double c = pt_battery_max_charge_w(voc, r, d->i_max_a);
-    return b->max_charge_power_w > 0.0 && b->max_charge_power_w < c ? b->max_charge_power_w : c;
+    double front = d->front_static_share + d->h_over_lg * decel_mps2;
+    if (front > 1.0) front = 1.0;
+    return d->drive_axle == PT_DRIVE_FRONT ? front : d->drive_axle == PT_DRIVE_REAR ? 1.0 - front : 1.0;
 }
 
 /* ---- prepared maps (ptc_lmap) ------------------------------------------------------- */

@@ -38,17 +38,12 @@ void ptc_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k
 {
     const pt_model *m = d->model;
     double w = w_w * n;
-    double t_in = d->loss_model ? ptc_loss_input(d, t_w / n, w) : t_w * (t_w >= 0.0 ? k_d : k_o);
-    p->slip = p->open = 0;
-    if (w < d->w_idle) {
-        if (t_w > 0.0) {
-            p->slip = 1;
-        } else {
-            p->open = 1;
-            t_in = 0.0;
-        }
-        w = d->w_idle;
-    }
+    double t_in = d->loss_model ? ptm_loss_input_nm(&d->loss, t_w / n, w) : t_w * (t_w >= 0.0 ? k_d : k_o);
+    ptm_clutch_state cl = ptm_clutch_state_at(w, d->w_idle, t_w);
+    p->slip = cl == PTM_CLUTCH_SLIPPING;
+    p->open = cl == PTM_CLUTCH_OPEN;
+    if (p->open) t_in = 0.0;
+    if (cl != PTM_CLUTCH_LOCKED) w = d->w_idle;
     p->w_e = w;
     p->t_in = t_in;
     p->t_e = t_in + d->acc_w / w;
@@ -86,7 +81,6 @@ int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
     pt_shift_strategy strat = o->shift == PT_SHIFT_DEFAULT ? PT_SHIFT_ENGINE_SPEED : o->shift;
     int can_shift = s->since_shift_s >= o->min_dwell_s || s->gear < 0;
     int want = g;
-    double w = w_w * d->ratio[g];
     switch (strat) {
     case PT_SHIFT_SPEED:
         if (g + 1 < d->n_gears && vm > d->up_mps[g]) want = g + 1;
@@ -102,8 +96,7 @@ int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
             if (down < d->w_down) down = d->w_down;
             if (down > 0.8 * up) down = 0.8 * up;
         }
-        if (g + 1 < d->n_gears && w > up && w_w * d->ratio[g + 1] >= down) want = g + 1;
-        else if (g > 0 && w < down && w_w * d->ratio[g - 1] <= up) want = g - 1;
+        want = ptm_shift_engine_speed(g, d->n_gears, d->ratio, w_w, up, down);
         break;
     }
     case PT_SHIFT_ECONOMY:
@@ -138,7 +131,7 @@ int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
     }
     if (want != g && !can_shift) want = g;
     /* forced: over-speed, then a torque demand the gear cannot meet */
-    while (want + 1 < d->n_gears && w_w * d->ratio[want] > d->w_max) want++;
+    want = ptm_shift_no_overspeed(want, d->n_gears, d->ratio, w_w, d->w_max);
     int p_gear = g; /* the gear whose point p holds (with its fuel only for g) */
     if (want != g) {
         eval_gear_index(d, want, a, f_res, w_w, 0.0, NULL, &s->fl_hint, &p);
