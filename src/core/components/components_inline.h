@@ -122,19 +122,38 @@ PTM_INLINE double ptm_machine_electric_power_w(const ptm_machine *mc, double w, 
 /* ---- battery (battery.c) --------------------------------------------------------------- */
 
 /* Current (A, > 0 discharging) for terminal power p (W, > 0 discharging) at OCV voc and
- * resistance r: the root I = 2 P / (V_oc + sqrt(V_oc^2 - 4 R P)) of R I^2 - V_oc I + P = 0 (the
- * numerically stable form of (V_oc - sqrt(D)) / (2R)); beyond the matched load V_oc^2 / (4R) the
- * current at the maximum-power point V_oc / (2R), *limited = 1 (limited may be NULL). */
-PTM_INLINE double ptm_battery_current_a(double voc, double r, double p, int *limited)
+ * resistance r, and the SOC after it: I is the root I = (V_oc - sqrt(D)) / (2R), D = V_oc^2 - 4 R P,
+ * of R I^2 - V_oc I + P = 0; beyond the matched load V_oc^2 / (4R) (D < 0) the current at the
+ * maximum-power point V_oc / (2R), *limited = 1 (limited may be NULL). soc_next = soc - c I with
+ * c = dt / Q (1/(A s) x s), written (soc - c V_oc / (2R)) + c sqrt(D) / (2R) so that the SOC, which the
+ * next step of a cycle waits for, follows the square root by two operations. The root form loses
+ * to cancellation only an absolute error of a few eps V_oc / (2R) (below a nanoampere for a
+ * traction pack), so it needs no second, "stable" form. Without resistance I = P / V_oc. */
+PTM_INLINE double ptm_battery_current_soc(double voc, double r, double p, double soc, double c, double *soc_next,
+                                          int *limited)
 {
     if (limited) *limited = 0;
-    if (r <= 0.0) return voc > 0.0 ? p / voc : 0.0;
+    if (!(r > 0.0)) {
+        double i = voc > 0.0 ? p / voc : 0.0;
+        *soc_next = soc - i * c;
+        return i;
+    }
     double disc = voc * voc - 4.0 * r * p;
     if (disc < 0.0) {
         if (limited) *limited = 1;
-        return voc / (2.0 * r);
+        disc = 0.0;
     }
-    return 2.0 * p / (voc + sqrt(disc));
+    double inv_2r = 1.0 / (2.0 * r);
+    double root = sqrt(disc);
+    double g = c * inv_2r;
+    *soc_next = (soc - voc * g) + root * g;
+    return (voc - root) * inv_2r;
+}
+
+PTM_INLINE double ptm_battery_current_a(double voc, double r, double p, int *limited)
+{
+    double unused;
+    return ptm_battery_current_soc(voc, r, p, 0.0, 0.0, &unused, limited);
 }
 
 /* Largest discharge terminal power within the current limit i_max (0 = none) and the matched load. */
@@ -174,12 +193,6 @@ PTM_INLINE double ptm_battery_charge_limit_w(const pt_battery_def *b, double voc
 }
 
 PTM_INLINE int ptm_battery_may_charge(const pt_battery_def *b, double soc) { return soc < b->soc_max; }
-
-/* SOC after a current i_a (A) for dt_s from a pack of capacity q_c (A s): dSOC = -I dt / Q. */
-PTM_INLINE double ptm_battery_soc_next(double soc, double i_a, double dt_s, double q_c)
-{
-    return soc - i_a * dt_s / q_c;
-}
 
 /* ---- driveline (driveline.c) ----------------------------------------------------------- */
 

@@ -251,7 +251,7 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
     r->p_batt = p_b;
     r->voc = voc;
     r->r_ohm = rr;
-    r->i_a = ptm_battery_current_a(voc, rr, p_b, NULL);
+    r->i_a = ptm_battery_current_soc(voc, rr, p_b, s->soc, dt * d->inv_q_c, &r->soc_next, NULL);
     if (drive) {
         r->p_dl_loss = r->p_m - p_w;
     } else {
@@ -315,7 +315,7 @@ static void commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_su
         sum->battery_out_j += r->voc * r->i_a * dt;
         sum->battery_terminal_j += r->p_batt * dt;
         if (r->p_el < 0.0) e->regen_j += -r->p_el * dt;
-        s->soc = ptm_battery_soc_next(s->soc, r->i_a, dt, d->q_c);
+        s->soc = r->soc_next;
     } else {
         double fj = r->fuel_kgps * d->lhv * dt;
         e->fuel_j += fj;
@@ -628,22 +628,8 @@ PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, 
         if (-p_b > ptm_battery_charge_limit_w(&d->model->def.battery, voc, r_ohm)) return 0;
     }
     *bl = k;
-    /* the current (pt_battery_current_a): the root of R I^2 - V I + P = 0 as (V - sqrt(D)) / (2R),
-     * the same root as the general 2P / (V + sqrt(D)) (a difference of rounding: the absolute
-     * error eps V / (2R) is far below a milliampere), so that the division by 2R runs beside the
-     * square root and the SOC, which the next step needs, follows the root by one multiply */
-    double i_a, c = dt * d->inv_q_c;
-    if (r_ohm > 0.0) {
-        double disc = voc * voc - 4.0 * r_ohm * p_b;
-        double inv_2r = 1.0 / (2.0 * r_ohm);
-        double root = disc < 0.0 ? 0.0 : sqrt(disc);
-        double g = c * inv_2r;
-        i_a = (voc - root) * inv_2r;
-        *soc = (x - voc * g) + root * g; /* x - c I with the root last: two operations after it */
-    } else {
-        i_a = voc > 0.0 ? p_b / voc : 0.0;
-        *soc = x - i_a * c;
-    }
+    /* the current and the new SOC: the battery component's, as the general step */
+    double i_a = ptm_battery_current_soc(voc, r_ohm, p_b, x, dt * d->inv_q_c, soc, NULL);
     /* the battery's sums: the terminal energy is that of the motor plus the accessories, the
      * chemical energy V I the terminal energy plus the loss I^2 R (formed at the end) */
     L->battery_loss_j += i_a * i_a * r_ohm * dt;

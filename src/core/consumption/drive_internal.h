@@ -132,6 +132,7 @@ typedef struct step_out {
     int engine_on, cutoff, above_full_load, idle;
     double p_in, p_dl_loss, p_brake, p_acc;
     double w_m, t_m, p_m, p_el, p_batt, i_a, voc, r_ohm;
+    double soc_next;     /* the battery's SOC after the step (ptm_battery_current_soc) */
     double pedal;
 } step_out;
 
