@@ -58,6 +58,7 @@ struct pt_perf_sim {
     double shift_time_s;
     int motor_assist;
     int loss_model;              /* torque-loss model instead of efficiencies */
+    ptm_loss loss;               /* its terms (the driveline component) */
     double cos_grade, sin_grade; /* of the constant grade */
     double motor_gear, motor_assist_power_w;
     pt_part_throttle_fn ptf;

@@ -62,7 +62,7 @@ static double src_torque(const pt_perf_sim *s, double w_in, double u)
 {
     if (s->src == SRC_ENGINE) return s->ptf(s->m, w_in, u, s->ptu);
     double gm = s->m->def.motor.gear_ratio;
-    return u * pt_motor_max_torque_nm(s->m, w_in * gm) * gm;
+    return u * ptm_machine_envelope_nm(&s->m->motor, w_in * gm, NULL) * gm;
 }
 
 static double throttle_at(const pt_perf_sim *s, double t)
@@ -74,30 +74,34 @@ static double throttle_at(const pt_perf_sim *s, double t)
     return s->o.throttle;
 }
 
+/* the input-side inertia coupled to the wheels in a phase and gear: gearbox and source with the
+ * clutch locked, the gearbox alone while it slips (the engine held at the launch speed), none in
+ * a shift, in neutral or for the CPP and CVT sources */
+static double input_inertia(const pt_perf_sim *s, int phase, int gear)
+{
+    if (s->kind == DT_GEARED && gear >= 0) {
+        if (phase == PH_LOCKED) return s->i_gs[gear] + s->i_e;
+        if (phase == PH_LAUNCH) return s->i_gs[gear];
+    } else if (s->kind == DT_ELECTRIC || s->kind == DT_CTP) {
+        if (phase == PH_LOCKED) return s->i_gs[0] + s->i_e;
+    }
+    return 0.0;
+}
+
+/* m_eff = m gamma with the mass factor of the inertia component */
 static double mass_eff(const pt_perf_sim *s, int phase, int gear, double n)
 {
     if (!s->o.rotating_masses) return s->mass;
-    double rr = s->r * s->r, i = s->i_ws;
-    if (s->kind == DT_GEARED && gear >= 0) {
-        if (phase == PH_LOCKED) i += (s->i_gs[gear] + s->i_e) * n * n;
-        else if (phase == PH_LAUNCH) i += s->i_gs[gear] * n * n;
-    } else if (s->kind == DT_ELECTRIC || s->kind == DT_CTP) {
-        if (phase == PH_LOCKED) i += (s->i_gs[0] + s->i_e) * n * n;
-    }
-    return s->mass + i / rr;
+    return s->mass * ptm_mass_factor(s->mass, s->r, s->i_ws, input_inertia(s, phase, gear), n);
 }
 
 static double kinetic_rot(const pt_perf_sim *s, double v, int phase, int gear, double n)
 {
     if (!s->o.rotating_masses) return 0.0;
     double ww = v / s->r, wc = ww * n;
-    double e = 0.5 * s->i_ws * ww * ww;
-    if (s->kind == DT_GEARED && gear >= 0) {
-        if (phase == PH_LOCKED) e += 0.5 * (s->i_gs[gear] + s->i_e) * wc * wc;
-        else if (phase == PH_LAUNCH) e += 0.5 * s->i_gs[gear] * wc * wc + 0.5 * s->i_e * s->w_launch * s->w_launch;
-    } else if (s->kind == DT_ELECTRIC || s->kind == DT_CTP) {
-        if (phase == PH_LOCKED) e += 0.5 * (s->i_gs[0] + s->i_e) * wc * wc;
-    }
+    double e = 0.5 * s->i_ws * ww * ww + 0.5 * input_inertia(s, phase, gear) * wc * wc;
+    /* a slipping clutch: the engine turns on its own at the launch speed */
+    if (s->kind == DT_GEARED && gear >= 0 && phase == PH_LAUNCH) e += 0.5 * s->i_e * s->w_launch * s->w_launch;
     return e;
 }
 
@@ -154,23 +158,22 @@ static void drive_at(const pt_perf_sim *s, ev *e, double v, double n, int phase,
             w_eval = s->m->def.engine.max_speed_radps;
         tq = src_torque(s, w_eval, e->u);
         if (s->loss_model) {
-            /* the same loss at rest as just above it (a loss that vanished at rest made the net
-             * force jump from positive at rest to negative when moving, and the integrator
-             * chatter at v = 0 without end); at rest a net backward force is held by the
-             * clamp a >= 0 in pt_perf_eval_ */
-            double tl = s->o.loss_torque_nm + s->o.loss_nms_per_rad * wc + s->o.loss_fraction * fabs(tq);
-            fav = (tq - tl) * n / s->r;
+            /* the same loss at rest as just above it (the driveline component; a loss that
+             * vanished at rest made the net force jump from positive at rest to negative when
+             * moving, and the integrator chatter at v = 0 without end); at rest a net backward
+             * force is held by the clamp a >= 0 in pt_perf_eval_ */
+            fav = ptm_loss_output_nm(&s->loss, tq, wc) * n / s->r;
         } else {
             double ed = s->kind == DT_GEARED ? s->eta_d[gear] : s->eta;
             double eo = s->kind == DT_GEARED ? s->eta_o[gear] : s->eta;
-            fav = tq >= 0.0 ? tq * n * ed / s->r : tq * n / (eo * s->r);
+            fav = ptm_eff_output_nm(tq, ed, eo) * n / s->r;
         }
         psrc = tq * we;
         pcl = tq * (we - wc);
         pdl = tq * wc - fav * vw;
         if (s->motor_assist) {
             double wm = vw * s->fd * s->motor_gear / s->r;
-            double tm = e->u * pt_motor_max_torque_nm(s->m, wm);
+            double tm = e->u * ptm_machine_envelope_nm(&s->m->motor, wm, NULL);
             double pm = tm * wm;
             if (s->motor_assist_power_w > 0.0 && pm > s->motor_assist_power_w)
                 tm = s->motor_assist_power_w / wm, pm = s->motor_assist_power_w;
@@ -374,15 +377,12 @@ static pt_status setup_ratios(pt_perf_sim *s, int n_gears, const double *gears, 
         int gi = i < tr->n_gears ? i : tr->n_gears - 1;
         s->eta_d[i] = pt_model_driveline_efficiency(s->m, gi, 1);
         s->eta_o[i] = pt_model_driveline_efficiency(s->m, gi, 0);
-        double ig = tr->gearbox_inertia_kgm2 + tr->clutch_inertia_kgm2;
-        if (tr->n_gear_inertias && gi >= 0 && gi < tr->n_gear_inertias) ig += tr->gear_inertias_kgm2[gi];
-        s->i_gs[i] = ig;
+        s->i_gs[i] = ptm_gear_inertia_kgm2(tr, gi);
     }
     if (!(s->fd > 0.0))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.final_drive_ratio",
                                   "final drive ratio must be positive", s->fd, "> 0");
-    s->i_ws = d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2 +
-              d->driveline.propshaft_inertia_kgm2 * s->fd * s->fd;
+    s->i_ws = ptm_wheel_side_inertia_kgm2(d, s->fd);
     return PT_OK;
 }
 
@@ -403,7 +403,7 @@ static void setup_speeds(pt_perf_sim *s)
         double gm = d->motor.gear_ratio;
         s->w_idle = 0.0;
         s->w_launch = 0.0;
-        s->w_shift = s->o.shift_speed_radps > 0.0 ? s->o.shift_speed_radps : d->motor.max_speed_radps / gm;
+        s->w_shift = s->o.shift_speed_radps > 0.0 ? s->o.shift_speed_radps : ptm_machine_max_speed_radps(&s->m->motor) / gm;
         s->w_down = s->o.downshift_speed_radps;
         s->w_pp = s->w_shift;
     }
@@ -457,7 +457,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     s->eta = d->transmission.efficiency;
     int has_e = pt_model_has_engine(m), has_m = pt_model_has_motor(m);
     s->src = has_e ? SRC_ENGINE : SRC_MOTOR;
-    s->i_e = has_e ? d->engine.inertia_kgm2 : d->motor.inertia_kgm2 * d->motor.gear_ratio * d->motor.gear_ratio;
+    s->i_e = has_e ? d->engine.inertia_kgm2 : ptm_machine_inertia_kgm2(&d->motor);
     pt_status st = PT_OK;
     if (d->transmission.final_drive_ratio > 0.0 || o.final_drive_ratio > 0.0 || o.n_gears > 0)
         st = setup_ratios(s, o.n_gears, o.gear_ratios, o.final_drive_ratio, diag);
@@ -486,7 +486,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
                 s->gear_ratio[0] = d->transmission.cvt_ratio_max;
             if (!(s->fd > 0.0)) s->fd = 1.0;
             s->i_gs[0] = 0.0;
-            if (s->i_ws == 0.0) s->i_ws = d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2;
+            if (s->i_ws == 0.0) s->i_ws = ptm_wheel_side_inertia_kgm2(d, 0.0);
         }
         s->ratio[0] = s->gear_ratio[0] * s->fd;
         s->o.torque_nm = o.torque_nm > 0.0 ? o.torque_nm : (has_e ? es.peak_torque_nm : d->motor.max_torque_nm * d->motor.gear_ratio);
@@ -530,8 +530,8 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         free(s);
         return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, "perf.loss", "loss model terms must be >= 0 (fraction < 1)", ">= 0");
     }
-    s->loss_model = (o.loss_torque_nm > 0.0 || o.loss_nms_per_rad > 0.0 || o.loss_fraction > 0.0) &&
-                    (s->kind == DT_GEARED || s->kind == DT_ELECTRIC || s->kind == DT_CVT);
+    s->loss = (ptm_loss){o.loss_torque_nm, o.loss_nms_per_rad, o.loss_fraction};
+    s->loss_model = ptm_loss_active(&s->loss) && (s->kind == DT_GEARED || s->kind == DT_ELECTRIC || s->kind == DT_CVT);
     if (max_samples > 0) {
         s->trace = malloc((size_t)max_samples * sizeof *s->trace);
         if (!s->trace) {
