@@ -15,9 +15,10 @@
  *            -> f0 = K a / (m g), f1 = 3.6 K b / (m g), f2 = 3.6^2 K c / (m g), K = n p^alpha Z^beta
  * On a grade the polynomial scales by cos(theta) where the power law would scale by
  * cos(theta)^beta (0.4 % apart at beta = 0.9 on a 30 % grade); the tyre loads are taken equal.
- *
- * Mass factor (Gillespie eq. 2-8): gamma = 1 + (I_w + I_axle + (I_e + I_gear) N^2 + I_prop n_f^2)
- *   / (m r^2), where N is the overall ratio and inertias are at their own shafts.
+ * The flat-road coefficients r0 + r1 v + r2 v^2 (rolling) and c_a v^2 (aero) come from one function
+ * (pt_model_road_load_split_), which the cycle run's fast path and pt_model_road_load_coefficients use.
+ * The mass factor is the inertia component's (components/inertia.c), the driveline's ratio and
+ * efficiency the driveline component's (components/driveline.c).
  */
 #include "model_internal.h"
 #include "pt/pt_units.h"
@@ -295,6 +296,15 @@ void pt_model_engine_summary(const pt_model *m, pt_engine_summary *out)
     }
 }
 
+/* the aerodynamic drag coefficient c_a (N s^2/m^2) of F_aero = c_a v_air |v_air|: 1/2 rho Cd A, or
+ * the road-load C term (which then stands for all speed-squared resistance) */
+static double aero_coefficient(const pt_vehicle_def *d)
+{
+    return d->body.rolling_model == PT_ROLLING_ROAD_LOAD
+               ? d->body.road_load_c_n_per_mps2
+               : 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2;
+}
+
 void pt_model_road_load(const pt_model *m, double v, double grade, double *rolling_n, double *aero_n,
                         double *grade_n)
 {
@@ -321,11 +331,7 @@ void pt_model_road_load_angle(const pt_model *m, double v, double c, double s, d
         break;
     }
     if (v <= 0.0 && d->body.rolling_model != PT_ROLLING_ROAD_LOAD) fr = v < 0.0 ? -fr : fr;
-    if (d->body.rolling_model == PT_ROLLING_ROAD_LOAD)
-        fa = d->body.road_load_c_n_per_mps2 * va * fabs(va);
-    else
-        fa = 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2 * va *
-             fabs(va);
+    fa = aero_coefficient(d) * va * fabs(va);
     if (rolling_n) *rolling_n = fr;
     if (aero_n) *aero_n = fa;
     if (grade_n) *grade_n = mg * s;
@@ -353,9 +359,7 @@ void pt_model_road_load_split_(const pt_model *m, double *r0, double *r1, double
     *r0 = a;
     *r1 = b;
     *r2 = c;
-    *ca = d->body.rolling_model == PT_ROLLING_ROAD_LOAD
-              ? d->body.road_load_c_n_per_mps2
-              : 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2;
+    *ca = aero_coefficient(d);
 }
 
 void pt_model_road_load_coefficients(const pt_model *m, double *a, double *b, double *c)
