@@ -232,6 +232,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     if (d->opts.willans.efficiency == 0.0 && o->fuel_model == PT_FUEL_MODEL_WILLANS)
         d->opts.willans = pt_willans_def_default(m);
     d->electric = electric;
+    ptc_controller_default(d);
     d->m_kg = def->body.mass_kg;
     d->r_m = def->tyres.rolling_radius_m;
     d->inv_r = 1.0 / d->r_m;

@@ -68,14 +68,14 @@ static void step_begin(const pt_drive *d, double v0, double v1, double dt, doubl
     road_load(d, r->vm, grade, &r->f_roll, &r->f_aero, &r->f_grade);
 }
 
-static void step_conventional(const pt_drive *d, run_state *s, double v0, double v1, double dt, double grade,
-                              step_out *r)
+/* the engine path of a step (the controller gave it the whole wheel demand): gear or CVT ratio,
+ * clutch state, engine operating point and fuel, overrun with cut-off, the friction brake */
+static void path_engine(const pt_drive *d, run_state *s, step_out *r)
 {
     const pt_run_opts *o = &d->opts;
-    step_begin(d, v0, v1, dt, grade, r);
     double f_res = r->f_roll + r->f_aero + r->f_grade;
     double w_w = r->vm * d->inv_r;
-    if (v0 == 0.0 && v1 == 0.0) {
+    if (r->v0 == 0.0 && r->v1 == 0.0) {
         /* standstill: idle, or engine off with start/stop */
         r->gear = -1;
         r->idle = 1;
@@ -179,11 +179,14 @@ static void battery_state(const pt_drive *d, run_state *s, int discharging, doub
     *r = rt->y[i] + (x - rt->x[i]) / (rt->x[i + 1] - rt->x[i]) * (rt->y[i + 1] - rt->y[i]);
 }
 
-static void step_electric(const pt_drive *d, run_state *s, double v0, double v1, double dt, double grade, step_out *r)
+/* the machine path of a step with the battery behind it (the controller gave it the whole wheel
+ * demand): motor torque within the envelope, regeneration within the braking share, the
+ * battery's limits and SOC window, the current and the SOC after the step */
+static void path_machine(const pt_drive *d, run_state *s, step_out *r)
 {
     const pt_model *m = d->model;
     const pt_battery_def *b = &m->def.battery;
-    step_begin(d, v0, v1, dt, grade, r);
+    double dt = r->dt;
     r->gear = 0;
     r->n_overall = d->motor_n;
     double f_res = r->f_roll + r->f_aero + r->f_grade;
@@ -261,10 +264,41 @@ static void step_electric(const pt_drive *d, run_state *s, double v0, double v1,
     }
 }
 
+/* ---- the energy-management controller slot --------------------------------------------
+ * A controller decides, once the step's wheel demand is known (r: speeds, road load), which
+ * path meets it: the share of the wheel demand the engine path takes, the machine path the
+ * rest. The vehicles simulated today have one path each and their controllers are the trivial
+ * ones (ptc_controller_engine: all engine; ptc_controller_machine: all machine, the battery
+ * behind it). A hybrid's controller (rule-based, ECMS, DP) plugs in here; the paths then take
+ * their shares of the demand and the battery balances the machine path (not written yet: a
+ * share strictly between 0 and 1 needs the engine and the machine on one driveline). */
+static double ptc_controller_engine(const pt_drive *d, const run_state *s, const step_out *r, void *user)
+{
+    (void)d, (void)s, (void)r, (void)user;
+    return 1.0;
+}
+
+static double ptc_controller_machine(const pt_drive *d, const run_state *s, const step_out *r, void *user)
+{
+    (void)d, (void)s, (void)r, (void)user;
+    return 0.0;
+}
+
+void ptc_controller_default(pt_drive *d)
+{
+    d->controller.engine_share = d->electric ? ptc_controller_machine : ptc_controller_engine;
+    d->controller.user = NULL;
+}
+
+/* one powertrain step over the paths the vehicle has: the wheel demand of the interval
+ * (step_begin), the controller's split, then the engine path and the machine path for their
+ * shares */
 static void step_any(const pt_drive *d, run_state *s, double v0, double v1, double dt, double grade, step_out *r)
 {
-    if (d->electric) step_electric(d, s, v0, v1, dt, grade, r);
-    else step_conventional(d, s, v0, v1, dt, grade, r);
+    step_begin(d, v0, v1, dt, grade, r);
+    double engine_share = d->controller.engine_share(d, s, r, d->controller.user);
+    if (engine_share > 0.0) path_engine(d, s, r);
+    else path_machine(d, s, r);
 }
 
 /* evaluates a step on a copy of the state (nothing counted, nothing kept) */

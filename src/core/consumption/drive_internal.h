@@ -57,8 +57,18 @@ typedef struct ptc_lmap {
     void *mem;                /* the one allocation behind idx, next and cells */
 } ptc_lmap;
 
+struct run_state;
+struct step_out;
+/* the energy-management controller (drive.c): the share of a step's wheel demand (0 to 1) that
+ * the engine path meets, the machine path the rest; r holds the step's speeds and road load */
+typedef struct ptc_controller {
+    double (*engine_share)(const struct pt_drive *d, const struct run_state *s, const struct step_out *r, void *user);
+    void *user;
+} ptc_controller;
+
 struct pt_drive {
     const pt_model *model;
+    ptc_controller controller; /* ptc_controller_default: all engine, or all machine for a BEV */
     pt_run_opts opts;
     int electric, cvt, n_gears;
     double ratio[PT_MAX_GEARS], eta_d[PT_MAX_GEARS], eta_o[PT_MAX_GEARS], gamma[PT_MAX_GEARS];
@@ -215,6 +225,9 @@ PTC_HOT double ptc_lmap_eval(const ptc_lmap *lm, double x, double y, long *oor)
     double dx = x - ax->axis[i], dy = y - ay->axis[j];
     return c->c0 + c->c2 * dy + dx * (c->c1 + c->c3 * dy);
 }
+
+/* drive.c: the controller for the vehicle's paths (all engine; all machine for a BEV) */
+void ptc_controller_default(pt_drive *d);
 
 /* create.c */
 /* prepares t (may be NULL) for the lean loops; PT_ERR_NO_MEMORY when out of memory;
