@@ -188,17 +188,10 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     if (!m || !o || !out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
     *out = NULL;
     const pt_vehicle_def *def = &m->def;
-    pt_architecture arch = def->hybrid.architecture;
-    int has_engine = m->full_load != NULL;
-    int has_motor = pt_model_has_motor(m);
-    if (arch == PT_ARCH_SERIES || arch == PT_ARCH_PARALLEL || arch == PT_ARCH_POWER_SPLIT)
-        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "hybrid.architecture",
-                            "hybrid vehicles are not simulated yet (a later issue); "
-                            "--set hybrid.architecture=conventional runs the engine path alone",
-                            "conventional or bev");
-    int electric = (arch == PT_ARCH_BEV) || !has_engine;
-    if (electric && !has_motor)
-        return pt_diag_fail(diag, PT_ERR_MISSING, "motor", "a battery-electric vehicle needs a motor", NULL);
+    pt_powertrain ptr;
+    pt_status pst = pt_model_powertrain(m, &ptr, diag); /* the one decision of what is simulated */
+    if (pst != PT_OK) return pst;
+    int electric = ptr == PT_POWERTRAIN_ELECTRIC;
     if (electric && !pt_model_has_battery(m))
         return pt_diag_fail(diag, PT_ERR_MISSING, "battery", "a battery-electric vehicle needs a battery",
                             "a battery section");

@@ -3,6 +3,7 @@
 #define PT_PERF_INTERNAL_H
 
 #include "../vehicle/model_internal.h"
+#include "pt/pt_component.h"
 #include "pt/pt_ode.h"
 #include "pt/pt_perf.h"
 
@@ -56,11 +57,9 @@ struct pt_perf_sim {
     double w_shift, w_down, w_launch, w_idle, w_pp;
     double power_w, ctp_force_n;
     double shift_time_s;
-    int motor_assist;
     int loss_model;              /* torque-loss model instead of efficiencies */
     ptm_loss loss;               /* its terms (the driveline component) */
     double cos_grade, sin_grade; /* of the constant grade */
-    double motor_gear, motor_assist_power_w;
     pt_part_throttle_fn ptf;
     void *ptu;
     /* run state */

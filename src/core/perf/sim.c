@@ -171,17 +171,6 @@ static void drive_at(const pt_perf_sim *s, ev *e, double v, double n, int phase,
         psrc = tq * we;
         pcl = tq * (we - wc);
         pdl = tq * wc - fav * vw;
-        if (s->motor_assist) {
-            double wm = vw * s->fd * s->motor_gear / s->r;
-            double tm = e->u * ptm_machine_envelope_nm(&s->m->motor, wm, NULL);
-            double pm = tm * wm;
-            if (s->motor_assist_power_w > 0.0 && pm > s->motor_assist_power_w)
-                tm = s->motor_assist_power_w / wm, pm = s->motor_assist_power_w;
-            double fm = tm * s->motor_gear * s->fd * s->eta / s->r;
-            fav += fm;
-            psrc += pm;
-            pdl += pm - fm * vw;
-        }
     }
     e->torque = tq;
     e->we = we;
@@ -455,7 +444,14 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     s->mass = d->body.mass_kg;
     s->mu = d->body.tyre_road_friction;
     s->eta = d->transmission.efficiency;
-    int has_e = pt_model_has_engine(m), has_m = pt_model_has_motor(m);
+    /* the one decision of what is simulated (pt_model_powertrain, as the cycle run) */
+    pt_powertrain ptr;
+    pt_status pst = pt_model_powertrain(m, &ptr, diag);
+    if (pst != PT_OK) {
+        free(s);
+        return pst;
+    }
+    int has_e = ptr == PT_POWERTRAIN_ENGINE, has_m = ptr == PT_POWERTRAIN_ELECTRIC;
     s->src = has_e ? SRC_ENGINE : SRC_MOTOR;
     s->i_e = has_e ? d->engine.inertia_kgm2 : ptm_machine_inertia_kgm2(&d->motor);
     pt_status st = PT_OK;
@@ -499,11 +495,6 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         s->kind = DT_CVT;
         s->cvt_min = d->transmission.cvt_ratio_min * s->fd;
         s->cvt_max = d->transmission.cvt_ratio_max * s->fd;
-        if (has_m) {
-            s->motor_assist = 1;
-            s->motor_gear = d->motor.gear_ratio;
-            s->motor_assist_power_w = d->battery.max_discharge_power_w * d->motor.efficiency;
-        }
     } else if (s->src == SRC_MOTOR && s->n_gears > 0) {
         s->kind = DT_GEARED;
     } else if (s->src == SRC_MOTOR && s->fd > 0.0) {

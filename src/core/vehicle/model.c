@@ -21,6 +21,7 @@
  * efficiency the driveline component's (components/driveline.c).
  */
 #include "model_internal.h"
+#include "pt/pt_component.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -240,6 +241,21 @@ int pt_model_has_battery(const pt_model *m)
 {
     return m->def.battery.capacity_ah > 0.0 || m->def.battery.ocv_v.n > 0;
 }
+pt_status pt_model_powertrain(const pt_model *m, pt_powertrain *out, pt_diag *diag)
+{
+    pt_architecture arch = m->def.hybrid.architecture;
+    if (arch == PT_ARCH_SERIES || arch == PT_ARCH_PARALLEL || arch == PT_ARCH_POWER_SPLIT)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "hybrid.architecture",
+                            "hybrid vehicles are not simulated yet; "
+                            "--set hybrid.architecture=conventional runs the engine path alone",
+                            "conventional or bev");
+    int electric = arch == PT_ARCH_BEV || !pt_model_has_engine(m);
+    if (electric && !pt_model_has_motor(m))
+        return pt_diag_fail(diag, PT_ERR_MISSING, "motor", "a battery-electric vehicle needs a motor", NULL);
+    if (out) *out = electric ? PT_POWERTRAIN_ELECTRIC : PT_POWERTRAIN_ENGINE;
+    return PT_OK;
+}
+
 int pt_model_gear_count(const pt_model *m) { return m->def.transmission.n_gears; }
 
 void pt_model_engine_summary(const pt_model *m, pt_engine_summary *out)
