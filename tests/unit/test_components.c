@@ -283,6 +283,26 @@ static void test_inertia_clutch_schedule(void **state)
     assert_int_equal(pt_shift_engine_speed(3, 4, ratio, 200.0, 260.0, 140.0, 600.0), 3); /* no higher gear */
 }
 
+static void test_engine_overrun(void **state)
+{
+    (void)state;
+    /* motoring curve -20 N m at rest to -40 N m at 1000 rad/s: -30 N m at 500 rad/s */
+    const double x[2] = {0.0, 1000.0}, y[2] = {-20.0, -40.0};
+    pt_table1d *ct;
+    assert_int_equal(pt_table1d_create(2, x, y, PT_OOR_EXTRAPOLATE, &ct, NULL), PT_OK);
+    double t;
+    assert_int_equal(ptm_engine_overrun(ct, 500.0, 5.0, 1, NULL, &t), PTM_OVERRUN_FUELLED);
+    assert_true(t == 5.0);
+    assert_int_equal(ptm_engine_overrun(ct, 500.0, -50.0, 1, NULL, &t), PTM_OVERRUN_CUTOFF);
+    assert_rel(t, -30.0, 1e-15);
+    assert_int_equal(ptm_engine_overrun(ct, 500.0, -10.0, 0, NULL, &t), PTM_OVERRUN_MOTORED);
+    assert_true(t == -10.0);
+    /* no motoring curve: the engine absorbs nothing (0 N m) */
+    assert_int_equal(ptm_engine_overrun(NULL, 500.0, -10.0, 1, NULL, &t), PTM_OVERRUN_CUTOFF);
+    assert_true(t == 0.0);
+    pt_table1d_destroy(ct);
+}
+
 /* ---- perf and the cycle run agree --------------------------------------------------------- */
 
 static void make_drive(const pt_model *m, pt_drive **d)
@@ -383,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_battery_window_public),
         cmocka_unit_test(test_driveline_both_ways),
         cmocka_unit_test(test_inertia_clutch_schedule),
+        cmocka_unit_test(test_engine_overrun),
         cmocka_unit_test(test_perf_and_run_agree_bev),
         cmocka_unit_test(test_perf_and_run_agree_geared),
     };

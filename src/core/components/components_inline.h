@@ -277,6 +277,24 @@ PTM_INLINE double ptm_engine_closed_throttle_nm(const pt_table1d *closed_throttl
     return closed_throttle ? ptm_table1d(closed_throttle, w, hint) : 0.0;
 }
 
+/* The engine on overrun (the wheels need less than the accessories' torque t_e): fuelled at
+ * t_e > 0 while the accessories need more than the wheels give; else closed throttle, the torque
+ * not below the motoring curve, with no fuel under cut-off (PTM_OVERRUN_CUTOFF) or the fuel of
+ * zero torque without it (PTM_OVERRUN_MOTORED); *t_out the engine torque. */
+typedef enum ptm_overrun { PTM_OVERRUN_FUELLED = 0, PTM_OVERRUN_CUTOFF = 1, PTM_OVERRUN_MOTORED = 2 } ptm_overrun;
+
+PTM_INLINE ptm_overrun ptm_engine_overrun(const pt_table1d *closed_throttle, double w, double t_e, int fuel_cutoff,
+                                          pt_table_hint *hint, double *t_out)
+{
+    if (t_e > 0.0) {
+        *t_out = t_e;
+        return PTM_OVERRUN_FUELLED;
+    }
+    double t_ct = ptm_engine_closed_throttle_nm(closed_throttle, w, hint);
+    *t_out = t_e < t_ct ? t_ct : t_e;
+    return fuel_cutoff ? PTM_OVERRUN_CUTOFF : PTM_OVERRUN_MOTORED;
+}
+
 /* ---- clutch (clutch.c) ------------------------------------------------------------------ */
 
 typedef enum ptm_clutch_state { PTM_CLUTCH_LOCKED = 0, PTM_CLUTCH_SLIPPING = 1, PTM_CLUTCH_OPEN = 2 } ptm_clutch_state;

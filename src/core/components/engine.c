@@ -9,6 +9,8 @@
  *   mt (default): T = T_ct + (T_fl - T_ct) F(w, 100 u) / F(w, 100),
  *     F(w, th) = [1 + exp(A - B th)]^(-C w^D), so u = 1 gives T_fl exactly (pt_engine.h);
  *   linear: T = T_ct + u (T_fl - T_ct).
+ * Overrun (ptm_engine_overrun): fuelled while the accessories need more torque than the wheels
+ * give; else closed throttle, not below the motoring curve, no fuel under cut-off.
  * Fuel (the map or the Willans line), idle fuel and fuel cut-off are the fuel model of the cycle
  * run (src/core/consumption/fuel.c, pt_engine_fuel_rate_kgps); the idle, clutch-open and
  * start/stop decisions of a step are the cycle run's engine path (drive.c).

@@ -131,19 +131,16 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
     } else {
         /* overrun: fuelled while the accessories need more than the wheels give; else closed
          * throttle down to the motoring torque, with no fuel under cut-off, the brake for the rest */
-        double t_e = p.t_e;
-        if (t_e > 0.0) {
+        double t_e;
+        ptm_overrun ov = ptm_engine_overrun(d->model->closed_throttle, p.w_e, p.t_e, o->fuel_cutoff, &s->ct_hint, &t_e);
+        if (ov == PTM_OVERRUN_FUELLED) {
             r->fuel_kgps = p.fuel;
+        } else if (ov == PTM_OVERRUN_CUTOFF) {
+            r->cutoff = 1;
         } else {
-            double t_ct = ptm_engine_closed_throttle_nm(d->model->closed_throttle, p.w_e, &s->ct_hint);
-            if (t_e < t_ct) t_e = t_ct;
-            if (o->fuel_cutoff) {
-                r->cutoff = 1;
-            } else {
-                pt_run_opts on = *o;
-                on.fuel_cutoff = 0;
-                r->fuel_kgps = pt_engine_fuel_rate_kgps(d->model, &on, p.w_e, 0.0, &s->fuel_hint);
-            }
+            pt_run_opts on = *o;
+            on.fuel_cutoff = 0;
+            r->fuel_kgps = pt_engine_fuel_rate_kgps(d->model, &on, p.w_e, 0.0, &s->fuel_hint);
         }
         r->t_e = t_e;
         r->p_in = (t_e - d->acc_w / p.w_e) * p.w_e; /* <= 0: power flows from the wheels */
@@ -563,15 +560,11 @@ PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
     } else {
         /* overrun: fuelled while the accessories need more than the wheels give; else closed
          * throttle down to the motoring torque, no fuel under cut-off, the brake for the rest */
-        if (t_e > 0.0) {
-            q_t = t_e;
-        } else {
-            double t_ct = ptm_engine_closed_throttle_nm(d->model->closed_throttle, we, &s->ct_hint);
-            if (t_e < t_ct) t_e = t_ct;
-            if (o->fuel_cutoff) L->cutoff_s += dt;
-            else q_t = 0.0;
-            if (t_e < 0.0) L->engine_neg_j += t_e * we * dt; /* motoring: not brake output */
-        }
+        ptm_overrun ov = ptm_engine_overrun(d->model->closed_throttle, we, t_e, o->fuel_cutoff, &s->ct_hint, &t_e);
+        if (ov == PTM_OVERRUN_FUELLED) q_t = t_e;
+        else if (ov == PTM_OVERRUN_CUTOFF) L->cutoff_s += dt;
+        else q_t = 0.0;
+        if (ov != PTM_OVERRUN_FUELLED && t_e < 0.0) L->engine_neg_j += t_e * we * dt; /* motoring: not brake output */
         double p_in = (t_e - d->acc_w / we) * we;
         double p_wheel_engine = ptm_eff_output_nm(p_in, 1.0, d->eta_o[k]);
         p_dl = p_in - p_wheel_engine;
