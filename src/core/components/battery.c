@@ -33,13 +33,7 @@ double pt_battery_max_charge_w(double voc, double r, double i_max)
 
 void pt_battery_state(const pt_model *m, double soc, int discharging, pt_table_hint *hint, double *voc, double *r)
 {
-    if (m->ocv) {
-        *voc = pt_table1d_eval(m->ocv, soc, hint);
-        *r = pt_table1d_eval(discharging ? m->r_dis : m->r_chg, soc, NULL);
-    } else {
-        *voc = m->def.battery.nominal_voltage_v;
-        *r = m->def.battery.resistance_ohm;
-    }
+    ptm_battery_state(&m->def.battery, m->ocv, m->r_dis, m->r_chg, soc, discharging, hint, voc, r);
 }
 
 double pt_battery_usable_energy_j(const pt_model *m, double lo, double hi)

@@ -156,6 +156,30 @@ PTM_INLINE double ptm_battery_current_a(double voc, double r, double p, int *lim
     return ptm_battery_current_soc(voc, r, p, 0.0, 0.0, &unused, limited);
 }
 
+/* The pack's OCV (V) and resistance (ohm; the discharge table for discharging, else the charge
+ * table) at soc: the tables (edge-clamped) when the pack has them (ocv != NULL), else the
+ * nominal voltage and the constant resistance. The resistance is looked up from the OCV's interval
+ * (hint->ix after the OCV look-up) as its first guess: one interval search when the tables share
+ * the SOC axis, a search of its own otherwise. hint: the OCV's (counted), may be NULL. */
+PTM_INLINE void ptm_battery_state(const pt_battery_def *b, const pt_table1d *ocv, const pt_table1d *r_dis,
+                                  const pt_table1d *r_chg, double soc, int discharging, pt_table_hint *hint,
+                                  double *voc, double *r)
+{
+    if (!ocv) {
+        *voc = b->nominal_voltage_v;
+        *r = b->resistance_ohm;
+        return;
+    }
+    pt_table_hint local;
+    pt_table_hint_init(&local);
+    if (!hint) hint = &local;
+    *voc = pt_table1d_eval_hinted(ocv, soc, hint);
+    pt_table_hint rh;
+    pt_table_hint_init(&rh);
+    rh.ix = hint->ix;
+    *r = pt_table1d_eval_hinted(discharging ? r_dis : r_chg, soc, &rh);
+}
+
 /* Largest discharge terminal power within the current limit i_max (0 = none) and the matched load. */
 PTM_INLINE double ptm_battery_max_discharge_w(double voc, double r, double i_max)
 {

@@ -154,26 +154,11 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
     r->p_e = r->t_e * r->w_e;
 }
 
-/* pack OCV and resistance at soc with one interval search (the tables share the SOC axis) */
-static void battery_state(const pt_drive *d, run_state *s, int discharging, double *voc, double *r)
+/* pack OCV and resistance at the state's soc (the battery component) */
+PTC_HOT void battery_state(const pt_drive *d, run_state *s, int discharging, double *voc, double *r)
 {
     const pt_model *m = d->model;
-    if (!m->ocv) {
-        *voc = m->def.battery.nominal_voltage_v;
-        *r = m->def.battery.resistance_ohm;
-        return;
-    }
-    *voc = ptc_table1d(m->ocv, s->soc, &s->ocv_hint);
-    const pt_table1d *rt = discharging ? m->r_dis : m->r_chg;
-    int i = s->ocv_hint.ix;
-    double x = s->soc;
-    if (x < rt->x[0]) x = rt->x[0];
-    if (x > rt->x[rt->n - 1]) x = rt->x[rt->n - 1];
-    if (i < 0 || i + 1 >= rt->n || x < rt->x[i] || x > rt->x[i + 1]) {
-        *r = pt_table1d_eval(rt, x, NULL);
-        return;
-    }
-    *r = rt->y[i] + (x - rt->x[i]) / (rt->x[i + 1] - rt->x[i]) * (rt->y[i + 1] - rt->y[i]);
+    ptm_battery_state(&m->def.battery, m->ocv, m->r_dis, m->r_chg, s->soc, discharging, &s->ocv_hint, voc, r);
 }
 
 /* the machine path of a step with the battery behind it (the controller gave it the whole wheel
