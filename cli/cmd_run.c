@@ -281,7 +281,7 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
     double ex[PT_MAX_CURVE + 2], ey[PT_MAX_CURVE + 2], gx[PT_MAX_CURVE + 2], gy[PT_MAX_CURVE + 2];
     int ne = 0;
     for (int i = 0; i <= PT_MAX_CURVE && ne < PT_MAX_CURVE; i++) {
-        double w = pt_model_def(m)->motor.max_speed_radps * i / PT_MAX_CURVE * 0.999999;
+        double w = pt_motor_max_speed_radps(m) * i / PT_MAX_CURVE * 0.999999;
         if (!(w >= 0.0)) break;
         ex[ne] = gx[ne] = pt_radps_to_rpm(w);
         ey[ne] = pt_motor_envelope_torque_nm(m, w, NULL);
@@ -296,7 +296,7 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
     spec.x_label = "motor speed [rpm]";
     spec.y_label = "motor torque [N m] (< 0 generating)";
     spec.series = ps;
-    spec.n_series = pt_model_def(m)->motor.max_speed_radps > 0.0 ? 3 : 1;
+    spec.n_series = pt_motor_max_speed_radps(m) > 0.0 ? 3 : 1;
     spec.contour = t;
     spec.levels = levels;
     spec.n_levels = (int)(sizeof levels / sizeof levels[0]);

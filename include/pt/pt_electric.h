@@ -1,4 +1,5 @@
-/* pt_electric.h - electric machine and battery models used by the cycle runs (MODELS.md 7.3,
+/* pt_electric.h - electric machine and battery models: the public entry points of the machine and
+ * battery components (src/core/components), used by perf and the cycle runs (MODELS.md 7.3,
  * 7.4; Guzzella & Sciarretta ch. 4; Ehsani ch. 6 and 10).
  *
  * Machine: torque envelope |T| <= T_max(w) (the envelope table, or min(T_max, P_max / w)) up to
@@ -39,8 +40,12 @@ double pt_battery_usable_energy_j(const pt_model *model, double soc_lo, double s
 void pt_battery_state(const pt_model *model, double soc, int discharging, pt_table_hint *hint, double *voc_v,
                       double *r_ohm);
 
+/* The traction motor's maximum speed (rad/s): motor.max_speed_rpm, else the envelope table's last
+ * speed; no torque above it. */
+double pt_motor_max_speed_radps(const pt_model *model);
+
 /* Maximum motoring torque (>= 0) and maximum generating torque magnitude (>= 0) of the traction
- * motor at speed w >= 0; 0 beyond its maximum speed. */
+ * motor at speed |w|; 0 beyond its maximum speed (pt_motor_max_speed_radps). */
 double pt_motor_envelope_torque_nm(const pt_model *model, double speed_radps, pt_table_hint *hint);
 double pt_motor_envelope_regen_torque_nm(const pt_model *model, double speed_radps, pt_table_hint *hint);
 

@@ -114,7 +114,9 @@ double pt_part_throttle_mt(const pt_model *model, double speed_radps, double thr
 pt_part_throttle_fn pt_part_throttle_default(const pt_model *model);
 
 /* Motor maximum motoring torque at the motor shaft: the envelope when given, else constant
- * max_torque up to the base speed P/T, then P/w, and 0 above max speed. */
+ * max_torque up to the base speed P/T, then P/w, and 0 above the maximum speed (motor.max_speed_rpm,
+ * else the envelope's last speed). The machine component's envelope, the same function as
+ * pt_motor_envelope_torque_nm (pt_electric.h) without a hint. */
 double pt_motor_max_torque_nm(const pt_model *model, double speed_radps);
 
 /* ---- performance runs ----------------------------------------------------------------- */

@@ -36,6 +36,8 @@ double pt_motor_electric_power_w(const pt_model *m, double w, double t, pt_table
     return ptm_machine_electric_power_w(&m->motor, w, t, hint);
 }
 
+double pt_motor_max_speed_radps(const pt_model *m) { return ptm_machine_max_speed_radps(&m->motor); }
+
 double pt_motor_max_torque_nm(const pt_model *m, double w)
 {
     return ptm_machine_envelope_nm(&m->motor, w, NULL);
