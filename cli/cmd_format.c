@@ -1,4 +1,5 @@
-/* cmd_format.c - `ptsim format`: the reference of the vehicle file format, from the schema. */
+/* cmd_format.c - `ptsim format`: the reference of the vehicle file format, from the schema (which
+ * the def tables generate, so the default printed is the default loaded). */
 #include "cli.h"
 #include "commands.h"
 
@@ -12,21 +13,24 @@ int cmd_format(int argc, char **argv)
     cli_common c;
     int rc = cli_parse(argc, argv, &info, NULL, 0, &c);
     if (rc) return rc;
+    pt_vehicle_key_info ki;
     if (c.json) {
         cJSON *o = cJSON_CreateObject();
         cJSON *keys = cJSON_AddArrayToObject(o, "keys");
-        pt_vehicle_key_info ki;
         for (int i = 0; pt_io_vehicle_key(i, &ki); i++) {
             cJSON *k = cJSON_CreateObject();
             cJSON_AddStringToObject(k, "key", ki.path);
             cJSON_AddStringToObject(k, "doc", ki.doc);
+            cJSON_AddStringToObject(k, "meaning", ki.meaning);
+            cJSON_AddStringToObject(k, "unit", ki.unit);
+            cJSON_AddStringToObject(k, "default", ki.default_text);
+            cJSON_AddStringToObject(k, "range", ki.range);
             if (ki.choices) cJSON_AddStringToObject(k, "choices", ki.choices);
             cJSON_AddBoolToObject(k, "required", ki.required != 0);
             cJSON_AddItemToArray(keys, k);
         }
         return cli_print_json(o);
     }
-    pt_vehicle_key_info ki;
     for (int i = 0; pt_io_vehicle_key(i, &ki); i++) printf("%-44s %s\n", ki.path, ki.doc);
     return CLI_OK;
 }

@@ -2,6 +2,7 @@
 # CMakeLists.txt; tests/check_sources.py checks that every .c file under src/ and cli/ is listed).
 
 set(PT_CORE_BASE_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/base/def_check.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode.c
   ${PROJECT_SOURCE_DIR}/src/core/base/series.c
   ${PROJECT_SOURCE_DIR}/src/core/base/status.c
@@ -22,6 +23,7 @@ set(PT_CORE_COMPONENTS_SOURCES
 set(PT_CORE_ENGINE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/engine/correct.c
   ${PROJECT_SOURCE_DIR}/src/core/engine/cycle.c
+  ${PROJECT_SOURCE_DIR}/src/core/engine/engine_def.c
   ${PROJECT_SOURCE_DIR}/src/core/engine/flywheel.c
   ${PROJECT_SOURCE_DIR}/src/core/engine/kinematics.c
   ${PROJECT_SOURCE_DIR}/src/core/engine/layout.c

@@ -142,15 +142,23 @@ PT_API void pt_vehicle_doc_locate(const pt_vehicle_doc *doc, pt_diag *diag);
 /* 1 when the key path was given in the file or by an override. */
 PT_API int pt_vehicle_doc_has(const pt_vehicle_doc *doc, const char *path);
 
-/* The keys of the vehicle format, in the order `ptsim format` lists them: the YAML path, one
- * line of documentation ("meaning; unit; default; allowed range"), the allowed words of an
- * enumerated key (NULL otherwise) and whether the key is required. pt_io_vehicle_key returns 0
- * for an index outside 0 .. pt_io_vehicle_key_count() - 1. */
+/* The keys of the vehicle format, in the order `ptsim format` lists them, from the def tables
+ * (pt_def.h): the YAML path, its meaning, the file's unit, the default as the reference prints it
+ * (the number in the file's unit, or what is used without the key), the allowed values, the one
+ * line "meaning; unit; default; allowed range", the allowed words of an enumerated key (NULL
+ * otherwise) and whether the key is required. pt_io_vehicle_key returns 0 for an index outside
+ * 0 .. pt_io_vehicle_key_count() - 1. */
 typedef struct pt_vehicle_key_info {
     const char *path;
-    const char *doc;
+    const char *meaning;
+    const char *unit;
+    char default_text[160];
+    char range[160];
+    char doc[640];
     const char *choices; /* "a|b|c", or NULL */
     int required;        /* 1 when a vehicle file must give it */
+    int has_default;     /* 1: a file without the key loads default_value (in the file's unit) */
+    double default_value;
 } pt_vehicle_key_info;
 
 PT_API int pt_io_vehicle_key_count(void);
