@@ -1,4 +1,5 @@
 #include "testutil.h"
+#include "pt/pt_io.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -43,4 +44,19 @@ pt_perf_result pt_test_perf_run(const pt_model *m, const pt_perf_opts *o)
     assert_int_equal(pt_perf_run(s, &r, NULL), PT_OK);
     pt_perf_sim_destroy(s);
     return r;
+}
+
+void pt_test_vehicle_load(const char *relative, const char *const *sets, int n_sets, pt_test_vehicle *out)
+{
+    pt_vehicle_load_opts lo = {sets, n_sets, 0};
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_io_vehicle_load(pt_test_path(relative), &lo, &out->doc, &diag), PT_OK);
+    assert_int_equal(pt_vehicle_doc_model(out->doc, &out->model, &diag), PT_OK);
+}
+
+void pt_test_vehicle_free(pt_test_vehicle *v)
+{
+    pt_model_destroy(v->model);
+    pt_vehicle_doc_destroy(v->doc);
 }

@@ -24,6 +24,16 @@ const char *pt_test_path(const char *relative);
 
 /* The model of a def; fails the test unless pt_model_create succeeds. */
 pt_model *pt_test_model(const pt_vehicle_def *def);
+/* A shipped vehicle file (path relative to the source tree) loaded with --set style overrides
+ * sets[n_sets] (may be NULL) and its model; fails the test on an error. pt_test_vehicle_free
+ * releases both. */
+typedef struct pt_test_vehicle {
+    struct pt_vehicle_doc *doc;
+    pt_model *model;
+} pt_test_vehicle;
+void pt_test_vehicle_load(const char *relative, const char *const *sets, int n_sets, pt_test_vehicle *out);
+void pt_test_vehicle_free(pt_test_vehicle *v);
+
 /* One performance run of m with o (a fresh simulator, no trace); fails the test on an error. */
 pt_perf_result pt_test_perf_run(const pt_model *m, const pt_perf_opts *o);
 

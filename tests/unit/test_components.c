@@ -21,26 +21,6 @@
 #include "pt/pt_units.h"
 #include "vehicle/model_internal.h"
 
-typedef struct fixture {
-    pt_vehicle_doc *doc;
-    pt_model *model;
-} fixture;
-
-static void load(const char *rel, const char *const *sets, int n_sets, fixture *f)
-{
-    pt_vehicle_load_opts lo = {sets, n_sets, 0};
-    pt_diag diag;
-    pt_diag_clear(&diag);
-    assert_int_equal(pt_io_vehicle_load(pt_test_path(rel), &lo, &f->doc, &diag), PT_OK);
-    assert_int_equal(pt_vehicle_doc_model(f->doc, &f->model, &diag), PT_OK);
-}
-
-static void unload(fixture *f)
-{
-    pt_model_destroy(f->model);
-    pt_vehicle_doc_destroy(f->doc);
-}
-
 /* ---- machine ---------------------------------------------------------------------------- */
 
 static void test_machine_envelope_without_table(void **state)
@@ -90,8 +70,8 @@ static void test_machine_envelope_beyond_table(void **state)
     /* the same rule through the model, for perf's and the cycle run's public functions: the
      * shipped BEV without its motor.max_speed_rpm (its envelope file ends at 4400 rpm, 190 N m) */
     const char *sets[] = {"motor.max_speed_rpm=0"};
-    fixture f;
-    load("data/vehicles/bev_compact.yaml", sets, 1, &f);
+    pt_test_vehicle f;
+    pt_test_vehicle_load("data/vehicles/bev_compact.yaml", sets, 1, &f);
     const pt_table1d *t = f.model->motor_envelope;
     double w_end = t->x[t->n - 1];
     assert_rel(w_end, pt_rpm_to_radps(4400.0), 1e-8); /* the file gives rad/s to 8 digits */
@@ -99,7 +79,7 @@ static void test_machine_envelope_beyond_table(void **state)
     assert_true(pt_motor_envelope_torque_nm(f.model, w_end, NULL) == t->y[t->n - 1]);
     assert_true(pt_motor_max_torque_nm(f.model, 1.01 * w_end) == 0.0);
     assert_true(pt_motor_envelope_torque_nm(f.model, 1.01 * w_end, NULL) == 0.0);
-    unload(&f);
+    pt_test_vehicle_free(&f);
 }
 
 static void test_machine_quadrants(void **state)
@@ -119,8 +99,8 @@ static void test_machine_quadrants(void **state)
 
     /* the hybrid generator is a machine too: its own def and tables */
     const char *sets[] = {"hybrid.architecture=conventional"};
-    fixture f;
-    load("data/vehicles/prius_hybrid.yaml", sets, 1, &f);
+    pt_test_vehicle f;
+    pt_test_vehicle_load("data/vehicles/prius_hybrid.yaml", sets, 1, &f);
     const ptm_machine *g = &f.model->generator;
     assert_ptr_equal(g->def, &f.model->def.hybrid.generator);
     assert_non_null(g->envelope);
@@ -131,7 +111,7 @@ static void test_machine_quadrants(void **state)
     assert_true(ptm_machine_envelope_nm(g, 1.01 * pt_rpm_to_radps(5500.0), NULL) == 0.0);
     double eta = pt_table2d_eval(g->eff, 300.0, 20.0, NULL);
     assert_rel(ptm_machine_electric_power_w(g, 300.0, 20.0, NULL), 6000.0 / eta, 1e-12);
-    unload(&f);
+    pt_test_vehicle_free(&f);
 }
 
 /* ---- battery ---------------------------------------------------------------------------- */
@@ -187,8 +167,8 @@ static void test_battery_window_public(void **state)
 {
     (void)state;
     /* the shipped BEV: soc_min, soc_max and its charge limit of 50 kW, through the model */
-    fixture f;
-    load("data/vehicles/bev_compact.yaml", NULL, 0, &f);
+    pt_test_vehicle f;
+    pt_test_vehicle_load("data/vehicles/bev_compact.yaml", NULL, 0, &f);
     const pt_battery_def *b = &f.model->def.battery;
     double voc, r;
     pt_battery_state(f.model, 0.5, 1, NULL, &voc, &r);
@@ -196,7 +176,7 @@ static void test_battery_window_public(void **state)
     assert_true(pt_battery_discharge_limit_w(f.model, voc, r, 0.5) > 0.0);
     assert_true(pt_battery_charge_limit_w(f.model, voc, r, b->soc_max) == 0.0);
     assert_true(pt_battery_charge_limit_w(f.model, voc, r, 0.5) == 50000.0);
-    unload(&f);
+    pt_test_vehicle_free(&f);
 }
 
 /* ---- driveline -------------------------------------------------------------------------- */
@@ -225,18 +205,18 @@ static void test_driveline_both_ways(void **state)
     assert_rel(-100.0 * 4.0 * ptm_overrun_factor(4.0, 0.8), ptm_eff_input_nm(-100.0, 0.9, 0.8), 1e-15);
 
     /* through the model: the loss model when transmission.loss_* is set, else the gear's efficiency */
-    fixture f;
-    load("data/vehicles/compact_gasoline.yaml", NULL, 0, &f);
+    pt_test_vehicle f;
+    pt_test_vehicle_load("data/vehicles/compact_gasoline.yaml", NULL, 0, &f);
     double eta = pt_model_driveline_efficiency(f.model, 2, 1);
     assert_rel(pt_driveline_output_nm(f.model, 2, 100.0, 300.0), 100.0 * eta, 1e-15);
     assert_rel(pt_driveline_input_nm(f.model, 2, pt_driveline_output_nm(f.model, 2, -50.0, 300.0), 300.0), -50.0, 1e-12);
-    unload(&f);
+    pt_test_vehicle_free(&f);
     const char *sets[] = {"transmission.loss_torque_nm=5", "transmission.loss_nms_per_rad=0.01",
                           "transmission.loss_fraction=0.05"};
-    load("data/vehicles/compact_gasoline.yaml", sets, 3, &f);
+    pt_test_vehicle_load("data/vehicles/compact_gasoline.yaml", sets, 3, &f);
     assert_rel(pt_driveline_output_nm(f.model, 2, 100.0, 300.0), 87.0, 1e-15);
     assert_rel(pt_driveline_input_nm(f.model, 2, 87.0, 300.0), 100.0, 1e-12);
-    unload(&f);
+    pt_test_vehicle_free(&f);
 }
 
 /* ---- inertia, clutch, schedule ------------------------------------------------------------ */
@@ -253,8 +233,8 @@ static void test_inertia_clutch_schedule(void **state)
     md.gear_ratio = 3.0;
     assert_rel(ptm_machine_inertia_kgm2(&md), 0.45, 1e-15);
     /* the model's mass factor of the BEV: wheel side and the motor through gear ratio x final drive */
-    fixture f;
-    load("data/vehicles/bev_compact.yaml", NULL, 0, &f);
+    pt_test_vehicle f;
+    pt_test_vehicle_load("data/vehicles/bev_compact.yaml", NULL, 0, &f);
     const pt_vehicle_def *d = &f.model->def;
     double n = d->motor.gear_ratio * d->transmission.final_drive_ratio, r = d->tyres.rolling_radius_m;
     double ws = d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2 +
@@ -262,7 +242,7 @@ static void test_inertia_clutch_schedule(void **state)
     assert_rel(pt_model_motor_mass_factor(f.model), 1.0 + (ws + d->motor.inertia_kgm2 * n * n) / (d->body.mass_kg * r * r),
                1e-14);
     assert_true(pt_model_motor_mass_factor(f.model) > pt_model_mass_factor(f.model, -1));
-    unload(&f);
+    pt_test_vehicle_free(&f);
 
     assert_int_equal(pt_clutch_state(100.0, 80.0, -5.0), PTM_CLUTCH_LOCKED);
     assert_int_equal(pt_clutch_state(80.0, 80.0, 5.0), PTM_CLUTCH_LOCKED);
@@ -326,8 +306,8 @@ static void test_perf_and_run_agree_bev(void **state)
     (void)state;
     /* without motor.max_speed_rpm, so that the speeds beyond the envelope's end are tested too */
     const char *sets[] = {"motor.max_speed_rpm=0"};
-    fixture f;
-    load("data/vehicles/bev_compact.yaml", sets, 1, &f);
+    pt_test_vehicle f;
+    pt_test_vehicle_load("data/vehicles/bev_compact.yaml", sets, 1, &f);
     pt_drive *d;
     pt_perf_sim *s;
     make_drive(f.model, &d);
@@ -353,7 +333,7 @@ static void test_perf_and_run_agree_bev(void **state)
     }
     pt_perf_sim_destroy(s);
     pt_drive_destroy(d);
-    unload(&f);
+    pt_test_vehicle_free(&f);
 }
 
 static void test_perf_and_run_agree_geared(void **state)
@@ -365,8 +345,8 @@ static void test_perf_and_run_agree_geared(void **state)
     const char *loss[] = {"transmission.loss_torque_nm=4", "transmission.loss_nms_per_rad=0.005",
                           "transmission.loss_fraction=0.03"};
     for (int variant = 0; variant < 2; variant++) {
-        fixture f;
-        load("data/vehicles/compact_gasoline.yaml", loss, variant ? 3 : 0, &f);
+        pt_test_vehicle f;
+        pt_test_vehicle_load("data/vehicles/compact_gasoline.yaml", loss, variant ? 3 : 0, &f);
         pt_drive *d;
         pt_perf_sim *s;
         make_drive(f.model, &d);
@@ -389,7 +369,7 @@ static void test_perf_and_run_agree_geared(void **state)
         }
         pt_perf_sim_destroy(s);
         pt_drive_destroy(d);
-        unload(&f);
+        pt_test_vehicle_free(&f);
     }
 }
 
