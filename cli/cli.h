@@ -10,6 +10,7 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
+#include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 #include "pt/pt_plot.h"
 
@@ -56,6 +57,13 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
 /* Prints the diagnostic as one line on stderr, prefixed "ptsim: " when it names no file. */
 void cli_report(const pt_diag *diag);
 
+/* Reports the diagnostic and returns code, or CLI_RUN_FAILED when the failure is
+ * PT_ERR_NO_MEMORY (running out of memory is not bad input). */
+int cli_fail(const pt_diag *diag, int code);
+
+/* Prints "ptsim: out of memory" on stderr and returns CLI_RUN_FAILED. */
+int cli_out_of_memory(void);
+
 /* Prints "ptsim: message" on stderr and returns CLI_BAD_INPUT. */
 int cli_usage_error(const char *fmt, ...)
 #if defined(__GNUC__)
@@ -66,6 +74,9 @@ int cli_usage_error(const char *fmt, ...)
 /* Loads a vehicle (with the --set overrides), builds the model; on failure reports and returns
  * CLI_BAD_INPUT. */
 int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, pt_model **model);
+
+/* Makes cJSON allocate through pt_malloc / pt_free (called once by main). */
+void cli_json_init(void);
 
 /* Prints a JSON object on stdout and frees it. Returns CLI_OK, or CLI_RUN_FAILED when the object
  * could not be printed. */

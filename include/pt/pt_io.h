@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "pt/pt_alloc.h"
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
 #include "pt/pt_vehicle.h"
@@ -26,7 +27,7 @@ extern "C" {
 #define PT_IO_MAX_TEXT_BYTES (256u * 1024u * 1024u) /* CSV and cycle files */
 #define PT_IO_MAX_YAML_BYTES (4u * 1024u * 1024u)   /* vehicle files */
 
-/* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with free()).
+/* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with pt_free()).
  * Errors (PT_ERR_IO): missing, a directory, unreadable, larger than max_bytes. */
 PT_API pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag);
 
@@ -167,7 +168,8 @@ PT_API int pt_io_vehicle_key(int index, pt_vehicle_key_info *out);
 /* ---- component maps (data/components format, or the same columns in SI names) ---------- */
 
 /* Each loader reads a long-form rectangular grid and fills the def member. The arrays are
- * owned by the pt_vehicle_doc given (they live as long as it). */
+ * owned by the pt_vehicle_doc given (they live as long as it); with doc NULL they are one block
+ * that the caller frees with pt_free(out->x). */
 PT_API pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
 PT_API pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag);
 PT_API pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
