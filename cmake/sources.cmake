@@ -15,8 +15,14 @@ set(PT_CORE_CONSUMPTION_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/consumption/drive.c
   ${PROJECT_SOURCE_DIR}/src/core/consumption/fuel.c
   ${PROJECT_SOURCE_DIR}/src/core/consumption/shift.c)
-set(PT_CORE_ELECTRIC_SOURCES
-  ${PROJECT_SOURCE_DIR}/src/core/electric/electric.c)
+set(PT_CORE_COMPONENTS_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/components/battery.c
+  ${PROJECT_SOURCE_DIR}/src/core/components/clutch.c
+  ${PROJECT_SOURCE_DIR}/src/core/components/driveline.c
+  ${PROJECT_SOURCE_DIR}/src/core/components/engine.c
+  ${PROJECT_SOURCE_DIR}/src/core/components/inertia.c
+  ${PROJECT_SOURCE_DIR}/src/core/components/machine.c
+  ${PROJECT_SOURCE_DIR}/src/core/components/schedule.c)
 set(PT_CORE_ENGINE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/engine/correct.c
   ${PROJECT_SOURCE_DIR}/src/core/engine/cycle.c
@@ -36,12 +42,11 @@ set(PT_CORE_PERF_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/perf/coastdown.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/road.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/sim.c
-  ${PROJECT_SOURCE_DIR}/src/core/perf/torque.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/tyre.c)
 set(PT_CORE_VEHICLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/vehicle/model.c
   ${PROJECT_SOURCE_DIR}/src/core/vehicle/vehicle_def.c)
-set(PT_CORE_SOURCES ${PT_CORE_BASE_SOURCES} ${PT_CORE_CONSUMPTION_SOURCES} ${PT_CORE_ELECTRIC_SOURCES} ${PT_CORE_ENGINE_SOURCES} ${PT_CORE_FASTSIM_SOURCES} ${PT_CORE_PERF_SOURCES} ${PT_CORE_VEHICLE_SOURCES})
+set(PT_CORE_SOURCES ${PT_CORE_BASE_SOURCES} ${PT_CORE_COMPONENTS_SOURCES} ${PT_CORE_CONSUMPTION_SOURCES} ${PT_CORE_ENGINE_SOURCES} ${PT_CORE_FASTSIM_SOURCES} ${PT_CORE_PERF_SOURCES} ${PT_CORE_VEHICLE_SOURCES})
 
 set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/csv.c

@@ -15,12 +15,14 @@
  *            -> f0 = K a / (m g), f1 = 3.6 K b / (m g), f2 = 3.6^2 K c / (m g), K = n p^alpha Z^beta
  * On a grade the polynomial scales by cos(theta) where the power law would scale by
  * cos(theta)^beta (0.4 % apart at beta = 0.9 on a 30 % grade); the tyre loads are taken equal.
- *
- * Mass factor (Gillespie eq. 2-8): gamma = 1 + (I_w + I_axle + (I_e + I_gear) N^2 + I_prop n_f^2)
- *   / (m r^2), where N is the overall ratio and inertias are at their own shafts.
+ * The flat-road coefficients r0 + r1 v + r2 v^2 (rolling) and c_a v^2 (aero) come from one function
+ * (pt_model_road_load_split_), which the cycle run's fast path and pt_model_road_load_coefficients use.
+ * The mass factor is the inertia component's (components/inertia.c), the driveline's ratio and
+ * efficiency the driveline component's (components/driveline.c).
  */
 #include "model_internal.h"
 #include "pt/pt_alloc.h"
+#include "pt/pt_component.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -182,13 +184,25 @@ pt_status pt_model_create(const pt_vehicle_def *def, pt_model **out, pt_diag *di
         if (st == PT_OK)
             st = table_from_curve(&def->battery.r_charge_ohm, PT_OOR_CLAMP, &m->r_chg, "battery.r_charge", diag);
     }
+    const pt_motor_def *gd = &def->hybrid.generator;
+    if (st == PT_OK && gd->efficiency_map.nx)
+        st = table_from_grid(&gd->efficiency_map, PT_OOR_CLAMP, &m->gen_eff, "hybrid.generator.map_file", diag);
+    if (st == PT_OK && gd->envelope_torque.n)
+        st = table_from_curve(&gd->envelope_torque, PT_OOR_CLAMP, &m->gen_envelope, "hybrid.generator.envelope",
+                              diag);
+    if (st == PT_OK && gd->envelope_regen_torque.n)
+        st = table_from_curve(&gd->envelope_regen_torque, PT_OOR_CLAMP, &m->gen_regen_envelope,
+                              "hybrid.generator.envelope", diag);
     if (st != PT_OK) {
         pt_model_destroy(m);
         return st;
     }
     point_grid(&d->engine.fuel_map, m->fuel_map);
     point_grid(&d->motor.efficiency_map, m->motor_eff);
-    memset(&d->hybrid.generator.efficiency_map, 0, sizeof d->hybrid.generator.efficiency_map);
+    point_grid(&d->hybrid.generator.efficiency_map, m->gen_eff);
+    /* the machines as components: each def with the tables built from it */
+    m->motor = (ptm_machine){&d->motor, m->motor_envelope, m->motor_regen_envelope, m->motor_eff};
+    m->generator = (ptm_machine){&d->hybrid.generator, m->gen_envelope, m->gen_regen_envelope, m->gen_eff};
     if (d->engine.full_load_torque.n && d->engine.max_speed_radps == 0.0)
         d->engine.max_speed_radps = d->engine.full_load_torque.x[d->engine.full_load_torque.n - 1];
     if (d->body.cg_to_front_axle_m == 0.0) d->body.cg_to_front_axle_m = 0.5 * d->body.wheelbase_m;
@@ -209,6 +223,9 @@ void pt_model_destroy(pt_model *m)
     pt_table1d_destroy(m->ocv);
     pt_table1d_destroy(m->r_dis);
     pt_table1d_destroy(m->r_chg);
+    pt_table1d_destroy(m->gen_envelope);
+    pt_table1d_destroy(m->gen_regen_envelope);
+    pt_table2d_destroy(m->gen_eff);
     pt_free(m);
 }
 
@@ -225,6 +242,21 @@ int pt_model_has_battery(const pt_model *m)
 {
     return m->def.battery.capacity_ah > 0.0 || m->def.battery.ocv_v.n > 0;
 }
+pt_status pt_model_powertrain(const pt_model *m, pt_powertrain *out, pt_diag *diag)
+{
+    pt_architecture arch = m->def.hybrid.architecture;
+    if (arch == PT_ARCH_SERIES || arch == PT_ARCH_PARALLEL || arch == PT_ARCH_POWER_SPLIT)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "hybrid.architecture",
+                            "hybrid vehicles are not simulated yet; "
+                            "--set hybrid.architecture=conventional runs the engine path alone",
+                            "conventional or bev");
+    int electric = arch == PT_ARCH_BEV || !pt_model_has_engine(m);
+    if (electric && !pt_model_has_motor(m))
+        return pt_diag_fail(diag, PT_ERR_MISSING, "motor", "a battery-electric vehicle needs a motor", NULL);
+    if (out) *out = electric ? PT_POWERTRAIN_ELECTRIC : PT_POWERTRAIN_ENGINE;
+    return PT_OK;
+}
+
 int pt_model_gear_count(const pt_model *m) { return m->def.transmission.n_gears; }
 
 void pt_model_engine_summary(const pt_model *m, pt_engine_summary *out)
@@ -281,6 +313,15 @@ void pt_model_engine_summary(const pt_model *m, pt_engine_summary *out)
     }
 }
 
+/* the aerodynamic drag coefficient c_a (N s^2/m^2) of F_aero = c_a v_air |v_air|: 1/2 rho Cd A, or
+ * the road-load C term (which then stands for all speed-squared resistance) */
+static double aero_coefficient(const pt_vehicle_def *d)
+{
+    return d->body.rolling_model == PT_ROLLING_ROAD_LOAD
+               ? d->body.road_load_c_n_per_mps2
+               : 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2;
+}
+
 void pt_model_road_load(const pt_model *m, double v, double grade, double *rolling_n, double *aero_n,
                         double *grade_n)
 {
@@ -307,76 +348,42 @@ void pt_model_road_load_angle(const pt_model *m, double v, double c, double s, d
         break;
     }
     if (v <= 0.0 && d->body.rolling_model != PT_ROLLING_ROAD_LOAD) fr = v < 0.0 ? -fr : fr;
-    if (d->body.rolling_model == PT_ROLLING_ROAD_LOAD)
-        fa = d->body.road_load_c_n_per_mps2 * va * fabs(va);
-    else
-        fa = 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2 * va *
-             fabs(va);
+    fa = aero_coefficient(d) * va * fabs(va);
     if (rolling_n) *rolling_n = fr;
     if (aero_n) *aero_n = fa;
     if (grade_n) *grade_n = mg * s;
 }
 
-void pt_model_road_load_coefficients(const pt_model *m, double *a, double *b, double *c)
+void pt_model_road_load_split_(const pt_model *m, double *r0, double *r1, double *r2, double *ca)
 {
     const pt_vehicle_def *d = &m->def;
     double mg = d->body.mass_kg * d->environment.gravity_mps2;
-    double half_rho_cda = 0.5 * d->environment.air_density_kg_m3 * d->body.drag_coefficient * d->body.frontal_area_m2;
-    double aa = 0.0, bb = 0.0, cc = 0.0;
+    double a = 0.0, b = 0.0, c = 0.0;
     switch (d->body.rolling_model) {
     case PT_ROLLING_CONSTANT:
-        aa = d->body.rolling_resistance_coefficient * mg;
-        cc = half_rho_cda;
+        a = d->body.rolling_resistance_coefficient * mg;
         break;
     case PT_ROLLING_POLYNOMIAL:
-        aa = d->body.f0 * mg;
-        bb = d->body.f1_s_per_m * mg;
-        cc = d->body.f2_s2_per_m2 * mg + half_rho_cda;
+        a = d->body.f0 * mg;
+        b = d->body.f1_s_per_m * mg;
+        c = d->body.f2_s2_per_m2 * mg;
         break;
     case PT_ROLLING_ROAD_LOAD:
-        aa = d->body.road_load_a_n;
-        bb = d->body.road_load_b_n_per_mps;
-        cc = d->body.road_load_c_n_per_mps2;
+        a = d->body.road_load_a_n;
+        b = d->body.road_load_b_n_per_mps;
         break;
     }
-    if (a) *a = aa;
-    if (b) *b = bb;
-    if (c) *c = cc;
+    *r0 = a;
+    *r1 = b;
+    *r2 = c;
+    *ca = aero_coefficient(d);
 }
 
-double pt_model_overall_ratio(const pt_model *m, int gear)
+void pt_model_road_load_coefficients(const pt_model *m, double *a, double *b, double *c)
 {
-    const pt_transmission_def *t = &m->def.transmission;
-    if (gear < 0 || gear >= t->n_gears) return 0.0;
-    return t->gear_ratios[gear] * t->final_drive_ratio;
-}
-
-double pt_model_driveline_efficiency(const pt_model *m, int gear, int drive)
-{
-    const pt_transmission_def *t = &m->def.transmission;
-    double eta = t->efficiency;
-    if (t->n_gear_efficiencies && gear >= 0 && gear < t->n_gear_efficiencies) eta = t->gear_efficiencies[gear];
-    if (!drive) {
-        /* overrun: scale a per-gear efficiency by the overrun-to-drive ratio of the overall values */
-        eta *= t->overrun_efficiency / t->efficiency;
-        if (eta > 1.0) eta = 1.0;
-    }
-    return eta;
-}
-
-double pt_model_mass_factor(const pt_model *m, int gear)
-{
-    const pt_vehicle_def *d = &m->def;
-    const pt_transmission_def *t = &d->transmission;
-    double r = d->tyres.rolling_radius_m;
-    double wheel_side = d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2 +
-                        d->driveline.propshaft_inertia_kgm2 * t->final_drive_ratio * t->final_drive_ratio;
-    double engine_side = 0.0;
-    if (gear >= 0 && gear < t->n_gears) {
-        double n = pt_model_overall_ratio(m, gear);
-        double ig = t->gearbox_inertia_kgm2 + t->clutch_inertia_kgm2 + d->engine.inertia_kgm2;
-        if (t->n_gear_inertias) ig += t->gear_inertias_kgm2[gear];
-        engine_side = ig * n * n;
-    }
-    return 1.0 + (wheel_side + engine_side) / (d->body.mass_kg * r * r);
+    double r0, r1, r2, ca;
+    pt_model_road_load_split_(m, &r0, &r1, &r2, &ca);
+    if (a) *a = r0;
+    if (b) *b = r1;
+    if (c) *c = r2 + ca;
 }
