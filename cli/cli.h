@@ -75,12 +75,36 @@ int cli_print_json(cJSON *obj);
 void cli_json_number(cJSON *obj, const char *key, double v);
 cJSON *cli_json_array(const double *v, int n);
 
-/* Writes the plot dir/name.svg and dir/name.png (pt_plot_write), reporting errors. Returns 0 or
- * CLI_RUN_FAILED. */
+/* ---- outputs: every file of a command is one output set (pt_io.h), complete or absent ---- */
+
+/* Adds the plot dir/name.svg and dir/name.png to the command's output set. Returns 0,
+ * CLI_RUN_FAILED (reported), or CLI_BAD_INPUT when it would replace an input (reported). */
 int cli_write_plot(const char *dir, const char *name, const pt_plot_spec *spec);
 
-/* Writes text to out_dir/name atomically, reporting errors. Returns 0 or CLI_RUN_FAILED. */
+/* Adds text as dir/name to the command's output set; returns as cli_write_plot. A command
+ * writes into one directory. */
 int cli_write_output(const char *dir, const char *name, const pt_strbuf *text);
+
+/* Renames every file of the output set into place, all or none (call it before printing that
+ * the files were written). Returns 0, or CLI_RUN_FAILED (reported; no file of the set is left).
+ * No set: 0. */
+int cli_outputs_commit(void);
+
+/* Called by main after every command with its exit code: commits a pending set when rc is 0,
+ * else removes its temporaries. Returns the final exit code (2 when an output was refused
+ * because it would replace an input). */
+int cli_outputs_finish(int rc);
+
+/* Protects a file the command reads from being replaced by an output (cli_parse notes every
+ * positional argument and string option, cli_load_model the vehicle file). */
+void cli_note_input(const char *path);
+
+/* Undoes cli_note_input for an option value that names an output (import's -o), by pointer. */
+void cli_note_output(const char *path);
+
+/* Test hook (PTSIM_FAIL_WRITE, read by main): the k-th checked write, fsync, close or rename
+ * of the output set fails with ENOSPC. */
+void cli_outputs_fail_at(int k);
 
 /* 1 when stderr is a terminal (progress output is shown only then). */
 int cli_stderr_is_tty(void);

@@ -75,7 +75,7 @@ static int write_cycle_outputs(const char *dir, const char *name, const pt_serie
     spec.n_series = s->has_grade ? 2 : 1;
     rc = cli_write_plot(dir, "cycle_speed", &spec);
     free(kmh);
-    return rc;
+    return rc ? rc : cli_outputs_commit();
 }
 
 static int cycle_stats(int argc, char **argv)

@@ -5,8 +5,44 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char *const pt_names[] = {"none", "conv", "hev", "phev", "bev"};
+
+/* -o PATH: a regular file (or a new name) is written as an output set of one file, through an
+ * exclusive temporary renamed into place; an existing FIFO or device is opened and written,
+ * never replaced; a directory is refused, and so is the database itself (the set protects the
+ * command's inputs). */
+static int write_vehicle_file(const char *output, const pt_strbuf *sb)
+{
+    struct stat st;
+    if (stat(output, &st) == 0 && S_ISDIR(st.st_mode))
+        return cli_usage_error("import fastsim: -o: '%s' is a directory (expected a file name)", output);
+    if (stat(output, &st) == 0 && !S_ISREG(st.st_mode)) {
+        pt_diag diag;
+        pt_diag_clear(&diag);
+        if (pt_io_write_device(output, sb->data ? sb->data : "", sb->len, &diag) != PT_OK) {
+            cli_report(&diag);
+            return CLI_RUN_FAILED;
+        }
+        return CLI_OK;
+    }
+    char dir[PT_DIAG_FILE_MAX];
+    const char *slash = strrchr(output, '/');
+    const char *base = slash ? slash + 1 : output;
+    if (!*base) return cli_usage_error("import fastsim: -o needs a file name (got '%s')", output);
+    if (slash) {
+        size_t n = (size_t)(slash - output);
+        if (n >= sizeof dir) return cli_usage_error("import fastsim: -o: path too long");
+        memcpy(dir, output, n);
+        dir[n] = '\0';
+        if (!n) snprintf(dir, sizeof dir, "/");
+    } else {
+        snprintf(dir, sizeof dir, ".");
+    }
+    int rc = cli_write_output(dir, base, sb);
+    return rc ? rc : cli_outputs_commit();
+}
 
 static int import_fastsim(int argc, char **argv)
 {
@@ -26,7 +62,7 @@ static int import_fastsim(int argc, char **argv)
     const char *output = NULL;
     cli_option opts[] = {
         {"--id", OPT_INT, &id, "N", "the row's Selection number", &id_given},
-        {"-o", OPT_STRING, &output, "FILE", "write the vehicle file here (atomically)", NULL},
+        {"-o", OPT_STRING, &output, "FILE", "write the vehicle file here (atomically; - for stdout)", NULL},
         {"--output", OPT_STRING, &output, "FILE", "same as -o", NULL},
         {"--list", OPT_FLAG, &list, NULL, "list the vehicles of the database", NULL},
     };
@@ -34,6 +70,11 @@ static int import_fastsim(int argc, char **argv)
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
     if (rc) return rc;
     if (!list && !id_given) return cli_usage_error("import fastsim: --id N is required (or --list)");
+    cli_note_output(output); /* -o names the output, not an input to protect */
+    if (output && strcmp(output, "-") == 0) {
+        if (c.json) return cli_usage_error("import fastsim: -o - (the file on stdout) and --json cannot be combined");
+        output = NULL; /* stdout, as without -o */
+    }
     pt_diag diag;
     pt_diag_clear(&diag);
     pt_fastsim_db *db = NULL;
@@ -97,23 +138,7 @@ static int import_fastsim(int argc, char **argv)
         return CLI_RUN_FAILED;
     }
     if (output) {
-        char dir[PT_DIAG_FILE_MAX];
-        const char *slash = strrchr(output, '/');
-        const char *base = slash ? slash + 1 : output;
-        if (!*base) {
-            pt_strbuf_free(&sb);
-            return cli_usage_error("import fastsim: -o needs a file name (got '%s')", output);
-        }
-        if (slash) {
-            size_t n = (size_t)(slash - output);
-            if (n >= sizeof dir) n = sizeof dir - 1;
-            memcpy(dir, output, n);
-            dir[n] = '\0';
-            if (!n) snprintf(dir, sizeof dir, "/");
-        } else {
-            snprintf(dir, sizeof dir, ".");
-        }
-        rc = cli_write_output(dir, base, &sb);
+        rc = write_vehicle_file(output, &sb);
     } else if (!c.json) {
         fputs(sb.data ? sb.data : "", stdout);
     }

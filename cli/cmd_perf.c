@@ -375,6 +375,7 @@ int cmd_perf(int argc, char **argv)
     }
     if (rc == CLI_OK && c.out_dir) rc = write_outputs(c.out_dir, m, sim);
     if (rc == CLI_OK && c.out_dir) rc = write_gradeability(c.out_dir, m, sim, st.v_max_mps > 5.0 ? st.v_max_mps : 50.0);
+    if (rc == CLI_OK && c.out_dir) rc = cli_outputs_commit();
     if (rc == CLI_OK) {
         int ng = st.n_gears;
         int geared = pt_perf_gear_count(sim) > 0;

@@ -666,6 +666,7 @@ int cmd_run(int argc, char **argv)
         snprintf(title, sizeof title, "%s over %s (%s)", pt_model_def(m)->name, cycle,
                  o.method == PT_METHOD_FORWARD ? "forward" : "backward");
         rc = write_outputs(c.out_dir, m, d, &b, &s, title);
+        if (!rc) rc = cli_outputs_commit();
     }
     if (!rc) {
         if (c.json) {

@@ -77,6 +77,7 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
             if (c->n_positional == CLI_MAX_POSITIONAL || c->n_positional >= info->max_positional)
                 return cli_usage_error("%s: unexpected argument '%s' (see 'ptsim %s --help')", info->name, a, info->name);
             c->positional[c->n_positional++] = a;
+            cli_note_input(a);
             continue;
         }
         if (strcmp(a, "--") == 0) {
@@ -149,6 +150,7 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
             v = argv[++i];
         }
         if (parse_value(o, v) != 0) return CLI_BAD_INPUT;
+        if (o->kind == OPT_STRING) cli_note_input(v);
     }
     if (c->n_positional < info->min_positional)
         return cli_usage_error("%s: missing argument (usage: ptsim %s %s)", info->name, info->name, info->synopsis);
@@ -172,6 +174,7 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
     pt_vehicle_load_opts opts = {c->sets, c->n_sets, 0};
     *doc = NULL;
     *model = NULL;
+    cli_note_input(path);
     if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) {
         cli_report(&diag);
         return CLI_BAD_INPUT;
@@ -214,30 +217,111 @@ cJSON *cli_json_array(const double *v, int n)
     return a;
 }
 
-int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
+/* ---- the command's output set ---------------------------------------------------------
+ *
+ * Every file a command writes (cli_write_output, cli_write_plot) goes into one output set
+ * (pt_io.h): temporaries until cli_outputs_commit renames them all, or none. main ends every
+ * command with cli_outputs_finish, which commits a set the command left pending when it
+ * succeeded and removes the temporaries when it failed. The input files of the command (its
+ * file arguments, the vehicle file) are protected: an output that would replace one is refused
+ * and the command exits 2. One command runs per process, so this state is per process. */
+#define CLI_MAX_INPUTS 32
+static pt_io_outset *out_set;
+static int out_fail_at;
+static int out_refused;
+static const char *inputs[CLI_MAX_INPUTS];
+static int n_inputs;
+
+void cli_note_input(const char *path)
+{
+    if (path && strcmp(path, "-") != 0 && n_inputs < CLI_MAX_INPUTS) inputs[n_inputs++] = path;
+}
+
+void cli_note_output(const char *path)
+{
+    for (int i = 0; i < n_inputs; i++)
+        if (inputs[i] == path) inputs[i] = NULL;
+}
+
+void cli_outputs_fail_at(int k) { out_fail_at = k; }
+
+static int output_failed(const pt_diag *diag, pt_status st)
+{
+    cli_report(diag);
+    if (st == PT_ERR_INVALID_ARG) {
+        out_refused = 1;
+        return CLI_BAD_INPUT;
+    }
+    return CLI_RUN_FAILED;
+}
+
+static pt_io_outset *output_set(const char *dir, int *rc)
 {
     pt_diag diag;
     pt_diag_clear(&diag);
+    *rc = CLI_OK;
+    if (out_set) {
+        if (strcmp(pt_io_outset_dir(out_set), dir) == 0) return out_set;
+        fprintf(stderr, "ptsim: internal error: outputs into two directories (%s, %s)\n", pt_io_outset_dir(out_set), dir);
+        *rc = CLI_RUN_FAILED;
+        return NULL;
+    }
+    pt_status st = pt_io_outset_create(dir, &out_set, &diag);
+    if (st != PT_OK) {
+        *rc = output_failed(&diag, st);
+        return NULL;
+    }
+    pt_io_outset_fail_at(out_set, out_fail_at);
+    for (int i = 0; i < n_inputs; i++) pt_io_outset_protect(out_set, inputs[i]);
+    return out_set;
+}
+
+int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
+{
     if (text->failed) {
         fprintf(stderr, "ptsim: out of memory while writing %s/%s\n", dir, name);
         return CLI_RUN_FAILED;
     }
-    if (pt_io_write_file(dir, name, text->data ? text->data : "", text->len, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_RUN_FAILED;
-    }
-    return CLI_OK;
+    int rc;
+    pt_io_outset *set = output_set(dir, &rc);
+    if (!set) return rc;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_status st = pt_io_outset_add(set, name, text->data ? text->data : "", text->len, &diag);
+    return st == PT_OK ? CLI_OK : output_failed(&diag, st);
 }
 
 int cli_write_plot(const char *dir, const char *name, const pt_plot_spec *spec)
 {
+    int rc;
+    pt_io_outset *set = output_set(dir, &rc);
+    if (!set) return rc;
     pt_diag diag;
     pt_diag_clear(&diag);
-    if (pt_plot_write(dir, name, spec, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_RUN_FAILED;
+    pt_status st = pt_plot_add(set, name, spec, &diag);
+    return st == PT_OK ? CLI_OK : output_failed(&diag, st);
+}
+
+int cli_outputs_commit(void)
+{
+    if (!out_set) return CLI_OK;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_status st = pt_io_outset_commit(out_set, &diag);
+    pt_io_outset_destroy(out_set);
+    out_set = NULL;
+    return st == PT_OK ? CLI_OK : output_failed(&diag, st);
+}
+
+int cli_outputs_finish(int rc)
+{
+    if (rc == CLI_OK || rc == CLI_HELP_SHOWN) {
+        int crc = cli_outputs_commit();
+        if (crc != CLI_OK) rc = crc;
     }
-    return CLI_OK;
+    pt_io_outset_destroy(out_set); /* a failed command: its temporaries go */
+    out_set = NULL;
+    return out_refused ? CLI_BAD_INPUT : rc;
 }
 
 int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }

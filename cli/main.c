@@ -1,6 +1,7 @@
 /* main.c - the ptsim command: dispatch to one file per subcommand. No physics here. */
 #include "cli.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "commands.h"
@@ -43,9 +44,12 @@ int main(int argc, char **argv)
         printf("ptsim %s\n", PTSIM_VERSION);
         return CLI_OK;
     }
+    /* test hook (docs/testing.md): PTSIM_FAIL_WRITE=k fails the k-th write of the outputs */
+    const char *fail_at = getenv("PTSIM_FAIL_WRITE");
+    if (fail_at && *fail_at) cli_outputs_fail_at(atoi(fail_at));
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         if (strcmp(commands[i].name, name) == 0) {
-            int rc = commands[i].run(argc - 2, argv + 2);
+            int rc = cli_outputs_finish(commands[i].run(argc - 2, argv + 2));
             if (fflush(stdout) != 0) {
                 fprintf(stderr, "ptsim: cannot write to standard output\n");
                 return CLI_RUN_FAILED;

@@ -198,6 +198,7 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
     }
     int bev = res.powertrain == PT_FASTSIM_BEV;
     if (rc == CLI_OK && c->out_dir) rc = write_outputs(c->out_dir, &rec, bev, def->name);
+    if (rc == CLI_OK && c->out_dir) rc = cli_outputs_commit();
 
     if (rc == CLI_OK) {
         double km = res.distance_m / 1000.0;

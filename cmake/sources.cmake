@@ -45,6 +45,7 @@ set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/fastsim_import.c
   ${PROJECT_SOURCE_DIR}/src/io/fileio.c
   ${PROJECT_SOURCE_DIR}/src/io/maps.c
+  ${PROJECT_SOURCE_DIR}/src/io/outset.c
   ${PROJECT_SOURCE_DIR}/src/io/plot.c
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_schema.c
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_yaml.c)

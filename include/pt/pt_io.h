@@ -30,9 +30,61 @@ extern "C" {
  * Errors (PT_ERR_IO): missing, a directory, unreadable, larger than max_bytes. */
 PT_API pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag);
 
-/* Writes data to dir/name through a temporary file and a rename, so the target is either the
- * old file or the complete new one. Creates dir (and its parents) when missing. */
+/* Writes data to dir/name as an output set of one file (below): the target is either the old
+ * file or the complete new one. Creates dir (and its parents) when missing. */
 PT_API pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag);
+
+/* ---- output sets: the files of one command, complete or absent ---------------------------
+ *
+ * A set collects the files a command writes into one directory. pt_io_outset_add writes each to
+ * an exclusive temporary in that directory ("DIR/.NAME.tmp.XXXXXX", created with
+ * O_CREAT|O_EXCL|O_NOFOLLOW and mode 0600, a random suffix; then fchmod to 0666 less the umask),
+ * checking every write, the fsync and the close. Nothing gets its final name until
+ * pt_io_outset_commit, which renames every temporary into place and fsyncs the directory; if
+ * any step fails it puts the directory back as it was (files already renamed are removed, or
+ * their previous version restored from a hard link taken before the rename) and removes every
+ * temporary. pt_io_outset_destroy on a set not committed removes its temporaries, so a failed
+ * command leaves no file of its set. Reading the umask sets it for an instant: create sets from
+ * one thread, or while no other thread creates files. */
+typedef struct pt_io_outset pt_io_outset;
+
+#define PT_IO_OUTSET_MAX_INPUTS 64
+
+/* Creates an empty set writing into dir (created with its parents when missing).
+ * Errors: PT_ERR_IO (cannot create dir), PT_ERR_NO_MEMORY, PT_ERR_INVALID_ARG (empty dir). */
+PT_API pt_status pt_io_outset_create(const char *dir, pt_io_outset **set, pt_diag *diag);
+
+/* Registers an input file of the command: adding a file whose final name is the same file (same
+ * device and inode, whatever the spelling of the path) is refused with PT_ERR_INVALID_ARG.
+ * A path that is not an existing regular file is ignored. Returns PT_OK, or PT_ERR_SIZE beyond
+ * PT_IO_OUTSET_MAX_INPUTS inputs. */
+PT_API pt_status pt_io_outset_protect(pt_io_outset *set, const char *path);
+
+/* Writes data as the set's file name (a plain file name, no '/') to its temporary.
+ * Errors: PT_ERR_IO (diag names the final path and the system's reason), PT_ERR_INVALID_ARG
+ * (the name is an input of the command, or is added twice, or the set is committed),
+ * PT_ERR_NO_MEMORY. A failed add leaves no temporary; the set's other files stay pending. */
+PT_API pt_status pt_io_outset_add(pt_io_outset *set, const char *name, const char *data, size_t size, pt_diag *diag);
+
+/* Renames every file of the set into place, all or nothing (see above). Errors: PT_ERR_IO. A
+ * second commit does nothing. */
+PT_API pt_status pt_io_outset_commit(pt_io_outset *set, pt_diag *diag);
+
+/* Frees the set; when it was not committed, its temporaries are removed first. NULL is fine. */
+PT_API void pt_io_outset_destroy(pt_io_outset *set);
+
+/* The set's directory as given to create. */
+PT_API const char *pt_io_outset_dir(const pt_io_outset *set);
+
+/* Test hook (fault injection): the k-th checked operation of the set (each write(2), fsync or
+ * close of a temporary, each rename, the directory fsync; counted from 1) fails with ENOSPC.
+ * k <= 0 turns it off. */
+PT_API void pt_io_outset_fail_at(pt_io_outset *set, int k);
+
+/* Writes data to an existing file that is not a regular file or a directory (a FIFO, a
+ * character device) by opening it for writing: such a file is never replaced by a rename.
+ * Errors (PT_ERR_IO): missing, a directory or a regular file, cannot open, a write fails. */
+PT_API pt_status pt_io_write_device(const char *path, const char *data, size_t size, pt_diag *diag);
 
 /* Creates a directory and its parents (mode 0777 before umask); exists already is success. */
 PT_API pt_status pt_io_mkdirs(const char *dir, pt_diag *diag);

@@ -1,14 +1,16 @@
 /* pt_plot.h - plots through PLplot (SVG and PNG), with one light theme for every figure.
  *
- * A figure is drawn once per device (svg, pngcairo) into a temporary file that is renamed into
- * place, so no half-written plot is left behind. PLplot keeps global state: call these from
- * one thread only (the CLI does).
+ * A figure is drawn once per device (svg, pngcairo) into memory and written as files of an
+ * output set (pt_io.h), so no half-written plot is left behind. PLplot's fatal errors come back
+ * as PT_ERR_IO instead of ending the process. PLplot keeps global state: call these from one
+ * thread only (the CLI does).
  */
 #ifndef PT_PLOT_H
 #define PT_PLOT_H
 
 #include "pt/pt_export.h"
 
+#include "pt/pt_io.h"
 #include "pt/pt_status.h"
 #include "pt/pt_table.h"
 
@@ -47,8 +49,13 @@ typedef struct pt_plot_spec {
     int n_categories;
 } pt_plot_spec;
 
-/* Writes dir/name.svg and dir/name.png. Errors: PT_ERR_IO (cannot write), PT_ERR_INVALID_ARG
- * (no data). */
+/* Adds name.svg and name.png to the output set (renamed into place by pt_io_outset_commit).
+ * Errors: PT_ERR_IO (PLplot failed, or a temporary cannot be written), PT_ERR_INVALID_ARG (no
+ * data, or a name refused by pt_io_outset_add), PT_ERR_NO_MEMORY. */
+PT_API pt_status pt_plot_add(pt_io_outset *set, const char *name, const pt_plot_spec *spec, pt_diag *diag);
+
+/* Writes dir/name.svg and dir/name.png as one output set: both or neither. Errors as
+ * pt_plot_add, and PT_ERR_IO when dir cannot be created or a rename fails. */
 PT_API pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag);
 
 #ifdef __cplusplus

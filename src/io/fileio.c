@@ -1,7 +1,8 @@
-/* fileio.c - whole-file reads, atomic writes, directories, text buffers and the error line.
+/* fileio.c - whole-file reads, one-file writes, directories, text buffers and the error line.
  *
- * Atomic write: the data goes to "dir/.name.tmp.PID", is flushed and closed, then renamed over
- * "dir/name"; on any failure the temporary file is removed, so a target is never half-written.
+ * A one-file write is an output set of one file (outset.c): an exclusive temporary, checked
+ * writes, fsync, rename; on any failure the temporary is removed, so a target is never
+ * half-written.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_io.h"
@@ -93,21 +94,12 @@ pt_status pt_io_mkdirs(const char *dir, pt_diag *diag)
 
 pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag)
 {
-    char path[4096], tmp[4200];
-    if (pt_io_mkdirs(dir, diag) != PT_OK) return PT_ERR_IO;
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
-        return io_fail(diag, dir, "path too long", NULL);
-    snprintf(tmp, sizeof tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    if (!f) return io_fail(diag, path, "cannot write file", strerror(errno));
-    int ok = fwrite(data, 1, size, f) == size;
-    ok = (fflush(f) == 0) && ok;
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
-        return io_fail(diag, path, "cannot write file", strerror(errno));
-    }
-    return PT_OK;
+    pt_io_outset *set;
+    pt_status st = pt_io_outset_create(dir, &set, diag);
+    if (st == PT_OK) st = pt_io_outset_add(set, name, data, size, diag);
+    if (st == PT_OK) st = pt_io_outset_commit(set, diag);
+    pt_io_outset_destroy(set);
+    return st;
 }
 
 /* shortest %g form that reads back to the same double */

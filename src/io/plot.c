@@ -2,19 +2,30 @@
  *
  * Theme: white background, dark grey axes, a colour-blind-safe palette (Okabe-Ito), one figure
  * size (900 x 600 px). PLplot's default is red on black, so the palette is set before every
- * plinit. Each figure is drawn twice, once for the svg device and once for pngcairo, into a
- * temporary file renamed into place.
+ * plinit. Each figure is drawn twice, once for the svg device and once for pngcairo.
+ *
+ * PLplot never opens a file here: it draws into memory (open_memstream handed over with
+ * plsfile; PLplot closes it in plend1, which hands the bytes back), and the bytes go through an
+ * output set (outset.c) like every other output, checked, fsync'ed and renamed with the rest of
+ * the command's files. PLplot's fatal errors call plexit, which prints "*** PLPLOT ERROR,
+ * IMMEDIATE EXIT ***" and exits the process unless the handler installed with plsexit does not
+ * return: ours jumps back to the figure being drawn (longjmp), which reports PT_ERR_IO with
+ * PLplot's message. Errors that make PLplot skip one operation (plabort) are caught with plsabort
+ * and fail the figure too: a figure with a missing part is not written. PLplot's stream state is
+ * global, so figures are drawn from one thread only.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_plot.h"
 #include "pt/pt_io.h"
 
+#include "io_internal.h"
+
 #include <math.h>
 #include <plplot.h>
+#include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static const int palette[][3] = {
     {255, 255, 255}, /* 0 background */
@@ -163,15 +174,9 @@ done:
     plFree2dGrid(z, nx, ny);
 }
 
-static int draw(const pt_plot_spec *s, const char *device, const char *file)
+/* draws the figure on the initialised stream */
+static void draw(const pt_plot_spec *s)
 {
-    plsstrm(0);
-    plsdev(device);
-    plsfnam(file);
-    plspage(0.0, 0.0, 900, 600, 0, 0);
-    for (int i = 0; i < N_COLOURS; i++) plscol0(i, palette[i][0], palette[i][1], palette[i][2]);
-    plsetopt("bg", "FFFFFF_1.0"); /* with the alpha: without it PLplot 5.15 warns on stderr */
-    plinit();
     plfontld(1);
     plschr(0.0, 0.9);
     pladv(0);
@@ -244,34 +249,102 @@ static int draw(const pt_plot_spec *s, const char *device, const char *file)
                  0.1, 0, 1, 1, 0, 0, m, opt, 1.0, 0.8, 1.5, 1.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol,
                  sscale, snum, sym);
     }
-    plend1();
-    return 0;
+}
+
+/* the error handlers: PLplot is single-threaded, so is this state */
+static jmp_buf plot_jump;
+static int plot_jump_set;
+static char plot_error[PT_DIAG_TEXT_MAX];
+
+static int on_plexit(PLCHAR_VECTOR message)
+{
+    snprintf(plot_error, sizeof plot_error, "%s", message && *message ? message : "fatal error");
+    if (plot_jump_set) longjmp(plot_jump, 1);
+    return 1; /* outside a figure: PLplot's own exit */
+}
+
+static void on_plabort(PLCHAR_VECTOR message)
+{
+    if (!plot_error[0]) snprintf(plot_error, sizeof plot_error, "%s", message && *message ? message : "error");
+}
+
+pt_status pt_plot_render(const pt_plot_spec *spec, const char *device, const char *file, char **data, size_t *size,
+                         pt_diag *diag)
+{
+    *data = NULL;
+    *size = 0;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *volatile mem = NULL; /* set before setjmp, read after */
+    if (!file && !(mem = open_memstream(&buf, &len))) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "plot", NULL, NULL);
+    plot_error[0] = '\0';
+    plsexit(on_plexit);
+    plsabort(on_plabort);
+    plsstrm(0);
+    if (setjmp(plot_jump) == 0) {
+        plot_jump_set = 1;
+        plsdev(device);
+        if (mem)
+            plsfile(mem);
+        else
+            plsfnam(file);
+        plspage(0.0, 0.0, 900, 600, 0, 0);
+        for (int i = 0; i < N_COLOURS; i++) plscol0(i, palette[i][0], palette[i][1], palette[i][2]);
+        plsetopt("bg", "FFFFFF_1.0"); /* with the alpha: without it PLplot 5.15 warns on stderr */
+        plinit();
+        draw(spec);
+        plend1(); /* closes mem: buf and len now hold the figure */
+        plot_jump_set = 0;
+    } else {
+        /* a fatal error: PLplot's stream is abandoned. Whether it closed mem is unknown, so buf
+         * may be stale: it is neither used nor freed (a bounded leak on a path that ends the
+         * command), and the stream is ended so that the next figure starts afresh. */
+        plot_jump_set = 0;
+        plend1();
+        pt_diag_fail(diag, PT_ERR_IO, "plot", "the plotting library failed", NULL);
+        pt_diag_set_got_text(diag, plot_error);
+        return PT_ERR_IO;
+    }
+    if (plot_error[0] || (mem && len == 0)) {
+        free(buf);
+        pt_diag_fail(diag, PT_ERR_IO, "plot", plot_error[0] ? "the plotting library failed" : "the plot is empty", NULL);
+        if (plot_error[0]) pt_diag_set_got_text(diag, plot_error);
+        return PT_ERR_IO;
+    }
+    *data = buf;
+    *size = len;
+    return PT_OK;
+}
+
+pt_status pt_plot_add(pt_io_outset *set, const char *name, const pt_plot_spec *spec, pt_diag *diag)
+{
+    if (!spec || (spec->n_series <= 0 && !spec->contour))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "plot", "nothing to plot", NULL);
+    static const char *const devices[][2] = {{"svg", "svg"}, {"pngcairo", "png"}};
+    for (int d = 0; d < 2; d++) {
+        char file[512];
+        if ((size_t)snprintf(file, sizeof file, "%s.%s", name, devices[d][1]) >= sizeof file)
+            return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "plot", "name too long", NULL);
+        char *data;
+        size_t size;
+        pt_status st = pt_plot_render(spec, devices[d][0], NULL, &data, &size, diag);
+        if (st != PT_OK) {
+            if (diag) snprintf(diag->file, sizeof diag->file, "%s/%s", pt_io_outset_dir(set), file);
+            return st;
+        }
+        st = pt_io_outset_add(set, file, data, size, diag);
+        free(data);
+        if (st != PT_OK) return st;
+    }
+    return PT_OK;
 }
 
 pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag)
 {
-    if (!spec || (spec->n_series <= 0 && !spec->contour))
-        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "plot", "nothing to plot", NULL);
-    if (pt_io_mkdirs(dir, diag) != PT_OK) return PT_ERR_IO;
-    static const char *const devices[][2] = {{"svg", "svg"}, {"pngcairo", "png"}};
-    for (int d = 0; d < 2; d++) {
-        char tmp[4200], path[4200];
-        snprintf(tmp, sizeof tmp, "%s/.%s.%s.tmp.%ld", dir, name, devices[d][1], (long)getpid());
-        snprintf(path, sizeof path, "%s/%s.%s", dir, name, devices[d][1]);
-        draw(spec, devices[d][0], tmp);
-        FILE *f = fopen(tmp, "rb");
-        long size = 0;
-        if (f) {
-            fseek(f, 0, SEEK_END);
-            size = ftell(f);
-            fclose(f);
-        }
-        if (size <= 0 || rename(tmp, path) != 0) {
-            remove(tmp);
-            pt_diag_fail(diag, PT_ERR_IO, "", "cannot write plot", NULL);
-            if (diag) snprintf(diag->file, sizeof diag->file, "%s", path);
-            return PT_ERR_IO;
-        }
-    }
-    return PT_OK;
+    pt_io_outset *set;
+    pt_status st = pt_io_outset_create(dir, &set, diag);
+    if (st == PT_OK) st = pt_plot_add(set, name, spec, diag);
+    if (st == PT_OK) st = pt_io_outset_commit(set, diag);
+    pt_io_outset_destroy(set);
+    return st;
 }
