@@ -1,0 +1,270 @@
+#!/usr/bin/env python3
+"""What an output is when a command fails: the --out files of a command are one output set,
+complete or absent, and nothing else is touched (docs/testing.md, "What an output is when a
+command fails").
+
+usage: test_outputs.py PTSIM   (PTSIM_SOURCE_DIR in the environment names the source tree)
+
+Cases:
+- write faults: PTSIM_FAIL_WRITE=k (the output layer's test hook) fails the k-th write, fsync,
+  close or rename with ENOSPC; for cycle stats, run and perf, every k from 1 until the command
+  succeeds: exit 1, one line on stderr, and the output directory exactly as before (files that
+  existed keep their old content, new ones are absent, no temporary left);
+- a real full disk and a file system without free inodes (a small tmpfs; skipped with a message
+  where mounting is not permitted): exit 1, one line, no PLplot abort, nothing of the set left;
+- symlinks planted at the names of the old temporaries (".NAME.tmp.PID") and at final names are
+  never followed;
+- --out never replaces an input (same device and inode, any spelling): exit 2, one line;
+- import fastsim -o: a FIFO is written in place, /dev/full fails cleanly and stays a device, a
+  directory and the database itself are refused, -o - is stdout.
+Prints "N passed, N failed".
+"""
+import os
+import shutil
+import stat
+import subprocess
+import sys
+import tempfile
+import threading
+
+PTSIM = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "ptsim"
+SRC = os.environ.get("PTSIM_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+VEHICLE = os.path.join(SRC, "data", "vehicles", "compact_gasoline.yaml")
+DB = os.path.join(SRC, "data", "vehicles", "fastsim", "FASTSim_py_veh_db.csv")
+UDDS = os.path.join(SRC, "data", "cycles", "udds.csv")
+
+ENV = dict(os.environ)
+if "suppressions=" not in ENV.get("LSAN_OPTIONS", ""):
+    ENV["LSAN_OPTIONS"] = (ENV.get("LSAN_OPTIONS", "") + ":suppressions=" + os.path.join(SRC, "tests", "lsan.supp") + ":print_suppressions=0").lstrip(":")
+ENV.pop("PTSIM_FAIL_WRITE", None)
+
+passed = failed = 0
+
+
+def check(cond, what):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL " + what)
+    return cond
+
+
+def run(*args, fail_at=None, cwd=None, preexec=None):
+    env = dict(ENV)
+    if fail_at is not None:
+        env["PTSIM_FAIL_WRITE"] = str(fail_at)
+    r = subprocess.run([PTSIM] + list(args), capture_output=True, text=True, cwd=cwd, timeout=300, env=env,
+                       preexec_fn=preexec)
+    return r.returncode, r.stdout, r.stderr
+
+
+def snapshot(d):
+    """{name: bytes} of every entry in d (hidden ones too), or {} when d does not exist."""
+    if not os.path.isdir(d):
+        return {}
+    out = {}
+    for n in os.listdir(d):
+        p = os.path.join(d, n)
+        out[n] = open(p, "rb").read() if os.path.isfile(p) and not os.path.islink(p) else ("<%o>" % os.lstat(p).st_mode)
+    return out
+
+
+# the three commands of the sweep; perf is shortened (--t-max-s) to keep the sweep quick
+COMMANDS = {
+    "cycle stats": ["cycle", "stats", "udds"],
+    "run": ["run", VEHICLE, "--cycle", "udds"],
+    "perf": ["perf", VEHICLE, "--t-max-s", "30"],
+}
+
+
+def test_fault_sweep(tmp):
+    for label, args in COMMANDS.items():
+        ref = os.path.join(tmp, "ref_" + label.replace(" ", "_"))
+        rc, _, err = run(*args, "--out", ref)
+        names = sorted(os.listdir(ref)) if rc == 0 else []
+        if not check(rc == 0 and len(names) >= 3, "%s --out succeeds without faults (%d %r)" % (label, rc, err)):
+            continue
+        # half of the set exists before the run, with other content: those must keep it
+        out = os.path.join(tmp, "sweep_" + label.replace(" ", "_"))
+        os.makedirs(out)
+        for n in names[::2]:
+            with open(os.path.join(out, n), "wb") as f:
+                f.write(b"old " + n.encode())
+        before = snapshot(out)
+        k, bad = 1, []
+        while k < 1000:
+            rc, stdout, err = run(*args, "--out", out, fail_at=k)
+            if rc == 0:
+                break
+            lines = err.splitlines()
+            after = snapshot(out)
+            if rc != 1 or len(lines) != 1 or after != before or "No space left on device" not in err:
+                changed = sorted(n for n in set(after) | set(before) if after.get(n) != before.get(n))
+                bad.append("k=%d: rc %d, stderr %r, changed %s" % (k, rc, lines[:3], changed[:4]))
+            k += 1
+        check(not bad, "%s: each of the %d faults exits 1 with one line and leaves the directory as it was%s"
+              % (label, k - 1, (": " + "; ".join(bad[:3])) if bad else ""))
+        # every file of the set is written, fsync'ed, closed and renamed: at least 4 checked steps each
+        check(k - 1 >= 4 * len(names), "%s: the sweep reached %d faults for %d files" % (label, k - 1, len(names)))
+        final = snapshot(out)
+        check(rc == 0 and final == snapshot(ref) and not [n for n in final if n.startswith(".")],
+              "%s: after the sweep the set is complete and identical to a clean run, no temporaries" % label)
+
+
+def mount_tmpfs(path, options):
+    os.makedirs(path, exist_ok=True)
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", path], capture_output=True, text=True)
+    return r.returncode == 0, r.stderr.strip()
+
+
+def test_full_disk(tmp):
+    cases = [("size=64k", "a 64 KiB file system"), ("size=1m,nr_inodes=3", "a file system without free inodes")]
+    for options, what in cases:
+        mnt = os.path.join(tmp, "mnt")
+        ok, why = mount_tmpfs(mnt, options)
+        if not ok:
+            print("SKIP full-disk case (%s): cannot mount a tmpfs here (%s)" % (what, why or "not permitted"))
+            continue
+        try:
+            for label, args in COMMANDS.items():
+                out = os.path.join(mnt, "o_" + label.replace(" ", "_"))
+                rc, stdout, err = run(*args, "--out", out)
+                left = snapshot(out)
+                check(rc == 1 and len(err.splitlines()) == 1 and "PLPLOT" not in err,
+                      "%s on %s: exit 1 with one line, no PLplot abort (%d, %r)" % (label, what, rc, err))
+                check(left == {}, "%s on %s: no file of the set is left (%s)" % (label, what, sorted(left)))
+                shutil.rmtree(out, ignore_errors=True)
+        finally:
+            subprocess.run(["umount", mnt], capture_output=True)
+            os.rmdir(mnt)
+
+
+def test_symlinks(tmp):
+    out = os.path.join(tmp, "links")
+    os.makedirs(out)
+    victim = os.path.join(tmp, "victim.txt")
+    with open(victim, "wb") as f:
+        f.write(b"do not touch\n")
+    names = ["cycle.csv", "cycle_speed.svg", "cycle_speed.png"]
+
+    def plant():  # in the child, before exec: the pid is the one ptsim will have
+        for n in names:
+            os.symlink(victim, os.path.join(out, ".%s.tmp.%d" % (n, os.getpid())))
+
+    rc, _, err = run("cycle", "stats", "udds", "--out", out, preexec=plant)
+    check(rc == 0, "cycle stats with symlinks planted at the old temporary names succeeds (%d %r)" % (rc, err))
+    check(open(victim, "rb").read() == b"do not touch\n", "the symlinks' target is untouched")
+    links = [n for n in os.listdir(out) if os.path.islink(os.path.join(out, n))]
+    check(len(links) == 3, "the planted symlinks are left as they were (%s)" % links)
+    for n in names:
+        p = os.path.join(out, n)
+        check(os.path.isfile(p) and not os.path.islink(p) and os.path.getsize(p) > 0, "%s is a complete regular file" % n)
+    mode = stat.S_IMODE(os.stat(os.path.join(out, "cycle.csv")).st_mode)
+    umask = os.umask(0)
+    os.umask(umask)
+    check(mode == 0o666 & ~umask, "an output has mode 0666 less the umask (got %o)" % mode)
+    # a symlink at a final name is replaced, not followed
+    for n in names:
+        os.unlink(os.path.join(out, n))
+        os.symlink(victim, os.path.join(out, n))
+    rc, _, err = run("cycle", "stats", "udds", "--out", out)
+    check(rc == 0 and open(victim, "rb").read() == b"do not touch\n" and not os.path.islink(os.path.join(out, "cycle.csv")),
+          "symlinks at the final names are replaced by the outputs, their target untouched (%d %r)" % (rc, err))
+
+
+def test_inputs(tmp):
+    trip = os.path.join(tmp, "trip")
+    os.makedirs(trip)
+    cyc = os.path.join(trip, "cycle.csv")
+    shutil.copy(UDDS, cyc)
+    original = open(cyc, "rb").read()
+    cases = [
+        (["cycle", "stats", cyc, "--out", trip], "cycle stats trip/cycle.csv --out trip", trip),
+        (["cycle", "stats", cyc, "--out", trip + "/./"], "the same directory spelled differently", trip),
+    ]
+    other = os.path.join(tmp, "elsewhere.csv")  # a hard link: another name, the same file
+    os.link(cyc, other)
+    cases.append((["cycle", "stats", other, "--out", trip], "an input reached by a hard link", trip))
+    run_csv = os.path.join(trip, "run.csv")
+    shutil.copy(UDDS, run_csv)
+    cases.append((["run", VEHICLE, "--cycle", run_csv, "--out", trip], "run --cycle trip/run.csv --out trip", trip))
+    # the vehicle file under an output's name (its map paths are relative: ../components)
+    vtrip = os.path.join(tmp, "v", "trip")
+    os.makedirs(vtrip)
+    os.symlink(os.path.join(SRC, "data", "components"), os.path.join(tmp, "v", "components"))
+    perf_csv = os.path.join(vtrip, "perf.csv")
+    shutil.copy(VEHICLE, perf_csv)
+    cases.append((["perf", perf_csv, "--t-max-s", "10", "--out", vtrip], "perf with the vehicle file at an output's name", vtrip))
+    for args, what, d in cases:
+        before = snapshot(d)
+        rc, out, err = run(*args)
+        check(rc == 2 and len(err.splitlines()) == 1 and "input" in err,
+              "%s: refused with exit 2 and one line (%d, %r)" % (what, rc, err))
+        check(snapshot(d) == before, "%s: the directory is untouched" % what)
+    check(open(cyc, "rb").read() == original, "the input cycle file is unchanged")
+    elsewhere = os.path.join(tmp, "fresh")
+    rc, _, err = run("cycle", "stats", cyc, "--out", elsewhere)
+    check(rc == 0 and os.path.isfile(os.path.join(elsewhere, "cycle.csv")), "another --out directory is fine (%d %r)" % (rc, err))
+    # a file of the same name that is not an input is an old output: it is replaced
+    rc, _, err = run("cycle", "stats", UDDS, "--out", trip)
+    check(rc == 0 and open(cyc, "rb").read() != original,
+          "the same name in --out that is not an input is replaced (%d %r)" % (rc, err))
+
+
+def test_import_outputs(tmp):
+    rc, ref, err = run("import", "fastsim", DB, "--id", "1")
+    if not check(rc == 0 and len(ref) > 100, "import to stdout works (%d %r)" % (rc, err)):
+        return
+    # -o - is stdout
+    rc, out, err = run("import", "fastsim", DB, "--id", "1", "-o", "-")
+    check(rc == 0 and out == ref, "-o - writes the vehicle file on stdout (%d %r)" % (rc, err))
+    # a FIFO is opened and written, never replaced
+    fifo = os.path.join(tmp, "vehicle.fifo")
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(open(fifo, "r").read()))
+    reader.start()
+    rc, out, err = run("import", "fastsim", DB, "--id", "1", "-o", fifo)
+    reader.join(30)
+    check(rc == 0 and got == [ref], "-o FIFO: the vehicle file goes through the FIFO (%d %r)" % (rc, err))
+    check(stat.S_ISFIFO(os.lstat(fifo).st_mode), "-o FIFO: the FIFO is still a FIFO")
+    check(not [n for n in os.listdir(tmp) if n.startswith(".vehicle.fifo")], "-o FIFO: no temporary beside it")
+    # a full device fails cleanly and stays a device
+    if os.path.exists("/dev/full") and os.access("/dev/full", os.W_OK):
+        rc, out, err = run("import", "fastsim", DB, "--id", "1", "-o", "/dev/full")
+        check(rc == 1 and len(err.splitlines()) == 1 and stat.S_ISCHR(os.stat("/dev/full").st_mode),
+              "-o /dev/full: exit 1, one line, still a character device (%d %r)" % (rc, err))
+    # a directory and the database itself are refused
+    d = os.path.join(tmp, "a_dir")
+    os.makedirs(d)
+    rc, out, err = run("import", "fastsim", DB, "--id", "1", "-o", d)
+    check(rc == 2 and len(err.splitlines()) == 1 and os.listdir(d) == [], "-o DIR: refused with exit 2 (%d %r)" % (rc, err))
+    db = os.path.join(tmp, "db.csv")
+    shutil.copy(DB, db)
+    original = open(db, "rb").read()
+    rc, out, err = run("import", "fastsim", db, "--id", "1", "-o", db)
+    check(rc == 2 and len(err.splitlines()) == 1 and open(db, "rb").read() == original,
+          "-o DB.csv (the input): refused with exit 2, the database unchanged (%d %r)" % (rc, err))
+    # a regular file is replaced atomically, as before
+    reg = os.path.join(tmp, "v.yaml")
+    with open(reg, "w") as f:
+        f.write("old\n")
+    rc, out, err = run("import", "fastsim", DB, "--id", "1", "-o", reg)
+    check(rc == 0 and open(reg).read() == ref, "-o FILE: the file is replaced by the vehicle file (%d %r)" % (rc, err))
+
+
+def main():
+    with tempfile.TemporaryDirectory(prefix="ptsim_outputs_") as tmp:
+        test_fault_sweep(tmp)
+        test_full_disk(tmp)
+        test_symlinks(tmp)
+        test_inputs(tmp)
+        test_import_outputs(tmp)
+    print("%d passed, %d failed" % (passed, failed))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
