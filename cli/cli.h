@@ -91,8 +91,9 @@ int cli_write_output(const char *dir, const char *name, const pt_strbuf *text);
 int cli_outputs_commit(void);
 
 /* Called by main after every command with its exit code: commits a pending set when rc is 0,
- * else removes its temporaries. Returns the final exit code (2 when an output was refused
- * because it would replace an input). */
+ * else removes its temporaries. Returns the final exit code: 2 when an output was refused
+ * because it would replace an input, at least 1 when any output failed (even if the command
+ * went on), else rc. */
 int cli_outputs_finish(int rc);
 
 /* Protects a file the command reads from being replaced by an output (cli_parse notes every

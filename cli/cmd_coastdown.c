@@ -133,7 +133,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
             printf("C  %12.6f N/(m/s)^2  +- %.6f\n", f.c_n_per_mps2, f.sd_c_n_per_mps2);
             printf("rms speed residual %.3g m/s; f0 = A/(m g) = %.5f, CdA = 2C/rho = %.4f m^2\n", f.rms_residual_mps,
                    f.f0, f.cda_m2);
-            if (c->out_dir) printf("wrote %s/coastdown_fit.csv, coastdown_fit (.svg, .png)\n", c->out_dir);
+            if (c->out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/coastdown_fit.csv, coastdown_fit (.svg, .png)\n", c->out_dir);
         }
     }
     free(buf);
@@ -270,7 +270,7 @@ int cmd_coastdown(int argc, char **argv)
             if (fit_ok)
                 printf("fit of the simulated curve: A %.2f, B %.4f, C %.5f (rms %.2g m/s)\n", f.a_n, f.b_n_per_mps,
                        f.c_n_per_mps2, f.rms_residual_mps);
-            if (c.out_dir) printf("wrote %s/coastdown.csv, coastdown (.svg, .png)\n", c.out_dir);
+            if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/coastdown.csv, coastdown (.svg, .png)\n", c.out_dir);
         }
     }
     free(buf);

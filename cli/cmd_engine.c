@@ -227,7 +227,7 @@ static int engine_cycle(int argc, char **argv)
            r.pumping_mep_pa / 1e3);
     printf("peak pressure        %.1f kPa\n", r.peak_pressure_pa / 1e3);
     printf("peak temperature     %.1f K\n", r.peak_temperature_k);
-    if (c.out_dir) printf("wrote                %s/pv_diagram.csv, pv_diagram.svg/.png\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                %s/pv_diagram.csv, pv_diagram.svg/.png\n", c.out_dir);
     return CLI_OK;
 }
 
@@ -364,7 +364,7 @@ static int engine_kinematics(int argc, char **argv)
     printf("mean piston speed      %.3f m/s\n", mean_speed);
     printf("max piston speed       %.3f m/s\n", vmax);
     printf("piston acceleration    %.1f (TDC) to %.1f m/s^2\n", amax, amin);
-    if (c.out_dir) printf("wrote                  %s/kinematics.csv and plots\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                  %s/kinematics.csv and plots\n", c.out_dir);
     return CLI_OK;
 }
 
@@ -502,7 +502,7 @@ static int engine_torque(int argc, char **argv)
     printf("two-mass rod              small end %.3f kg, big end %.3f kg, inertia correction %.5f kg m^2\n",
            e.rod_small_end_kg, e.rod_big_end_kg, e.rod_inertia_correction_kgm2);
     printf("max side thrust / rod force / main bearing  %.0f / %.0f / %.0f N\n", smax, rmax, bmax);
-    if (c.out_dir) printf("wrote                     %s/cylinder_torque.csv and plots\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                     %s/cylinder_torque.csv and plots\n", c.out_dir);
     return CLI_OK;
 }
 
@@ -657,7 +657,7 @@ static int engine_multi(int argc, char **argv)
     printf("primary force / moment   %.1f N / %.2f N m\n", b.primary_force_n, b.primary_moment_nm);
     printf("secondary force / moment %.1f N / %.2f N m (one cylinder's primary: %.1f N)\n", b.secondary_force_n,
            b.secondary_moment_nm, b.primary_force_ref_n);
-    if (c.out_dir) printf("wrote                    %s/multi_torque.csv and plots\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                    %s/multi_torque.csv and plots\n", c.out_dir);
     return CLI_OK;
 }
 
@@ -765,7 +765,7 @@ static int engine_flywheel(int argc, char **argv)
     printf("with I = %.4f kg m^2 (%s): speed ripple %.5f (simulated), %.5f (dE / I w^2)\n", ia, src, sim.speed_ripple,
            ripple_a);
     printf("speed %.1f to %.1f rpm\n", pt_radps_to_rpm(sim.omega_min_radps), pt_radps_to_rpm(sim.omega_max_radps));
-    if (c.out_dir) printf("wrote %s/flywheel.csv, flywheel_speed.svg/.png\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/flywheel.csv, flywheel_speed.svg/.png\n", c.out_dir);
     return CLI_OK;
 }
 
@@ -1011,7 +1011,7 @@ static int engine_map(int argc, char **argv)
     printf("cycle model   peak torque %.1f N m, peak power %.1f kW\n", ccs.peak_torque_nm, ccs.peak_power_w / 1e3);
     if (have_rpm)
         printf("throttle for %g N m at %g rpm: %.2f %%%s\n", tq, rpm, thr, inverse_ok ? "" : " (torque out of reach)");
-    if (c.out_dir) printf("wrote         %s/torque_map.csv, torque_family and torque_map_contour (.svg/.png)\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote         %s/torque_map.csv, torque_family and torque_map_contour (.svg/.png)\n", c.out_dir);
     return CLI_OK;
 }
 

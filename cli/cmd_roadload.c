@@ -281,7 +281,7 @@ int cmd_roadload(int argc, char **argv)
                 printf("%10.0f %10.1f %10.1f %10.1f %10.1f %10.2f\n", sp[i], fr[i], fa[i], fg[i], ft[i], pt_w_to_kw(pw[i]));
         }
     }
-    if (!c.json && c.out_dir)
+    if (!c.json && c.out_dir && cli_outputs_commit() == CLI_OK)
         printf("wrote %s/roadload.csv, roadload_forces, roadload_power, traction_diagram (.svg, .png)\n", c.out_dir);
     pt_model_destroy(m);
     pt_vehicle_doc_destroy(doc);

@@ -228,7 +228,8 @@ cJSON *cli_json_array(const double *v, int n)
 #define CLI_MAX_INPUTS 32
 static pt_io_outset *out_set;
 static int out_fail_at;
-static int out_refused;
+static int out_refused; /* an output would have replaced an input: exit 2 */
+static int out_failed;  /* an output could not be written: at least exit 1 */
 static const char *inputs[CLI_MAX_INPUTS];
 static int n_inputs;
 
@@ -248,6 +249,7 @@ void cli_outputs_fail_at(int k) { out_fail_at = k; }
 static int output_failed(const pt_diag *diag, pt_status st)
 {
     cli_report(diag);
+    out_failed = 1;
     if (st == PT_ERR_INVALID_ARG) {
         out_refused = 1;
         return CLI_BAD_INPUT;
@@ -321,7 +323,8 @@ int cli_outputs_finish(int rc)
     }
     pt_io_outset_destroy(out_set); /* a failed command: its temporaries go */
     out_set = NULL;
-    return out_refused ? CLI_BAD_INPUT : rc;
+    if (out_refused) return CLI_BAD_INPUT;
+    return out_failed && rc == CLI_OK ? CLI_RUN_FAILED : rc;
 }
 
 int cli_stderr_is_tty(void) { return isatty(STDERR_FILENO); }
