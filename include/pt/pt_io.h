@@ -60,9 +60,10 @@ PT_API pt_status pt_io_outset_create(const char *dir, pt_io_outset **set, pt_dia
  * PT_IO_OUTSET_MAX_INPUTS inputs. */
 PT_API pt_status pt_io_outset_protect(pt_io_outset *set, const char *path);
 
-/* Writes data as the set's file name (a plain file name, no '/') to its temporary.
- * Errors: PT_ERR_IO (diag names the final path and the system's reason), PT_ERR_INVALID_ARG
- * (the name is an input of the command, or is added twice, or the set is committed),
+/* Writes data as the set's file name (a plain file name, no '/') to its temporary; a name added
+ * again replaces its pending version. Errors: PT_ERR_IO (diag names the final path and the
+ * system's reason), PT_ERR_INVALID_ARG (the name is an input of the command, or not a plain
+ * file name, or the set is committed),
  * PT_ERR_NO_MEMORY. A failed add leaves no temporary; the set's other files stay pending. */
 PT_API pt_status pt_io_outset_add(pt_io_outset *set, const char *name, const char *data, size_t size, pt_diag *diag);
 

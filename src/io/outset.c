@@ -187,11 +187,14 @@ pt_status pt_io_outset_add(pt_io_outset *s, const char *name, const char *data, 
     if (!*name || strchr(name, '/')) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "not a file name", NULL);
     char *path = join(s->dir, name, "", "");
     if (!path) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    /* a name added again replaces its pending version (the last one wins, as a rewrite would) */
     for (int i = 0; i < s->n; i++) {
         if (strcmp(s->files[i].path, path) == 0) {
-            fail(diag, path, "written twice by one command", 0);
-            free(path);
-            return PT_ERR_INVALID_ARG;
+            unlink(s->files[i].tmp);
+            free(s->files[i].tmp);
+            free(s->files[i].path);
+            s->files[i] = s->files[--s->n];
+            break;
         }
     }
     struct stat sb;

@@ -19,6 +19,7 @@ Cases:
   directory and the database itself are refused, -o - is stdout.
 Prints "N passed, N failed".
 """
+import concurrent.futures
 import os
 import shutil
 import stat
@@ -71,12 +72,28 @@ def snapshot(d):
     return out
 
 
-# the three commands of the sweep; perf is shortened (--t-max-s) to keep the sweep quick
+# the three commands of the sweep; perf is shortened (--t-max-s) and run takes a short cycle to
+# keep the sweep quick
 COMMANDS = {
     "cycle stats": ["cycle", "stats", "udds"],
-    "run": ["run", VEHICLE, "--cycle", "udds"],
-    "perf": ["perf", VEHICLE, "--t-max-s", "30"],
+    "run": ["run", VEHICLE, "--cycle", "ece15"],
+    "perf": ["perf", VEHICLE, "--t-max-s", "10"],
 }
+
+
+def faulty_run(args, names, base, k):
+    """One run with the k-th output operation failing, into its own directory where half of the
+    set's names exist beforehand with other content. Returns (k, rc, stderr, before, after)."""
+    out = os.path.join(base, "k%d" % k)
+    os.makedirs(out)
+    for n in names[::2]:
+        with open(os.path.join(out, n), "wb") as f:
+            f.write(b"old " + n.encode())
+    before = snapshot(out)
+    rc, _, err = run(*args, "--out", out, fail_at=k)
+    after = snapshot(out)
+    shutil.rmtree(out)
+    return k, rc, err, before, after
 
 
 def test_fault_sweep(tmp):
@@ -86,31 +103,33 @@ def test_fault_sweep(tmp):
         names = sorted(os.listdir(ref)) if rc == 0 else []
         if not check(rc == 0 and len(names) >= 3, "%s --out succeeds without faults (%d %r)" % (label, rc, err)):
             continue
-        # half of the set exists before the run, with other content: those must keep it
-        out = os.path.join(tmp, "sweep_" + label.replace(" ", "_"))
-        os.makedirs(out)
-        for n in names[::2]:
-            with open(os.path.join(out, n), "wb") as f:
-                f.write(b"old " + n.encode())
-        before = snapshot(out)
-        k, bad = 1, []
-        while k < 1000:
-            rc, stdout, err = run(*args, "--out", out, fail_at=k)
-            if rc == 0:
-                break
+        # k = 1, 2, ... in batches run side by side (the runs wait on fsync more than they compute)
+        # until one succeeds: the hook is then past the command's last output operation
+        base = os.path.join(tmp, "sweep_" + label.replace(" ", "_"))
+        os.makedirs(base)
+        results, k0, batch = {}, 1, 8
+        with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+            while k0 < 1000 and not any(r[1] == 0 for r in results.values()):
+                for r in pool.map(lambda k: faulty_run(args, names, base, k), range(k0, k0 + batch)):
+                    results[r[0]] = r
+                k0 += batch
+        ok_k = min(k for k, r in results.items() if r[1] == 0) if any(r[1] == 0 for r in results.values()) else 1000
+        bad = []
+        for k in range(1, ok_k):
+            _, rc, err, before, after = results[k]
             lines = err.splitlines()
-            after = snapshot(out)
             if rc != 1 or len(lines) != 1 or after != before or "No space left on device" not in err:
                 changed = sorted(n for n in set(after) | set(before) if after.get(n) != before.get(n))
                 bad.append("k=%d: rc %d, stderr %r, changed %s" % (k, rc, lines[:3], changed[:4]))
-            k += 1
         check(not bad, "%s: each of the %d faults exits 1 with one line and leaves the directory as it was%s"
-              % (label, k - 1, (": " + "; ".join(bad[:3])) if bad else ""))
+              % (label, ok_k - 1, (": " + "; ".join(bad[:3])) if bad else ""))
         # every file of the set is written, fsync'ed, closed and renamed: at least 4 checked steps each
-        check(k - 1 >= 4 * len(names), "%s: the sweep reached %d faults for %d files" % (label, k - 1, len(names)))
-        final = snapshot(out)
-        check(rc == 0 and final == snapshot(ref) and not [n for n in final if n.startswith(".")],
-              "%s: after the sweep the set is complete and identical to a clean run, no temporaries" % label)
+        check(ok_k - 1 >= 4 * len(names), "%s: the sweep reached %d faults for %d files" % (label, ok_k - 1, len(names)))
+        # the first k past the last operation: the set is complete, identical to a clean run
+        _, rc, err, before, after = results[ok_k] if ok_k in results else (0, 1, "", {}, {})
+        check(after == snapshot(ref) and not [n for n in after if n.startswith(".")],
+              "%s: with the hook past the last operation the set is complete and identical to a clean run" % label)
+        shutil.rmtree(base)
 
 
 def mount_tmpfs(path, options):
