@@ -322,6 +322,11 @@ pt_status pt_io_write_device(const char *path, const char *data, size_t size, pt
     if (S_ISREG(sb.st_mode)) return fail(diag, path, "is a regular file, not a device or pipe", 0);
     int fd = open(path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
     if (fd < 0) return fail(diag, path, "cannot open file", errno);
+    /* the file opened is the one checked: a regular file put there meanwhile is not overwritten */
+    if (fstat(fd, &sb) != 0 || S_ISREG(sb.st_mode) || S_ISDIR(sb.st_mode)) {
+        close(fd);
+        return fail(diag, path, "changed while being opened", 0);
+    }
     int err = write_all(NULL, fd, data, size) == 0 ? 0 : errno;
     if (close(fd) != 0 && !err) err = errno;
     return err ? fail(diag, path, "cannot write file", err) : PT_OK;
