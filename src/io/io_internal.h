@@ -13,8 +13,9 @@ int pt_csv_find(const pt_csv *csv, const char *const *names);
 
 /* Draws one figure with a PLplot device ("svg", "pngcairo"). file NULL: into memory, *data and
  * *size (free with free()); file given: PLplot writes that file itself (only the tests use this,
- * to make PLplot fail to open a file). Errors: PT_ERR_IO with PLplot's message (its fatal errors
- * are caught, the process goes on), PT_ERR_NO_MEMORY. */
+ * to make PLplot fail to open a file). *data comes from open_memstream: free it with the C
+ * library's free(), not an allocator hook. Errors: PT_ERR_IO with PLplot's message (its fatal
+ * errors are caught, the process goes on), PT_ERR_NO_MEMORY. */
 struct pt_plot_spec;
 pt_status pt_plot_render(const struct pt_plot_spec *spec, const char *device, const char *file, char **data,
                          size_t *size, pt_diag *diag);

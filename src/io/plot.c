@@ -306,7 +306,7 @@ pt_status pt_plot_render(const pt_plot_spec *spec, const char *device, const cha
         return PT_ERR_IO;
     }
     if (plot_error[0] || (mem && len == 0)) {
-        free(buf);
+        free(buf); /* open_memstream's buffer: the C library's free, never an allocator hook */
         pt_diag_fail(diag, PT_ERR_IO, "plot", plot_error[0] ? "the plotting library failed" : "the plot is empty", NULL);
         if (plot_error[0]) pt_diag_set_got_text(diag, plot_error);
         return PT_ERR_IO;
@@ -333,7 +333,7 @@ pt_status pt_plot_add(pt_io_outset *set, const char *name, const pt_plot_spec *s
             return st;
         }
         st = pt_io_outset_add(set, file, data, size, diag);
-        free(data);
+        free(data); /* open_memstream's buffer: the C library's free */
         if (st != PT_OK) return st;
     }
     return PT_OK;
