@@ -26,25 +26,20 @@ static int load_engine(const char *path, const cli_common *c, pt_vehicle_doc **d
     pt_vehicle_load_opts opts = {c->sets, c->n_sets, 1};
     *doc = NULL;
     if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
+        return cli_fail(&diag, CLI_BAD_INPUT);
     }
     if (pt_engine_build(&pt_vehicle_doc_def(*doc)->engine, eng, &diag) != PT_OK) {
         pt_vehicle_doc_locate(*doc, &diag);
         if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", path);
-        cli_report(&diag);
+        int rc = cli_fail(&diag, CLI_BAD_INPUT);
         pt_vehicle_doc_destroy(*doc);
         *doc = NULL;
-        return CLI_BAD_INPUT;
+        return rc;
     }
     return CLI_OK;
 }
 
-static int report_plain(const pt_diag *d, int rc)
-{
-    cli_report(d);
-    return rc;
-}
+static int report_plain(const pt_diag *d, int rc) { return cli_fail(d, rc); }
 
 static int plot(const char *dir, const char *name, const char *title, const char *xl, const char *yl, const char *y2l,
                 const pt_plot_series *s, int ns)
@@ -91,9 +86,9 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
         return CLI_BAD_INPUT;
     }
     int m = csv->nrows;
-    double *th = malloc((size_t)(m > 0 ? m : 1) * sizeof *th), *pp = malloc((size_t)(m > 0 ? m : 1) * sizeof *pp);
+    double *th = pt_malloc((size_t)(m > 0 ? m : 1) * sizeof *th), *pp = pt_malloc((size_t)(m > 0 ? m : 1) * sizeof *pp);
     int rc = CLI_OK;
-    if (!th || !pp) rc = CLI_RUN_FAILED;
+    if (!th || !pp) rc = cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         th[i] = pt_deg_to_rad(pt_csv_at(csv, i, ca));
         pp[i] = pt_csv_at(csv, i, cp) * scale;
@@ -113,11 +108,10 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
         snprintf(d.file, sizeof d.file, "%s", file);
         d.line = 1;
         d.column = 1;
-        cli_report(&d);
-        rc = CLI_BAD_INPUT;
+        rc = cli_fail(&d, CLI_BAD_INPUT);
     }
-    free(th);
-    free(pp);
+    pt_free(th);
+    pt_free(pp);
     pt_csv_destroy(csv);
     return rc;
 }
@@ -818,10 +812,10 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
         snprintf(names[2], 64, "%s", csv->names[cz]);
     }
     int m = csv->nrows;
-    *x = malloc((size_t)(m + 1) * sizeof **x);
-    *y = malloc((size_t)(m + 1) * sizeof **y);
-    *z = malloc((size_t)(m + 1) * sizeof **z);
-    int rc = (*x && *y && *z) ? CLI_OK : CLI_RUN_FAILED;
+    *x = pt_malloc((size_t)(m + 1) * sizeof **x);
+    *y = pt_malloc((size_t)(m + 1) * sizeof **y);
+    *z = pt_malloc((size_t)(m + 1) * sizeof **z);
+    int rc = (*x && *y && *z) ? CLI_OK : cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         (*x)[i] = pt_csv_at(csv, i, cx), (*y)[i] = pt_csv_at(csv, i, cy), (*z)[i] = pt_csv_at(csv, i, cz);
         if (!isfinite((*x)[i]) || !isfinite((*y)[i]) || !isfinite((*z)[i])) {
@@ -833,7 +827,7 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
     *n = m;
     pt_csv_destroy(csv);
     if (rc) {
-        free(*x), free(*y), free(*z);
+        pt_free(*x), pt_free(*y), pt_free(*z);
         *x = *y = *z = NULL;
     }
     return rc;
@@ -890,7 +884,7 @@ static int engine_map(int argc, char **argv)
         }
         for (int i = 0; i < m; i++) x[i] = pt_rpm_to_radps(x[i]);
         pt_status st = pt_grid_from_rows(m, x, y, z, PT_OOR_CLAMP, &map, &d);
-        free(x), free(y), free(z);
+        pt_free(x), pt_free(y), pt_free(z);
         if (st != PT_OK) {
             snprintf(d.file, sizeof d.file, "%s", mapf);
             pt_table1d_destroy(fl);
@@ -1042,15 +1036,19 @@ static int engine_fit_mt(int argc, char **argv)
         pt_diag_clear(&d);
         pt_vehicle_load_opts lo = {c.sets, c.n_sets, 1};
         if (pt_io_vehicle_load(engf, &lo, &doc, &d) != PT_OK) {
-            free(x), free(y), free(z);
+            pt_free(x), pt_free(y), pt_free(z);
             return report_plain(&d, CLI_BAD_INPUT);
         }
         const pt_curve *cu = &pt_vehicle_doc_def(doc)->engine.full_load_torque;
-        if (cu->n >= 2) pt_table1d_create(cu->n, cu->x, cu->y, PT_OOR_CLAMP, &fl, NULL);
+        pt_status fst = cu->n >= 2 ? pt_table1d_create(cu->n, cu->x, cu->y, PT_OOR_CLAMP, &fl, NULL) : PT_OK;
         pt_vehicle_doc_destroy(doc);
+        if (fst == PT_ERR_NO_MEMORY) {
+            pt_free(x), pt_free(y), pt_free(z);
+            return cli_out_of_memory();
+        }
     }
-    double *tw = malloc((size_t)(m + 1) * sizeof *tw), *wr = malloc((size_t)(m + 1) * sizeof *wr);
-    rc = tw && wr ? CLI_OK : CLI_RUN_FAILED;
+    double *tw = pt_malloc((size_t)(m + 1) * sizeof *tw), *wr = pt_malloc((size_t)(m + 1) * sizeof *wr);
+    rc = tw && wr ? CLI_OK : cli_out_of_memory();
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         wr[i] = pt_rpm_to_radps(x[i]);
         tw[i] = NAN;
@@ -1069,8 +1067,7 @@ static int engine_fit_mt(int argc, char **argv)
     pt_diag_clear(&d);
     if (rc == CLI_OK && pt_mt_fit(m, wr, y, z, tw, NULL, NULL, &fr, &d) != PT_OK) {
         snprintf(d.file, sizeof d.file, "%s", c.positional[0]);
-        cli_report(&d);
-        rc = d.status == PT_ERR_SOLVER ? CLI_RUN_FAILED : CLI_BAD_INPUT;
+        rc = cli_fail(&d, d.status == PT_ERR_SOLVER ? CLI_RUN_FAILED : CLI_BAD_INPUT);
     }
     pt_table1d_destroy(fl);
     if (rc == CLI_OK && c.out_dir) {
@@ -1083,16 +1080,17 @@ static int engine_fit_mt(int argc, char **argv)
         }
         rc = cli_write_output(c.out_dir, "mt_fit.csv", &sb);
         pt_strbuf_free(&sb);
-        double *fz = malloc((size_t)(m + 1) * sizeof *fz);
-        if (!rc && fz) {
+        double *fz = pt_malloc((size_t)(m + 1) * sizeof *fz);
+        if (!rc && !fz) rc = cli_out_of_memory();
+        if (!rc) {
             for (int i = 0; i < m; i++) fz[i] = pt_mt_torque(&fr.params, tw[i], 0.0, wr[i], y[i]);
             pt_plot_series s[] = {{z, fz, m, "points", PT_PLOT_POINTS, 0}, {z, z, m, "perfect fit", PT_PLOT_LINE, 0}};
             rc = plot(c.out_dir, "mt_fit", "MT fit: fitted against measured torque", "measured torque [N m]",
                       "fitted torque [N m]", NULL, s, 2);
         }
-        free(fz);
+        pt_free(fz);
     }
-    free(x), free(y), free(z), free(tw), free(wr);
+    pt_free(x), pt_free(y), pt_free(z), pt_free(tw), pt_free(wr);
     if (rc) return rc;
     if (c.json) {
         cJSON *o = cJSON_CreateObject();
@@ -1144,7 +1142,7 @@ static int engine_table(int argc, char **argv)
     pt_diag d;
     pt_diag_clear(&d);
     pt_status st = pt_grid_from_rows(m, x, y, z, PT_OOR_CLAMP, &t, &d);
-    free(x), free(y), free(z);
+    pt_free(x), pt_free(y), pt_free(z);
     if (st != PT_OK) {
         snprintf(d.file, sizeof d.file, "%s", c.positional[0]);
         return report_plain(&d, CLI_BAD_INPUT);

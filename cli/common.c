@@ -167,6 +167,18 @@ void cli_report(const pt_diag *diag)
         fprintf(stderr, "ptsim: %s\n", line);
 }
 
+int cli_fail(const pt_diag *diag, int code)
+{
+    cli_report(diag);
+    return diag->status == PT_ERR_NO_MEMORY ? CLI_RUN_FAILED : code;
+}
+
+int cli_out_of_memory(void)
+{
+    fprintf(stderr, "ptsim: out of memory\n");
+    return CLI_RUN_FAILED;
+}
+
 int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, pt_model **model)
 {
     pt_diag diag;
@@ -175,21 +187,40 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
     *doc = NULL;
     *model = NULL;
     cli_note_input(path);
-    if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) {
-        cli_report(&diag);
-        return CLI_BAD_INPUT;
-    }
+    if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) return cli_fail(&diag, CLI_BAD_INPUT);
     if (pt_vehicle_doc_model(*doc, model, &diag) != PT_OK) {
-        cli_report(&diag);
+        int rc = cli_fail(&diag, CLI_BAD_INPUT);
         pt_vehicle_doc_destroy(*doc);
         *doc = NULL;
-        return CLI_BAD_INPUT;
+        return rc;
     }
     return CLI_OK;
 }
 
+/* cJSON allocates through the library's allocator (pt_alloc.h). A refused request while a
+ * document is built makes cJSON_Add* drop that member silently, so it is remembered here and
+ * cli_print_json prints no incomplete document. */
+static int json_alloc_failed;
+
+static void *json_malloc(size_t size)
+{
+    void *p = pt_malloc(size);
+    if (!p) json_alloc_failed = 1;
+    return p;
+}
+
+void cli_json_init(void)
+{
+    cJSON_Hooks h = {json_malloc, pt_free};
+    cJSON_InitHooks(&h);
+}
+
 int cli_print_json(cJSON *obj)
 {
+    if (json_alloc_failed || !obj) {
+        cJSON_Delete(obj);
+        return cli_out_of_memory();
+    }
     char *text = cJSON_Print(obj);
     cJSON_Delete(obj);
     if (!text) {
@@ -198,7 +229,7 @@ int cli_print_json(cJSON *obj)
     }
     fputs(text, stdout);
     fputc('\n', stdout);
-    free(text);
+    cJSON_free(text);
     return CLI_OK;
 }
 

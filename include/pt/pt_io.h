@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "pt/pt_alloc.h"
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
 #include "pt/pt_vehicle.h"
@@ -26,7 +27,7 @@ extern "C" {
 #define PT_IO_MAX_TEXT_BYTES (256u * 1024u * 1024u) /* CSV and cycle files */
 #define PT_IO_MAX_YAML_BYTES (4u * 1024u * 1024u)   /* vehicle files */
 
-/* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with free()).
+/* Reads a whole regular file into a NUL-terminated buffer (*data, *size, free with pt_free()).
  * Errors (PT_ERR_IO): missing, a directory, unreadable, larger than max_bytes. */
 PT_API pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag);
 
@@ -195,15 +196,23 @@ PT_API void pt_vehicle_doc_locate(const pt_vehicle_doc *doc, pt_diag *diag);
 /* 1 when the key path was given in the file or by an override. */
 PT_API int pt_vehicle_doc_has(const pt_vehicle_doc *doc, const char *path);
 
-/* The keys of the vehicle format, in the order `ptsim format` lists them: the YAML path, one
- * line of documentation ("meaning; unit; default; allowed range"), the allowed words of an
- * enumerated key (NULL otherwise) and whether the key is required. pt_io_vehicle_key returns 0
- * for an index outside 0 .. pt_io_vehicle_key_count() - 1. */
+/* The keys of the vehicle format, in the order `ptsim format` lists them, from the def tables
+ * (pt_def.h): the YAML path, its meaning, the file's unit, the default as the reference prints it
+ * (the number in the file's unit, or what is used without the key), the allowed values, the one
+ * line "meaning; unit; default; allowed range", the allowed words of an enumerated key (NULL
+ * otherwise) and whether the key is required. pt_io_vehicle_key returns 0 for an index outside
+ * 0 .. pt_io_vehicle_key_count() - 1. */
 typedef struct pt_vehicle_key_info {
     const char *path;
-    const char *doc;
+    const char *meaning;
+    const char *unit;
+    char default_text[160];
+    char range[160];
+    char doc[640];
     const char *choices; /* "a|b|c", or NULL */
     int required;        /* 1 when a vehicle file must give it */
+    int has_default;     /* 1: a file without the key loads default_value (in the file's unit) */
+    double default_value;
 } pt_vehicle_key_info;
 
 PT_API int pt_io_vehicle_key_count(void);
@@ -212,7 +221,8 @@ PT_API int pt_io_vehicle_key(int index, pt_vehicle_key_info *out);
 /* ---- component maps (data/components format, or the same columns in SI names) ---------- */
 
 /* Each loader reads a long-form rectangular grid and fills the def member. The arrays are
- * owned by the pt_vehicle_doc given (they live as long as it). */
+ * owned by the pt_vehicle_doc given (they live as long as it); with doc NULL they are one block
+ * that the caller frees with pt_free(out->x). */
 PT_API pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);
 PT_API pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag);
 PT_API pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag);

@@ -51,7 +51,8 @@ typedef struct pt_plot_spec {
 
 /* Adds name.svg and name.png to the output set (renamed into place by pt_io_outset_commit).
  * Errors: PT_ERR_IO (PLplot failed, or a temporary cannot be written), PT_ERR_INVALID_ARG (no
- * data, or a name refused by pt_io_outset_add), PT_ERR_NO_MEMORY. */
+ * data, or a name refused by pt_io_outset_add), PT_ERR_NO_MEMORY (a part of the plot could not be
+ * drawn; the figure is not added). */
 PT_API pt_status pt_plot_add(pt_io_outset *set, const char *name, const pt_plot_spec *spec, pt_diag *diag);
 
 /* Writes dir/name.svg and dir/name.png as one output set: both or neither. Errors as

@@ -1,11 +1,8 @@
-/* fileio.c - whole-file reads, one-file writes, directories, text buffers and the error line.
- *
- * A one-file write is an output set of one file (outset.c): an exclusive temporary, checked
- * writes, fsync, rename; on any failure the temporary is removed, so a target is never
- * half-written.
- */
+/* fileio.c - whole-file reads, directories, text buffers and the error line. Files are written
+ * by output sets (outset.c). */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_io.h"
+#include "pt/pt_alloc.h"
 
 #include <errno.h>
 #include <math.h>
@@ -52,7 +49,7 @@ pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_
     FILE *f = fopen(path, "rb");
     if (!f) return io_fail(diag, path, "cannot open file", strerror(errno));
     size_t cap = (size_t)sb.st_size + 1;
-    char *buf = malloc(cap);
+    char *buf = pt_malloc(cap);
     if (!buf) {
         fclose(f);
         pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -63,7 +60,7 @@ pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_
     int err = ferror(f);
     fclose(f);
     if (err) {
-        free(buf);
+        pt_free(buf);
         return io_fail(diag, path, "cannot read file", NULL);
     }
     buf[n] = '\0';
@@ -90,16 +87,6 @@ pt_status pt_io_mkdirs(const char *dir, pt_diag *diag)
     struct stat sb;
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) return io_fail(diag, dir, "is not a directory", NULL);
     return PT_OK;
-}
-
-pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag)
-{
-    pt_io_outset *set;
-    pt_status st = pt_io_outset_create(dir, &set, diag);
-    if (st == PT_OK) st = pt_io_outset_add(set, name, data, size, diag);
-    if (st == PT_OK) st = pt_io_outset_commit(set, diag);
-    pt_io_outset_destroy(set);
-    return st;
 }
 
 /* shortest %g form that reads back to the same double */
@@ -186,7 +173,7 @@ void pt_strbuf_init(pt_strbuf *sb)
 
 void pt_strbuf_free(pt_strbuf *sb)
 {
-    free(sb->data);
+    pt_free(sb->data);
     pt_strbuf_init(sb);
 }
 
@@ -196,7 +183,7 @@ static int reserve(pt_strbuf *sb, size_t extra)
     if (sb->len + extra + 1 <= sb->cap) return 1;
     size_t cap = sb->cap ? sb->cap : 256;
     while (cap < sb->len + extra + 1) cap *= 2;
-    char *p = realloc(sb->data, cap);
+    char *p = pt_realloc(sb->data, cap);
     if (!p) {
         sb->failed = 1;
         return 0;

@@ -19,6 +19,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "io_internal.h"
+#include "pt/pt_alloc.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -75,7 +76,7 @@ static pt_status fail(pt_diag *diag, const char *path, const char *reason, int e
 static char *join(const char *dir, const char *a, const char *b, const char *c)
 {
     size_t n = strlen(dir) + strlen(a) + strlen(b) + strlen(c) + 2;
-    char *p = malloc(n);
+    char *p = pt_malloc(n);
     if (p) snprintf(p, n, "%s/%s%s%s", dir, a, b, c);
     return p;
 }
@@ -114,7 +115,7 @@ static char *make_unique(pt_io_outset *s, const char *name, const char *kind, in
         }
         if (ok) return p;
         int err = errno;
-        free(p);
+        pt_free(p);
         if (err != EEXIST) {
             errno = err;
             return NULL;
@@ -129,9 +130,9 @@ pt_status pt_io_outset_create(const char *dir, pt_io_outset **out, pt_diag *diag
     *out = NULL;
     if (!dir || !*dir) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "output directory missing", NULL);
     if (pt_io_mkdirs(dir, diag) != PT_OK) return PT_ERR_IO;
-    pt_io_outset *s = calloc(1, sizeof *s);
-    if (!s || !(s->dir = malloc(strlen(dir) + 1))) {
-        free(s);
+    pt_io_outset *s = pt_calloc(1, sizeof *s);
+    if (!s || !(s->dir = pt_malloc(strlen(dir) + 1))) {
+        pt_free(s);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
     strcpy(s->dir, dir);
@@ -191,8 +192,8 @@ pt_status pt_io_outset_add(pt_io_outset *s, const char *name, const char *data, 
     for (int i = 0; i < s->n; i++) {
         if (strcmp(s->files[i].path, path) == 0) {
             unlink(s->files[i].tmp);
-            free(s->files[i].tmp);
-            free(s->files[i].path);
+            pt_free(s->files[i].tmp);
+            pt_free(s->files[i].path);
             s->files[i] = s->files[--s->n];
             break;
         }
@@ -204,16 +205,16 @@ pt_status pt_io_outset_add(pt_io_outset *s, const char *name, const char *data, 
                 fail(diag, path, "is an input of this command; the output would replace it", 0);
                 if (diag) diag->status = PT_ERR_INVALID_ARG;
                 pt_diag_set_hint(diag, "choose another output directory");
-                free(path);
+                pt_free(path);
                 return PT_ERR_INVALID_ARG;
             }
         }
     }
     if (s->n == s->cap) {
         int cap = s->cap ? 2 * s->cap : 8;
-        outset_file *f = realloc(s->files, (size_t)cap * sizeof *f);
+        outset_file *f = pt_realloc(s->files, (size_t)cap * sizeof *f);
         if (!f) {
-            free(path);
+            pt_free(path);
             return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         }
         s->files = f;
@@ -221,9 +222,13 @@ pt_status pt_io_outset_add(pt_io_outset *s, const char *name, const char *data, 
     }
     int fd = -1;
     char *tmp = make_unique(s, name, "tmp", &fd, NULL);
+    if (!tmp && errno == ENOMEM) {
+        pt_free(path);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
     if (!tmp) {
         pt_status st = fail(diag, path, "cannot create a temporary file", errno);
-        free(path);
+        pt_free(path);
         return st;
     }
     int ok = fchmod(fd, s->mode) == 0 && write_all(s, fd, data, size) == 0 && !inject(s) && fsync(fd) == 0;
@@ -233,9 +238,9 @@ pt_status pt_io_outset_add(pt_io_outset *s, const char *name, const char *data, 
     if (hook && !err) err = ENOSPC;
     if (err) {
         unlink(tmp);
-        free(tmp);
+        pt_free(tmp);
         pt_status st = fail(diag, path, "cannot write file", err);
-        free(path);
+        pt_free(path);
         return st;
     }
     s->files[s->n++] = (outset_file){path, tmp, NULL, 0};
@@ -253,8 +258,8 @@ static void roll_back(pt_io_outset *s)
         }
         if (f->bak) unlink(f->bak); /* still there when not restored */
         if (f->tmp) unlink(f->tmp);
-        free(f->bak);
-        free(f->tmp);
+        pt_free(f->bak);
+        pt_free(f->tmp);
         f->bak = f->tmp = NULL;
     }
 }
@@ -269,7 +274,12 @@ pt_status pt_io_outset_commit(pt_io_outset *s, pt_diag *diag)
         if (lstat(f->path, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
             f->bak = make_unique(s, strrchr(f->path, '/') + 1, "bak", NULL, f->path);
             /* without hard links (some file systems) the old version cannot be kept: the set is
-             * still all or nothing, but a failed commit then removes that file */
+             * still all or nothing, but a failed commit then removes that file. Out of memory
+             * is a failure like any other. */
+            if (!f->bak && errno == ENOMEM) {
+                roll_back(s);
+                return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+            }
         }
         int err = 0;
         if (inject(s) || rename(f->tmp, f->path) != 0) err = errno;
@@ -280,7 +290,7 @@ pt_status pt_io_outset_commit(pt_io_outset *s, pt_diag *diag)
             return fail(diag, path, "cannot write file", err);
         }
         f->renamed = 1;
-        free(f->tmp);
+        pt_free(f->tmp);
         f->tmp = NULL;
     }
     /* the renames are durable only once the directory is */
@@ -294,7 +304,7 @@ pt_status pt_io_outset_commit(pt_io_outset *s, pt_diag *diag)
     }
     for (int i = 0; i < s->n; i++) {
         if (s->files[i].bak) unlink(s->files[i].bak);
-        free(s->files[i].bak);
+        pt_free(s->files[i].bak);
         s->files[i].bak = NULL;
     }
     return PT_OK;
@@ -305,13 +315,23 @@ void pt_io_outset_destroy(pt_io_outset *s)
     if (!s) return;
     if (!s->committed) roll_back(s);
     for (int i = 0; i < s->n; i++) {
-        free(s->files[i].path);
-        free(s->files[i].tmp);
-        free(s->files[i].bak);
+        pt_free(s->files[i].path);
+        pt_free(s->files[i].tmp);
+        pt_free(s->files[i].bak);
     }
-    free(s->files);
-    free(s->dir);
-    free(s);
+    pt_free(s->files);
+    pt_free(s->dir);
+    pt_free(s);
+}
+
+pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag)
+{
+    pt_io_outset *set;
+    pt_status st = pt_io_outset_create(dir, &set, diag);
+    if (st == PT_OK) st = pt_io_outset_add(set, name, data, size, diag);
+    if (st == PT_OK) st = pt_io_outset_commit(set, diag);
+    pt_io_outset_destroy(set);
+    return st;
 }
 
 pt_status pt_io_write_device(const char *path, const char *data, size_t size, pt_diag *diag)

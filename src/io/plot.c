@@ -16,6 +16,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_plot.h"
+#include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 
 #include "io_internal.h"
@@ -81,15 +82,16 @@ static void range_of(const pt_plot_spec *s, int right, double *lo, double *hi, i
     }
 }
 
-static void draw_series(const pt_plot_series *p, int colour)
+/* Returns 0, or -1 when its scratch cannot be allocated (the series is not drawn). */
+static int draw_series(const pt_plot_series *p, int colour)
 {
-    if (p->n <= 0) return;
+    if (p->n <= 0) return 0;
     plcol0(colour);
-    PLFLT *x = malloc((size_t)p->n * 2 * sizeof *x), *y = malloc((size_t)p->n * 2 * sizeof *y);
+    PLFLT *x = pt_malloc((size_t)p->n * 2 * sizeof *x), *y = pt_malloc((size_t)p->n * 2 * sizeof *y);
     if (!x || !y) {
-        free(x);
-        free(y);
-        return;
+        pt_free(x);
+        pt_free(y);
+        return -1;
     }
     int m = 0;
     for (int i = 0; i < p->n; i++) {
@@ -117,9 +119,9 @@ static void draw_series(const pt_plot_series *p, int colour)
             plptex(p->x[i], p->y[i] >= 0.0 ? p->y[i] + lift : p->y[i] - 3.0 * lift, 1.0, 0.0, 0.5, text);
             plschr(0.0, 0.9);
         }
-        free(x);
-        free(y);
-        return;
+        pt_free(x);
+        pt_free(y);
+        return 0;
     }
     if (p->style == PT_PLOT_POINTS) {
         plssym(0.0, 0.6);
@@ -131,11 +133,13 @@ static void draw_series(const pt_plot_series *p, int colour)
         pllsty(1);
         plwidth(1.0);
     }
-    free(x);
-    free(y);
+    pt_free(x);
+    pt_free(y);
+    return 0;
 }
 
-static void draw_contour(const pt_plot_spec *s)
+/* Returns 0, or -1 when its scratch cannot be allocated (the contours are not drawn). */
+static int draw_contour(const pt_plot_spec *s)
 {
     const pt_table2d *t = s->contour;
     int nx = t->nx, ny = t->ny;
@@ -146,10 +150,11 @@ static void draw_contour(const pt_plot_spec *s)
     cg.ny = ny;
     cg.nz = 0;
     cg.zg = NULL;
-    cg.xg = malloc((size_t)nx * sizeof(PLFLT));
-    cg.yg = malloc((size_t)ny * sizeof(PLFLT));
+    cg.xg = pt_malloc((size_t)nx * sizeof(PLFLT));
+    cg.yg = pt_malloc((size_t)ny * sizeof(PLFLT));
     int nl = s->n_levels > 1 ? s->n_levels : 12;
-    PLFLT *lev = malloc((size_t)nl * sizeof *lev);
+    PLFLT *lev = pt_malloc((size_t)nl * sizeof *lev);
+    int rc = -1;
     if (!cg.xg || !cg.yg || !lev) goto done;
     for (int i = 0; i < nx; i++) cg.xg[i] = t->x[i];
     for (int j = 0; j < ny; j++) cg.yg[j] = t->y[j];
@@ -167,16 +172,20 @@ static void draw_contour(const pt_plot_spec *s)
     pl_setcontlabelparam(0.006, 0.45, 0.35, 1);
     plcont((PLFLT_MATRIX)z, nx, ny, 1, nx, 1, ny, lev, nl, pltr1, &cg);
     pl_setcontlabelparam(0.006, 0.45, 0.35, 0);
+    rc = 0;
 done:
-    free(cg.xg);
-    free(cg.yg);
-    free(lev);
+    pt_free(cg.xg);
+    pt_free(cg.yg);
+    pt_free(lev);
     plFree2dGrid(z, nx, ny);
+    return rc;
 }
 
-/* draws the figure on the initialised stream */
-static void draw(const pt_plot_spec *s)
+/* Draws the figure on the initialised stream; returns -1 when some part could not be drawn for
+ * lack of memory. */
+static int draw(const pt_plot_spec *s)
 {
+    int rc = 0;
     plfontld(1);
     plschr(0.0, 0.9);
     pladv(0);
@@ -205,12 +214,12 @@ static void draw(const pt_plot_spec *s)
         plmtex("b", k % 2 ? 2.6 : 1.2, pos, 0.5, s->x_categories[k]); /* two rows so long labels fit */
     }
     pllab(s->x_label ? s->x_label : "", s->y_label ? s->y_label : "", s->title ? s->title : "");
-    if (s->contour) draw_contour(s);
+    if (s->contour) rc |= draw_contour(s);
     int colour = FIRST_SERIES_COLOUR, n_legend = 0;
     int colours[64];
     for (int k = 0; k < s->n_series && k < 64; k++) {
         colours[k] = FIRST_SERIES_COLOUR + k % N_SERIES_COLOURS;
-        if (!s->series[k].right_axis) draw_series(&s->series[k], colours[k]);
+        if (!s->series[k].right_axis) rc |= draw_series(&s->series[k], colours[k]);
         if (s->series[k].label) n_legend++;
     }
     (void)colour;
@@ -222,7 +231,7 @@ static void draw(const pt_plot_spec *s)
         plbox("", 0.0, 0, "cmstv", 0.0, 0);
         plmtex("r", 3.5, 0.5, 0.5, s->y2_label ? s->y2_label : "");
         for (int k = 0; k < s->n_series && k < 64; k++)
-            if (s->series[k].right_axis) draw_series(&s->series[k], colours[k]);
+            if (s->series[k].right_axis) rc |= draw_series(&s->series[k], colours[k]);
     }
     if (n_legend > 0 && n_legend <= 32) {
         PLINT opt[32], tcol[32], lcol[32], lsty[32], scol[32], snum[32];
@@ -249,6 +258,7 @@ static void draw(const pt_plot_spec *s)
                  0.1, 0, 1, 1, 0, 0, m, opt, 1.0, 0.8, 1.5, 1.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol,
                  sscale, snum, sym);
     }
+    return rc;
 }
 
 /* the error handlers: PLplot is single-threaded, so is this state */
@@ -276,6 +286,7 @@ pt_status pt_plot_render(const pt_plot_spec *spec, const char *device, const cha
     char *buf = NULL;
     size_t len = 0;
     FILE *volatile mem = NULL; /* set before setjmp, read after */
+    volatile int drawn = 0;
     if (!file && !(mem = open_memstream(&buf, &len))) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "plot", NULL, NULL);
     plot_error[0] = '\0';
     plsexit(on_plexit);
@@ -292,7 +303,7 @@ pt_status pt_plot_render(const pt_plot_spec *spec, const char *device, const cha
         for (int i = 0; i < N_COLOURS; i++) plscol0(i, palette[i][0], palette[i][1], palette[i][2]);
         plsetopt("bg", "FFFFFF_1.0"); /* with the alpha: without it PLplot 5.15 warns on stderr */
         plinit();
-        draw(spec);
+        drawn = draw(spec);
         plend1(); /* closes mem: buf and len now hold the figure */
         plot_jump_set = 0;
     } else {
@@ -304,6 +315,10 @@ pt_status pt_plot_render(const pt_plot_spec *spec, const char *device, const cha
         pt_diag_fail(diag, PT_ERR_IO, "plot", "the plotting library failed", NULL);
         pt_diag_set_got_text(diag, plot_error);
         return PT_ERR_IO;
+    }
+    if (drawn != 0 && !plot_error[0]) {
+        free(buf); /* open_memstream's buffer: the C library's free, never an allocator hook */
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "plot", NULL, NULL);
     }
     if (plot_error[0] || (mem && len == 0)) {
         free(buf); /* open_memstream's buffer: the C library's free, never an allocator hook */
