@@ -99,11 +99,14 @@ int main(int argc, char **argv)
         printf("ptsim %s\n", PTSIM_VERSION);
         return CLI_OK;
     }
+    /* test hook (docs/testing.md): PTSIM_FAIL_WRITE=k fails the k-th write of the outputs */
+    const char *fail_write = getenv("PTSIM_FAIL_WRITE");
+    if (fail_write && *fail_write) cli_outputs_fail_at(atoi(fail_write));
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         if (strcmp(commands[i].name, name) == 0) {
             install_fail_hook();
             cli_json_init();
-            int rc = commands[i].run(argc - 2, argv + 2);
+            int rc = cli_outputs_finish(commands[i].run(argc - 2, argv + 2));
             if (fflush(stdout) != 0) {
                 fprintf(stderr, "ptsim: cannot write to standard output\n");
                 return CLI_RUN_FAILED;

@@ -1,8 +1,5 @@
-/* fileio.c - whole-file reads, atomic writes, directories, text buffers and the error line.
- *
- * Atomic write: the data goes to "dir/.name.tmp.PID", is flushed and closed, then renamed over
- * "dir/name"; on any failure the temporary file is removed, so a target is never half-written.
- */
+/* fileio.c - whole-file reads, directories, text buffers and the error line. Files are written
+ * by output sets (outset.c). */
 #define _POSIX_C_SOURCE 200809L
 #include "pt/pt_io.h"
 #include "pt/pt_alloc.h"
@@ -89,25 +86,6 @@ pt_status pt_io_mkdirs(const char *dir, pt_diag *diag)
     }
     struct stat sb;
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) return io_fail(diag, dir, "is not a directory", NULL);
-    return PT_OK;
-}
-
-pt_status pt_io_write_file(const char *dir, const char *name, const char *data, size_t size, pt_diag *diag)
-{
-    char path[4096], tmp[4200];
-    if (pt_io_mkdirs(dir, diag) != PT_OK) return PT_ERR_IO;
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
-        return io_fail(diag, dir, "path too long", NULL);
-    snprintf(tmp, sizeof tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    if (!f) return io_fail(diag, path, "cannot write file", strerror(errno));
-    int ok = fwrite(data, 1, size, f) == size;
-    ok = (fflush(f) == 0) && ok;
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
-        return io_fail(diag, path, "cannot write file", strerror(errno));
-    }
     return PT_OK;
 }
 
