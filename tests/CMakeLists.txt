@@ -59,7 +59,8 @@ add_test(NAME build.sources COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
 set_tests_properties(build.sources PROPERTIES LABELS build)
 if(BUILD_SHARED_LIBS)
   add_test(NAME build.exports COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_exports.py
-    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:pt_core> $<TARGET_FILE:pt_io>)
+    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:pt_core> $<TARGET_FILE:pt_io>
+    --internal $<TARGET_FILE:pt_core_internal> $<TARGET_FILE:pt_io_internal>)
   set_tests_properties(build.exports PROPERTIES LABELS build)
 endif()
 if(NOT PTSIM_SANITIZE AND NOT PTSIM_FUZZ)

@@ -2,7 +2,7 @@
  *
  * usage: embed_files OUTPUT.c NAME=FILE...
  * Writes, in the order given, one array per file and a table
- *     const pt_embedded_file pt_embedded_files[]; const int pt_embedded_file_count;
+ *     const pt_embedded_file pti_embedded_files[]; const int pti_embedded_file_count;
  * The build passes the cycle files sorted by name, so the table is in alphabetical order.
  */
 #include <stdio.h>
@@ -51,14 +51,14 @@ int main(int argc, char **argv)
         fclose(in);
         (void)n;
     }
-    fprintf(out, "\nconst pt_embedded_file pt_embedded_files[] = {\n");
+    fprintf(out, "\nconst pt_embedded_file pti_embedded_files[] = {\n");
     for (int a = 2; a < argc; a++) {
         const char *eq = strchr(argv[a], '=');
         fprintf(out, "    {\"%.*s\", (const char *)file_%d, sizeof file_%d - 1},\n", (int)(eq - argv[a]), argv[a], a - 2,
                 a - 2);
     }
     if (argc == 2) fprintf(out, "    {0, 0, 0},\n");
-    fprintf(out, "};\nconst int pt_embedded_file_count = %d;\n", argc - 2);
+    fprintf(out, "};\nconst int pti_embedded_file_count = %d;\n", argc - 2);
     if (fclose(out) != 0 || rename(tmp, argv[1]) != 0) {
         perror(argv[1]);
         return 1;

@@ -129,15 +129,15 @@ static const pt_embedded_file *find_builtin(const char *name)
 {
     for (size_t a = 0; a < sizeof aliases / sizeof aliases[0]; a++)
         if (strcmp(name, aliases[a].alias) == 0) name = aliases[a].name;
-    for (int i = 0; i < pt_embedded_file_count; i++)
-        if (strcmp(pt_embedded_files[i].name, name) == 0) return &pt_embedded_files[i];
+    for (int i = 0; i < pti_embedded_file_count; i++)
+        if (strcmp(pti_embedded_files[i].name, name) == 0) return &pti_embedded_files[i];
     return NULL;
 }
 
-int pt_io_builtin_cycle_count(void) { return pt_embedded_file_count; }
+int pt_io_builtin_cycle_count(void) { return pti_embedded_file_count; }
 const char *pt_io_builtin_cycle_name(int i)
 {
-    return i >= 0 && i < pt_embedded_file_count ? pt_embedded_files[i].name : NULL;
+    return i >= 0 && i < pti_embedded_file_count ? pti_embedded_files[i].name : NULL;
 }
 int pt_io_builtin_cycle_exists(const char *name) { return find_builtin(name) != NULL; }
 

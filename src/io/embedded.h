@@ -9,7 +9,7 @@ typedef struct pt_embedded_file {
     size_t size;
 } pt_embedded_file;
 
-extern const pt_embedded_file pt_embedded_files[];
-extern const int pt_embedded_file_count;
+extern const pt_embedded_file pti_embedded_files[];
+extern const int pti_embedded_file_count;
 
 #endif

@@ -7,11 +7,11 @@
 /* Map files (maps.c): each reads a long-form rectangular grid into one allocation holding its
  * axes and values, which it returns in *block (= out->x) and the caller owns. The vehicle loader
  * hands it to its doc (pt_io_load_fuel_map, pt_io_load_motor_map). */
-pt_status pt_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag);
-pt_status pt_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag);
+pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag);
+pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag);
 
 /* Index of the first column among the candidate names (NULL-terminated), or -1. */
-int pt_csv_find(const pt_csv *csv, const char *const *names);
+int pti_csv_find(const pt_csv *csv, const char *const *names);
 
 /* Draws one figure with a PLplot device ("svg", "pngcairo"). file NULL: into memory, *data and
  * *size (free with free()); file given: PLplot writes that file itself (only the tests use this,
@@ -19,7 +19,7 @@ int pt_csv_find(const pt_csv *csv, const char *const *names);
  * library's free(), not an allocator hook. Errors: PT_ERR_IO with PLplot's message (its fatal
  * errors are caught, the process goes on), PT_ERR_NO_MEMORY. */
 struct pt_plot_spec;
-pt_status pt_plot_render(const struct pt_plot_spec *spec, const char *device, const char *file, char **data,
+pt_status pti_plot_render(const struct pt_plot_spec *spec, const char *device, const char *file, char **data,
                          size_t *size, pt_diag *diag);
 
 #endif

@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int pt_csv_find(const pt_csv *c, const char *const *names)
+int pti_csv_find(const pt_csv *c, const char *const *names)
 {
     for (int i = 0; names[i]; i++) {
         int k = pt_csv_column(c, names[i]);
@@ -181,10 +181,10 @@ static const char *const torque_names[] = {"torque_nm", "torque_Nm", NULL};
 /* speed column in rad/s: prefers the rad/s column, else converts rpm */
 static int speed_column(const pt_csv *c, double *scale)
 {
-    int k = pt_csv_find(c, speed_radps_names);
+    int k = pti_csv_find(c, speed_radps_names);
     *scale = 1.0;
     if (k < 0) {
-        k = pt_csv_find(c, speed_rpm_names);
+        k = pti_csv_find(c, speed_rpm_names);
         *scale = PT_PI / 30.0;
     }
     return k;
@@ -214,23 +214,23 @@ static pt_status missing_cols(pt_diag *diag, const pt_csv *c, const char *reason
     return map_fail(diag, c, c->header_line > 0 ? c->header_line : 1, "header", reason, expected);
 }
 
-pt_status pt_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
+pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
     if (st != PT_OK) return st;
     double ss;
-    int ks = speed_column(c, &ss), kt = pt_csv_find(c, torque_names);
+    int ks = speed_column(c, &ss), kt = pti_csv_find(c, torque_names);
     static const char *const gps[] = {"fuel_g_per_s", "fuel_gps", NULL};
     static const char *const kgps[] = {"fuel_rate_kgps", NULL};
     static const char *const bsfc[] = {"bsfc_g_per_kwh", "bsfc_g_per_kWh", NULL};
     int cols[3] = {-1, ks, kt};
     row_value_fn fn = NULL;
-    if ((cols[0] = pt_csv_find(c, gps)) >= 0)
+    if ((cols[0] = pti_csv_find(c, gps)) >= 0)
         fn = fuel_gps_value;
-    else if ((cols[0] = pt_csv_find(c, kgps)) >= 0)
+    else if ((cols[0] = pti_csv_find(c, kgps)) >= 0)
         fn = fuel_kgps_value;
-    else if ((cols[0] = pt_csv_find(c, bsfc)) >= 0)
+    else if ((cols[0] = pti_csv_find(c, bsfc)) >= 0)
         fn = fuel_from_bsfc;
     if (ks < 0 || kt < 0 || !fn) {
         st = missing_cols(diag, c, "a fuel map needs speed, torque and fuel columns",
@@ -267,7 +267,7 @@ pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *
     double ss;
     static const char *const tq[] = {"max_torque_nm", "max_torque_Nm", "torque_nm", "torque_Nm", NULL};
     static const char *const ct[] = {"closed_throttle_torque_nm", "closed_throttle_torque_Nm", NULL};
-    int ks = speed_column(c, &ss), kt = pt_csv_find(c, tq), kc = pt_csv_find(c, ct);
+    int ks = speed_column(c, &ss), kt = pti_csv_find(c, tq), kc = pti_csv_find(c, ct);
     if (ks < 0 || kt < 0)
         st = missing_cols(diag, c, "a full-load curve needs speed and torque columns",
                           "speed_rpm or speed_radps, max_torque_nm");
@@ -283,15 +283,15 @@ static double eff_value(const pt_csv *c, int r, const int *cols, double sx)
     return pt_csv_at(c, r, cols[0]);
 }
 
-pt_status pt_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag)
+pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
     if (st != PT_OK) return st;
     double ss;
     static const char *const eff[] = {"efficiency", NULL};
-    int ks = speed_column(c, &ss), kt = pt_csv_find(c, torque_names);
-    int cols[1] = {pt_csv_find(c, eff)};
+    int ks = speed_column(c, &ss), kt = pti_csv_find(c, torque_names);
+    int cols[1] = {pti_csv_find(c, eff)};
     if (ks < 0 || kt < 0 || cols[0] < 0)
         st = missing_cols(diag, c, "a motor map needs speed, torque and efficiency columns",
                           "speed_rpm or speed_radps, torque_nm, efficiency");
@@ -311,7 +311,7 @@ pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_cur
                                       "max_motoring_torque_peak_Nm", NULL};
     static const char *const gen[] = {"max_regen_torque_nm", "max_generating_torque_nm", "max_generating_torque_Nm",
                                       "max_generating_torque_peak_Nm", NULL};
-    int ks = speed_column(c, &ss), km = pt_csv_find(c, mot), kg = pt_csv_find(c, gen);
+    int ks = speed_column(c, &ss), km = pti_csv_find(c, mot), kg = pti_csv_find(c, gen);
     if (ks < 0 || km < 0)
         st = missing_cols(diag, c, "a motor envelope needs speed and maximum torque columns",
                           "speed_rpm or speed_radps, max_torque_nm");
@@ -336,8 +336,8 @@ pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_
     static const char *const rdn[] = {"r_discharge_ohm", NULL};
     static const char *const rcn[] = {"r_charge_ohm", NULL};
     static const char *const capn[] = {"capacity_ah", "capacity_Ah", NULL};
-    int kt = pt_csv_find(c, tn), ks = pt_csv_find(c, socn), ko = pt_csv_find(c, ocvn);
-    int kd = pt_csv_find(c, rdn), kc = pt_csv_find(c, rcn), ka = pt_csv_find(c, capn);
+    int kt = pti_csv_find(c, tn), ks = pti_csv_find(c, socn), ko = pti_csv_find(c, ocvn);
+    int kd = pti_csv_find(c, rdn), kc = pti_csv_find(c, rcn), ka = pti_csv_find(c, capn);
     if (ks < 0 || ko < 0 || kd < 0) {
         st = missing_cols(diag, c, "a battery table needs soc, ocv and resistance columns",
                           "soc, ocv_v, r_discharge_ohm [, r_charge_ohm, capacity_ah, temperature_c]");

@@ -278,7 +278,7 @@ static void on_plabort(PLCHAR_VECTOR message)
     if (!plot_error[0]) snprintf(plot_error, sizeof plot_error, "%s", message && *message ? message : "error");
 }
 
-pt_status pt_plot_render(const pt_plot_spec *spec, const char *device, const char *file, char **data, size_t *size,
+pt_status pti_plot_render(const pt_plot_spec *spec, const char *device, const char *file, char **data, size_t *size,
                          pt_diag *diag)
 {
     *data = NULL;
@@ -342,7 +342,7 @@ pt_status pt_plot_add(pt_io_outset *set, const char *name, const pt_plot_spec *s
             return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "plot", "name too long", NULL);
         char *data;
         size_t size;
-        pt_status st = pt_plot_render(spec, devices[d][0], NULL, &data, &size, diag);
+        pt_status st = pti_plot_render(spec, devices[d][0], NULL, &data, &size, diag);
         if (st != PT_OK) {
             if (diag) snprintf(diag->file, sizeof diag->file, "%s/%s", pt_io_outset_dir(set), file);
             return st;

@@ -45,12 +45,12 @@
     {path, KT_FILE, OFF(SECTION), 0, 0, 1.0, NULL, FL_##aux, 0, mean, unit, range, dflt, dk, dt}
 #define MEANING(m) m
 
-const char *const pt_vehicle_sections[] = {
+const char *const pti_vehicle_sections[] = {
     "environment", "vehicle", "vehicle.rolling_resistance", "vehicle.road_load", "tyres", "engine",
     "engine.full_load_torque", "engine.closed_throttle_torque", "transmission", "transmission.clutch",
     "driveline", "motor", "battery", "hybrid", "hybrid.generator", "fastsim", NULL};
 
-const key_spec pt_vehicle_keys[] = {
+const key_spec pti_vehicle_keys[] = {
     {"name", KT_STR, OFF(name), 0, 0, 1.0, NULL, FL_NONE, 0, "vehicle name", "text", "", 0.0, PT_DERIVED,
      "the file name"},
     {"description", KT_IGNORED, 0, 0, 0, 1.0, NULL, FL_NONE, 0, "free text, ignored", "", "", 0.0, PT_NO_DEFAULT, ""},
@@ -119,7 +119,7 @@ const key_spec pt_vehicle_keys[] = {
 #undef SECTION
 };
 
-const int pt_vehicle_key_count = (int)(sizeof pt_vehicle_keys / sizeof pt_vehicle_keys[0]);
+const int pti_vehicle_key_count = (int)(sizeof pti_vehicle_keys / sizeof pti_vehicle_keys[0]);
 
 /* the shortest %g form that reads back as v; whole numbers without an exponent */
 static void shortest(double v, char *buf, size_t cap)
@@ -150,7 +150,7 @@ static void enum_name(const char *names, int idx, char *buf, size_t cap)
     snprintf(buf, cap, "%.*s", (int)n, p);
 }
 
-void pt_vehicle_key_default_text(const key_spec *k, char *buf, size_t cap)
+void pti_vehicle_key_default_text(const key_spec *k, char *buf, size_t cap)
 {
     if (k->dkind != PT_DEFAULT) {
         snprintf(buf, cap, "%s", k->dtext ? k->dtext : "-");
@@ -167,7 +167,7 @@ void pt_vehicle_key_default_text(const key_spec *k, char *buf, size_t cap)
         snprintf(buf, cap, "%s", num);
 }
 
-void pt_vehicle_key_range_text(const key_spec *k, char *buf, size_t cap)
+void pti_vehicle_key_range_text(const key_spec *k, char *buf, size_t cap)
 {
     if (k->type != KT_ENUM || k->range[0]) {
         snprintf(buf, cap, "%s", k->range);
@@ -186,15 +186,15 @@ void pt_vehicle_key_range_text(const key_spec *k, char *buf, size_t cap)
     }
 }
 
-void pt_vehicle_key_doc(const key_spec *k, char *buf, size_t cap)
+void pti_vehicle_key_doc(const key_spec *k, char *buf, size_t cap)
 {
     if (k->type == KT_IGNORED) {
         snprintf(buf, cap, "%s", k->meaning);
         return;
     }
     char dflt[160], range[160];
-    pt_vehicle_key_default_text(k, dflt, sizeof dflt);
-    pt_vehicle_key_range_text(k, range, sizeof range);
+    pti_vehicle_key_default_text(k, dflt, sizeof dflt);
+    pti_vehicle_key_range_text(k, range, sizeof range);
     /* trailing empty fields are left out (a map file has a unit, "path", and nothing else) */
     if (range[0])
         snprintf(buf, cap, "%s; %s; %s; %s", k->meaning, k->unit, dflt, range);
@@ -204,19 +204,19 @@ void pt_vehicle_key_doc(const key_spec *k, char *buf, size_t cap)
         snprintf(buf, cap, "%s; %s", k->meaning, k->unit);
 }
 
-int pt_io_vehicle_key_count(void) { return pt_vehicle_key_count; }
+int pt_io_vehicle_key_count(void) { return pti_vehicle_key_count; }
 
 int pt_io_vehicle_key(int index, pt_vehicle_key_info *out)
 {
-    if (index < 0 || index >= pt_vehicle_key_count || !out) return 0;
-    const key_spec *k = &pt_vehicle_keys[index];
+    if (index < 0 || index >= pti_vehicle_key_count || !out) return 0;
+    const key_spec *k = &pti_vehicle_keys[index];
     memset(out, 0, sizeof *out);
     out->path = k->path;
     out->meaning = k->meaning;
     out->unit = k->unit;
-    pt_vehicle_key_default_text(k, out->default_text, sizeof out->default_text);
-    pt_vehicle_key_range_text(k, out->range, sizeof out->range);
-    pt_vehicle_key_doc(k, out->doc, sizeof out->doc);
+    pti_vehicle_key_default_text(k, out->default_text, sizeof out->default_text);
+    pti_vehicle_key_range_text(k, out->range, sizeof out->range);
+    pti_vehicle_key_doc(k, out->doc, sizeof out->doc);
     out->choices = k->enum_names;
     out->required = k->required != 0;
     out->has_default = k->dkind == PT_DEFAULT && k->type != KT_STR && k->type != KT_FILE && k->type != KT_IGNORED;

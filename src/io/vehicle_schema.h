@@ -47,18 +47,18 @@ typedef struct key_spec {
     const char *dtext;     /* note (PT_DEFAULT) or the default's description (otherwise) */
 } key_spec;
 
-extern const key_spec pt_vehicle_keys[];
-extern const int pt_vehicle_key_count;
+extern const key_spec pti_vehicle_keys[];
+extern const int pti_vehicle_key_count;
 
 /* mapping sections (paths that hold other keys) */
-extern const char *const pt_vehicle_sections[];
+extern const char *const pti_vehicle_sections[];
 
 /* The default as the reference prints it: the number in the file's unit (shortest form that
  * reads back exactly; an enum's name) with its note, or the text of a derived or absent one. */
-void pt_vehicle_key_default_text(const key_spec *k, char *buf, size_t cap);
+void pti_vehicle_key_default_text(const key_spec *k, char *buf, size_t cap);
 /* The allowed values: the range, or an enum's names ("front, rear, all"). */
-void pt_vehicle_key_range_text(const key_spec *k, char *buf, size_t cap);
+void pti_vehicle_key_range_text(const key_spec *k, char *buf, size_t cap);
 /* One line: "meaning; unit; default; range". */
-void pt_vehicle_key_doc(const key_spec *k, char *buf, size_t cap);
+void pti_vehicle_key_doc(const key_spec *k, char *buf, size_t cap);
 
 #endif

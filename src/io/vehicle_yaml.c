@@ -93,14 +93,14 @@ static pt_status keep_grid(pt_vehicle_doc *doc, pt_status st, double *block, pt_
 pt_status pt_io_load_fuel_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag)
 {
     double *block = NULL;
-    pt_status st = pt_map_read_fuel(path, out, &block, diag);
+    pt_status st = pti_map_read_fuel(path, out, &block, diag);
     return keep_grid(doc, st, block, out, diag);
 }
 
 pt_status pt_io_load_motor_map(pt_vehicle_doc *doc, const char *path, pt_grid *out, pt_diag *diag)
 {
     double *block = NULL;
-    pt_status st = pt_map_read_efficiency(path, out, &block, diag);
+    pt_status st = pti_map_read_efficiency(path, out, &block, diag);
     return keep_grid(doc, st, block, out, diag);
 }
 
@@ -258,9 +258,9 @@ static void suggest(const char *path, char *out, size_t cap)
     int best = 1000;
     const char *best_path = NULL;
     for (int pass = 0; pass < 2; pass++) {
-        int n = pass == 0 ? pt_vehicle_key_count : 0;
-        for (int i = 0; pass == 0 ? i < n : pt_vehicle_sections[i] != NULL; i++) {
-            const char *cand = pass == 0 ? pt_vehicle_keys[i].path : pt_vehicle_sections[i];
+        int n = pass == 0 ? pti_vehicle_key_count : 0;
+        for (int i = 0; pass == 0 ? i < n : pti_vehicle_sections[i] != NULL; i++) {
+            const char *cand = pass == 0 ? pti_vehicle_keys[i].path : pti_vehicle_sections[i];
             const char *cl = strrchr(cand, '.');
             size_t cpl = cl ? (size_t)(cl - cand) : 0;
             cl = cl ? cl + 1 : cand;
@@ -480,15 +480,15 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
 
 static const key_spec *find_key(const char *path)
 {
-    for (int i = 0; i < pt_vehicle_key_count; i++)
-        if (strcmp(pt_vehicle_keys[i].path, path) == 0) return &pt_vehicle_keys[i];
+    for (int i = 0; i < pti_vehicle_key_count; i++)
+        if (strcmp(pti_vehicle_keys[i].path, path) == 0) return &pti_vehicle_keys[i];
     return NULL;
 }
 
 static int is_section(const char *path)
 {
-    for (int i = 0; pt_vehicle_sections[i]; i++)
-        if (strcmp(pt_vehicle_sections[i], path) == 0) return 1;
+    for (int i = 0; pti_vehicle_sections[i]; i++)
+        if (strcmp(pti_vehicle_sections[i], path) == 0) return 1;
     return 0;
 }
 
@@ -862,8 +862,8 @@ static pt_status check_required(pt_vehicle_doc *doc, const yaml_node_t *root, wa
         doc->def.body.rolling_model = PT_ROLLING_POLYNOMIAL;
     }
     if (doc->engine_only) return PT_OK;
-    for (int i = 0; i < pt_vehicle_key_count; i++) {
-        const key_spec *k = &pt_vehicle_keys[i];
+    for (int i = 0; i < pti_vehicle_key_count; i++) {
+        const key_spec *k = &pti_vehicle_keys[i];
         if (!k->required || (k->required == 2 && has_road_load)) continue;
         if (pt_vehicle_doc_has(doc, k->path)) continue;
         /* report at the section that should hold it, or at the top of the file */

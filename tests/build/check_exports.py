@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""check_exports.py SRC_DIR LIB... - the shared libraries export exactly the public API.
+"""check_exports.py SRC_DIR LIB... [--internal ARCHIVE...] - the shared libraries export exactly
+the public API, and everything else carries the one internal prefix.
 
 Every function and object declared at file scope in include/pt/*.h must carry PT_API (else a
 program linking the shared library cannot use it), and the libraries must export nothing else
-(internal functions shared between the library's files stay hidden). Reads the dynamic symbol
-tables with nm."""
+(internal functions shared between the library's files stay hidden). Every other global symbol
+defined in the library's objects (the static archives given after --internal) is internal and
+must be named pti_*. Reads the symbol tables with nm."""
 import re, subprocess, sys, glob, os
 
 def strip_comments(s):
@@ -37,7 +39,9 @@ def top_level_statements(src):
     return out
 
 def main():
-    src_dir, libs = sys.argv[1], sys.argv[2:]
+    src_dir, args = sys.argv[1], sys.argv[2:]
+    internal = args[args.index('--internal') + 1:] if '--internal' in args else []
+    libs = args[:args.index('--internal')] if '--internal' in args else args
     declared, errors = set(), []
     for h in sorted(glob.glob(os.path.join(src_dir, 'include', 'pt', '*.h'))):
         for st in top_level_statements(strip_comments(open(h).read())):
@@ -66,6 +70,12 @@ def main():
         errors.append('exported but not in the public headers: %s' % n)
     for n in sorted(declared - exported):
         errors.append('declared PT_API but not exported (not defined?): %s' % n)
+    for lib in internal:
+        out = subprocess.run(['nm', '--defined-only', '-g', lib], capture_output=True, text=True, check=True).stdout
+        for line in out.splitlines():
+            parts = line.split()
+            if len(parts) == 3 and parts[2] not in exported and not parts[2].startswith(('pti_', '_')):
+                errors.append('internal symbol without the pti_ prefix: %s (%s)' % (parts[2], os.path.basename(lib)))
     for e in errors:
         print(e)
     print('%d public symbols, %d exported, %d problems' % (len(declared), len(exported), len(errors)))

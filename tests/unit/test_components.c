@@ -31,15 +31,15 @@ static void test_machine_envelope_without_table(void **state)
     md.max_torque_nm = 200.0;
     md.max_power_w = 50000.0;
     md.max_speed_radps = 1000.0;
-    ptm_machine mc = {&md, NULL, NULL, NULL};
-    assert_true(ptm_machine_envelope_nm(&mc, 100.0, NULL) == 200.0);
-    assert_rel(ptm_machine_envelope_nm(&mc, 500.0, NULL), 100.0, 1e-15);
-    assert_rel(ptm_machine_envelope_nm(&mc, -500.0, NULL), 100.0, 1e-15); /* either direction */
-    assert_rel(ptm_machine_envelope_nm(&mc, 1000.0, NULL), 50.0, 1e-15);
-    assert_true(ptm_machine_envelope_nm(&mc, 1000.0 * (1.0 + 1e-8), NULL) == 0.0);
+    pti_machine mc = {&md, NULL, NULL, NULL};
+    assert_true(pti_machine_envelope_nm(&mc, 100.0, NULL) == 200.0);
+    assert_rel(pti_machine_envelope_nm(&mc, 500.0, NULL), 100.0, 1e-15);
+    assert_rel(pti_machine_envelope_nm(&mc, -500.0, NULL), 100.0, 1e-15); /* either direction */
+    assert_rel(pti_machine_envelope_nm(&mc, 1000.0, NULL), 50.0, 1e-15);
+    assert_true(pti_machine_envelope_nm(&mc, 1000.0 * (1.0 + 1e-8), NULL) == 0.0);
     /* no regenerative table: generating as motoring */
-    assert_rel(ptm_machine_regen_envelope_nm(&mc, 500.0, NULL), 100.0, 1e-15);
-    assert_true(ptm_machine_max_speed_radps(&mc) == 1000.0);
+    assert_rel(pti_machine_regen_envelope_nm(&mc, 500.0, NULL), 100.0, 1e-15);
+    assert_true(pti_machine_max_speed_radps(&mc) == 1000.0);
 }
 
 static void test_machine_envelope_beyond_table(void **state)
@@ -53,17 +53,17 @@ static void test_machine_envelope_beyond_table(void **state)
     assert_int_equal(pt_table1d_create(3, x, yr, PT_OOR_CLAMP, &regen, NULL), PT_OK);
     pt_motor_def md = pt_motor_def_default();
     md.max_speed_radps = 0.0;
-    ptm_machine mc = {&md, env, regen, NULL};
-    assert_true(ptm_machine_max_speed_radps(&mc) == 1000.0);
-    assert_rel(ptm_machine_envelope_nm(&mc, 750.0, NULL), 225.0, 1e-15);
-    assert_true(ptm_machine_envelope_nm(&mc, 1000.0, NULL) == 150.0);
-    assert_true(ptm_machine_envelope_nm(&mc, 1001.0, NULL) == 0.0);
-    assert_true(ptm_machine_regen_envelope_nm(&mc, 1000.0, NULL) == 100.0);
-    assert_true(ptm_machine_regen_envelope_nm(&mc, 1001.0, NULL) == 0.0);
+    pti_machine mc = {&md, env, regen, NULL};
+    assert_true(pti_machine_max_speed_radps(&mc) == 1000.0);
+    assert_rel(pti_machine_envelope_nm(&mc, 750.0, NULL), 225.0, 1e-15);
+    assert_true(pti_machine_envelope_nm(&mc, 1000.0, NULL) == 150.0);
+    assert_true(pti_machine_envelope_nm(&mc, 1001.0, NULL) == 0.0);
+    assert_true(pti_machine_regen_envelope_nm(&mc, 1000.0, NULL) == 100.0);
+    assert_true(pti_machine_regen_envelope_nm(&mc, 1001.0, NULL) == 0.0);
     /* a given maximum speed above the table's end: the table clamps up to it */
     md.max_speed_radps = 1200.0;
-    assert_true(ptm_machine_envelope_nm(&mc, 1100.0, NULL) == 150.0);
-    assert_true(ptm_machine_envelope_nm(&mc, 1201.0, NULL) == 0.0);
+    assert_true(pti_machine_envelope_nm(&mc, 1100.0, NULL) == 150.0);
+    assert_true(pti_machine_envelope_nm(&mc, 1201.0, NULL) == 0.0);
     pt_table1d_destroy(env);
     pt_table1d_destroy(regen);
 
@@ -89,28 +89,28 @@ static void test_machine_quadrants(void **state)
     md.efficiency = 0.9;
     md.max_torque_nm = 100.0;
     md.max_speed_radps = 1000.0;
-    ptm_machine mc = {&md, NULL, NULL, NULL};
+    pti_machine mc = {&md, NULL, NULL, NULL};
     /* motoring forward and in reverse: P_el = T w / eta; generating either way: T w eta */
-    assert_rel(ptm_machine_electric_power_w(&mc, 100.0, 50.0, NULL), 5000.0 / 0.9, 1e-15);
-    assert_rel(ptm_machine_electric_power_w(&mc, -100.0, -50.0, NULL), 5000.0 / 0.9, 1e-15);
-    assert_rel(ptm_machine_electric_power_w(&mc, 100.0, -50.0, NULL), -5000.0 * 0.9, 1e-15);
-    assert_rel(ptm_machine_electric_power_w(&mc, -100.0, 50.0, NULL), -5000.0 * 0.9, 1e-15);
-    assert_true(ptm_machine_electric_power_w(&mc, 0.0, 50.0, NULL) == 0.0);
+    assert_rel(pti_machine_electric_power_w(&mc, 100.0, 50.0, NULL), 5000.0 / 0.9, 1e-15);
+    assert_rel(pti_machine_electric_power_w(&mc, -100.0, -50.0, NULL), 5000.0 / 0.9, 1e-15);
+    assert_rel(pti_machine_electric_power_w(&mc, 100.0, -50.0, NULL), -5000.0 * 0.9, 1e-15);
+    assert_rel(pti_machine_electric_power_w(&mc, -100.0, 50.0, NULL), -5000.0 * 0.9, 1e-15);
+    assert_true(pti_machine_electric_power_w(&mc, 0.0, 50.0, NULL) == 0.0);
 
     /* the hybrid generator is a machine too: its own def and tables */
     const char *sets[] = {"hybrid.architecture=conventional"};
     pt_test_vehicle f;
     pt_test_vehicle_load("data/vehicles/prius_hybrid.yaml", sets, 1, &f);
-    const ptm_machine *g = &f.model->generator;
+    const pti_machine *g = &f.model->generator;
     assert_ptr_equal(g->def, &f.model->def.hybrid.generator);
     assert_non_null(g->envelope);
     assert_non_null(g->eff);
     const pt_curve *c = &f.model->def.hybrid.generator.envelope_torque;
     int k = c->n / 2;
-    assert_rel(ptm_machine_envelope_nm(g, c->x[k], NULL), c->y[k], 1e-12);
-    assert_true(ptm_machine_envelope_nm(g, 1.01 * pt_rpm_to_radps(5500.0), NULL) == 0.0);
+    assert_rel(pti_machine_envelope_nm(g, c->x[k], NULL), c->y[k], 1e-12);
+    assert_true(pti_machine_envelope_nm(g, 1.01 * pt_rpm_to_radps(5500.0), NULL) == 0.0);
     double eta = pt_table2d_eval(g->eff, 300.0, 20.0, NULL);
-    assert_rel(ptm_machine_electric_power_w(g, 300.0, 20.0, NULL), 6000.0 / eta, 1e-12);
+    assert_rel(pti_machine_electric_power_w(g, 300.0, 20.0, NULL), 6000.0 / eta, 1e-12);
     pt_test_vehicle_free(&f);
 }
 
@@ -122,29 +122,29 @@ static void test_battery_laws(void **state)
     const double voc = 400.0, r = 0.1;
     int lim = -1;
     /* the root of R I^2 - V I + P = 0 for discharge and charge */
-    double i = ptm_battery_current_a(voc, r, 40000.0, &lim);
+    double i = pti_battery_current_a(voc, r, 40000.0, &lim);
     assert_int_equal(lim, 0);
     assert_rel(voc * i - r * i * i, 40000.0, 1e-12);
     double ic = pt_battery_current_a(voc, r, -30000.0, NULL);
     assert_true(ic < 0.0);
     assert_rel(voc * ic - r * ic * ic, -30000.0, 1e-12);
     /* beyond the matched load V^2 / (4R) = 400 kW: the maximum-power point's current */
-    assert_rel(ptm_battery_current_a(voc, r, 5e5, &lim), 2000.0, 1e-15);
+    assert_rel(pti_battery_current_a(voc, r, 5e5, &lim), 2000.0, 1e-15);
     assert_int_equal(lim, 1);
     /* a small power: the root form's absolute error stays far below a nanoampere */
-    assert_near(ptm_battery_current_a(voc, r, 1.0, NULL), 2.0 / (voc + sqrt(voc * voc - 4.0 * r)), 1e-9);
+    assert_near(pti_battery_current_a(voc, r, 1.0, NULL), 2.0 / (voc + sqrt(voc * voc - 4.0 * r)), 1e-9);
     /* no resistance: I = P / V */
-    assert_rel(ptm_battery_current_a(voc, 0.0, 8000.0, NULL), 20.0, 1e-15);
+    assert_rel(pti_battery_current_a(voc, 0.0, 8000.0, NULL), 20.0, 1e-15);
     /* the SOC after the current: soc - I dt / Q */
     double soc1;
-    double i1 = ptm_battery_current_soc(voc, r, 40000.0, 0.8, 1.0 / (3600.0 * 60.0), &soc1, NULL);
+    double i1 = pti_battery_current_soc(voc, r, 40000.0, 0.8, 1.0 / (3600.0 * 60.0), &soc1, NULL);
     assert_true(i1 == i);
     assert_near(soc1, 0.8 - i / (3600.0 * 60.0), 1e-15);
     /* limits: matched load 400 kW; with 300 A: V I - R I^2 = 111 kW discharge, V I + R I^2 = 129 kW charge */
-    assert_rel(ptm_battery_max_discharge_w(voc, r, 0.0), 4e5, 1e-15);
-    assert_rel(ptm_battery_max_discharge_w(voc, r, 300.0), 111000.0, 1e-15);
-    assert_rel(ptm_battery_max_charge_w(voc, r, 300.0), 129000.0, 1e-15);
-    assert_true(isinf(ptm_battery_max_charge_w(voc, r, 0.0)));
+    assert_rel(pti_battery_max_discharge_w(voc, r, 0.0), 4e5, 1e-15);
+    assert_rel(pti_battery_max_discharge_w(voc, r, 300.0), 111000.0, 1e-15);
+    assert_rel(pti_battery_max_charge_w(voc, r, 300.0), 129000.0, 1e-15);
+    assert_true(isinf(pti_battery_max_charge_w(voc, r, 0.0)));
     /* the SOC window and the configured caps */
     pt_battery_def b = pt_battery_def_default();
     b.soc_min = 0.1;
@@ -152,15 +152,15 @@ static void test_battery_laws(void **state)
     b.max_current_a = 300.0;
     b.max_discharge_power_w = 80000.0;
     b.max_charge_power_w = 0.0;
-    assert_true(ptm_battery_discharge_limit_w(&b, voc, r, 0.1) == 0.0);
-    assert_true(ptm_battery_discharge_limit_w(&b, voc, r, 0.5) == 80000.0);
+    assert_true(pti_battery_discharge_limit_w(&b, voc, r, 0.1) == 0.0);
+    assert_true(pti_battery_discharge_limit_w(&b, voc, r, 0.5) == 80000.0);
     b.max_discharge_power_w = 200000.0; /* above the current limit: the current limit */
-    assert_rel(ptm_battery_discharge_limit_w(&b, voc, r, 0.5), 111000.0, 1e-15);
-    assert_rel(ptm_battery_charge_limit_w(&b, voc, r), 129000.0, 1e-15);
+    assert_rel(pti_battery_discharge_limit_w(&b, voc, r, 0.5), 111000.0, 1e-15);
+    assert_rel(pti_battery_charge_limit_w(&b, voc, r), 129000.0, 1e-15);
     b.max_charge_power_w = 50000.0;
-    assert_true(ptm_battery_charge_limit_w(&b, voc, r) == 50000.0);
-    assert_true(ptm_battery_may_charge(&b, 0.89));
-    assert_false(ptm_battery_may_charge(&b, 0.9));
+    assert_true(pti_battery_charge_limit_w(&b, voc, r) == 50000.0);
+    assert_true(pti_battery_may_charge(&b, 0.89));
+    assert_false(pti_battery_may_charge(&b, 0.9));
 }
 
 static void test_battery_window_public(void **state)
@@ -185,24 +185,24 @@ static void test_driveline_both_ways(void **state)
 {
     (void)state;
     /* loss torque T0 + c w + f |T| = 5 + 0.01 w + 0.05 |T|: at 100 N m and 300 rad/s 13 N m */
-    ptm_loss l = {5.0, 0.01, 0.05};
-    assert_rel(ptm_loss_output_nm(&l, 100.0, 300.0), 87.0, 1e-15);
-    assert_rel(ptm_loss_output_nm(&l, -100.0, 300.0), -113.0, 1e-15);
-    assert_rel(ptm_loss_output_nm(&l, 0.0, 0.0), -5.0, 1e-15); /* the loss stays at rest */
+    pti_loss l = {5.0, 0.01, 0.05};
+    assert_rel(pti_loss_output_nm(&l, 100.0, 300.0), 87.0, 1e-15);
+    assert_rel(pti_loss_output_nm(&l, -100.0, 300.0), -113.0, 1e-15);
+    assert_rel(pti_loss_output_nm(&l, 0.0, 0.0), -5.0, 1e-15); /* the loss stays at rest */
     const double tq[] = {-200.0, -7.0, -1.0, 0.0, 1.0, 7.0, 200.0}, ws[] = {0.0, 50.0, 600.0};
     for (size_t a = 0; a < sizeof tq / sizeof tq[0]; a++)
         for (size_t k = 0; k < 3; k++) {
-            double out = ptm_loss_output_nm(&l, tq[a], ws[k]);
-            assert_near(ptm_loss_input_nm(&l, out, ws[k]), tq[a], 1e-12 * (1.0 + fabs(tq[a])));
+            double out = pti_loss_output_nm(&l, tq[a], ws[k]);
+            assert_near(pti_loss_input_nm(&l, out, ws[k]), tq[a], 1e-12 * (1.0 + fabs(tq[a])));
             /* efficiencies: drive 0.9, overrun 0.8 */
-            double oe = ptm_eff_output_nm(tq[a], 0.9, 0.8);
-            assert_near(ptm_eff_input_nm(oe, 0.9, 0.8), tq[a], 1e-12 * (1.0 + fabs(tq[a])));
+            double oe = pti_eff_output_nm(tq[a], 0.9, 0.8);
+            assert_near(pti_eff_input_nm(oe, 0.9, 0.8), tq[a], 1e-12 * (1.0 + fabs(tq[a])));
         }
-    assert_rel(ptm_eff_output_nm(100.0, 0.9, 0.8), 90.0, 1e-15);
-    assert_rel(ptm_eff_output_nm(-100.0, 0.9, 0.8), -125.0, 1e-15);
+    assert_rel(pti_eff_output_nm(100.0, 0.9, 0.8), 90.0, 1e-15);
+    assert_rel(pti_eff_output_nm(-100.0, 0.9, 0.8), -125.0, 1e-15);
     /* the per-gear factors are the inverse for a ratio n: wheel torque x factor = input torque */
-    assert_rel(100.0 * 4.0 * ptm_drive_factor(4.0, 0.9), ptm_eff_input_nm(100.0, 0.9, 0.8), 1e-15);
-    assert_rel(-100.0 * 4.0 * ptm_overrun_factor(4.0, 0.8), ptm_eff_input_nm(-100.0, 0.9, 0.8), 1e-15);
+    assert_rel(100.0 * 4.0 * pti_drive_factor(4.0, 0.9), pti_eff_input_nm(100.0, 0.9, 0.8), 1e-15);
+    assert_rel(-100.0 * 4.0 * pti_overrun_factor(4.0, 0.8), pti_eff_input_nm(-100.0, 0.9, 0.8), 1e-15);
 
     /* through the model: the loss model when transmission.loss_* is set, else the gear's efficiency */
     pt_test_vehicle f;
@@ -226,12 +226,12 @@ static void test_inertia_clutch_schedule(void **state)
     (void)state;
     /* 1000 kg, r = 0.3 m, 2 kg m^2 at the wheels, 0.2 kg m^2 at the input through 10:1:
      * gamma = 1 + (2 + 20) / 90 */
-    assert_rel(ptm_mass_factor(1000.0, 0.3, 2.0, 0.2, 10.0), 1.0 + 22.0 / 90.0, 1e-15);
-    assert_true(ptm_mass_factor(1000.0, 0.3, 0.0, 5.0, 0.0) == 1.0);
+    assert_rel(pti_mass_factor(1000.0, 0.3, 2.0, 0.2, 10.0), 1.0 + 22.0 / 90.0, 1e-15);
+    assert_true(pti_mass_factor(1000.0, 0.3, 0.0, 5.0, 0.0) == 1.0);
     pt_motor_def md = pt_motor_def_default();
     md.inertia_kgm2 = 0.05;
     md.gear_ratio = 3.0;
-    assert_rel(ptm_machine_inertia_kgm2(&md), 0.45, 1e-15);
+    assert_rel(pti_machine_inertia_kgm2(&md), 0.45, 1e-15);
     /* the model's mass factor of the BEV: wheel side and the motor through gear ratio x final drive */
     pt_test_vehicle f;
     pt_test_vehicle_load("data/vehicles/bev_compact.yaml", NULL, 0, &f);
@@ -244,11 +244,11 @@ static void test_inertia_clutch_schedule(void **state)
     assert_true(pt_model_motor_mass_factor(f.model) > pt_model_mass_factor(f.model, -1));
     pt_test_vehicle_free(&f);
 
-    assert_int_equal(pt_clutch_state(100.0, 80.0, -5.0), PTM_CLUTCH_LOCKED);
-    assert_int_equal(pt_clutch_state(80.0, 80.0, 5.0), PTM_CLUTCH_LOCKED);
-    assert_int_equal(pt_clutch_state(50.0, 80.0, 5.0), PTM_CLUTCH_SLIPPING);
-    assert_int_equal(pt_clutch_state(50.0, 80.0, 0.0), PTM_CLUTCH_OPEN);
-    assert_int_equal(pt_clutch_state(50.0, 80.0, -5.0), PTM_CLUTCH_OPEN);
+    assert_int_equal(pt_clutch_state(100.0, 80.0, -5.0), PTI_CLUTCH_LOCKED);
+    assert_int_equal(pt_clutch_state(80.0, 80.0, 5.0), PTI_CLUTCH_LOCKED);
+    assert_int_equal(pt_clutch_state(50.0, 80.0, 5.0), PTI_CLUTCH_SLIPPING);
+    assert_int_equal(pt_clutch_state(50.0, 80.0, 0.0), PTI_CLUTCH_OPEN);
+    assert_int_equal(pt_clutch_state(50.0, 80.0, -5.0), PTI_CLUTCH_OPEN);
 
     /* overall ratios 15, 9, 6, 4.5; up 260 rad/s, down 140 rad/s, max 600 rad/s */
     const double ratio[4] = {15.0, 9.0, 6.0, 4.5};
@@ -271,14 +271,14 @@ static void test_engine_overrun(void **state)
     pt_table1d *ct;
     assert_int_equal(pt_table1d_create(2, x, y, PT_OOR_EXTRAPOLATE, &ct, NULL), PT_OK);
     double t;
-    assert_int_equal(ptm_engine_overrun(ct, 500.0, 5.0, 1, NULL, &t), PTM_OVERRUN_FUELLED);
+    assert_int_equal(pti_engine_overrun(ct, 500.0, 5.0, 1, NULL, &t), PTI_OVERRUN_FUELLED);
     assert_true(t == 5.0);
-    assert_int_equal(ptm_engine_overrun(ct, 500.0, -50.0, 1, NULL, &t), PTM_OVERRUN_CUTOFF);
+    assert_int_equal(pti_engine_overrun(ct, 500.0, -50.0, 1, NULL, &t), PTI_OVERRUN_CUTOFF);
     assert_rel(t, -30.0, 1e-15);
-    assert_int_equal(ptm_engine_overrun(ct, 500.0, -10.0, 0, NULL, &t), PTM_OVERRUN_MOTORED);
+    assert_int_equal(pti_engine_overrun(ct, 500.0, -10.0, 0, NULL, &t), PTI_OVERRUN_MOTORED);
     assert_true(t == -10.0);
     /* no motoring curve: the engine absorbs nothing (0 N m) */
-    assert_int_equal(ptm_engine_overrun(NULL, 500.0, -10.0, 1, NULL, &t), PTM_OVERRUN_CUTOFF);
+    assert_int_equal(pti_engine_overrun(NULL, 500.0, -10.0, 1, NULL, &t), PTI_OVERRUN_CUTOFF);
     assert_true(t == 0.0);
     pt_table1d_destroy(ct);
 }
@@ -318,7 +318,7 @@ static void test_perf_and_run_agree_bev(void **state)
     for (int k = 1; k <= 12; k++) {
         double v = v_end * k / 10.0; /* up to 20 % beyond the envelope's end */
         ev e;
-        pt_perf_eval_(s, 0.0, v, 0.0, PH_LOCKED, 0, 0, &e);
+        pti_perf_eval(s, 0.0, v, 0.0, PH_LOCKED, 0, 0, &e);
         double w = v / r * d->motor_n;
         /* perf's source torque at the gearbox input is the envelope through the motor's reduction */
         double t_cycle = pt_motor_envelope_torque_nm(f.model, w, NULL);
@@ -340,7 +340,7 @@ static void test_perf_and_run_agree_geared(void **state)
 {
     (void)state;
     /* the efficiency model, then the loss-torque model: perf's tractive force in each gear,
-     * handed to the cycle run's operating point (ptc_gear_eval) as a wheel demand, gives back
+     * handed to the cycle run's operating point (pti_gear_eval) as a wheel demand, gives back
      * perf's engine torque, and both use one mass factor */
     const char *loss[] = {"transmission.loss_torque_nm=4", "transmission.loss_nms_per_rad=0.005",
                           "transmission.loss_fraction=0.03"};
@@ -357,13 +357,13 @@ static void test_perf_and_run_agree_geared(void **state)
                 double we = d->w_idle + (d->w_max - d->w_idle) * k / 5.0;
                 double v = we * d->r_m / d->ratio[g];
                 ev e;
-                pt_perf_eval_(s, 0.0, v, 0.0, PH_LOCKED, g, 0, &e);
+                pti_perf_eval(s, 0.0, v, 0.0, PH_LOCKED, g, 0, &e);
                 assert_rel(e.meff / d->m_kg, d->gamma[g], 1e-14);
                 assert_rel(e.we, we, 1e-12);
                 gear_point p;
                 pt_table_hint h;
                 pt_table_hint_init(&h);
-                ptc_gear_eval(d, e.f_avail * d->r_m, v / d->r_m, d->ratio[g], d->k_d[g], d->k_o[g], 0.0, NULL, &h, &p);
+                pti_gear_eval(d, e.f_avail * d->r_m, v / d->r_m, d->ratio[g], d->k_d[g], d->k_o[g], 0.0, NULL, &h, &p);
                 assert_rel(p.t_in, e.torque, 1e-12);
             }
         }

@@ -150,8 +150,8 @@ static void test_file_without_key_loads_default(void **state)
 {
     (void)state;
     int checked = 0, wrong = 0;
-    for (int i = 0; i < pt_vehicle_key_count; i++) {
-        const key_spec *k = &pt_vehicle_keys[i];
+    for (int i = 0; i < pti_vehicle_key_count; i++) {
+        const key_spec *k = &pti_vehicle_keys[i];
         if (!has_default(k)) continue;
         const entry *extras[3] = {NULL, NULL, NULL};
         if (strncmp(k->path, "fastsim.", 8) == 0) {
@@ -187,11 +187,11 @@ static void test_printed_default_is_loaded_default(void **state)
 {
     (void)state;
     int wrong = 0;
-    for (int i = 0; i < pt_vehicle_key_count; i++) {
-        const key_spec *k = &pt_vehicle_keys[i];
+    for (int i = 0; i < pti_vehicle_key_count; i++) {
+        const key_spec *k = &pti_vehicle_keys[i];
         if (k->dkind != PT_DEFAULT || !has_default(k)) continue;
         char text[160];
-        pt_vehicle_key_default_text(k, text, sizeof text);
+        pti_vehicle_key_default_text(k, text, sizeof text);
         if (k->type == KT_ENUM) {
             /* the name printed is the one at the default's index */
             char want[64];
@@ -221,8 +221,8 @@ static void test_c_defaults_match_table(void **state)
     (void)state;
     pt_vehicle_def d = pt_vehicle_def_default();
     int wrong = 0;
-    for (int i = 0; i < pt_vehicle_key_count; i++) {
-        const key_spec *k = &pt_vehicle_keys[i];
+    for (int i = 0; i < pti_vehicle_key_count; i++) {
+        const key_spec *k = &pti_vehicle_keys[i];
         char why[256];
         if (has_default(k) && differs(k, &d, why, sizeof why)) {
             print_error("pt_vehicle_def_default: %s %s\n", k->path, why);

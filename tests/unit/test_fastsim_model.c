@@ -348,7 +348,7 @@ static void test_fast_paths_equal_reference(void **state)
             if (c < 3) assert_int_equal(pt_io_cycle_load(cycles[c], &cyc, NULL), PT_OK);
             pt_fastsim_result fast, ref;
             assert_int_equal(pt_fastsim_run(m, cyc, (double)NAN, NULL, NULL, &fast), PT_OK);
-            assert_int_equal(pt_fastsim_run_reference(m, cyc, (double)NAN, NULL, NULL, &ref), PT_OK);
+            assert_int_equal(pti_fastsim_run_reference(m, cyc, (double)NAN, NULL, NULL, &ref), PT_OK);
             assert_true(fast.mpgge == ref.mpgge);
             assert_true(fast.fuel_j == ref.fuel_j);
             assert_true(fast.distance_m == ref.distance_m);
@@ -403,7 +403,7 @@ static void test_bev_blocks_equal_reference(void **state)
                 memset(&fast, 0, sizeof fast);
                 memset(&ref, 0, sizeof ref);
                 assert_int_equal(pt_fastsim_run(m, cyc[c], socs[s], NULL, NULL, &fast), PT_OK);
-                assert_int_equal(pt_fastsim_run_reference(m, cyc[c], socs[s], NULL, NULL, &ref), PT_OK);
+                assert_int_equal(pti_fastsim_run_reference(m, cyc[c], socs[s], NULL, NULL, &ref), PT_OK);
                 assert_memory_equal(&fast, &ref, sizeof fast);
                 if (kind == 1) assert_true(fast.trace_miss_steps > 0);
                 if (c == 1) assert_true(fast.ascent_j != 0.0);

@@ -1,5 +1,5 @@
-/* Prepared maps of the lean drive-cycle loops (src/core/consumption: ptc_lmap_build,
- * ptc_lmap_eval): against pt_table2d_eval on axes that take each of the interval paths (one step
+/* Prepared maps of the lean drive-cycle loops (src/core/consumption: pti_lmap_build,
+ * pti_lmap_eval): against pt_table2d_eval on axes that take each of the interval paths (one step
  * from a bucket, a walk from a bucket, bisection beyond 255 breakpoints), inside, on the
  * breakpoints and outside, under each out-of-range policy. The cell coefficients are the table's
  * interpolant without its divisions, so the values agree to rounding: 1e-12 of the map's scale
@@ -30,8 +30,8 @@ static void check_map(int nx, const double *x, int ny, const double *y, pt_oor_p
         for (int j = 0; j < ny; j++) z[(size_t)i * (size_t)ny + j] = f(x[i], y[j]);
     pt_table2d *t;
     assert_int_equal(pt_table2d_create(nx, x, ny, y, z, policy, &t, NULL), PT_OK);
-    ptc_lmap lm;
-    assert_int_equal(ptc_lmap_build(t, &lm), PT_OK);
+    pti_lmap lm;
+    assert_int_equal(pti_lmap_build(t, &lm), PT_OK);
     /* the axis paths this case is meant to exercise */
     assert_int_equal(lm.ax[0].nb == 0, expect_nb_zero);
     if (!expect_nb_zero) assert_int_equal(lm.ax[0].one, expect_one);
@@ -50,7 +50,7 @@ static void check_map(int nx, const double *x, int ny, const double *y, pt_oor_p
             qy = y[0] + span_y * (1.2 * uniform(&seed) - 0.1);
         }
         double want = pt_table2d_eval(t, qx, qy, &h);
-        double got = ptc_lmap_eval(&lm, qx, qy, &oor_lean);
+        double got = pti_lmap_eval(&lm, qx, qy, &oor_lean);
         if (isnan(want)) {
             assert_true(isnan(got));
         } else if (fabs(got - want) > 1e-12) {
@@ -60,7 +60,7 @@ static void check_map(int nx, const double *x, int ny, const double *y, pt_oor_p
     }
     assert_int_equal(oor_lean, h.out_of_range_count);
     assert_true(oor_lean > 0);
-    ptc_lmap_free(&lm);
+    pti_lmap_free(&lm);
     pt_table2d_destroy(t);
     free(z);
 }

@@ -157,11 +157,11 @@ static void test_plot_error_comes_back(void **state)
     pt_diag d;
     pt_diag_clear(&d);
     /* PLplot cannot open this file: without the handler plexit ends the process here */
-    assert_int_equal(pt_plot_render(&spec, "svg", "/nonexistent-dir/x.svg", &data, &size, &d), PT_ERR_IO);
+    assert_int_equal(pti_plot_render(&spec, "svg", "/nonexistent-dir/x.svg", &data, &size, &d), PT_ERR_IO);
     assert_null(data);
     assert_true(d.got_text[0] != '\0');
     /* the next figure draws normally, into memory */
-    assert_int_equal(pt_plot_render(&spec, "svg", NULL, &data, &size, &d), PT_OK);
+    assert_int_equal(pti_plot_render(&spec, "svg", NULL, &data, &size, &d), PT_OK);
     assert_true(size > 100);
     assert_memory_equal(data, "<?xml", 5);
     free(data);

@@ -6,7 +6,7 @@
 
 #include "pt/pt_table.h"
 
-pt_status ptc_need_positive(double v, const char *field, pt_diag *diag)
+pt_status pti_need_positive(double v, const char *field, pt_diag *diag)
 {
     if (!isfinite(v))
         return pt_diag_fail_value(diag, PT_ERR_NOT_FINITE, field, "must be a finite number", v, "> 0");
@@ -14,7 +14,7 @@ pt_status ptc_need_positive(double v, const char *field, pt_diag *diag)
     return PT_OK;
 }
 
-pt_status ptc_need_nonneg(double v, const char *field, pt_diag *diag)
+pt_status pti_need_nonneg(double v, const char *field, pt_diag *diag)
 {
     if (!isfinite(v))
         return pt_diag_fail_value(diag, PT_ERR_NOT_FINITE, field, "must be a finite number", v, ">= 0");
@@ -22,14 +22,14 @@ pt_status ptc_need_nonneg(double v, const char *field, pt_diag *diag)
     return PT_OK;
 }
 
-pt_status ptc_need_finite(double v, const char *field, pt_diag *diag)
+pt_status pti_need_finite(double v, const char *field, pt_diag *diag)
 {
     if (!isfinite(v))
         return pt_diag_fail_value(diag, PT_ERR_NOT_FINITE, field, "must be a finite number", v, "finite");
     return PT_OK;
 }
 
-pt_status ptc_need_fraction(double v, const char *field, pt_diag *diag)
+pt_status pti_need_fraction(double v, const char *field, pt_diag *diag)
 {
     if (!isfinite(v) || !(v > 0.0) || v > 1.0)
         return pt_diag_fail_value(diag, isfinite(v) ? PT_ERR_OUT_OF_RANGE : PT_ERR_NOT_FINITE, field,
@@ -37,7 +37,7 @@ pt_status ptc_need_fraction(double v, const char *field, pt_diag *diag)
     return PT_OK;
 }
 
-pt_status ptc_need_unit_interval(double v, const char *field, pt_diag *diag)
+pt_status pti_need_unit_interval(double v, const char *field, pt_diag *diag)
 {
     if (!isfinite(v) || v < 0.0 || v > 1.0)
         return pt_diag_fail_value(diag, isfinite(v) ? PT_ERR_OUT_OF_RANGE : PT_ERR_NOT_FINITE, field,
@@ -46,14 +46,14 @@ pt_status ptc_need_unit_interval(double v, const char *field, pt_diag *diag)
 }
 
 
-pt_status ptc_need_range(double v, double lo, double hi, const char *field, const char *expected, pt_diag *diag)
+pt_status pti_need_range(double v, double lo, double hi, const char *field, const char *expected, pt_diag *diag)
 {
     if (!isfinite(v)) return pt_diag_fail_value(diag, PT_ERR_NOT_FINITE, field, "must be a finite number", v, expected);
     if (v < lo || v > hi) return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, field, "out of range", v, expected);
     return PT_OK;
 }
 
-pt_status ptc_check_curve(const pt_curve *c, const char *name, const char *xname,
+pt_status pti_check_curve(const pt_curve *c, const char *name, const char *xname,
                              const char *yname, int min_points, pt_diag *diag)
 {
     char field[PT_DIAG_FIELD_MAX];
@@ -68,7 +68,7 @@ pt_status ptc_check_curve(const pt_curve *c, const char *name, const char *xname
     memcpy(field, name, n);
     field[n] = '.';
     strcpy(field + n + 1, xname);
-    PTC_CHECK(pt_axis_validate(c->x, c->n, field, diag));
+    PTI_CHECK(pt_axis_validate(c->x, c->n, field, diag));
     strcpy(field + n + 1, yname);
     for (int i = 0; i < c->n; i++) {
         if (!isfinite(c->y[i])) {
@@ -80,7 +80,7 @@ pt_status ptc_check_curve(const pt_curve *c, const char *name, const char *xname
     return PT_OK;
 }
 
-pt_status ptc_check_grid(const pt_grid *g, const char *field, pt_diag *diag)
+pt_status pti_check_grid(const pt_grid *g, const char *field, pt_diag *diag)
 {
     if (g->nx == 0 && g->ny == 0) return PT_OK;
     if (g->nx < 2 || g->ny < 2 || !g->x || !g->y || !g->z)

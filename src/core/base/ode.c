@@ -85,12 +85,12 @@ void pt_ode_destroy(pt_ode *o)
 
 static pt_status dp5_create(pt_ode *s, double t0, const double *y0, const pt_ode_opts *o, pt_diag *diag)
 {
-    s->dp5_mem = pt_calloc(pt_dp5_doubles_(s->n, s->n_events), sizeof *s->dp5_mem);
+    s->dp5_mem = pt_calloc(pti_dp5_doubles(s->n, s->n_events), sizeof *s->dp5_mem);
     if (!s->dp5_mem) {
         pt_ode_destroy(s);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
-    pt_dp5_init_(&s->dp5, s->dp5_mem, s->n, s->n_events, o->n_controlled > 0 ? o->n_controlled : s->n, o->rel_tol,
+    pti_dp5_init(&s->dp5, s->dp5_mem, s->n, s->n_events, o->n_controlled > 0 ? o->n_controlled : s->n, o->rel_tol,
                  o->abs_tol, s->rhs, s->event, s->user);
     s->dp5.h_max = o->max_step_s;
     s->dp5.h_init = o->init_step_s;
@@ -196,10 +196,10 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
         pt_dp5 *d = &o->dp5;
         int ev = -1, rc = 0;
         if (!o->dp5_started) {
-            rc = pt_dp5_reset_(d, d->t, d->y);
+            rc = pti_dp5_reset(d, d->t, d->y);
             o->dp5_started = rc == 0;
         }
-        if (rc == 0) rc = pt_dp5_advance_(d, t_out, &t, y, &ev, direction);
+        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, direction);
         if (rc != 0) {
             for (int i = 0; i < o->n; i++) y[i] = d->y[i];
             if (t_s) *t_s = d->t;
@@ -256,7 +256,7 @@ static pt_status restart(pt_ode *o, double t_s, const double *y, int fresh, pt_d
             d->steps = d->nrhs = 0;
             d->h_prev = 0.0;
         }
-        int rc = pt_dp5_reset_(d, t_s, y);
+        int rc = pti_dp5_reset(d, t_s, y);
         o->dp5_started = rc == 0;
         return rc == 0 ? PT_OK : dp5_fail(rc, t_s, diag);
     }

@@ -37,9 +37,9 @@ static const double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32
                     d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
 
 
-size_t pt_dp5_doubles_(int n, int n_ev) { return (size_t)n * 11 + (size_t)n_ev * 3; }
+size_t pti_dp5_doubles(int n, int n_ev) { return (size_t)n * 11 + (size_t)n_ev * 3; }
 
-void pt_dp5_init_(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_ode_rhs_fn rhs,
+void pti_dp5_init(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_ode_rhs_fn rhs,
                   pt_ode_event_fn evf, void *user)
 {
     memset(d, 0, sizeof *d);
@@ -69,7 +69,7 @@ void pt_dp5_init_(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rt
         if (rc_ > 0) goto retry;                                                                   \
     } while (0)
 
-int pt_dp5_reset_(pt_dp5 *d, double t, const double *y)
+int pti_dp5_reset(pt_dp5 *d, double t, const double *y)
 {
     d->t = t;
     memcpy(d->y, y, (size_t)d->n * sizeof *y);
@@ -107,7 +107,7 @@ static void dense(const pt_dp5 *d, double theta, double *out)
     }
 }
 
-int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction)
+int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction)
 {
     int n = d->n;
     double *tmp = d->tmp, *gnew = d->gnew, *y1 = d->y1;

@@ -7,7 +7,7 @@
 
 #include <stddef.h>
 
-/* return codes of pt_dp5_reset_ / pt_dp5_advance_ */
+/* return codes of pti_dp5_reset / pti_dp5_advance */
 enum { PT_DP5_RHS_FAIL = -1, PT_DP5_EVENT_FAIL = -2, PT_DP5_STEP_UNDERFLOW = -3, PT_DP5_TOO_MANY = -4 };
 
 typedef struct pt_dp5 {
@@ -26,16 +26,16 @@ typedef struct pt_dp5 {
     void *user;
 } pt_dp5;
 
-/* Doubles of scratch pt_dp5_init_ needs for n states and n_ev events. */
-size_t pt_dp5_doubles_(int n, int n_ev);
-/* Sets up d over mem (pt_dp5_doubles_(n, n_ev) doubles, owned by the caller); h_max, h_init,
+/* Doubles of scratch pti_dp5_init needs for n states and n_ev events. */
+size_t pti_dp5_doubles(int n, int n_ev);
+/* Sets up d over mem (pti_dp5_doubles(n, n_ev) doubles, owned by the caller); h_max, h_init,
  * max_attempts and hlim are set by the caller afterwards. */
-void pt_dp5_init_(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_ode_rhs_fn rhs,
+void pti_dp5_init(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_ode_rhs_fn rhs,
                   pt_ode_event_fn evf, void *user);
 /* Restarts at (t, y): the derivative and the event values there, and the first step (capped by
  * the last step taken, h_prev, unless that is 0). Returns 0 or a PT_DP5_* code. */
-int pt_dp5_reset_(pt_dp5 *d, double t, const double *y);
+int pti_dp5_reset(pt_dp5 *d, double t, const double *y);
 /* Integrates to t_out or the first event (index in *event, -1 if none). 0 or a PT_DP5_* code. */
-int pt_dp5_advance_(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction);
+int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction);
 
 #endif

@@ -18,22 +18,22 @@
 
 double pt_battery_current_a(double voc, double r, double p, int *limited)
 {
-    return ptm_battery_current_a(voc, r, p, limited);
+    return pti_battery_current_a(voc, r, p, limited);
 }
 
 double pt_battery_max_discharge_w(double voc, double r, double i_max)
 {
-    return ptm_battery_max_discharge_w(voc, r, i_max);
+    return pti_battery_max_discharge_w(voc, r, i_max);
 }
 
 double pt_battery_max_charge_w(double voc, double r, double i_max)
 {
-    return ptm_battery_max_charge_w(voc, r, i_max);
+    return pti_battery_max_charge_w(voc, r, i_max);
 }
 
 void pt_battery_state(const pt_model *m, double soc, int discharging, pt_table_hint *hint, double *voc, double *r)
 {
-    ptm_battery_state(&m->def.battery, m->ocv, m->r_dis, m->r_chg, soc, discharging, hint, voc, r);
+    pti_battery_state(&m->def.battery, m->ocv, m->r_dis, m->r_chg, soc, discharging, hint, voc, r);
 }
 
 double pt_battery_usable_energy_j(const pt_model *m, double lo, double hi)
@@ -59,10 +59,10 @@ double pt_battery_usable_energy_j(const pt_model *m, double lo, double hi)
 
 double pt_battery_discharge_limit_w(const pt_model *m, double voc, double r, double soc)
 {
-    return ptm_battery_discharge_limit_w(&m->def.battery, voc, r, soc);
+    return pti_battery_discharge_limit_w(&m->def.battery, voc, r, soc);
 }
 
 double pt_battery_charge_limit_w(const pt_model *m, double voc, double r, double soc)
 {
-    return ptm_battery_may_charge(&m->def.battery, soc) ? ptm_battery_charge_limit_w(&m->def.battery, voc, r) : 0.0;
+    return pti_battery_may_charge(&m->def.battery, soc) ? pti_battery_charge_limit_w(&m->def.battery, voc, r) : 0.0;
 }

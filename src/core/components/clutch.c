@@ -5,7 +5,7 @@
  * T (w_e - w_c) is a loss; perf's launch phase holds the engine at the launch speed, the cycle
  * run's quasi-static step at idle speed), open (the engine idles decoupled; the brake takes the
  * whole demand). In a quasi-static step the state follows from the input speed and the demand
- * (ptm_clutch_state_at): locked at or above idle speed, below it slipping when the wheels need
+ * (pti_clutch_state_at): locked at or above idle speed, below it slipping when the wheels need
  * driving torque and open otherwise. In perf the state is the run's phase (PH_LAUNCH slipping,
  * PH_LOCKED, PH_SHIFT / PH_NEUTRAL open), changed by its events; its torque capacity is the
  * engine torque it passes (the clutch is never the limit).
@@ -15,5 +15,5 @@
 
 int pt_clutch_state(double w_in_radps, double w_idle_radps, double t_wheel_nm)
 {
-    return (int)ptm_clutch_state_at(w_in_radps, w_idle_radps, t_wheel_nm);
+    return (int)pti_clutch_state_at(w_in_radps, w_idle_radps, t_wheel_nm);
 }

@@ -27,14 +27,14 @@
 #include <stddef.h>
 
 #if defined(__GNUC__)
-#define PTM_INLINE static inline __attribute__((always_inline))
+#define PTI_INLINE static inline __attribute__((always_inline))
 #else
-#define PTM_INLINE static inline
+#define PTI_INLINE static inline
 #endif
 
 /* a table look-up through the inline evaluation (pt_table1d_eval's result, bit for bit); hint may
  * be NULL (a local hint then, as pt_table1d_eval does) */
-PTM_INLINE double ptm_table1d(const pt_table1d *t, double x, pt_table_hint *hint)
+PTI_INLINE double pti_table1d(const pt_table1d *t, double x, pt_table_hint *hint)
 {
     if (hint) return pt_table1d_eval_hinted(t, x, hint);
     pt_table_hint h;
@@ -42,7 +42,7 @@ PTM_INLINE double ptm_table1d(const pt_table1d *t, double x, pt_table_hint *hint
     return pt_table1d_eval_hinted(t, x, &h);
 }
 
-PTM_INLINE double ptm_table2d(const pt_table2d *t, double x, double y, pt_table_hint *hint)
+PTI_INLINE double pti_table2d(const pt_table2d *t, double x, double y, pt_table_hint *hint)
 {
     if (hint) return pt_table2d_eval_hinted(t, x, y, hint);
     pt_table_hint h;
@@ -53,23 +53,23 @@ PTM_INLINE double ptm_table2d(const pt_table2d *t, double x, double y, pt_table_
 /* ---- electric machine (machine.c) ------------------------------------------------------ */
 
 /* A machine: its def (traction motor or hybrid generator) and the model's tables built from it. */
-typedef struct ptm_machine {
+typedef struct pti_machine {
     const pt_motor_def *def;
     const pt_table1d *envelope;       /* max motoring torque_nm(speed_radps); NULL: min(T_max, P_max / w) */
     const pt_table1d *regen_envelope; /* max generating torque magnitude; NULL: the motoring envelope */
     const pt_table2d *eff;            /* efficiency(speed_radps, torque_nm); NULL: def->efficiency */
-} ptm_machine;
+} pti_machine;
 
 /* The machine's maximum speed: motor.max_speed_rpm, else the envelope table's last speed (as the
  * engine's maximum speed defaults to the last full-load speed); no torque above it. */
-PTM_INLINE double ptm_machine_max_speed_radps(const ptm_machine *mc)
+PTI_INLINE double pti_machine_max_speed_radps(const pti_machine *mc)
 {
     if (mc->def->max_speed_radps > 0.0) return mc->def->max_speed_radps;
     return mc->envelope ? mc->envelope->x[mc->envelope->n - 1] : 0.0;
 }
 
 /* the speed above which a table envelope gives 0: the given maximum speed, else the table's end */
-PTM_INLINE double ptm_envelope_end_radps(const ptm_machine *mc, const pt_table1d *t)
+PTI_INLINE double pti_envelope_end_radps(const pti_machine *mc, const pt_table1d *t)
 {
     return mc->def->max_speed_radps > 0.0 ? mc->def->max_speed_radps : t->x[t->n - 1];
 }
@@ -77,11 +77,11 @@ PTM_INLINE double ptm_envelope_end_radps(const ptm_machine *mc, const pt_table1d
 /* Maximum motoring torque (>= 0) at speed |w|: the envelope table (clamped), or the constant
  * torque T_max up to the base speed P_max / T_max and constant power above; 0 beyond the maximum
  * speed (a relative margin of 1e-9 keeps the end point itself). */
-PTM_INLINE double ptm_machine_envelope_nm(const ptm_machine *mc, double w, pt_table_hint *hint)
+PTI_INLINE double pti_machine_envelope_nm(const pti_machine *mc, double w, pt_table_hint *hint)
 {
     w = fabs(w);
-    if (w > ptm_machine_max_speed_radps(mc) * (1.0 + 1e-9)) return 0.0;
-    if (mc->envelope) return fmax(0.0, ptm_table1d(mc->envelope, w, hint));
+    if (w > pti_machine_max_speed_radps(mc) * (1.0 + 1e-9)) return 0.0;
+    if (mc->envelope) return fmax(0.0, pti_table1d(mc->envelope, w, hint));
     const pt_motor_def *d = mc->def;
     double t = d->max_torque_nm;
     if (d->max_power_w > 0.0 && w * t > d->max_power_w) t = d->max_power_w / w;
@@ -90,33 +90,33 @@ PTM_INLINE double ptm_machine_envelope_nm(const ptm_machine *mc, double w, pt_ta
 
 /* Maximum generating torque magnitude (>= 0) at speed |w|: the regenerative envelope table up to
  * the maximum speed (its own last speed when none is given), else the motoring envelope. */
-PTM_INLINE double ptm_machine_regen_envelope_nm(const ptm_machine *mc, double w, pt_table_hint *hint)
+PTI_INLINE double pti_machine_regen_envelope_nm(const pti_machine *mc, double w, pt_table_hint *hint)
 {
-    if (!mc->regen_envelope) return ptm_machine_envelope_nm(mc, w, hint);
+    if (!mc->regen_envelope) return pti_machine_envelope_nm(mc, w, hint);
     w = fabs(w);
-    if (w > ptm_envelope_end_radps(mc, mc->regen_envelope) * (1.0 + 1e-9)) return 0.0;
-    return fmax(0.0, ptm_table1d(mc->regen_envelope, w, hint));
+    if (w > pti_envelope_end_radps(mc, mc->regen_envelope) * (1.0 + 1e-9)) return 0.0;
+    return fmax(0.0, pti_table1d(mc->regen_envelope, w, hint));
 }
 
 /* Electrical power (W, > 0 drawn) for mechanical power t w at efficiency eta (motor and
  * inverter): P_el = T w / eta motoring (T w > 0), T w eta generating; 0 at T w = 0 (stall losses
  * are not modelled). The four quadrants follow from the sign of T w. */
-PTM_INLINE double ptm_machine_power_at_eta_w(double w, double t, double eta)
+PTI_INLINE double pti_machine_power_at_eta_w(double w, double t, double eta)
 {
     double pm = t * w;
     if (pm == 0.0) return 0.0;
     return pm > 0.0 ? pm / eta : pm * eta;
 }
 
-PTM_INLINE double ptm_machine_efficiency(const ptm_machine *mc, double w, double t, pt_table_hint *hint)
+PTI_INLINE double pti_machine_efficiency(const pti_machine *mc, double w, double t, pt_table_hint *hint)
 {
-    return mc->eff ? ptm_table2d(mc->eff, w, t, hint) : mc->def->efficiency;
+    return mc->eff ? pti_table2d(mc->eff, w, t, hint) : mc->def->efficiency;
 }
 
-PTM_INLINE double ptm_machine_electric_power_w(const ptm_machine *mc, double w, double t, pt_table_hint *hint)
+PTI_INLINE double pti_machine_electric_power_w(const pti_machine *mc, double w, double t, pt_table_hint *hint)
 {
     if (t * w == 0.0) return 0.0;
-    return ptm_machine_power_at_eta_w(w, t, ptm_machine_efficiency(mc, w, t, hint));
+    return pti_machine_power_at_eta_w(w, t, pti_machine_efficiency(mc, w, t, hint));
 }
 
 /* ---- battery (battery.c) --------------------------------------------------------------- */
@@ -129,7 +129,7 @@ PTM_INLINE double ptm_machine_electric_power_w(const ptm_machine *mc, double w, 
  * next step of a cycle waits for, follows the square root by two operations. The root form loses
  * to cancellation only an absolute error of a few eps V_oc / (2R) (below a nanoampere for a
  * traction pack), so it needs no second, "stable" form. Without resistance I = P / V_oc. */
-PTM_INLINE double ptm_battery_current_soc(double voc, double r, double p, double soc, double c, double *soc_next,
+PTI_INLINE double pti_battery_current_soc(double voc, double r, double p, double soc, double c, double *soc_next,
                                           int *limited)
 {
     if (limited) *limited = 0;
@@ -150,10 +150,10 @@ PTM_INLINE double ptm_battery_current_soc(double voc, double r, double p, double
     return (voc - root) * inv_2r;
 }
 
-PTM_INLINE double ptm_battery_current_a(double voc, double r, double p, int *limited)
+PTI_INLINE double pti_battery_current_a(double voc, double r, double p, int *limited)
 {
     double unused;
-    return ptm_battery_current_soc(voc, r, p, 0.0, 0.0, &unused, limited);
+    return pti_battery_current_soc(voc, r, p, 0.0, 0.0, &unused, limited);
 }
 
 /* The pack's OCV (V) and resistance (ohm; the discharge table for discharging, else the charge
@@ -161,7 +161,7 @@ PTM_INLINE double ptm_battery_current_a(double voc, double r, double p, int *lim
  * nominal voltage and the constant resistance. The resistance is looked up from the OCV's interval
  * (hint->ix after the OCV look-up) as its first guess: one interval search when the tables share
  * the SOC axis, a search of its own otherwise. hint: the OCV's (counted), may be NULL. */
-PTM_INLINE void ptm_battery_state(const pt_battery_def *b, const pt_table1d *ocv, const pt_table1d *r_dis,
+PTI_INLINE void pti_battery_state(const pt_battery_def *b, const pt_table1d *ocv, const pt_table1d *r_dis,
                                   const pt_table1d *r_chg, double soc, int discharging, pt_table_hint *hint,
                                   double *voc, double *r)
 {
@@ -181,7 +181,7 @@ PTM_INLINE void ptm_battery_state(const pt_battery_def *b, const pt_table1d *ocv
 }
 
 /* Largest discharge terminal power within the current limit i_max (0 = none) and the matched load. */
-PTM_INLINE double ptm_battery_max_discharge_w(double voc, double r, double i_max)
+PTI_INLINE double pti_battery_max_discharge_w(double voc, double r, double i_max)
 {
     double p = r > 0.0 ? voc * voc / (4.0 * r) : (double)INFINITY;
     if (i_max > 0.0) {
@@ -193,7 +193,7 @@ PTM_INLINE double ptm_battery_max_discharge_w(double voc, double r, double i_max
 }
 
 /* Largest charge power magnitude within the current limit i_max (0 = none). */
-PTM_INLINE double ptm_battery_max_charge_w(double voc, double r, double i_max)
+PTI_INLINE double pti_battery_max_charge_w(double voc, double r, double i_max)
 {
     if (i_max > 0.0) return voc * i_max + r * i_max * i_max;
     return (double)INFINITY;
@@ -201,42 +201,42 @@ PTM_INLINE double ptm_battery_max_charge_w(double voc, double r, double i_max)
 
 /* The pack's discharge limit (W) at soc: the physical limit within max_discharge_power_w, and
  * none at or below soc_min (the SOC window's lower edge). */
-PTM_INLINE double ptm_battery_discharge_limit_w(const pt_battery_def *b, double voc, double r, double soc)
+PTI_INLINE double pti_battery_discharge_limit_w(const pt_battery_def *b, double voc, double r, double soc)
 {
     if (soc <= b->soc_min) return 0.0;
-    double p = ptm_battery_max_discharge_w(voc, r, b->max_current_a);
+    double p = pti_battery_max_discharge_w(voc, r, b->max_current_a);
     return b->max_discharge_power_w > 0.0 && b->max_discharge_power_w < p ? b->max_discharge_power_w : p;
 }
 
 /* The pack's charge limit magnitude (W): the current limit within max_charge_power_w. (The SOC
- * window's upper edge, soc_max, stops regeneration at the caller: ptm_battery_may_charge.) */
-PTM_INLINE double ptm_battery_charge_limit_w(const pt_battery_def *b, double voc, double r)
+ * window's upper edge, soc_max, stops regeneration at the caller: pti_battery_may_charge.) */
+PTI_INLINE double pti_battery_charge_limit_w(const pt_battery_def *b, double voc, double r)
 {
-    double c = ptm_battery_max_charge_w(voc, r, b->max_current_a);
+    double c = pti_battery_max_charge_w(voc, r, b->max_current_a);
     return b->max_charge_power_w > 0.0 && b->max_charge_power_w < c ? b->max_charge_power_w : c;
 }
 
-PTM_INLINE int ptm_battery_may_charge(const pt_battery_def *b, double soc) { return soc < b->soc_max; }
+PTI_INLINE int pti_battery_may_charge(const pt_battery_def *b, double soc) { return soc < b->soc_max; }
 
 /* ---- driveline (driveline.c) ----------------------------------------------------------- */
 
 /* The torque-loss model: T_loss = T0 + c w_in + f |T_in| at the input (0 <= f < 1). */
-typedef struct ptm_loss {
+typedef struct pti_loss {
     double t0_nm, c_nms, f;
-} ptm_loss;
+} pti_loss;
 
-PTM_INLINE int ptm_loss_active(const ptm_loss *l) { return l->t0_nm > 0.0 || l->c_nms > 0.0 || l->f > 0.0; }
+PTI_INLINE int pti_loss_active(const pti_loss *l) { return l->t0_nm > 0.0 || l->c_nms > 0.0 || l->f > 0.0; }
 
 /* Output torque (referred to the input shaft) for input torque t_in at input speed w_in:
  * t_out = T_in - T_loss, either direction of power flow. */
-PTM_INLINE double ptm_loss_output_nm(const ptm_loss *l, double t_in, double w_in)
+PTI_INLINE double pti_loss_output_nm(const pti_loss *l, double t_in, double w_in)
 {
     return t_in - (l->t0_nm + l->c_nms * w_in + l->f * fabs(t_in));
 }
 
 /* The exact inverse: the input torque that gives t_out (T_in >= 0 exactly when
  * t_out + T0 + c w_in >= 0, since f < 1). */
-PTM_INLINE double ptm_loss_input_nm(const ptm_loss *l, double t_out, double w_in)
+PTI_INLINE double pti_loss_input_nm(const pti_loss *l, double t_out, double w_in)
 {
     double x = t_out + l->t0_nm + l->c_nms * w_in;
     return x >= 0.0 ? x / (1.0 - l->f) : x / (1.0 + l->f);
@@ -244,33 +244,33 @@ PTM_INLINE double ptm_loss_input_nm(const ptm_loss *l, double t_out, double w_in
 
 /* Efficiency transfer referred to the input: drive (t_in >= 0) t_out = t_in eta_d, overrun
  * t_out = t_in / eta_o (the wheels drive the input, which receives eta_o of their power). */
-PTM_INLINE double ptm_eff_output_nm(double t_in, double eta_d, double eta_o)
+PTI_INLINE double pti_eff_output_nm(double t_in, double eta_d, double eta_o)
 {
     return t_in >= 0.0 ? t_in * eta_d : t_in / eta_o;
 }
 
 /* its inverse: t_in = t_out / eta_d (drive), t_out eta_o (overrun) */
-PTM_INLINE double ptm_eff_input_nm(double t_out, double eta_d, double eta_o)
+PTI_INLINE double pti_eff_input_nm(double t_out, double eta_d, double eta_o)
 {
     return t_out >= 0.0 ? t_out / eta_d : t_out * eta_o;
 }
 
 /* the wheel-to-input torque factors of a ratio n (wheel torque x factor = input torque): drive
  * 1 / (n eta_d), overrun eta_o / n; the cycle run's per-gear constants */
-PTM_INLINE double ptm_drive_factor(double n, double eta_d) { return 1.0 / (n * eta_d); }
-PTM_INLINE double ptm_overrun_factor(double n, double eta_o) { return eta_o / n; }
+PTI_INLINE double pti_drive_factor(double n, double eta_d) { return 1.0 / (n * eta_d); }
+PTI_INLINE double pti_overrun_factor(double n, double eta_o) { return eta_o / n; }
 
 /* ---- inertia (inertia.c) --------------------------------------------------------------- */
 
 /* Inertia on the wheel side of the final drive, at the wheels: wheels + axles + propshaft n_f^2. */
-PTM_INLINE double ptm_wheel_side_inertia_kgm2(const pt_vehicle_def *d, double final_drive_ratio)
+PTI_INLINE double pti_wheel_side_inertia_kgm2(const pt_vehicle_def *d, double final_drive_ratio)
 {
     return d->tyres.wheels_inertia_kgm2 + d->driveline.axle_inertia_kgm2 +
            d->driveline.propshaft_inertia_kgm2 * final_drive_ratio * final_drive_ratio;
 }
 
 /* Inertia at the gearbox input of gear g (0-based; < 0: none): gearbox + clutch + that gear's. */
-PTM_INLINE double ptm_gear_inertia_kgm2(const pt_transmission_def *t, int gear)
+PTI_INLINE double pti_gear_inertia_kgm2(const pt_transmission_def *t, int gear)
 {
     double ig = t->gearbox_inertia_kgm2 + t->clutch_inertia_kgm2;
     if (t->n_gear_inertias && gear >= 0 && gear < t->n_gear_inertias) ig += t->gear_inertias_kgm2[gear];
@@ -278,11 +278,11 @@ PTM_INLINE double ptm_gear_inertia_kgm2(const pt_transmission_def *t, int gear)
 }
 
 /* A machine's inertia referred to the transmission input through its own reduction. */
-PTM_INLINE double ptm_machine_inertia_kgm2(const pt_motor_def *m) { return m->inertia_kgm2 * m->gear_ratio * m->gear_ratio; }
+PTI_INLINE double pti_machine_inertia_kgm2(const pt_motor_def *m) { return m->inertia_kgm2 * m->gear_ratio * m->gear_ratio; }
 
 /* Mass factor (Gillespie eq. 2-8): gamma = 1 + (I_wheel_side + I_input n^2) / (m r^2), with the
  * input-side inertia I_input turning at n times the wheel speed. */
-PTM_INLINE double ptm_mass_factor(double mass_kg, double r_m, double wheel_side_kgm2, double input_kgm2, double n)
+PTI_INLINE double pti_mass_factor(double mass_kg, double r_m, double wheel_side_kgm2, double input_kgm2, double n)
 {
     return 1.0 + (wheel_side_kgm2 + input_kgm2 * n * n) / (mass_kg * r_m * r_m);
 }
@@ -290,47 +290,47 @@ PTM_INLINE double ptm_mass_factor(double mass_kg, double r_m, double wheel_side_
 /* ---- road load (coefficients, vehicle/model.c) -------------------------------------------
  * On the flat in still air: F_roll = r0 + (r1 + r2 v) v, F_aero = c_a v^2. A macro, so that the
  * vectorised trace loop of the cycle run evaluates the same expression on two lanes. */
-#define PTM_ROLL_N(r0, r1, r2, v) ((r0) + ((r1) + (r2) * (v)) * (v))
-#define PTM_AERO_N(ca, v) ((ca) * (v) * (v))
+#define PTI_ROLL_N(r0, r1, r2, v) ((r0) + ((r1) + (r2) * (v)) * (v))
+#define PTI_AERO_N(ca, v) ((ca) * (v) * (v))
 
 /* ---- engine (engine.c) ------------------------------------------------------------------ */
 
 /* closed-throttle (motoring) torque at w, 0 without a curve */
-PTM_INLINE double ptm_engine_closed_throttle_nm(const pt_table1d *closed_throttle, double w, pt_table_hint *hint)
+PTI_INLINE double pti_engine_closed_throttle_nm(const pt_table1d *closed_throttle, double w, pt_table_hint *hint)
 {
-    return closed_throttle ? ptm_table1d(closed_throttle, w, hint) : 0.0;
+    return closed_throttle ? pti_table1d(closed_throttle, w, hint) : 0.0;
 }
 
 /* The engine on overrun (the wheels need less than the accessories' torque t_e): fuelled at
  * t_e > 0 while the accessories need more than the wheels give; else closed throttle, the torque
- * not below the motoring curve, with no fuel under cut-off (PTM_OVERRUN_CUTOFF) or the fuel of
- * zero torque without it (PTM_OVERRUN_MOTORED); *t_out the engine torque. */
-typedef enum ptm_overrun { PTM_OVERRUN_FUELLED = 0, PTM_OVERRUN_CUTOFF = 1, PTM_OVERRUN_MOTORED = 2 } ptm_overrun;
+ * not below the motoring curve, with no fuel under cut-off (PTI_OVERRUN_CUTOFF) or the fuel of
+ * zero torque without it (PTI_OVERRUN_MOTORED); *t_out the engine torque. */
+typedef enum pti_overrun { PTI_OVERRUN_FUELLED = 0, PTI_OVERRUN_CUTOFF = 1, PTI_OVERRUN_MOTORED = 2 } pti_overrun;
 
-PTM_INLINE ptm_overrun ptm_engine_overrun(const pt_table1d *closed_throttle, double w, double t_e, int fuel_cutoff,
+PTI_INLINE pti_overrun pti_engine_overrun(const pt_table1d *closed_throttle, double w, double t_e, int fuel_cutoff,
                                           pt_table_hint *hint, double *t_out)
 {
     if (t_e > 0.0) {
         *t_out = t_e;
-        return PTM_OVERRUN_FUELLED;
+        return PTI_OVERRUN_FUELLED;
     }
-    double t_ct = ptm_engine_closed_throttle_nm(closed_throttle, w, hint);
+    double t_ct = pti_engine_closed_throttle_nm(closed_throttle, w, hint);
     *t_out = t_e < t_ct ? t_ct : t_e;
-    return fuel_cutoff ? PTM_OVERRUN_CUTOFF : PTM_OVERRUN_MOTORED;
+    return fuel_cutoff ? PTI_OVERRUN_CUTOFF : PTI_OVERRUN_MOTORED;
 }
 
 /* ---- clutch (clutch.c) ------------------------------------------------------------------ */
 
-typedef enum ptm_clutch_state { PTM_CLUTCH_LOCKED = 0, PTM_CLUTCH_SLIPPING = 1, PTM_CLUTCH_OPEN = 2 } ptm_clutch_state;
+typedef enum pti_clutch_state { PTI_CLUTCH_LOCKED = 0, PTI_CLUTCH_SLIPPING = 1, PTI_CLUTCH_OPEN = 2 } pti_clutch_state;
 
 /* The launch clutch of a quasi-static step: locked while the input shaft turns at or above the
  * engine's idle speed w_idle; below it, slipping when the wheels need driving torque (t_w > 0:
  * the engine holds idle and passes the torque, the slip power a loss), else open (coast,
  * braking: the engine idles). */
-PTM_INLINE ptm_clutch_state ptm_clutch_state_at(double w_in, double w_idle, double t_w)
+PTI_INLINE pti_clutch_state pti_clutch_state_at(double w_in, double w_idle, double t_w)
 {
-    if (w_in >= w_idle) return PTM_CLUTCH_LOCKED;
-    return t_w > 0.0 ? PTM_CLUTCH_SLIPPING : PTM_CLUTCH_OPEN;
+    if (w_in >= w_idle) return PTI_CLUTCH_LOCKED;
+    return t_w > 0.0 ? PTI_CLUTCH_SLIPPING : PTI_CLUTCH_OPEN;
 }
 
 /* ---- shift schedule (shift.c) ----------------------------------------------------------- */
@@ -338,7 +338,7 @@ PTM_INLINE ptm_clutch_state ptm_clutch_state_at(double w_in, double w_idle, doub
 /* The engine-speed schedule: from gear g (0-based) at wheel speed w_w, up when the engine turns
  * above w_up and the next gear keeps it at or above w_down, down when it turns below w_down and
  * the lower gear keeps it at or below w_up; ratio[] overall ratios. */
-PTM_INLINE int ptm_shift_engine_speed(int g, int n_gears, const double *ratio, double w_w, double w_up, double w_down)
+PTI_INLINE int pti_shift_engine_speed(int g, int n_gears, const double *ratio, double w_w, double w_up, double w_down)
 {
     double w = w_w * ratio[g];
     if (g + 1 < n_gears && w > w_up && w_w * ratio[g + 1] >= w_down) return g + 1;
@@ -347,7 +347,7 @@ PTM_INLINE int ptm_shift_engine_speed(int g, int n_gears, const double *ratio, d
 }
 
 /* The over-speed rule: the lowest gear from k up that keeps the engine at or below w_max. */
-PTM_INLINE int ptm_shift_no_overspeed(int k, int n_gears, const double *ratio, double w_w, double w_max)
+PTI_INLINE int pti_shift_no_overspeed(int k, int n_gears, const double *ratio, double w_w, double w_max)
 {
     while (k + 1 < n_gears && w_w * ratio[k] > w_max) k++;
     return k;

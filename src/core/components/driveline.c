@@ -11,7 +11,7 @@
  *     loss stays at rest (w_in = 0): a loss that vanished there made the net force jump at
  *     v = 0 (perf).
  * The wheel torque follows as T_w = T_out n; the cycle run keeps the per-gear factors
- * 1 / (n eta_d) and eta_o / n (ptm_drive_factor, ptm_overrun_factor).
+ * 1 / (n eta_d) and eta_o / n (pti_drive_factor, pti_overrun_factor).
  */
 #include "components_inline.h"
 #include "../vehicle/model_internal.h"
@@ -37,24 +37,24 @@ double pt_model_driveline_efficiency(const pt_model *m, int gear, int drive)
     return eta;
 }
 
-ptm_loss pt_model_loss_(const pt_model *m)
+pti_loss pti_model_loss(const pt_model *m)
 {
     const pt_transmission_def *t = &m->def.transmission;
-    return (ptm_loss){t->loss_torque_nm, t->loss_nms_per_rad, t->loss_fraction};
+    return (pti_loss){t->loss_torque_nm, t->loss_nms_per_rad, t->loss_fraction};
 }
 
 double pt_driveline_output_nm(const pt_model *m, int gear, double t_in_nm, double w_in_radps)
 {
-    ptm_loss l = pt_model_loss_(m);
-    if (ptm_loss_active(&l)) return ptm_loss_output_nm(&l, t_in_nm, w_in_radps);
-    return ptm_eff_output_nm(t_in_nm, pt_model_driveline_efficiency(m, gear, 1),
+    pti_loss l = pti_model_loss(m);
+    if (pti_loss_active(&l)) return pti_loss_output_nm(&l, t_in_nm, w_in_radps);
+    return pti_eff_output_nm(t_in_nm, pt_model_driveline_efficiency(m, gear, 1),
                              pt_model_driveline_efficiency(m, gear, 0));
 }
 
 double pt_driveline_input_nm(const pt_model *m, int gear, double t_out_nm, double w_in_radps)
 {
-    ptm_loss l = pt_model_loss_(m);
-    if (ptm_loss_active(&l)) return ptm_loss_input_nm(&l, t_out_nm, w_in_radps);
-    return ptm_eff_input_nm(t_out_nm, pt_model_driveline_efficiency(m, gear, 1),
+    pti_loss l = pti_model_loss(m);
+    if (pti_loss_active(&l)) return pti_loss_input_nm(&l, t_out_nm, w_in_radps);
+    return pti_eff_input_nm(t_out_nm, pt_model_driveline_efficiency(m, gear, 1),
                             pt_model_driveline_efficiency(m, gear, 0));
 }

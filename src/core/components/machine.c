@@ -1,6 +1,6 @@
 /* machine.c - the electric machine (MODELS.md 7.3; Guzzella & Sciarretta ch. 4.1; Ehsani ch. 4).
  *
- * One model serves the traction motor and the hybrid generator: a ptm_machine is a pt_motor_def
+ * One model serves the traction motor and the hybrid generator: a pti_machine is a pt_motor_def
  * with the tables the model built from it (pt_model: motor, generator).
  *   Envelope: |T| <= T_max(w), the envelope table (the data sheet's peak curve, clamped inside
  *   its range) or, without one, constant torque T_max up to the base speed P_max / T_max and
@@ -23,22 +23,22 @@
 
 double pt_motor_envelope_torque_nm(const pt_model *m, double w, pt_table_hint *hint)
 {
-    return ptm_machine_envelope_nm(&m->motor, w, hint);
+    return pti_machine_envelope_nm(&m->motor, w, hint);
 }
 
 double pt_motor_envelope_regen_torque_nm(const pt_model *m, double w, pt_table_hint *hint)
 {
-    return ptm_machine_regen_envelope_nm(&m->motor, w, hint);
+    return pti_machine_regen_envelope_nm(&m->motor, w, hint);
 }
 
 double pt_motor_electric_power_w(const pt_model *m, double w, double t, pt_table_hint *hint)
 {
-    return ptm_machine_electric_power_w(&m->motor, w, t, hint);
+    return pti_machine_electric_power_w(&m->motor, w, t, hint);
 }
 
-double pt_motor_max_speed_radps(const pt_model *m) { return ptm_machine_max_speed_radps(&m->motor); }
+double pt_motor_max_speed_radps(const pt_model *m) { return pti_machine_max_speed_radps(&m->motor); }
 
 double pt_motor_max_torque_nm(const pt_model *m, double w)
 {
-    return ptm_machine_envelope_nm(&m->motor, w, NULL);
+    return pti_machine_envelope_nm(&m->motor, w, NULL);
 }

@@ -5,7 +5,7 @@
  * battery-electric car the motor reduction, its mass factor, the battery's usable energy; for the
  * specialised loops of drive.c the lower bounds of the limit curves (full load, motor envelopes)
  * and the fuel and motor maps prepared for the lean loops (bucket indexes and per-cell
- * coefficients, ptc_lmap_build), the battery's per-interval lines.
+ * coefficients, pti_lmap_build), the battery's per-interval lines.
  * Everything a run needs is computed here once; pt_drive_run does not allocate.
  */
 #include "drive_internal.h"
@@ -16,25 +16,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* a uniform bucket index over a table axis (for ptc_lmap_build): nb buckets of width h from x0;
+/* a uniform bucket index over a table axis (for pti_lmap_build): nb buckets of width h from x0;
  * bucket b holds the last interval starting at or below x0 + b h. nb is the smallest power of two
- * from 64 to PTC_BUCKETS_MAX for which every bucket spans at most one breakpoint, so that a query
+ * from 64 to PTI_BUCKETS_MAX for which every bucket spans at most one breakpoint, so that a query
  * needs one multiply, one load and one comparison, without a branch (one = 1); when no nb
  * qualifies, one = 0 and the query walks on from the bucket's interval */
-#define PTC_BUCKETS_MAX 1024
-typedef struct ptc_axis_index {
+#define PTI_BUCKETS_MAX 1024
+typedef struct pti_axis_index {
     int ok;         /* 0: not built (fewer than 2 or more than 255 breakpoints): bisection */
     int one;        /* 1: at most one step from the bucket's interval */
     int nb;         /* buckets */
     double x0, inv_h;
-    unsigned char idx[PTC_BUCKETS_MAX];
-} ptc_axis_index;
+    unsigned char idx[PTI_BUCKETS_MAX];
+} pti_axis_index;
 
-static void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix)
+static void pti_axis_index_build(const double *axis, int n, pti_axis_index *ix)
 {
     memset(ix, 0, sizeof *ix);
     if (n < 2 || n > 255) return;
-    for (int nb = 64; nb <= PTC_BUCKETS_MAX; nb *= 2) {
+    for (int nb = 64; nb <= PTI_BUCKETS_MAX; nb *= 2) {
         double h = (axis[n - 1] - axis[0]) / nb;
         if (!(h > 0.0) || !isfinite(h)) return;
         ix->x0 = axis[0];
@@ -54,27 +54,27 @@ static void ptc_axis_index_build(const double *axis, int n, ptc_axis_index *ix)
     }
 }
 
-pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm)
+pt_status pti_lmap_build(const pt_table2d *t, pti_lmap *lm)
 {
     memset(lm, 0, sizeof *lm);
     if (!t || t->nx < 2 || t->ny < 2) return PT_OK;
-    ptc_axis_index ix[2];
-    ptc_axis_index_build(t->x, t->nx, &ix[0]);
-    ptc_axis_index_build(t->y, t->ny, &ix[1]);
+    pti_axis_index ix[2];
+    pti_axis_index_build(t->x, t->nx, &ix[0]);
+    pti_axis_index_build(t->y, t->ny, &ix[1]);
     size_t nc = (size_t)(t->nx - 1) * (size_t)(t->ny - 1);
     size_t nb = (size_t)ix[0].nb + (size_t)ix[1].nb;
     /* one block: the cells, the next-breakpoint tables, the bucket indexes */
-    char *mem = pt_malloc(nc * sizeof(ptc_cell) + nb * (sizeof(double) + 1));
+    char *mem = pt_malloc(nc * sizeof(pti_cell) + nb * (sizeof(double) + 1));
     if (!mem) return PT_ERR_NO_MEMORY;
-    ptc_cell *cells = (ptc_cell *)(void *)mem;
-    double *next = (double *)(void *)(mem + nc * sizeof(ptc_cell));
+    pti_cell *cells = (pti_cell *)(void *)mem;
+    double *next = (double *)(void *)(mem + nc * sizeof(pti_cell));
     unsigned char *idx = (unsigned char *)(next + nb);
     for (int i = 0; i + 1 < t->nx; i++) {
         double hx = t->x[i + 1] - t->x[i];
         for (int j = 0; j + 1 < t->ny; j++) {
             double hy = t->y[j + 1] - t->y[j];
             const double *r0 = t->z + (size_t)i * (size_t)t->ny + j, *r1 = r0 + t->ny;
-            ptc_cell *k = cells + (size_t)i * (size_t)(t->ny - 1) + j;
+            pti_cell *k = cells + (size_t)i * (size_t)(t->ny - 1) + j;
             k->c0 = r0[0];
             k->c1 = (r1[0] - r0[0]) / hx;
             k->c2 = (r0[1] - r0[0]) / hy;
@@ -82,7 +82,7 @@ pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm)
         }
     }
     for (int a = 0; a < 2; a++) {
-        ptc_lmap_axis *ax = &lm->ax[a];
+        pti_lmap_axis *ax = &lm->ax[a];
         const double *axis = a ? t->y : t->x;
         int n = a ? t->ny : t->nx;
         ax->axis = axis;
@@ -110,19 +110,19 @@ pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm)
     return PT_OK;
 }
 
-void ptc_lmap_free(ptc_lmap *lm)
+void pti_lmap_free(pti_lmap *lm)
 {
     pt_free(lm->mem);
     memset(lm, 0, sizeof *lm);
 }
 
-/* the lower bound of a limit table (ptc_floor): the smallest value less a relative margin of
+/* the lower bound of a limit table (pti_floor): the smallest value less a relative margin of
  * 1e-12 (linear interpolation between two values cannot fall below the smaller by more than
  * rounding), over the table's range, or everywhere when it clamps; for a positive minimum only.
  * x_hi also stays within x_cap (the limit is 0 above it) */
-static ptc_floor curve_floor(const pt_table1d *t, double x_cap)
+static pti_floor curve_floor(const pt_table1d *t, double x_cap)
 {
-    ptc_floor f = {-(double)INFINITY, 0.0, -1.0};
+    pti_floor f = {-(double)INFINITY, 0.0, -1.0};
     if (!t) return f;
     double mn = t->y[0];
     for (int i = 1; i < t->n; i++)
@@ -135,33 +135,33 @@ static ptc_floor curve_floor(const pt_table1d *t, double x_cap)
     return f;
 }
 
-/* d->batt_lines (PTC_BL_*): per SOC interval of the shared table axis, or one line over all SOC
+/* d->batt_lines (PTI_BL_*): per SOC interval of the shared table axis, or one line over all SOC
  * for a pack without tables; none when the tables have axes of their own */
 static pt_status batt_lines_build(const pt_model *m, pt_drive *d)
 {
     const pt_battery_def *b = &m->def.battery;
     int nb = m->ocv ? (d->batt_shared_axis ? m->ocv->n - 1 : 0) : 1;
     if (nb <= 0) return PT_OK;
-    d->batt_lines = pt_malloc((size_t)nb * PTC_BATT_LINE * sizeof *d->batt_lines);
+    d->batt_lines = pt_malloc((size_t)nb * PTI_BATT_LINE * sizeof *d->batt_lines);
     if (!d->batt_lines) return PT_ERR_NO_MEMORY;
     d->n_batt_lines = nb;
     for (int i = 0; i < nb; i++) {
-        double *line = d->batt_lines + PTC_BATT_LINE * i;
+        double *line = d->batt_lines + PTI_BATT_LINE * i;
         if (!m->ocv) {
-            line[PTC_BL_LO] = -(double)INFINITY;
-            line[PTC_BL_HI] = (double)INFINITY;
-            line[PTC_BL_V0] = b->nominal_voltage_v;
-            line[PTC_BL_RD0] = line[PTC_BL_RC0] = b->resistance_ohm;
-            line[PTC_BL_VS] = line[PTC_BL_RDS] = line[PTC_BL_RCS] = 0.0;
+            line[PTI_BL_LO] = -(double)INFINITY;
+            line[PTI_BL_HI] = (double)INFINITY;
+            line[PTI_BL_V0] = b->nominal_voltage_v;
+            line[PTI_BL_RD0] = line[PTI_BL_RC0] = b->resistance_ohm;
+            line[PTI_BL_VS] = line[PTI_BL_RDS] = line[PTI_BL_RCS] = 0.0;
         } else {
             const pt_table1d *tab[3] = {m->ocv, m->r_dis, m->r_chg};
-            line[PTC_BL_LO] = m->ocv->x[i];
-            line[PTC_BL_HI] = m->ocv->x[i + 1];
+            line[PTI_BL_LO] = m->ocv->x[i];
+            line[PTI_BL_HI] = m->ocv->x[i + 1];
             for (int k = 0; k < 3; k++) {
                 const double *x = tab[k]->x, *y = tab[k]->y;
                 double slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
-                line[PTC_BL_V0 + 2 * k] = y[i] - slope * x[i];
-                line[PTC_BL_VS + 2 * k] = slope;
+                line[PTI_BL_V0 + 2 * k] = y[i] - slope * x[i];
+                line[PTI_BL_VS + 2 * k] = slope;
             }
         }
         /* the limits are monotonic in the OCV (rising) and the resistance (falling on discharge,
@@ -177,9 +177,9 @@ static pt_status batt_lines_build(const pt_model *m, pt_drive *d)
             rc_min = fmin(m->r_chg->y[i], m->r_chg->y[i + 1]);
         }
         /* the interval's lowest SOC stands for the whole interval in the soc_min test */
-        line[PTC_BL_DIS_SAFE] =
-            v_min > 0.0 && rd_min > 0.0 ? 0.999 * ptm_battery_discharge_limit_w(b, v_min, rd_max, line[PTC_BL_LO]) : 0.0;
-        line[PTC_BL_CHG_SAFE] = v_min > 0.0 && rc_min >= 0.0 ? 0.999 * ptm_battery_charge_limit_w(b, v_min, rc_min) : 0.0;
+        line[PTI_BL_DIS_SAFE] =
+            v_min > 0.0 && rd_min > 0.0 ? 0.999 * pti_battery_discharge_limit_w(b, v_min, rd_max, line[PTI_BL_LO]) : 0.0;
+        line[PTI_BL_CHG_SAFE] = v_min > 0.0 && rc_min >= 0.0 ? 0.999 * pti_battery_charge_limit_w(b, v_min, rc_min) : 0.0;
     }
     return PT_OK;
 }
@@ -226,14 +226,14 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     if (d->opts.willans.efficiency == 0.0 && o->fuel_model == PT_FUEL_MODEL_WILLANS)
         d->opts.willans = pt_willans_def_default(m);
     d->electric = electric;
-    ptc_controller_default(d);
+    pti_controller_default(d);
     d->m_kg = def->body.mass_kg;
     d->r_m = def->tyres.rolling_radius_m;
     d->inv_r = 1.0 / d->r_m;
     d->g_mps2 = def->environment.gravity_mps2;
     d->mg = d->m_kg * d->g_mps2;
     const pt_transmission_def *t = &def->transmission;
-    d->wheel_side_kgm2 = ptm_wheel_side_inertia_kgm2(def, t->final_drive_ratio);
+    d->wheel_side_kgm2 = pti_wheel_side_inertia_kgm2(def, t->final_drive_ratio);
     d->gamma_neutral = pt_model_mass_factor(m, -1);
     d->acc_w = o->accessory_power_w >= 0.0 ? o->accessory_power_w : def->engine.accessory_power_w;
     d->fuel = pt_fuel_properties(def->engine.fuel);
@@ -241,30 +241,30 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     d->drive_axle = def->body.drive;
     double l = def->body.wheelbase_m, lf = def->body.cg_to_front_axle_m;
     d->front_static_share = (l - lf) / l;
-    /* road-load coefficients on the flat (the model's, pt_model_road_load_split_) */
+    /* road-load coefficients on the flat (the model's, pti_model_road_load_split) */
     d->still_air = def->environment.wind_speed_mps == 0.0;
-    pt_model_road_load_split_(m, &d->roll0_n, &d->roll1_n_per_mps, &d->roll2_n_per_mps2, &d->aero_n_per_mps2);
+    pti_model_road_load_split(m, &d->roll0_n, &d->roll1_n_per_mps, &d->roll2_n_per_mps2, &d->aero_n_per_mps2);
     /* the fast path must agree with the model's own road load (which owns the definitions);
      * when it does not (a rolling form this file does not know), use the model's every step */
     for (int k = 1; k <= 4 && d->still_air; k++) {
         double v = 10.0 * k, fr, fa, fg;
         pt_model_road_load(m, v, 0.0, &fr, &fa, &fg);
-        double fr2 = PTM_ROLL_N(d->roll0_n, d->roll1_n_per_mps, d->roll2_n_per_mps2, v);
-        double fa2 = PTM_AERO_N(d->aero_n_per_mps2, v);
+        double fr2 = PTI_ROLL_N(d->roll0_n, d->roll1_n_per_mps, d->roll2_n_per_mps2, v);
+        double fa2 = PTI_AERO_N(d->aero_n_per_mps2, v);
         if (fabs(fr2 - fr) > 1e-9 * (fabs(fr) + 1.0) || fabs(fa2 - fa) > 1e-9 * (fabs(fa) + 1.0)) d->still_air = 0;
     }
     d->h_over_l = def->body.cg_height_m / l;
     d->h_over_lg = d->h_over_l / d->g_mps2;
     /* validated with the def (pt_model_create): T0, c >= 0, 0 <= f < 1 */
-    d->loss = pt_model_loss_(m);
-    d->loss_model = ptm_loss_active(&d->loss);
+    d->loss = pti_model_loss(m);
+    d->loss_model = pti_loss_active(&d->loss);
     if (electric) {
         d->motor_n = def->motor.gear_ratio * t->final_drive_ratio;
         d->motor_eta = t->efficiency;
         d->motor_eta_o = t->overrun_efficiency > 0.0 ? t->overrun_efficiency : t->efficiency;
         d->motor_gamma = pt_model_motor_mass_factor(m);
-        d->motor_k_d = ptm_drive_factor(d->motor_n, d->motor_eta);
-        d->motor_k_o = ptm_overrun_factor(d->motor_n, d->motor_eta_o);
+        d->motor_k_d = pti_drive_factor(d->motor_n, d->motor_eta);
+        d->motor_k_o = pti_overrun_factor(d->motor_n, d->motor_eta_o);
         d->q_c = def->battery.capacity_ah * 3600.0;
         d->i_max_a = def->battery.max_current_a;
         if (!(d->i_max_a >= 0.0) || !isfinite(d->i_max_a)) {
@@ -274,16 +274,16 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         }
         d->usable_j = pt_battery_usable_energy_j(m, def->battery.soc_min, def->battery.soc_max);
         /* the envelopes' floors, below the speed where they drop to 0 (the machine component) */
-        d->env_floor = m->motor_envelope ? curve_floor(m->motor_envelope, ptm_machine_max_speed_radps(&m->motor))
+        d->env_floor = m->motor_envelope ? curve_floor(m->motor_envelope, pti_machine_max_speed_radps(&m->motor))
                                          : curve_floor(NULL, 0.0);
         d->regen_floor = m->motor_regen_envelope
-                             ? curve_floor(m->motor_regen_envelope, ptm_envelope_end_radps(&m->motor, m->motor_regen_envelope))
+                             ? curve_floor(m->motor_regen_envelope, pti_envelope_end_radps(&m->motor, m->motor_regen_envelope))
                              : d->env_floor;
         d->batt_shared_axis = m->ocv && m->r_dis && m->r_chg && m->r_dis->n == m->ocv->n && m->r_chg->n == m->ocv->n;
         for (int i = 0; d->batt_shared_axis && i < m->ocv->n; i++)
             if (m->r_dis->x[i] != m->ocv->x[i] || m->r_chg->x[i] != m->ocv->x[i]) d->batt_shared_axis = 0;
         d->inv_q_c = 1.0 / d->q_c;
-        if (batt_lines_build(m, d) != PT_OK || ptc_lmap_build(m->motor_eff, &d->mot_lm) != PT_OK) {
+        if (batt_lines_build(m, d) != PT_OK || pti_lmap_build(m->motor_eff, &d->mot_lm) != PT_OK) {
             pt_drive_destroy(d);
             return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         }
@@ -291,7 +291,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         return PT_OK;
     }
     const pt_engine_def *e = &def->engine;
-    d->engine_side_kgm2 = ptm_gear_inertia_kgm2(t, -1) + e->inertia_kgm2;
+    d->engine_side_kgm2 = pti_gear_inertia_kgm2(t, -1) + e->inertia_kgm2;
     d->w_idle = e->idle_speed_radps;
     d->w_max = e->max_speed_radps;
     int ci = e->ignition == PT_IGNITION_COMPRESSION;
@@ -316,8 +316,8 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         d->eta_d[g] = pt_model_driveline_efficiency(m, g, 1);
         d->eta_o[g] = pt_model_driveline_efficiency(m, g, 0);
         d->gamma[g] = pt_model_mass_factor(m, g);
-        d->k_d[g] = ptm_drive_factor(d->ratio[g], d->eta_d[g]);
-        d->k_o[g] = ptm_overrun_factor(d->ratio[g], d->eta_o[g]);
+        d->k_d[g] = pti_drive_factor(d->ratio[g], d->eta_d[g]);
+        d->k_o[g] = pti_overrun_factor(d->ratio[g], d->eta_o[g]);
         d->up_mps[g] = (g < o->n_shift_speeds) ? o->shift_speeds_mps[g] : d->w_up * d->r_m / d->ratio[g];
     }
     if (d->cvt) {
@@ -339,7 +339,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         io.fuel_cutoff = 0;
         d->idle_fuel_kgps = pt_engine_fuel_rate_kgps(m, &io, d->w_idle, d->acc_w / d->w_idle, NULL);
     }
-    if (ptc_lmap_build(m->fuel_map, &d->fuel_lm) != PT_OK) {
+    if (pti_lmap_build(m->fuel_map, &d->fuel_lm) != PT_OK) {
         pt_drive_destroy(d);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
@@ -350,8 +350,8 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
 void pt_drive_destroy(pt_drive *d)
 {
     if (!d) return;
-    ptc_lmap_free(&d->fuel_lm);
-    ptc_lmap_free(&d->mot_lm);
+    pti_lmap_free(&d->fuel_lm);
+    pti_lmap_free(&d->mot_lm);
     pt_free(d->batt_lines);
     pt_free(d);
 }

@@ -45,11 +45,11 @@
 
 /* road load at the mean speed (>= 0): on the flat in still air from the coefficients computed
  * at create (the same formulas as pt_model_road_load, without its trigonometry) */
-PTC_HOT void road_load(const pt_drive *restrict d, double vm, double grade, double *fr, double *fa, double *fg)
+PTI_HOT void road_load(const pt_drive *restrict d, double vm, double grade, double *fr, double *fa, double *fg)
 {
     if (grade == 0.0 && d->still_air) {
-        *fr = PTM_ROLL_N(d->roll0_n, d->roll1_n_per_mps, d->roll2_n_per_mps2, vm);
-        *fa = PTM_AERO_N(d->aero_n_per_mps2, vm);
+        *fr = PTI_ROLL_N(d->roll0_n, d->roll1_n_per_mps, d->roll2_n_per_mps2, vm);
+        *fa = PTI_AERO_N(d->aero_n_per_mps2, vm);
         *fg = 0.0;
     } else {
         pt_model_road_load(d->model, vm, grade, fr, fa, fg);
@@ -94,15 +94,15 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
     double pedal = 0.0;
     gear_point p;
     if (d->cvt) {
-        n = ptc_choose_cvt_ratio(d, s, r->vm, r->a, f_res, &pedal);
+        n = pti_choose_cvt_ratio(d, s, r->vm, r->a, f_res, &pedal);
         eta_o = d->cvt_eta_o;
-        gamma = ptc_mass_factor_ratio(d, n, 0.0);
+        gamma = pti_mass_factor_ratio(d, n, 0.0);
         gear = 0;
-        ptc_gear_eval(d, ptc_wheel_torque(d, gamma, r->a, f_res), w_w, n, 1.0 / (n * d->cvt_eta), eta_o / n, 0.0,
+        pti_gear_eval(d, pti_wheel_torque(d, gamma, r->a, f_res), w_w, n, 1.0 / (n * d->cvt_eta), eta_o / n, 0.0,
                   &s->fuel_hint, &s->fl_hint,
                   &p);
     } else {
-        gear = ptc_choose_gear(d, s, r->vm, r->a, f_res, &pedal, &p);
+        gear = pti_choose_gear(d, s, r->vm, r->a, f_res, &pedal, &p);
         n = d->ratio[gear];
         eta_o = d->eta_o[gear];
         gamma = d->gamma[gear];
@@ -132,10 +132,10 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
         /* overrun: fuelled while the accessories need more than the wheels give; else closed
          * throttle down to the motoring torque, with no fuel under cut-off, the brake for the rest */
         double t_e;
-        ptm_overrun ov = ptm_engine_overrun(d->model->closed_throttle, p.w_e, p.t_e, o->fuel_cutoff, &s->ct_hint, &t_e);
-        if (ov == PTM_OVERRUN_FUELLED) {
+        pti_overrun ov = pti_engine_overrun(d->model->closed_throttle, p.w_e, p.t_e, o->fuel_cutoff, &s->ct_hint, &t_e);
+        if (ov == PTI_OVERRUN_FUELLED) {
             r->fuel_kgps = p.fuel;
-        } else if (ov == PTM_OVERRUN_CUTOFF) {
+        } else if (ov == PTI_OVERRUN_CUTOFF) {
             r->cutoff = 1;
         } else {
             pt_run_opts on = *o;
@@ -145,8 +145,8 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
         r->t_e = t_e;
         r->p_in = (t_e - d->acc_w / p.w_e) * p.w_e; /* <= 0: power flows from the wheels */
         double p_wheel_engine = d->loss_model /* wheel power the driveline takes (<= 0) */
-                                    ? ptm_loss_output_nm(&d->loss, t_e - d->acc_w / p.w_e, p.w_e) * p.w_e
-                                    : ptm_eff_output_nm(r->p_in, 1.0, eta_o);
+                                    ? pti_loss_output_nm(&d->loss, t_e - d->acc_w / p.w_e, p.w_e) * p.w_e
+                                    : pti_eff_output_nm(r->p_in, 1.0, eta_o);
         r->p_dl_loss = r->p_in - p_wheel_engine;     /* >= 0 */
         r->p_brake = p_wheel_engine - p_w;           /* >= 0: the friction brake takes the rest */
         if (r->p_brake < 0.0) r->p_brake = 0.0;      /* rounding */
@@ -155,10 +155,10 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
 }
 
 /* pack OCV and resistance at the state's soc (the battery component) */
-PTC_HOT void battery_state(const pt_drive *d, run_state *s, int discharging, double *voc, double *r)
+PTI_HOT void battery_state(const pt_drive *d, run_state *s, int discharging, double *voc, double *r)
 {
     const pt_model *m = d->model;
-    ptm_battery_state(&m->def.battery, m->ocv, m->r_dis, m->r_chg, s->soc, discharging, &s->ocv_hint, voc, r);
+    pti_battery_state(&m->def.battery, m->ocv, m->r_dis, m->r_chg, s->soc, discharging, &s->ocv_hint, voc, r);
 }
 
 /* the machine path of a step with the battery behind it (the controller gave it the whole wheel
@@ -183,60 +183,60 @@ static void path_machine(const pt_drive *d, run_state *s, step_out *r)
     double t_m = 0.0;
     double p_w_motor = 0.0; /* wheel power through the motor path */
     /* with the loss model the motor drives whenever the wheels need more than the losses give */
-    int drive = d->loss_model ? ptm_loss_input_nm(&d->loss, t_w / d->motor_n, w) > 0.0 : p_w > 0.0;
+    int drive = d->loss_model ? pti_loss_input_nm(&d->loss, t_w / d->motor_n, w) > 0.0 : p_w > 0.0;
     if (drive) {
-        t_m = d->loss_model ? ptm_loss_input_nm(&d->loss, t_w / d->motor_n, w) : t_w * d->motor_k_d;
-        double tmax = ptm_machine_envelope_nm(&m->motor, w, &s->env_hint);
+        t_m = d->loss_model ? pti_loss_input_nm(&d->loss, t_w / d->motor_n, w) : t_w * d->motor_k_d;
+        double tmax = pti_machine_envelope_nm(&m->motor, w, &s->env_hint);
         if (t_m > tmax * (1.0 + 1e-9)) r->feasible = 0;
         p_w_motor = p_w;
         r->pedal = tmax > 0.0 ? fmin(1.0, t_m / tmax) : 1.0;
     } else if (p_w < 0.0) {
         /* braking: the driven axle's share of the braking force, ideal distribution; with the
          * loss model the motor takes what the share leaves after the losses (at most 0) */
-        double share = ptc_brake_share(d, fmax(0.0, -r->a));
-        if (r->vm < d->opts.regen_min_speed_mps || !ptm_battery_may_charge(b, s->soc)) share = 0.0;
+        double share = pti_brake_share(d, fmax(0.0, -r->a));
+        if (r->vm < d->opts.regen_min_speed_mps || !pti_battery_may_charge(b, s->soc)) share = 0.0;
         if (share > 0.0) {
-            double t_m_want = d->loss_model ? fmin(0.0, ptm_loss_input_nm(&d->loss, t_w * share / d->motor_n, w))
+            double t_m_want = d->loss_model ? fmin(0.0, pti_loss_input_nm(&d->loss, t_w * share / d->motor_n, w))
                                             : t_w * share * d->motor_k_o; /* <= 0 */
-            double tr = ptm_machine_regen_envelope_nm(&m->motor, w, &s->env_hint);
+            double tr = pti_machine_regen_envelope_nm(&m->motor, w, &s->env_hint);
             if (t_m_want < -tr) t_m_want = -tr;
             t_m = t_m_want;
         }
         r->pedal = fmax(-1.0, f / (d->m_kg * d->opts.max_brake_decel_mps2));
     }
     /* battery power and its limits */
-    double p_el = ptm_machine_electric_power_w(&m->motor, w, t_m, &s->mot_hint);
+    double p_el = pti_machine_electric_power_w(&m->motor, w, t_m, &s->mot_hint);
     double p_b = p_el + d->acc_w;
     double voc, rr;
     battery_state(d, s, p_b >= 0.0, &voc, &rr);
     if (p_b > 0.0) {
-        if (p_b > ptm_battery_discharge_limit_w(b, voc, rr, s->soc) * (1.0 + 1e-9)) r->feasible = 0;
+        if (p_b > pti_battery_discharge_limit_w(b, voc, rr, s->soc) * (1.0 + 1e-9)) r->feasible = 0;
     } else if (p_b < 0.0 && t_m < 0.0) {
-        double cmax = ptm_battery_charge_limit_w(b, voc, rr);
+        double cmax = pti_battery_charge_limit_w(b, voc, rr);
         if (-p_b > cmax) {
             /* reduce the regenerative torque until the charge power fits (bisection) */
             double lo = t_m, hi = 0.0;
             for (int it = 0; it < 40; it++) {
                 double mid = 0.5 * (lo + hi);
-                double pb = ptm_machine_electric_power_w(&m->motor, w, mid, NULL) + d->acc_w;
+                double pb = pti_machine_electric_power_w(&m->motor, w, mid, NULL) + d->acc_w;
                 if (-pb > cmax) lo = mid;
                 else hi = mid;
             }
             t_m = hi;
-            p_el = ptm_machine_electric_power_w(&m->motor, w, t_m, NULL);
+            p_el = pti_machine_electric_power_w(&m->motor, w, t_m, NULL);
             p_b = p_el + d->acc_w;
             if (p_b >= 0.0) battery_state(d, s, 1, &voc, &rr);
         }
     }
-    if (d->loss_model && !drive) p_w_motor = ptm_loss_output_nm(&d->loss, t_m, w) * w; /* <= 0 */
-    else if (t_m < 0.0) p_w_motor = ptm_eff_output_nm(t_m * w, 1.0, d->motor_eta_o); /* wheel power the motor path absorbs (< 0) */
+    if (d->loss_model && !drive) p_w_motor = pti_loss_output_nm(&d->loss, t_m, w) * w; /* <= 0 */
+    else if (t_m < 0.0) p_w_motor = pti_eff_output_nm(t_m * w, 1.0, d->motor_eta_o); /* wheel power the motor path absorbs (< 0) */
     r->t_m = t_m;
     r->p_m = t_m * w;
     r->p_el = p_el;
     r->p_batt = p_b;
     r->voc = voc;
     r->r_ohm = rr;
-    r->i_a = ptm_battery_current_soc(voc, rr, p_b, s->soc, dt * d->inv_q_c, &r->soc_next, NULL);
+    r->i_a = pti_battery_current_soc(voc, rr, p_b, s->soc, dt * d->inv_q_c, &r->soc_next, NULL);
     if (drive) {
         r->p_dl_loss = r->p_m - p_w;
     } else {
@@ -250,25 +250,25 @@ static void path_machine(const pt_drive *d, run_state *s, step_out *r)
  * A controller decides, once the step's wheel demand is known (r: speeds, road load), which
  * path meets it: the share of the wheel demand the engine path takes, the machine path the
  * rest. The vehicles simulated today have one path each and their controllers are the trivial
- * ones (ptc_controller_engine: all engine; ptc_controller_machine: all machine, the battery
+ * ones (pti_controller_engine: all engine; pti_controller_machine: all machine, the battery
  * behind it). A hybrid's controller (rule-based, ECMS, DP) plugs in here; the paths then take
  * their shares of the demand and the battery balances the machine path (not written yet: a
  * share strictly between 0 and 1 needs the engine and the machine on one driveline). */
-static double ptc_controller_engine(const pt_drive *d, const run_state *s, const step_out *r, void *user)
+static double pti_controller_engine(const pt_drive *d, const run_state *s, const step_out *r, void *user)
 {
     (void)d, (void)s, (void)r, (void)user;
     return 1.0;
 }
 
-static double ptc_controller_machine(const pt_drive *d, const run_state *s, const step_out *r, void *user)
+static double pti_controller_machine(const pt_drive *d, const run_state *s, const step_out *r, void *user)
 {
     (void)d, (void)s, (void)r, (void)user;
     return 0.0;
 }
 
-void ptc_controller_default(pt_drive *d)
+void pti_controller_default(pt_drive *d)
 {
-    d->controller.engine_share = d->electric ? ptc_controller_machine : ptc_controller_engine;
+    d->controller.engine_share = d->electric ? pti_controller_machine : pti_controller_engine;
     d->controller.user = NULL;
 }
 
@@ -445,7 +445,7 @@ static void tractive_finish(const tractive_acc *t, double dist, pt_tractive_ener
  * feasibility, regeneration share, limits) follow the general step's formulas, so it takes the
  * steps the general code takes (where a division became a multiply by a stored reciprocal, a
  * decision could differ only for a value within rounding of its threshold); the values it sums
- * take fewer operations: the maps are evaluated from per-cell coefficients (ptc_lmap_eval)
+ * take fewer operations: the maps are evaluated from per-cell coefficients (pti_lmap_eval)
  * without divisions, the pack's OCV and resistance from per-interval lines whose safe powers
  * settle the limit tests, the audit keeps local sums (the fuel energy, the engine loss and the
  * accessory energy are formed once at the end), and the trace's road load is shared by the
@@ -482,15 +482,15 @@ typedef struct lean_block {
 } lean_block;
 
 /* counts a fuel-map query the general code makes but whose value the step does not use */
-PTC_HOT void lean_count_query(const pt_table2d *t, double x, double y, long *oor)
+PTI_HOT void lean_count_query(const pt_table2d *t, double x, double y, long *oor)
 {
     *oor += !(x >= t->x[0] && x <= t->x[t->nx - 1] && y >= t->y[0] && y <= t->y[t->ny - 1]);
 }
 
-/* one conventional step (step_conventional with ptc_choose_gear's engine-speed strategy) and its
+/* one conventional step (step_conventional with pti_choose_gear's engine-speed strategy) and its
  * sums, the fuel left as a query in the block; 0 hands the step to the general code (nothing
  * changed then) */
-PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, double v0, double v1, double dt,
+PTI_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, double v0, double v1, double dt,
                            double vm, double a, double f_res, lean_block *restrict B, lean_sums *restrict L)
 {
     const pt_run_opts *o = &d->opts;
@@ -508,24 +508,24 @@ PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
         return 1;
     }
     double w_w = vm * d->inv_r;
-    /* the engine-speed strategy with hysteresis and dwell (ptc_choose_gear) */
+    /* the engine-speed strategy with hysteresis and dwell (pti_choose_gear) */
     int g = s->gear < 0 ? 0 : s->gear;
     int can_shift = s->since_shift_s >= o->min_dwell_s || s->gear < 0;
-    int k = ptm_shift_engine_speed(g, d->n_gears, d->ratio, w_w, d->w_up, d->w_down);
+    int k = pti_shift_engine_speed(g, d->n_gears, d->ratio, w_w, d->w_up, d->w_down);
     if (k != g && !can_shift) k = g;
-    k = ptm_shift_no_overspeed(k, d->n_gears, d->ratio, w_w, d->w_max);
-    /* the operating point in gear k (ptc_gear_eval, no reserve) */
+    k = pti_shift_no_overspeed(k, d->n_gears, d->ratio, w_w, d->w_max);
+    /* the operating point in gear k (pti_gear_eval, no reserve) */
     double f_inertia = d->m_kg * d->gamma[k] * a;
     double t_w = (f_inertia + f_res) * d->r_m;
     double we = w_w * d->ratio[k];
     double t_in = t_w * (t_w >= 0.0 ? d->k_d[k] : d->k_o[k]);
-    ptm_clutch_state cl = ptm_clutch_state_at(we, d->w_idle, t_w);
-    int open = cl == PTM_CLUTCH_OPEN; /* slipping: the engine holds idle and passes the torque */
+    pti_clutch_state cl = pti_clutch_state_at(we, d->w_idle, t_w);
+    int open = cl == PTI_CLUTCH_OPEN; /* slipping: the engine holds idle and passes the torque */
     if (open) t_in = 0.0;
-    if (cl != PTM_CLUTCH_LOCKED) we = d->w_idle;
+    if (cl != PTI_CLUTCH_LOCKED) we = d->w_idle;
     double t_e = t_in + d->acc_w / we;
-    double t_max = ptc_below_floor(&d->fl_floor, we, t_e) ? (double)INFINITY
-                                                           : ptc_table1d(d->model->full_load, we, &s->fl_hint);
+    double t_max = pti_below_floor(&d->fl_floor, we, t_e) ? (double)INFINITY
+                                                           : pt_table1d_eval_hinted(d->model->full_load, we, &s->fl_hint);
     int ok = we <= d->w_max * (1.0 + 1e-9) && t_e <= t_max;
     if (!ok && t_in > 0.0) return 0; /* forced to the gear with the most torque: the general code */
     double p_w = (f_inertia + f_res) * vm;
@@ -545,13 +545,13 @@ PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
     } else {
         /* overrun: fuelled while the accessories need more than the wheels give; else closed
          * throttle down to the motoring torque, no fuel under cut-off, the brake for the rest */
-        ptm_overrun ov = ptm_engine_overrun(d->model->closed_throttle, we, t_e, o->fuel_cutoff, &s->ct_hint, &t_e);
-        if (ov == PTM_OVERRUN_FUELLED) q_t = t_e;
-        else if (ov == PTM_OVERRUN_CUTOFF) L->cutoff_s += dt;
+        pti_overrun ov = pti_engine_overrun(d->model->closed_throttle, we, t_e, o->fuel_cutoff, &s->ct_hint, &t_e);
+        if (ov == PTI_OVERRUN_FUELLED) q_t = t_e;
+        else if (ov == PTI_OVERRUN_CUTOFF) L->cutoff_s += dt;
         else q_t = 0.0;
-        if (ov != PTM_OVERRUN_FUELLED && t_e < 0.0) L->engine_neg_j += t_e * we * dt; /* motoring: not brake output */
+        if (ov != PTI_OVERRUN_FUELLED && t_e < 0.0) L->engine_neg_j += t_e * we * dt; /* motoring: not brake output */
         double p_in = (t_e - d->acc_w / we) * we;
-        double p_wheel_engine = ptm_eff_output_nm(p_in, 1.0, d->eta_o[k]);
+        double p_wheel_engine = pti_eff_output_nm(p_in, 1.0, d->eta_o[k]);
         p_dl = p_in - p_wheel_engine;
         double p_brake = p_wheel_engine - p_w;
         if (p_brake > 0.0) L->braking_j += p_brake * dt;
@@ -577,14 +577,14 @@ PTC_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
 }
 
 /* the block's fuel: pt_engine_fuel_rate_kgps at each query (t >= 0; t = 0 only without cut-off) */
-PTC_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, const lean_block *restrict B,
+PTI_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, const lean_block *restrict B,
                              lean_sums *restrict L)
 {
     double fuel_kg = 0.0;
     if (d->opts.fuel_model == PT_FUEL_MODEL_MAP) {
         long oor = 0;
         for (int j = 0; j < B->nq; j++) {
-            double f = ptc_lmap_eval(&d->fuel_lm, B->qw[j], B->qt[j], &oor);
+            double f = pti_lmap_eval(&d->fuel_lm, B->qw[j], B->qt[j], &oor);
             fuel_kg += (f > 0.0 ? f : 0.0) * B->qdt[j];
         }
         L->fuel_oor += oor;
@@ -596,23 +596,23 @@ PTC_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, 
 }
 
 /* pt_motor_electric_power_w with the map from its cells */
-PTC_HOT double lean_motor_power(const pt_drive *restrict d, double w, double t, long *oor)
+PTI_HOT double lean_motor_power(const pt_drive *restrict d, double w, double t, long *oor)
 {
     const pt_model *m = d->model;
     if (t * w == 0.0) return 0.0;
-    double eta = m->motor_eff ? ptc_lmap_eval(&d->mot_lm, w, t, oor) : m->def.motor.efficiency;
-    return ptm_machine_power_at_eta_w(w, t, eta);
+    double eta = m->motor_eff ? pti_lmap_eval(&d->mot_lm, w, t, oor) : m->def.motor.efficiency;
+    return pti_machine_power_at_eta_w(w, t, eta);
 }
 
-/* the battery line (PTC_BL_*) of the SOC x: the next one on from *bl when x left it, NULL
+/* the battery line (PTI_BL_*) of the SOC x: the next one on from *bl when x left it, NULL
  * without lines, outside the tables or at NaN (the general battery_state then) */
-PTC_HOT const double *lean_batt_line(const pt_drive *restrict d, double x)
+PTI_HOT const double *lean_batt_line(const pt_drive *restrict d, double x)
 {
     if (!d->batt_lines) return NULL;
-    if (d->n_batt_lines == 1) return x >= d->batt_lines[PTC_BL_LO] && x <= d->batt_lines[PTC_BL_HI] ? d->batt_lines : NULL;
+    if (d->n_batt_lines == 1) return x >= d->batt_lines[PTI_BL_LO] && x <= d->batt_lines[PTI_BL_HI] ? d->batt_lines : NULL;
     const pt_table1d *t = d->model->ocv;
     if (!(x >= t->x[0] && x <= t->x[t->n - 1])) return NULL;
-    return d->batt_lines + PTC_BATT_LINE * pt_table_find_interval(t->x, t->n, x, 0);
+    return d->batt_lines + PTI_BATT_LINE * pt_table_find_interval(t->x, t->n, x, 0);
 }
 
 /* the battery part of a battery-electric step: the pack's state at *soc (OCV and resistance from
@@ -620,28 +620,28 @@ PTC_HOT const double *lean_batt_line(const pt_drive *restrict d, double x)
  * (t_m: the motor torque, < 0 regenerating; the general test only where the line's safe powers
  * do not settle it), the current and the new SOC, the battery's sums; 0 hands the step to the
  * general code (nothing changed then) */
-PTC_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double dt,
+PTI_HOT int lean_bev_battery(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double dt,
                              double p_b, double t_m, lean_sums *restrict L)
 {
     double x = *soc;
     double voc, r_ohm;
     const double *k = *bl;
-    if (!(k && x >= k[PTC_BL_LO] && x <= k[PTC_BL_HI])) k = lean_batt_line(d, x);
+    if (!(k && x >= k[PTI_BL_LO] && x <= k[PTI_BL_HI])) k = lean_batt_line(d, x);
     if (k) {
-        voc = k[PTC_BL_V0] + k[PTC_BL_VS] * x;
-        r_ohm = p_b >= 0.0 ? k[PTC_BL_RD0] + k[PTC_BL_RDS] * x : k[PTC_BL_RC0] + k[PTC_BL_RCS] * x;
+        voc = k[PTI_BL_V0] + k[PTI_BL_VS] * x;
+        r_ohm = p_b >= 0.0 ? k[PTI_BL_RD0] + k[PTI_BL_RDS] * x : k[PTI_BL_RC0] + k[PTI_BL_RCS] * x;
     } else {
         s->soc = x;
         battery_state(d, s, p_b >= 0.0, &voc, &r_ohm);
     }
-    if (p_b > 0.0 && !(k && p_b <= k[PTC_BL_DIS_SAFE])) {
-        if (p_b > ptm_battery_discharge_limit_w(&d->model->def.battery, voc, r_ohm, x) * (1.0 + 1e-9)) return 0;
-    } else if (p_b < 0.0 && t_m < 0.0 && !(k && -p_b <= k[PTC_BL_CHG_SAFE])) {
-        if (-p_b > ptm_battery_charge_limit_w(&d->model->def.battery, voc, r_ohm)) return 0;
+    if (p_b > 0.0 && !(k && p_b <= k[PTI_BL_DIS_SAFE])) {
+        if (p_b > pti_battery_discharge_limit_w(&d->model->def.battery, voc, r_ohm, x) * (1.0 + 1e-9)) return 0;
+    } else if (p_b < 0.0 && t_m < 0.0 && !(k && -p_b <= k[PTI_BL_CHG_SAFE])) {
+        if (-p_b > pti_battery_charge_limit_w(&d->model->def.battery, voc, r_ohm)) return 0;
     }
     *bl = k;
     /* the current and the new SOC: the battery component's, as the general step */
-    double i_a = ptm_battery_current_soc(voc, r_ohm, p_b, x, dt * d->inv_q_c, soc, NULL);
+    double i_a = pti_battery_current_soc(voc, r_ohm, p_b, x, dt * d->inv_q_c, soc, NULL);
     /* the battery's sums: the terminal energy is that of the motor plus the accessories, the
      * chemical energy V I the terminal energy plus the loss I^2 R (formed at the end) */
     L->battery_loss_j += i_a * i_a * r_ohm * dt;
@@ -657,7 +657,7 @@ typedef struct lean_motor {
     double t_m, p_el, p_m, p_dl, p_brake, f_inertia;
 } lean_motor;
 
-PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, double v0, double v1, double vm,
+PTI_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, double v0, double v1, double vm,
                             double a, double f_res, int below_max, lean_motor *restrict M)
 {
     const pt_model *m = d->model;
@@ -677,8 +677,8 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
     M->status = 1;
     if (p_w > 0.0) {
         t_m = t_w * d->motor_k_d; /* t_w / (N eta) */
-        if (!ptc_below_floor(&d->env_floor, w, t_m)) {
-            double tmax = ptm_machine_envelope_nm(&m->motor, w, &s->env_hint);
+        if (!pti_below_floor(&d->env_floor, w, t_m)) {
+            double tmax = pti_machine_envelope_nm(&m->motor, w, &s->env_hint);
             if (t_m > tmax * (1.0 + 1e-9)) {
                 M->status = 0;
                 return;
@@ -686,14 +686,14 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
         }
         p_w_motor = p_w;
     } else if (p_w < 0.0) {
-        double share = ptc_brake_share(d, a < 0.0 ? -a : 0.0);
+        double share = pti_brake_share(d, a < 0.0 ? -a : 0.0);
         if (vm < d->opts.regen_min_speed_mps) share = 0.0;
         M->soc_dep = share > 0.0;
         if (!below_max) share = 0.0;
         if (share > 0.0) {
             double t_m_want = t_w * share * d->motor_k_o; /* t_w share eta_o / N */
-            if (!ptc_below_floor(&d->regen_floor, w, -t_m_want)) {
-                double tr = ptm_machine_regen_envelope_nm(&m->motor, w, &s->env_hint);
+            if (!pti_below_floor(&d->regen_floor, w, -t_m_want)) {
+                double tr = pti_machine_regen_envelope_nm(&m->motor, w, &s->env_hint);
                 if (t_m_want < -tr) t_m_want = -tr;
             }
             t_m = t_m_want;
@@ -701,7 +701,7 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
     }
     M->oor = 0;
     M->p_el = lean_motor_power(d, w, t_m, &M->oor);
-    if (t_m < 0.0) p_w_motor = ptm_eff_output_nm(t_m * w, 1.0, d->motor_eta_o);
+    if (t_m < 0.0) p_w_motor = pti_eff_output_nm(t_m * w, 1.0, d->motor_eta_o);
     double p_m = t_m * w;
     M->p_brake = 0.0;
     if (p_w > 0.0) {
@@ -717,7 +717,7 @@ PTC_HOT void lean_bev_motor(const pt_drive *restrict d, run_state *restrict s, d
 
 /* the battery side and the sums of a battery-electric step whose motor side is M; *soc is the
  * state of charge, *bl its interval's line; 0 hands the step to the general code (a battery limit) */
-PTC_HOT int lean_bev_commit(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl,
+PTI_HOT int lean_bev_commit(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl,
                             double dt, double vm, const lean_motor *restrict M, lean_sums *restrict L)
 {
     if (M->status == 2) return lean_bev_battery(d, s, soc, bl, dt, d->acc_w, 0.0, L);
@@ -735,7 +735,7 @@ PTC_HOT int lean_bev_commit(const pt_drive *restrict d, run_state *restrict s, d
 }
 
 /* one battery-electric step from scratch (the motor side at the current SOC, then the battery) */
-PTC_HOT int lean_bev_step(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double v0,
+PTI_HOT int lean_bev_step(const pt_drive *restrict d, run_state *restrict s, double *soc, const double **bl, double v0,
                           double v1, double dt, double vm, double a, double f_res, lean_sums *restrict L)
 {
     lean_motor M;
@@ -750,7 +750,7 @@ typedef struct lean_trace_sums {
 } lean_trace_sums;
 
 /* one trace interval k of a block: its values in B and its sums in S (road load fr + fa + fg) */
-PTC_HOT void lean_trace_one(lean_block *restrict B, int k, double dt, double vm, double a, double fr, double fa,
+PTI_HOT void lean_trace_one(lean_block *restrict B, int k, double dt, double vm, double a, double fr, double fa,
                             double fg, double mgn, lean_trace_sums *S)
 {
     double f_res = fr + fa + fg;
@@ -773,7 +773,7 @@ PTC_HOT void lean_trace_one(lean_block *restrict B, int k, double dt, double vm,
     S->tav += a * up;
 }
 
-PTC_HOT void lean_trace_fold(const lean_trace_sums *S, lean_sums *restrict L)
+PTI_HOT void lean_trace_fold(const lean_trace_sums *S, lean_sums *restrict L)
 {
     L->tr_pos_j += S->pos;
     L->tr_neg_j += S->neg;
@@ -794,19 +794,19 @@ PTC_HOT void lean_trace_fold(const lean_trace_sums *S, lean_sums *restrict L)
 #if defined(__GNUC__)
 typedef double lean_v2 __attribute__((vector_size(16)));
 typedef long long lean_m2 __attribute__((vector_size(16)));
-PTC_HOT lean_v2 lean_v2_load(const double *p)
+PTI_HOT lean_v2 lean_v2_load(const double *p)
 {
     lean_v2 v;
     memcpy(&v, p, sizeof v);
     return v;
 }
-PTC_HOT void lean_v2_store(double *p, lean_v2 v)
+PTI_HOT void lean_v2_store(double *p, lean_v2 v)
 {
     memcpy(p, &v, sizeof v);
 }
 #endif
 
-PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const double *sp, lean_block *restrict B,
+PTI_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const double *sp, lean_block *restrict B,
                              lean_sums *restrict L)
 {
     const double r0 = d->roll0_n, r1 = d->roll1_n_per_mps, r2 = d->roll2_n_per_mps2, ca = d->aero_n_per_mps2;
@@ -824,7 +824,7 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
             lean_v2 dt = t1 - t0;
             lean_v2 vm = half * (s0 + s1);
             lean_v2 a = (s1 - s0) * (one / dt); /* 1 / dt is 1 for 1-s steps, as the scalar code */
-            lean_v2 fr = PTM_ROLL_N(r0, r1, r2, vm), fa = PTM_AERO_N(ca, vm);
+            lean_v2 fr = PTI_ROLL_N(r0, r1, r2, vm), fa = PTI_AERO_N(ca, vm);
             lean_v2 f_res = fr + fa;
             lean_v2_store(B->dt + k, dt);
             lean_v2_store(B->vm + k, vm);
@@ -857,7 +857,7 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
         double dt = t[k + 1] - t[k];
         double vm = 0.5 * (sp[k] + sp[k + 1]);
         double a = (sp[k + 1] - sp[k]) * (dt == 1.0 ? 1.0 : 1.0 / dt);
-        lean_trace_one(B, k, dt, vm, a, PTM_ROLL_N(r0, r1, r2, vm), PTM_AERO_N(ca, vm), 0.0, mgn, &S);
+        lean_trace_one(B, k, dt, vm, a, PTI_ROLL_N(r0, r1, r2, vm), PTI_AERO_N(ca, vm), 0.0, mgn, &S);
     }
     lean_trace_fold(&S, L);
 }
@@ -865,7 +865,7 @@ PTC_HOT void lean_trace_flat(const pt_drive *restrict d, const double *t, const 
 /* the trace's intervals i0 .. i0 + B->n - 1 of a block and their tractive energy (tractive_add);
  * the road load's energies and the distance are summed here for every step, as the vehicle's: a
  * step the vehicle takes off the trace exchanges them (lean_road_swap) */
-PTC_HOT void lean_block_trace(const pt_drive *restrict d, const pt_series *c, int i0, lean_block *restrict B,
+PTI_HOT void lean_block_trace(const pt_drive *restrict d, const pt_series *c, int i0, lean_block *restrict B,
                               lean_sums *restrict L)
 {
     const double *t = c->time_s + i0, *sp = c->speed_mps + i0, *gr = c->grade + i0;
@@ -891,7 +891,7 @@ PTC_HOT void lean_block_trace(const pt_drive *restrict d, const pt_series *c, in
 
 /* a step off the trace: its road-load energies and distance (speed vm_v, or none when the general
  * code counted them) replace the trace's, which lean_block_trace summed */
-PTC_HOT void lean_road_swap(const pt_drive *restrict d, double vm_t, double vm_v, int vehicle, double grade, double dt,
+PTI_HOT void lean_road_swap(const pt_drive *restrict d, double vm_t, double vm_v, int vehicle, double grade, double dt,
                             lean_sums *restrict L)
 {
     double fr, fa, fg;
@@ -913,7 +913,7 @@ PTC_HOT void lean_road_swap(const pt_drive *restrict d, double vm_t, double vm_v
 
 /* the lean backward loop: conventional (bev = 0) or battery-electric (bev = 1); bev is a
  * constant at each call site, so the compiler builds one loop per set-up */
-PTC_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, run_state *s_out, tractive_acc *tr,
+PTI_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, run_state *s_out, tractive_acc *tr,
                                pt_run_summary *sum, int bev)
 {
     run_state sl = *s_out; /* a local copy: not aliased by the model's tables */

@@ -20,11 +20,11 @@
 
 /* a limit curve's lower bound: y(x) >= floor for x in [x_lo, x_hi] (any x when the table
  * clamps); floor = -INFINITY when unknown */
-typedef struct ptc_floor {
+typedef struct pti_floor {
     double floor, x_lo, x_hi;
-} ptc_floor;
+} pti_floor;
 
-static inline int ptc_below_floor(const ptc_floor *f, double x, double y)
+static inline int pti_below_floor(const pti_floor *f, double x, double y)
 {
     return y <= f->floor && x >= f->x_lo && x <= f->x_hi;
 }
@@ -32,14 +32,14 @@ static inline int ptc_below_floor(const ptc_floor *f, double x, double y)
 /* one cell of a bilinear table, [x_i, x_i+1] x [y_j, y_j+1], as the coefficients of
  * z = c0 + c2 dy + dx (c1 + c3 dy) with dx = x - x_i, dy = y - y_j: the table's own interpolant
  * without its two divisions (the same values to rounding) */
-typedef struct ptc_cell {
+typedef struct pti_cell {
     double c0, c1, c2, c3;
-} ptc_cell;
+} pti_cell;
 
-/* a 2-D map prepared for the lean loops (create.c, ptc_lmap_build): per axis the bucket index
+/* a 2-D map prepared for the lean loops (create.c, pti_lmap_build): per axis the bucket index
  * and, per bucket, the breakpoint after its interval (+inf after the last), so that a query in
  * range takes a multiply, two loads and a comparison per axis; the cells' coefficients */
-typedef struct ptc_lmap_axis {
+typedef struct pti_lmap_axis {
     double lo, hi;            /* the axis's range */
     double x0, inv_h;         /* bucket origin and 1 / width */
     int nb, one;              /* buckets (0: none, bisection); 1: at most one step from a bucket */
@@ -47,28 +47,28 @@ typedef struct ptc_lmap_axis {
     const double *axis;
     const unsigned char *idx; /* nb: the last interval starting at or below the bucket's start */
     const double *next;       /* nb: the breakpoint after that interval */
-} ptc_lmap_axis;
+} pti_lmap_axis;
 
-typedef struct ptc_lmap {
+typedef struct pti_lmap {
     const pt_table2d *t;      /* NULL: no map */
-    ptc_lmap_axis ax[2];
+    pti_lmap_axis ax[2];
     int ny1;                  /* cells per row: ny - 1 */
-    const ptc_cell *cells;
+    const pti_cell *cells;
     void *mem;                /* the one allocation behind idx, next and cells */
-} ptc_lmap;
+} pti_lmap;
 
 struct run_state;
 struct step_out;
 /* the energy-management controller (drive.c): the share of a step's wheel demand (0 to 1) that
  * the engine path meets, the machine path the rest; r holds the step's speeds and road load */
-typedef struct ptc_controller {
+typedef struct pti_controller {
     double (*engine_share)(const struct pt_drive *d, const struct run_state *s, const struct step_out *r, void *user);
     void *user;
-} ptc_controller;
+} pti_controller;
 
 struct pt_drive {
     const pt_model *model;
-    ptc_controller controller; /* ptc_controller_default: all engine, or all machine for a BEV */
+    pti_controller controller; /* pti_controller_default: all engine, or all machine for a BEV */
     pt_run_opts opts;
     int electric, cvt, n_gears;
     double ratio[PT_MAX_GEARS], eta_d[PT_MAX_GEARS], eta_o[PT_MAX_GEARS], gamma[PT_MAX_GEARS];
@@ -76,7 +76,7 @@ struct pt_drive {
     /* the torque-loss driveline model (transmission.loss_*, the driveline component): when
      * loss_model, the loss torque T0 + c w_in + f |T_in| at the input replaces the efficiencies */
     int loss_model;
-    ptm_loss loss;
+    pti_loss loss;
     double up_mps[PT_MAX_GEARS];
     double gamma_neutral, wheel_side_kgm2, engine_side_kgm2;
     double cvt_n_min, cvt_n_max, cvt_eta, cvt_eta_o;
@@ -87,7 +87,7 @@ struct pt_drive {
     pt_efcc efcc;
     /* electric */
     double motor_n, motor_eta, motor_eta_o, motor_gamma;
-    double motor_k_d, motor_k_o; /* wheel-to-motor torque factors 1/(N eta), eta_o/N (ptm_drive_factor) */
+    double motor_k_d, motor_k_o; /* wheel-to-motor torque factors 1/(N eta), eta_o/N (pti_drive_factor) */
     double front_static_share, h_over_l;
     double q_c, i_max_a;
     double usable_j;
@@ -95,15 +95,15 @@ struct pt_drive {
     /* road load on the flat in still air: F_roll = r0 + r1 v + r2 v^2, F_aero = c v^2 */
     int still_air; /* 1: still air and the coefficients below reproduce pt_model_road_load (checked at create) */
     double roll0_n, roll1_n_per_mps, roll2_n_per_mps2, aero_n_per_mps2;
-    /* lower bounds of the limit curves (create.c, ptc_curve_floor): a demand at or below the
+    /* lower bounds of the limit curves (create.c, pti_curve_floor): a demand at or below the
      * floor is within the limit without the look-up (the specialised loops in drive.c) */
-    ptc_floor fl_floor, env_floor, regen_floor;
+    pti_floor fl_floor, env_floor, regen_floor;
     int batt_shared_axis; /* the pack resistance tables have the OCV table's SOC axis */
-    /* for the lean loops (drive.c): the fuel and motor maps prepared (ptc_lmap_build); the
-     * pack's OCV and resistances as lines A + S soc per SOC interval (PTC_BATT_LINE values per
-     * interval, see PTC_BL_*; one interval over all SOC without tables; NULL when the tables do
+    /* for the lean loops (drive.c): the fuel and motor maps prepared (pti_lmap_build); the
+     * pack's OCV and resistances as lines A + S soc per SOC interval (PTI_BATT_LINE values per
+     * interval, see PTI_BL_*; one interval over all SOC without tables; NULL when the tables do
      * not share the OCV's axis); reciprocals */
-    ptc_lmap fuel_lm, mot_lm;
+    pti_lmap fuel_lm, mot_lm;
     double *batt_lines;
     int n_batt_lines;
     double inv_q_c;
@@ -116,8 +116,8 @@ struct pt_drive {
  * general limit tests (below 0.999 of the limits at the interval's lowest OCV and highest
  * resistance, within the configured limits; DIS_SAFE is 0 where SOC may reach soc_min) */
 enum {
-    PTC_BL_LO, PTC_BL_HI, PTC_BL_V0, PTC_BL_VS, PTC_BL_RD0, PTC_BL_RDS, PTC_BL_RC0, PTC_BL_RCS,
-    PTC_BL_DIS_SAFE, PTC_BL_CHG_SAFE, PTC_BATT_LINE
+    PTI_BL_LO, PTI_BL_HI, PTI_BL_V0, PTI_BL_VS, PTI_BL_RD0, PTI_BL_RDS, PTI_BL_RC0, PTI_BL_RCS,
+    PTI_BL_DIS_SAFE, PTI_BL_CHG_SAFE, PTI_BATT_LINE
 };
 
 typedef struct run_state {
@@ -142,7 +142,7 @@ typedef struct step_out {
     int engine_on, cutoff, above_full_load, idle;
     double p_in, p_dl_loss, p_brake, p_acc;
     double w_m, t_m, p_m, p_el, p_batt, i_a, voc, r_ohm;
-    double soc_next;     /* the battery's SOC after the step (ptm_battery_current_soc) */
+    double soc_next;     /* the battery's SOC after the step (pti_battery_current_soc) */
     double pedal;
 } step_out;
 
@@ -154,44 +154,38 @@ typedef struct gear_point {
     double t_in;     /* torque into the driveline */
 } gear_point;
 
-static inline double ptc_mass_factor_ratio(const pt_drive *d, double n, double extra_kgm2)
+static inline double pti_mass_factor_ratio(const pt_drive *d, double n, double extra_kgm2)
 {
-    return ptm_mass_factor(d->m_kg, d->r_m, d->wheel_side_kgm2, d->engine_side_kgm2 + extra_kgm2, n);
+    return pti_mass_factor(d->m_kg, d->r_m, d->wheel_side_kgm2, d->engine_side_kgm2 + extra_kgm2, n);
 }
 
 /* wheel torque in gear g for the step */
-static inline double ptc_wheel_torque(const pt_drive *d, double gamma, double a, double f_res)
+static inline double pti_wheel_torque(const pt_drive *d, double gamma, double a, double f_res)
 {
     return (d->m_kg * gamma * a + f_res) * d->r_m;
 }
 
 /* forced inlining for the per-step helpers of the specialised loops (GCC and Clang) */
 #if defined(__GNUC__)
-#define PTC_HOT static inline __attribute__((always_inline))
+#define PTI_HOT static inline __attribute__((always_inline))
 #else
-#define PTC_HOT static inline
+#define PTI_HOT static inline
 #endif
-
-/* ---- table look-ups for the specialised loops (drive.c) ---------------------------------
- * The library's own inline evaluation (pt_table.h: pt_table*_eval_hinted), so that the
- * per-step loops do not pay two calls per look-up; the results are those of pt_table*_eval. */
-#define ptc_table1d pt_table1d_eval_hinted
-#define ptc_table2d pt_table2d_eval_hinted
 
 /* the driven axle's share of a braking force at deceleration decel_mps2 >= 0 (ideal
  * distribution: front share (l_r + h a/g) / L, at most 1), the regeneration share of a BEV step */
-static inline double ptc_brake_share(const pt_drive *d, double decel_mps2)
+static inline double pti_brake_share(const pt_drive *d, double decel_mps2)
 {
     double front = d->front_static_share + d->h_over_lg * decel_mps2;
     if (front > 1.0) front = 1.0;
     return d->drive_axle == PT_DRIVE_FRONT ? front : d->drive_axle == PT_DRIVE_REAR ? 1.0 - front : 1.0;
 }
 
-/* ---- prepared maps (ptc_lmap) ------------------------------------------------------- */
+/* ---- prepared maps (pti_lmap) ------------------------------------------------------- */
 /* the interval of q on a prepared axis for lo <= q <= hi: one step from the bucket's interval,
  * else a walk from it, else a bisection; at an interior breakpoint either neighbour may come back
  * (the interpolant is continuous) */
-PTC_HOT int ptc_lmap_interval(const ptc_lmap_axis *a, double q)
+PTI_HOT int pti_lmap_interval(const pti_lmap_axis *a, double q)
 {
     if (a->nb == 0) return pt_table_find_interval(a->axis, a->n, q, 0);
     int b = (int)((q - a->x0) * a->inv_h);
@@ -202,11 +196,11 @@ PTC_HOT int ptc_lmap_interval(const ptc_lmap_axis *a, double q)
     return i;
 }
 
-/* a map value from its cells (ptc_cell); outside the axes the table's clamp as pt_table2d_eval
+/* a map value from its cells (pti_cell); outside the axes the table's clamp as pt_table2d_eval
  * does it, any other policy (and NaN) through pt_table2d_eval; every query outside counted in *oor */
-PTC_HOT double ptc_lmap_eval(const ptc_lmap *lm, double x, double y, long *oor)
+PTI_HOT double pti_lmap_eval(const pti_lmap *lm, double x, double y, long *oor)
 {
-    const ptc_lmap_axis *ax = &lm->ax[0], *ay = &lm->ax[1];
+    const pti_lmap_axis *ax = &lm->ax[0], *ay = &lm->ax[1];
     if (!(x >= ax->lo && x <= ax->hi && y >= ay->lo && y <= ay->hi)) {
         if (lm->t->policy != PT_OOR_CLAMP || isnan(x) || isnan(y)) {
             pt_table_hint h;
@@ -219,27 +213,27 @@ PTC_HOT double ptc_lmap_eval(const ptc_lmap *lm, double x, double y, long *oor)
         x = x < ax->lo ? ax->lo : x > ax->hi ? ax->hi : x;
         y = y < ay->lo ? ay->lo : y > ay->hi ? ay->hi : y;
     }
-    int i = ptc_lmap_interval(ax, x);
-    int j = ptc_lmap_interval(ay, y);
-    const ptc_cell *c = lm->cells + (size_t)i * (size_t)lm->ny1 + (size_t)j;
+    int i = pti_lmap_interval(ax, x);
+    int j = pti_lmap_interval(ay, y);
+    const pti_cell *c = lm->cells + (size_t)i * (size_t)lm->ny1 + (size_t)j;
     double dx = x - ax->axis[i], dy = y - ay->axis[j];
     return c->c0 + c->c2 * dy + dx * (c->c1 + c->c3 * dy);
 }
 
 /* drive.c: the controller for the vehicle's paths (all engine; all machine for a BEV) */
-void ptc_controller_default(pt_drive *d);
+void pti_controller_default(pt_drive *d);
 
 /* create.c */
 /* prepares t (may be NULL) for the lean loops; PT_ERR_NO_MEMORY when out of memory;
- * ptc_lmap_free releases it */
-pt_status ptc_lmap_build(const pt_table2d *t, ptc_lmap *lm);
-void ptc_lmap_free(ptc_lmap *lm);
+ * pti_lmap_free releases it */
+pt_status pti_lmap_build(const pt_table2d *t, pti_lmap *lm);
+void pti_lmap_free(pti_lmap *lm);
 
 /* shift.c */
-void ptc_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k_d, double k_o, double reserve,
+void pti_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k_d, double k_o, double reserve,
                    pt_table_hint *fh, pt_table_hint *flh, gear_point *p);
-int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out,
+int pti_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out,
                     gear_point *out);
-double ptc_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out);
+double pti_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out);
 
 #endif

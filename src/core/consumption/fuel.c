@@ -237,7 +237,7 @@ pt_status pt_constant_speed_fuel(const pt_model *m, const pt_run_opts *o, double
     double eta = pt_model_driveline_efficiency(m, gear, 1);
     double w = v * n / r;
     double acc = o->accessory_power_w >= 0.0 ? o->accessory_power_w : m->def.engine.accessory_power_w;
-    double t = (ptm_eff_input_nm((fr + fa + fg) * v, eta, 1.0) + acc) / w; /* driveline input power over w */
+    double t = (pti_eff_input_nm((fr + fa + fg) * v, eta, 1.0) + acc) / w; /* driveline input power over w */
     if (w_out) *w_out = w;
     if (t_out) *t_out = t;
     if (w < m->def.engine.idle_speed_radps || w > m->def.engine.max_speed_radps ||

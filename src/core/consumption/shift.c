@@ -33,17 +33,17 @@ static double efcc_speed(const pt_drive *d, double p)
 /* t_w: wheel torque; w_w: wheel speed; n: overall ratio; k_d = 1/(n eta_drive), k_o = eta_overrun/n
  * (the torque ratios wheel -> engine in the two directions of flow); fh: the
  * fuel-map hint, NULL when the fuel rate is not needed */
-void ptc_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k_d, double k_o,
+void pti_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k_d, double k_o,
                       double reserve, pt_table_hint *fh, pt_table_hint *flh, gear_point *p)
 {
     const pt_model *m = d->model;
     double w = w_w * n;
-    double t_in = d->loss_model ? ptm_loss_input_nm(&d->loss, t_w / n, w) : t_w * (t_w >= 0.0 ? k_d : k_o);
-    ptm_clutch_state cl = ptm_clutch_state_at(w, d->w_idle, t_w);
-    p->slip = cl == PTM_CLUTCH_SLIPPING;
-    p->open = cl == PTM_CLUTCH_OPEN;
+    double t_in = d->loss_model ? pti_loss_input_nm(&d->loss, t_w / n, w) : t_w * (t_w >= 0.0 ? k_d : k_o);
+    pti_clutch_state cl = pti_clutch_state_at(w, d->w_idle, t_w);
+    p->slip = cl == PTI_CLUTCH_SLIPPING;
+    p->open = cl == PTI_CLUTCH_OPEN;
     if (p->open) t_in = 0.0;
-    if (cl != PTM_CLUTCH_LOCKED) w = d->w_idle;
+    if (cl != PTI_CLUTCH_LOCKED) w = d->w_idle;
     p->w_e = w;
     p->t_in = t_in;
     p->t_e = t_in + d->acc_w / w;
@@ -57,13 +57,13 @@ void ptc_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k
 static void eval_gear_index(const pt_drive *d, int k, double a, double f_res, double w_w, double reserve,
                             pt_table_hint *fh, pt_table_hint *flh, gear_point *q)
 {
-    ptc_gear_eval(d, ptc_wheel_torque(d, d->gamma[k], a, f_res), w_w, d->ratio[k], d->k_d[k], d->k_o[k], reserve, fh,
+    pti_gear_eval(d, pti_wheel_torque(d, d->gamma[k], a, f_res), w_w, d->ratio[k], d->k_d[k], d->k_o[k], reserve, fh,
               flh, q);
 }
 
 /* The gear for the step and its operating point (fuel included, counted in s->fuel_hint).
  * The current gear is evaluated first; most steps keep it, and then that point is used. */
-int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out,
+int pti_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out,
                        gear_point *out)
 {
     const pt_run_opts *o = &d->opts;
@@ -96,7 +96,7 @@ int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
             if (down < d->w_down) down = d->w_down;
             if (down > 0.8 * up) down = 0.8 * up;
         }
-        want = ptm_shift_engine_speed(g, d->n_gears, d->ratio, w_w, up, down);
+        want = pti_shift_engine_speed(g, d->n_gears, d->ratio, w_w, up, down);
         break;
     }
     case PT_SHIFT_ECONOMY:
@@ -131,7 +131,7 @@ int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
     }
     if (want != g && !can_shift) want = g;
     /* forced: over-speed, then a torque demand the gear cannot meet */
-    want = ptm_shift_no_overspeed(want, d->n_gears, d->ratio, w_w, d->w_max);
+    want = pti_shift_no_overspeed(want, d->n_gears, d->ratio, w_w, d->w_max);
     int p_gear = g; /* the gear whose point p holds (with its fuel only for g) */
     if (want != g) {
         eval_gear_index(d, want, a, f_res, w_w, 0.0, NULL, &s->fl_hint, &p);
@@ -168,15 +168,15 @@ int ptc_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
 
 /* CVT ratio: on the EFCC (economy strategies) or on a load-following line w = idle + pedal
  * (w_peak_power - idle); raised toward the launch end until the torque fits. */
-double ptc_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a, double f_res,
+double pti_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a, double f_res,
                                double *pedal_out)
 {
     double w_w = vm * d->inv_r;
-    double gamma0 = ptc_mass_factor_ratio(d, d->cvt_n_max, 0.0);
+    double gamma0 = pti_mass_factor_ratio(d, d->cvt_n_max, 0.0);
     double f = d->m_kg * gamma0 * a + f_res;
     double p_w = f * vm;
     /* the engine power wanted, for the ratio target only: through the efficiency (with the
-     * torque-loss model too; the operating point itself then comes from ptc_gear_eval) */
+     * torque-loss model too; the operating point itself then comes from pti_gear_eval) */
     double p_e = (p_w > 0.0 ? p_w / d->cvt_eta : 0.0) + d->acc_w;
     pt_shift_strategy st = d->opts.shift;
     double w_t;
@@ -198,7 +198,7 @@ double ptc_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a
         double nn = n + (d->cvt_n_max - n) * k / CVT_STEPS;
         if (w_w * nn > d->w_max) break;
         gear_point q;
-        ptc_gear_eval(d, ptc_wheel_torque(d, ptc_mass_factor_ratio(d, nn, 0.0), a, f_res), w_w, nn, 1.0 / (nn * d->cvt_eta),
+        pti_gear_eval(d, pti_wheel_torque(d, pti_mass_factor_ratio(d, nn, 0.0), a, f_res), w_w, nn, 1.0 / (nn * d->cvt_eta),
                   d->cvt_eta_o / nn, 0.0,
                   NULL, &s->fl_hint, &q);
         if (q.ok || q.t_in <= 0.0) {

@@ -30,9 +30,9 @@ static pt_status check_engine_geometry(const pt_engine_def *e, pt_diag *diag);
 
 pt_status pt_engine_def_validate(const pt_engine_def *e, pt_diag *diag)
 {
-    PTC_CHECK(check_engine_geometry(e, diag));
+    PTI_CHECK(check_engine_geometry(e, diag));
     if (e->full_load_torque.n == 0) return PT_OK; /* no torque curve: geometry only */
-    PTC_CHECK(ptc_check_curve(&e->full_load_torque, "engine.full_load_torque", "speed_rpm", "torque_nm", 2, diag));
+    PTI_CHECK(pti_check_curve(&e->full_load_torque, "engine.full_load_torque", "speed_rpm", "torque_nm", 2, diag));
     for (int i = 0; i < e->full_load_torque.n; i++) {
         if (e->full_load_torque.x[i] < 0.0) {
             pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, NULL, "engine speed must not be negative",
@@ -48,20 +48,20 @@ pt_status pt_engine_def_validate(const pt_engine_def *e, pt_diag *diag)
         }
     }
     if (e->closed_throttle_torque.n)
-        PTC_CHECK(ptc_check_curve(&e->closed_throttle_torque, "engine.closed_throttle_torque", "speed_rpm",
+        PTI_CHECK(pti_check_curve(&e->closed_throttle_torque, "engine.closed_throttle_torque", "speed_rpm",
                           "torque_nm", 2, diag));
-    PTC_CHECK(ptc_check_grid(&e->fuel_map, "engine.fuel_map_file", diag));
+    PTI_CHECK(pti_check_grid(&e->fuel_map, "engine.fuel_map_file", diag));
     if (e->fuel_map.nx) {
         for (int k = 0; k < e->fuel_map.nx * e->fuel_map.ny; k++)
             if (e->fuel_map.z[k] < 0.0)
                 return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.fuel_map_file",
                                           "fuel rate must not be negative", e->fuel_map.z[k], ">= 0");
     }
-    PTC_CHECK(ptc_need_positive(e->idle_speed_radps, "engine.idle_speed_rpm", diag));
-    PTC_CHECK(ptc_need_nonneg(e->max_speed_radps, "engine.max_speed_rpm", diag));
-    PTC_CHECK(ptc_need_nonneg(e->idle_fuel_rate_kgps, "engine.idle_fuel_rate_gps", diag));
-    PTC_CHECK(ptc_need_nonneg(e->inertia_kgm2, "engine.inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_nonneg(e->accessory_power_w, "engine.accessory_power_w", diag));
+    PTI_CHECK(pti_need_positive(e->idle_speed_radps, "engine.idle_speed_rpm", diag));
+    PTI_CHECK(pti_need_nonneg(e->max_speed_radps, "engine.max_speed_rpm", diag));
+    PTI_CHECK(pti_need_nonneg(e->idle_fuel_rate_kgps, "engine.idle_fuel_rate_gps", diag));
+    PTI_CHECK(pti_need_nonneg(e->inertia_kgm2, "engine.inertia_kgm2", diag));
+    PTI_CHECK(pti_need_nonneg(e->accessory_power_w, "engine.accessory_power_w", diag));
     if (e->fuel < PT_FUEL_GASOLINE || e->fuel > PT_FUEL_E10)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "engine.fuel", "unknown fuel", "gasoline, diesel or e10");
     return PT_OK;
@@ -76,26 +76,26 @@ static pt_status check_engine_geometry(const pt_engine_def *e, pt_diag *diag)
     if (e->strokes != 2 && e->strokes != 4)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.strokes", "an engine has 2 or 4 strokes",
                                   (double)e->strokes, "2 or 4");
-    PTC_CHECK(ptc_need_positive(e->bore_m, "engine.bore_m", diag));
-    PTC_CHECK(ptc_need_positive(e->stroke_m, "engine.stroke_m", diag));
-    PTC_CHECK(ptc_need_positive(e->conrod_length_m, "engine.conrod_length_m", diag));
+    PTI_CHECK(pti_need_positive(e->bore_m, "engine.bore_m", diag));
+    PTI_CHECK(pti_need_positive(e->stroke_m, "engine.stroke_m", diag));
+    PTI_CHECK(pti_need_positive(e->conrod_length_m, "engine.conrod_length_m", diag));
     if (!(e->conrod_length_m > 0.5 * e->stroke_m))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.conrod_length_m",
                                   "the connecting rod must be longer than the crank radius",
                                   e->conrod_length_m, "> stroke_m / 2");
-    PTC_CHECK(ptc_need_positive(e->compression_ratio, "engine.compression_ratio", diag));
+    PTI_CHECK(pti_need_positive(e->compression_ratio, "engine.compression_ratio", diag));
     if (!(e->compression_ratio > 1.0))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.compression_ratio",
                                   "compression ratio must exceed 1", e->compression_ratio, "> 1");
-    PTC_CHECK(ptc_need_nonneg(e->reciprocating_mass_kg, "engine.reciprocating_mass_kg", diag));
-    PTC_CHECK(ptc_need_nonneg(e->conrod_mass_kg, "engine.conrod_mass_kg", diag));
-    PTC_CHECK(ptc_need_nonneg(e->conrod_cg_from_big_end_m, "engine.conrod_cg_from_big_end_m", diag));
+    PTI_CHECK(pti_need_nonneg(e->reciprocating_mass_kg, "engine.reciprocating_mass_kg", diag));
+    PTI_CHECK(pti_need_nonneg(e->conrod_mass_kg, "engine.conrod_mass_kg", diag));
+    PTI_CHECK(pti_need_nonneg(e->conrod_cg_from_big_end_m, "engine.conrod_cg_from_big_end_m", diag));
     if (e->conrod_cg_from_big_end_m > e->conrod_length_m)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.conrod_cg_from_big_end_m",
                                   "the centre of gravity must lie on the rod", e->conrod_cg_from_big_end_m,
                                   "<= conrod_length_m");
-    PTC_CHECK(ptc_need_nonneg(e->conrod_inertia_kgm2, "engine.conrod_inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_finite(e->bank_angle_rad, "engine.bank_angle_deg", diag));
+    PTI_CHECK(pti_need_nonneg(e->conrod_inertia_kgm2, "engine.conrod_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_finite(e->bank_angle_rad, "engine.bank_angle_deg", diag));
     if (e->layout == PT_LAYOUT_V && !(e->bank_angle_rad > 0.0 && e->bank_angle_rad < PT_PI))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.bank_angle_deg",
                                   "a V engine needs a bank angle", pt_rad_to_deg(e->bank_angle_rad),
@@ -143,26 +143,26 @@ pt_status pt_engine_chapter_validate(const pt_engine_def *d, pt_diag *diag)
     double th[PT_MAX_CYLINDERS], ax[PT_MAX_CYLINDERS], ph[PT_MAX_CYLINDERS];
     pt_status st = PT_OK;
     if (d->cylinders > 0) st = pt_engine_layout_resolve(d, fo, th, ax, ph, diag);
-    if (st == PT_OK) st = ptc_need_range(d->cylinder_spacing_m, 0.0, 10.0, "engine.cylinder_spacing_m", "0 to 10", diag);
+    if (st == PT_OK) st = pti_need_range(d->cylinder_spacing_m, 0.0, 10.0, "engine.cylinder_spacing_m", "0 to 10", diag);
     if (st == PT_OK)
-        st = ptc_need_range(d->combustion_start_rad / DEG, -90.0, 90.0, "engine.combustion_start_deg", "-90 to 90", diag);
+        st = pti_need_range(d->combustion_start_rad / DEG, -90.0, 90.0, "engine.combustion_start_deg", "-90 to 90", diag);
     if (st == PT_OK)
-        st = ptc_need_range(d->combustion_duration_rad / DEG, 1.0, 180.0, "engine.combustion_duration_deg", "1 to 180",
+        st = pti_need_range(d->combustion_duration_rad / DEG, 1.0, 180.0, "engine.combustion_duration_deg", "1 to 180",
                         diag);
-    if (st == PT_OK) st = ptc_need_range(d->wiebe_a, 1e-3, 100.0, "engine.wiebe_a", "0 < a <= 100", diag);
-    if (st == PT_OK) st = ptc_need_range(d->wiebe_m, 0.0, 20.0, "engine.wiebe_m", "0 to 20", diag);
+    if (st == PT_OK) st = pti_need_range(d->wiebe_a, 1e-3, 100.0, "engine.wiebe_a", "0 < a <= 100", diag);
+    if (st == PT_OK) st = pti_need_range(d->wiebe_m, 0.0, 20.0, "engine.wiebe_m", "0 to 20", diag);
     if (st == PT_OK)
-        st = ptc_need_range(d->polytropic_exponent, 1.0001, 1.67, "engine.polytropic_exponent", "1 < n <= 1.67", diag);
-    if (st == PT_OK) st = ptc_need_range(d->heat_release_j, 0.0, 1e9, "engine.heat_release_j", ">= 0", diag);
+        st = pti_need_range(d->polytropic_exponent, 1.0001, 1.67, "engine.polytropic_exponent", "1 < n <= 1.67", diag);
+    if (st == PT_OK) st = pti_need_range(d->heat_release_j, 0.0, 1e9, "engine.heat_release_j", ">= 0", diag);
     if (st == PT_OK)
-        st = ptc_need_range(d->cylinder_inlet_pressure_pa, 1.0, 1e8, "engine.cylinder_inlet_pressure_pa", "> 0", diag);
+        st = pti_need_range(d->cylinder_inlet_pressure_pa, 1.0, 1e8, "engine.cylinder_inlet_pressure_pa", "> 0", diag);
     if (st == PT_OK)
-        st = ptc_need_range(d->cylinder_exhaust_pressure_pa, 1.0, 1e8, "engine.cylinder_exhaust_pressure_pa", "> 0", diag);
-    if (st == PT_OK) st = ptc_need_range(d->fmep_a_pa, 0.0, 1e8, "engine.fmep_a_pa", ">= 0", diag);
-    if (st == PT_OK) st = ptc_need_range(d->fmep_b_pa_per_radps, -1e8, 1e8, "engine.fmep_b_pa_per_radps", "finite", diag);
+        st = pti_need_range(d->cylinder_exhaust_pressure_pa, 1.0, 1e8, "engine.cylinder_exhaust_pressure_pa", "> 0", diag);
+    if (st == PT_OK) st = pti_need_range(d->fmep_a_pa, 0.0, 1e8, "engine.fmep_a_pa", ">= 0", diag);
+    if (st == PT_OK) st = pti_need_range(d->fmep_b_pa_per_radps, -1e8, 1e8, "engine.fmep_b_pa_per_radps", "finite", diag);
     if (st == PT_OK)
-        st = ptc_need_range(d->fmep_c_pa_per_radps2, -1e8, 1e8, "engine.fmep_c_pa_per_radps2", "finite", diag);
-    if (st == PT_OK) st = ptc_need_range(d->accessory_torque_nm, 0.0, 1e6, "engine.accessory_torque_nm", ">= 0", diag);
+        st = pti_need_range(d->fmep_c_pa_per_radps2, -1e8, 1e8, "engine.fmep_c_pa_per_radps2", "finite", diag);
+    if (st == PT_OK) st = pti_need_range(d->accessory_torque_nm, 0.0, 1e6, "engine.accessory_torque_nm", ">= 0", diag);
     if (st == PT_OK) {
         pt_mt_params mt = pt_mt_from_def(d);
         st = pt_mt_validate(&mt, diag);

@@ -59,10 +59,10 @@ struct pt_fastsim {
 };
 
 /* pt_fastsim_run through FASTSim's step functions in order (no fast path); for tests. */
-pt_status pt_fastsim_run_reference(const pt_fastsim *m, const pt_series *cycle, double init_soc,
+pt_status pti_fastsim_run_reference(const pt_fastsim *m, const pt_series *cycle, double init_soc,
                                    pt_fastsim_recorder recorder, void *ctx, pt_fastsim_result *out);
 
 /* First index k with a[k] > x, or 0 when there is none (numpy argmax of a boolean mask). */
-int pt_fastsim_first_above(const double *a, int n, int sorted, double x);
+int pti_fastsim_first_above(const double *a, int n, int sorted, double x);
 
 #endif

@@ -70,7 +70,7 @@ void pt_fastsim_body_from_vehicle(const pt_vehicle_def *v, pt_fastsim_body *out)
     out->gravity_mps2 = v->environment.gravity_mps2;
 }
 
-int pt_fastsim_first_above(const double *a, int n, int sorted, double x)
+int pti_fastsim_first_above(const double *a, int n, int sorted, double x)
 {
     if (sorted) {
         /* upper bound: first a[k] > x */
@@ -135,41 +135,41 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
     if (d->fc_eff_type == PT_FASTSIM_FC_H2FC)
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "fastsim.fc_eff_type",
                             "fuel-cell vehicles are not yet simulated by the fastsim model", "si, atkinson, diesel");
-    TRY(ptc_need_positive(b->mass_kg, "vehicle.mass_kg", diag));
-    TRY(ptc_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
-    TRY(ptc_need_positive(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
-    TRY(ptc_need_range(b->rolling_resistance_coefficient, 0.0, 0.5, "vehicle.rolling_resistance_coefficient", "0 to 0.5", diag));
-    if (d->veh_cg_m == 0.0) TRY(ptc_need_positive(b->cg_height_m, "vehicle.cg_height_m", diag));
-    TRY(ptc_need_range(d->veh_cg_m, -1e3, 1e3, "fastsim.veh_cg_m", "a height in m", diag));
-    TRY(ptc_need_positive(b->wheelbase_m, "vehicle.wheelbase_m", diag));
-    TRY(ptc_need_positive(b->tyre_road_friction, "vehicle.tyre_road_friction", diag));
+    TRY(pti_need_positive(b->mass_kg, "vehicle.mass_kg", diag));
+    TRY(pti_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
+    TRY(pti_need_positive(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
+    TRY(pti_need_range(b->rolling_resistance_coefficient, 0.0, 0.5, "vehicle.rolling_resistance_coefficient", "0 to 0.5", diag));
+    if (d->veh_cg_m == 0.0) TRY(pti_need_positive(b->cg_height_m, "vehicle.cg_height_m", diag));
+    TRY(pti_need_range(d->veh_cg_m, -1e3, 1e3, "fastsim.veh_cg_m", "a height in m", diag));
+    TRY(pti_need_positive(b->wheelbase_m, "vehicle.wheelbase_m", diag));
+    TRY(pti_need_positive(b->tyre_road_friction, "vehicle.tyre_road_friction", diag));
     {
         double cg = d->veh_cg_m != 0.0 ? d->veh_cg_m : b->cg_height_m;
         if (!(1.0 + cg * b->tyre_road_friction / b->wheelbase_m > 0.0))
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.veh_cg_m",
                                       "the traction limit needs 1 + h mu / L > 0", cg, "> -L / mu");
     }
-    TRY(ptc_need_positive(b->wheel_radius_m, "tyres.rolling_radius_m", diag));
-    TRY(ptc_need_range(b->wheels_inertia_kgm2, 0.0, 1e6, "tyres.wheels_inertia_kgm2", ">= 0", diag));
-    TRY(ptc_need_range(b->trans_eff, 1e-6, 1.0, "transmission.efficiency", "0 < value <= 1", diag));
-    TRY(ptc_need_positive(b->air_density_kg_m3, "environment.air_density_kg_m3", diag));
-    TRY(ptc_need_positive(b->gravity_mps2, "environment.gravity_mps2", diag));
+    TRY(pti_need_positive(b->wheel_radius_m, "tyres.rolling_radius_m", diag));
+    TRY(pti_need_range(b->wheels_inertia_kgm2, 0.0, 1e6, "tyres.wheels_inertia_kgm2", ">= 0", diag));
+    TRY(pti_need_range(b->trans_eff, 1e-6, 1.0, "transmission.efficiency", "0 < value <= 1", diag));
+    TRY(pti_need_positive(b->air_density_kg_m3, "environment.air_density_kg_m3", diag));
+    TRY(pti_need_positive(b->gravity_mps2, "environment.gravity_mps2", diag));
 
-    TRY(ptc_need_range(d->fs_max_w, 0.0, 1e12, "fastsim.fs_max_kw", ">= 0", diag));
-    TRY(ptc_need_range(d->fs_energy_j, 0.0, 1e15, "fastsim.fs_kwh", ">= 0", diag));
-    TRY(ptc_need_range(d->fc_max_w, 0.0, 1e12, "fastsim.fc_max_kw", ">= 0", diag));
-    TRY(ptc_need_range(d->mc_max_w, 0.0, 1e12, "fastsim.mc_max_kw", ">= 0", diag));
-    TRY(ptc_need_range(d->ess_max_w, 0.0, 1e12, "fastsim.ess_max_kw", ">= 0", diag));
-    TRY(ptc_need_range(d->ess_energy_j, 0.0, 1e15, "fastsim.ess_max_kwh", ">= 0", diag));
-    TRY(ptc_need_range(d->aux_w, 0.0, 1e12, "fastsim.aux_kw", ">= 0", diag));
-    TRY(ptc_need_range(d->max_regen, 0.0, 1.0, "fastsim.max_regen", "0 to 1", diag));
-    TRY(ptc_need_range(d->drive_axle_weight_frac, 0.0, 1.0, "fastsim.drive_axle_weight_frac", "0 to 1", diag));
+    TRY(pti_need_range(d->fs_max_w, 0.0, 1e12, "fastsim.fs_max_kw", ">= 0", diag));
+    TRY(pti_need_range(d->fs_energy_j, 0.0, 1e15, "fastsim.fs_kwh", ">= 0", diag));
+    TRY(pti_need_range(d->fc_max_w, 0.0, 1e12, "fastsim.fc_max_kw", ">= 0", diag));
+    TRY(pti_need_range(d->mc_max_w, 0.0, 1e12, "fastsim.mc_max_kw", ">= 0", diag));
+    TRY(pti_need_range(d->ess_max_w, 0.0, 1e12, "fastsim.ess_max_kw", ">= 0", diag));
+    TRY(pti_need_range(d->ess_energy_j, 0.0, 1e15, "fastsim.ess_max_kwh", ">= 0", diag));
+    TRY(pti_need_range(d->aux_w, 0.0, 1e12, "fastsim.aux_kw", ">= 0", diag));
+    TRY(pti_need_range(d->max_regen, 0.0, 1.0, "fastsim.max_regen", "0 to 1", diag));
+    TRY(pti_need_range(d->drive_axle_weight_frac, 0.0, 1.0, "fastsim.drive_axle_weight_frac", "0 to 1", diag));
     if (d->drive_axle_weight_frac == 0.0) /* no weight on the driven axle: no traction, the car cannot move */
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.drive_axle_weight_frac",
                                   "the driven axle must carry some of the weight", 0.0, "0 < value <= 1");
-    TRY(ptc_need_range(d->min_soc, 0.0, 1.0, "fastsim.min_soc", "0 to 1", diag));
-    TRY(ptc_need_range(d->max_soc, 0.0, 1.0, "fastsim.max_soc", "0 to 1", diag));
-    if (d->fs_max_w > 0.0) TRY(ptc_need_positive(d->fs_secs_to_peak_s, "fastsim.fs_secs_to_peak_pwr_s", diag));
+    TRY(pti_need_range(d->min_soc, 0.0, 1.0, "fastsim.min_soc", "0 to 1", diag));
+    TRY(pti_need_range(d->max_soc, 0.0, 1.0, "fastsim.max_soc", "0 to 1", diag));
+    if (d->fs_max_w > 0.0) TRY(pti_need_positive(d->fs_secs_to_peak_s, "fastsim.fs_secs_to_peak_pwr_s", diag));
     if (d->n_fc_eff != 0 && d->n_fc_eff != PT_FASTSIM_FC_POINTS)
         return pt_diag_fail_value(diag, PT_ERR_SIZE, "fastsim.fc_eff_map", "needs 12 values", d->n_fc_eff, "12");
     if (d->n_fc_pwr_out_frac != 0 && d->n_fc_pwr_out_frac != PT_FASTSIM_FC_POINTS)
@@ -196,9 +196,9 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
     TRY(pt_axis_validate(d->fc_pwr_out_frac, d->n_fc_pwr_out_frac, "fastsim.fc_pwr_out_frac", diag));
     TRY(pt_axis_validate(d->mc_pwr_out_frac, d->n_mc_pwr_out_frac, "fastsim.mc_pwr_out_frac", diag));
     if (d->powertrain == PT_FASTSIM_CONV) {
-        TRY(ptc_need_positive(d->fc_max_w, "fastsim.fc_max_kw", diag));
-        TRY(ptc_need_positive(d->fc_secs_to_peak_s, "fastsim.fc_sec_to_peak_pwr_s", diag));
-        TRY(ptc_need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
+        TRY(pti_need_positive(d->fc_max_w, "fastsim.fc_max_kw", diag));
+        TRY(pti_need_positive(d->fc_secs_to_peak_s, "fastsim.fc_sec_to_peak_pwr_s", diag));
+        TRY(pti_need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
         if (d->mc_max_w != 0.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.mc_max_kw",
                                       "a conventional vehicle has no motor", d->mc_max_w, "0");
@@ -212,16 +212,16 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
         if (d->fs_max_w != 0.0 || d->fs_energy_j != 0.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.fs_kwh", "a BEV has no fuel storage",
                                       d->fs_energy_j, "0");
-        TRY(ptc_need_positive(d->mc_max_w, "fastsim.mc_max_kw", diag));
-        TRY(ptc_need_positive(d->mc_secs_to_peak_s, "fastsim.mc_sec_to_peak_pwr_s", diag));
-        TRY(ptc_need_positive(d->ess_max_w, "fastsim.ess_max_kw", diag));
-        TRY(ptc_need_positive(d->ess_energy_j, "fastsim.ess_max_kwh", diag));
-        TRY(ptc_need_range(d->ess_round_trip_eff, 1e-6, 1.0, "fastsim.ess_round_trip_eff", "0 < value <= 1", diag));
-        TRY(ptc_need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
+        TRY(pti_need_positive(d->mc_max_w, "fastsim.mc_max_kw", diag));
+        TRY(pti_need_positive(d->mc_secs_to_peak_s, "fastsim.mc_sec_to_peak_pwr_s", diag));
+        TRY(pti_need_positive(d->ess_max_w, "fastsim.ess_max_kw", diag));
+        TRY(pti_need_positive(d->ess_energy_j, "fastsim.ess_max_kwh", diag));
+        TRY(pti_need_range(d->ess_round_trip_eff, 1e-6, 1.0, "fastsim.ess_round_trip_eff", "0 < value <= 1", diag));
+        TRY(pti_need_range(d->alt_eff, 1e-6, 1.0, "fastsim.alt_eff", "0 < value <= 1", diag));
         if (!(d->min_soc < d->max_soc))
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.min_soc", "must be below max_soc", d->min_soc,
                                       "< max_soc");
-        TRY(ptc_need_positive(d->max_accel_buffer_mph, "fastsim.max_accel_buffer_mph", diag));
+        TRY(pti_need_positive(d->max_accel_buffer_mph, "fastsim.max_accel_buffer_mph", diag));
     }
     return PT_OK;
 }
@@ -417,7 +417,7 @@ double pt_fastsim_fc_eff_at(const pt_fastsim *m, double p_w)
 {
     double p = p_w / 1000.0;
     double key = p < m->fc_max_kw ? p : m->fc_max_kw;
-    int k = pt_fastsim_first_above(m->fc_kw_out, PT_FASTSIM_FC_GRID, m->fc_max_kw > 0.0, key) - 1;
+    int k = pti_fastsim_first_above(m->fc_kw_out, PT_FASTSIM_FC_GRID, m->fc_max_kw > 0.0, key) - 1;
     if (k < 0) k = PT_FASTSIM_FC_GRID - 1;
     return m->fc_eff[k];
 }
@@ -427,7 +427,7 @@ double pt_fastsim_mc_eff_at(const pt_fastsim *m, double p_w)
     double p = p_w / 1000.0;
     if (p == m->mc_max_kw) return m->mc_full_eff[PT_FASTSIM_MC_GRID - 1];
     double key = m->mc_max_kw - 0.01 < p ? m->mc_max_kw - 0.01 : p;
-    int k = pt_fastsim_first_above(m->mc_kw_out, PT_FASTSIM_MC_GRID, m->mc_max_kw > 0.0, key) - 1;
+    int k = pti_fastsim_first_above(m->mc_kw_out, PT_FASTSIM_MC_GRID, m->mc_max_kw > 0.0, key) - 1;
     if (k < 1) k = 1;
     return m->mc_full_eff[k];
 }

@@ -604,7 +604,7 @@ pt_status pt_fastsim_run(const pt_fastsim *m, const pt_series *cycle, double ini
     return run_impl(m, cycle, init_soc, recorder, ctx, out, 0);
 }
 
-pt_status pt_fastsim_run_reference(const pt_fastsim *m, const pt_series *cycle, double init_soc,
+pt_status pti_fastsim_run_reference(const pt_fastsim *m, const pt_series *cycle, double init_soc,
                                    pt_fastsim_recorder recorder, void *ctx, pt_fastsim_result *out)
 {
     return run_impl(m, cycle, init_soc, recorder, ctx, out, 1);

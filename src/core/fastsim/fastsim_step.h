@@ -75,7 +75,7 @@ static inline int mc_out_idx(const pt_fastsim *m, double x)
  * when the grid increases (bucket start, then corrected against the grid: exact), else a scan */
 static inline int mc_in_floor(const pt_fastsim *m, double key)
 {
-    if (!m->mc_kw_in_sorted) return pt_fastsim_first_above(m->mc_kw_in, PT_FASTSIM_MC_GRID, 0, key) - 1;
+    if (!m->mc_kw_in_sorted) return pti_fastsim_first_above(m->mc_kw_in, PT_FASTSIM_MC_GRID, 0, key) - 1;
     double b = key * m->in_bucket_scale;
     int g = b > 0.0 ? (b < PT_FASTSIM_IN_BUCKETS ? m->in_bucket[(int)b] : m->in_bucket[PT_FASTSIM_IN_BUCKETS]) : 0;
     g = floor_from_guess(m->mc_kw_in, PT_FASTSIM_MC_GRID, g, key);

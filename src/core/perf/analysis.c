@@ -52,9 +52,9 @@ static double net_force(const pt_perf_sim *s, int g, double v, double grade)
 {
     ev e;
     int phase = PH_LOCKED;
-    if (((s->kind == DT_GEARED && g == 0) || s->kind == DT_CVT) && v * pt_perf_ratio_of_(s, g, v) / s->r < s->w_launch)
+    if (((s->kind == DT_GEARED && g == 0) || s->kind == DT_CVT) && v * pti_perf_ratio_of(s, g, v) / s->r < s->w_launch)
         phase = PH_LAUNCH;
-    pt_perf_eval_(s, 0.0, v, 0.0, phase, g, 0, &e);
+    pti_perf_eval(s, 0.0, v, 0.0, phase, g, 0, &e);
     double fr, fa, fg;
     pt_model_road_load(s->m, v, grade, &fr, &fa, &fg);
     return e.f_avail - fr - fa - fg;
@@ -166,7 +166,7 @@ double pt_perf_gradeability_at(const pt_perf_sim *s, int g, double v, int *tract
 static double accel_in(const pt_perf_sim *s, int g, double v)
 {
     ev e;
-    pt_perf_eval_(s, 0.0, v, 0.0, PH_LOCKED, g, 1, &e);
+    pti_perf_eval(s, 0.0, v, 0.0, PH_LOCKED, g, 1, &e);
     return e.a;
 }
 

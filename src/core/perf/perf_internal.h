@@ -31,7 +31,7 @@ struct pt_perf_sim {
     double power_w, ctp_force_n;
     double shift_time_s;
     int loss_model;              /* torque-loss model instead of efficiencies */
-    ptm_loss loss;               /* its terms (the driveline component) */
+    pti_loss loss;               /* its terms (the driveline component) */
     double cos_grade, sin_grade; /* of the constant grade */
     pt_part_throttle_fn ptf;
     void *ptu;
@@ -55,10 +55,10 @@ typedef struct ev {
 
 /* Evaluates forces, powers and acceleration at (t, v, x) in a phase and gear; limits = 1
  * applies the adhesion limit and tyre slip. */
-void pt_perf_eval_(const pt_perf_sim *s, double t, double v, double x, int phase, int gear, int limits, ev *e);
-double pt_perf_ratio_of_(const pt_perf_sim *s, int gear, double v);
+void pti_perf_eval(const pt_perf_sim *s, double t, double v, double x, int phase, int gear, int limits, ev *e);
+double pti_perf_ratio_of(const pt_perf_sim *s, int gear, double v);
 /* pt_traction_limit_n with the road angle as cosine and sine */
-double pt_traction_limit_cs_(const pt_model *m, double cos_theta, double sin_theta, double resist_n, double aero_n,
+double pti_traction_limit_cs(const pt_model *m, double cos_theta, double sin_theta, double resist_n, double aero_n,
                              double mass_eff_kg);
 
 #endif

@@ -64,10 +64,10 @@ double pt_driven_axle_load(const pt_model *m, double a, double grade, double aer
 double pt_traction_limit_n(const pt_model *m, double grade, double resist_n, double aero_n, double mass_eff_kg)
 {
     double th = atan(grade);
-    return pt_traction_limit_cs_(m, cos(th), sin(th), resist_n, aero_n, mass_eff_kg);
+    return pti_traction_limit_cs(m, cos(th), sin(th), resist_n, aero_n, mass_eff_kg);
 }
 
-double pt_traction_limit_cs_(const pt_model *m, double cth, double sth, double resist_n, double aero_n,
+double pti_traction_limit_cs(const pt_model *m, double cth, double sth, double resist_n, double aero_n,
                              double mass_eff_kg)
 {
     const pt_body_def *b = &m->def.body;

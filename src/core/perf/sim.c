@@ -63,7 +63,7 @@ static double src_torque(const pt_perf_sim *s, double w_in, double u)
 {
     if (s->src == SRC_ENGINE) return s->ptf(s->m, w_in, u, s->ptu);
     double gm = s->m->def.motor.gear_ratio;
-    return u * ptm_machine_envelope_nm(&s->m->motor, w_in * gm, NULL) * gm;
+    return u * pti_machine_envelope_nm(&s->m->motor, w_in * gm, NULL) * gm;
 }
 
 static double throttle_at(const pt_perf_sim *s, double t)
@@ -93,7 +93,7 @@ static double input_inertia(const pt_perf_sim *s, int phase, int gear)
 static double mass_eff(const pt_perf_sim *s, int phase, int gear, double n)
 {
     if (!s->o.rotating_masses) return s->mass;
-    return s->mass * ptm_mass_factor(s->mass, s->r, s->i_ws, input_inertia(s, phase, gear), n);
+    return s->mass * pti_mass_factor(s->mass, s->r, s->i_ws, input_inertia(s, phase, gear), n);
 }
 
 static double kinetic_rot(const pt_perf_sim *s, double v, int phase, int gear, double n)
@@ -112,7 +112,7 @@ static double grade_at(const pt_perf_sim *s, double x)
 }
 
 /* the overall ratio in use for a phase / gear at speed v */
-double pt_perf_ratio_of_(const pt_perf_sim *s, int gear, double v)
+double pti_perf_ratio_of(const pt_perf_sim *s, int gear, double v)
 {
     switch (s->kind) {
     case DT_GEARED: return gear >= 0 ? s->ratio[gear] : 0.0;
@@ -162,12 +162,12 @@ static void drive_at(const pt_perf_sim *s, ev *e, double v, double n, int phase,
             /* the same loss at rest as just above it (the driveline component; a loss that
              * vanished at rest made the net force jump from positive at rest to negative when
              * moving, and the integrator chatter at v = 0 without end); at rest a net backward
-             * force is held by the clamp a >= 0 in pt_perf_eval_ */
-            fav = ptm_loss_output_nm(&s->loss, tq, wc) * n / s->r;
+             * force is held by the clamp a >= 0 in pti_perf_eval */
+            fav = pti_loss_output_nm(&s->loss, tq, wc) * n / s->r;
         } else {
             double ed = s->kind == DT_GEARED ? s->eta_d[gear] : s->eta;
             double eo = s->kind == DT_GEARED ? s->eta_o[gear] : s->eta;
-            fav = ptm_eff_output_nm(tq, ed, eo) * n / s->r;
+            fav = pti_eff_output_nm(tq, ed, eo) * n / s->r;
         }
         psrc = tq * we;
         pcl = tq * (we - wc);
@@ -192,7 +192,7 @@ static double slip_balance(const pt_perf_sim *s, ev *e, double v, double n, int 
     return pt_tyre_force_n(&s->m->def.tyres, s->mu, slip, fz) - e->f_avail;
 }
 
-void pt_perf_eval_(const pt_perf_sim *s, double t, double v, double x, int phase, int gear, int limits, ev *e)
+void pti_perf_eval(const pt_perf_sim *s, double t, double v, double x, int phase, int gear, int limits, ev *e)
 {
     memset(e, 0, sizeof *e);
     if (v < 0.0) v = 0.0;
@@ -208,7 +208,7 @@ void pt_perf_eval_(const pt_perf_sim *s, double t, double v, double x, int phase
     if (v <= 0.0 && e->fr < 0.0) e->fr = -e->fr;
     e->resist = e->fr + e->fa + e->fg;
     e->u = throttle_at(s, t);
-    double n = pt_perf_ratio_of_(s, gear, v);
+    double n = pti_perf_ratio_of(s, gear, v);
     e->ratio = n;
     e->meff = mass_eff(s, phase, gear, n);
     const pt_vehicle_def *d = &s->m->def;
@@ -223,7 +223,7 @@ void pt_perf_eval_(const pt_perf_sim *s, double t, double v, double x, int phase
         pt_tyre_peak(&d->tyres, s->mu, 1.0, NULL, &sp);
         if (sp > 0.9) sp = 0.9;
         if (slip_balance(s, e, v, n, phase, gear, sp) < 0.0) {
-            fx = pt_traction_limit_cs_(s->m, e->cth, e->sth, e->resist, e->fa, e->meff);
+            fx = pti_traction_limit_cs(s->m, e->cth, e->sth, e->resist, e->fa, e->meff);
             if (fx > e->f_avail) fx = e->f_avail;
         } else {
             double lo = 0.0, hi = sp;
@@ -238,7 +238,7 @@ void pt_perf_eval_(const pt_perf_sim *s, double t, double v, double x, int phase
             fx = e->f_avail;
         }
     } else if (use_adh && fx > 0.0) {
-        double fl = pt_traction_limit_cs_(s->m, e->cth, e->sth, e->resist, e->fa, e->meff);
+        double fl = pti_traction_limit_cs(s->m, e->cth, e->sth, e->resist, e->fa, e->meff);
         if (fx > fl) fx = fl;
     }
     e->fx = fx;
@@ -254,7 +254,7 @@ static int rhs(double t, const double *y, double *yd, void *user)
 {
     const pt_perf_sim *s = user;
     ev e;
-    pt_perf_eval_(s, t, y[0], y[1], s->phase, s->gear, 1, &e);
+    pti_perf_eval(s, t, y[0], y[1], s->phase, s->gear, 1, &e);
     yd[0] = e.a;
     yd[1] = e.v;
     yd[2] = e.p_src;
@@ -281,7 +281,7 @@ static int events(double t, const double *y, double *g, void *user)
     double slip_f = 1.0;
     if (s->o.tyre_slip && s->m->def.tyres.slip_model != PT_SLIP_NONE && (s->phase == PH_LOCKED || s->phase == PH_LAUNCH)) {
         ev e;
-        pt_perf_eval_(s, t, v, x, s->phase, s->gear, 1, &e);
+        pti_perf_eval(s, t, v, x, s->phase, s->gear, 1, &e);
         slip_f = 1.0 / (1.0 - e.slip);
     }
     if (s->phase == PH_LOCKED && auto_gears(s) && s->gear + 1 < s->n_gears) {
@@ -289,8 +289,8 @@ static int events(double t, const double *y, double *g, void *user)
         g[EV_PHASE] = s->w_shift - wc;
         if (s->o.shift == PT_SHIFT_BEST) {
             ev a, b;
-            pt_perf_eval_(s, t, v, x, PH_LOCKED, s->gear, 1, &a);
-            pt_perf_eval_(s, t, v, x, PH_LOCKED, s->gear + 1, 1, &b);
+            pti_perf_eval(s, t, v, x, PH_LOCKED, s->gear, 1, &a);
+            pti_perf_eval(s, t, v, x, PH_LOCKED, s->gear + 1, 1, &b);
             double w_next = v * s->ratio[s->gear + 1] / s->r;
             /* only once the next gear's engine speed is usable */
             if (w_next >= s->w_launch || w_next >= s->w_idle * 1.5) {
@@ -299,7 +299,7 @@ static int events(double t, const double *y, double *g, void *user)
             }
         }
     } else if (s->phase == PH_LAUNCH) {
-        g[EV_PHASE] = s->w_launch - v * slip_f * pt_perf_ratio_of_(s, s->gear, v) / s->r;
+        g[EV_PHASE] = s->w_launch - v * slip_f * pti_perf_ratio_of(s, s->gear, v) / s->r;
     }
     static const double targets_kmh[4] = {100.0, 0.0, 80.0, 120.0};
     for (int k = EV_V100; k <= EV_V120; k++) {
@@ -367,12 +367,12 @@ static pt_status setup_ratios(pt_perf_sim *s, int n_gears, const double *gears, 
         int gi = i < tr->n_gears ? i : tr->n_gears - 1;
         s->eta_d[i] = pt_model_driveline_efficiency(s->m, gi, 1);
         s->eta_o[i] = pt_model_driveline_efficiency(s->m, gi, 0);
-        s->i_gs[i] = ptm_gear_inertia_kgm2(tr, gi);
+        s->i_gs[i] = pti_gear_inertia_kgm2(tr, gi);
     }
     if (!(s->fd > 0.0))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.final_drive_ratio",
                                   "final drive ratio must be positive", s->fd, "> 0");
-    s->i_ws = ptm_wheel_side_inertia_kgm2(d, s->fd);
+    s->i_ws = pti_wheel_side_inertia_kgm2(d, s->fd);
     return PT_OK;
 }
 
@@ -393,7 +393,7 @@ static void setup_speeds(pt_perf_sim *s)
         double gm = d->motor.gear_ratio;
         s->w_idle = 0.0;
         s->w_launch = 0.0;
-        s->w_shift = s->o.shift_speed_radps > 0.0 ? s->o.shift_speed_radps : ptm_machine_max_speed_radps(&s->m->motor) / gm;
+        s->w_shift = s->o.shift_speed_radps > 0.0 ? s->o.shift_speed_radps : pti_machine_max_speed_radps(&s->m->motor) / gm;
         s->w_down = s->o.downshift_speed_radps;
         s->w_pp = s->w_shift;
     }
@@ -454,7 +454,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     }
     int has_e = ptr == PT_POWERTRAIN_ENGINE, has_m = ptr == PT_POWERTRAIN_ELECTRIC;
     s->src = has_e ? SRC_ENGINE : SRC_MOTOR;
-    s->i_e = has_e ? d->engine.inertia_kgm2 : ptm_machine_inertia_kgm2(&d->motor);
+    s->i_e = has_e ? d->engine.inertia_kgm2 : pti_machine_inertia_kgm2(&d->motor);
     pt_status st = PT_OK;
     if (d->transmission.final_drive_ratio > 0.0 || o.final_drive_ratio > 0.0 || o.n_gears > 0)
         st = setup_ratios(s, o.n_gears, o.gear_ratios, o.final_drive_ratio, diag);
@@ -483,7 +483,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
                 s->gear_ratio[0] = d->transmission.cvt_ratio_max;
             if (!(s->fd > 0.0)) s->fd = 1.0;
             s->i_gs[0] = 0.0;
-            if (s->i_ws == 0.0) s->i_ws = ptm_wheel_side_inertia_kgm2(d, 0.0);
+            if (s->i_ws == 0.0) s->i_ws = pti_wheel_side_inertia_kgm2(d, 0.0);
         }
         s->ratio[0] = s->gear_ratio[0] * s->fd;
         s->o.torque_nm = o.torque_nm > 0.0 ? o.torque_nm : (has_e ? es.peak_torque_nm : d->motor.max_torque_nm * d->motor.gear_ratio);
@@ -522,8 +522,8 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         pt_free(s);
         return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, "perf.loss", "loss model terms must be >= 0 (fraction < 1)", ">= 0");
     }
-    s->loss = (ptm_loss){o.loss_torque_nm, o.loss_nms_per_rad, o.loss_fraction};
-    s->loss_model = ptm_loss_active(&s->loss) && (s->kind == DT_GEARED || s->kind == DT_ELECTRIC || s->kind == DT_CVT);
+    s->loss = (pti_loss){o.loss_torque_nm, o.loss_nms_per_rad, o.loss_fraction};
+    s->loss_model = pti_loss_active(&s->loss) && (s->kind == DT_GEARED || s->kind == DT_ELECTRIC || s->kind == DT_CVT);
     if (max_samples > 0) {
         s->trace = pt_malloc((size_t)max_samples * sizeof *s->trace);
         if (!s->trace) {
@@ -576,9 +576,9 @@ double pt_perf_tractive_force_n(const pt_perf_sim *s, int gear, double v, double
     if (s->kind == DT_GEARED && (g < 0 || g >= s->n_gears)) g = 0;
     int phase = PH_LOCKED;
     /* the clutch slips only when moving off in first gear (or through the CVT's launch device) */
-    if (((s->kind == DT_GEARED && g == 0) || s->kind == DT_CVT) && v * pt_perf_ratio_of_(s, g, v) / s->r < s->w_launch)
+    if (((s->kind == DT_GEARED && g == 0) || s->kind == DT_CVT) && v * pti_perf_ratio_of(s, g, v) / s->r < s->w_launch)
         phase = PH_LAUNCH;
-    pt_perf_eval_(s, 0.0, v, 0.0, phase, g, 0, &e);
+    pti_perf_eval(s, 0.0, v, 0.0, phase, g, 0, &e);
     if (we) *we = s->kind == DT_CPP ? 0.0 : e.we;
     return e.f_avail;
 }
@@ -592,7 +592,7 @@ static void record(pt_perf_sim *s, double t, const double *y, pt_perf_result *r)
         return;
     }
     ev e;
-    pt_perf_eval_(s, t, y[0], y[1], s->phase, s->gear, 1, &e);
+    pti_perf_eval(s, t, y[0], y[1], s->phase, s->gear, 1, &e);
     pt_perf_sample *p = &s->trace[s->n_trace++];
     p->time_s = t;
     p->speed_mps = e.v;
@@ -610,7 +610,7 @@ static void record(pt_perf_sim *s, double t, const double *y, pt_perf_result *r)
 
 static double kinetic_total(const pt_perf_sim *s, double v)
 {
-    return 0.5 * s->mass * v * v + kinetic_rot(s, v, s->phase, s->gear, pt_perf_ratio_of_(s, s->gear, v));
+    return 0.5 * s->mass * v * v + kinetic_rot(s, v, s->phase, s->gear, pti_perf_ratio_of(s, s->gear, v));
 }
 
 static int lowest_gear_for(const pt_perf_sim *s, double v)
@@ -635,7 +635,7 @@ static int engage_phase(const pt_perf_sim *s, int g, double v, double u)
 {
     if (s->kind != DT_GEARED && s->kind != DT_CVT) return PH_LOCKED;
     if (g < 0) return PH_NEUTRAL;
-    double wc = v * pt_perf_ratio_of_(s, g, v) / s->r;
+    double wc = v * pti_perf_ratio_of(s, g, v) / s->r;
     if (wc < s->w_launch && (g == 0 || s->kind == DT_CVT)) {
         if (s->o.mode == PT_PERF_PCP && u <= 0.01) return PH_NEUTRAL;
         return wc < s->w_launch ? PH_LAUNCH : PH_LOCKED;
@@ -654,7 +654,7 @@ static void set_kinks(pt_perf_sim *s, double t, const double *y)
     double v = y[0] > 0.0 ? y[0] : 0.0, slip_f = 1.0;
     if (s->o.tyre_slip && s->m->def.tyres.slip_model != PT_SLIP_NONE) {
         ev e;
-        pt_perf_eval_(s, t, v, y[1], s->phase, s->gear, 1, &e);
+        pti_perf_eval(s, t, v, y[1], s->phase, s->gear, 1, &e);
         slip_f = 1.0 / (1.0 - e.slip);
     }
     double we = v * slip_f * s->ratio[s->gear] / s->r;
@@ -735,7 +735,7 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
         s->gear = 0;
     }
     s->phase = (s->kind == DT_GEARED || s->kind == DT_CVT) ? engage_phase(s, s->gear, y[0], u0) : PH_LOCKED;
-    double ke_t0 = 0.5 * s->mass * y[0] * y[0], ke_r0 = kinetic_rot(s, y[0], s->phase, s->gear, pt_perf_ratio_of_(s, s->gear, y[0]));
+    double ke_t0 = 0.5 * s->mass * y[0] * y[0], ke_r0 = kinetic_rot(s, y[0], s->phase, s->gear, pti_perf_ratio_of(s, s->gear, y[0]));
     if (s->kind == DT_CPP && !s->o.traction_limit && s->o.v0_mps < CPP_V_START_MPS) {
         ke_t0 = 0.5 * s->mass * s->o.v0_mps * s->o.v0_mps;
         /* the closed-form start put 1/2 m_eff v^2 into the audit's source work */
@@ -890,7 +890,7 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
                 if (s->target_t[k] == -1.0) all = 0;
             if (all && t_all_done < 0.0) t_all_done = t;
             ev e;
-            pt_perf_eval_(s, t, y[0], y[1], s->phase, s->gear, 1, &e);
+            pti_perf_eval(s, t, y[0], y[1], s->phase, s->gear, 1, &e);
             if (all && t > t_all_done + 10.0) done = 1;
             if (t > 5.0 && s->phase == PH_LOCKED && e.a < 0.02 &&
                 (s->kind != DT_GEARED || s->gear == s->n_gears - 1 || e.a < 0.0)) done = 1;
@@ -923,7 +923,7 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
     a->grade_j = y[8];
     a->shift_loss_j = shift_loss;
     a->kinetic_translational_j = 0.5 * s->mass * y[0] * y[0] - ke_t0;
-    a->kinetic_rotational_j = kinetic_rot(s, y[0], s->phase, s->gear, pt_perf_ratio_of_(s, s->gear, y[0])) - ke_r0;
+    a->kinetic_rotational_j = kinetic_rot(s, y[0], s->phase, s->gear, pti_perf_ratio_of(s, s->gear, y[0])) - ke_r0;
     a->residual_j = a->engine_j - (a->driveline_loss_j + a->clutch_loss_j + a->slip_loss_j + a->shift_loss_j +
                                    a->aero_j + a->rolling_j + a->grade_j + a->kinetic_translational_j +
                                    a->kinetic_rotational_j);

@@ -16,7 +16,7 @@
  * On a grade the polynomial scales by cos(theta) where the power law would scale by
  * cos(theta)^beta (0.4 % apart at beta = 0.9 on a 30 % grade); the tyre loads are taken equal.
  * The flat-road coefficients r0 + r1 v + r2 v^2 (rolling) and c_a v^2 (aero) come from one function
- * (pt_model_road_load_split_), which the cycle run's fast path and pt_model_road_load_coefficients use.
+ * (pti_model_road_load_split), which the cycle run's fast path and pt_model_road_load_coefficients use.
  * The mass factor is the inertia component's (components/inertia.c), the driveline's ratio and
  * efficiency the driveline component's (components/driveline.c).
  */
@@ -201,8 +201,8 @@ pt_status pt_model_create(const pt_vehicle_def *def, pt_model **out, pt_diag *di
     point_grid(&d->motor.efficiency_map, m->motor_eff);
     point_grid(&d->hybrid.generator.efficiency_map, m->gen_eff);
     /* the machines as components: each def with the tables built from it */
-    m->motor = (ptm_machine){&d->motor, m->motor_envelope, m->motor_regen_envelope, m->motor_eff};
-    m->generator = (ptm_machine){&d->hybrid.generator, m->gen_envelope, m->gen_regen_envelope, m->gen_eff};
+    m->motor = (pti_machine){&d->motor, m->motor_envelope, m->motor_regen_envelope, m->motor_eff};
+    m->generator = (pti_machine){&d->hybrid.generator, m->gen_envelope, m->gen_regen_envelope, m->gen_eff};
     if (d->engine.full_load_torque.n && d->engine.max_speed_radps == 0.0)
         d->engine.max_speed_radps = d->engine.full_load_torque.x[d->engine.full_load_torque.n - 1];
     if (d->body.cg_to_front_axle_m == 0.0) d->body.cg_to_front_axle_m = 0.5 * d->body.wheelbase_m;
@@ -354,7 +354,7 @@ void pt_model_road_load_angle(const pt_model *m, double v, double c, double s, d
     if (grade_n) *grade_n = mg * s;
 }
 
-void pt_model_road_load_split_(const pt_model *m, double *r0, double *r1, double *r2, double *ca)
+void pti_model_road_load_split(const pt_model *m, double *r0, double *r1, double *r2, double *ca)
 {
     const pt_vehicle_def *d = &m->def;
     double mg = d->body.mass_kg * d->environment.gravity_mps2;
@@ -382,7 +382,7 @@ void pt_model_road_load_split_(const pt_model *m, double *r0, double *r1, double
 void pt_model_road_load_coefficients(const pt_model *m, double *a, double *b, double *c)
 {
     double r0, r1, r2, ca;
-    pt_model_road_load_split_(m, &r0, &r1, &r2, &ca);
+    pti_model_road_load_split(m, &r0, &r1, &r2, &ca);
     if (a) *a = r0;
     if (b) *b = r1;
     if (c) *c = r2 + ca;

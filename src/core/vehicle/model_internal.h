@@ -23,16 +23,16 @@ struct pt_model {
     pt_table1d *gen_envelope;     /* hybrid.generator: max torque_nm(speed_radps) */
     pt_table1d *gen_regen_envelope;
     pt_table2d *gen_eff;          /* hybrid.generator: efficiency(speed_radps, torque_nm) */
-    ptm_machine motor;            /* the traction motor as a component (def.motor and its tables) */
-    ptm_machine generator;        /* the hybrid generator (def.hybrid.generator and its tables) */
+    pti_machine motor;            /* the traction motor as a component (def.motor and its tables) */
+    pti_machine generator;        /* the hybrid generator (def.hybrid.generator and its tables) */
 };
 
 /* Road load on the flat in still air as F_roll = r0 + r1 v + r2 v^2 and F_aero = c_a v^2 (N, v m/s),
  * from the model's rolling-resistance form (model.c; pt_model_road_load_coefficients sums them). */
 /* the model's torque-loss driveline terms (transmission.loss_*) as a component (driveline.c) */
-ptm_loss pt_model_loss_(const pt_model *m);
+pti_loss pti_model_loss(const pt_model *m);
 
-void pt_model_road_load_split_(const pt_model *m, double *r0_n, double *r1_n_per_mps, double *r2_n_per_mps2,
+void pti_model_road_load_split(const pt_model *m, double *r0_n, double *r1_n_per_mps, double *r2_n_per_mps2,
                                double *aero_n_per_mps2);
 
 #endif

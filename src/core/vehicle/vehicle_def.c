@@ -76,13 +76,13 @@ static pt_status check_motor(const pt_motor_def *m, const char *section, pt_diag
 {
     pt_status st = PT_OK;
     if (m->max_power_w == 0.0 && m->envelope_torque.n == 0) return PT_OK;
-    if (st == PT_OK) st = ptc_need_nonneg(m->max_power_w, "max_power_w", diag);
-    if (st == PT_OK) st = ptc_need_nonneg(m->max_torque_nm, "max_torque_nm", diag);
-    if (st == PT_OK) st = ptc_need_nonneg(m->max_speed_radps, "max_speed_rpm", diag);
+    if (st == PT_OK) st = pti_need_nonneg(m->max_power_w, "max_power_w", diag);
+    if (st == PT_OK) st = pti_need_nonneg(m->max_torque_nm, "max_torque_nm", diag);
+    if (st == PT_OK) st = pti_need_nonneg(m->max_speed_radps, "max_speed_rpm", diag);
     if (st == PT_OK && m->envelope_torque.n)
-        st = ptc_check_curve(&m->envelope_torque, "envelope", "speed_rpm", "max_torque_nm", 2, diag);
+        st = pti_check_curve(&m->envelope_torque, "envelope", "speed_rpm", "max_torque_nm", 2, diag);
     if (st == PT_OK && m->envelope_regen_torque.n)
-        st = ptc_check_curve(&m->envelope_regen_torque, "envelope", "speed_rpm", "max_regen_torque_nm", 2, diag);
+        st = pti_check_curve(&m->envelope_regen_torque, "envelope", "speed_rpm", "max_regen_torque_nm", 2, diag);
     if (st == PT_OK && m->envelope_torque.n == 0) {
         if (!(m->max_torque_nm > 0.0))
             st = pt_diag_fail_value(diag, PT_ERR_MISSING, "max_torque_nm",
@@ -93,7 +93,7 @@ static pt_status check_motor(const pt_motor_def *m, const char *section, pt_diag
                                     "a motor without an envelope file needs its maximum speed",
                                     m->max_speed_radps, "> 0");
     }
-    if (st == PT_OK) st = ptc_check_grid(&m->efficiency_map, "map_file", diag);
+    if (st == PT_OK) st = pti_check_grid(&m->efficiency_map, "map_file", diag);
     if (st == PT_OK && m->efficiency_map.nx) {
         for (int k = 0; k < m->efficiency_map.nx * m->efficiency_map.ny; k++)
             if (!(m->efficiency_map.z[k] > 0.0 && m->efficiency_map.z[k] <= 1.0)) {
@@ -102,9 +102,9 @@ static pt_status check_motor(const pt_motor_def *m, const char *section, pt_diag
                 break;
             }
     }
-    if (st == PT_OK) st = ptc_need_fraction(m->efficiency, "efficiency", diag);
-    if (st == PT_OK) st = ptc_need_nonneg(m->inertia_kgm2, "inertia_kgm2", diag);
-    if (st == PT_OK) st = ptc_need_positive(m->gear_ratio, "gear_ratio", diag);
+    if (st == PT_OK) st = pti_need_fraction(m->efficiency, "efficiency", diag);
+    if (st == PT_OK) st = pti_need_nonneg(m->inertia_kgm2, "inertia_kgm2", diag);
+    if (st == PT_OK) st = pti_need_positive(m->gear_ratio, "gear_ratio", diag);
     if (st != PT_OK) pt_diag_prefix_field(diag, section);
     return st;
 }
@@ -112,14 +112,14 @@ static pt_status check_motor(const pt_motor_def *m, const char *section, pt_diag
 static pt_status check_battery(const pt_battery_def *b, pt_diag *diag)
 {
     if (b->capacity_ah == 0.0 && b->ocv_v.n == 0) return PT_OK;
-    PTC_CHECK(ptc_need_positive(b->capacity_ah, "battery.capacity_ah", diag));
+    PTI_CHECK(pti_need_positive(b->capacity_ah, "battery.capacity_ah", diag));
     if (b->ocv_v.n) {
-        PTC_CHECK(ptc_check_curve(&b->ocv_v, "battery.ocv", "soc", "ocv_v", 2, diag));
-        PTC_CHECK(ptc_check_curve(&b->r_discharge_ohm, "battery.r_discharge", "soc", "r_ohm", 2, diag));
-        PTC_CHECK(ptc_check_curve(&b->r_charge_ohm, "battery.r_charge", "soc", "r_ohm", 2, diag));
+        PTI_CHECK(pti_check_curve(&b->ocv_v, "battery.ocv", "soc", "ocv_v", 2, diag));
+        PTI_CHECK(pti_check_curve(&b->r_discharge_ohm, "battery.r_discharge", "soc", "r_ohm", 2, diag));
+        PTI_CHECK(pti_check_curve(&b->r_charge_ohm, "battery.r_charge", "soc", "r_ohm", 2, diag));
     } else {
-        PTC_CHECK(ptc_need_positive(b->nominal_voltage_v, "battery.nominal_voltage_v", diag));
-        PTC_CHECK(ptc_need_nonneg(b->resistance_ohm, "battery.resistance_ohm", diag));
+        PTI_CHECK(pti_need_positive(b->nominal_voltage_v, "battery.nominal_voltage_v", diag));
+        PTI_CHECK(pti_need_nonneg(b->resistance_ohm, "battery.resistance_ohm", diag));
     }
     if (b->modules_series < 1)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "battery.modules_series", "must be at least 1",
@@ -127,15 +127,15 @@ static pt_status check_battery(const pt_battery_def *b, pt_diag *diag)
     if (b->strings_parallel < 1)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "battery.strings_parallel", "must be at least 1",
                                   (double)b->strings_parallel, ">= 1");
-    PTC_CHECK(ptc_need_unit_interval(b->soc_initial, "battery.soc_initial", diag));
-    PTC_CHECK(ptc_need_unit_interval(b->soc_min, "battery.soc_min", diag));
-    PTC_CHECK(ptc_need_unit_interval(b->soc_max, "battery.soc_max", diag));
+    PTI_CHECK(pti_need_unit_interval(b->soc_initial, "battery.soc_initial", diag));
+    PTI_CHECK(pti_need_unit_interval(b->soc_min, "battery.soc_min", diag));
+    PTI_CHECK(pti_need_unit_interval(b->soc_max, "battery.soc_max", diag));
     if (!(b->soc_min < b->soc_max))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "battery.soc_min", "must be below soc_max",
                                   b->soc_min, "< soc_max");
-    PTC_CHECK(ptc_need_nonneg(b->max_discharge_power_w, "battery.max_discharge_power_w", diag));
-    PTC_CHECK(ptc_need_nonneg(b->max_charge_power_w, "battery.max_charge_power_w", diag));
-    PTC_CHECK(ptc_need_fraction(b->charger_efficiency, "battery.charger_efficiency", diag));
+    PTI_CHECK(pti_need_nonneg(b->max_discharge_power_w, "battery.max_discharge_power_w", diag));
+    PTI_CHECK(pti_need_nonneg(b->max_charge_power_w, "battery.max_charge_power_w", diag));
+    PTI_CHECK(pti_need_fraction(b->charger_efficiency, "battery.charger_efficiency", diag));
     return PT_OK;
 }
 
@@ -154,55 +154,55 @@ static pt_status check_transmission(const pt_transmission_def *t, pt_diag *diag)
         }
     }
     if (t->n_gears || t->final_drive_ratio != 0.0)
-        PTC_CHECK(ptc_need_positive(t->final_drive_ratio, "transmission.final_drive_ratio", diag));
-    PTC_CHECK(ptc_need_fraction(t->efficiency, "transmission.efficiency", diag));
+        PTI_CHECK(pti_need_positive(t->final_drive_ratio, "transmission.final_drive_ratio", diag));
+    PTI_CHECK(pti_need_fraction(t->efficiency, "transmission.efficiency", diag));
     if (t->n_gear_efficiencies && t->n_gear_efficiencies != t->n_gears)
         return pt_diag_fail_value(diag, PT_ERR_SIZE, "transmission.gear_efficiencies",
                                   "one efficiency per gear", (double)t->n_gear_efficiencies,
                                   "as many entries as gear_ratios");
     for (int i = 0; i < t->n_gear_efficiencies; i++) {
-        if (ptc_need_fraction(t->gear_efficiencies[i], "", diag) != PT_OK) {
+        if (pti_need_fraction(t->gear_efficiencies[i], "", diag) != PT_OK) {
             pt_diag_set_field_index(diag, "transmission.gear_efficiencies", i, NULL);
             return PT_ERR_OUT_OF_RANGE;
         }
     }
-    if (t->overrun_efficiency != 0.0) PTC_CHECK(ptc_need_fraction(t->overrun_efficiency, "transmission.overrun_efficiency", diag));
+    if (t->overrun_efficiency != 0.0) PTI_CHECK(pti_need_fraction(t->overrun_efficiency, "transmission.overrun_efficiency", diag));
     if (t->n_gear_inertias && t->n_gear_inertias != t->n_gears)
         return pt_diag_fail_value(diag, PT_ERR_SIZE, "transmission.gear_inertias_kgm2",
                                   "one inertia per gear", (double)t->n_gear_inertias,
                                   "as many entries as gear_ratios");
     for (int i = 0; i < t->n_gear_inertias; i++) {
-        if (ptc_need_nonneg(t->gear_inertias_kgm2[i], "", diag) != PT_OK) {
+        if (pti_need_nonneg(t->gear_inertias_kgm2[i], "", diag) != PT_OK) {
             pt_diag_set_field_index(diag, "transmission.gear_inertias_kgm2", i, NULL);
             return PT_ERR_OUT_OF_RANGE;
         }
     }
-    PTC_CHECK(ptc_need_nonneg(t->gearbox_inertia_kgm2, "transmission.gearbox_inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_nonneg(t->clutch_inertia_kgm2, "transmission.clutch_inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_nonneg(t->shift_time_s, "transmission.shift_time_s", diag));
-    PTC_CHECK(ptc_need_nonneg(t->loss_torque_nm, "transmission.loss_torque_nm", diag));
-    PTC_CHECK(ptc_need_nonneg(t->loss_nms_per_rad, "transmission.loss_nms_per_rad", diag));
-    PTC_CHECK(ptc_need_unit_interval(t->loss_fraction, "transmission.loss_fraction", diag));
+    PTI_CHECK(pti_need_nonneg(t->gearbox_inertia_kgm2, "transmission.gearbox_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_nonneg(t->clutch_inertia_kgm2, "transmission.clutch_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_nonneg(t->shift_time_s, "transmission.shift_time_s", diag));
+    PTI_CHECK(pti_need_nonneg(t->loss_torque_nm, "transmission.loss_torque_nm", diag));
+    PTI_CHECK(pti_need_nonneg(t->loss_nms_per_rad, "transmission.loss_nms_per_rad", diag));
+    PTI_CHECK(pti_need_unit_interval(t->loss_fraction, "transmission.loss_fraction", diag));
     if (t->loss_fraction == 1.0)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.loss_fraction", "must be below 1",
                                   t->loss_fraction, "0 <= value < 1");
     if (t->kind == PT_TRANS_CVT) {
-        PTC_CHECK(ptc_need_positive(t->cvt_ratio_min, "transmission.cvt_ratio_min", diag));
-        PTC_CHECK(ptc_need_positive(t->cvt_ratio_max, "transmission.cvt_ratio_max", diag));
+        PTI_CHECK(pti_need_positive(t->cvt_ratio_min, "transmission.cvt_ratio_min", diag));
+        PTI_CHECK(pti_need_positive(t->cvt_ratio_max, "transmission.cvt_ratio_max", diag));
         if (!(t->cvt_ratio_max > t->cvt_ratio_min))
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.cvt_ratio_max",
                                       "must exceed cvt_ratio_min", t->cvt_ratio_max, "> cvt_ratio_min");
     }
-    PTC_CHECK(ptc_need_nonneg(t->clutch_friction_coefficient, "transmission.clutch.friction_coefficient", diag));
-    PTC_CHECK(ptc_need_nonneg(t->clutch_inner_radius_m, "transmission.clutch.inner_radius_m", diag));
-    PTC_CHECK(ptc_need_nonneg(t->clutch_outer_radius_m, "transmission.clutch.outer_radius_m", diag));
+    PTI_CHECK(pti_need_nonneg(t->clutch_friction_coefficient, "transmission.clutch.friction_coefficient", diag));
+    PTI_CHECK(pti_need_nonneg(t->clutch_inner_radius_m, "transmission.clutch.inner_radius_m", diag));
+    PTI_CHECK(pti_need_nonneg(t->clutch_outer_radius_m, "transmission.clutch.outer_radius_m", diag));
     if (t->clutch_outer_radius_m > 0.0 && !(t->clutch_outer_radius_m > t->clutch_inner_radius_m))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.clutch.outer_radius_m",
                                   "must exceed the inner radius", t->clutch_outer_radius_m, "> inner_radius_m");
     if (t->clutch_surfaces < 0)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.clutch.surfaces",
                                   "must not be negative", (double)t->clutch_surfaces, ">= 0");
-    PTC_CHECK(ptc_need_nonneg(t->clutch_clamp_force_n, "transmission.clutch.clamp_force_n", diag));
+    PTI_CHECK(pti_need_nonneg(t->clutch_clamp_force_n, "transmission.clutch.clamp_force_n", diag));
     return PT_OK;
 }
 
@@ -210,76 +210,76 @@ pt_status pt_vehicle_def_validate(const pt_vehicle_def *d, pt_diag *diag)
 {
     if (!d) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL vehicle description", NULL);
     const pt_environment_def *env = &d->environment;
-    PTC_CHECK(ptc_need_positive(env->air_density_kg_m3, "environment.air_density_kg_m3", diag));
-    PTC_CHECK(ptc_need_positive(env->gravity_mps2, "environment.gravity_mps2", diag));
-    PTC_CHECK(ptc_need_positive(env->ambient_pressure_pa, "environment.ambient_pressure_pa", diag));
-    PTC_CHECK(ptc_need_positive(env->ambient_temperature_k, "environment.ambient_temperature_k", diag));
-    PTC_CHECK(ptc_need_finite(env->wind_speed_mps, "environment.wind_speed_mps", diag));
+    PTI_CHECK(pti_need_positive(env->air_density_kg_m3, "environment.air_density_kg_m3", diag));
+    PTI_CHECK(pti_need_positive(env->gravity_mps2, "environment.gravity_mps2", diag));
+    PTI_CHECK(pti_need_positive(env->ambient_pressure_pa, "environment.ambient_pressure_pa", diag));
+    PTI_CHECK(pti_need_positive(env->ambient_temperature_k, "environment.ambient_temperature_k", diag));
+    PTI_CHECK(pti_need_finite(env->wind_speed_mps, "environment.wind_speed_mps", diag));
 
     const pt_body_def *b = &d->body;
-    PTC_CHECK(ptc_need_positive(b->mass_kg, "vehicle.mass_kg", diag));
+    PTI_CHECK(pti_need_positive(b->mass_kg, "vehicle.mass_kg", diag));
     switch (b->rolling_model) {
     case PT_ROLLING_CONSTANT:
-        PTC_CHECK(ptc_need_nonneg(b->rolling_resistance_coefficient, "vehicle.rolling_resistance_coefficient", diag));
+        PTI_CHECK(pti_need_nonneg(b->rolling_resistance_coefficient, "vehicle.rolling_resistance_coefficient", diag));
         if (b->rolling_resistance_coefficient > 0.5)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "vehicle.rolling_resistance_coefficient",
                                       "implausibly large rolling resistance coefficient",
                                       b->rolling_resistance_coefficient, "0 to 0.5");
         break;
     case PT_ROLLING_POLYNOMIAL:
-        PTC_CHECK(ptc_need_nonneg(b->f0, "vehicle.rolling_resistance.f0", diag));
-        PTC_CHECK(ptc_need_finite(b->f1_s_per_m, "vehicle.rolling_resistance.f1_s_per_m", diag));
-        PTC_CHECK(ptc_need_nonneg(b->f2_s2_per_m2, "vehicle.rolling_resistance.f2_s2_per_m2", diag));
+        PTI_CHECK(pti_need_nonneg(b->f0, "vehicle.rolling_resistance.f0", diag));
+        PTI_CHECK(pti_need_finite(b->f1_s_per_m, "vehicle.rolling_resistance.f1_s_per_m", diag));
+        PTI_CHECK(pti_need_nonneg(b->f2_s2_per_m2, "vehicle.rolling_resistance.f2_s2_per_m2", diag));
         break;
     case PT_ROLLING_ROAD_LOAD:
-        PTC_CHECK(ptc_need_nonneg(b->road_load_a_n, "vehicle.road_load.a_n", diag));
-        PTC_CHECK(ptc_need_finite(b->road_load_b_n_per_mps, "vehicle.road_load.b_n_per_mps", diag));
-        PTC_CHECK(ptc_need_nonneg(b->road_load_c_n_per_mps2, "vehicle.road_load.c_n_per_mps2", diag));
+        PTI_CHECK(pti_need_nonneg(b->road_load_a_n, "vehicle.road_load.a_n", diag));
+        PTI_CHECK(pti_need_finite(b->road_load_b_n_per_mps, "vehicle.road_load.b_n_per_mps", diag));
+        PTI_CHECK(pti_need_nonneg(b->road_load_c_n_per_mps2, "vehicle.road_load.c_n_per_mps2", diag));
         break;
     default:
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "vehicle.rolling_resistance", "unknown model", NULL);
     }
     if (b->rolling_model != PT_ROLLING_ROAD_LOAD) {
-        PTC_CHECK(ptc_need_positive(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
-        PTC_CHECK(ptc_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
+        PTI_CHECK(pti_need_positive(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
+        PTI_CHECK(pti_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
         if (b->drag_coefficient > 3.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "vehicle.drag_coefficient",
                                       "implausibly large drag coefficient", b->drag_coefficient, "0 to 3");
     }
-    PTC_CHECK(ptc_need_positive(b->cg_height_m, "vehicle.cg_height_m", diag));
-    PTC_CHECK(ptc_need_positive(b->wheelbase_m, "vehicle.wheelbase_m", diag));
-    PTC_CHECK(ptc_need_nonneg(b->cg_to_front_axle_m, "vehicle.cg_to_front_axle_m", diag));
+    PTI_CHECK(pti_need_positive(b->cg_height_m, "vehicle.cg_height_m", diag));
+    PTI_CHECK(pti_need_positive(b->wheelbase_m, "vehicle.wheelbase_m", diag));
+    PTI_CHECK(pti_need_nonneg(b->cg_to_front_axle_m, "vehicle.cg_to_front_axle_m", diag));
     if (b->cg_to_front_axle_m > b->wheelbase_m)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "vehicle.cg_to_front_axle_m",
                                   "the centre of gravity must lie between the axles", b->cg_to_front_axle_m,
                                   "<= wheelbase_m");
-    PTC_CHECK(ptc_need_positive(b->tyre_road_friction, "vehicle.tyre_road_friction", diag));
+    PTI_CHECK(pti_need_positive(b->tyre_road_friction, "vehicle.tyre_road_friction", diag));
 
     const pt_tyre_def *t = &d->tyres;
-    PTC_CHECK(ptc_need_positive(t->rolling_radius_m, "tyres.rolling_radius_m", diag));
+    PTI_CHECK(pti_need_positive(t->rolling_radius_m, "tyres.rolling_radius_m", diag));
     if (t->rolling_radius_m > 3.0)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "tyres.rolling_radius_m",
                                   "implausibly large wheel radius", t->rolling_radius_m, "0 to 3 m");
-    PTC_CHECK(ptc_need_nonneg(t->wheels_inertia_kgm2, "tyres.wheels_inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_positive(t->slip_stiffness, "tyres.slip_stiffness", diag));
-    PTC_CHECK(ptc_need_positive(t->magic_b, "tyres.magic_b", diag));
-    PTC_CHECK(ptc_need_positive(t->magic_c, "tyres.magic_c", diag));
-    PTC_CHECK(ptc_need_finite(t->magic_e, "tyres.magic_e", diag));
+    PTI_CHECK(pti_need_nonneg(t->wheels_inertia_kgm2, "tyres.wheels_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_positive(t->slip_stiffness, "tyres.slip_stiffness", diag));
+    PTI_CHECK(pti_need_positive(t->magic_b, "tyres.magic_b", diag));
+    PTI_CHECK(pti_need_positive(t->magic_c, "tyres.magic_c", diag));
+    PTI_CHECK(pti_need_finite(t->magic_e, "tyres.magic_e", diag));
 
-    PTC_CHECK(pt_engine_def_validate(&d->engine, diag));
-    PTC_CHECK(check_transmission(&d->transmission, diag));
+    PTI_CHECK(pt_engine_def_validate(&d->engine, diag));
+    PTI_CHECK(check_transmission(&d->transmission, diag));
 
     const pt_driveline_def *dl = &d->driveline;
-    PTC_CHECK(ptc_need_nonneg(dl->propshaft_inertia_kgm2, "driveline.propshaft_inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_nonneg(dl->axle_inertia_kgm2, "driveline.axle_inertia_kgm2", diag));
-    PTC_CHECK(ptc_need_nonneg(dl->clutch_stiffness_nm_per_rad, "driveline.clutch_stiffness_nm_per_rad", diag));
-    PTC_CHECK(ptc_need_nonneg(dl->clutch_damping_nms_per_rad, "driveline.clutch_damping_nms_per_rad", diag));
-    PTC_CHECK(ptc_need_nonneg(dl->shaft_stiffness_nm_per_rad, "driveline.shaft_stiffness_nm_per_rad", diag));
-    PTC_CHECK(ptc_need_nonneg(dl->shaft_damping_nms_per_rad, "driveline.shaft_damping_nms_per_rad", diag));
+    PTI_CHECK(pti_need_nonneg(dl->propshaft_inertia_kgm2, "driveline.propshaft_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_nonneg(dl->axle_inertia_kgm2, "driveline.axle_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_nonneg(dl->clutch_stiffness_nm_per_rad, "driveline.clutch_stiffness_nm_per_rad", diag));
+    PTI_CHECK(pti_need_nonneg(dl->clutch_damping_nms_per_rad, "driveline.clutch_damping_nms_per_rad", diag));
+    PTI_CHECK(pti_need_nonneg(dl->shaft_stiffness_nm_per_rad, "driveline.shaft_stiffness_nm_per_rad", diag));
+    PTI_CHECK(pti_need_nonneg(dl->shaft_damping_nms_per_rad, "driveline.shaft_damping_nms_per_rad", diag));
 
-    PTC_CHECK(check_motor(&d->motor, "motor", diag));
-    PTC_CHECK(check_motor(&d->hybrid.generator, "hybrid.generator", diag));
-    PTC_CHECK(check_battery(&d->battery, diag));
+    PTI_CHECK(check_motor(&d->motor, "motor", diag));
+    PTI_CHECK(check_motor(&d->hybrid.generator, "hybrid.generator", diag));
+    PTI_CHECK(check_battery(&d->battery, diag));
     if (d->hybrid.architecture < PT_ARCH_CONVENTIONAL || d->hybrid.architecture > PT_ARCH_POWER_SPLIT)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "hybrid.architecture", "unknown architecture", NULL);
     if (d->hybrid.ring_teeth < 0 || d->hybrid.sun_teeth < 0)
