@@ -305,6 +305,26 @@ PTI_INLINE double pti_engine_closed_throttle_nm(const pt_table1d *closed_throttl
  * t_e > 0 while the accessories need more than the wheels give; else closed throttle, the torque
  * not below the motoring curve, with no fuel under cut-off (PTI_OVERRUN_CUTOFF) or the fuel of
  * zero torque without it (PTI_OVERRUN_MOTORED); *t_out the engine torque. */
+/* the engine at a standstill: idling at w_idle against the accessory load acc_w (the idle fuel
+ * rate), or off under start/stop */
+typedef struct pti_standstill {
+    int on;
+    double w_radps, t_nm, p_w, fuel_kgps;
+} pti_standstill;
+
+PTI_INLINE pti_standstill pti_engine_standstill(int start_stop, double w_idle_radps, double acc_w,
+                                                double idle_fuel_kgps)
+{
+    pti_standstill e = {0, 0.0, 0.0, 0.0, 0.0};
+    if (start_stop) return e;
+    e.on = 1;
+    e.w_radps = w_idle_radps;
+    e.t_nm = acc_w / w_idle_radps;
+    e.p_w = acc_w;
+    e.fuel_kgps = idle_fuel_kgps;
+    return e;
+}
+
 typedef enum pti_overrun { PTI_OVERRUN_FUELLED = 0, PTI_OVERRUN_CUTOFF = 1, PTI_OVERRUN_MOTORED = 2 } pti_overrun;
 
 PTI_INLINE pti_overrun pti_engine_overrun(const pt_table1d *closed_throttle, double w, double t_e, int fuel_cutoff,

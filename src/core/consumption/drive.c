@@ -77,15 +77,16 @@ static void path_engine(const pt_drive *d, run_state *s, step_out *r)
     double w_w = r->vm * d->inv_r;
     if (r->v0 == 0.0 && r->v1 == 0.0) {
         /* standstill: idle, or engine off with start/stop */
+        pti_standstill e = pti_engine_standstill(o->start_stop, d->w_idle, d->acc_w, d->idle_fuel_kgps);
         r->gear = -1;
         r->idle = 1;
-        if (!o->start_stop) {
+        if (e.on) {
             r->engine_on = 1;
-            r->w_e = d->w_idle;
-            r->t_e = d->acc_w / d->w_idle;
-            r->p_e = d->acc_w;
-            r->p_acc = d->acc_w;
-            r->fuel_kgps = d->idle_fuel_kgps;
+            r->w_e = e.w_radps;
+            r->t_e = e.t_nm;
+            r->p_e = e.p_w;
+            r->p_acc = e.p_w;
+            r->fuel_kgps = e.fuel_kgps;
         }
         return;
     }
@@ -496,10 +497,11 @@ PTI_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
     const pt_run_opts *o = &d->opts;
     if (v0 == 0.0 && v1 == 0.0) {
         /* standstill: idle, or engine off with start/stop (no road load, no motion) */
+        pti_standstill e = pti_engine_standstill(o->start_stop, d->w_idle, d->acc_w, d->idle_fuel_kgps);
         L->idle_s += dt;
-        if (!o->start_stop) {
-            L->fuel_kg += d->idle_fuel_kgps * dt;
-            L->engine_j += d->acc_w * dt;
+        if (e.on) {
+            L->fuel_kg += e.fuel_kgps * dt;
+            L->engine_j += e.p_w * dt;
         } else {
             L->off_s += dt;
         }

@@ -1,22 +1,6 @@
-/* fuel.c - fuels, BSFC and brake efficiency, engine fuel rate (map or Willans line), the
- * efficient fuel consumption curve (EFCC), constant-speed consumption, run option defaults.
- *
- * Fuels (lower heating value, density at 15 C, tailpipe CO2 per kg):
- *   gasoline 42.6 MJ/kg, 749 kg/m^3 (the values the shipped ADVISOR engine maps state);
- *            CO2 2.37 kg/L (MODELS.md 5.3: 23.7 g/km per L/100 km) = 3.164 kg/kg;
- *   diesel   43.0 MJ/kg (ADVISOR CI files), 835 kg/m^3 (MODELS.md 5.1: 0.83-0.84 kg/L);
- *            CO2 2.65 kg/L (MODELS.md 5.3) = 3.174 kg/kg;
- *   E10      10 % ethanol by volume: ethanol 26.8 MJ/kg, 789 kg/m^3 (Heywood app. D), so density
- *            0.9 x 745 + 0.1 x 789 = 749.4 kg/m^3 with a 745 kg/m^3 blendstock, ethanol mass share
- *            0.1053, LHV 0.8947 x 42.6 + 0.1053 x 26.8 = 40.94 MJ/kg; CO2 from carbon: blendstock
- *            3.164 kg/kg, ethanol 88/46 = 1.913 kg/kg -> 3.032 kg/kg.
- * BSFC and efficiency (MODELS.md 5.1): eta_b = 1 / (bsfc LHV), bsfc in kg/J.
- *
- * Willans line (Guzzella & Sciarretta ch. 3.2; MODELS.md 5.1): P_e = e P_fuel - P_loss(w) with
- * P_loss = T_loss(w) w and T_loss = t0 + t1 w + t2 w^2. Without other data the friction torque is
- * fitted (least squares, LAPACKE dgels) to minus the engine's closed-throttle (motoring) curve,
- * which is the torque the engine absorbs with no fuel, and e defaults to 0.38 for spark and 0.44
- * for compression ignition (G&S give e of about 0.4 for SI engines; representative values).
+/* fuel.c - the efficient fuel consumption curve (EFCC), constant-speed consumption, run option
+ * defaults. The engine's fuel model (fuels, BSFC, the map or the Willans line) is the engine
+ * component (src/core/components/engine.c).
  *
  * EFCC (MODELS.md 5.4; Mashadi et al. 2007, the optimal operating line of G&S): for each power P
  * the speed w* = argmin fuel(w, P/w) subject to P/w <= T_full(w), w in [w_idle, w_max]; searched on
@@ -26,70 +10,8 @@
 #include "../vehicle/model_internal.h"
 #include "pt/pt_optimize.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <string.h>
-
-pt_fuel_props pt_fuel_properties(pt_fuel_kind kind)
-{
-    pt_fuel_props p;
-    switch (kind) {
-    case PT_FUEL_DIESEL:
-        p.lhv_j_per_kg = 43.0e6;
-        p.density_kg_per_m3 = 835.0;
-        p.co2_kg_per_kg = 2.65 / 0.835;
-        break;
-    case PT_FUEL_E10:
-        p.lhv_j_per_kg = 40.94e6;
-        p.density_kg_per_m3 = 749.4;
-        p.co2_kg_per_kg = 3.032;
-        break;
-    case PT_FUEL_GASOLINE:
-    default:
-        p.lhv_j_per_kg = 42.6e6;
-        p.density_kg_per_m3 = 749.0;
-        p.co2_kg_per_kg = 2.37 / 0.749;
-        break;
-    }
-    return p;
-}
-
-double pt_bsfc_to_efficiency(double b, double lhv) { return b > 0.0 && lhv > 0.0 ? 1.0 / (b * lhv) : 0.0; }
-double pt_efficiency_to_bsfc(double eta, double lhv) { return eta > 0.0 && lhv > 0.0 ? 1.0 / (eta * lhv) : 0.0; }
-
-pt_willans_def pt_willans_def_default(const pt_model *m)
-{
-    pt_willans_def w = {0.38, 10.0, 0.02, 0.0};
-    if (!m) return w;
-    if (m->def.engine.ignition == PT_IGNITION_COMPRESSION) w.efficiency = 0.44;
-    const pt_table1d *ct = m->closed_throttle;
-    if (ct && ct->n >= 3) {
-        /* least squares t0 + t1 w + t2 w^2 = -T_ct(w) */
-        double a[3 * PT_MAX_CURVE], b[PT_MAX_CURVE];
-        int n = ct->n;
-        for (int i = 0; i < n; i++) {
-            double x = ct->x[i];
-            a[i * 3 + 0] = 1.0;
-            a[i * 3 + 1] = x;
-            a[i * 3 + 2] = x * x;
-            b[i] = -ct->y[i];
-        }
-        if (LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', n, 3, 1, a, 3, b, 1) == 0 && isfinite(b[0]) &&
-            isfinite(b[1]) && isfinite(b[2])) {
-            w.loss_torque_nm = b[0];
-            w.loss_torque_nm_per_radps = b[1];
-            w.loss_torque_nm_per_radps2 = b[2];
-        }
-    }
-    return w;
-}
-
-double pt_willans_fuel_power_w(const pt_willans_def *w, double speed, double p_e)
-{
-    double tl = w->loss_torque_nm + (w->loss_torque_nm_per_radps + w->loss_torque_nm_per_radps2 * speed) * speed;
-    double pf = (p_e + tl * speed) / w->efficiency;
-    return pf > 0.0 ? pf : 0.0;
-}
 
 const char *pt_shift_strategy_name(pt_shift_strategy s)
 {
@@ -129,20 +51,6 @@ pt_run_opts pt_run_opts_default(void)
     o.max_brake_decel_mps2 = 9.0;
     o.regen_min_speed_mps = 1.5;
     return o;
-}
-
-double pt_engine_fuel_rate_kgps(const pt_model *m, const pt_run_opts *o, double w, double t, pt_table_hint *hint)
-{
-    if (t <= 0.0 && o->fuel_cutoff) return 0.0;
-    if (t < 0.0) t = 0.0;
-    if (o->fuel_model == PT_FUEL_MODEL_WILLANS) {
-        pt_willans_def wd = o->willans;
-        if (!(wd.efficiency > 0.0)) wd = pt_willans_def_default(m);
-        return pt_willans_fuel_power_w(&wd, w, t * w) / pt_fuel_properties(m->def.engine.fuel).lhv_j_per_kg;
-    }
-    if (!m->fuel_map) return NAN;
-    double f = pt_table2d_eval(m->fuel_map, w, t, hint);
-    return f > 0.0 ? f : 0.0;
 }
 
 /* fuel rate along the constant-power curve; INFINITY where infeasible */
