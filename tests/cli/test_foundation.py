@@ -19,6 +19,9 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import clitest  # noqa: E402
+
 PTSIM = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "ptsim"
 SRC = os.environ.get("PTSIM_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 CYCLES = os.path.join(SRC, "data", "cycles")
@@ -46,7 +49,6 @@ PUBLISHED_KM = {
     "artemis_motorway130": (28.74, 2),
 }
 
-passed = failed = 0
 
 # Under ASan: PLplot's cairo driver (PNG) loads fontconfig, whose process-lifetime caches
 # LeakSanitizer reports; tests/lsan.supp suppresses exactly those third-party libraries.
@@ -55,14 +57,8 @@ if "suppressions=" not in ENV.get("LSAN_OPTIONS", ""):
     ENV["LSAN_OPTIONS"] = (ENV.get("LSAN_OPTIONS", "") + ":suppressions=" + os.path.join(SRC, "tests", "lsan.supp") + ":print_suppressions=0").lstrip(":")
 
 
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL " + what)
-    return cond
+TALLY = clitest.Tally()
+check = TALLY.check
 
 
 def run(*args, cwd=None):
@@ -285,8 +281,7 @@ def main():
         test_check_vehicles()
         test_user_cycles(tmp)
         test_exit_codes()
-    print("%d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+    return TALLY.summary()
 
 
 if __name__ == "__main__":

@@ -28,6 +28,9 @@ import sys
 import tempfile
 import threading
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import clitest  # noqa: E402
+
 PTSIM = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "ptsim"
 SRC = os.environ.get("PTSIM_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 VEHICLE = os.path.join(SRC, "data", "vehicles", "compact_gasoline.yaml")
@@ -39,17 +42,10 @@ if "suppressions=" not in ENV.get("LSAN_OPTIONS", ""):
     ENV["LSAN_OPTIONS"] = (ENV.get("LSAN_OPTIONS", "") + ":suppressions=" + os.path.join(SRC, "tests", "lsan.supp") + ":print_suppressions=0").lstrip(":")
 ENV.pop("PTSIM_FAIL_WRITE", None)
 
-passed = failed = 0
 
 
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL " + what)
-    return cond
+TALLY = clitest.Tally()
+check = TALLY.check
 
 
 def run(*args, fail_at=None, cwd=None, preexec=None):
@@ -281,8 +277,7 @@ def main():
         test_symlinks(tmp)
         test_inputs(tmp)
         test_import_outputs(tmp)
-    print("%d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+    return TALLY.summary()
 
 
 if __name__ == "__main__":
