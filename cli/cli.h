@@ -86,6 +86,12 @@ int cli_print_json(cJSON *obj);
 void cli_json_number(cJSON *obj, const char *key, double v);
 cJSON *cli_json_array(const double *v, int n);
 
+/* Per-distance figures of a run (L/100 km, g/km, mpg, kWh/km, ...) over no distance have no
+ * value: every model writes them null and says why under "per_distance_null_reason" (null when
+ * the run covered distance). Adds that key; returns 1 when the figures are defined
+ * (distance_m > 0; the core has already set a vehicle that did not move to exactly 0). */
+int cli_json_per_distance_reason(cJSON *obj, double distance_m);
+
 /* ---- outputs: every file of a command is one output set (pt_io.h), complete or absent ---- */
 
 /* Adds the plot dir/name.svg and dir/name.png to the command's output set. Returns 0,

@@ -94,14 +94,16 @@ static void summary_json(cJSON *o, const pt_run_summary *s, int electric)
     cli_json_number(o, "duration_s", s->duration_s);
     cli_json_number(o, "fuel_kg", s->fuel_kg);
     cli_json_number(o, "fuel_l", f.fuel_l);
-    cli_json_number(o, "fuel_l_per_100km", electric ? 0.0 : f.l_per_100km);
-    cli_json_number(o, "co2_g_per_km", electric ? 0.0 : f.co2_g_per_km);
-    cli_json_number(o, "mpg_us", f.mpg_us);
-    cli_json_number(o, "mpgge", f.mpgge);
-    cli_json_number(o, "battery_kwh_per_km", electric ? f.batt_kwh_per_km : 0.0);
-    cli_json_number(o, "battery_kwh_per_mi", electric ? f.batt_kwh_per_mi : 0.0);
-    cli_json_number(o, "wall_kwh_per_100km", electric ? f.wall_kwh_per_100km : 0.0);
-    cli_json_number(o, "range_km", f.range_km);
+    int moved = cli_json_per_distance_reason(o, s->distance_m);
+    double none = (double)NAN; /* a per-distance figure over no distance */
+    cli_json_number(o, "fuel_l_per_100km", !moved ? none : electric ? 0.0 : f.l_per_100km);
+    cli_json_number(o, "co2_g_per_km", !moved ? none : electric ? 0.0 : f.co2_g_per_km);
+    cli_json_number(o, "mpg_us", moved ? f.mpg_us : none);
+    cli_json_number(o, "mpgge", moved ? f.mpgge : none);
+    cli_json_number(o, "battery_kwh_per_km", !moved ? none : electric ? f.batt_kwh_per_km : 0.0);
+    cli_json_number(o, "battery_kwh_per_mi", !moved ? none : electric ? f.batt_kwh_per_mi : 0.0);
+    cli_json_number(o, "wall_kwh_per_100km", !moved ? none : electric ? f.wall_kwh_per_100km : 0.0);
+    cli_json_number(o, "range_km", moved || !electric ? f.range_km : none);
     cli_json_number(o, "soc_start", s->soc_start);
     cli_json_number(o, "soc_end", s->soc_end);
     cli_json_number(o, "trace_miss_max_mps", s->trace_miss_max_mps);

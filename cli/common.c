@@ -241,6 +241,16 @@ void cli_json_number(cJSON *obj, const char *key, double v)
         cJSON_AddNullToObject(obj, key);
 }
 
+int cli_json_per_distance_reason(cJSON *obj, double distance_m)
+{
+    if (distance_m > 0.0) {
+        cJSON_AddNullToObject(obj, "per_distance_null_reason");
+        return 1;
+    }
+    cJSON_AddStringToObject(obj, "per_distance_null_reason", "no distance covered: the vehicle did not move");
+    return 0;
+}
+
 cJSON *cli_json_array(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();

@@ -216,13 +216,15 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
             cli_json_number(o, "fuel_kg", fuel_l * FUEL_KG_PER_L);
             cli_json_number(o, "fuel_l", fuel_l);
             cli_json_number(o, "fuel_kwh", res.fuel_j / 3.6e6);
-            cli_json_number(o, "fuel_l_per_100km", km > 0.0 ? fuel_l / km * 100.0 : 0.0);
-            cli_json_number(o, "co2_g_per_km", km > 0.0 ? gal * CO2_G_PER_GAL / km : 0.0);
-            cli_json_number(o, "mpg_us", res.mpgge);
-            cli_json_number(o, "mpgge", res.mpgge);
-            cli_json_number(o, "battery_kwh_per_km", km > 0.0 ? batt_kwh / km : 0.0);
-            cli_json_number(o, "battery_kwh_per_mi", res.battery_kwh_per_mi);
-            cli_json_number(o, "wall_kwh_per_100km", km > 0.0 ? batt_kwh / chg / km * 100.0 : 0.0);
+            int moved = cli_json_per_distance_reason(o, res.distance_m);
+            double none = (double)NAN; /* a per-distance figure over no distance */
+            cli_json_number(o, "fuel_l_per_100km", moved ? fuel_l / km * 100.0 : none);
+            cli_json_number(o, "co2_g_per_km", moved ? gal * CO2_G_PER_GAL / km : none);
+            cli_json_number(o, "mpg_us", moved ? res.mpgge : none);
+            cli_json_number(o, "mpgge", moved ? res.mpgge : none);
+            cli_json_number(o, "battery_kwh_per_km", moved ? batt_kwh / km : none);
+            cli_json_number(o, "battery_kwh_per_mi", moved ? res.battery_kwh_per_mi : none);
+            cli_json_number(o, "wall_kwh_per_100km", moved ? batt_kwh / chg / km * 100.0 : none);
             cli_json_number(o, "soc_start", res.soc_start);
             cli_json_number(o, "soc_end", res.soc_end);
             cli_json_number(o, "trace_miss_max_mps", res.trace_miss_max_mps);

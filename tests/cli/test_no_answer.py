@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Answers that admit they have none (docs/testing.md, "Answers that admit they have none"):
+a figure that has no value is null with a reason, or the command refuses, never a number.
+
+usage: test_no_answer.py PTSIM   (PTSIM_SOURCE_DIR in the environment names the source tree)
+
+Cases:
+- per-distance figures over no distance: a cycle that stands still, and a vehicle that cannot
+  move, in the native and the FASTSim model (conventional and battery-electric): distance
+  exactly 0 (not a round-off of either sign), every per-distance figure null, and the reason
+  under per_distance_null_reason; a run that moves has the reason null and the figures numbers.
+Prints "N passed, N failed".
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import clitest  # noqa: E402
+
+PTSIM = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "ptsim"
+SRC = os.environ.get("PTSIM_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+VEH = os.path.join(SRC, "data", "vehicles")
+DB = os.path.join(VEH, "fastsim", "FASTSim_py_veh_db.csv")
+DB2 = os.path.join(VEH, "fastsim", "fastsim-2", "FASTSim_py_veh_db.csv")
+T = clitest.Tally()
+PER_DISTANCE = ["fuel_l_per_100km", "co2_g_per_km", "mpg_us", "mpgge", "battery_kwh_per_km",
+                "battery_kwh_per_mi", "wall_kwh_per_100km"]
+
+
+def run(*args):
+    return subprocess.run([PTSIM, *args], capture_output=True, text=True, timeout=300)
+
+
+def run_json(*args):
+    p = run(*args, "--json")
+    try:
+        return p.returncode, json.loads(p.stdout), p.stderr
+    except ValueError:
+        return p.returncode, None, p.stderr
+
+
+def no_distance(what, args):
+    rc, d, err = run_json(*args)
+    if not T.check(rc == 0 and d is not None, f"{what}: exit 0 with JSON ({rc}: {err.strip()})"):
+        return
+    T.check(d["distance_km"] == 0 and str(d["distance_km"]) == "0", f"{what}: distance exactly 0 ({d['distance_km']!r})")
+    for k in PER_DISTANCE:
+        T.check(d[k] is None, f"{what}: {k} null ({d[k]!r})")
+    T.check(d.get("per_distance_null_reason") == "no distance covered: the vehicle did not move",
+            f"{what}: the reason ({d.get('per_distance_null_reason')!r})")
+
+
+def moved(what, args):
+    rc, d, err = run_json(*args)
+    if not T.check(rc == 0 and d is not None, f"{what}: exit 0 with JSON ({rc}: {err.strip()})"):
+        return
+    T.check(d["distance_km"] > 1.0, f"{what}: it moved ({d['distance_km']!r})")
+    T.check("per_distance_null_reason" in d and d["per_distance_null_reason"] is None, f"{what}: reason null")
+    # mpg_us of a battery-electric run is null (no fuel: not applicable), the rest are numbers
+    T.check(all(isinstance(d[k], (int, float)) for k in PER_DISTANCE if k != "mpg_us"), f"{what}: figures are numbers")
+    T.check(d["battery_kwh_per_km"] > 0 or d["fuel_l_per_100km"] > 0, f"{what}: a consumption")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    still = os.path.join(tmp, "still.csv")
+    with open(still, "w") as f:
+        f.write("time_s,speed_mps\n" + "".join(f"{i},0\n" for i in range(31)))
+    corolla, leaf = os.path.join(tmp, "corolla.yaml"), os.path.join(tmp, "leaf.yaml")
+    T.check(run("import", "fastsim", DB, "--id", "1", "-o", corolla).returncode == 0, "import the conventional vehicle")
+    T.check(run("import", "fastsim", DB2, "--id", "19", "-o", leaf).returncode == 0, "import the BEV")
+    for v in ("compact_gasoline.yaml", "bev_compact.yaml"):
+        for method in ("backward", "forward"):
+            no_distance(f"native {v} {method} standing cycle",
+                        ["run", os.path.join(VEH, v), "--cycle", still, "--method", method])
+            # 99 % of the power lost in the transmission: the vehicle cannot start
+            no_distance(f"native {v} {method} cannot move",
+                        ["run", os.path.join(VEH, v), "--cycle", "udds", "--method", method,
+                         "--set", "transmission.loss_fraction=0.99"])
+        moved(f"native {v} udds", ["run", os.path.join(VEH, v), "--cycle", "udds"])
+    for v in (corolla, leaf):
+        name = os.path.basename(v)
+        no_distance(f"fastsim {name} standing cycle", ["run", v, "--cycle", still, "--model", "fastsim"])
+        moved(f"fastsim {name} udds", ["run", v, "--cycle", "udds", "--model", "fastsim"])
+    # a 1 W engine cannot move the car
+    no_distance("fastsim corolla cannot move",
+                ["run", corolla, "--cycle", "udds", "--model", "fastsim", "--set", "fastsim.fc_max_kw=0.001"])
+
+sys.exit(T.summary())
