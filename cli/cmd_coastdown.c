@@ -21,6 +21,7 @@ static void fit_json(cJSON *o, const pt_coastdown_fit *f)
     cli_json_number(o, "sd_b_n_per_mps", f->sd_b_n_per_mps);
     cli_json_number(o, "sd_c_n_per_mps2", f->sd_c_n_per_mps2);
     cli_json_number(o, "rms_residual_mps", f->rms_residual_mps);
+    cli_json_number(o, "rcond", f->rcond);
     cli_json_number(o, "a_lbf", f->a_n / PT_N_PER_LBF);
     cli_json_number(o, "b_lbf_per_mph", f->b_n_per_mps * PT_MPS_PER_MPH / PT_N_PER_LBF);
     cli_json_number(o, "c_lbf_per_mph2", f->c_n_per_mps2 * PT_MPS_PER_MPH * PT_MPS_PER_MPH / PT_N_PER_LBF);

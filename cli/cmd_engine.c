@@ -1102,13 +1102,20 @@ static int engine_fit_mt(int argc, char **argv)
         cli_json_number(o, "rms_error_nm", fr.rms_error_nm);
         cli_json_number(o, "max_error_nm", fr.max_error_nm);
         cli_json_number(o, "r_squared", fr.r_squared);
+        if (isfinite(fr.r_squared)) cJSON_AddNullToObject(o, "r_squared_null_reason");
+        else cJSON_AddStringToObject(o, "r_squared_null_reason", "the measured torques do not vary: R^2 is undefined");
         cli_json_number(o, "evaluations", fr.evaluations);
         return cli_print_json(o);
     }
     printf("MT fit to %d points: A = %.5g, B = %.5g /%%, C = %.5g, D = %.5g\n", m, fr.params.a, fr.params.b_per_pct,
            fr.params.c, fr.params.d);
-    printf("rms error %.3f N m, max error %.3f N m, R^2 %.5f (%d evaluations)\n", fr.rms_error_nm, fr.max_error_nm,
-           fr.r_squared, fr.evaluations);
+    if (isfinite(fr.r_squared))
+        printf("rms error %.3f N m, max error %.3f N m, R^2 %.5f (%d evaluations)\n", fr.rms_error_nm,
+               fr.max_error_nm, fr.r_squared, fr.evaluations);
+    else
+        printf("rms error %.3f N m, max error %.3f N m, R^2 undefined (the measured torques do not vary; %d "
+               "evaluations)\n",
+               fr.rms_error_nm, fr.max_error_nm, fr.evaluations);
     printf("vehicle-file keys: engine.mt_a: %.6g, mt_b_per_pct: %.6g, mt_c: %.6g, mt_d: %.6g\n", fr.params.a,
            fr.params.b_per_pct, fr.params.c, fr.params.d);
     return CLI_OK;

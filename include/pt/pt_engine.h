@@ -401,7 +401,8 @@ PT_API pt_status pt_mt_validate(const pt_mt_params *mt, pt_diag *diag);
 
 typedef struct pt_mt_fit_result {
     pt_mt_params params;
-    double rms_error_nm, max_error_nm, r_squared;
+    double rms_error_nm, max_error_nm;
+    double r_squared; /* NaN when the measured torques do not vary (SS_tot = 0: undefined) */
     int evaluations;
 } pt_mt_fit_result;
 

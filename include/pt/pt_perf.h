@@ -323,6 +323,8 @@ typedef struct pt_coastdown_fit {
     double f0, f2_s2_per_m2, cda_m2;                  /* the same as rolling f0, f2 and Cd A
                                                        (B ignored), given mass_kg, g and rho */
     int iterations;
+    double rcond; /* reciprocal condition number of the column-scaled Jacobian at the solution:
+                     how well the data identify the free coefficients (1: independent, 0: not) */
 } pt_coastdown_fit;
 
 /* Fits F = A + B v + C v^2 to a measured coast-down (times increasing, speeds > 0) with
@@ -330,7 +332,14 @@ typedef struct pt_coastdown_fit {
  * refined by minimising the speed residual of the integrated model (NLopt, bobyqa). The
  * spread is sqrt(diag(s^2 (J^T J)^-1)). fit_b = 0 fixes B = 0 (then A, C only).
  * Errors: PT_ERR_SIZE (fewer than 5 points), PT_ERR_INVALID_ARG (not increasing, non-positive
- * speed or mass), PT_ERR_SOLVER. */
+ * speed or mass), PT_ERR_SOLVER, PT_ERR_INFEASIBLE with the reason: the data cannot identify
+ * the coefficients (rcond below PT_COASTDOWN_MIN_RCOND: a constant speed, a speed range too
+ * narrow to separate A, B and C), or the fitted road load is not a drag over the measured
+ * speeds (F(v) <= 0 somewhere: a trace that accelerates is not a coast-down). */
+/* 1e-9: about 5 x the round-off floor of the forward-difference Jacobian (eps / h, h = 1e-6
+ * relative, 2.2e-10); a direction weaker than that is one the data say nothing about. Fits of
+ * real and simulated coast-downs have 1e-3 to 1e-1, a constant speed 1e-16. */
+#define PT_COASTDOWN_MIN_RCOND 1e-9
 PT_API pt_status pt_coastdown_fit_data(const double *time_s, const double *speed_mps, int n, double mass_eff_kg,
                                        int fit_b, double gravity_mps2, double air_density_kg_m3,
                                        pt_coastdown_fit *out, pt_diag *diag);

@@ -8,7 +8,12 @@ Cases:
 - per-distance figures over no distance: a cycle that stands still, and a vehicle that cannot
   move, in the native and the FASTSim model (conventional and battery-electric): distance
   exactly 0 (not a round-off of either sign), every per-distance figure null, and the reason
-  under per_distance_null_reason; a run that moves has the reason null and the figures numbers.
+  under per_distance_null_reason; a run that moves has the reason null and the figures numbers;
+- coastdown --fit: a simulated coast-down fits (exit 0, A, B, C back, rcond reported); a
+  constant-speed trace (the coefficients not identifiable) and an accelerating trace (the road
+  load not a drag) exit 1 with one line giving the reason, with and without --no-b;
+- engine fit-mt on a flat map (every torque the same): r_squared null with its reason; on the
+  shipped map a number with the reason null.
 Prints "N passed, N failed".
 """
 import json
@@ -87,5 +92,55 @@ with tempfile.TemporaryDirectory() as tmp:
     # a 1 W engine cannot move the car
     no_distance("fastsim corolla cannot move",
                 ["run", corolla, "--cycle", "udds", "--model", "fastsim", "--set", "fastsim.fc_max_kw=0.001"])
+
+
+def coast(path, a_n, b_n, c_n, m_kg, v0_mps, n):
+    """a coast-down from v0, m dv/dt = -(A + B v + C v^2), 1-s samples, 100 Euler steps each"""
+    v, rows = v0_mps, []
+    for i in range(n):
+        rows.append(f"{i},{v!r}\n")
+        for _ in range(100):
+            v -= (a_n + b_n * v + c_n * v * v) / m_kg * 0.01
+    with open(path, "w") as f:
+        f.write("time_s,speed_mps\n" + "".join(rows))
+
+
+def one_line(err, what):
+    lines = [l for l in err.splitlines() if l.strip()]
+    return len(lines) == 1 and what in lines[0]
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    good, const, acc = (os.path.join(tmp, n + ".csv") for n in ("good", "const", "acc"))
+    coast(good, 150.0, 2.0, 0.4, 1500.0, 36.0, 120)
+    coast(const, 0.0, 0.0, 0.0, 1500.0, 20.0, 60)
+    coast(acc, -150.0, -2.0, -0.4, 1500.0, 20.0, 60)
+    rc, d, err = run_json("coastdown", "--fit", good, "--mass-kg", "1500")
+    T.check(rc == 0 and d is not None, f"coastdown fit of a coast-down: exit 0 ({rc}: {err.strip()})")
+    if d:
+        # the Euler integration of the data is not the fit's RK4: 1e-3 relative
+        T.check(abs(d["a_n"] / 150.0 - 1) < 1e-3 and abs(d["c_n_per_mps2"] / 0.4 - 1) < 1e-3, f"coastdown A, C back ({d})")
+        T.check(d["rcond"] > 1e-4, f"coastdown rcond of a good fit ({d['rcond']})")
+    for extra in ([], ["--no-b"]):
+        p = run("coastdown", "--fit", const, "--mass-kg", "1500", *extra)
+        T.check(p.returncode == 1 and one_line(p.stderr, "cannot identify the coefficients") and p.stdout == "",
+                f"coastdown {extra} constant speed: exit 1, the reason ({p.returncode}: {p.stderr!r})")
+        p = run("coastdown", "--fit", acc, "--mass-kg", "1500", *extra, "--json")
+        T.check(p.returncode == 1 and one_line(p.stderr, "not a drag") and p.stdout == "",
+                f"coastdown {extra} accelerating: exit 1, the reason ({p.returncode}: {p.stderr!r})")
+
+MAP = os.path.join(SRC, "data", "components", "engines", "example_part_throttle_map.csv")
+with tempfile.TemporaryDirectory() as tmp:
+    flat = os.path.join(tmp, "flat.csv")
+    rows = [l for l in open(MAP).read().splitlines() if l and not l.startswith("#")]
+    with open(flat, "w") as f:
+        f.write(rows[0] + "\n" + "".join(",".join(r.split(",")[:2] + ["37.3"]) + "\n" for r in rows[1:]))
+    rc, d, err = run_json("engine", "fit-mt", flat)
+    T.check(rc == 0 and d is not None and d["r_squared"] is None and
+            d.get("r_squared_null_reason") == "the measured torques do not vary: R^2 is undefined",
+            f"fit-mt flat map: R^2 null with the reason ({rc}: {d and d.get('r_squared')} {err.strip()})")
+    rc, d, err = run_json("engine", "fit-mt", MAP)
+    T.check(rc == 0 and d is not None and 0.99 < d["r_squared"] <= 1 and d["r_squared_null_reason"] is None,
+            f"fit-mt shipped map: R^2 a number ({rc}: {d and d.get('r_squared')})")
 
 sys.exit(T.summary())

@@ -20,6 +20,7 @@
 #include "pt/pt_alloc.h"
 #include "pt/pt_units.h"
 
+#include <float.h>
 #include <math.h>
 #include <nlopt.h>
 #include <stdlib.h>
@@ -138,16 +139,21 @@ pt_status pt_mt_fit(int n, const double *w, const double *th, const double *tq, 
     o->params.b_per_pct = best[1];
     o->params.c = exp(best[2]);
     o->params.d = best[3];
-    double mean = 0.0, sst = 0.0, mx = 0.0;
+    double mean = 0.0, sst = 0.0, mx = 0.0, tq_max = 0.0;
     for (int i = 0; i < n; i++) mean += tq[i] / n;
     for (int i = 0; i < n; i++) {
         double e = pt_mt_torque(&o->params, twot[i], tct ? tct[i] : 0.0, w[i], th[i]) - tq[i];
         mx = fmax(mx, fabs(e));
         sst += (tq[i] - mean) * (tq[i] - mean);
+        tq_max = fmax(tq_max, fabs(tq[i]));
     }
     o->rms_error_nm = sqrt(best_f / n);
     o->max_error_nm = mx;
-    o->r_squared = sst > 0.0 ? 1.0 - best_f / sst : 1.0;
+    /* R^2 = 1 - SS_res / SS_tot is undefined when the torques do not vary: SS_tot = 0, or only
+     * the round-off of the mean (each deviation within 4 n eps of the largest torque; the sum
+     * of n terms / n rounds to about n eps relative) */
+    double dev_floor = 4.0 * n * DBL_EPSILON * tq_max;
+    o->r_squared = sst > n * dev_floor * dev_floor ? 1.0 - best_f / sst : (double)NAN;
     o->evaluations = c.evals;
     return PT_OK;
 }

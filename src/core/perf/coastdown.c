@@ -173,6 +173,37 @@ static void fd_steps(const double *q, int np, double *h)
     for (int k = 0; k < np; k++) h[k] = 1e-6 * (fabs(q[k]) + (k == np - 1 ? 1.0 : 1e-2 * fabs(q[0]) + 1e-3));
 }
 
+/* reciprocal condition number of the n x np Jacobian with its columns scaled to unit norm (the
+ * coefficients' units taken out): smallest over largest singular value; 0 when a column is zero
+ * or the SVD fails. a: n x np scratch. */
+static double scaled_rcond(const double *jac, int n, int np, double *a)
+{
+    for (int k = 0; k < np; k++) {
+        double s2 = 0.0;
+        for (int i = 0; i < n; i++) s2 += jac[(size_t)i * (size_t)np + (size_t)k] * jac[(size_t)i * (size_t)np + (size_t)k];
+        if (!(s2 > 0.0) || !isfinite(s2)) return 0.0;
+        double inv = 1.0 / sqrt(s2);
+        for (int i = 0; i < n; i++) a[(size_t)i * (size_t)np + (size_t)k] = jac[(size_t)i * (size_t)np + (size_t)k] * inv;
+    }
+    double sv[4], superb[4];
+    if (LAPACKE_dgesvd(LAPACK_ROW_MAJOR, 'N', 'N', n, np, a, np, sv, NULL, 1, NULL, 1, superb) != 0) return 0.0;
+    return sv[0] > 0.0 ? sv[np - 1] / sv[0] : 0.0;
+}
+
+/* the fitted road load is a drag (F > 0) at every speed of [vlo, vhi]: the ends and the
+ * quadratic's extremum when it lies inside */
+static int drag_over(const pt_coastdown_fit *f, double vlo, double vhi)
+{
+    double a = f->a_n, b = f->b_n_per_mps, c = f->c_n_per_mps2;
+    double fl = a + b * vlo + c * vlo * vlo, fh = a + b * vhi + c * vhi * vhi;
+    if (!(fl > 0.0 && fh > 0.0)) return 0;
+    if (c != 0.0) {
+        double vx = -b / (2.0 * c);
+        if (vx > vlo && vx < vhi && !(a + b * vx + c * vx * vx > 0.0)) return 0;
+    }
+    return 1;
+}
+
 pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double meff, int fit_b, double g,
                                 double rho, pt_coastdown_fit *out, pt_diag *diag)
 {
@@ -316,6 +347,23 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             out->f0 = g > 0.0 ? out->a_n / (meff * g) : 0.0;
             out->f2_s2_per_m2 = 0.0;
             out->cda_m2 = rho > 0.0 ? 2.0 * out->c_n_per_mps2 / rho : 0.0;
+            /* what the data can say: the coefficients identified, the road load a drag */
+            out->rcond = scaled_rcond(jac, n, np, am);
+            double vlo = v[0], vhi = v[0];
+            for (int i = 1; i < n; i++) {
+                if (v[i] < vlo) vlo = v[i];
+                if (v[i] > vhi) vhi = v[i];
+            }
+            if (!(out->rcond >= PT_COASTDOWN_MIN_RCOND))
+                st = pt_diag_fail_value(diag, PT_ERR_INFEASIBLE, "coastdown.fit",
+                                        "the data cannot identify the coefficients (a constant speed, or a speed range "
+                                        "too narrow); reciprocal condition number",
+                                        out->rcond, ">= 1e-9");
+            else if (!drag_over(out, vlo, vhi))
+                st = pt_diag_fail(diag, PT_ERR_INFEASIBLE, "coastdown.fit",
+                                  "the fitted road load is not a drag over the measured speeds (the trace does "
+                                  "not slow down as a coast-down does)",
+                                  NULL);
         }
     }
     pt_free(work);
