@@ -116,6 +116,11 @@ static void summary_json(cJSON *o, const pt_run_summary *s, int electric)
     cli_json_number(o, "fuel_cutoff_s", s->fuel_cutoff_s);
     cli_json_number(o, "idle_s", s->idle_s);
     cli_json_number(o, "mean_engine_efficiency", s->mean_engine_efficiency);
+    if (isfinite(s->mean_engine_efficiency) || !(s->energy.fuel_j > 0.0))
+        cJSON_AddNullToObject(o, "mean_engine_efficiency_null_reason");
+    else
+        cJSON_AddStringToObject(o, "mean_engine_efficiency_null_reason",
+                                "the engine was asked for more than its full load: the work counted was not supplied");
     cJSON_AddItemToObject(o, "energy", energy_json(&s->energy));
     cJSON *t = cJSON_CreateObject();
     const pt_tractive_energy *te = &s->tractive;
@@ -374,7 +379,8 @@ static int drive_create(const pt_model *m, const pt_run_opts *o, pt_vehicle_doc 
     pt_diag_clear(&diag);
     if (pt_drive_create(m, o, d, &diag) != PT_OK) {
         pt_vehicle_doc_locate(doc, &diag);
-        return cli_fail(&diag, CLI_BAD_INPUT);
+        /* a load the engine cannot serve is a run that fails (1), not a malformed input (2) */
+        return cli_fail(&diag, diag.status == PT_ERR_INFEASIBLE ? CLI_RUN_FAILED : CLI_BAD_INPUT);
     }
     return CLI_OK;
 }

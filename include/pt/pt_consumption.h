@@ -166,7 +166,8 @@ typedef struct pt_run_summary {
                                             or beyond the motor envelope or battery limits */
     int shifts;
     double engine_on_s, fuel_cutoff_s, idle_s;
-    double mean_engine_efficiency;       /* positive brake energy / fuel energy */
+    double mean_engine_efficiency;       /* positive brake energy / fuel energy; NaN above 1 (work
+                                            asked beyond full load) or without fuel */
     pt_energy_audit energy;
     pt_tractive_energy tractive;
 } pt_run_summary;

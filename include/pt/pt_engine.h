@@ -176,6 +176,11 @@ PT_API pt_status pt_engine_def_validate(const pt_engine_def *def, pt_diag *diag)
 
 typedef enum pt_air_cycle_kind { PT_AIR_OTTO = 0, PT_AIR_DIESEL = 1, PT_AIR_DUAL = 2 } pt_air_cycle_kind;
 
+/* the largest compression and pressure ratio pt_air_cycle_compute accepts: real engines stay
+ * below 30, and up to 1000 every state is finite and the efficiency 1 - r^(1-gamma) resolvable
+ * in double precision (r^(1-gamma) >= 1000^(-gamma+1) >> eps for gamma <= 5) */
+#define PT_AIR_CYCLE_MAX_RATIO 1000.0
+
 typedef struct pt_air_cycle_def {
     pt_air_cycle_kind kind;
     double compression_ratio;     /* V1 / V2, > 1 */
@@ -207,9 +212,11 @@ typedef struct pt_air_cycle_result {
     double peak_pressure_pa, peak_temperature_k;
 } pt_air_cycle_result;
 
-/* Computes the cycle. Errors (diag field = option name): PT_ERR_OUT_OF_RANGE for r <= 1,
- * ratios < 1, non-positive pressures, temperatures, gamma <= 1, or a heat input that is
- * negative; PT_ERR_INVALID_ARG for NULL pointers or an unknown kind. */
+/* Computes the cycle. Errors (diag field = option name): PT_ERR_OUT_OF_RANGE for a compression
+ * or pressure ratio outside [1, PT_AIR_CYCLE_MAX_RATIO] (r > 1), a cut-off ratio < 1 or above the
+ * compression ratio (given, or derived from the heat input), non-positive pressures,
+ * temperatures, gamma <= 1, a heat input that is negative, or states that overflow;
+ * PT_ERR_INVALID_ARG for NULL pointers or an unknown kind. */
 PT_API pt_status pt_air_cycle_compute(const pt_air_cycle_def *def, pt_air_cycle_result *out, pt_diag *diag);
 
 /* Fills the p-V diagram (specific volume, pressure) with n_per_process points on each of the

@@ -13,7 +13,12 @@ Cases:
   constant-speed trace (the coefficients not identifiable) and an accelerating trace (the road
   load not a drag) exit 1 with one line giving the reason, with and without --no-b;
 - engine fit-mt on a flat map (every torque the same): r_squared null with its reason; on the
-  shipped map a number with the reason null.
+  shipped map a number with the reason null;
+- engine cycle at extreme ratios (compression, cut-off, pressure 1e300, heat input 1e300): exit
+  2 with one line naming the option and the allowed range; the edge r = 1000 computes;
+- run with an accessory load the engine cannot serve: --accessory-w 1e9 exits 1 with one line;
+  a load above what the engine gives at the run's speeds (70 kW) leaves mean_engine_efficiency
+  null with its reason (it was 1.43, and 20 411 at 1 GW), a normal one (1 kW) a number below 1.
 Prints "N passed, N failed".
 """
 import json
@@ -142,5 +147,29 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, d, err = run_json("engine", "fit-mt", MAP)
     T.check(rc == 0 and d is not None and 0.99 < d["r_squared"] <= 1 and d["r_squared_null_reason"] is None,
             f"fit-mt shipped map: R^2 a number ({rc}: {d and d.get('r_squared')})")
+
+for args, field in ((["otto", "--compression-ratio", "1e300"], "compression_ratio"),
+                    (["diesel", "--compression-ratio", "1e300"], "compression_ratio"),
+                    (["diesel", "--compression-ratio", "18", "--cutoff-ratio", "1e300"], "cutoff_ratio"),
+                    (["dual", "--compression-ratio", "18", "--cutoff-ratio", "1e300"], "cutoff_ratio"),
+                    (["otto", "--compression-ratio", "10", "--pressure-ratio", "1e300"], "pressure_ratio"),
+                    (["otto", "--compression-ratio", "10", "--heat-input-kj-per-kg", "1e300"], "heat_input_kj_per_kg")):
+    p = run("engine", "cycle", "--type", *args, "--json")
+    T.check(p.returncode == 2 and one_line(p.stderr, field + ":") and "expected" in p.stderr and p.stdout == "",
+            f"engine cycle {args}: exit 2, one line with the range ({p.returncode}: {p.stderr!r})")
+rc, d, err = run_json("engine", "cycle", "--type", "otto", "--compression-ratio", "1000")
+T.check(rc == 0 and d is not None and 0.9 < d["thermal_efficiency"] < 1, f"engine cycle r = 1000 computes ({rc}: {err})")
+
+CAR = os.path.join(VEH, "compact_gasoline.yaml")
+p = run("run", CAR, "--cycle", "udds", "--accessory-w", "1e9", "--json")
+T.check(p.returncode == 1 and one_line(p.stderr, "engine.accessory_power_w: the engine cannot serve") and p.stdout == "",
+        f"run --accessory-w 1e9: exit 1, one line ({p.returncode}: {p.stderr!r})")
+rc, d, err = run_json("run", CAR, "--cycle", "udds", "--accessory-w", "70000")
+T.check(rc == 0 and d is not None and d["mean_engine_efficiency"] is None and
+        "more than its full load" in (d.get("mean_engine_efficiency_null_reason") or ""),
+        f"run --accessory-w 70000: efficiency null with the reason ({rc}: {d and d.get('mean_engine_efficiency')})")
+rc, d, err = run_json("run", CAR, "--cycle", "udds", "--accessory-w", "1000")
+T.check(rc == 0 and d is not None and 0 < d["mean_engine_efficiency"] < 1 and d["mean_engine_efficiency_null_reason"] is None,
+        f"run --accessory-w 1000: an efficiency ({rc}: {d and d.get('mean_engine_efficiency')})")
 
 sys.exit(T.summary())

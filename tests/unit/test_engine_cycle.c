@@ -110,12 +110,51 @@ static void test_errors(void **state)
     assert_int_equal(pt_air_cycle_compute(&d, &r, &diag), PT_ERR_INVALID_ARG);
 }
 
+/* the ranges: every cycle either refuses with the field of the offending input or computes a
+ * finite efficiency strictly between 0 and 1 (never 0 or NaN with PT_OK) */
+static void expect_range(pt_air_cycle_kind kind, double r, double alpha, double beta, double q, double gamma,
+                         const char *field)
+{
+    pt_air_cycle_def d = pt_air_cycle_def_default();
+    d.kind = kind, d.compression_ratio = r, d.pressure_ratio = alpha, d.cutoff_ratio = beta;
+    d.heat_input_j_per_kg = q, d.gamma = gamma;
+    pt_air_cycle_result res;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_status st = pt_air_cycle_compute(&d, &res, &diag);
+    if (field) {
+        assert_int_equal(st, PT_ERR_OUT_OF_RANGE);
+        assert_string_equal(diag.field, field);
+    } else {
+        assert_int_equal(st, PT_OK);
+        assert_true(res.thermal_efficiency > 0.0 && res.thermal_efficiency < 1.0);
+    }
+}
+
+static void test_extreme_ratios(void **state)
+{
+    (void)state;
+    expect_range(PT_AIR_OTTO, 1e300, 0.0, 0.0, 1.8e6, 1.4, "compression_ratio");
+    expect_range(PT_AIR_DIESEL, 1e300, 0.0, 0.0, 1.8e6, 1.4, "compression_ratio");
+    expect_range(PT_AIR_DIESEL, 18.0, 0.0, 1e300, 1.8e6, 1.4, "cutoff_ratio");
+    expect_range(PT_AIR_DIESEL, 18.0, 0.0, 18.5, 1.8e6, 1.4, "cutoff_ratio"); /* past BDC */
+    expect_range(PT_AIR_DUAL, 18.0, 1.5, 1e300, 1.8e6, 1.4, "cutoff_ratio");
+    expect_range(PT_AIR_OTTO, 10.0, 1e300, 0.0, 1.8e6, 1.4, "pressure_ratio");
+    expect_range(PT_AIR_OTTO, 10.0, 0.0, 0.0, 1e300, 1.4, "heat_input_kj_per_kg");
+    expect_range(PT_AIR_DIESEL, 18.0, 0.0, 0.0, 1e300, 1.4, "heat_input_kj_per_kg");
+    expect_range(PT_AIR_OTTO, 10.0, 0.0, 0.0, 1.8e6, 1e300, "gamma");
+    /* the edges of the range compute */
+    expect_range(PT_AIR_OTTO, PT_AIR_CYCLE_MAX_RATIO, 0.0, 0.0, 1.8e6, 1.4, NULL);
+    expect_range(PT_AIR_DIESEL, 18.0, 0.0, 18.0, 1.8e6, 1.4, NULL);
+    expect_range(PT_AIR_OTTO, 10.0, PT_AIR_CYCLE_MAX_RATIO, 0.0, 1.8e6, 1.4, NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_otto_efficiency),    cmocka_unit_test(test_diesel_cengel),
         cmocka_unit_test(test_dual_limits_and_area), cmocka_unit_test(test_part_throttle),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_errors),     cmocka_unit_test(test_extreme_ratios),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -308,6 +308,15 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     pt_engine_summary es;
     pt_model_engine_summary(m, &es);
     d->w_peak_power = es.peak_power_speed_radps;
+    /* an accessory load the engine cannot serve even at peak power is not a run: the engine
+     * would "supply" it out of nothing (an energy balance that creates energy) */
+    if (!(d->acc_w < es.peak_power_w)) {
+        double acc_w = d->acc_w;
+        pt_free(d);
+        return pt_diag_fail_value(diag, PT_ERR_INFEASIBLE, "engine.accessory_power_w",
+                                  "the engine cannot serve this accessory load (not below its peak power)", acc_w,
+                                  "below the engine's peak power");
+    }
     d->fl_floor = curve_floor(m->full_load, (double)INFINITY);
     d->cvt = t->kind == PT_TRANS_CVT && t->n_gears == 0;
     d->n_gears = t->n_gears;

@@ -1140,6 +1140,9 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
         sum->range_m = NAN;
     }
     sum->mean_engine_efficiency = e->fuel_j > 0.0 ? sum->mean_engine_efficiency / e->fuel_j : (double)NAN;
+    /* above 1 the engine was asked for more than its full load (an accessory load it cannot
+     * serve at the speeds of the run) and the work counted was never supplied: no efficiency */
+    if (!(sum->mean_engine_efficiency <= 1.0)) sum->mean_engine_efficiency = (double)NAN;
     double sinks = e->aero_j + e->rolling_j + e->grade_j + e->kinetic_j + e->braking_j + e->driveline_loss_j +
                    e->engine_loss_j + e->motor_loss_j + e->battery_loss_j + e->accessory_j;
     e->residual_j = e->fuel_j + e->battery_j - sinks;

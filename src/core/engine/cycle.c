@@ -29,8 +29,8 @@ pt_status pt_air_cycle_compute(const pt_air_cycle_def *d, pt_air_cycle_result *o
     if (d->kind < PT_AIR_OTTO || d->kind > PT_AIR_DUAL)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "type", "unknown cycle", "otto, diesel or dual");
     const double r = d->compression_ratio, g = d->gamma, R = d->gas_constant_j_per_kgk;
-    if (!isfinite(r) || !(r > 1.0))
-        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "compression_ratio", "must exceed 1", r, "> 1");
+    if (!isfinite(r) || !(r > 1.0 && r <= PT_AIR_CYCLE_MAX_RATIO))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "compression_ratio", "out of range", r, "1 < r <= 1000");
     if (!isfinite(g) || !(g > 1.0))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "gamma", "must exceed 1", g, "> 1");
     if (!isfinite(R) || !(R > 0.0))
@@ -45,12 +45,14 @@ pt_status pt_air_cycle_compute(const pt_air_cycle_def *d, pt_air_cycle_result *o
     if (!isfinite(pe) || d->exhaust_pressure_pa < 0.0)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "exhaust_pressure_kpa", "must be positive",
                                   d->exhaust_pressure_pa / 1e3, "> 0");
-    if (!isfinite(d->pressure_ratio) || (d->pressure_ratio != 0.0 && d->pressure_ratio < 1.0))
-        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "pressure_ratio", "must be at least 1",
-                                  d->pressure_ratio, ">= 1");
-    if (!isfinite(d->cutoff_ratio) || (d->cutoff_ratio != 0.0 && d->cutoff_ratio < 1.0))
-        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "cutoff_ratio", "must be at least 1", d->cutoff_ratio,
-                                  ">= 1");
+    if (!isfinite(d->pressure_ratio) ||
+        (d->pressure_ratio != 0.0 && !(d->pressure_ratio >= 1.0 && d->pressure_ratio <= PT_AIR_CYCLE_MAX_RATIO)))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "pressure_ratio", "out of range", d->pressure_ratio,
+                                  "1 <= pressure_ratio <= 1000");
+    if (!isfinite(d->cutoff_ratio) || (d->cutoff_ratio != 0.0 && !(d->cutoff_ratio >= 1.0 && d->cutoff_ratio <= r)))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "cutoff_ratio",
+                                  "out of range (the cut-off ends before bottom dead centre: V4 <= V1)",
+                                  d->cutoff_ratio, "1 <= cutoff_ratio <= compression_ratio");
     if (!isfinite(d->heat_input_j_per_kg) || d->heat_input_j_per_kg < 0.0)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "heat_input_kj_per_kg", "must not be negative",
                                   d->heat_input_j_per_kg / 1e3, ">= 0");
@@ -82,6 +84,15 @@ pt_status pt_air_cycle_compute(const pt_air_cycle_def *d, pt_air_cycle_result *o
             beta = 1.0 + rest / (cp * alpha * t2);
         }
     }
+    /* a ratio derived from the heat input obeys the same ranges: the heat added at constant
+     * pressure ends by bottom dead centre, the constant-volume rise stays within the range */
+    if (!(beta <= r))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "heat_input_kj_per_kg",
+                                  "too large: the constant-pressure heat addition passes bottom dead centre", q / 1e3,
+                                  "a cut-off ratio <= compression_ratio");
+    if (!(alpha <= PT_AIR_CYCLE_MAX_RATIO))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "heat_input_kj_per_kg",
+                                  "too large: the pressure ratio exceeds 1000", q / 1e3, "a pressure ratio <= 1000");
     double v3 = v2, p3 = alpha * p2, t3 = alpha * t2;
     double p4 = p3, v4 = beta * v3, t4 = beta * t3;
     double v5 = v1, p5 = p4 * pow(v4 / v5, g), t5 = t4 * pow(v4 / v5, g - 1.0);
@@ -94,6 +105,12 @@ pt_status pt_air_cycle_compute(const pt_air_cycle_def *d, pt_air_cycle_result *o
         o->t_k[i] = tt[i];
         o->v_m3_per_kg[i] = vv[i];
     }
+    /* the ranges keep every state finite for gamma up to ~100 (1000^(gamma) < DBL_MAX); a gamma
+     * beyond that overflows: refused rather than reported as inf or 0 */
+    for (int i = 0; i < 5; i++)
+        if (!isfinite(pp[i]) || !isfinite(tt[i]) || !(pp[i] > 0.0) || !(tt[i] > 0.0))
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "gamma", "too large: the cycle's states overflow", g,
+                                      "a gamma whose states stay finite (1 < gamma, r^gamma finite)");
     o->heat_input_j_per_kg = qin;
     o->gross_work_j_per_kg = qin - qout;
     o->pumping_work_j_per_kg = (pe - p1) * (v1 - v2);
