@@ -14,7 +14,7 @@
 #include <float.h>
 #include <math.h>
 
-static inline double pt_moved_distance_m_(double distance_m, double target_distance_m, int steps)
+static inline double pti_moved_distance_m(double distance_m, double target_distance_m, int steps)
 {
     double tol_m = 2.0 * (double)(steps > 1 ? steps : 1) * DBL_EPSILON * fabs(target_distance_m);
     return distance_m <= tol_m ? 0.0 : distance_m;

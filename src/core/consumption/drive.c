@@ -1125,7 +1125,7 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
         }
     }
     /* totals */
-    sum->distance_m = pt_moved_distance_m_(sum->distance_m, sum->target_distance_m, c->n);
+    sum->distance_m = pti_moved_distance_m(sum->distance_m, sum->target_distance_m, c->n);
     pt_energy_audit *e = &sum->energy;
     sum->fuel_m3 = sum->fuel_kg / d->fuel.density_kg_per_m3;
     sum->co2_kg = sum->fuel_kg * d->fuel.co2_kg_per_kg;

@@ -557,7 +557,7 @@ static pt_status run_impl(const pt_fastsim *m, const pt_series *cyc, double init
            mc_kj = rs.mc_kj, ess_loss_kj = rs.ess_loss_kj, aux_kj = rs.aux_kj, fc_kj = rs.fc_kj, tire_kj = rs.tire_kj,
            regen_kj = rs.regen_kj, miss_max = rs.miss_max;
     int miss_steps = rs.miss_steps;
-    if (pt_moved_distance_m_(dist_m, cyc_dist_m, cyc->n) == 0.0) dist_m = dist_mi = 0.0;
+    if (pti_moved_distance_m(dist_m, cyc_dist_m, cyc->n) == 0.0) dist_m = dist_mi = 0.0;
 
     out->powertrain = m->powertrain;
     out->steps = cyc->n;
