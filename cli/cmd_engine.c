@@ -1250,6 +1250,16 @@ static int engine_net(int argc, char **argv)
         double xs[256], ys[256];
         int m = csv->nrows < 256 ? csv->nrows : 256;
         for (int i = 0; i < m; i++) xs[i] = pt_rpm_to_radps(pt_csv_at(csv, i, cx)), ys[i] = pt_csv_at(csv, i, cy);
+        /* a negative friction would make the mechanical efficiency exceed 1 */
+        for (int i = 0; i < m; i++) {
+            if (ys[i] < 0.0) {
+                fprintf(stderr, "%s:%d:%d: fmep_pa: friction must not be negative, a mechanical efficiency above 1 "
+                                "(got %.10g, expected >= 0)\n",
+                        fmepf, csv->row_line[i], pt_csv_cell_column(csv, i, cy), ys[i]);
+                pt_csv_destroy(csv);
+                return CLI_BAD_INPUT;
+            }
+        }
         pt_status st = pt_table1d_create(m, xs, ys, PT_OOR_CLAMP, &ft, &d);
         pt_csv_destroy(csv);
         if (st != PT_OK) {

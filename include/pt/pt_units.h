@@ -21,6 +21,8 @@ extern "C" {
 #define PT_KWH_PER_GALLON_GASOLINE_EQ 33.7 /* EPA MPGe convention */
 #define PT_PA_PER_KPA 1000.0
 #define PT_K_AT_0C 273.15
+/* the fastest a speed axis (engine or motor map, curve) may go: a faster value is a unit mistake */
+#define PT_MAX_SPEED_RPM 100000.0
 
 static inline double pt_rpm_to_radps(double rpm) { return rpm * (PT_PI / 30.0); }
 static inline double pt_radps_to_rpm(double radps) { return radps * (30.0 / PT_PI); }

@@ -113,6 +113,9 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
             snprintf(diag->field, sizeof diag->field, "%s", col);
             if (diag->has_got && cv >= 0 && col == c->names[cv]) diag->got_value /= vscale;
             if (diag->has_got && cg >= 0 && col == c->names[cg]) diag->got_value /= gscale;
+            if (tmp.status == PT_ERR_OUT_OF_RANGE && cg >= 0 && col == c->names[cg])
+                diag->expected = gscale != 1.0 ? "-100 <= grade_pct <= 100"
+                                               : "-1 <= grade <= 1; grade is a fraction, grade_pct a percentage";
             snprintf(diag->file, sizeof diag->file, "%s", c->source);
             diag->line = (idx >= 0 && idx < n) ? c->row_line[idx] : (n > 0 ? c->row_line[n - 1] : 1);
             diag->column = (idx >= 0 && idx < n && kc >= 0) ? pt_csv_cell_column(c, idx, kc) : 1;

@@ -190,6 +190,30 @@ static int speed_column(const pt_csv *c, double *scale)
     return k;
 }
 
+/* every speed of column ks (scale ss to rad/s) at most PT_MAX_SPEED_RPM */
+static pt_status check_speeds(const pt_csv *c, int ks, double ss, pt_diag *diag)
+{
+    for (int r = 0; r < c->nrows; r++)
+        if (pt_csv_at(c, r, ks) * ss > pt_rpm_to_radps(PT_MAX_SPEED_RPM))
+            return cell_fail(diag, c, r, ks, "speed beyond 100000 rpm", "<= 100000 rpm");
+    return PT_OK;
+}
+
+/* fuel rates or BSFC: none negative, not all zero (an empty cell is left to build_grid) */
+static pt_status check_fuel_values(const pt_csv *c, int k, pt_diag *diag)
+{
+    int any = 0;
+    for (int r = 0; r < c->nrows; r++) {
+        double v = pt_csv_at(c, r, k);
+        if (v < 0.0) return cell_fail(diag, c, r, k, "fuel must not be negative", ">= 0");
+        any |= v > 0.0;
+    }
+    if (!any)
+        return map_fail_at(diag, c, c->row_line[0], pt_csv_cell_column(c, 0, k), c->names[k],
+                           "every fuel value is zero: the engine would burn nothing", "some values > 0");
+    return PT_OK;
+}
+
 static double fuel_gps_value(const pt_csv *c, int r, const int *cols, double sx)
 {
     (void)sx;
@@ -236,7 +260,9 @@ pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_d
         st = missing_cols(diag, c, "a fuel map needs speed, torque and fuel columns",
                           "speed_rpm or speed_radps, torque_nm, fuel_g_per_s or fuel_rate_kgps or bsfc_g_per_kwh");
     } else {
-        st = build_grid(c, ks, ss, kt, 1.0, fn, cols, out, block, diag);
+        st = check_speeds(c, ks, ss, diag);
+        if (st == PT_OK) st = check_fuel_values(c, cols[0], diag);
+        if (st == PT_OK) st = build_grid(c, ks, ss, kt, 1.0, fn, cols, out, block, diag);
     }
     pt_csv_destroy(c);
     return st;
@@ -247,6 +273,8 @@ static pt_status fill_curve(const pt_csv *c, int kx, double sx, int ky, double s
     if (c->nrows > PT_MAX_CURVE)
         return map_fail(diag, c, c->row_line[PT_MAX_CURVE], "", "too many points for a curve", "at most 64");
     if (c->nrows < 2) return map_fail(diag, c, c->row_line[0], "", "a curve needs at least two points", ">= 2");
+    pt_status st = check_speeds(c, kx, sx, diag);
+    if (st != PT_OK) return st;
     for (int i = 0; i < c->nrows; i++) {
         out->x[i] = pt_csv_at(c, i, kx) * sx;
         out->y[i] = pt_csv_at(c, i, ky) * sy;
@@ -295,7 +323,7 @@ pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block
     if (ks < 0 || kt < 0 || cols[0] < 0)
         st = missing_cols(diag, c, "a motor map needs speed, torque and efficiency columns",
                           "speed_rpm or speed_radps, torque_nm, efficiency");
-    else
+    else if ((st = check_speeds(c, ks, ss, diag)) == PT_OK)
         st = build_grid(c, ks, ss, kt, 1.0, eff_value, cols, out, block, diag);
     pt_csv_destroy(c);
     return st;
@@ -371,6 +399,15 @@ pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_
             break;
         }
         double rch = kc >= 0 ? pt_csv_at(c, r, kc) : pt_csv_at(c, r, kd);
+        if (!(pt_csv_at(c, r, ko) > 0.0)) { /* NaN (an empty cell) fails too */
+            st = cell_fail(diag, c, r, ko, "open-circuit voltage must be positive", "> 0 V");
+            break;
+        }
+        if (!(pt_csv_at(c, r, kd) >= 0.0) || (kc >= 0 && !(rch >= 0.0))) {
+            st = cell_fail(diag, c, r, pt_csv_at(c, r, kd) >= 0.0 ? kc : kd, "resistance must not be negative",
+                           ">= 0 ohm");
+            break;
+        }
         ocv.x[ocv.n] = rd.x[rd.n] = rc.x[rc.n] = soc;
         ocv.y[ocv.n++] = pt_csv_at(c, r, ko) * ns;
         rd.y[rd.n++] = pt_csv_at(c, r, kd) * ns / np;

@@ -80,6 +80,20 @@ pt_status pti_check_curve(const pt_curve *c, const char *name, const char *xname
     return PT_OK;
 }
 
+pt_status pti_check_curve_values(const pt_curve *c, const char *field, int allow_zero, const char *reason,
+                                 const char *expected, pt_diag *diag)
+{
+    for (int i = 0; i < c->n; i++) {
+        double y = c->y[i];
+        if (allow_zero ? !(y >= 0.0) : !(y > 0.0)) {
+            pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, NULL, reason, y, expected);
+            pt_diag_set_field_index(diag, field, i, NULL);
+            return PT_ERR_OUT_OF_RANGE;
+        }
+    }
+    return PT_OK;
+}
+
 pt_status pti_check_grid(const pt_grid *g, const char *field, pt_diag *diag)
 {
     if (g->nx == 0 && g->ny == 0) return PT_OK;

@@ -21,6 +21,10 @@ pt_status pti_need_range(double v, double lo, double hi, const char *field, cons
  * "<name>.<xname>[i]" and "<name>.<yname>[i]". */
 pt_status pti_check_curve(const pt_curve *c, const char *name, const char *xname, const char *yname,
                           int min_points, pt_diag *diag);
+/* The y values of a curve: each > 0 (allow_zero 0) or >= 0 (allow_zero 1); fails with reason and
+ * expected (static strings) at "<field>[i]". */
+pt_status pti_check_curve_values(const pt_curve *c, const char *field, int allow_zero, const char *reason,
+                                 const char *expected, pt_diag *diag);
 /* A grid: absent (0 x 0), or at least 2 x 2 with increasing axes and finite values. */
 pt_status pti_check_grid(const pt_grid *g, const char *field, pt_diag *diag);
 

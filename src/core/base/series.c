@@ -1,7 +1,8 @@
 /* series.c - validated time series (driving cycles) and their statistics.
  *
  * Invariant after create: n >= 2, times finite and strictly increasing, speeds finite and
- * non-negative, grades finite with |grade| <= 1.
+ * non-negative and at most 1000 km/h (PTI_SERIES_MAX_SPEED_MPS), grades finite with |grade| <= 1
+ * (100 %).
  *
  * Statistics (see docs/models/cycles.md):
  *   distance      = sum over intervals of (v[i] + v[i+1]) / 2 * dt    (trapezoid)
@@ -17,6 +18,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* no road vehicle reaches 1000 km/h: a faster sample is a unit or column mistake */
+#define PTI_SERIES_MAX_SPEED_MPS (1000.0 / 3.6)
 
 static pt_status fail_at(pt_diag *diag, pt_status st, const char *name, int i, const char *reason,
                          double got, const char *expected)
@@ -49,12 +53,15 @@ pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
         if (speed_mps[i] < 0.0)
             return fail_at(diag, PT_ERR_OUT_OF_RANGE, "speed_mps", i, "speed must not be negative",
                            speed_mps[i], ">= 0");
+        if (speed_mps[i] > PTI_SERIES_MAX_SPEED_MPS)
+            return fail_at(diag, PT_ERR_OUT_OF_RANGE, "speed_mps", i, "speed beyond 1000 km/h",
+                           speed_mps[i], "<= 1000 km/h");
         if (grade && !isfinite(grade[i]))
             return fail_at(diag, PT_ERR_NOT_FINITE, "grade", i, "must be a finite number", grade[i],
                            "finite");
         if (grade && fabs(grade[i]) > 1.0)
             return fail_at(diag, PT_ERR_OUT_OF_RANGE, "grade", i,
-                           "grade is a fraction (rise/run), not a percentage", grade[i],
+                           "grade steeper than 100 % (the rise exceeds the run)", grade[i],
                            "-1 <= grade <= 1");
     }
     pt_series *s = pt_calloc(1, sizeof *s);

@@ -36,7 +36,14 @@ pt_status pt_engine_def_validate(const pt_engine_def *e, pt_diag *diag)
     for (int i = 0; i < e->full_load_torque.n; i++) {
         if (e->full_load_torque.x[i] < 0.0) {
             pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, NULL, "engine speed must not be negative",
-                               pt_radps_to_rpm(e->full_load_torque.x[i]), ">= 0 rpm");
+                               e->full_load_torque.x[i], ">= 0 rpm");
+            pt_diag_set_field_index(diag, "engine.full_load_torque.speed_rpm", i, NULL);
+            return PT_ERR_OUT_OF_RANGE;
+        }
+        if (e->full_load_torque.x[i] > pt_rpm_to_radps(PT_MAX_SPEED_RPM)) {
+            /* got in rad/s, the SI value: the loader prints it in the file's unit */
+            pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, NULL, "speed beyond 100000 rpm", e->full_load_torque.x[i],
+                               "<= 100000 rpm");
             pt_diag_set_field_index(diag, "engine.full_load_torque.speed_rpm", i, NULL);
             return PT_ERR_OUT_OF_RANGE;
         }
@@ -52,10 +59,16 @@ pt_status pt_engine_def_validate(const pt_engine_def *e, pt_diag *diag)
                           "torque_nm", 2, diag));
     PTI_CHECK(pti_check_grid(&e->fuel_map, "engine.fuel_map_file", diag));
     if (e->fuel_map.nx) {
-        for (int k = 0; k < e->fuel_map.nx * e->fuel_map.ny; k++)
+        int any = 0;
+        for (int k = 0; k < e->fuel_map.nx * e->fuel_map.ny; k++) {
             if (e->fuel_map.z[k] < 0.0)
                 return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine.fuel_map_file",
                                           "fuel rate must not be negative", e->fuel_map.z[k], ">= 0");
+            any |= e->fuel_map.z[k] > 0.0;
+        }
+        if (!any)
+            return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, "engine.fuel_map_file",
+                                "every fuel value is zero: the engine would burn nothing", "some values > 0");
     }
     PTI_CHECK(pti_need_positive(e->idle_speed_radps, "engine.idle_speed_rpm", diag));
     PTI_CHECK(pti_need_nonneg(e->max_speed_radps, "engine.max_speed_rpm", diag));
@@ -137,6 +150,34 @@ static pt_status check_engine_geometry(const pt_engine_def *e, pt_diag *diag)
     return pt_engine_chapter_validate(e, diag);
 }
 
+/* The friction fmep = a + b w + c w^2 must not turn negative between standstill and the top
+ * speed (engine.max_speed_rpm, else the last full-load point, else PT_MAX_SPEED_RPM): a negative
+ * friction makes the indicated torque smaller than the gross one, a mechanical efficiency above 1.
+ * A quadratic's minimum on [0, top] is at an end or at its vertex. */
+static pt_status check_fmep(const pt_engine_def *d, pt_diag *diag)
+{
+    double top = d->max_speed_radps > 0.0 ? d->max_speed_radps
+                 : d->full_load_torque.n ? d->full_load_torque.x[d->full_load_torque.n - 1]
+                                         : pt_rpm_to_radps(PT_MAX_SPEED_RPM);
+    double w[3] = {0.0, top, 0.0};
+    int n = 2;
+    if (d->fmep_c_pa_per_radps2 > 0.0) {
+        double v = -d->fmep_b_pa_per_radps / (2.0 * d->fmep_c_pa_per_radps2);
+        if (v > 0.0 && v < top) w[n++] = v;
+    }
+    for (int i = 0; i < n; i++) {
+        double f = pt_engine_fmep_pa(d, w[i]);
+        if (f < 0.0)
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE,
+                                      d->fmep_b_pa_per_radps < 0.0 ? "engine.fmep_b_pa_per_radps"
+                                                                   : "engine.fmep_c_pa_per_radps2",
+                                      "friction (fmep) turns negative below the top engine speed: a mechanical "
+                                      "efficiency above 1",
+                                      f, "fmep >= 0 Pa up to the top speed");
+    }
+    return PT_OK;
+}
+
 pt_status pt_engine_chapter_validate(const pt_engine_def *d, pt_diag *diag)
 {
     int fo[PT_MAX_CYLINDERS];
@@ -162,6 +203,7 @@ pt_status pt_engine_chapter_validate(const pt_engine_def *d, pt_diag *diag)
     if (st == PT_OK) st = pti_need_range(d->fmep_b_pa_per_radps, -1e8, 1e8, "engine.fmep_b_pa_per_radps", "finite", diag);
     if (st == PT_OK)
         st = pti_need_range(d->fmep_c_pa_per_radps2, -1e8, 1e8, "engine.fmep_c_pa_per_radps2", "finite", diag);
+    if (st == PT_OK) st = check_fmep(d, diag);
     if (st == PT_OK) st = pti_need_range(d->accessory_torque_nm, 0.0, 1e6, "engine.accessory_torque_nm", ">= 0", diag);
     if (st == PT_OK) {
         pt_mt_params mt = pt_mt_from_def(d);

@@ -117,6 +117,12 @@ static pt_status check_battery(const pt_battery_def *b, pt_diag *diag)
         PTI_CHECK(pti_check_curve(&b->ocv_v, "battery.ocv", "soc", "ocv_v", 2, diag));
         PTI_CHECK(pti_check_curve(&b->r_discharge_ohm, "battery.r_discharge", "soc", "r_ohm", 2, diag));
         PTI_CHECK(pti_check_curve(&b->r_charge_ohm, "battery.r_charge", "soc", "r_ohm", 2, diag));
+        PTI_CHECK(pti_check_curve_values(&b->ocv_v, "battery.ocv.ocv_v", 0, "open-circuit voltage must be positive",
+                                         "> 0 V", diag));
+        PTI_CHECK(pti_check_curve_values(&b->r_discharge_ohm, "battery.r_discharge.r_ohm", 1,
+                                         "resistance must not be negative", ">= 0 ohm", diag));
+        PTI_CHECK(pti_check_curve_values(&b->r_charge_ohm, "battery.r_charge.r_ohm", 1,
+                                         "resistance must not be negative", ">= 0 ohm", diag));
     } else {
         PTI_CHECK(pti_need_positive(b->nominal_voltage_v, "battery.nominal_voltage_v", diag));
         PTI_CHECK(pti_need_nonneg(b->resistance_ohm, "battery.resistance_ohm", diag));
