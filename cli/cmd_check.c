@@ -1,6 +1,8 @@
 /* cmd_check.c - `ptsim check VEHICLE.yaml`: validate a vehicle file and describe it. */
 #include "cli.h"
 #include "commands.h"
+#include "run_fastsim.h"
+#include "pt/pt_fastsim.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -34,6 +36,19 @@ int cmd_check(int argc, char **argv)
     pt_model *m;
     rc = cli_load_model(c.positional[0], &c, &doc, &m);
     if (rc) return rc;
+    /* a fastsim: section is checked as `run --model fastsim` checks it, but for the hybrids that
+     * model does not simulate yet (their native model is what check describes) */
+    pt_fastsim_powertrain fpt = pt_vehicle_doc_def(doc)->fastsim.powertrain;
+    if (pt_vehicle_doc_has(doc, "fastsim") && fpt != PT_FASTSIM_HEV && fpt != PT_FASTSIM_PHEV) {
+        pt_fastsim *fm = NULL;
+        rc = cli_fastsim_model(doc, c.positional[0], &fm);
+        pt_fastsim_destroy(fm);
+        if (rc) {
+            pt_model_destroy(m);
+            pt_vehicle_doc_destroy(doc);
+            return rc;
+        }
+    }
     const pt_vehicle_def *d = pt_model_def(m);
     double a, b, cc;
     pt_model_road_load_coefficients(m, &a, &b, &cc);

@@ -141,6 +141,20 @@ static cJSON *label_entry(double unadj, double adj, const char *unit)
     return o;
 }
 
+int cli_fastsim_model(const pt_vehicle_doc *doc, const char *vehicle_path, pt_fastsim **out)
+{
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_fastsim_body body;
+    pt_fastsim_body_from_vehicle(pt_vehicle_doc_def(doc), &body);
+    if (pt_fastsim_create(&pt_vehicle_doc_def(doc)->fastsim, &body, out, &diag) != PT_OK) {
+        pt_vehicle_doc_locate(doc, &diag);
+        if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", vehicle_path);
+        return cli_fail(&diag, CLI_BAD_INPUT);
+    }
+    return CLI_OK;
+}
+
 int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_common *c, int label)
 {
     pt_diag diag;
@@ -151,15 +165,11 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
         return cli_fail(&diag, CLI_BAD_INPUT);
     }
     const pt_vehicle_def *def = pt_vehicle_doc_def(doc);
-    pt_fastsim_body body;
-    pt_fastsim_body_from_vehicle(def, &body);
     pt_fastsim *m = NULL;
-    if (pt_fastsim_create(&def->fastsim, &body, &m, &diag) != PT_OK) {
-        pt_vehicle_doc_locate(doc, &diag);
-        if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", vehicle_path);
-        int rc = cli_fail(&diag, CLI_BAD_INPUT);
+    int frc = cli_fastsim_model(doc, vehicle_path, &m);
+    if (frc != CLI_OK) {
         pt_vehicle_doc_destroy(doc);
-        return rc;
+        return frc;
     }
     pt_series *cyc = NULL;
     if (pt_io_cycle_load(cycle_arg, &cyc, &diag) != PT_OK) {

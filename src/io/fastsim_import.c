@@ -17,6 +17,7 @@
  */
 #include "io_internal.h"
 #include "pt/pt_alloc.h"
+#include "pt/pt_fastsim.h"
 #include "pt/pt_io.h"
 #include "pt/pt_units.h"
 
@@ -389,6 +390,74 @@ static double z(double v) { return isnan(v) ? 0.0 : v; }
         if (st_ != PT_OK) return st_;                                                            \
     } while (0)
 
+/* The database column a vehicle key was made from (a key of the fastsim: section carries the
+ * column's fastsim-2 name), so that a row that makes no valid vehicle is named by its cell. */
+static const struct {
+    const char *key;
+    col_id col;
+} key_cols[] = {
+    {"vehicle.mass_kg", C_GLIDER}, {"vehicle.drag_coefficient", C_DRAG}, {"vehicle.frontal_area_m2", C_AREA},
+    {"vehicle.rolling_resistance_coefficient", C_RR}, {"vehicle.cg_height_m", C_CG},
+    {"vehicle.wheelbase_m", C_WHEELBASE}, {"vehicle.cg_to_front_axle_m", C_AXLE_FRAC},
+    {"vehicle.tyre_road_friction", C_MU}, {"tyres.rolling_radius_m", C_WHEEL_RADIUS},
+    {"tyres.wheels_inertia_kgm2", C_WHEEL_INERTIA}, {"transmission.efficiency", C_TRANS_EFF},
+    {"transmission.final_drive_ratio", C_WHEEL_RADIUS}, {"engine.", C_FC_KW}, {"motor.", C_MC_KW},
+    {"battery.capacity_ah", C_ESS_KWH}, {"battery.soc_min", C_MIN_SOC}, {"battery.soc_max", C_MAX_SOC},
+    {"battery.soc_initial", C_MAX_SOC}, {"battery.max_", C_ESS_KW}, {"battery.charger_efficiency", C_CHG_EFF},
+    {"fastsim.veh_kg", C_GLIDER}, {"fastsim.fc_eff", C_FC_EFF_MAP}, {"fastsim.mc_eff", C_MC_EFF_MAP},
+    {"fastsim.fc_pwr_out_frac", C_FC_PWR_PERC}, {"fastsim.mc_pwr_out_frac", C_MC_PWR_PERC},
+};
+
+static int key_column(const char *field)
+{
+    for (size_t i = 0; i < sizeof key_cols / sizeof key_cols[0]; i++)
+        if (strncmp(field, key_cols[i].key, strlen(key_cols[i].key)) == 0) return (int)key_cols[i].col;
+    if (strncmp(field, "fastsim.", 8) == 0) {
+        size_t n = strcspn(field + 8, "[");
+        for (int c = 0; c < C_COUNT; c++) {
+            /* a key in kW or as a fraction is named like its column (fc_max_kw, max_accel_buffer_perc...) */
+            const char *sn = col_names[c][1];
+            if (strlen(sn) == n && strncmp(sn, field + 8, n) == 0) return c;
+        }
+    }
+    return -1;
+}
+
+/* The converted row must make a valid vehicle (the native checks, and the fastsim model's for the
+ * powertrains it simulates): a failure is reported at the row's cell the key came from, with the
+ * cell's text, and names the key. */
+static pt_status check_row(const row_ctx *rc, const pt_vehicle_def *d, int simulated)
+{
+    pt_diag vd;
+    pt_diag_clear(&vd);
+    pt_status st = pt_vehicle_def_validate(d, &vd);
+    if (st == PT_OK && simulated) {
+        pt_fastsim_body body;
+        pt_fastsim_body_from_vehicle(d, &body);
+        pt_fastsim *m = NULL;
+        st = pt_fastsim_create(&d->fastsim, &body, &m, &vd);
+        pt_fastsim_destroy(m);
+    }
+    if (st == PT_OK) return PT_OK;
+    if (st == PT_ERR_NO_MEMORY) return pt_diag_fail(rc->diag, st, "", NULL, NULL);
+    int c = key_column(vd.field);
+    if (rc->diag) {
+        char key[PT_DIAG_FIELD_MAX];
+        snprintf(key, sizeof key, "%s", vd.field);
+        *rc->diag = vd;
+        snprintf(rc->diag->file, sizeof rc->diag->file, "%s", rc->db->source);
+        rc->diag->line = rc->row + 2;
+        rc->diag->column = c >= 0 && find_col(rc->db, (col_id)c) >= 0 ? find_col(rc->db, (col_id)c) + 1 : 1;
+        if (c >= 0) {
+            snprintf(rc->diag->field, sizeof rc->diag->field, "%s", col_names[c][rc->db->snake]);
+            rc->diag->has_got = 0;
+            pt_diag_set_got_text(rc->diag, cell(rc->db, rc->row, (col_id)c));
+        }
+        snprintf(rc->diag->hint, sizeof rc->diag->hint, "this row makes no valid vehicle (%s)", key);
+    }
+    return st;
+}
+
 pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_def *out, pt_fastsim_import_info *info,
                                    pt_diag *diag)
 {
@@ -592,6 +661,7 @@ pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_
         snprintf(inf.note, sizeof inf.note, "%s vehicles are read but not yet simulated by the fastsim model",
                  f.fc_eff_type == PT_FASTSIM_FC_H2FC ? "fuel-cell" : (f.powertrain == PT_FASTSIM_HEV ? "HEV" : "PHEV"));
     d.fastsim = f;
+    TRY(check_row(&rc, &d, inf.simulated));
     *out = d;
     if (info) *info = inf;
     return PT_OK;
