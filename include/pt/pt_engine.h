@@ -148,10 +148,10 @@ typedef struct pt_engine_def {
     X(NUM, fmep_a_pa, "fmep_a_pa", "Pa", 1, 97000, PT_DEFAULT, NULL, ">= 0", _,                                        \
       "friction mep, constant term (fmep = a + b w + c w^2)")                                                          \
     X(NUM, fmep_b_pa_per_radps, "fmep_b_pa_per_radps", "Pa/(rad/s)", 1, (0.15e5 * 30.0 / (1000.0 * PT_PI)),            \
-      PT_DEFAULT, NULL, "any", _, "friction mep, linear term")                                                         \
+      PT_DEFAULT, NULL, "fmep >= 0 up to top speed", _, "friction mep, linear term")                                   \
     X(NUM, fmep_c_pa_per_radps2, "fmep_c_pa_per_radps2", "Pa/(rad/s)^2", 1,                                            \
-      (0.05e5 * (30.0 / (1000.0 * PT_PI)) * (30.0 / (1000.0 * PT_PI))), PT_DEFAULT, NULL, "any", _,                    \
-      "friction mep, quadratic term")                                                                                  \
+      (0.05e5 * (30.0 / (1000.0 * PT_PI)) * (30.0 / (1000.0 * PT_PI))), PT_DEFAULT, NULL,                              \
+      "fmep >= 0 up to top speed", _, "friction mep, quadratic term")                                                  \
     X(NUM, accessory_torque_nm, "accessory_torque_nm", "N m", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                       \
       "speed-proportional accessory load (power = torque x speed)")                                                    \
     X(NUM, mt_a, "mt_a", "-", 1, 5, PT_DEFAULT, NULL, "any", _, "MT part-throttle constant A")                         \
