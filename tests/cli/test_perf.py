@@ -154,6 +154,22 @@ check("fit B within 0.5 %", abs(j.get("b_n_per_mps", 0) / B - 1) < 5e-3, str(j.g
 check("fit C within 0.5 %", abs(j.get("c_n_per_mps2", 0) / C - 1) < 5e-3, str(j.get("c_n_per_mps2")))
 check("fit residual small", j.get("rms_residual_mps", 1) < 1e-6)
 check("fit plot written", os.path.exists(os.path.join(tmp, "cd", "coastdown_fit.svg")))
+# the same coast-down sampled at 100 Hz (dense data takes one RK4 step per sample, the sparse
+# eight): the same coefficients, to 1e-4 of each (the two fits' integration errors are ~1e-10,
+# the spread of A, B, C on noise-free data smaller still)
+dense = os.path.join(tmp, "coast_dense.csv")
+with open(dense, "w") as f:
+    f.write("time_s,speed_kmh\n")
+    vv, t, h = 33.0, 0.0, 0.01
+    for i in range(12001):
+        f.write(f"{t:.2f},{vv * 3.6:.10f}\n")
+        k1 = acc(vv); k2 = acc(vv + h / 2 * k1); k3 = acc(vv + h / 2 * k2); k4 = acc(vv + h * k3)
+        vv += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4); t += h
+        if vv < 2.0:
+            break
+jd = run_json("coastdown fit dense", "coastdown", "--fit", dense, "--mass-kg", str(M))
+for key in ("a_n", "b_n_per_mps", "c_n_per_mps2"):
+    check(f"dense fit {key} = sparse fit", abs(jd.get(key, 0) / j.get(key, 1) - 1) < 1e-4, f"{jd.get(key)} vs {j.get(key)}")
 
 # outputs
 out = os.path.join(tmp, "perf")

@@ -110,27 +110,45 @@ typedef struct fit_ctx {
     int n;
     double meff;
     int fit_b;
-    double *vs; /* n model speeds, scratch of the Jacobian's residual calls */
 } fit_ctx;
 
-static double cd_accel(const double *p, double v, double meff)
+static double cd_accel(const double *p, double v, double inv_meff)
 {
-    return -(p[0] + p[1] * v + p[2] * v * v) / meff;
+    return -(p[0] + p[1] * v + p[2] * v * v) * inv_meff;
+}
+
+/* The RK4 sub-step of the integrated model: 8 sub-steps per sample interval, but no shorter than
+ * this, so dense data (a 1 kHz logger) costs one step per sample and the fit stays linear in the
+ * number of rows with a small constant. 1/16 s keeps 0.5 s samples at 8 sub-steps as before; the
+ * RK4 error per step, ~(h/tau)^5 with the coast-down time constant tau = m/(2 C v) of tens of
+ * seconds, is below 1e-14 of the speed. */
+#define FIT_RK4_STEP_S 0.0625
+
+/* the RK4 sub-step and count for a sample interval dt_s */
+static double rk4_substep(double dt_s, int *sub)
+{
+    int k = dt_s >= 8.0 * FIT_RK4_STEP_S ? 8 : (int)ceil(dt_s / FIT_RK4_STEP_S);
+    *sub = k < 1 ? 1 : k;
+    return dt_s / *sub;
+}
+
+/* one classical RK4 step of m_eff dv/dt = -(A + B v + C v^2) */
+static double rk4_step(const double *p, double v, double h, double inv_meff)
+{
+    double k1 = cd_accel(p, v, inv_meff), k2 = cd_accel(p, v + 0.5 * h * k1, inv_meff);
+    double k3 = cd_accel(p, v + 0.5 * h * k2, inv_meff), k4 = cd_accel(p, v + h * k3, inv_meff);
+    return v + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
 /* model speeds at the sample times for p = (A, B, C, v0) */
 static void model_speeds(const fit_ctx *c, const double *p, double *out)
 {
-    double v = p[3];
+    double v = p[3], inv_meff = 1.0 / c->meff; /* a product in the chain of four, not a division */
     out[0] = v;
     for (int i = 1; i < c->n; i++) {
-        const int sub = 8;
-        double h = (c->t[i] - c->t[i - 1]) / sub;
-        for (int k = 0; k < sub; k++) {
-            double k1 = cd_accel(p, v, c->meff), k2 = cd_accel(p, v + 0.5 * h * k1, c->meff);
-            double k3 = cd_accel(p, v + 0.5 * h * k2, c->meff), k4 = cd_accel(p, v + h * k3, c->meff);
-            v += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        }
+        int sub;
+        double h = rk4_substep(c->t[i] - c->t[i - 1], &sub);
+        for (int k = 0; k < sub; k++) v = rk4_step(p, v, h, inv_meff);
         out[i] = v;
     }
 }
@@ -156,14 +174,40 @@ static void expand(const fit_ctx *c, const double *q, double *p)
     }
 }
 
-/* the residual of the free parameters q, for pt_lsq_jacobian_fd */
-static int free_residuals(const double *q, double *r, void *user)
+/* Forward-difference Jacobian of the speed residual in the free parameters q (row-major n x np,
+ * column k = (r(q + h_k e_k) - r0) / h_k, the pt_lsq_jacobian_fd formula): the np perturbed
+ * models are integrated in one pass over the rows, np independent RK4 chains side by side instead
+ * of np passes each waiting on its own chain. Each lane does the operations of model_speeds. */
+static void jacobian_fd(const fit_ctx *c, const double *q, int np, const double *r0, const double *h, double *jac)
 {
-    const fit_ctx *c = user;
-    double p[4];
-    expand(c, q, p);
-    residuals(c, p, c->vs, r);
-    return 0;
+    double pk[4][4], v[4], inv_meff = 1.0 / c->meff;
+    for (int k = 0; k < np; k++) {
+        double qw[4];
+        memcpy(qw, q, (size_t)np * sizeof *qw);
+        qw[k] = q[k] + h[k];
+        expand(c, qw, pk[k]);
+        v[k] = pk[k][3];
+        jac[k] = (v[k] - c->v[0] - r0[0]) / h[k];
+    }
+    for (int i = 1; i < c->n; i++) {
+        int sub;
+        double hs = rk4_substep(c->t[i] - c->t[i - 1], &sub);
+        for (int s = 0; s < sub; s++) {
+            for (int k = 0; k < np; k++) v[k] = rk4_step(pk[k], v[k], hs, inv_meff);
+        }
+        for (int k = 0; k < np; k++) jac[(size_t)i * (size_t)np + (size_t)k] = (v[k] - c->v[i] - r0[i]) / h[k];
+    }
+}
+
+/* the largest relative change of a parameter from q to qn */
+static double max_rel_change(const double *q, const double *qn, int np)
+{
+    double rel = 0.0;
+    for (int k = 0; k < np; k++) {
+        double d = fabs(qn[k] - q[k]) / (fabs(qn[k]) + 1e-12);
+        if (d > rel) rel = d;
+    }
+    return rel;
 }
 
 /* forward-difference steps: 1e-6 of each parameter's size (v0 on a 1 m/s scale, the force
@@ -192,7 +236,7 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         }
     }
     const int np = fit_b ? 4 : 3;
-    fit_ctx c = {t, v, n, meff, fit_b, NULL};
+    fit_ctx c = {t, v, n, meff, fit_b};
     size_t nn = (size_t)(n + np);
     double *work = pt_malloc((nn * (size_t)np * 2 + nn * 2 + (size_t)n * 4) * sizeof *work);
     if (!work) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -204,7 +248,6 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
     double *rp = vp + n;                                  /* n */
     double *am = rp + n;                                  /* (n + np) x np, damped system */
     double *bm = am + nn * (size_t)np;                    /* n + np */
-    c.vs = vp;
     pt_status st = PT_OK;
     /* 1. linear start: -meff dv/dt = A + B v + C v^2 on central differences */
     {
@@ -227,7 +270,16 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         double q0[4];
         if (fit_b) q0[0] = b[0], q0[1] = b[1], q0[2] = b[2], q0[3] = v[0];
         else q0[0] = b[0], q0[1] = b[1], q0[2] = v[0];
-        /* 2. Levenberg-Marquardt on the integrated speed residual */
+        /* 2. Levenberg-Marquardt on the integrated speed residual; the damped solve's
+         * workspace from a size query */
+        double wq = 0.0;
+        LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n + np, np, 1, am, (lapack_int)nn, bm, (lapack_int)nn, &wq, -1);
+        lapack_int nlwork = wq >= (double)np ? (lapack_int)wq : np;
+        double *lwork = pt_malloc((size_t)nlwork * sizeof *lwork);
+        if (!lwork) {
+            pt_free(work);
+            return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+        }
         double q[4], p[4], lambda = 1e-3;
         memcpy(q, q0, sizeof q);
         expand(&c, q, p);
@@ -235,9 +287,9 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         int it;
         for (it = 0; it < 200; it++) {
             /* forward-difference Jacobian */
-            double h[4], qw[4];
+            double h[4];
             fd_steps(q, np, h);
-            pt_lsq_jacobian_fd(free_residuals, &c, n, np, q, r, h, qw, rp, jac);
+            jacobian_fd(&c, q, np, r, h, jac);
             /* column scales for the damping */
             double dcol[4];
             for (int k = 0; k < np; k++) {
@@ -247,26 +299,24 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             }
             int accepted = 0;
             for (int tries = 0; tries < 30 && !accepted; tries++) {
-                /* A = [J; sqrt(lambda) D], b = [-r; 0]; dgels overwrites, so rebuild each try */
-                for (int i = 0; i < n; i++) {
-                    for (int k = 0; k < np; k++) am[(size_t)i * (size_t)np + (size_t)k] = jac[(size_t)i * (size_t)np + (size_t)k];
-                    bm[i] = -r[i];
+                /* A = [J; sqrt(lambda) D], b = [-r; 0]; dgels overwrites, so rebuild each try.
+                 * A is built column-major for dgels_work with a workspace allocated once: the
+                 * row-major LAPACKE_dgels would transpose, NaN-scan and allocate n rows per try. */
+                for (int k = 0; k < np; k++) {
+                    double *col = am + (size_t)k * nn;
+                    for (int i = 0; i < n; i++) col[i] = jac[(size_t)i * (size_t)np + (size_t)k];
+                    for (int j = 0; j < np; j++) col[n + j] = j == k ? sqrt(lambda) * dcol[k] : 0.0;
                 }
-                for (int j = 0; j < np; j++) {
-                    for (int k = 0; k < np; k++) am[(size_t)(n + j) * (size_t)np + (size_t)k] = j == k ? sqrt(lambda) * dcol[k] : 0.0;
-                    bm[n + j] = 0.0;
-                }
-                lapack_int info2 = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', n + np, np, 1, am, np, bm, 1);
+                for (int i = 0; i < n; i++) bm[i] = -r[i];
+                for (int j = 0; j < np; j++) bm[n + j] = 0.0;
+                lapack_int info2 = LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n + np, np, 1, am, (lapack_int)nn, bm,
+                                                      (lapack_int)nn, lwork, nlwork);
                 double qn[4], pn[4];
                 for (int k = 0; k < np; k++) qn[k] = q[k] + (info2 == 0 ? bm[k] : 0.0);
                 expand(&c, qn, pn);
                 double ssn = residuals(&c, pn, vp, rp);
                 if (info2 == 0 && ssn <= ss) {
-                    double rel = 0.0;
-                    for (int k = 0; k < np; k++) {
-                        double d = fabs(qn[k] - q[k]) / (fabs(qn[k]) + 1e-12);
-                        if (d > rel) rel = d;
-                    }
+                    double rel = max_rel_change(q, qn, np);
                     memcpy(q, qn, sizeof q);
                     memcpy(r, rp, (size_t)n * sizeof *r);
                     double dss = ss - ssn;
@@ -275,11 +325,19 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
                     accepted = 1;
                     if (rel < 1e-12 || dss <= 1e-15 * (ss + 1e-300)) it = 1000;
                 } else {
+                    /* a rejected step that moves no parameter, or changes the sum of squares by
+                     * less than its rounding (the RK4 sums of n rows), has converged: raising
+                     * lambda further would only repeat the n-row integration */
+                    if (info2 == 0 && (max_rel_change(q, qn, np) < 1e-12 || fabs(ssn - ss) <= 1e-10 * ss)) {
+                        accepted = 1;
+                        it = 1000;
+                    }
                     lambda *= 10.0;
                 }
             }
             if (!accepted) break;
         }
+        pt_free(lwork);
         if (st == PT_OK) {
             out->iterations = it >= 1000 ? 0 : it;
             expand(&c, q, p);
@@ -288,9 +346,9 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             out->c_n_per_mps2 = p[2];
             out->rms_residual_mps = sqrt(ss / n);
             /* spread: s^2 (J^T J)^-1 at the solution */
-            double h[4], qw[4];
+            double h[4];
             fd_steps(q, np, h);
-            pt_lsq_jacobian_fd(free_residuals, &c, n, np, q, r, h, qw, rp, jac);
+            jacobian_fd(&c, q, np, r, h, jac);
             double jtj[16] = {0};
             for (int a1 = 0; a1 < np; a1++)
                 for (int b1 = 0; b1 < np; b1++) {
