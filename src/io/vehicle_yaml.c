@@ -607,6 +607,11 @@ static pt_status yaml_fail(walker *w, const yaml_parser_t *p, const char *data, 
 #define MAX_YAML_NESTING 32
 #define MAX_YAML_ANCHORS 64
 #define MAX_YAML_ALIASES 1024
+/* values, lists and mappings in one file: a vehicle file has a few hundred; libyaml's document
+ * costs ~300 bytes a node, so 4 MiB of "{}," would take ~400 MB loaded. Counted in the streaming
+ * pass below, before anything is built, so the loader's memory stays a small multiple of the
+ * file (at most ~20 MB of nodes). */
+#define MAX_YAML_NODES 65536
 
 /* libyaml's scanner slows down quadratically with the nesting depth of flow collections (it
  * rescans its stack of possible keys at every token), so 4 MiB of '[' would take hours. An event
@@ -619,7 +624,7 @@ static pt_status check_nesting(walker *w, const char *data, size_t size)
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) return pt_diag_fail(w->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     yaml_parser_set_input_string(&parser, (const unsigned char *)data, size);
-    int depth = 0, done = 0, anchors = 0, aliases = 0;
+    int depth = 0, done = 0, anchors = 0, aliases = 0, nodes = 0;
     pt_status st = PT_OK;
     while (!done) {
         yaml_event_t ev;
@@ -632,6 +637,15 @@ static pt_status check_nesting(walker *w, const char *data, size_t size)
             int is_anchor = anchors > MAX_YAML_ANCHORS;
             st = fail_node(w, NULL, PT_ERR_SIZE, "", is_anchor ? "too many YAML anchors (&name)" : "too many YAML aliases (*name)",
                            NULL, is_anchor ? "at most 64" : "at most 1024");
+            if (w->diag) {
+                w->diag->line = (int)ev.start_mark.line + 1 + w->line_offset;
+                w->diag->column = (int)ev.start_mark.column + 1 + w->column_offset;
+            }
+            done = 1;
+        } else if ((ev.type == YAML_SCALAR_EVENT || ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT ||
+                    ev.type == YAML_ALIAS_EVENT) &&
+                   ++nodes > MAX_YAML_NODES) {
+            st = fail_node(w, NULL, PT_ERR_SIZE, "", "too many YAML values, lists and mappings", NULL, "at most 65536");
             if (w->diag) {
                 w->diag->line = (int)ev.start_mark.line + 1 + w->line_offset;
                 w->diag->column = (int)ev.start_mark.column + 1 + w->column_offset;

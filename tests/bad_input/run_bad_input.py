@@ -44,6 +44,10 @@ def generate_inputs(tmp, files_dir):
     with open(os.path.join(tmp, "anchor_alias_flood.yaml"), "w", encoding="utf-8") as f:
         f.write("description: [" + ", ".join("&a%d 0" % i for i in range(n)) + ", "
                 + ", ".join("*a%d" % (n - 1) for _ in range(n)) + "]\n")
+    # 4 MiB of empty mappings: ~1.4 million nodes, 388 MB and 2.7 s loaded before the loader
+    # counted the nodes in its streaming pass (now refused at the 65 537th, in ~11 MB)
+    with open(os.path.join(tmp, "empty_mappings_4mib.yaml"), "w", encoding="utf-8") as f:
+        f.write("[" + ",".join(["{}"] * (4 * 1024 * 1024 // 3 - 2)) + "]\n")
     # just under the size limit: libyaml's scanner is quadratic in the flow depth, so this
     # took hours before the loader counted the nesting first
     with open(os.path.join(tmp, "deep_flow_4mib.yaml"), "w", encoding="utf-8") as f:
