@@ -105,6 +105,18 @@ static void trim(char *s)
     if (i) memmove(s, s + i, n - i + 1);
 }
 
+/* A column name of a table header: letters, digits, space, tab and _-.,;()/%[]^+#, or UTF-8. A first line
+ * with anything else (':' '$' '*' '=' '<' ...) is not a CSV table, and is refused without quoting
+ * it: naming a password or configuration file as a map must not print its lines. */
+static int name_like(const char *s)
+{
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (!(isalnum(ch) || ch >= 0x80 || strchr(" \t_-.,;()/%[]^+#", ch))) return 0;
+    }
+    return 1;
+}
+
 static void on_row(int term, void *user)
 {
     (void)term;
@@ -139,6 +151,11 @@ static void on_row(int term, void *user)
             trim(ps->fields[k]);
             if (!ps->fields[k][0]) {
                 fail_at(ps, ps->row_line, c->header_col[k], "header", "empty column name", NULL, "a name for every column");
+                return;
+            }
+            if (!name_like(ps->fields[k])) {
+                fail_at(ps, ps->row_line, 1, "", "not a CSV table: the first line is not a header of column names", NULL,
+                        "names of letters, digits and _-.()/%[] such as time_s,speed_mps");
                 return;
             }
             for (int j = 0; j < k; j++) {

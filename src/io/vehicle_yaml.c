@@ -284,6 +284,9 @@ static void suggest(const char *path, char *out, size_t cap)
 
 static const char *scalar_text(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
 
+/* a scalar holding a NUL ("a\0b" in double quotes): C text would silently end at the NUL */
+static int scalar_has_nul(const yaml_node_t *n) { return strlen(scalar_text(n)) != n->data.scalar.length; }
+
 static int is_null_scalar(const yaml_node_t *n)
 {
     if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return 0;
@@ -379,6 +382,7 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
     case KT_STR:
         if (n->type != YAML_SCALAR_NODE || is_null_scalar(n))
             return fail_node(w, n, PT_ERR_TYPE, path, "expected text", node_kind(n), "text");
+        if (scalar_has_nul(n)) return fail_node(w, n, PT_ERR_PARSE, path, "text may not contain a NUL character (\\0)", NULL, NULL);
         snprintf(base + k->offset, PT_NAME_MAX, "%s", scalar_text(n));
         return PT_OK;
     case KT_ENUM: {
@@ -458,6 +462,10 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
     case KT_FILE: {
         if (n->type != YAML_SCALAR_NODE || is_null_scalar(n))
             return fail_node(w, n, PT_ERR_TYPE, path, "expected a file path", node_kind(n), "a path");
+        if (scalar_has_nul(n))
+            return fail_node(w, n, PT_ERR_PARSE, path, "a file path may not contain a NUL character (\\0)", NULL, NULL);
+        if (n->data.scalar.length >= sizeof w->doc->files[0].value)
+            return fail_node(w, n, PT_ERR_SIZE, path, "file path too long", NULL, "at most 1023 bytes");
         pt_vehicle_doc *d = w->doc;
         pending_file *f = NULL;
         for (int i = 0; i < d->n_files; i++)
