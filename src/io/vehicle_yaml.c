@@ -284,6 +284,9 @@ static void suggest(const char *path, char *out, size_t cap)
 
 static const char *scalar_text(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
 
+/* a scalar holding a NUL ("a\0b" in double quotes): C text would silently end at the NUL */
+static int scalar_has_nul(const yaml_node_t *n) { return strlen(scalar_text(n)) != n->data.scalar.length; }
+
 static int is_null_scalar(const yaml_node_t *n)
 {
     if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return 0;
@@ -379,6 +382,7 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
     case KT_STR:
         if (n->type != YAML_SCALAR_NODE || is_null_scalar(n))
             return fail_node(w, n, PT_ERR_TYPE, path, "expected text", node_kind(n), "text");
+        if (scalar_has_nul(n)) return fail_node(w, n, PT_ERR_PARSE, path, "text may not contain a NUL character (\\0)", NULL, NULL);
         snprintf(base + k->offset, PT_NAME_MAX, "%s", scalar_text(n));
         return PT_OK;
     case KT_ENUM: {
@@ -458,6 +462,10 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
     case KT_FILE: {
         if (n->type != YAML_SCALAR_NODE || is_null_scalar(n))
             return fail_node(w, n, PT_ERR_TYPE, path, "expected a file path", node_kind(n), "a path");
+        if (scalar_has_nul(n))
+            return fail_node(w, n, PT_ERR_PARSE, path, "a file path may not contain a NUL character (\\0)", NULL, NULL);
+        if (n->data.scalar.length >= sizeof w->doc->files[0].value)
+            return fail_node(w, n, PT_ERR_SIZE, path, "file path too long", NULL, "at most 1023 bytes");
         pt_vehicle_doc *d = w->doc;
         pending_file *f = NULL;
         for (int i = 0; i < d->n_files; i++)
@@ -607,6 +615,11 @@ static pt_status yaml_fail(walker *w, const yaml_parser_t *p, const char *data, 
 #define MAX_YAML_NESTING 32
 #define MAX_YAML_ANCHORS 64
 #define MAX_YAML_ALIASES 1024
+/* values, lists and mappings in one file: a vehicle file has a few hundred; libyaml's document
+ * costs ~300 bytes a node, so 4 MiB of "{}," would take ~400 MB loaded. Counted in the streaming
+ * pass below, before anything is built, so the loader's memory stays a small multiple of the
+ * file (at most ~20 MB of nodes). */
+#define MAX_YAML_NODES 65536
 
 /* libyaml's scanner slows down quadratically with the nesting depth of flow collections (it
  * rescans its stack of possible keys at every token), so 4 MiB of '[' would take hours. An event
@@ -619,7 +632,7 @@ static pt_status check_nesting(walker *w, const char *data, size_t size)
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) return pt_diag_fail(w->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     yaml_parser_set_input_string(&parser, (const unsigned char *)data, size);
-    int depth = 0, done = 0, anchors = 0, aliases = 0;
+    int depth = 0, done = 0, anchors = 0, aliases = 0, nodes = 0;
     pt_status st = PT_OK;
     while (!done) {
         yaml_event_t ev;
@@ -632,6 +645,15 @@ static pt_status check_nesting(walker *w, const char *data, size_t size)
             int is_anchor = anchors > MAX_YAML_ANCHORS;
             st = fail_node(w, NULL, PT_ERR_SIZE, "", is_anchor ? "too many YAML anchors (&name)" : "too many YAML aliases (*name)",
                            NULL, is_anchor ? "at most 64" : "at most 1024");
+            if (w->diag) {
+                w->diag->line = (int)ev.start_mark.line + 1 + w->line_offset;
+                w->diag->column = (int)ev.start_mark.column + 1 + w->column_offset;
+            }
+            done = 1;
+        } else if ((ev.type == YAML_SCALAR_EVENT || ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT ||
+                    ev.type == YAML_ALIAS_EVENT) &&
+                   ++nodes > MAX_YAML_NODES) {
+            st = fail_node(w, NULL, PT_ERR_SIZE, "", "too many YAML values, lists and mappings", NULL, "at most 65536");
             if (w->diag) {
                 w->diag->line = (int)ev.start_mark.line + 1 + w->line_offset;
                 w->diag->column = (int)ev.start_mark.column + 1 + w->column_offset;
