@@ -14,7 +14,6 @@ import csv
 import json
 import os
 import re
-import subprocess
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
@@ -52,9 +51,7 @@ PUBLISHED_KM = {
 
 # Under ASan: PLplot's cairo driver (PNG) loads fontconfig, whose process-lifetime caches
 # LeakSanitizer reports; tests/lsan.supp suppresses exactly those third-party libraries.
-ENV = dict(os.environ)
-if "suppressions=" not in ENV.get("LSAN_OPTIONS", ""):
-    ENV["LSAN_OPTIONS"] = (ENV.get("LSAN_OPTIONS", "") + ":suppressions=" + os.path.join(SRC, "tests", "lsan.supp") + ":print_suppressions=0").lstrip(":")
+ENV = clitest.test_env(SRC)
 
 
 TALLY = clitest.Tally()
@@ -62,8 +59,7 @@ check = TALLY.check
 
 
 def run(*args, cwd=None):
-    r = subprocess.run([PTSIM] + list(args), capture_output=True, text=True, cwd=cwd, timeout=300, env=ENV)
-    return r.returncode, r.stdout, r.stderr
+    return clitest.run_ptsim(PTSIM, ENV, *args, cwd=cwd)
 
 
 def read_cycle(path):

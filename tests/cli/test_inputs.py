@@ -9,7 +9,6 @@ Prints "N passed, N failed".
 import csv
 import os
 import re
-import subprocess
 import sys
 import tempfile
 
@@ -20,18 +19,14 @@ PTSIM = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else "ptsim"
 SRC = os.environ.get("PTSIM_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 BASE = os.path.join(SRC, "tests", "bad_input", "files", "base_ok.yaml")
 
-ENV = dict(os.environ)
-if "suppressions=" not in ENV.get("LSAN_OPTIONS", ""):
-    ENV["LSAN_OPTIONS"] = (ENV.get("LSAN_OPTIONS", "") + ":suppressions=" + os.path.join(SRC, "tests", "lsan.supp")
-                           + ":print_suppressions=0").lstrip(":")
+ENV = clitest.test_env(SRC)
 
 TALLY = clitest.Tally()
 check = TALLY.check
 
 
 def run(*args, cwd=None):
-    r = subprocess.run([PTSIM] + list(args), capture_output=True, text=True, cwd=cwd, timeout=300, env=ENV)
-    return r.returncode, r.stdout, r.stderr
+    return clitest.run_ptsim(PTSIM, ENV, *args, cwd=cwd)
 
 
 def test_gear_order_warning(tmp):
