@@ -7,6 +7,7 @@
 #include "pt/pt_units.h"
 #include "pt/pt_table.h"
 #include "pt/pt_series.h"
+#include "pt/pt_mechanics.h"
 #include "pt/pt_ode.h"
 #include "pt/pt_def.h"
 #include "pt/pt_fastsim_def.h"

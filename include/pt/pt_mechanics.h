@@ -68,6 +68,7 @@ typedef struct pt_signal_def {
     pt_signal_extrap extrapolation;
     int n_terms;                     /* sum / product: 1..PT_SIGNAL_MAX_TERMS */
     int terms[PT_SIGNAL_MAX_TERMS];  /* indices of signals added before this one */
+    const char *name;                /* optional, for messages (copied); default "signal<i>" */
 } pt_signal_def;
 
 /* All zero but kind (constant); ramp duration 1 s, pulse width 50 % and period 1 s. */

@@ -35,7 +35,9 @@ typedef double (*pt_ode_step_limit_fn)(double t_s, const double *y, const double
 typedef enum pt_ode_method {
     PT_ODE_ADAMS = 0, /* CVODE, non-stiff: Adams-Moulton (Newton iteration, dense solver) */
     PT_ODE_BDF = 1,   /* CVODE, stiff: backward differentiation formulas, dense Newton solver */
-    PT_ODE_DP5 = 2    /* explicit Dormand-Prince 5(4), 4th-order dense output (Hairer's DOPRI5) */
+    PT_ODE_DP5 = 2,   /* explicit Dormand-Prince 5(4), 4th-order dense output (Hairer's DOPRI5) */
+    PT_ODE_ADAMS_FIXED_POINT = 3 /* CVODE Adams-Moulton with fixed-point (functional) iteration: no
+                                  * Jacobian, for non-stiff systems with many states and restarts */
 } pt_ode_method;
 
 typedef struct pt_ode_opts {
@@ -79,6 +81,12 @@ PT_API pt_status pt_ode_advance(pt_ode *ode, double t_out_s, double *t_s, double
  * Errors: PT_ERR_NOT_FINITE (y), PT_ERR_SOLVER (the restart failed; DP5: the right-hand side
  * or an event function failed at (t_s, y)). */
 PT_API pt_status pt_ode_reset(pt_ode *ode, double t_s, const double *y, pt_diag *diag);
+
+/* The integration does not step past t_stop_s (a known discontinuity of the right-hand side)
+ * until a later call moves it; advance returns at t_stop_s when t_out lies beyond it. DP5
+ * steps exactly onto every t_out, so for it the stop time only clips t_out. Errors:
+ * PT_ERR_SOLVER (CVODE refused the time: it lies behind the current one). */
+PT_API pt_status pt_ode_set_stop_time(pt_ode *ode, double t_stop_s, pt_diag *diag);
 
 /* Starts a new integration from (t_s, y): as pt_ode_reset, but the counts start from 0 and no
  * step size is carried over, so repeated runs from the same state give the same bits. */

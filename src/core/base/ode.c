@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 struct pt_ode {
@@ -37,6 +38,8 @@ struct pt_ode {
     N_Vector y;
     SUNMatrix jac;
     SUNLinearSolver ls;
+    SUNNonlinearSolver nls;
+    double t_stop;               /* +inf when none */
     int *roots;
     int last_error_code;
 };
@@ -74,6 +77,7 @@ void pt_ode_destroy(pt_ode *o)
 {
     if (!o) return;
     if (o->cvode) CVodeFree(&o->cvode);
+    if (o->nls) SUNNonlinSolFree(o->nls);
     if (o->ls) SUNLinSolFree(o->ls);
     if (o->jac) SUNMatDestroy(o->jac);
     if (o->y) N_VDestroy(o->y);
@@ -123,7 +127,8 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     if (!(o.rel_tol > 0.0) || !(o.abs_tol > 0.0) || !isfinite(o.rel_tol) || !isfinite(o.abs_tol))
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "ode.tolerance", "tolerances must be positive",
                             "> 0");
-    if (o.method != PT_ODE_ADAMS && o.method != PT_ODE_BDF && o.method != PT_ODE_DP5)
+    if (o.method != PT_ODE_ADAMS && o.method != PT_ODE_BDF && o.method != PT_ODE_DP5 &&
+        o.method != PT_ODE_ADAMS_FIXED_POINT)
         return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "ode.method", "unknown method", (double)o.method,
                                   NULL);
     if (o.n_controlled < 0 || o.n_controlled > n)
@@ -145,6 +150,7 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     s->event = event;
     s->user = user;
     s->method = o.method;
+    s->t_stop = HUGE_VAL;
     if (o.method == PT_ODE_DP5) {
         pt_status st = dp5_create(s, t0, y0, &o, diag);
         if (st == PT_OK) *out = s;
@@ -165,11 +171,16 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     if (o.init_step_s > 0.0 && CVodeSetInitStep(s->cvode, o.init_step_s) != CV_SUCCESS) goto solver_fail;
     if (CVodeSetMaxNumSteps(s->cvode, o.max_steps > 0 ? o.max_steps : 100000) != CV_SUCCESS)
         goto solver_fail;
-    s->jac = SUNDenseMatrix(n, n, s->ctx);
-    if (!s->jac) goto solver_fail;
-    s->ls = SUNLinSol_Dense(s->y, s->jac, s->ctx);
-    if (!s->ls) goto solver_fail;
-    if (CVodeSetLinearSolver(s->cvode, s->ls, s->jac) != CV_SUCCESS) goto solver_fail;
+    if (o.method == PT_ODE_ADAMS_FIXED_POINT) {
+        s->nls = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx);
+        if (!s->nls || CVodeSetNonlinearSolver(s->cvode, s->nls) != CV_SUCCESS) goto solver_fail;
+    } else {
+        s->jac = SUNDenseMatrix(n, n, s->ctx);
+        if (!s->jac) goto solver_fail;
+        s->ls = SUNLinSol_Dense(s->y, s->jac, s->ctx);
+        if (!s->ls) goto solver_fail;
+        if (CVodeSetLinearSolver(s->cvode, s->ls, s->jac) != CV_SUCCESS) goto solver_fail;
+    }
     if (n_events > 0) {
         s->roots = pt_calloc((size_t)n_events, sizeof *s->roots);
         if (!s->roots) {
@@ -192,6 +203,7 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
     sunrealtype t = 0.0;
     if (event) *event = -1;
     if (direction) *direction = 0;
+    if (t_out > o->t_stop) t_out = o->t_stop;
     if (o->method == PT_ODE_DP5) {
         pt_dp5 *d = &o->dp5;
         int ev = -1, rc = 0;
@@ -208,6 +220,12 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
         if (t_s) *t_s = t;
         if (event) *event = ev;
         return PT_OK;
+    }
+    if (o->t_stop < HUGE_VAL) {
+        sunrealtype t_cur = 0.0;
+        CVodeGetCurrentTime(o->cvode, &t_cur);
+        if (o->t_stop > t_cur && CVodeSetStopTime(o->cvode, o->t_stop) != CV_SUCCESS)
+            return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", "the stop time was refused", o->t_stop, NULL);
     }
     int flag = CVode(o->cvode, t_out, o->y, &t, CV_NORMAL);
     const double *yv = N_VGetArrayPointer(o->y);
@@ -268,6 +286,14 @@ static pt_status restart(pt_ode *o, double t_s, const double *y, int fresh, pt_d
     for (int i = 0; i < o->n; i++) yv[i] = y[i];
     if (CVodeReInit(o->cvode, t_s, o->y) != CV_SUCCESS)
         return pt_diag_fail(diag, PT_ERR_SOLVER, "ode", "the integrator could not restart", NULL);
+    return PT_OK;
+}
+
+pt_status pt_ode_set_stop_time(pt_ode *o, double t_stop_s, pt_diag *diag)
+{
+    if (!(t_stop_s == t_stop_s))
+        return pt_diag_fail(diag, PT_ERR_NOT_FINITE, "ode.t_stop", "stop time must be a number", NULL);
+    o->t_stop = t_stop_s;
     return PT_OK;
 }
 
