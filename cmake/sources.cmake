@@ -37,9 +37,11 @@ set(PT_CORE_FASTSIM_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/fastsim/fastsim_model.c
   ${PROJECT_SOURCE_DIR}/src/core/fastsim/fastsim_run.c)
 set(PT_CORE_MECHANICS_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/linalg.c
   ${PROJECT_SOURCE_DIR}/src/core/mechanics/model.c
   ${PROJECT_SOURCE_DIR}/src/core/mechanics/net.c
-  ${PROJECT_SOURCE_DIR}/src/core/mechanics/signal.c)
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/signal.c
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/sim.c)
 set(PT_CORE_PERF_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/perf/analysis.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/closed_forms.c

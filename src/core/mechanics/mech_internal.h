@@ -77,6 +77,44 @@ struct pt_mech_model {
         if (st_ != PT_OK) return st_;                                                            \
     } while (0)
 
+/* One kinematic constraint row: sum coef[k] v[node[k]] = r (r = the speed of source src, or
+ * 0), acting on the nodes with the generalised force fcol[k] lambda + fconst[k]. For a
+ * lossless constraint fcol = -coef (or +coef: the sign only names lambda); a lossy gear's
+ * column differs (its efficiency), so the equations are solved as a square system, not by
+ * symmetry. lambda is the element's torque in the element's own convention. */
+enum { PTI_ROW_FIXED, PTI_ROW_GEAR, PTI_ROW_PLANETARY, PTI_ROW_WHEEL, PTI_ROW_SPEED, PTI_ROW_STUCK,
+       PTI_ROW_GEAR_STUCK_A, PTI_ROW_GEAR_STUCK_B, PTI_ROW_STOP };
+typedef struct pti_mech_row {
+    int el;      /* owner element (a fixed node: the element whose flange it is) */
+    int role;    /* PTI_ROW_* */
+    int nn;
+    int node[3];
+    double coef[3];
+    double fcol[3];
+    double fconst[3];
+    int src;     /* speed source: element index; -1 otherwise */
+    double pos;  /* PTI_ROW_FIXED and PTI_ROW_STOP: the held position */
+} pti_mech_row;
+
+/* model.c: the rows of element e in discrete state (mode, branch), appended at out; returns how
+ * many (0..2). Permanent elements ignore mode. */
+int pti_mech_element_rows(const pt_mech_model *m, int e, int mode, int branch, pti_mech_row *out);
+/* the nodes an element's relative quantities refer to: pos - neg (-1: none) */
+void pti_mech_rel_nodes(const pt_mech_model *m, int e, int *pos, int *neg);
+/* lossy gear: loss law coefficients of a branch: tau_b = ratio (k1 tau_a - k0) */
+void pti_mech_lossy_branch(const pt_mech_element_def *d, int dir, int branch, double *k1, double *k0);
+double pti_mech_lossy_tau_bf_a(const pt_mech_element_def *d);
+
+/* linalg.c */
+int pti_mech_svd_lwork(int n_max, int m_max);
+/* null space (n x (n - rank)) and pseudo-inverse (n x m) of a (m x n, column-major); returns the
+ * rank or -1. s: min(m,n) doubles; scratch: m n + m m + n n doubles. */
+int pti_mech_constraint_space(int n, int m, const double *a, double *s, double *scratch, double *work, int lwork,
+                              double *null_space, double *pinv);
+/* LU in place; 0 ok, 1 singular, -1 error. ipiv: n ints */
+int pti_mech_lu(int n, double *a, int *ipiv);
+void pti_mech_lu_solve(int n, const double *lu, const int *ipiv, double *b);
+
 /* ---- signal.c ---- */
 pt_status pti_signal_check(const pt_signal_def *def, int n_before, const char *name, pt_diag *diag);
 /* Evaluates signals 0..n-1 at t into val (and der, may be NULL: the time derivatives); left = 1
