@@ -82,6 +82,12 @@ PT_API pt_status pt_ode_advance(pt_ode *ode, double t_out_s, double *t_s, double
  * or an event function failed at (t_s, y)). */
 PT_API pt_status pt_ode_reset(pt_ode *ode, double t_s, const double *y, pt_diag *diag);
 
+/* After an advance that stopped at an event: flags[k] (n_events values) is +1 or -1 for each
+ * event function that crossed zero there (rising, falling) and 0 for the others. CVODE reports
+ * every function that changed sign within its root tolerance; DP5 the one it located. All 0
+ * after an advance without an event. */
+PT_API void pt_ode_event_flags(const pt_ode *ode, int *flags);
+
 /* The integration does not step past t_stop_s (a known discontinuity of the right-hand side)
  * until a later call moves it; advance returns at t_stop_s when t_out lies beyond it. DP5
  * steps exactly onto every t_out, so for it the stop time only clips t_out. Errors:

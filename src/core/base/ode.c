@@ -40,6 +40,7 @@ struct pt_ode {
     SUNLinearSolver ls;
     SUNNonlinearSolver nls;
     double t_stop;               /* +inf when none */
+    int root_event, root_dir;    /* the last advance's event (-1 none) and its direction */
     int *roots;
     int last_error_code;
 };
@@ -151,6 +152,7 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     s->user = user;
     s->method = o.method;
     s->t_stop = HUGE_VAL;
+    s->root_event = -1;
     if (o.method == PT_ODE_DP5) {
         pt_status st = dp5_create(s, t0, y0, &o, diag);
         if (st == PT_OK) *out = s;
@@ -204,14 +206,16 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
     if (event) *event = -1;
     if (direction) *direction = 0;
     if (t_out > o->t_stop) t_out = o->t_stop;
+    o->root_event = -1;
     if (o->method == PT_ODE_DP5) {
         pt_dp5 *d = &o->dp5;
-        int ev = -1, rc = 0;
+        int ev = -1, rc = 0, dloc = 0;
         if (!o->dp5_started) {
             rc = pti_dp5_reset(d, d->t, d->y);
             o->dp5_started = rc == 0;
         }
-        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, direction);
+        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, &dloc);
+        if (direction) *direction = dloc;
         if (rc != 0) {
             for (int i = 0; i < o->n; i++) y[i] = d->y[i];
             if (t_s) *t_s = d->t;
@@ -219,6 +223,8 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
         }
         if (t_s) *t_s = t;
         if (event) *event = ev;
+        o->root_event = ev;
+        o->root_dir = dloc;
         return PT_OK;
     }
     if (o->t_stop < HUGE_VAL) {
@@ -233,6 +239,7 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
     if (t_s) *t_s = t;
     if (flag == CV_ROOT_RETURN) {
         CVodeGetRootInfo(o->cvode, o->roots);
+        o->root_event = 0;
         for (int k = 0; k < o->n_events; k++) {
             if (o->roots[k] != 0) {
                 if (event) *event = k;
@@ -287,6 +294,17 @@ static pt_status restart(pt_ode *o, double t_s, const double *y, int fresh, pt_d
     if (CVodeReInit(o->cvode, t_s, o->y) != CV_SUCCESS)
         return pt_diag_fail(diag, PT_ERR_SOLVER, "ode", "the integrator could not restart", NULL);
     return PT_OK;
+}
+
+void pt_ode_event_flags(const pt_ode *o, int *flags)
+{
+    for (int k = 0; k < o->n_events; k++) flags[k] = 0;
+    if (o->root_event < 0) return;
+    if (o->method == PT_ODE_DP5) {
+        flags[o->root_event] = o->root_dir;
+        return;
+    }
+    for (int k = 0; k < o->n_events; k++) flags[k] = o->roots[k];
 }
 
 pt_status pt_ode_set_stop_time(pt_ode *o, double t_stop_s, pt_diag *diag)

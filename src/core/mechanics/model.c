@@ -323,25 +323,37 @@ static pt_status check_constraints(const pt_mech_model *m, pti_mech_row *rows, s
                                : "closes an over-constrained loop of kinematic constraints (remove one, or "
                                  "join the parts with a compliance)");
     }
-    /* the ratio constraints alone (no held node, no source) must leave every body free to move */
-    int nq = 0;
-    for (int r = 0; r < nr; r++)
-        if (rows[r].role != PTI_ROW_FIXED && rows[r].role != PTI_ROW_SPEED) rows[nq++] = rows[r];
-    rows_matrix(rows, nq, n, w->a);
-    int rank = pti_mech_constraint_space(n, nq, w->a, w->s, w->scratch, w->work, w->lwork, w->nul, w->pinv);
+    /* A body that no motion of the permanent constraints can move is an error when a loop of
+     * ratio elements holds it (gears in a ring whose ratios do not multiply to one); a body
+     * held through a tree of gears to a fixed node is the user's choice. */
+    rows_matrix(rows, nr, n, w->a);
+    int rank = pti_mech_constraint_space(n, nr, w->a, w->s, w->scratch, w->work, w->lwork, w->nul, w->pinv);
     int d = n - rank;
-    for (int k = 0; k < n; k++) {
-        if (!(m->mass[k] > 0.0)) continue;
+    int *comp = (int *)w->x; /* n doubles hold n ints */
+    int *loop = NULL, n_loop = 0;
+    for (int k = 0; k < n; k++) comp[k] = k;
+    for (int r = 0; r < nr; r++) {
+        if (rows[r].role == PTI_ROW_FIXED || rows[r].role == PTI_ROW_SPEED) continue;
+        int roots[3], nroot = 0, nfree = 0, first = -1;
+        for (int q = 0; q < rows[r].nn; q++) {
+            int k = rows[r].node[q];
+            if (m->node_fixed[k]) continue;
+            if (first < 0) first = k;
+            nfree++;
+            int rt = uf_find(comp, k), seen = 0;
+            for (int j = 0; j < nroot; j++) seen |= roots[j] == rt;
+            if (!seen) roots[nroot++] = rt;
+        }
+        if (nfree > 0 && nroot < nfree && !loop) loop = &rows[r].el, n_loop = first;
+        for (int j = 1; j < nroot; j++) uf_union(comp, roots[0], roots[j]);
+    }
+    for (int k = 0; k < n && loop; k++) {
+        if (!(m->mass[k] > 0.0) || m->node_fixed[k]) continue;
         double acc = 0.0;
         for (int j = 0; j < d; j++) acc += w->nul[k + (size_t)j * n] * w->nul[k + (size_t)j * n];
-        if (acc < 1e-16) {
-            /* name a ratio element on that node */
-            for (int r = 0; r < nq; r++)
-                for (int q = 0; q < rows[r].nn; q++)
-                    if (rows[r].node[q] == k)
-                        return fail_el(diag, PT_ERR_INFEASIBLE, &m->el[rows[r].el], NULL,
-                                       "a loop of gears whose ratios do not multiply to one locks the network");
-        }
+        if (acc < 1e-16 && uf_find(comp, k) == uf_find(comp, n_loop))
+            return fail_el(diag, PT_ERR_INFEASIBLE, &m->el[*loop], NULL,
+                           "a loop of gears whose ratios do not multiply to one locks the network");
     }
     return PT_OK;
 }

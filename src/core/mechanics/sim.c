@@ -599,10 +599,14 @@ static void restart_state(sim *S, double *y)
 }
 
 /* Makes the discrete state consistent at time t (signals evaluated, x and v the motion) and
- * restarts the state y. Returns PT_OK or a failure. */
-static pt_status settle(sim *S, double t, double *y)
+ * restarts the state y. fired (NEV per element, may be NULL) flags the event functions that
+ * crossed zero: such a condition is taken although rounding may leave it a hair inside its
+ * band (the integrator stops just past the root); the others must be violated by more than a
+ * relative 1e-10. Returns PT_OK or a failure. */
+static pt_status settle(sim *S, double t, double *y, int *fired)
 {
     int limit = 4 * S->ne + 8;
+    const pt_mech_model *m = S->m;
     for (int it = 0;; it++) {
         int code = build_mode(S);
         if (code != 0) return mode_fail(S, code, t);
@@ -610,43 +614,47 @@ static pt_status settle(sim *S, double t, double *y)
         if (eval_at(S, t, 0, y) != 0) return mode_fail(S, -2, t);
         /* the most inconsistent element */
         int worst = -1, action = 0;
-        double worst_ex = 0.0;
-        const pt_mech_model *m = S->m;
+        double worst_ex = -HUGE_VAL;
         for (int e = 0; e < S->ne; e++) {
             const pt_mech_element_def *d = &m->el[e].def;
-            double ex = 0.0;
+            const int *fe = fired ? fired + NEV * e : NULL;
+            int f0 = fe && fe[0] != 0, f1 = fe && fe[1] != 0;
+            double ex = -HUGE_VAL;
             int act = 0;
             pti_mech_class c = pti_mech_class_of(d->kind);
             if (c == PTI_CLASS_FRICTION && S->mode[e] == M_STUCK) {
-                double lim = stuck_limit(S, d), tau = S->tau[e];
-                double tol = 1e-10 * (1.0 + lim);
-                if (fabs(tau) > lim + tol) ex = (fabs(tau) - lim) / (lim + tol), act = tau > 0.0 ? 1 : -1;
+                double lim = stuck_limit(S, d), tau = S->tau[e], sc = 1.0 + lim;
+                double up = (tau - lim) / sc, dn = (-tau - lim) / sc;
+                if (up > 1e-10 || (f0 && tau > 0.0)) ex = up, act = 1;
+                else if (dn > 1e-10 || (f1 && tau < 0.0)) ex = dn, act = -1;
             } else if (c == PTI_CLASS_ONE_WAY && S->mode[e] == 0) {
-                double lim = stuck_limit(S, d), tol = 1e-10 * (1.0 + lim);
-                if (S->tau[e] > lim + tol) ex = (S->tau[e] - lim) / (lim + tol), act = 1;
+                double lim = stuck_limit(S, d), ov = (S->tau[e] - lim) / (1.0 + lim);
+                if (ov > 1e-10 || (f0 && S->tau[e] > 0.0)) ex = ov, act = 1;
             } else if (c == PTI_CLASS_LOSSY) {
                 double wa, ta, loss, lf, lb;
                 lossy_state(S, e, &wa, &ta, &loss);
-                double tol = 1e-10 * (1.0 + fabs(ta) + d->tau_bf1_nm + d->tau_bf2_nm);
+                double sc = 1.0 + fabs(ta) + d->tau_bf1_nm + d->tau_bf2_nm;
                 if (S->mode[e] == 0) {
                     lossy_laws(d, ta, &lf, &lb);
-                    if (loss > lf + tol) ex = (loss - lf) / tol, act = 1;
-                    else if (loss < lb - tol) ex = (lb - loss) / tol, act = -1;
+                    double ef = (loss - lf) / sc, eb = (lb - loss) / sc;
+                    if (ef > 1e-10 || (f0 && ef > eb)) ex = ef, act = 1;
+                    else if (eb > 1e-10 || (f1 && eb > ef)) ex = eb, act = -1;
                 } else {
-                    double sw = ta - S->mode[e] * pti_mech_lossy_tau_bf_a(d);
-                    int want = sw >= 0.0 ? 0 : 1;
-                    if (want != S->branch[e] && fabs(sw) > tol) ex = fabs(sw) / tol, act = 2;
+                    double sw = (ta - S->mode[e] * pti_mech_lossy_tau_bf_a(d)) / sc;
+                    double wrong = S->branch[e] == 0 ? -sw : sw; /* > 0: the other branch holds */
+                    if (wrong > 1e-10 || f1) ex = wrong, act = 2;
                 }
             } else if (d->kind == PT_MECH_MASS && S->mode[e] != 0) {
-                double fpull = S->mode[e] > 0 ? S->tau[e] : -S->tau[e];
-                if (fpull > 1e-10 * (1.0 + fabs(S->tau[e]))) ex = fpull, act = 3;
+                double pull = (S->mode[e] > 0 ? S->tau[e] : -S->tau[e]) / (1.0 + fabs(S->tau[e]));
+                if (pull > 1e-10 || f0) ex = pull, act = 3;
             }
-            if (act != 0 && ex > worst_ex) worst_ex = ex, worst = e, action = act;
+            if (act != 0 && (worst < 0 || ex > worst_ex)) worst_ex = ex, worst = e, action = act;
         }
         if (worst < 0) return PT_OK;
         if (it >= limit)
-            return pt_diag_fail_value(S->diag, PT_ERR_INFEASIBLE, S->m->el[worst].name,
+            return pt_diag_fail_value(S->diag, PT_ERR_INFEASIBLE, m->el[worst].name,
                                       "no consistent stick-slip state at this time", t, NULL);
+        if (fired) fired[NEV * worst] = fired[NEV * worst + 1] = fired[NEV * worst + 2] = 0;
         const pt_mech_element_def *d = &m->el[worst].def;
         pti_mech_class c = pti_mech_class_of(d->kind);
         if (c == PTI_CLASS_FRICTION) {
@@ -663,7 +671,7 @@ static pt_status settle(sim *S, double t, double *y)
                 lossy_state(S, worst, &wa, &ta, &loss);
                 double sw = ta - action * pti_mech_lossy_tau_bf_a(d);
                 S->mode[worst] = action;
-                S->branch[worst] = sw > 0.0 ? 0 : 1;
+                S->branch[worst] = sw >= 0.0 ? 0 : 1;
             }
         } else {
             S->mode[worst] = 0;
@@ -822,10 +830,11 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
     S.diag = diag;
     double *vals = pt_calloc((size_t)n_out + 1, sizeof *vals);
     double *ycur = pt_calloc((size_t)S.ny, sizeof *ycur);
+    int *fired = pt_calloc((size_t)NEV * (size_t)S.ne + 1, sizeof *fired);
     pt_ode *ode = NULL;
     pt_status st = PT_OK;
     pt_mech_result res = {0};
-    if (!vals || !ycur) {
+    if (!vals || !ycur || !fired) {
         st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         goto done;
     }
@@ -840,7 +849,7 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
             S.y[2 * S.n + S.src_index[e]] = rel(S.x, pos, neg);
         }
     initial_modes(&S);
-    st = settle(&S, 0.0, ycur);
+    st = settle(&S, 0.0, ycur, NULL);
     if (st != PT_OK) goto done;
     memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
     pt_ode_opts oo = pt_ode_opts_default();
@@ -894,7 +903,9 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
             memcpy(S.old_mode, S.mode, (size_t)S.ne * sizeof *S.mode);
             pti_signals_eval(m->sig, m->n_sig, t, 0, S.sigv, S.sigd);
             natural_transitions(&S);
-            st = settle(&S, t, ycur);
+            if (ev >= 0) pt_ode_event_flags(ode, fired);
+            else memset(fired, 0, (size_t)NEV * (size_t)S.ne * sizeof *fired);
+            st = settle(&S, t, ycur, fired);
             if (st != PT_OK) goto done;
             memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
             if (report_changes(&S, t, on_event, user, &res.n_mode_changes) != 0) goto stopped;
@@ -934,6 +945,7 @@ done:
     pt_ode_destroy(ode);
     pt_free(vals);
     pt_free(ycur);
+    pt_free(fired);
     sim_free(&S);
     return st;
 }

@@ -1,0 +1,478 @@
+/* The mechanics engine (src/core/mechanics) against closed-form solutions, built through the C
+ * API: a clutch locking two inertias (lock-up time and common speed from the momentum balance),
+ * a brake breaking away under a ramp torque (at the static limit, with the torque drop of
+ * peak > 1), a spring-coupled pair (its natural frequency), reflected inertia through an ideal
+ * gear, a lossy gear driving and being driven (its efficiency either way), a planetary with the
+ * ring held (Willis), a speed source driving through a spring (the integrated angle), a mass
+ * thrown against an end stop (inelastic impact, holding force), determinism; and the network
+ * errors (a disconnected flange, a massless node between springs, dependent and inconsistent
+ * gear loops, a loop of locked clutches).
+ *
+ * Tolerances: the runs use rel_tol 1e-10 / abs_tol 1e-12, so the integration error of these
+ * smooth (piecewise polynomial or harmonic) solutions is below 1e-8 relative; event times are
+ * located to the integrator's root tolerance (~1e-12 s) plus that state error over the slope,
+ * so 1e-7 s is a safe bound; 1e-12 where the answer is linear algebra alone.
+ */
+#include "testutil.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "pt/pt_mechanics.h"
+#include "pt/pt_units.h"
+
+typedef struct rec {
+    int n_rows, n_out;
+    double t_last, last[16];
+    double ev_t[16];
+    char ev_to[16][24];
+    int ev_el[16], n_ev;
+    /* a column and a time at which to sample it (first row at or after t_probe) */
+    int probe_col;
+    double t_probe, probe;
+    int probed;
+} rec;
+
+static int on_row(void *u, double t, const double *v, int side)
+{
+    rec *r = u;
+    (void)side;
+    r->n_rows++;
+    r->t_last = t;
+    for (int i = 0; i < r->n_out && i < 16; i++) r->last[i] = v[i];
+    if (!r->probed && t >= r->t_probe) {
+        r->probe = v[r->probe_col];
+        r->probed = 1;
+    }
+    return 0;
+}
+
+static int on_event(void *u, double t, int el, const char *from, const char *to)
+{
+    rec *r = u;
+    (void)from;
+    if (r->n_ev < 16) {
+        r->ev_t[r->n_ev] = t;
+        r->ev_el[r->n_ev] = el;
+        strncpy(r->ev_to[r->n_ev], to, 23);
+        r->ev_to[r->n_ev][23] = '\0';
+        r->n_ev++;
+    }
+    return 0;
+}
+
+static int add(pt_mech_net *net, pt_mech_element_def d, const char *name)
+{
+    int id = -1;
+    pt_diag dg = {0};
+    d.name = name;
+    pt_status st = pt_mech_add_element(net, &d, &id, &dg);
+    assert_int_equal(st, PT_OK);
+    return id;
+}
+
+static void link(pt_mech_net *net, int a, int fa, int b, int fb)
+{
+    pt_diag dg = {0};
+    assert_int_equal(pt_mech_connect(net, a, fa, b, fb, &dg), PT_OK);
+}
+
+static pt_mech_element_def inertia(double j)
+{
+    pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_INERTIA);
+    d.inertia_kgm2 = j;
+    return d;
+}
+
+static int signal(pt_mech_net *net, pt_signal_def s)
+{
+    int id = -1;
+    assert_int_equal(pt_mech_add_signal(net, &s, &id, NULL), PT_OK);
+    return id;
+}
+
+static pt_mech_model *compile(pt_mech_net *net)
+{
+    pt_mech_model *m = NULL;
+    pt_diag dg = {0};
+    pt_status st = pt_mech_model_create(net, &m, &dg);
+    if (st != PT_OK) fail_msg("model create: %s %s: %s", pt_status_name(st), dg.field, dg.reason ? dg.reason : "");
+    pt_mech_net_destroy(net);
+    return m;
+}
+
+static void run(pt_mech_model *m, const char **names, int n, double t_end, double dt, rec *r)
+{
+    pt_mech_output outs[16];
+    pt_diag dg = {0};
+    for (int i = 0; i < n; i++) assert_int_equal(pt_mech_model_output(m, names[i], &outs[i], &dg), PT_OK);
+    pt_mech_sim_opts o = pt_mech_sim_opts_default();
+    o.t_end_s = t_end;
+    o.dt_out_s = dt;
+    o.rel_tol = 1e-10;
+    o.abs_tol = 1e-12;
+    r->n_out = n;
+    pt_mech_result res;
+    pt_status st = pt_mech_simulate(m, &o, outs, n, on_row, on_event, r, NULL, &res, &dg);
+    if (st != PT_OK) fail_msg("simulate: %s %s: %s", pt_status_name(st), dg.field, dg.reason ? dg.reason : "");
+}
+
+/* J1 = 2 at 10 rad/s, J2 = 3 at rest, a clutch of 6 N m sliding torque (mu 0.5, cgeo 0.1 m,
+ * fn 120 N): relative deceleration T (1/J1 + 1/J2) = 5 rad/s^2, lock-up at 2 s, then both at
+ * the momentum-balance speed J1 w0 / (J1 + J2) = 4 rad/s. */
+static void test_clutch_lockup(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    int j1 = add(net, inertia(2.0), "J1"), j2 = add(net, inertia(3.0), "J2");
+    pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_CLUTCH);
+    c.table_value[0] = 0.5, c.cgeo = 0.1, c.fn_max_n = 120.0, c.peak = 1.2;
+    int cl = add(net, c, "clutch");
+    link(net, j1, PT_MECH_FLANGE_B, cl, PT_MECH_FLANGE_A);
+    link(net, cl, PT_MECH_FLANGE_B, j2, PT_MECH_FLANGE_A);
+    pt_mech_set_initial(net, j1, PT_MECH_Q_W, 10.0, NULL);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"J1.w", "J2.w", "clutch.mode", "clutch.tau"};
+    rec r = {0};
+    run(m, names, 4, 3.0, 0.01, &r);
+    assert_int_equal(r.n_ev, 1);
+    assert_near(r.ev_t[0], 2.0, 1e-7);
+    assert_string_equal(r.ev_to[0], "stuck");
+    assert_rel(r.last[0], 4.0, 1e-8);
+    assert_rel(r.last[1], 4.0, 1e-8);
+    assert_true(r.last[2] == 0.0);
+    assert_near(r.last[3], 0.0, 1e-8); /* no torque to carry once locked */
+    pt_mech_model_destroy(m);
+}
+
+/* An inertia held by a brake (static limit peak mu cgeo fn = 1.5 x 0.4 x 1 x 50 = 30 N m) under
+ * a torque ramp 10 t: breaks away at 3 s, forward, with sliding torque 20 N m; after that
+ * J dw/dt = 10 t - 20. */
+static void test_brake_breakaway(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    pt_signal_def s = pt_signal_def_default(PT_SIGNAL_RAMP);
+    s.height = 100.0, s.duration_s = 10.0;
+    int sg = signal(net, s);
+    int j = add(net, inertia(0.5), "J");
+    pt_mech_element_def b = pt_mech_element_def_default(PT_MECH_BRAKE);
+    b.table_value[0] = 0.4, b.cgeo = 1.0, b.fn_max_n = 50.0, b.peak = 1.5;
+    int br = add(net, b, "brake");
+    pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+    src.signal = sg;
+    int ts = add(net, src, "drive");
+    link(net, ts, PT_MECH_FLANGE_A, j, PT_MECH_FLANGE_A);
+    link(net, j, PT_MECH_FLANGE_B, br, PT_MECH_FLANGE_A);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"J.w", "brake.mode", "brake.tau"};
+    rec r = {0};
+    r.probe_col = 2, r.t_probe = 2.5;
+    run(m, names, 3, 4.0, 0.01, &r);
+    assert_int_equal(r.n_ev, 1);
+    assert_near(r.ev_t[0], 3.0, 1e-7);
+    assert_string_equal(r.ev_to[0], "forward");
+    assert_rel(r.probe, 25.0, 1e-8); /* stuck: it carries the applied torque */
+    /* w(4) = integral_3^4 (10 t - 20) / 0.5 dt = 2 (5 (16 - 9) - 20) = 30 */
+    assert_rel(r.last[0], 30.0, 1e-7);
+    assert_true(r.last[1] == 1.0);
+    assert_rel(r.last[2], 20.0, 1e-12);
+    pt_mech_model_destroy(m);
+}
+
+/* Two inertias on a spring, released with a twist: phi_rel(t) = phi0 cos(w t) with
+ * w^2 = c (1/J1 + 1/J2). */
+static void test_spring_pair_frequency(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    int j1 = add(net, inertia(1.0), "J1"), j2 = add(net, inertia(4.0), "J2");
+    pt_mech_element_def sp = pt_mech_element_def_default(PT_MECH_SPRING);
+    sp.stiffness = 400.0;
+    int k = add(net, sp, "spring");
+    link(net, j1, PT_MECH_FLANGE_B, k, PT_MECH_FLANGE_A);
+    link(net, k, PT_MECH_FLANGE_B, j2, PT_MECH_FLANGE_A);
+    pt_mech_set_initial(net, k, PT_MECH_Q_PHI_REL, 0.1, NULL);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"spring.phi_rel", "J1.w", "J2.w"};
+    rec r = {0};
+    run(m, names, 3, 0.7, 0.001, &r);
+    double w = sqrt(400.0 * (1.0 + 0.25));
+    assert_near(r.last[0], 0.1 * cos(w * 0.7), 1e-8);
+    /* momentum stays zero: J1 w1 + J2 w2 = 0 */
+    assert_near(r.last[1] + 4.0 * r.last[2], 0.0, 1e-9);
+    pt_mech_model_destroy(m);
+}
+
+/* A torque source on Ja through an ideal gear (ratio i) to Jb: Ja's acceleration is
+ * T / (Ja + Jb / i^2); a lossy gear with eta1 = 0.8 (a drives) gives T / (Ja + Jb / (eta1 i^2)),
+ * and driven from b (a torque on Jb, eta2 = 0.5) Jb accelerates at i T_b... as
+ * w_a' = -T_b eta2 / i / (Ja eta2 ... ) worked below. */
+static void test_gears(void **state)
+{
+    (void)state;
+    for (int lossy = 0; lossy < 3; lossy++) {
+        pt_mech_net *net;
+        pt_mech_net_create(&net, NULL);
+        double ja = 0.2, jb = 3.0, i = 4.0, tq = 8.0;
+        pt_signal_def s = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+        s.offset = tq;
+        int sg = signal(net, s);
+        int a = add(net, inertia(ja), "Ja"), b = add(net, inertia(jb), "Jb");
+        pt_mech_element_def g = pt_mech_element_def_default(lossy ? PT_MECH_LOSSY_GEAR : PT_MECH_IDEAL_GEAR);
+        g.ratio = i, g.eta1 = 0.8, g.eta2 = 0.5;
+        int gr = add(net, g, "gear");
+        pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+        src.signal = sg;
+        int ts = add(net, src, "drive");
+        link(net, ts, PT_MECH_FLANGE_A, lossy == 2 ? b : a, PT_MECH_FLANGE_A);
+        link(net, a, PT_MECH_FLANGE_B, gr, PT_MECH_FLANGE_A);
+        link(net, gr, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+        pt_mech_model *m = compile(net);
+        const char *names[] = {"Ja.w", "Jb.w", "gear.tau"};
+        rec r = {0};
+        run(m, names, 3, 1.0, 0.1, &r);
+        double acc_a;
+        if (lossy == 0) acc_a = tq / (ja + jb / (i * i));
+        else if (lossy == 1) acc_a = tq / (ja + jb / (0.8 * i * i));
+        else {
+            /* b drives: tau_b_on_b = i (tau_a / eta2) with tau_a = -ja acc_a (a is the load), so
+             * jb acc_b = tq + i tau_a / eta2, acc_a = i acc_b: acc_b (jb + i^2 ja / eta2) = tq */
+            acc_a = i * tq / (jb + i * i * ja / 0.5);
+        }
+        assert_rel(r.last[0], acc_a * 1.0, 1e-8);
+        assert_rel(r.last[1], acc_a / i, 1e-8);
+        pt_mech_model_destroy(m);
+    }
+}
+
+/* Sun (engine) drives the carrier (load) with the ring held by a grounded gear-less brake:
+ * w_carrier = w_sun / (1 + r); the load sees (1 + r) times the sun torque. */
+static void test_planetary_ring_held(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    double r = 1.5, js = 1.0, jc = 10.0, tq = 20.0;
+    pt_signal_def s = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    s.offset = tq;
+    int sg = signal(net, s);
+    int sun = add(net, inertia(js), "engine"), car = add(net, inertia(jc), "load");
+    pt_mech_element_def p = pt_mech_element_def_default(PT_MECH_PLANETARY);
+    p.ratio = r;
+    int pl = add(net, p, "planetary");
+    int fx = add(net, pt_mech_element_def_default(PT_MECH_FIXED), "ground");
+    pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+    src.signal = sg;
+    int ts = add(net, src, "drive");
+    link(net, ts, PT_MECH_FLANGE_A, sun, PT_MECH_FLANGE_A);
+    link(net, sun, PT_MECH_FLANGE_B, pl, PT_MECH_SUN);
+    link(net, pl, PT_MECH_CARRIER, car, PT_MECH_FLANGE_A);
+    link(net, pl, PT_MECH_RING, fx, PT_MECH_FLANGE_A);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"engine.w", "load.w"};
+    rec rr = {0};
+    run(m, names, 2, 2.0, 0.5, &rr);
+    /* reduced to the sun: J = js + jc / (1 + r)^2 */
+    double acc = tq / (js + jc / ((1 + r) * (1 + r)));
+    assert_rel(rr.last[0], 2.0 * acc, 1e-8);
+    assert_rel(rr.last[1], 2.0 * acc / (1 + r), 1e-8);
+    pt_mech_model_destroy(m);
+}
+
+/* A speed source w(t) = 3 t drives J through a stiff spring-damper: the source's angle is
+ * 1.5 t^2 exactly (integrated), J follows it with the lag of the spring. */
+static void test_speed_source(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    pt_signal_def s = pt_signal_def_default(PT_SIGNAL_RAMP);
+    s.height = 30.0, s.duration_s = 10.0;
+    int sg = signal(net, s);
+    pt_mech_element_def sp = pt_mech_element_def_default(PT_MECH_SPEED_SOURCE);
+    sp.signal = sg;
+    int src = add(net, sp, "motor");
+    pt_mech_element_def k = pt_mech_element_def_default(PT_MECH_SPRING_DAMPER);
+    k.stiffness = 1e4, k.damping = 200.0;
+    int kk = add(net, k, "shaft");
+    int j = add(net, inertia(1.0), "J");
+    link(net, src, PT_MECH_FLANGE_A, kk, PT_MECH_FLANGE_A);
+    link(net, kk, PT_MECH_FLANGE_B, j, PT_MECH_FLANGE_A);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"motor.phi", "motor.w", "J.w", "shaft.phi_rel"};
+    rec r = {0};
+    run(m, names, 4, 2.0, 0.01, &r);
+    assert_rel(r.last[0], 1.5 * 4.0, 1e-9);
+    assert_rel(r.last[1], 6.0, 1e-12);
+    /* steady lag: J accelerates at 3 rad/s^2, so the spring carries 3 N m (the damper none at
+     * equal speeds, reached after the transient ~ e^-100 t): phi_rel = -3 / c */
+    assert_rel(r.last[3], -3.0 / 1e4, 1e-5);
+    assert_rel(r.last[2], 6.0, 1e-5);
+    pt_mech_model_destroy(m);
+}
+
+/* A mass pushed by 10 N from rest hits the stop at 0.2 m after sqrt(2 s m / F) = 0.2 s (m = 1 kg),
+ * stops dead (inelastic) and then carries the 10 N. */
+static void test_end_stop(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    pt_signal_def s = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    s.offset = 10.0;
+    int sg = signal(net, s);
+    pt_mech_element_def md = pt_mech_element_def_default(PT_MECH_MASS);
+    md.mass_kg = 1.0, md.s_min_m = -1.0, md.s_max_m = 0.2;
+    int ms = add(net, md, "slider");
+    pt_mech_element_def f = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+    f.domain = PT_MECH_TRANSLATIONAL, f.signal = sg;
+    int fs = add(net, f, "push");
+    link(net, fs, PT_MECH_FLANGE_A, ms, PT_MECH_FLANGE_A);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"slider.s", "slider.v", "slider.mode"};
+    rec r = {0};
+    run(m, names, 3, 0.5, 0.01, &r);
+    assert_int_equal(r.n_ev, 1);
+    assert_near(r.ev_t[0], 0.2, 1e-7);
+    assert_string_equal(r.ev_to[0], "at_max");
+    assert_rel(r.last[0], 0.2, 1e-9);
+    assert_true(r.last[1] == 0.0);
+    assert_true(r.last[2] == 1.0);
+    pt_mech_model_destroy(m);
+}
+
+/* the same model twice gives the same bits */
+static void test_deterministic(void **state)
+{
+    (void)state;
+    double out[2][4];
+    for (int k = 0; k < 2; k++) {
+        pt_mech_net *net;
+        pt_mech_net_create(&net, NULL);
+        pt_signal_def s = pt_signal_def_default(PT_SIGNAL_SINE);
+        s.amplitude = 10.0, s.freq_hz = 5.0;
+        int sg = signal(net, s);
+        int j1 = add(net, inertia(1.0), "J1"), j2 = add(net, inertia(1.0), "J2");
+        pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_CLUTCH);
+        c.table_value[0] = 0.5, c.peak = 1.1, c.fn_max_n = 20.0;
+        int cl = add(net, c, "clutch");
+        pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+        src.signal = sg;
+        int ts = add(net, src, "drive");
+        link(net, ts, PT_MECH_FLANGE_A, j1, PT_MECH_FLANGE_A);
+        link(net, j1, PT_MECH_FLANGE_B, cl, PT_MECH_FLANGE_A);
+        link(net, cl, PT_MECH_FLANGE_B, j2, PT_MECH_FLANGE_A);
+        pt_mech_set_initial(net, j1, PT_MECH_Q_W, 10.0, NULL);
+        pt_mech_model *m = compile(net);
+        const char *names[] = {"J1.phi", "J1.w", "J2.w", "clutch.mode"};
+        rec r = {0};
+        run(m, names, 4, 1.0, 0.001, &r);
+        memcpy(out[k], r.last, sizeof out[k]);
+        pt_mech_model_destroy(m);
+    }
+    assert_memory_equal(out[0], out[1], sizeof out[0]);
+}
+
+/* ---- network errors ---- */
+
+static pt_status try_create(pt_mech_net *net, pt_diag *dg)
+{
+    pt_mech_model *m = NULL;
+    pt_status st = pt_mech_model_create(net, &m, dg);
+    pt_mech_model_destroy(m);
+    pt_mech_net_destroy(net);
+    return st;
+}
+
+static void test_network_errors(void **state)
+{
+    (void)state;
+    pt_diag dg = {0};
+    /* a spring with one flange left open */
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    int j = add(net, inertia(1.0), "J");
+    pt_mech_element_def sp = pt_mech_element_def_default(PT_MECH_SPRING);
+    sp.stiffness = 10.0;
+    int k = add(net, sp, "spring");
+    link(net, j, PT_MECH_FLANGE_B, k, PT_MECH_FLANGE_A);
+    assert_int_equal(try_create(net, &dg), PT_ERR_MISSING);
+    assert_string_equal(dg.field, "spring.flange_b");
+
+    /* a massless node between two springs */
+    pt_diag_clear(&dg);
+    pt_mech_net_create(&net, NULL);
+    j = add(net, inertia(1.0), "J");
+    int k1 = add(net, sp, "k1"), k2 = add(net, sp, "k2");
+    int fx = add(net, pt_mech_element_def_default(PT_MECH_FIXED), "ground");
+    link(net, j, PT_MECH_FLANGE_B, k1, PT_MECH_FLANGE_A);
+    link(net, k1, PT_MECH_FLANGE_B, k2, PT_MECH_FLANGE_A);
+    link(net, k2, PT_MECH_FLANGE_B, fx, PT_MECH_FLANGE_A);
+    assert_int_equal(try_create(net, &dg), PT_ERR_INFEASIBLE);
+    assert_non_null(strstr(dg.reason, "without inertia"));
+
+    /* two gears in parallel: ratios 2 and 2 (dependent), 2 and 3 (locks the bodies) */
+    for (int inconsistent = 0; inconsistent < 2; inconsistent++) {
+        pt_diag_clear(&dg);
+        pt_mech_net_create(&net, NULL);
+        int a = add(net, inertia(1.0), "A"), b = add(net, inertia(1.0), "B");
+        pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_IDEAL_GEAR);
+        g.ratio = 2.0;
+        int g1 = add(net, g, "g1");
+        g.ratio = inconsistent ? 3.0 : 2.0;
+        int g2 = add(net, g, "g2");
+        link(net, a, PT_MECH_FLANGE_B, g1, PT_MECH_FLANGE_A);
+        link(net, g1, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+        link(net, a, PT_MECH_FLANGE_B, g2, PT_MECH_FLANGE_A);
+        link(net, g2, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+        assert_int_equal(try_create(net, &dg), PT_ERR_INFEASIBLE);
+        assert_non_null(strstr(dg.reason, inconsistent ? "do not multiply to one" : "over-constrained"));
+    }
+
+    /* two clutches in parallel, both stuck at rest: a loop of locked elements at t = 0 */
+    pt_diag_clear(&dg);
+    pt_mech_net_create(&net, NULL);
+    int a = add(net, inertia(1.0), "A"), b = add(net, inertia(1.0), "B");
+    pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_CLUTCH);
+    c.fn_max_n = 10.0;
+    int c1 = add(net, c, "c1"), c2 = add(net, c, "c2");
+    link(net, a, PT_MECH_FLANGE_B, c1, PT_MECH_FLANGE_A);
+    link(net, c1, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+    link(net, a, PT_MECH_FLANGE_B, c2, PT_MECH_FLANGE_A);
+    link(net, c2, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+    pt_mech_model *m = compile(net);
+    pt_mech_sim_opts o = pt_mech_sim_opts_default();
+    assert_int_equal(pt_mech_simulate(m, &o, NULL, 0, NULL, NULL, NULL, NULL, NULL, &dg), PT_ERR_INFEASIBLE);
+    assert_string_equal(dg.field, "c2");
+    pt_mech_model_destroy(m);
+
+    /* element checks name the file key */
+    pt_diag_clear(&dg);
+    pt_mech_net_create(&net, NULL);
+    pt_mech_element_def bad = inertia(-1.0);
+    bad.name = "J";
+    assert_int_equal(pt_mech_add_element(net, &bad, NULL, &dg), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(dg.field, "J.inertia_kgm2");
+    pt_mech_element_def cl = pt_mech_element_def_default(PT_MECH_CLUTCH);
+    cl.name = "c";
+    cl.n_table = 2, cl.table_speed[0] = 0.0, cl.table_speed[1] = 0.0, cl.table_value[1] = 0.3;
+    assert_int_equal(pt_mech_add_element(net, &cl, NULL, &dg), PT_ERR_NOT_MONOTONIC);
+    assert_string_equal(dg.field, "c.mu_table[1]");
+    pt_mech_net_destroy(net);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_clutch_lockup),       cmocka_unit_test(test_brake_breakaway),
+        cmocka_unit_test(test_spring_pair_frequency), cmocka_unit_test(test_gears),
+        cmocka_unit_test(test_planetary_ring_held), cmocka_unit_test(test_speed_source),
+        cmocka_unit_test(test_end_stop),            cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_network_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
