@@ -511,8 +511,12 @@ static pt_status mode_fail(sim *S, int code, double t)
                               t, NULL);
 }
 
-/* the natural transitions at an event, from the motion x, v (left limit) */
-static void natural_transitions(sim *S)
+/* The natural transitions at an event, from the motion x, v (left limit): a sliding element
+ * sticks where its relative speed fell to zero (its event function crossed falling; or, with
+ * no crossing reported, the speed went past zero), a free clutch engages, one without normal
+ * force is free, a gap opens or closes, a mass reaches its stop. A rise of the same function
+ * (just after a break-away, from rounding about zero) is no transition. */
+static void natural_transitions(sim *S, const int *fired)
 {
     const pt_mech_model *m = S->m;
     double vs = 1.0, xs = 1.0;
@@ -527,20 +531,22 @@ static void natural_transitions(sim *S)
         pti_mech_rel_nodes(m, e, &pos, &neg);
         double wr = pos >= 0 ? rel(S->v, pos, neg) : 0.0;
         int *md = &S->mode[e];
+        int fell0 = fired && fired[NEV * e] < 0;
         switch (d->kind) {
         case PT_MECH_CLUTCH:
         case PT_MECH_BRAKE:
         case PT_MECH_BEARING_FRICTION:
             if (d->kind != PT_MECH_BEARING_FRICTION && !(normal_force(S, d) > 0.0)) *md = M_FREE;
             else if (*md == M_FREE) *md = fabs(wr) > eps_v ? (wr > 0.0 ? M_FORWARD : M_BACKWARD) : M_STUCK;
-            else if ((*md == M_FORWARD || *md == M_BACKWARD) && *md * wr <= eps_v) *md = M_STUCK;
+            else if ((*md == M_FORWARD || *md == M_BACKWARD) && ((fell0 && *md * wr <= eps_v) || *md * wr < -eps_v))
+                *md = M_STUCK;
             break;
         case PT_MECH_ONE_WAY_CLUTCH:
-            if (*md == 1 && wr <= eps_v) *md = 0;
+            if (*md == 1 && ((fell0 && wr <= eps_v) || wr < -eps_v)) *md = 0;
             break;
         case PT_MECH_LOSSY_GEAR: {
             double wa = S->v[m->node[SLOT(e, PT_MECH_FLANGE_A)]] - S->v[m->node[SLOT(e, PT_MECH_SUPPORT)]];
-            if (*md != 0 && *md * wa <= eps_v) *md = 0;
+            if (*md != 0 && ((fell0 && *md * wa <= eps_v) || *md * wa < -eps_v)) *md = 0;
             break;
         }
         case PT_MECH_ELASTO_BACKLASH:
@@ -902,9 +908,12 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
             if (record_row(&S, t, outs, n_out, vals, -1, record, user) != 0) goto stopped;
             memcpy(S.old_mode, S.mode, (size_t)S.ne * sizeof *S.mode);
             pti_signals_eval(m->sig, m->n_sig, t, 0, S.sigv, S.sigd);
-            natural_transitions(&S);
             if (ev >= 0) pt_ode_event_flags(ode, fired);
             else memset(fired, 0, (size_t)NEV * (size_t)S.ne * sizeof *fired);
+            natural_transitions(&S, fired);
+            /* a crossing belongs to the mode it was defined in */
+            for (int e = 0; e < S.ne; e++)
+                if (S.mode[e] != S.old_mode[e]) fired[NEV * e] = fired[NEV * e + 1] = fired[NEV * e + 2] = 0;
             st = settle(&S, t, ycur, fired);
             if (st != PT_OK) goto done;
             memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
