@@ -82,6 +82,17 @@ PT_API pt_status pt_ode_advance(pt_ode *ode, double t_out_s, double *t_s, double
  * or an event function failed at (t_s, y)). */
 PT_API pt_status pt_ode_reset(pt_ode *ode, double t_s, const double *y, pt_diag *diag);
 
+/* Takes one step towards t_out (CVODE's one-step mode; DP5 one accepted step), stopping at an
+ * event or at the stop time as advance does: *t_s is the time reached. The states between the
+ * step's start and *t_s are then available through pt_ode_dense. Errors as advance. */
+PT_API pt_status pt_ode_step(pt_ode *ode, double t_out, double *t_s, double *y, int *event, int *direction,
+                             pt_diag *diag);
+
+/* The interpolated state (n values into y) at t_s within the last step (CVODE's interpolating
+ * polynomial, DP5's 4th-order continuous extension). Errors: PT_ERR_SOLVER (t_s outside the
+ * step, CVODE). */
+PT_API pt_status pt_ode_dense(pt_ode *ode, double t_s, double *y, pt_diag *diag);
+
 /* After an advance that stopped at an event: flags[k] (n_events values) is +1 or -1 for each
  * event function that crossed zero there (rising, falling) and 0 for the others. CVODE reports
  * every function that changed sign within its root tolerance; DP5 the one it located. All 0

@@ -35,7 +35,7 @@ struct pt_ode {
     void *user;
     SUNContext ctx;
     void *cvode;
-    N_Vector y;
+    N_Vector y, yd;             /* the state; a scratch vector for the dense output */
     SUNMatrix jac;
     SUNLinearSolver ls;
     SUNNonlinearSolver nls;
@@ -82,6 +82,7 @@ void pt_ode_destroy(pt_ode *o)
     if (o->ls) SUNLinSolFree(o->ls);
     if (o->jac) SUNMatDestroy(o->jac);
     if (o->y) N_VDestroy(o->y);
+    if (o->yd) N_VDestroy(o->yd);
     if (o->ctx) SUNContext_Free(&o->ctx);
     pt_free(o->roots);
     pt_free(o->dp5_mem);
@@ -160,7 +161,8 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     }
     if (SUNContext_Create(NULL, &s->ctx) != 0) goto solver_fail;
     s->y = N_VNew_Serial(n, s->ctx);
-    if (!s->y) goto solver_fail;
+    s->yd = N_VNew_Serial(n, s->ctx);
+    if (!s->y || !s->yd) goto solver_fail;
     double *yv = N_VGetArrayPointer(s->y);
     for (int i = 0; i < n; i++) yv[i] = y0[i];
     s->cvode = CVodeCreate(o.method == PT_ODE_BDF ? CV_BDF : CV_ADAMS, s->ctx);
@@ -199,8 +201,8 @@ solver_fail:
     return pt_diag_fail(diag, PT_ERR_SOLVER, "ode", "the integrator could not be set up", NULL);
 }
 
-pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *event,
-                         int *direction, pt_diag *diag)
+static pt_status advance(pt_ode *o, double t_out, double *t_s, double *y, int *event, int *direction, int one_step,
+                         pt_diag *diag)
 {
     sunrealtype t = 0.0;
     if (event) *event = -1;
@@ -214,7 +216,7 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
             rc = pti_dp5_reset(d, d->t, d->y);
             o->dp5_started = rc == 0;
         }
-        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, &dloc);
+        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, &dloc, one_step);
         if (direction) *direction = dloc;
         if (rc != 0) {
             for (int i = 0; i < o->n; i++) y[i] = d->y[i];
@@ -233,7 +235,7 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
         if (o->t_stop > t_cur && CVodeSetStopTime(o->cvode, o->t_stop) != CV_SUCCESS)
             return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", "the stop time was refused", o->t_stop, NULL);
     }
-    int flag = CVode(o->cvode, t_out, o->y, &t, CV_NORMAL);
+    int flag = CVode(o->cvode, t_out, o->y, &t, one_step ? CV_ONE_STEP : CV_NORMAL);
     const double *yv = N_VGetArrayPointer(o->y);
     for (int i = 0; i < o->n; i++) y[i] = yv[i];
     if (t_s) *t_s = t;
@@ -258,6 +260,29 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
                               : "the integrator stopped";
         return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", why, t, NULL);
     }
+    return PT_OK;
+}
+
+pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *event, int *direction, pt_diag *diag)
+{
+    return advance(o, t_out, t_s, y, event, direction, 0, diag);
+}
+
+pt_status pt_ode_step(pt_ode *o, double t_out, double *t_s, double *y, int *event, int *direction, pt_diag *diag)
+{
+    return advance(o, t_out, t_s, y, event, direction, 1, diag);
+}
+
+pt_status pt_ode_dense(pt_ode *o, double t_s, double *y, pt_diag *diag)
+{
+    if (o->method == PT_ODE_DP5) {
+        pti_dp5_dense(&o->dp5, t_s, y);
+        return PT_OK;
+    }
+    if (CVodeGetDky(o->cvode, t_s, 0, o->yd) != CV_SUCCESS)
+        return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", "the time lies outside the last step", t_s, NULL);
+    const double *v = N_VGetArrayPointer(o->yd);
+    for (int i = 0; i < o->n; i++) y[i] = v[i];
     return PT_OK;
 }
 

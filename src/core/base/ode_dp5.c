@@ -37,7 +37,7 @@ static const double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32
                     d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
 
 
-size_t pti_dp5_doubles(int n, int n_ev) { return (size_t)n * 11 + (size_t)n_ev * 3; }
+size_t pti_dp5_doubles(int n, int n_ev) { return (size_t)n * 16 + (size_t)n_ev * 3; }
 
 void pti_dp5_init(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rtol, double atol, pt_ode_rhs_fn rhs,
                   pt_ode_event_fn evf, void *user)
@@ -59,6 +59,7 @@ void pti_dp5_init(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rt
     d->g = mem + (size_t)n * 11;
     d->gnew = d->g + n_ev;
     d->gt = d->gnew + n_ev;
+    d->rc = d->gt + n_ev;
 }
 
 /* rhs call with the step-retry convention: 0 ok, > 0 retry smaller, < 0 stop */
@@ -94,6 +95,32 @@ int pti_dp5_reset(pt_dp5 *d, double t, const double *y)
     return 0;
 }
 
+/* the dense-output coefficients of the step just accepted (before k[0] takes k[6]) */
+static void keep_dense(pt_dp5 *d, double t, double h)
+{
+    double *const *k = d->k;
+    int n = d->n;
+    for (int i = 0; i < n; i++) {
+        double r1 = d->y0[i], r2 = d->y1[i] - d->y0[i];
+        double r3 = h * k[0][i] - r2;
+        double r4 = r2 - h * k[6][i] - r3;
+        double r5 = h * (d1 * k[0][i] + d3 * k[2][i] + d4 * k[3][i] + d5 * k[4][i] + d6 * k[5][i] + d7 * k[6][i]);
+        d->rc[i] = r1, d->rc[n + i] = r2, d->rc[2 * n + i] = r3, d->rc[3 * n + i] = r4, d->rc[4 * n + i] = r5;
+    }
+    d->rc_t0 = t;
+    d->rc_h = h;
+}
+
+void pti_dp5_dense(const pt_dp5 *d, double t, double *out)
+{
+    int n = d->n;
+    double theta = d->rc_h > 0.0 ? (t - d->rc_t0) / d->rc_h : 1.0;
+    for (int i = 0; i < n; i++) {
+        const double *r = d->rc + i;
+        out[i] = r[0] + theta * (r[n] + (1.0 - theta) * (r[2 * n] + theta * (r[3 * n] + (1.0 - theta) * r[4 * n])));
+    }
+}
+
 static void dense(const pt_dp5 *d, double theta, double *out)
 {
     double *const *k = d->k;
@@ -107,7 +134,7 @@ static void dense(const pt_dp5 *d, double theta, double *out)
     }
 }
 
-int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction)
+int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction, int one_step)
 {
     int n = d->n;
     double *tmp = d->tmp, *gnew = d->gnew, *y1 = d->y1;
@@ -196,6 +223,7 @@ int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event,
             }
         }
         if (ev_k >= 0) {
+            if (one_step) keep_dense(d, t, h);
             double te = t + theta_ev * h;
             dense(d, theta_ev, tmp);
             if (direction) *direction = d->g[ev_k] < 0.0 ? 1 : -1;
@@ -210,13 +238,14 @@ int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event,
             *event = ev_k;
             break;
         }
+        if (one_step) keep_dense(d, t, h);
         memcpy(d->y, y1, (size_t)n * sizeof *y1);
         memcpy(k[0], k[6], (size_t)n * sizeof *y1); /* first same as last */
         if (d->n_ev) memcpy(d->g, gnew, (size_t)d->n_ev * sizeof *gnew);
         d->t = last ? t_out : t + h;
         d->h_prev = h;
         d->h = last ? fmax(h_nominal, h * fac) : h * fac;
-        if (last) break;
+        if (last || one_step) break;
         continue;
     retry:
         /* the right-hand side asked for a smaller step (pt_ode.h convention) */

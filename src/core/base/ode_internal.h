@@ -19,6 +19,7 @@ typedef struct pt_dp5 {
     double *y0, *y1, hs;           /* last accepted step, for the dense output */
     double *tmp;                   /* stage argument, dense-output point */
     double *g, *gnew, *gt;         /* event values at t, at the step's end, at a trial point */
+    double *rc, rc_t0, rc_h;       /* dense output of the last step taken in one-step mode */
     long steps, nrhs;
     pt_ode_rhs_fn rhs;
     pt_ode_event_fn ev;
@@ -36,6 +37,8 @@ void pti_dp5_init(pt_dp5 *d, double *mem, int n, int n_ev, int n_ctrl, double rt
  * the last step taken, h_prev, unless that is 0). Returns 0 or a PT_DP5_* code. */
 int pti_dp5_reset(pt_dp5 *d, double t, const double *y);
 /* Integrates to t_out or the first event (index in *event, -1 if none). 0 or a PT_DP5_* code. */
-int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction);
+int pti_dp5_advance(pt_dp5 *d, double t_out, double *t_s, double *y, int *event, int *direction, int one_step);
+/* The state at t within the last step of a one-step advance (4th-order continuous extension). */
+void pti_dp5_dense(const pt_dp5 *d, double t, double *out);
 
 #endif

@@ -61,6 +61,10 @@ typedef struct sim {
     int n_src;
     /* evaluation scratch */
     double *x, *v, *acc, *lam, *f, *g, *sigv, *sigd, *rv, *ra, *rp, *tau, *lam_b, *z;
+    /* groups, tree, rows between groups */
+    int *uf, *gid, *grp, *queue, *seen, *tree_row, *grow, *pos_of, *neg_of;
+    int ng, mg, n_tree, identity, last_locked;
+    double *gmass, *xg, *vg, *ag, *ap, *res;
     double *y;
     long n_solve_fail;
     pt_diag *diag;
@@ -138,12 +142,36 @@ static int backlash_region(const pt_mech_element_def *d, double phi, double w, d
 
 /* ---- the mode system ---------------------------------------------------------------------- */
 
-/* Builds the rows, the null space and the factorised system of the current mode. Returns 0,
- * or the element index + 1 whose row makes the constraints dependent (negative: singular). */
+/* A row is simple when it ties one node to another (or to ground) with unit coefficients and
+ * no prescribed speed: a stuck friction element, a stuck lossy gear, a held node, a stop. The
+ * nodes joined by simple rows form a group that moves as one (the held ones form the ground
+ * group); the simple rows of a group are a tree (a loop is an over-constrained network), so
+ * their torques follow from the node residuals leaf to root. The other rows (gears, planetary
+ * sets, wheels, speed sources, rolling lossy gears) act between groups: their null space N_g
+ * and pseudo-inverse come from an SVD at group level, which is small (empty for a chain of
+ * clutches and springs, where N_g is the identity and every solve is O(n)). */
+static int simple_row(const pti_mech_row *r)
+{
+    return r->role == PTI_ROW_FIXED || r->role == PTI_ROW_STUCK || r->role == PTI_ROW_GEAR_STUCK_A ||
+           r->role == PTI_ROW_GEAR_STUCK_B || r->role == PTI_ROW_STOP;
+}
+
+static int uf_root(int *p, int i)
+{
+    while (p[i] != i) {
+        p[i] = p[p[i]];
+        i = p[i];
+    }
+    return i;
+}
+
+/* Builds the rows, groups, tree and the factorised group system of the current mode. Returns
+ * 0, the element index + 1 whose row over-constrains the network, -2 for a motion without
+ * inertia, -1 for a failure of the linear algebra. */
 static int build_mode(sim *S)
 {
     const pt_mech_model *m = S->m;
-    int n = S->n, nr = 0;
+    int n = S->n, nr = 0, ground = n;
     for (int k = 0; k < n; k++) {
         if (!m->node_fixed[k]) continue;
         pti_mech_row *r = &S->rows[nr++];
@@ -153,117 +181,216 @@ static int build_mode(sim *S)
     }
     for (int e = 0; e < S->ne; e++) nr += pti_mech_element_rows(m, e, S->mode[e], S->branch[e], &S->rows[nr]);
     S->nr = nr;
-    memset(S->a, 0, (size_t)nr * (size_t)n * sizeof *S->a);
-    for (int r = 0; r < nr; r++)
-        for (int q = 0; q < S->rows[r].nn; q++) S->a[r + (size_t)S->rows[r].node[q] * nr] += S->rows[r].coef[q];
-    int rank = pti_mech_constraint_space(n, nr, S->a, S->svd_s, S->svd_scratch, S->svd_work, S->svd_lwork, S->nul,
-                                         S->pinv);
-    if (rank < 0) return -1;
-    if (rank < nr) {
-        /* the last lockable row is the one that closed the loop */
-        for (int r = nr - 1; r >= 0; r--)
-            if (S->rows[r].role == PTI_ROW_STUCK || S->rows[r].role == PTI_ROW_GEAR_STUCK_A ||
-                S->rows[r].role == PTI_ROW_GEAR_STUCK_B || S->rows[r].role == PTI_ROW_STOP)
-                return S->rows[r].el + 1;
-        return S->rows[nr - 1].el + 1;
+    /* groups: union-find over the nodes and the ground (index n) */
+    int *uf = S->uf;
+    for (int k = 0; k <= n; k++) uf[k] = k;
+    for (int r = 0; r < nr; r++) {
+        const pti_mech_row *row = &S->rows[r];
+        if (!simple_row(row)) continue;
+        int a = row->node[0], b = row->nn > 1 ? row->node[1] : ground;
+        int ra = uf_root(uf, a), rb = uf_root(uf, b);
+        if (ra == rb) return row->el + 1;
+        /* the ground's root stays the ground */
+        if (rb == ground || (ra != ground && rb < ra)) uf[ra] = rb;
+        else uf[rb] = ra;
     }
-    S->d = n - nr;
-    /* K = [M N | -B] */
-    int d = S->d;
-    memset(S->k, 0, (size_t)n * (size_t)n * sizeof *S->k);
-    for (int j = 0; j < d; j++)
-        for (int i = 0; i < n; i++) S->k[i + (size_t)j * n] = m->mass[i] * S->nul[i + (size_t)j * n];
+    int ng = 0;
+    for (int k = 0; k <= n; k++) S->gid[k] = -2;
+    S->gid[ground] = -1;
+    for (int k = 0; k < n; k++) {
+        int rt = uf_root(uf, k);
+        if (rt == ground) S->grp[k] = -1;
+        else {
+            if (S->gid[rt] == -2) S->gid[rt] = ng++;
+            S->grp[k] = S->gid[rt];
+        }
+    }
+    S->ng = ng;
+    for (int g = 0; g < ng; g++) S->gmass[g] = 0.0;
+    for (int k = 0; k < n; k++)
+        if (S->grp[k] >= 0) S->gmass[S->grp[k]] += m->mass[k];
+    /* the tree: breadth first from each root (the ground, or a group's first node) */
+    int nt = 0, head = 0;
+    int *queue = S->queue, *seen = S->seen;
+    for (int k = 0; k <= n; k++) seen[k] = 0;
+    /* adjacency by scanning the simple rows (a mode change is rare next to the steps) */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int k = pass == 0 ? ground : 0; pass == 0 ? k == ground : k < n; k++) {
+            if (seen[k]) continue;
+            seen[k] = 1;
+            queue[nt] = k, S->tree_row[nt] = -1, nt++;
+            while (head < nt) {
+                int u = queue[head++];
+                for (int r = 0; r < nr; r++) {
+                    const pti_mech_row *row = &S->rows[r];
+                    if (!simple_row(row)) continue;
+                    int a = row->node[0], b = row->nn > 1 ? row->node[1] : ground, w = -1;
+                    if (a == u) w = b;
+                    else if (b == u) w = a;
+                    if (w < 0 || seen[w]) continue;
+                    seen[w] = 1;
+                    queue[nt] = w, S->tree_row[nt] = r, nt++;
+                }
+            }
+        }
+    }
+    S->n_tree = nt;
+    /* the rows between groups */
+    int mg = 0;
     for (int r = 0; r < nr; r++)
-        for (int q = 0; q < S->rows[r].nn; q++) S->k[S->rows[r].node[q] + (size_t)(d + r) * n] -= S->rows[r].fcol[q];
-    int rc = pti_mech_lu(n, S->k, S->ipiv);
-    if (rc != 0) return -2;
-    /* H = N^T M N for the speed projection */
+        if (!simple_row(&S->rows[r])) S->grow[mg++] = r;
+    S->mg = mg;
+    if (mg == 0) {
+        S->identity = 1;
+        S->d = ng;
+        for (int g = 0; g < ng; g++)
+            if (!(S->gmass[g] > 0.0)) return -2;
+        return 0;
+    }
+    S->identity = 0;
+    double *ag = S->a;
+    memset(ag, 0, (size_t)mg * (size_t)(ng > 0 ? ng : 1) * sizeof *ag);
+    for (int j = 0; j < mg; j++) {
+        const pti_mech_row *row = &S->rows[S->grow[j]];
+        for (int q = 0; q < row->nn; q++) {
+            int g = S->grp[row->node[q]];
+            if (g >= 0) ag[j + (size_t)g * mg] += row->coef[q];
+        }
+    }
+    int rank = ng > 0 ? pti_mech_constraint_space(ng, mg, ag, S->svd_s, S->svd_scratch, S->svd_work, S->svd_lwork,
+                                                  S->nul, S->pinv)
+                      : 0;
+    if (rank < 0) return -1;
+    if (rank < mg) return S->last_locked >= 0 ? S->last_locked + 1 : S->rows[S->grow[mg - 1]].el + 1;
+    int d = ng - mg;
+    S->d = d;
+    /* K = [M_g N_g | -B_g] (ng x ng) */
+    memset(S->k, 0, (size_t)ng * (size_t)ng * sizeof *S->k);
+    for (int j = 0; j < d; j++)
+        for (int i = 0; i < ng; i++) S->k[i + (size_t)j * ng] = S->gmass[i] * S->nul[i + (size_t)j * ng];
+    for (int j = 0; j < mg; j++) {
+        const pti_mech_row *row = &S->rows[S->grow[j]];
+        for (int q = 0; q < row->nn; q++) {
+            int g = S->grp[row->node[q]];
+            if (g >= 0) S->k[g + (size_t)(d + j) * ng] -= row->fcol[q];
+        }
+    }
+    if (pti_mech_lu(ng, S->k, S->ipiv) != 0) return -2;
+    /* H = N_g^T M_g N_g for the speed projection */
     for (int i = 0; i < d; i++)
         for (int j = 0; j < d; j++) {
             double acc = 0.0;
-            for (int k = 0; k < n; k++) acc += S->nul[k + (size_t)i * n] * m->mass[k] * S->nul[k + (size_t)j * n];
+            for (int g = 0; g < ng; g++) acc += S->nul[g + (size_t)i * ng] * S->gmass[g] * S->nul[g + (size_t)j * ng];
             S->hm[i + (size_t)j * d] = acc;
         }
     return 0;
 }
 
-/* x, v from the reduced state y at t, with the signals sigv/sigd already evaluated */
+/* x, v from the reduced state y at t, with the signals already evaluated */
 static void motion(sim *S, const double *y)
 {
-    int n = S->n, d = S->d, nr = S->nr;
+    int n = S->n, d = S->d, ng = S->ng, mg = S->mg;
     const double *q = y, *qd = y + n, *th = y + 2 * n;
-    for (int r = 0; r < nr; r++) {
-        int e = S->rows[r].src;
-        if (e >= 0) {
-            int sg = S->m->el[e].def.signal, k = S->src_index[e];
-            S->rv[r] = S->sigv[sg];
-            S->ra[r] = S->sigd[sg];
-            S->rp[r] = th[k] - S->thetae[k];
-        } else {
-            S->rv[r] = S->ra[r] = S->rp[r] = 0.0;
+    double *xg = S->xg, *vg = S->vg;
+    if (S->identity) {
+        for (int g = 0; g < ng; g++) xg[g] = q[g], vg[g] = qd[g];
+    } else {
+        for (int j = 0; j < mg; j++) {
+            int e = S->rows[S->grow[j]].src;
+            if (e >= 0) {
+                int sg = S->m->el[e].def.signal, k = S->src_index[e];
+                S->rv[j] = S->sigv[sg];
+                S->ra[j] = S->sigd[sg];
+                S->rp[j] = th[k] - S->thetae[k];
+            } else {
+                S->rv[j] = S->ra[j] = S->rp[j] = 0.0;
+            }
+        }
+        for (int g = 0; g < ng; g++) {
+            double xi = 0.0, vi = 0.0;
+            for (int j = 0; j < d; j++) {
+                double nij = S->nul[g + (size_t)j * ng];
+                xi += nij * q[j];
+                vi += nij * qd[j];
+            }
+            for (int j = 0; j < mg; j++) {
+                double p = S->pinv[g + (size_t)j * ng];
+                xi += p * S->rp[j];
+                vi += p * S->rv[j];
+            }
+            xg[g] = xi, vg[g] = vi;
         }
     }
-    for (int i = 0; i < n; i++) {
-        double xi = S->xe[i], vi = 0.0;
-        for (int j = 0; j < d; j++) {
-            double nij = S->nul[i + (size_t)j * n];
-            xi += nij * q[j];
-            vi += nij * qd[j];
-        }
-        for (int r = 0; r < nr; r++) {
-            double p = S->pinv[i + (size_t)r * n];
-            xi += p * S->rp[r];
-            vi += p * S->rv[r];
-        }
-        S->x[i] = xi;
-        S->v[i] = vi;
+    for (int k = 0; k < n; k++) {
+        int g = S->grp[k];
+        S->x[k] = S->xe[k] + (g >= 0 ? xg[g] : 0.0);
+        S->v[k] = g >= 0 ? vg[g] : 0.0;
     }
 }
 
 static double rel(const double *x, int pos, int neg) { return (pos >= 0 ? x[pos] : 0.0) - (neg >= 0 ? x[neg] : 0.0); }
 
+/* the triangular solves of an LU from pti_mech_lu (row interchanges, then L, then U) */
+static void lu_solve_small(int n, const double *lu, const int *ipiv, double *b)
+{
+    for (int i = 0; i < n; i++) {
+        int p = ipiv[i] - 1;
+        if (p != i) {
+            double t = b[i];
+            b[i] = b[p];
+            b[p] = t;
+        }
+    }
+    for (int j = 0; j < n; j++) {
+        double bj = b[j];
+        if (bj != 0.0)
+            for (int i = j + 1; i < n; i++) b[i] -= lu[i + (size_t)j * n] * bj;
+    }
+    for (int j = n - 1; j >= 0; j--) {
+        b[j] /= lu[j + (size_t)j * n];
+        double bj = b[j];
+        if (bj != 0.0)
+            for (int i = 0; i < j; i++) b[i] -= lu[i + (size_t)j * n] * bj;
+    }
+}
+
 /* forces, then accelerations and constraint torques; tau[e] each element's torque */
 static int solve(sim *S)
 {
     const pt_mech_model *m = S->m;
-    int n = S->n, d = S->d, nr = S->nr;
+    int n = S->n, d = S->d, ng = S->ng, mg = S->mg;
     memset(S->f, 0, (size_t)n * sizeof *S->f);
     for (int e = 0; e < S->ne; e++) {
         const pt_mech_element_def *de = &m->el[e].def;
-        int pos, neg;
-        pti_mech_rel_nodes(m, e, &pos, &neg);
+        int pos = S->pos_of[e], neg = S->neg_of[e];
         double t = 0.0;
         int apply = 1; /* +t on neg, -t on pos (two-flange convention) */
-        double pr = 0.0, wr = 0.0;
-        if (pos >= 0) {
-            pr = rel(S->x, pos, neg);
-            wr = rel(S->v, pos, neg);
-        }
         switch (de->kind) {
         case PT_MECH_SPRING:
         case PT_MECH_DAMPER:
         case PT_MECH_SPRING_DAMPER:
-            t = (de->kind != PT_MECH_DAMPER ? de->stiffness * pr : 0.0) + (de->kind != PT_MECH_SPRING ? de->damping * wr : 0.0);
+            t = (de->kind != PT_MECH_DAMPER ? de->stiffness * rel(S->x, pos, neg) : 0.0) +
+                (de->kind != PT_MECH_SPRING ? de->damping * rel(S->v, pos, neg) : 0.0);
             break;
         case PT_MECH_ELASTO_BACKLASH:
-            t = backlash_torque(de, pr, wr);
+            t = backlash_torque(de, rel(S->x, pos, neg), rel(S->v, pos, neg));
             break;
         case PT_MECH_CLUTCH:
         case PT_MECH_BRAKE:
         case PT_MECH_BEARING_FRICTION:
             if (S->mode[e] == M_FORWARD || S->mode[e] == M_BACKWARD)
-                t = S->mode[e] * sliding_torque(S, de, fabs(wr));
+                t = S->mode[e] * sliding_torque(S, de, fabs(rel(S->v, pos, neg)));
             else apply = 0;
             break;
         case PT_MECH_ONE_WAY_CLUTCH:
-            if (S->mode[e] == 1) t = sliding_torque(S, de, fabs(wr));
+            if (S->mode[e] == 1) t = sliding_torque(S, de, fabs(rel(S->v, pos, neg)));
             else apply = 0;
             break;
         case PT_MECH_TORQUE_SOURCE:
             t = -S->sigv[de->signal]; /* acts +value on the flange (pos) */
             break;
         case PT_MECH_QUADRATIC_LOAD: {
-            double u = wr / de->w_nominal;
+            double u = rel(S->v, pos, neg) / de->w_nominal;
             t = -de->tau_nominal * (de->odd_law ? u * fabs(u) : u * u);
             break;
         }
@@ -279,30 +406,67 @@ static int solve(sim *S)
             S->tau[e] = 0.0;
         }
     }
-    /* a_p = A+ r', the constant forces, g = f + f0 - M a_p */
-    for (int i = 0; i < n; i++) {
-        double ap = 0.0;
-        for (int r = 0; r < nr; r++) ap += S->pinv[i + (size_t)r * n] * S->ra[r];
-        S->acc[i] = ap;
+    /* the rows between groups: their constant forces, then the group equations */
+    for (int j = 0; j < mg; j++) {
+        const pti_mech_row *row = &S->rows[S->grow[j]];
+        for (int q = 0; q < row->nn; q++) S->f[row->node[q]] += row->fconst[q];
     }
-    for (int r = 0; r < nr; r++)
-        for (int q = 0; q < S->rows[r].nn; q++) S->f[S->rows[r].node[q]] += S->rows[r].fconst[q];
-    for (int i = 0; i < n; i++) S->z[i] = S->f[i] - m->mass[i] * S->acc[i];
-    pti_mech_lu_solve(n, S->k, S->ipiv, S->z);
-    for (int i = 0; i < n; i++) {
-        double acc = 0.0;
-        for (int j = 0; j < d; j++) acc += S->nul[i + (size_t)j * n] * S->z[j];
-        S->acc[i] += acc;
+    double *z = S->z, *ag = S->ag;
+    for (int g = 0; g < ng; g++) z[g] = 0.0;
+    for (int k = 0; k < n; k++)
+        if (S->grp[k] >= 0) z[S->grp[k]] += S->f[k];
+    if (S->identity) {
+        for (int g = 0; g < ng; g++) z[g] = ag[g] = z[g] / S->gmass[g]; /* qdd = the group accelerations */
+    } else {
+        for (int g = 0; g < ng; g++) {
+            double ap = 0.0;
+            for (int j = 0; j < mg; j++) ap += S->pinv[g + (size_t)j * ng] * S->ra[j];
+            S->ap[g] = ap;
+            z[g] -= S->gmass[g] * ap;
+        }
+        lu_solve_small(ng, S->k, S->ipiv, z);
+        for (int g = 0; g < ng; g++) {
+            double acc = S->ap[g];
+            for (int j = 0; j < d; j++) acc += S->nul[g + (size_t)j * ng] * z[j];
+            ag[g] = acc;
+        }
+        for (int j = 0; j < mg; j++) {
+            const pti_mech_row *row = &S->rows[S->grow[j]];
+            double l = z[d + j];
+            S->lam[S->grow[j]] = l;
+            S->tau[row->el] = l;
+            for (int q = 0; q < row->nn; q++) S->f[row->node[q]] += row->fcol[q] * l;
+        }
     }
-    for (int r = 0; r < nr; r++) {
-        double l = S->z[d + r];
-        S->lam[r] = l;
+    /* node accelerations; the residual M a - f of each node is carried by its tree rows */
+    double *res = S->res;
+    for (int k = 0; k < n; k++) {
+        int g = S->grp[k];
+        S->acc[k] = g >= 0 ? ag[g] : 0.0;
+        res[k] = m->mass[k] * S->acc[k] - S->f[k];
+    }
+    res[n] = 0.0;
+    for (int i = S->n_tree - 1; i >= 0; i--) {
+        int r = S->tree_row[i];
+        if (r < 0) continue;
         const pti_mech_row *row = &S->rows[r];
+        int child = S->queue[i];
+        int a = row->node[0], b = row->nn > 1 ? row->node[1] : n;
+        double ca = row->fcol[0], cb = row->nn > 1 ? row->fcol[1] : 0.0;
+        double l;
+        if (child == a) {
+            l = res[a] / ca;
+            if (b < n) res[b] -= cb * l;
+        } else {
+            l = res[b] / cb;
+            res[a] -= ca * l;
+        }
+        S->lam[r] = l;
         if (row->role == PTI_ROW_GEAR_STUCK_B) S->lam_b[row->el] = l;
         else if (row->role != PTI_ROW_FIXED) S->tau[row->el] = l;
     }
-    for (int i = 0; i < n; i++)
-        if (!isfinite(S->acc[i])) return 1;
+    for (int k = 0; k < n; k++)
+        if (!isfinite(S->acc[k])) return 1;
     return 0;
 }
 
@@ -353,15 +517,25 @@ static void lossy_laws(const pt_mech_element_def *d, double tau_a, double *lf, d
     *lb = tau_a + bf > 0.0 ? (1.0 - 1.0 / d->eta2) * tau_a - d->tau_bf2_nm : (1.0 - d->eta1) * tau_a - d->tau_bf1_nm;
 }
 
+/* The event functions, each positive while its element stays in its mode. A speed that
+ * must fall to zero (sliding, overrunning, rolling) or a distance to a stop carries a bias of
+ * 1e-13 of the motion's scale: just after a break-away the speed starts at zero, and rounding
+ * of either sign must not read as a crossing (the stick is then found a hair past zero, well
+ * inside the transition tolerance of 1e-9). */
 static void event_values(sim *S, double *g)
 {
+    double vs = 1.0, xs = 1.0;
+    for (int k = 0; k < S->n; k++) {
+        vs = fmax(vs, fabs(S->v[k]));
+        xs = fmax(xs, fabs(S->x[k]));
+    }
+    double bias_v = 1e-13 * vs, bias_x = 1e-13 * xs;
     const pt_mech_model *m = S->m;
     for (int e = 0; e < S->ne; e++) {
         const pt_mech_element_def *d = &m->el[e].def;
         double *ge = g + NEV * e;
         ge[0] = ge[1] = ge[2] = 1.0;
-        int pos, neg;
-        pti_mech_rel_nodes(m, e, &pos, &neg);
+        int pos = S->pos_of[e], neg = S->neg_of[e];
         double wr = pos >= 0 ? rel(S->v, pos, neg) : 0.0;
         switch (d->kind) {
         case PT_MECH_CLUTCH:
@@ -370,7 +544,7 @@ static void event_values(sim *S, double *g)
             int bearing = d->kind == PT_MECH_BEARING_FRICTION;
             if (!bearing) ge[2] = normal_force(S, d);
             if (S->mode[e] == M_FORWARD || S->mode[e] == M_BACKWARD) {
-                ge[0] = S->mode[e] * wr;
+                ge[0] = S->mode[e] * wr + bias_v;
             } else if (S->mode[e] == M_STUCK) {
                 double lim = stuck_limit(S, d);
                 ge[0] = lim - S->tau[e];
@@ -380,13 +554,13 @@ static void event_values(sim *S, double *g)
         }
         case PT_MECH_ONE_WAY_CLUTCH:
             ge[2] = d->signal >= 0 ? S->sigv[d->signal] : 1.0;
-            ge[0] = S->mode[e] == 1 ? wr : stuck_limit(S, d) - S->tau[e];
+            ge[0] = S->mode[e] == 1 ? wr + bias_v : stuck_limit(S, d) - S->tau[e];
             break;
         case PT_MECH_LOSSY_GEAR: {
             double wa, ta, loss;
             lossy_state(S, e, &wa, &ta, &loss);
             if (S->mode[e] != 0) {
-                ge[0] = S->mode[e] * wa;
+                ge[0] = S->mode[e] * wa + bias_v;
                 ge[1] = (S->branch[e] == 0 ? 1.0 : -1.0) * (ta - S->mode[e] * pti_mech_lossy_tau_bf_a(d));
             } else {
                 double lf, lb;
@@ -405,8 +579,8 @@ static void event_values(sim *S, double *g)
         case PT_MECH_MASS:
             if (d->s_min_m < d->s_max_m) {
                 if (S->mode[e] == 0) {
-                    ge[0] = S->x[pos] - d->s_min_m;
-                    ge[1] = d->s_max_m - S->x[pos];
+                    ge[0] = S->x[pos] - d->s_min_m + bias_x;
+                    ge[1] = d->s_max_m - S->x[pos] + bias_x;
                 } else {
                     ge[0] = S->mode[e] > 0 ? -S->tau[e] : S->tau[e];
                 }
@@ -530,7 +704,7 @@ static void natural_transitions(sim *S, const int *fired)
         int pos, neg;
         pti_mech_rel_nodes(m, e, &pos, &neg);
         double wr = pos >= 0 ? rel(S->v, pos, neg) : 0.0;
-        int *md = &S->mode[e];
+        int *md = &S->mode[e], before = *md;
         int fell0 = fired && fired[NEV * e] < 0;
         switch (d->kind) {
         case PT_MECH_CLUTCH:
@@ -561,43 +735,59 @@ static void natural_transitions(sim *S, const int *fired)
         default:
             break;
         }
+        if (*md != before && (*md == 0 || d->kind == PT_MECH_MASS)) S->last_locked = e;
     }
 }
 
-/* Projects v onto the current mode's constraints (kinetic-energy metric) and writes the
- * reduced state into y (q = 0, x_e = x, theta_e = theta). */
+/* Projects v onto the current mode's constraints (kinetic-energy metric: a group that forms
+ * moves at its momentum-weighted speed, an inelastic impact) and writes the reduced state into
+ * y (q = 0, x_e = x, theta_e = theta). */
 static void restart_state(sim *S, double *y)
 {
-    int n = S->n, d = S->d, nr = S->nr;
-    /* particular speed v_p = A+ r */
-    for (int r = 0; r < nr; r++) S->rv[r] = S->rows[r].src >= 0 ? S->sigv[S->m->el[S->rows[r].src].def.signal] : 0.0;
-    double *dv = S->f; /* scratch: v - v_p */
-    for (int i = 0; i < n; i++) {
-        double vp = 0.0;
-        for (int r = 0; r < nr; r++) vp += S->pinv[i + (size_t)r * n] * S->rv[r];
-        dv[i] = S->v[i] - vp;
+    int n = S->n, d = S->d, ng = S->ng, mg = S->mg;
+    double *vg = S->vg;
+    for (int g = 0; g < ng; g++) S->ap[g] = vg[g] = 0.0;
+    for (int k = 0; k < n; k++) {
+        int g = S->grp[k];
+        if (g < 0) continue;
+        vg[g] += (S->gmass[g] > 0.0 ? S->m->mass[k] : 1.0) * S->v[k];
+        S->ap[g] += S->gmass[g] > 0.0 ? S->m->mass[k] : 1.0;
     }
-    double *rhs = S->g;
-    for (int j = 0; j < d; j++) {
-        double acc = 0.0, acc_plain = 0.0;
-        for (int i = 0; i < n; i++) {
-            acc += S->nul[i + (size_t)j * n] * S->m->mass[i] * dv[i];
-            acc_plain += S->nul[i + (size_t)j * n] * dv[i];
+    for (int g = 0; g < ng; g++) vg[g] /= S->ap[g];
+    memset(y, 0, (size_t)S->ny * sizeof *y);
+    if (S->identity) {
+        for (int g = 0; g < ng; g++) y[n + g] = vg[g];
+    } else {
+        /* particular speed v_p = A_g+ r; z solves H z = N^T M (v - v_p) */
+        for (int j = 0; j < mg; j++) {
+            int e = S->rows[S->grow[j]].src;
+            S->rv[j] = e >= 0 ? S->sigv[S->m->el[e].def.signal] : 0.0;
         }
-        rhs[j] = acc;
-        S->z[j] = acc_plain;
-    }
-    /* H z = N^T M (v - v_p); an H without full rank (a massless motion) keeps the plain projection */
-    if (d > 0) {
+        double *rhs = S->z;
+        for (int g = 0; g < ng; g++) {
+            double vp = 0.0;
+            for (int j = 0; j < mg; j++) vp += S->pinv[g + (size_t)j * ng] * S->rv[j];
+            S->ap[g] = vg[g] - vp;
+        }
+        for (int j = 0; j < d; j++) {
+            double acc = 0.0;
+            for (int g = 0; g < ng; g++) acc += S->nul[g + (size_t)j * ng] * S->gmass[g] * S->ap[g];
+            rhs[j] = acc;
+        }
         memcpy(S->svd_scratch, S->hm, (size_t)d * (size_t)d * sizeof *S->hm);
-        if (pti_mech_lu(d, S->svd_scratch, S->ipiv_h) == 0) {
-            pti_mech_lu_solve(d, S->svd_scratch, S->ipiv_h, rhs);
-            memcpy(S->z, rhs, (size_t)d * sizeof *rhs);
+        if (d > 0 && pti_mech_lu(d, S->svd_scratch, S->ipiv_h) == 0) {
+            lu_solve_small(d, S->svd_scratch, S->ipiv_h, rhs);
+        } else {
+            /* a motion without inertia: the plain projection */
+            for (int j = 0; j < d; j++) {
+                double acc = 0.0;
+                for (int g = 0; g < ng; g++) acc += S->nul[g + (size_t)j * ng] * S->ap[g];
+                rhs[j] = acc;
+            }
         }
+        for (int j = 0; j < d; j++) y[n + j] = rhs[j];
     }
     memcpy(S->xe, S->x, (size_t)n * sizeof *S->x);
-    memset(y, 0, (size_t)S->ny * sizeof *y);
-    for (int j = 0; j < d; j++) y[n + j] = S->z[j];
     for (int k = 0; k < S->n_src; k++) {
         y[2 * n + k] = S->y[2 * n + k];
         S->thetae[k] = y[2 * n + k];
@@ -716,13 +906,27 @@ static void initial_modes(sim *S)
 
 /* ---- memory ---------------------------------------------------------------------------------- */
 
+/* every array of the run, allocated once */
+#define SIM_ARRAYS(X)                                                                            \
+    X(mode, int, e1) X(branch, int, e1) X(startf, int, e1) X(startb, int, e1) X(old_mode, int, e1)   \
+    X(src_index, int, e1) X(pos_of, int, e1) X(neg_of, int, e1) X(rows, pti_mech_row, r1)            \
+    X(a, double, r1 * nn) X(nul, double, nn * nn) X(pinv, double, nn * r1) X(k, double, nn * nn)     \
+    X(hm, double, nn * nn) X(ipiv, int, nn) X(ipiv_h, int, nn) X(svd_s, double, nn + r1)             \
+    X(svd_scratch, double, r1 * nn + r1 * r1 + nn * nn) X(svd_work, double, (size_t)S->svd_lwork)   \
+    X(xe, double, nn) X(thetae, double, (size_t)S->n_src + 1) X(x, double, nn) X(v, double, nn)      \
+    X(acc, double, nn) X(lam, double, r1) X(f, double, nn) X(g, double, nn + (size_t)NEV * e1)       \
+    X(sigv, double, (size_t)m->n_sig + 1) X(sigd, double, (size_t)m->n_sig + 1) X(rv, double, r1)    \
+    X(ra, double, r1) X(rp, double, r1) X(tau, double, e1) X(lam_b, double, e1) X(z, double, nn + r1) \
+    X(y, double, (size_t)S->ny) X(uf, int, nn + 1) X(gid, int, nn + 1) X(grp, int, nn)               \
+    X(queue, int, nn + 1) X(seen, int, nn + 1) X(tree_row, int, nn + 1) X(grow, int, r1)             \
+    X(gmass, double, nn) X(xg, double, nn) X(vg, double, nn) X(ag, double, nn) X(ap, double, nn)     \
+    X(res, double, nn + 1)
+
 static void sim_free(sim *S)
 {
-    void *ptrs[] = {S->mode, S->branch, S->startf, S->startb, S->old_mode, S->rows, S->a, S->nul, S->pinv,
-                    S->k, S->hm, S->ipiv, S->ipiv_h, S->svd_s, S->svd_scratch, S->svd_work, S->xe, S->thetae,
-                    S->src_index, S->x, S->v, S->acc, S->lam, S->f, S->g, S->sigv, S->sigd, S->rv, S->ra, S->rp,
-                    S->tau, S->lam_b, S->z, S->y};
-    for (size_t i = 0; i < sizeof ptrs / sizeof *ptrs; i++) pt_free(ptrs[i]);
+#define SIM_FREE_(name, type, count) pt_free(S->name);
+    SIM_ARRAYS(SIM_FREE_)
+#undef SIM_FREE_
 }
 
 static int sim_alloc(sim *S, const pt_mech_model *m)
@@ -733,53 +937,24 @@ static int sim_alloc(sim *S, const pt_mech_model *m)
     S->n = n, S->ne = ne, S->rows_max = rm;
     S->n_src = m->n_speed_src;
     S->ny = 2 * n + S->n_src + 1;
+    S->last_locked = -1;
     size_t nn = (size_t)(n > 0 ? n : 1), r1 = (size_t)rm, e1 = (size_t)(ne > 0 ? ne : 1);
     S->svd_lwork = pti_mech_svd_lwork((int)nn, (int)r1);
-    S->mode = pt_calloc(e1, sizeof(int));
-    S->branch = pt_calloc(e1, sizeof(int));
-    S->startf = pt_calloc(e1, sizeof(int));
-    S->startb = pt_calloc(e1, sizeof(int));
-    S->old_mode = pt_calloc(e1, sizeof(int));
-    S->src_index = pt_calloc(e1, sizeof(int));
-    S->rows = pt_calloc(r1, sizeof *S->rows);
-    S->a = pt_calloc(r1 * nn, sizeof(double));
-    S->nul = pt_calloc(nn * nn, sizeof(double));
-    S->pinv = pt_calloc(nn * r1, sizeof(double));
-    S->k = pt_calloc(nn * nn, sizeof(double));
-    S->hm = pt_calloc(nn * nn, sizeof(double));
-    S->ipiv = pt_calloc(nn, sizeof(int));
-    S->ipiv_h = pt_calloc(nn, sizeof(int));
-    S->svd_s = pt_calloc(nn + r1, sizeof(double));
-    S->svd_scratch = pt_calloc(r1 * nn + r1 * r1 + nn * nn, sizeof(double));
-    S->svd_work = pt_calloc((size_t)S->svd_lwork, sizeof(double));
-    S->xe = pt_calloc(nn, sizeof(double));
-    S->thetae = pt_calloc((size_t)S->n_src + 1, sizeof(double));
-    S->x = pt_calloc(nn, sizeof(double));
-    S->v = pt_calloc(nn, sizeof(double));
-    S->acc = pt_calloc(nn, sizeof(double));
-    S->lam = pt_calloc(r1, sizeof(double));
-    S->f = pt_calloc(nn, sizeof(double));
-    S->g = pt_calloc(nn + (size_t)NEV * e1, sizeof(double));
-    S->sigv = pt_calloc((size_t)m->n_sig + 1, sizeof(double));
-    S->sigd = pt_calloc((size_t)m->n_sig + 1, sizeof(double));
-    S->rv = pt_calloc(r1, sizeof(double));
-    S->ra = pt_calloc(r1, sizeof(double));
-    S->rp = pt_calloc(r1, sizeof(double));
-    S->tau = pt_calloc(e1, sizeof(double));
-    S->lam_b = pt_calloc(e1, sizeof(double));
-    S->z = pt_calloc(nn + r1, sizeof(double));
-    S->y = pt_calloc((size_t)S->ny, sizeof(double));
-    void *ptrs[] = {S->mode, S->branch, S->startf, S->startb, S->old_mode, S->rows, S->a, S->nul, S->pinv,
-                    S->k, S->hm, S->ipiv, S->ipiv_h, S->svd_s, S->svd_scratch, S->svd_work, S->xe, S->thetae,
-                    S->src_index, S->x, S->v, S->acc, S->lam, S->f, S->g, S->sigv, S->sigd, S->rv, S->ra, S->rp,
-                    S->tau, S->lam_b, S->z, S->y};
-    for (size_t i = 0; i < sizeof ptrs / sizeof *ptrs; i++)
-        if (!ptrs[i]) {
-            sim_free(S);
-            return 0;
-        }
+    int ok = 1;
+#define SIM_ALLOC_(name, type, count)                                                            \
+    S->name = pt_calloc((count), sizeof(type));                                                  \
+    ok = ok && S->name;
+    SIM_ARRAYS(SIM_ALLOC_)
+#undef SIM_ALLOC_
+    if (!ok) {
+        sim_free(S);
+        return 0;
+    }
     int k = 0;
-    for (int e = 0; e < ne; e++) S->src_index[e] = m->el[e].def.kind == PT_MECH_SPEED_SOURCE ? k++ : -1;
+    for (int e = 0; e < ne; e++) {
+        S->src_index[e] = m->el[e].def.kind == PT_MECH_SPEED_SOURCE ? k++ : -1;
+        pti_mech_rel_nodes(m, e, &S->pos_of[e], &S->neg_of[e]);
+    }
     return 1;
 }
 
@@ -792,7 +967,7 @@ pt_mech_sim_opts pt_mech_sim_opts_default(void)
     o.dt_out_s = 0.002;
     o.rel_tol = 1e-8;
     o.abs_tol = 1e-10;
-    o.method = PT_ODE_ADAMS;
+    o.method = PT_ODE_DP5;
     o.max_events = 100000;
     return o;
 }
@@ -836,11 +1011,12 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
     S.diag = diag;
     double *vals = pt_calloc((size_t)n_out + 1, sizeof *vals);
     double *ycur = pt_calloc((size_t)S.ny, sizeof *ycur);
+    double *ydense = pt_calloc((size_t)S.ny, sizeof *ydense);
     int *fired = pt_calloc((size_t)NEV * (size_t)S.ne + 1, sizeof *fired);
     pt_ode *ode = NULL;
     pt_status st = PT_OK;
     pt_mech_result res = {0};
-    if (!vals || !ycur || !fired) {
+    if (!vals || !ycur || !ydense || !fired) {
         st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         goto done;
     }
@@ -876,69 +1052,87 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
     double t = 0.0, t_end = opts->t_end_s, dt = opts->dt_out_s;
     long k_out = 1;
     long k_last = (long)floor(t_end / dt + 1e-9);
+    /* rows at k dt for k <= k_last, and at t_end when that is off the grid */
+    long k_end = t_end - (double)k_last * dt > 1e-12 * (1.0 + t_end) ? k_last + 1 : k_last;
     int max_events = opts->max_events > 0 ? opts->max_events : 100000;
+    int stalled = 0;
+    double t_last_event = -HUGE_VAL;
     double t_break = pti_signals_next_break(m->sig, m->n_sig, 0.0);
     while (t < t_end) {
-        double t_grid = k_out <= k_last ? (double)k_out * dt : t_end;
-        if (t_grid > t_end) t_grid = t_end;
         double t_stop = t_break < t_end ? t_break : t_end;
-        /* an output time within rounding of a break is that break */
-        if (fabs(t_grid - t_stop) <= 1e-12 * (1.0 + t_stop)) t_grid = t_stop;
-        double target = t_grid < t_stop ? t_grid : t_stop;
         pt_ode_set_stop_time(ode, t_stop, NULL);
         double tr = t;
         int ev = -1, dir = 0;
-        st = pt_ode_advance(ode, target, &tr, ycur, &ev, &dir, diag);
+        st = pt_ode_step(ode, t_stop, &tr, ycur, &ev, &dir, diag);
         if (st != PT_OK) goto done;
-        t = tr;
-        memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
-        int at_break = ev < 0 && t >= t_stop && t_stop < t_end;
-        int at_grid = ev < 0 && t >= t_grid;
-        if (ev >= 0 || at_break) {
-            /* an event: left limit, transitions, right limit */
-            if (++res.n_events > max_events) {
-                st = pt_diag_fail_value(diag, PT_ERR_INFEASIBLE, "max_events",
-                                        "too many events (chattering friction?)", t, NULL);
-                goto done;
+        int at_break = ev < 0 && tr >= t_stop && t_stop < t_end;
+        int special = ev >= 0 || at_break;
+        /* the output rows inside the step, from the integrator's interpolation */
+        while (k_out <= k_end) {
+            double tg = k_out <= k_last ? (double)k_out * dt : t_end;
+            if (tg > tr + 1e-12 * (1.0 + tr)) break;
+            if (fabs(tg - tr) <= 1e-12 * (1.0 + tr)) {
+                k_out++;
+                if (special) break; /* the event's two rows stand for it */
+                if (eval_at(&S, tr, 0, ycur) != 0) {
+                    st = mode_fail(&S, -2, tr);
+                    goto done;
+                }
+                if (record_row(&S, tr, outs, n_out, vals, 0, record, user) != 0) goto stopped;
+                break;
             }
-            if (eval_at(&S, t, at_break, ycur) != 0) {
-                st = mode_fail(&S, -2, t);
-                goto done;
-            }
-            if (record_row(&S, t, outs, n_out, vals, -1, record, user) != 0) goto stopped;
-            memcpy(S.old_mode, S.mode, (size_t)S.ne * sizeof *S.mode);
-            pti_signals_eval(m->sig, m->n_sig, t, 0, S.sigv, S.sigd);
-            if (ev >= 0) pt_ode_event_flags(ode, fired);
-            else memset(fired, 0, (size_t)NEV * (size_t)S.ne * sizeof *fired);
-            natural_transitions(&S, fired);
-            /* a crossing belongs to the mode it was defined in */
-            for (int e = 0; e < S.ne; e++)
-                if (S.mode[e] != S.old_mode[e]) fired[NEV * e] = fired[NEV * e + 1] = fired[NEV * e + 2] = 0;
-            st = settle(&S, t, ycur, fired);
+            st = pt_ode_dense(ode, tg, ydense, diag);
             if (st != PT_OK) goto done;
-            memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
-            if (report_changes(&S, t, on_event, user, &res.n_mode_changes) != 0) goto stopped;
-            st = pt_ode_reset(ode, t, ycur, diag);
-            if (st != PT_OK) goto done;
-            if (eval_at(&S, t, 0, ycur) != 0) {
-                st = mode_fail(&S, -2, t);
+            if (eval_at(&S, tg, 0, ydense) != 0) {
+                st = mode_fail(&S, -2, tg);
                 goto done;
             }
-            if (record_row(&S, t, outs, n_out, vals, 1, record, user) != 0) goto stopped;
-            memset(S.startf, 0, (size_t)S.ne * sizeof *S.startf);
-            memset(S.startb, 0, (size_t)S.ne * sizeof *S.startb);
-            if (at_break) t_break = pti_signals_next_break(m->sig, m->n_sig, t);
-            if (at_grid || fabs(t - t_grid) <= 1e-12 * (1.0 + t)) k_out++;
-            continue;
-        }
-        if (at_grid) {
-            if (eval_at(&S, t, 0, ycur) != 0) {
-                st = mode_fail(&S, -2, t);
-                goto done;
-            }
-            if (record_row(&S, t, outs, n_out, vals, 0, record, user) != 0) goto stopped;
+            if (record_row(&S, tg, outs, n_out, vals, 0, record, user) != 0) goto stopped;
             k_out++;
         }
+        t = tr;
+        memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
+        if (!special) continue;
+        /* an event: left limit, transitions, right limit */
+        stalled = t <= t_last_event + 1e-14 * (1.0 + t) ? stalled + 1 : 0;
+        t_last_event = t;
+        if (stalled > 50) {
+            st = pt_diag_fail_value(diag, PT_ERR_INFEASIBLE, "time", "the events do not advance in time (chattering)",
+                                    t, NULL);
+            goto done;
+        }
+        if (++res.n_events > max_events) {
+            st = pt_diag_fail_value(diag, PT_ERR_INFEASIBLE, "max_events", "too many events (chattering friction?)",
+                                    t, NULL);
+            goto done;
+        }
+        if (eval_at(&S, t, at_break, ycur) != 0) {
+            st = mode_fail(&S, -2, t);
+            goto done;
+        }
+        if (record_row(&S, t, outs, n_out, vals, -1, record, user) != 0) goto stopped;
+        memcpy(S.old_mode, S.mode, (size_t)S.ne * sizeof *S.mode);
+        pti_signals_eval(m->sig, m->n_sig, t, 0, S.sigv, S.sigd);
+        if (ev >= 0) pt_ode_event_flags(ode, fired);
+        else memset(fired, 0, (size_t)NEV * (size_t)S.ne * sizeof *fired);
+        natural_transitions(&S, fired);
+        /* a crossing belongs to the mode it was defined in */
+        for (int e = 0; e < S.ne; e++)
+            if (S.mode[e] != S.old_mode[e]) fired[NEV * e] = fired[NEV * e + 1] = fired[NEV * e + 2] = 0;
+        st = settle(&S, t, ycur, fired);
+        if (st != PT_OK) goto done;
+        memcpy(S.y, ycur, (size_t)S.ny * sizeof *ycur);
+        if (report_changes(&S, t, on_event, user, &res.n_mode_changes) != 0) goto stopped;
+        st = pt_ode_reset(ode, t, ycur, diag);
+        if (st != PT_OK) goto done;
+        if (eval_at(&S, t, 0, ycur) != 0) {
+            st = mode_fail(&S, -2, t);
+            goto done;
+        }
+        if (record_row(&S, t, outs, n_out, vals, 1, record, user) != 0) goto stopped;
+        memset(S.startf, 0, (size_t)S.ne * sizeof *S.startf);
+        memset(S.startb, 0, (size_t)S.ne * sizeof *S.startb);
+        if (at_break) t_break = pti_signals_next_break(m->sig, m->n_sig, t);
     }
     if (final) {
         eval_at(&S, t, 0, ycur);
@@ -955,6 +1149,7 @@ done:
     pt_free(vals);
     pt_free(ycur);
     pt_free(fired);
+    pt_free(ydense);
     sim_free(&S);
     return st;
 }
