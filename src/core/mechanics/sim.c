@@ -98,6 +98,16 @@ static double normal_force(const sim *S, const pt_mech_element_def *d)
     return d->fn_max_n * u;
 }
 
+/* A clutch or brake is engaged with a positive normal force, or with a zero one that is rising
+ * (a ramp that starts at this instant: the input just after the event decides) */
+static int engaged(const sim *S, const pt_mech_element_def *d)
+{
+    double fn = normal_force(S, d);
+    if (fn > 0.0) return 1;
+    if (fn < 0.0 || d->signal < 0) return 0;
+    return d->fn_max_n * S->sigd[d->signal] > 0.0;
+}
+
 /* sliding torque magnitude at speed magnitude s */
 static double sliding_torque(const sim *S, const pt_mech_element_def *d, double s)
 {
@@ -710,7 +720,7 @@ static void natural_transitions(sim *S, const int *fired)
         case PT_MECH_CLUTCH:
         case PT_MECH_BRAKE:
         case PT_MECH_BEARING_FRICTION:
-            if (d->kind != PT_MECH_BEARING_FRICTION && !(normal_force(S, d) > 0.0)) *md = M_FREE;
+            if (d->kind != PT_MECH_BEARING_FRICTION && !engaged(S, d)) *md = M_FREE;
             else if (*md == M_FREE) *md = fabs(wr) > eps_v ? (wr > 0.0 ? M_FORWARD : M_BACKWARD) : M_STUCK;
             else if ((*md == M_FORWARD || *md == M_BACKWARD) && ((fell0 && *md * wr <= eps_v) || *md * wr < -eps_v))
                 *md = M_STUCK;
@@ -887,7 +897,7 @@ static void initial_modes(sim *S)
         double wr = pos >= 0 ? rel(S->v, pos, neg) : 0.0;
         S->branch[e] = 0;
         if (c == PTI_CLASS_FRICTION) {
-            if (d->kind != PT_MECH_BEARING_FRICTION && !(normal_force(S, d) > 0.0)) S->mode[e] = M_FREE;
+            if (d->kind != PT_MECH_BEARING_FRICTION && !engaged(S, d)) S->mode[e] = M_FREE;
             else S->mode[e] = wr > 0.0 ? M_FORWARD : wr < 0.0 ? M_BACKWARD : M_STUCK;
         } else if (c == PTI_CLASS_ONE_WAY) {
             S->mode[e] = wr > 0.0 ? 1 : 0;
