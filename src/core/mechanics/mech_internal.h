@@ -123,6 +123,11 @@ void pti_signals_eval(const pti_signal *sig, int n, double t_s, int left, double
 /* The first time > t_s (by more than a relative 1e-12) at which a signal or its derivative jumps;
  * HUGE_VAL when none. */
 double pti_signals_next_break(const pti_signal *sig, int n, double t_s);
+/* The largest integration step that resolves the signals' variation (a sixteenth of a sine's
+ * period, a quarter of a ramp or pulse phase, half a table interval); HUGE_VAL for none. The
+ * event functions of a locked network depend on time through the signals alone, and a step
+ * longer than that could step over a pair of crossings. */
+double pti_signals_time_scale(const pti_signal *sig, int n);
 
 /* ---- net.c ---- */
 pti_mech_class pti_mech_class_of(pt_mech_kind kind);

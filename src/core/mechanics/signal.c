@@ -249,3 +249,22 @@ double pti_signals_next_break(const pti_signal *sig, int n, double t)
     }
     return best;
 }
+
+double pti_signals_time_scale(const pti_signal *sig, int n)
+{
+    double h = HUGE_VAL;
+    for (int k = 0; k < n; k++) {
+        const pt_signal_def *d = &sig[k].def;
+        double hk = HUGE_VAL;
+        if (d->kind == PT_SIGNAL_SINE && d->freq_hz > 0.0 && d->amplitude != 0.0) hk = 1.0 / (16.0 * d->freq_hz);
+        if (d->kind == PT_SIGNAL_RAMP) hk = d->duration_s / 4.0;
+        if (d->kind == PT_SIGNAL_PULSE) {
+            double w = d->width_pct / 100.0 * d->period_s, off = d->period_s - w;
+            hk = (off > 0.0 && off < w ? off : w) / 4.0;
+        }
+        if (d->kind == PT_SIGNAL_TABLE)
+            for (int i = 1; i < d->n_points; i++) hk = fmin(hk, (sig[k].t[i] - sig[k].t[i - 1]) / 2.0);
+        h = fmin(h, hk);
+    }
+    return h;
+}

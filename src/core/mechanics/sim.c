@@ -1049,6 +1049,7 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
     oo.rel_tol = opts->rel_tol > 0.0 ? opts->rel_tol : 1e-8;
     oo.abs_tol = opts->abs_tol > 0.0 ? opts->abs_tol : 1e-10;
     oo.max_steps = 1000000;
+    oo.max_step_s = fmin(pti_signals_time_scale(m->sig, m->n_sig), opts->t_end_s / 50.0);
     st = pt_ode_create(S.ny, 0.0, ycur, rhs_fn, NEV * S.ne, event_fn, &S, &oo, &ode, diag);
     if (st != PT_OK) goto done;
     if (eval_at(&S, 0.0, 0, ycur) != 0) {
