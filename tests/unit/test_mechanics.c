@@ -377,6 +377,43 @@ static void test_deterministic(void **state)
     assert_memory_equal(out[0], out[1], sizeof out[0]);
 }
 
+/* Two equal clutches in parallel between A and B (each holds 5 N m), a torque ramp 10 t on A
+ * (J_A = J_B = 1): the coupling needs 5 t, so the pair holds until both limits together are
+ * reached at t = 2 s (one alone would slip at 1 s), and then both slide. */
+static void test_parallel_clutches(void **state)
+{
+    (void)state;
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    pt_signal_def s = pt_signal_def_default(PT_SIGNAL_RAMP);
+    s.height = 100.0, s.duration_s = 10.0;
+    int sg = signal(net, s);
+    int a = add(net, inertia(1.0), "A"), b = add(net, inertia(1.0), "B");
+    pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_CLUTCH);
+    c.table_value[0] = 0.5, c.fn_max_n = 10.0;
+    int c1 = add(net, c, "c1"), c2 = add(net, c, "c2");
+    pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+    src.signal = sg;
+    int ts = add(net, src, "drive");
+    link(net, ts, PT_MECH_FLANGE_A, a, PT_MECH_FLANGE_A);
+    link(net, a, PT_MECH_FLANGE_B, c1, PT_MECH_FLANGE_A);
+    link(net, c1, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+    link(net, a, PT_MECH_FLANGE_B, c2, PT_MECH_FLANGE_A);
+    link(net, c2, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+    pt_mech_model *m = compile(net);
+    const char *names[] = {"c1.mode", "c2.mode", "c1.tau", "c2.tau"};
+    rec r = {0};
+    r.probe_col = 3, r.t_probe = 1.5;
+    run(m, names, 4, 2.5, 0.01, &r);
+    assert_int_equal(r.n_ev, 2);
+    assert_near(r.ev_t[0], 2.0, 1e-7);
+    assert_near(r.ev_t[1], 2.0, 1e-7);
+    assert_true(r.last[0] == -1.0 && r.last[1] == -1.0); /* B lags: w_rel < 0 */
+    assert_rel(r.probe, -5.0, 1e-9); /* at 1.5 s the pair carries 7.5 N m: the second clutch its limit */
+    assert_rel(r.last[2] + r.last[3], -10.0, 1e-12);
+    pt_mech_model_destroy(m);
+}
+
 /* ---- network errors ---- */
 
 static pt_status try_create(pt_mech_net *net, pt_diag *dg)
@@ -433,21 +470,23 @@ static void test_network_errors(void **state)
         assert_non_null(strstr(dg.reason, inconsistent ? "do not multiply to one" : "over-constrained"));
     }
 
-    /* two clutches in parallel, both stuck at rest: a loop of locked elements at t = 0 */
+    /* three clutches in a triangle, all stuck at rest: a loop of locked elements at t = 0 */
     pt_diag_clear(&dg);
     pt_mech_net_create(&net, NULL);
-    int a = add(net, inertia(1.0), "A"), b = add(net, inertia(1.0), "B");
+    int a = add(net, inertia(1.0), "A"), b = add(net, inertia(1.0), "B"), cc = add(net, inertia(1.0), "C");
     pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_CLUTCH);
     c.fn_max_n = 10.0;
-    int c1 = add(net, c, "c1"), c2 = add(net, c, "c2");
+    int c1 = add(net, c, "c1"), c2 = add(net, c, "c2"), c3 = add(net, c, "c3");
     link(net, a, PT_MECH_FLANGE_B, c1, PT_MECH_FLANGE_A);
     link(net, c1, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
-    link(net, a, PT_MECH_FLANGE_B, c2, PT_MECH_FLANGE_A);
-    link(net, c2, PT_MECH_FLANGE_B, b, PT_MECH_FLANGE_A);
+    link(net, b, PT_MECH_FLANGE_B, c2, PT_MECH_FLANGE_A);
+    link(net, c2, PT_MECH_FLANGE_B, cc, PT_MECH_FLANGE_A);
+    link(net, a, PT_MECH_FLANGE_B, c3, PT_MECH_FLANGE_A);
+    link(net, c3, PT_MECH_FLANGE_B, cc, PT_MECH_FLANGE_A);
     pt_mech_model *m = compile(net);
     pt_mech_sim_opts o = pt_mech_sim_opts_default();
     assert_int_equal(pt_mech_simulate(m, &o, NULL, 0, NULL, NULL, NULL, NULL, NULL, &dg), PT_ERR_INFEASIBLE);
-    assert_string_equal(dg.field, "c2");
+    assert_string_equal(dg.field, "c3");
     pt_mech_model_destroy(m);
 
     /* element checks name the file key */
@@ -472,7 +511,7 @@ int main(void)
         cmocka_unit_test(test_spring_pair_frequency), cmocka_unit_test(test_gears),
         cmocka_unit_test(test_planetary_ring_held), cmocka_unit_test(test_speed_source),
         cmocka_unit_test(test_end_stop),            cmocka_unit_test(test_deterministic),
-        cmocka_unit_test(test_network_errors),
+        cmocka_unit_test(test_parallel_clutches),   cmocka_unit_test(test_network_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -64,6 +64,10 @@ typedef struct sim {
     /* groups, tree, rows between groups */
     int *uf, *gid, *grp, *queue, *seen, *tree_row, *grow, *pos_of, *neg_of;
     int ng, mg, n_tree, identity, last_locked;
+    int *par_row, *par_node, *depth, *red_row, *red_partner, n_red;
+    int *red_flag; /* [ne]: 1 while the element is a redundant (torque-sharing) lock */
+    int *forced;   /* [ne]: its sharing partner broke away in this settle: a tie breaks too */
+    double *red_sign;
     double *gmass, *xg, *vg, *ag, *ap, *res;
     double *y;
     long n_solve_fail;
@@ -166,6 +170,13 @@ static int simple_row(const pti_mech_row *r)
            r->role == PTI_ROW_GEAR_STUCK_B || r->role == PTI_ROW_STOP;
 }
 
+static int is_redundant(const sim *S, int r)
+{
+    for (int i = 0; i < S->n_red; i++)
+        if (S->red_row[i] == r) return 1;
+    return 0;
+}
+
 static int uf_root(int *p, int i)
 {
     while (p[i] != i) {
@@ -189,8 +200,16 @@ static int build_mode(sim *S)
         r->el = m->node_owner[k] / PT_MECH_MAX_FLANGES, r->role = PTI_ROW_FIXED, r->src = -1, r->nn = 1;
         r->node[0] = k, r->coef[0] = 1.0, r->fcol[0] = 1.0;
     }
-    for (int e = 0; e < S->ne; e++) nr += pti_mech_element_rows(m, e, S->mode[e], S->branch[e], &S->rows[nr]);
+    /* the friction elements' rows last, so that one of them is the redundant row of a loop */
+    for (int pass = 0; pass < 2; pass++)
+        for (int e = 0; e < S->ne; e++) {
+            pti_mech_class c = pti_mech_class_of(m->el[e].def.kind);
+            if ((c == PTI_CLASS_FRICTION || c == PTI_CLASS_ONE_WAY) != (pass == 1)) continue;
+            nr += pti_mech_element_rows(m, e, S->mode[e], S->branch[e], &S->rows[nr]);
+        }
     S->nr = nr;
+    S->n_red = 0;
+    memset(S->red_flag, 0, (size_t)S->ne * sizeof *S->red_flag);
     /* groups: union-find over the nodes and the ground (index n) */
     int *uf = S->uf;
     for (int k = 0; k <= n; k++) uf[k] = k;
@@ -199,7 +218,17 @@ static int build_mode(sim *S)
         if (!simple_row(row)) continue;
         int a = row->node[0], b = row->nn > 1 ? row->node[1] : ground;
         int ra = uf_root(uf, a), rb = uf_root(uf, b);
-        if (ra == rb) return row->el + 1;
+        if (ra == rb) {
+            /* a stuck friction element in parallel with a lock already there: it shares the
+             * torque (see solve); anything else closing a loop over-constrains the network */
+            if (row->role == PTI_ROW_STUCK && pti_mech_class_of(m->el[row->el].def.kind) == PTI_CLASS_FRICTION &&
+                S->n_red < S->ne) {
+                S->red_row[S->n_red++] = r;
+                S->red_flag[row->el] = 1;
+                continue;
+            }
+            return row->el + 1;
+        }
         /* the ground's root stays the ground */
         if (rb == ground || (ra != ground && rb < ra)) uf[ra] = rb;
         else uf[rb] = ra;
@@ -229,22 +258,47 @@ static int build_mode(sim *S)
             if (seen[k]) continue;
             seen[k] = 1;
             queue[nt] = k, S->tree_row[nt] = -1, nt++;
+            S->par_row[k] = -1, S->par_node[k] = -1, S->depth[k] = 0;
             while (head < nt) {
                 int u = queue[head++];
                 for (int r = 0; r < nr; r++) {
                     const pti_mech_row *row = &S->rows[r];
-                    if (!simple_row(row)) continue;
+                    if (!simple_row(row) || is_redundant(S, r)) continue;
                     int a = row->node[0], b = row->nn > 1 ? row->node[1] : ground, w = -1;
                     if (a == u) w = b;
                     else if (b == u) w = a;
                     if (w < 0 || seen[w]) continue;
                     seen[w] = 1;
                     queue[nt] = w, S->tree_row[nt] = r, nt++;
+                    S->par_row[w] = r, S->par_node[w] = u, S->depth[w] = S->depth[u] + 1;
                 }
             }
         }
     }
     S->n_tree = nt;
+    /* each redundant row shares the torque of the one element on its loop that is not a held
+     * node (two clutches in parallel, a brake beside a stuck gear on one shaft) */
+    for (int i = 0; i < S->n_red; i++) {
+        const pti_mech_row *row = &S->rows[S->red_row[i]];
+        int a = row->node[0], b = row->nn > 1 ? row->node[1] : ground, partner = -1, count = 0;
+        while (a != b) {
+            int *u = S->depth[a] >= S->depth[b] ? &a : &b;
+            int pr = S->par_row[*u];
+            if (pr < 0) break;
+            if (S->rows[pr].role != PTI_ROW_FIXED) partner = pr, count++;
+            *u = S->par_node[*u];
+        }
+        if (a != b || count != 1) return row->el + 1;
+        /* the sign that maps the partner's torque onto this row: at a shared node */
+        const pti_mech_row *pw = &S->rows[partner];
+        double sg = 0.0;
+        for (int q = 0; q < row->nn && sg == 0.0; q++)
+            for (int j = 0; j < pw->nn; j++)
+                if (pw->node[j] == row->node[q] && pw->fcol[j] != 0.0) sg = row->fcol[q] / pw->fcol[j];
+        if (sg == 0.0) return row->el + 1;
+        S->red_partner[i] = partner;
+        S->red_sign[i] = sg;
+    }
     /* the rows between groups */
     int mg = 0;
     for (int r = 0; r < nr; r++)
@@ -475,6 +529,20 @@ static int solve(sim *S)
         if (row->role == PTI_ROW_GEAR_STUCK_B) S->lam_b[row->el] = l;
         else if (row->role != PTI_ROW_FIXED) S->tau[row->el] = l;
     }
+    /* a redundant friction element carries what the shared lock needs, up to its static
+     * limit; its partner the rest (so the pair holds up to both limits together) */
+    for (int i = 0; i < S->n_red; i++) {
+        int r = S->red_row[i], p = S->red_partner[i];
+        const pti_mech_row *pw = &S->rows[p];
+        int el = S->rows[r].el;
+        double need = S->red_sign[i] * S->lam[p], lim = stuck_limit(S, &m->el[el].def);
+        double l = need > lim ? lim : need < -lim ? -lim : need;
+        S->lam[r] = l;
+        S->tau[el] = l;
+        S->lam[p] -= l / S->red_sign[i];
+        if (pw->role == PTI_ROW_GEAR_STUCK_B) S->lam_b[pw->el] = S->lam[p];
+        else if (pw->role != PTI_ROW_FIXED) S->tau[pw->el] = S->lam[p];
+    }
     for (int k = 0; k < n; k++)
         if (!isfinite(S->acc[k])) return 1;
     return 0;
@@ -555,7 +623,8 @@ static void event_values(sim *S, double *g)
             if (!bearing) ge[2] = normal_force(S, d);
             if (S->mode[e] == M_FORWARD || S->mode[e] == M_BACKWARD) {
                 ge[0] = S->mode[e] * wr + bias_v;
-            } else if (S->mode[e] == M_STUCK) {
+            } else if (S->mode[e] == M_STUCK && !S->red_flag[e]) {
+                /* (a redundant lock never breaks first: its partner does) */
                 double lim = stuck_limit(S, d);
                 ge[0] = lim - S->tau[e];
                 ge[1] = lim + S->tau[e];
@@ -812,6 +881,7 @@ static void restart_state(sim *S, double *y)
 static pt_status settle(sim *S, double t, double *y, int *fired)
 {
     int limit = 4 * S->ne + 8;
+    memset(S->forced, 0, (size_t)S->ne * sizeof *S->forced);
     const pt_mech_model *m = S->m;
     for (int it = 0;; it++) {
         int code = build_mode(S);
@@ -824,11 +894,11 @@ static pt_status settle(sim *S, double t, double *y, int *fired)
         for (int e = 0; e < S->ne; e++) {
             const pt_mech_element_def *d = &m->el[e].def;
             const int *fe = fired ? fired + NEV * e : NULL;
-            int f0 = fe && fe[0] != 0, f1 = fe && fe[1] != 0;
+            int f0 = (fe && fe[0] != 0) || S->forced[e], f1 = (fe && fe[1] != 0) || S->forced[e];
             double ex = -HUGE_VAL;
             int act = 0;
             pti_mech_class c = pti_mech_class_of(d->kind);
-            if (c == PTI_CLASS_FRICTION && S->mode[e] == M_STUCK) {
+            if (c == PTI_CLASS_FRICTION && S->mode[e] == M_STUCK && !S->red_flag[e]) {
                 double lim = stuck_limit(S, d), tau = S->tau[e], sc = 1.0 + lim;
                 double up = (tau - lim) / sc, dn = (-tau - lim) / sc;
                 if (up > 1e-10 || (f0 && tau > 0.0)) ex = up, act = 1;
@@ -861,6 +931,9 @@ static pt_status settle(sim *S, double t, double *y, int *fired)
             return pt_diag_fail_value(S->diag, PT_ERR_INFEASIBLE, m->el[worst].name,
                                       "no consistent stick-slip state at this time", t, NULL);
         if (fired) fired[NEV * worst] = fired[NEV * worst + 1] = fired[NEV * worst + 2] = 0;
+        S->forced[worst] = 0;
+        for (int i = 0; i < S->n_red; i++)
+            if (S->rows[S->red_partner[i]].el == worst) S->forced[S->rows[S->red_row[i]].el] = 1;
         const pt_mech_element_def *d = &m->el[worst].def;
         pti_mech_class c = pti_mech_class_of(d->kind);
         if (c == PTI_CLASS_FRICTION) {
@@ -930,7 +1003,8 @@ static void initial_modes(sim *S)
     X(y, double, (size_t)S->ny) X(uf, int, nn + 1) X(gid, int, nn + 1) X(grp, int, nn)               \
     X(queue, int, nn + 1) X(seen, int, nn + 1) X(tree_row, int, nn + 1) X(grow, int, r1)             \
     X(gmass, double, nn) X(xg, double, nn) X(vg, double, nn) X(ag, double, nn) X(ap, double, nn)     \
-    X(res, double, nn + 1)
+    X(res, double, nn + 1) X(par_row, int, nn + 1) X(par_node, int, nn + 1) X(depth, int, nn + 1)        \
+    X(red_row, int, e1) X(red_partner, int, e1) X(red_sign, double, e1) X(red_flag, int, e1) X(forced, int, e1)
 
 static void sim_free(sim *S)
 {
