@@ -154,6 +154,8 @@ static int backlash_region(const pt_mech_element_def *d, double phi, double w, d
     return phi > hb ? 1 : phi < -hb ? -1 : 0;
 }
 
+static void lossy_laws(const pt_mech_element_def *d, double tau_a, double *lf, double *lb);
+
 /* ---- the mode system ---------------------------------------------------------------------- */
 
 /* A row is simple when it ties one node to another (or to ground) with unit coefficients and
@@ -529,17 +531,35 @@ static int solve(sim *S)
         if (row->role == PTI_ROW_GEAR_STUCK_B) S->lam_b[row->el] = l;
         else if (row->role != PTI_ROW_FIXED) S->tau[row->el] = l;
     }
-    /* a redundant friction element carries what the shared lock needs, up to its static
-     * limit; its partner the rest (so the pair holds up to both limits together) */
+    /* A redundant friction element shares the lock's torque: of the splits with it at its
+     * limit either way, at what the lock needs (clipped to the limit) or at zero, the one that
+     * leaves the partner furthest inside its own band (so the pair holds while any split
+     * holds, and breaks together when none does). */
     for (int i = 0; i < S->n_red; i++) {
         int r = S->red_row[i], p = S->red_partner[i];
         const pti_mech_row *pw = &S->rows[p];
         int el = S->rows[r].el;
-        double need = S->red_sign[i] * S->lam[p], lim = stuck_limit(S, &m->el[el].def);
-        double l = need > lim ? lim : need < -lim ? -lim : need;
-        S->lam[r] = l;
-        S->tau[el] = l;
-        S->lam[p] -= l / S->red_sign[i];
+        double sg = S->red_sign[i], lp0 = S->lam[p];
+        double need = sg * lp0, lim = stuck_limit(S, &m->el[el].def);
+        double cand[4] = {need > lim ? lim : need < -lim ? -lim : need, 0.0, lim, -lim};
+        double best = HUGE_VAL, pick = cand[0];
+        for (int c = 0; c < 4; c++) {
+            double lp = lp0 - cand[c] / sg, viol;
+            const pt_mech_element_def *dp = &m->el[pw->el].def;
+            if (pw->role == PTI_ROW_GEAR_STUCK_A || pw->role == PTI_ROW_GEAR_STUCK_B) {
+                double ta = pw->role == PTI_ROW_GEAR_STUCK_A ? lp : S->tau[pw->el];
+                double lb = pw->role == PTI_ROW_GEAR_STUCK_B ? lp : S->lam_b[pw->el];
+                double loss = ta - lb / dp->ratio, lf, lbk;
+                lossy_laws(dp, ta, &lf, &lbk);
+                viol = fmax(fmax(loss - lf, lbk - loss), 0.0);
+            } else {
+                viol = fmax(fabs(lp) - stuck_limit(S, dp), 0.0);
+            }
+            if (viol < best - 1e-15 * (1.0 + fabs(viol))) best = viol, pick = cand[c];
+        }
+        S->lam[r] = pick;
+        S->tau[el] = pick;
+        S->lam[p] = lp0 - pick / sg;
         if (pw->role == PTI_ROW_GEAR_STUCK_B) S->lam_b[pw->el] = S->lam[p];
         else if (pw->role != PTI_ROW_FIXED) S->tau[pw->el] = S->lam[p];
     }
