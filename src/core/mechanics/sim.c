@@ -804,7 +804,15 @@ static void natural_transitions(sim *S, const int *fired)
         pti_mech_rel_nodes(m, e, &pos, &neg);
         double wr = pos >= 0 ? rel(S->v, pos, neg) : 0.0;
         int *md = &S->mode[e], before = *md;
-        int fell0 = fired && fired[NEV * e] < 0;
+        /* the speed event fell, or (a crossing at the same instant as the one located) the
+         * speed is zero to rounding and decelerating through it */
+        double arel = pos >= 0 ? rel(S->acc, pos, neg) : 0.0;
+        if (d->kind == PT_MECH_LOSSY_GEAR) {
+            int ga = m->node[SLOT(e, PT_MECH_FLANGE_A)], gs = m->node[SLOT(e, PT_MECH_SUPPORT)];
+            wr = S->v[ga] - S->v[gs];
+            arel = S->acc[ga] - S->acc[gs];
+        }
+        int fell0 = (fired && fired[NEV * e] < 0) || (fabs(wr) <= eps_v && (*md == 2 ? 0 : *md) * arel < 0.0);
         switch (d->kind) {
         case PT_MECH_CLUTCH:
         case PT_MECH_BRAKE:
@@ -817,11 +825,9 @@ static void natural_transitions(sim *S, const int *fired)
         case PT_MECH_ONE_WAY_CLUTCH:
             if (*md == 1 && ((fell0 && wr <= eps_v) || wr < -eps_v)) *md = 0;
             break;
-        case PT_MECH_LOSSY_GEAR: {
-            double wa = S->v[m->node[SLOT(e, PT_MECH_FLANGE_A)]] - S->v[m->node[SLOT(e, PT_MECH_SUPPORT)]];
-            if (*md != 0 && ((fell0 && *md * wa <= eps_v) || *md * wa < -eps_v)) *md = 0;
+        case PT_MECH_LOSSY_GEAR:
+            if (*md != 0 && ((fell0 && *md * wr <= eps_v) || *md * wr < -eps_v)) *md = 0;
             break;
-        }
         case PT_MECH_ELASTO_BACKLASH:
             *md = backlash_region(d, rel(S->x, pos, neg), wr, eps_x);
             break;
@@ -946,7 +952,24 @@ static pt_status settle(sim *S, double t, double *y, int *fired)
             }
             if (act != 0 && (worst < 0 || ex > worst_ex)) worst_ex = ex, worst = e, action = act;
         }
-        if (worst < 0) return PT_OK;
+        if (worst < 0) {
+            /* a sliding element whose two sides another lock holds together is stuck */
+            int held = 0;
+            for (int e = 0; e < S->ne; e++) {
+                pti_mech_class c = pti_mech_class_of(m->el[e].def.kind);
+                if (!((c == PTI_CLASS_FRICTION && (S->mode[e] == M_FORWARD || S->mode[e] == M_BACKWARD)) ||
+                      (c == PTI_CLASS_ONE_WAY && S->mode[e] == 1)))
+                    continue;
+                int gp = S->pos_of[e] >= 0 ? S->grp[S->pos_of[e]] : -1, gn = S->neg_of[e] >= 0 ? S->grp[S->neg_of[e]] : -1;
+                if (gp == gn) {
+                    S->mode[e] = M_STUCK;
+                    S->startf[e] = S->startb[e] = 0;
+                    held = 1;
+                }
+            }
+            if (!held || it >= limit) return PT_OK;
+            continue;
+        }
         if (it >= limit)
             return pt_diag_fail_value(S->diag, PT_ERR_INFEASIBLE, m->el[worst].name,
                                       "no consistent stick-slip state at this time", t, NULL);
