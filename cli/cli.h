@@ -49,10 +49,19 @@ typedef struct cli_command_info {
     int min_positional, max_positional;
 } cli_command_info;
 
-/* Parses argv (after the command words). Returns 0, CLI_HELP_SHOWN (help printed on stdout), or
- * CLI_BAD_INPUT (message on stderr). */
+/* The common options a command does not take (cli_parse_using's not_used): given, each is an
+ * error ("--out is not used by ptsim check", exit 2), and --help leaves it out. */
+#define CLI_NO_JSON 1u
+#define CLI_NO_OUT 2u
+#define CLI_NO_SET 4u
+
+/* Parses argv (after the command words). Returns 0, CLI_HELP_SHOWN (--help or --version: that
+ * text alone on stdout, never JSON), or CLI_BAD_INPUT (message on stderr). */
 int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_option *opts, int n_opts,
               cli_common *common);
+/* cli_parse for a command that does not take every common option (not_used: CLI_NO_* bits). */
+int cli_parse_using(int argc, char **argv, const cli_command_info *info, const cli_option *opts, int n_opts,
+                    unsigned not_used, cli_common *common);
 
 /* Prints the diagnostic as one line on stderr, prefixed "ptsim: " when it names no file. */
 void cli_report(const pt_diag *diag);

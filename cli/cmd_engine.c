@@ -7,7 +7,9 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "pt/pt_consumption.h"
 #include "pt/pt_engine.h"
+#include "pt/pt_perf.h"
 #include "pt/pt_plot.h"
 #include "pt/pt_units.h"
 
@@ -40,6 +42,28 @@ static int load_engine(const char *path, const cli_common *c, pt_vehicle_doc **d
 }
 
 static int report_plain(const pt_diag *d, int rc) { return cli_fail(d, rc); }
+
+/* load_engine for the commands that need only the full-load curve: an engine file with the
+ * curve and no geometry loads too (*geometry = 0; e->def holds the def, nothing else is set). */
+static int load_engine_curve(const char *path, const cli_common *c, pt_vehicle_doc **doc, pt_engine *e, int *geometry)
+{
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_vehicle_load_opts opts = {c->sets, c->n_sets, 1};
+    *doc = NULL;
+    *geometry = 1;
+    if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) return cli_fail(&diag, CLI_BAD_INPUT);
+    const pt_engine_def *d = &pt_vehicle_doc_def(*doc)->engine;
+    if (d->cylinders == 0 && d->full_load_torque.n >= 2) {
+        memset(e, 0, sizeof *e);
+        e->def = *d;
+        *geometry = 0;
+        return CLI_OK;
+    }
+    pt_vehicle_doc_destroy(*doc);
+    *doc = NULL;
+    return load_engine(path, c, doc, e);
+}
 
 static int plot(const char *dir, const char *name, const char *title, const char *xl, const char *yl, const char *y2l,
                 const pt_plot_series *s, int ns)
@@ -657,34 +681,64 @@ static int engine_multi(int argc, char **argv)
 
 /* ---- flywheel ------------------------------------------------------------------------------- */
 
+/* The inertia for a given energy fluctuation (no engine): I = dE / (C_s w^2). */
+static int flywheel_for_energy(const cli_common *c, double energy_j, double cs, double rpm, int engine_options)
+{
+    if (c->n_positional) return cli_usage_error("engine flywheel --energy-j takes no ENGINE.yaml (got '%s')", c->positional[0]);
+    if (engine_options)
+        return cli_usage_error("engine flywheel --energy-j: --inertia-kgm2, --cycles, --pressure and --load are for an "
+                               "engine's own torque");
+    if (c->out_dir) return cli_usage_error("--out is not used by ptsim engine flywheel --energy-j");
+    if (c->n_sets) return cli_usage_error("--set is not used by ptsim engine flywheel --energy-j");
+    if (!(energy_j > 0.0)) return cli_usage_error("--energy-j: must be positive (got %g, expected > 0)", energy_j);
+    double ireq = pt_flywheel_required_inertia(energy_j, cs, pt_rpm_to_radps(rpm));
+    if (c->json) {
+        cJSON *o = cJSON_CreateObject();
+        cli_json_number(o, "energy_fluctuation_j", energy_j);
+        cli_json_number(o, "fluctuation", cs);
+        cli_json_number(o, "speed_rpm", rpm);
+        cli_json_number(o, "required_inertia_kgm2", ireq);
+        return cli_print_json(o);
+    }
+    printf("required inertia for %g J at %g rpm, C_s = %g: %.6g kg m^2\n", energy_j, rpm, cs, ireq);
+    return CLI_OK;
+}
+
 static int engine_flywheel(int argc, char **argv)
 {
     static const cli_command_info info = {
-        "engine flywheel", "ENGINE.yaml --speed-rpm N --fluctuation CS [--inertia-kgm2 I] [--json] [--out DIR]",
+        "engine flywheel", "ENGINE.yaml --speed-rpm N --fluctuation CS [--inertia-kgm2 I] [--json] [--out DIR]\n"
+                           "       ptsim engine flywheel --energy-j E --fluctuation CS --speed-rpm N [--json]",
         "Flywheel: mean torque, energy fluctuation of the engine torque over a cycle, the inertia\n"
         "needed for a coefficient of speed fluctuation, and the crank speed ripple with the given\n"
         "inertia, by integrating the crank dynamics under a constant load equal to the mean torque.",
         "Inertia: --inertia-kgm2, else engine.inertia_kgm2, else the required inertia. The integration\n"
         "(SUNDIALS CVODE) runs --cycles cycles (default 3) and reports the ripple of the last one,\n"
-        "started where the cycle-mean speed is --speed-rpm; speed_ripple_analytic is dE / (I w^2).",
-        1, 1};
+        "started where the cycle-mean speed is --speed-rpm; speed_ripple_analytic is dE / (I w^2).\n"
+        "With --energy-j and no ENGINE.yaml: the inertia for a given energy fluctuation E (J),\n"
+        "I = E / (C_s w^2), w the mean speed (no engine needed).",
+        0, 1};
     torque_opts t = {0.0, 1.0, 0, NULL, NULL};
-    double cs = 0.0, inertia = 0.0;
-    int have_cs = 0, have_i = 0, cycles = 3;
+    double cs = 0.0, inertia = 0.0, energy_j = 0.0;
+    int have_cs = 0, have_i = 0, cycles = 3, have_e = 0, have_cycles = 0;
     const cli_option opts[] = {
+        {"--energy-j", OPT_DOUBLE, &energy_j, "E", "energy fluctuation to absorb, instead of an engine's torque", &have_e},
         {"--speed-rpm", OPT_DOUBLE, &t.rpm, "N", "mean crank speed (required)", &t.have_rpm},
         {"--fluctuation", OPT_DOUBLE, &cs, "CS", "target coefficient of speed fluctuation (required)", &have_cs},
         {"--inertia-kgm2", OPT_DOUBLE, &inertia, "I", "crank and flywheel inertia for the ripple", &have_i},
-        {"--cycles", OPT_INT, &cycles, "N", "cycles to integrate (3)", NULL},
+        {"--cycles", OPT_INT, &cycles, "N", "cycles to integrate (3)", &have_cycles},
         {"--pressure", OPT_STRING, &t.pressure, "FILE.csv", "measured cylinder pressure p(theta)", NULL},
         {"--load", OPT_DOUBLE, &t.load, "F", "heat-release scale of the built-in model (1 = full load)", NULL},
     };
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, 6, &c);
+    int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
     if (rc) return rc;
     if ((rc = need_speed(t.rpm, t.have_rpm))) return rc;
     if (!have_cs) return cli_usage_error("--fluctuation is required (coefficient of speed fluctuation, e.g. 0.02)");
     if (!(cs > 0.0 && cs < 1.0)) return cli_usage_error("--fluctuation: must lie between 0 and 1 (got %g)", cs);
+    if (have_e) return flywheel_for_energy(&c, energy_j, cs, t.rpm, have_i || have_cycles || t.pressure || t.load != 1.0);
+    if (c.n_positional != 1)
+        return cli_usage_error("engine flywheel: missing ENGINE.yaml (or --energy-j E for a given energy fluctuation)");
     if (have_i && !(inertia > 0.0)) return cli_usage_error("--inertia-kgm2: must be positive (got %g)", inertia);
     if (cycles < 1 || cycles > 1000) return cli_usage_error("--cycles: must be 1 to 1000 (got %d)", cycles);
     pt_vehicle_doc *doc;
@@ -860,7 +914,9 @@ static int engine_map(int argc, char **argv)
     if (have_rpm && !(rpm > 0.0)) return cli_usage_error("--speed-rpm: must be positive (got %g)", rpm);
     pt_vehicle_doc *doc;
     pt_engine e;
-    if ((rc = load_engine(c.positional[0], &c, &doc, &e))) return rc;
+    /* a full-load curve is enough: without the geometry there is no cycle model to compare */
+    int geometry = 1;
+    if ((rc = load_engine_curve(c.positional[0], &c, &doc, &e, &geometry))) return rc;
     pt_vehicle_doc_destroy(doc);
     double w[PT_MAX_CURVE], t[PT_MAX_CURVE], wc[21], tc[21];
     int n = 0;
@@ -874,7 +930,7 @@ static int engine_map(int argc, char **argv)
     /* the cycle-model curve too, for comparison */
     double lo = w[0] > 0.0 ? w[0] : e.def.idle_speed_radps, hi = w[n - 1];
     for (int i = 0; i < 21; i++) wc[i] = lo + (hi - lo) * i / 20.0;
-    pt_engine_full_load_from_cycle(&e, 21, wc, tc, NULL, NULL);
+    if (geometry) pt_engine_full_load_from_cycle(&e, 21, wc, tc, NULL, NULL);
     if (mapf) {
         double *x, *y, *z;
         int m;
@@ -894,7 +950,8 @@ static int engine_map(int argc, char **argv)
     pt_mt_params mt = pt_mt_from_def(&e.def);
     pt_curve_stats cs, ccs;
     pt_curve_stats_compute(n, w, t, &cs);
-    pt_curve_stats_compute(21, wc, tc, &ccs);
+    if (geometry) pt_curve_stats_compute(21, wc, tc, &ccs);
+    else ccs.peak_torque_nm = ccs.peak_power_w = NAN;
     double thr = NAN;
     int inverse_ok = 1;
     if (have_rpm) {
@@ -985,6 +1042,8 @@ static int engine_map(int argc, char **argv)
         cli_json_number(o, "flexibility", cs.flexibility);
         cli_json_number(o, "cycle_model_peak_torque_nm", ccs.peak_torque_nm);
         cli_json_number(o, "cycle_model_peak_power_w", ccs.peak_power_w);
+        if (geometry) cJSON_AddNullToObject(o, "cycle_model_null_reason");
+        else cJSON_AddStringToObject(o, "cycle_model_null_reason", "the engine has no geometry (cylinders, bore_m, ...)");
         cli_json_number(o, "mt_a", mt.a);
         cli_json_number(o, "mt_b_per_pct", mt.b_per_pct);
         cli_json_number(o, "mt_c", mt.c);
@@ -1002,7 +1061,10 @@ static int engine_map(int argc, char **argv)
     printf("peak power    %.1f kW at %.0f rpm\n", cs.peak_power_w / 1e3, pt_radps_to_rpm(cs.peak_power_speed_radps));
     printf("flexibility   torque %.3f, speed %.3f, engine %.3f\n", cs.torque_flexibility, cs.speed_flexibility,
            cs.flexibility);
-    printf("cycle model   peak torque %.1f N m, peak power %.1f kW\n", ccs.peak_torque_nm, ccs.peak_power_w / 1e3);
+    if (geometry)
+        printf("cycle model   peak torque %.1f N m, peak power %.1f kW\n", ccs.peak_torque_nm, ccs.peak_power_w / 1e3);
+    else
+        printf("cycle model   none (the engine has no geometry)\n");
     if (have_rpm)
         printf("throttle for %g N m at %g rpm: %.2f %%%s\n", tq, rpm, thr, inverse_ok ? "" : " (torque out of reach)");
     if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote         %s/torque_map.csv, torque_family and torque_map_contour (.svg/.png)\n", c.out_dir);
@@ -1351,19 +1413,23 @@ static int engine_correct(int argc, char **argv)
     static const cli_command_info info = {
         "engine correct",
         "--standard S (--pressure-kpa P | --altitude-m H) --temperature-c T [--humidity-pct H] [--engine ENGINE.yaml] "
-        "[--reverse] [--json] [--out DIR]",
+        "[--reverse]\n       [--reference-temperature-c T --reference-pressure-kpa P] [--json] [--out DIR]",
         "Ambient correction factor of engine power and torque (corrected = CF x observed): SAE J1349\n"
         "(current and JUN90), DIN 70020, ISO 1585 / 80/1269/EEC, spark and compression ignition, with\n"
-        "the dry-air pressure from the humidity. With --engine, the corrected full-load curve.",
-        "Standards: sae-j1349, sae-j1349-1990, din70020, iso1585 (= eec80-1269). --engine's full-load\n"
+        "the dry-air pressure from the humidity, or a plain air-density correction to reference\n"
+        "conditions of your choice. With --engine, the corrected full-load curve.",
+        "Standards: sae-j1349, sae-j1349-1990, din70020, iso1585 (= eec80-1269), density. density is\n"
+        "CF = (p_ref / p_d) (T / T_ref), the dry-air density ratio, with the reference from\n"
+        "--reference-temperature-c and --reference-pressure-kpa (both required; e.g. 15.556 C and\n"
+        "101.32 kPa for the older 60 F and 29.92 inHg). --engine's full-load\n"
         "curve is taken as observed at the given conditions and corrected to the standard's reference;\n"
         "with --reverse it is taken as the reference curve and the expected curve at the given\n"
         "conditions (e.g. an altitude) is printed, T / CF. Ignition comes from the engine, else\n"
         "--ignition. Diesel: --turbocharged and --engine-factor (f_m, default 1.2).",
         0, 0};
     const char *stdn = NULL, *engf = NULL, *ign = NULL;
-    double pk = 0.0, alt = 0.0, tc = 0.0, rh = 0.0, fmv = 0.0;
-    int have_p = 0, have_alt = 0, have_t = 0, reverse = 0, turbo = 0;
+    double pk = 0.0, alt = 0.0, tc = 0.0, rh = 0.0, fmv = 0.0, ref_tc = 0.0, ref_pk = 0.0;
+    int have_p = 0, have_alt = 0, have_t = 0, reverse = 0, turbo = 0, have_ref_t = 0, have_ref_p = 0;
     const cli_option opts[] = {
         {"--standard", OPT_STRING, &stdn, "S", "sae-j1349, sae-j1349-1990, din70020 or iso1585", NULL},
         {"--pressure-kpa", OPT_DOUBLE, &pk, "P", "barometric pressure", &have_p},
@@ -1375,11 +1441,15 @@ static int engine_correct(int argc, char **argv)
         {"--ignition", OPT_STRING, &ign, "KIND", "spark or compression (default: the engine's, else spark)", NULL},
         {"--turbocharged", OPT_FLAG, &turbo, NULL, "compression ignition: turbocharged atmospheric factor", NULL},
         {"--engine-factor", OPT_DOUBLE, &fmv, "FM", "compression ignition: engine factor f_m (1.2)", NULL},
+        {"--reference-temperature-c", OPT_DOUBLE, &ref_tc, "T", "density: reference air temperature", &have_ref_t},
+        {"--reference-pressure-kpa", OPT_DOUBLE, &ref_pk, "P", "density: reference dry-air pressure", &have_ref_p},
     };
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, 10, &c);
+    int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
     if (rc) return rc;
-    if (!stdn) return cli_usage_error("engine correct: --standard is required (sae-j1349, sae-j1349-1990, din70020, iso1585)");
+    if (!stdn)
+        return cli_usage_error("engine correct: --standard is required (sae-j1349, sae-j1349-1990, din70020, iso1585, "
+                               "density)");
     pt_correction_standard sd;
     if (strcmp(stdn, "sae-j1349") == 0)
         sd = PT_CORR_SAE_J1349;
@@ -1389,15 +1459,25 @@ static int engine_correct(int argc, char **argv)
         sd = PT_CORR_DIN_70020;
     else if (strcmp(stdn, "iso1585") == 0 || strcmp(stdn, "eec80-1269") == 0)
         sd = PT_CORR_ISO_1585;
+    else if (strcmp(stdn, "density") == 0)
+        sd = PT_CORR_DENSITY;
     else
         return cli_usage_error("--standard: unknown standard (got '%s', expected sae-j1349, sae-j1349-1990, din70020, "
-                               "iso1585)", stdn);
+                               "iso1585 or density)", stdn);
+    if (sd == PT_CORR_DENSITY && !(have_ref_t && have_ref_p))
+        return cli_usage_error("engine correct: --standard density needs --reference-temperature-c and "
+                               "--reference-pressure-kpa");
+    if (sd != PT_CORR_DENSITY && (have_ref_t || have_ref_p))
+        return cli_usage_error("%s is not used by ptsim engine correct --standard %s (only by --standard density)",
+                               have_ref_t ? "--reference-temperature-c" : "--reference-pressure-kpa", stdn);
+    if (c.out_dir && !engf) return cli_usage_error("--out is not used by ptsim engine correct without --engine (no curve to write)");
+    if (c.n_sets && !engf) return cli_usage_error("--set is not used by ptsim engine correct without --engine (no file to change)");
     if (have_p == have_alt) return cli_usage_error("engine correct: give one of --pressure-kpa or --altitude-m");
     if (!have_t) return cli_usage_error("engine correct: --temperature-c is required");
     if (have_alt && !(alt > -500.0 && alt < 11000.0))
         return cli_usage_error("--altitude-m: outside the ISA troposphere (got %g, expected -500 to 11000)", alt);
     if (fmv < 0.0) return cli_usage_error("--engine-factor: must be positive (got %g)", fmv);
-    pt_correction_opts co = {PT_IGNITION_SPARK, turbo, fmv};
+    pt_correction_opts co = {PT_IGNITION_SPARK, turbo, fmv, pt_kpa_to_pa(ref_pk), pt_celsius_to_kelvin(ref_tc)};
     pt_vehicle_doc *doc = NULL;
     pt_engine_def ed = pt_engine_def_default();
     if (engf) {
@@ -1465,6 +1545,10 @@ static int engine_correct(int argc, char **argv)
         cli_json_number(o, "dry_pressure_kpa", pd / 1e3);
         cli_json_number(o, "vapour_pressure_kpa", (am.pressure_pa - pd) / 1e3);
         cli_json_number(o, "temperature_k", am.temperature_k);
+        if (sd == PT_CORR_DENSITY) {
+            cli_json_number(o, "reference_temperature_c", ref_tc);
+            cli_json_number(o, "reference_pressure_kpa", ref_pk);
+        }
         if (n) {
             cJSON_AddBoolToObject(o, "reverse", reverse);
             cJSON_AddItemToObject(o, "speed_rpm", cli_json_array(rpm, n));
@@ -1484,6 +1568,148 @@ static int engine_correct(int argc, char **argv)
     return CLI_OK;
 }
 
+/* ---- mean effective pressure ---------------------------------------------------------------- */
+
+static int engine_mep(int argc, char **argv)
+{
+    static const cli_command_info info = {
+        "engine mep", "--torque-nm T --displacement-l V [--strokes 4] [--json]\n"
+                      "       ptsim engine mep --bmep-pa P --displacement-l V [--strokes 4] [--json]",
+        "Brake mean effective pressure of a torque, or the torque of a mean effective pressure:\n"
+        "T = mep V_d / (2 pi n_R), n_R = strokes / 2 crank revolutions per cycle.",
+        "The law is the one the engine chapter's friction and net-power analysis uses; no engine file\n"
+        "is needed.",
+        0, 0};
+    double tq = 0.0, mep = 0.0, vl = 0.0;
+    int strokes = 4, have_t = 0, have_m = 0, have_v = 0;
+    const cli_option opts[] = {
+        {"--torque-nm", OPT_DOUBLE, &tq, "T", "brake torque (gives bmep_pa)", &have_t},
+        {"--bmep-pa", OPT_DOUBLE, &mep, "P", "brake mean effective pressure (gives torque_nm, the inverse)", &have_m},
+        {"--displacement-l", OPT_DOUBLE, &vl, "V", "displacement of all cylinders, litres (required)", &have_v},
+        {"--strokes", OPT_INT, &strokes, "N", "strokes per cycle, 2 or 4 (4)", NULL},
+    };
+    cli_common c;
+    int rc = cli_parse_using(argc, argv, &info, opts, 4, CLI_NO_OUT | CLI_NO_SET, &c);
+    if (rc) return rc;
+    if (have_t == have_m) return cli_usage_error("engine mep: give one of --torque-nm or --bmep-pa");
+    if (!have_v) return cli_usage_error("engine mep: --displacement-l is required");
+    if (!(vl > 0.0 && vl <= 1000.0)) return cli_usage_error("--displacement-l: out of range (got %g, expected > 0 to 1000)", vl);
+    if (strokes != 2 && strokes != 4) return cli_usage_error("--strokes: must be 2 or 4 (got %d)", strokes);
+    /* the engine as far as the law needs it: displacement and strokes */
+    pt_engine e;
+    memset(&e, 0, sizeof e);
+    e.displacement_m3 = vl * 1e-3;
+    e.strokes = strokes;
+    if (have_t) mep = pt_engine_torque_to_mep(&e, tq);
+    else tq = pt_engine_mep_to_torque(&e, mep);
+    if (c.json) {
+        cJSON *o = cJSON_CreateObject();
+        cli_json_number(o, "torque_nm", tq);
+        cli_json_number(o, "bmep_pa", mep);
+        cli_json_number(o, "displacement_l", vl);
+        cJSON_AddNumberToObject(o, "strokes", strokes);
+        return cli_print_json(o);
+    }
+    printf("torque %.6g N m <-> bmep %.6g Pa (%.4g bar), %g L, %d-stroke\n", tq, mep, mep / 1e5, vl, strokes);
+    return CLI_OK;
+}
+
+/* ---- efficient fuel consumption curve -------------------------------------------------------- */
+
+static int engine_efcc(int argc, char **argv)
+{
+    static const cli_command_info info = {
+        "engine efcc", "VEHICLE.yaml [--points N] [--fuel-model map|willans] [--json] [--out DIR]",
+        "The efficient fuel consumption curve: for powers from 0 to the engine's peak, the speed and\n"
+        "torque of least fuel rate on the curve T = P / w under full load, w from idle to max speed,\n"
+        "with the BSFC there. It is the curve the efcc shift strategy of 'ptsim run' follows.",
+        "The fuel rate is the engine's fuel map (or the Willans line with --fuel-model willans); each\n"
+        "point is searched over speed and refined by golden section. bsfc_g_per_kwh is null at zero\n"
+        "power (no brake work). --out writes efcc.csv and the plot efcc (.svg, .png) with the\n"
+        "full-load curve.",
+        1, 1};
+    int npts = 21;
+    const char *fm = NULL;
+    const cli_option opts[] = {
+        {"--points", OPT_INT, &npts, "N", "powers on the curve, 2 to 64 (21)", NULL},
+        {"--fuel-model", OPT_STRING, &fm, "map|willans", "fuel model (default map)", NULL},
+    };
+    cli_common c;
+    int rc = cli_parse(argc, argv, &info, opts, 2, &c);
+    if (rc) return rc;
+    if (npts < 2 || npts > PT_EFCC_MAX) return cli_usage_error("--points: out of range (got %d, expected 2 to %d)", npts, PT_EFCC_MAX);
+    pt_run_opts ro = pt_run_opts_default();
+    if (fm && strcmp(fm, "willans") == 0) ro.fuel_model = PT_FUEL_MODEL_WILLANS;
+    else if (fm && strcmp(fm, "map") != 0)
+        return cli_usage_error("--fuel-model: unknown model (got '%s', expected map or willans)", fm);
+    pt_vehicle_doc *doc;
+    pt_model *m;
+    if ((rc = cli_load_model(c.positional[0], &c, &doc, &m))) return rc;
+    static pt_efcc ef;
+    pt_diag d;
+    pt_diag_clear(&d);
+    if (pt_efcc_compute(m, &ro, npts, &ef, &d) != PT_OK) {
+        pt_vehicle_doc_locate(doc, &d);
+        if (!d.file[0]) snprintf(d.file, sizeof d.file, "%s", c.positional[0]);
+        rc = cli_fail(&d, CLI_BAD_INPUT);
+        pt_model_destroy(m);
+        pt_vehicle_doc_destroy(doc);
+        return rc;
+    }
+    static double rpm[PT_EFCC_MAX], bsfc[PT_EFCC_MAX], fl_rpm[41], fl_nm[41];
+    for (int k = 0; k < ef.n; k++) {
+        rpm[k] = pt_radps_to_rpm(ef.speed_radps[k]);
+        bsfc[k] = ef.power_w[k] > 0.0 ? pt_kgpj_to_gpkwh(ef.fuel_rate_kgps[k] / ef.power_w[k]) : (double)NAN;
+    }
+    const pt_engine_def *ed = &pt_model_def(m)->engine;
+    double w_lo = ed->idle_speed_radps, w_hi = ed->max_speed_radps;
+    for (int i = 0; i < 41; i++) {
+        double w = w_lo + (w_hi - w_lo) * i / 40.0;
+        fl_rpm[i] = pt_radps_to_rpm(w);
+        fl_nm[i] = pt_engine_full_load_nm(m, w);
+    }
+    pt_model_destroy(m);
+    pt_vehicle_doc_destroy(doc);
+    if (c.out_dir) {
+        pt_strbuf sb;
+        pt_strbuf_init(&sb);
+        pt_strbuf_append(&sb, "speed_rpm,torque_nm,power_w,fuel_rate_g_per_s,bsfc_g_per_kwh\n");
+        for (int k = 0; k < ef.n; k++) {
+            pt_strbuf_printf(&sb, "%.10g,%.10g,%.10g,%.10g,", rpm[k], ef.torque_nm[k], ef.power_w[k],
+                             1e3 * ef.fuel_rate_kgps[k]);
+            if (isfinite(bsfc[k])) pt_strbuf_printf(&sb, "%.10g", bsfc[k]);
+            pt_strbuf_append(&sb, "\n");
+        }
+        rc = cli_write_output(c.out_dir, "efcc.csv", &sb);
+        pt_strbuf_free(&sb);
+        if (rc) return rc;
+        pt_plot_series s[] = {{rpm, ef.torque_nm, ef.n, "efficient fuel consumption curve", PT_PLOT_LINE, 0},
+                              {fl_rpm, fl_nm, 41, "full load", PT_PLOT_DASHED, 0}};
+        if ((rc = plot(c.out_dir, "efcc", "Efficient fuel consumption curve", "engine speed [rpm]", "torque [N m]", NULL, s, 2)))
+            return rc;
+    }
+    if (c.json) {
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "fuel_model", ro.fuel_model == PT_FUEL_MODEL_WILLANS ? "willans" : "map");
+        cJSON_AddItemToObject(o, "speed_rpm", cli_json_array(rpm, ef.n));
+        cJSON_AddItemToObject(o, "torque_nm", cli_json_array(ef.torque_nm, ef.n));
+        cJSON_AddItemToObject(o, "power_w", cli_json_array(ef.power_w, ef.n));
+        cJSON_AddItemToObject(o, "bsfc_g_per_kwh", cli_json_array(bsfc, ef.n));
+        cJSON_AddStringToObject(o, "bsfc_null_reason", "no brake work at zero power");
+        return cli_print_json(o);
+    }
+    printf("efficient fuel consumption curve (%s fuel model):\n%10s %10s %10s %14s\n",
+           ro.fuel_model == PT_FUEL_MODEL_WILLANS ? "Willans" : "map", "power_kw", "speed_rpm", "torque_nm",
+           "bsfc_g_per_kwh");
+    for (int k = 0; k < ef.n; k++) {
+        printf("%10.2f %10.0f %10.2f ", ef.power_w[k] / 1e3, rpm[k], ef.torque_nm[k]);
+        if (isfinite(bsfc[k])) printf("%14.1f\n", bsfc[k]);
+        else printf("%14s\n", "-");
+    }
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/efcc.csv, efcc (.svg, .png)\n", c.out_dir);
+    return CLI_OK;
+}
+
 /* ---- dispatch ------------------------------------------------------------------------------- */
 
 int cmd_engine(int argc, char **argv)
@@ -1494,7 +1720,7 @@ int cmd_engine(int argc, char **argv)
     } subs[] = {{"cycle", engine_cycle},   {"kinematics", engine_kinematics}, {"torque", engine_torque},
                 {"flywheel", engine_flywheel}, {"multi", engine_multi},       {"map", engine_map},
                 {"fit-mt", engine_fit_mt}, {"table", engine_table},           {"net", engine_net},
-                {"correct", engine_correct}};
+                {"correct", engine_correct}, {"mep", engine_mep},         {"efcc", engine_efcc}};
     const int n = (int)(sizeof subs / sizeof subs[0]);
     if (argc < 1 || strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0) {
         FILE *f = argc < 1 ? stderr : stdout;
@@ -1509,5 +1735,5 @@ int cmd_engine(int argc, char **argv)
     for (int i = 0; i < n; i++)
         if (strcmp(argv[0], subs[i].name) == 0) return subs[i].fn(argc - 1, argv + 1);
     return cli_usage_error("engine: unknown subcommand '%s' (cycle, kinematics, torque, flywheel, multi, map, fit-mt, "
-                           "table, net, correct)", argv[0]);
+                           "table, net, correct, mep, efcc)", argv[0]);
 }

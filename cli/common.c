@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static void print_help(const cli_command_info *info, const cli_option *opts, int n_opts)
+static void print_help(const cli_command_info *info, const cli_option *opts, int n_opts, unsigned not_used)
 {
     printf("usage: ptsim %s %s\n\n%s\n\noptions:\n", info->name, info->synopsis, info->summary);
     for (int i = 0; i < n_opts; i++) {
@@ -18,10 +18,14 @@ static void print_help(const cli_command_info *info, const cli_option *opts, int
                  opts[i].metavar ? opts[i].metavar : "");
         printf("  %-26s %s\n", left, opts[i].help);
     }
-    printf("  %-26s %s\n", "--json", "print the result as one JSON object on stdout");
-    printf("  %-26s %s\n", "--out DIR", "write CSV time series and plots (SVG, PNG) into DIR");
-    printf("  %-26s %s\n", "--set KEY.PATH=VALUE", "override a key of the vehicle file (repeatable)");
+    if (!(not_used & CLI_NO_JSON))
+        printf("  %-26s %s\n", "--json", "print the result as one JSON object on stdout");
+    if (!(not_used & CLI_NO_OUT))
+        printf("  %-26s %s\n", "--out DIR", "write CSV time series and plots (SVG, PNG) into DIR");
+    if (!(not_used & CLI_NO_SET))
+        printf("  %-26s %s\n", "--set KEY.PATH=VALUE", "override a key of the vehicle file (repeatable)");
     printf("  %-26s %s\n", "--help", "show this help");
+    printf("  %-26s %s\n", "--version", "show the version");
     if (info->details) printf("\n%s\n", info->details);
     printf("\nexit codes: 0 success, 1 the run failed, 2 bad input or usage\n");
 }
@@ -69,6 +73,12 @@ static int parse_value(const cli_option *o, const char *v)
 int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_option *opts, int n_opts,
               cli_common *c)
 {
+    return cli_parse_using(argc, argv, info, opts, n_opts, 0u, c);
+}
+
+int cli_parse_using(int argc, char **argv, const cli_command_info *info, const cli_option *opts, int n_opts,
+                    unsigned not_used, cli_common *c)
+{
     memset(c, 0, sizeof *c);
     int only_positional = 0;
     for (int i = 0; i < argc; i++) {
@@ -93,9 +103,18 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
         name[nl] = '\0';
         if (eq) inline_value = eq + 1;
         if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0) {
-            print_help(info, opts, n_opts);
+            print_help(info, opts, n_opts, not_used);
             return CLI_HELP_SHOWN;
         }
+        if (strcmp(name, "--version") == 0) {
+            printf("ptsim %s\n", PTSIM_VERSION);
+            return CLI_HELP_SHOWN;
+        }
+        unsigned common = strcmp(name, "--json") == 0 ? CLI_NO_JSON
+                          : strcmp(name, "--out") == 0 ? CLI_NO_OUT
+                          : strcmp(name, "--set") == 0 ? CLI_NO_SET
+                                                       : 0u;
+        if (common & not_used) return cli_usage_error("%s is not used by ptsim %s", name, info->name);
         if (strcmp(name, "--json") == 0) {
             if (inline_value) return cli_usage_error("--json takes no value (got '%s')", a);
             c->json = 1;
@@ -125,8 +144,10 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
             const char *best = NULL;
             size_t core = strlen(name) > 2 ? strlen(name) - 2 : strlen(name);
             int bd = core <= 4 ? 2 : core <= 8 ? 3 : 4;
-            const char *common_names[] = {"--json", "--out", "--set", "--help"};
-            for (int k = 0; k < n_opts + 4; k++) {
+            const char *common_names[] = {"--json", "--out", "--set", "--help", "--version"};
+            const unsigned common_bits[] = {CLI_NO_JSON, CLI_NO_OUT, CLI_NO_SET, 0u, 0u};
+            for (int k = 0; k < n_opts + 5; k++) {
+                if (k >= n_opts && (common_bits[k - n_opts] & not_used)) continue;
                 const char *cand = k < n_opts ? opts[k].name : common_names[k - n_opts];
                 int d = pt_edit_distance(name, cand);
                 if (d < bd) {

@@ -60,6 +60,7 @@ set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_yaml.c)
 
 set(PT_CLI_SOURCES
+  ${PROJECT_SOURCE_DIR}/cli/cmd_battery.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_check.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_coastdown.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_cycle.c
@@ -70,6 +71,7 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/cmd_perf.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_roadload.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_run.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_tyre.c
   ${PROJECT_SOURCE_DIR}/cli/common.c
   ${PROJECT_SOURCE_DIR}/cli/main.c
   ${PROJECT_SOURCE_DIR}/cli/run_fastsim.c)

@@ -28,6 +28,22 @@ extern "C" {
  * maximum-power point V_oc/(2R) and sets *limited = 1 (limited may be NULL). */
 PT_API double pt_battery_current_a(double voc_v, double r_ohm, double power_w, int *limited);
 
+/* The operating point of a Rint battery at terminal power p_w (> 0 discharge, < 0 charge):
+ * the current of pt_battery_current_a, the terminal voltage V = V_oc - R I, and the efficiency
+ * of the transfer, terminal over internal power V / V_oc when discharging and internal over
+ * terminal power V_oc / V when charging (1 at no current); limited as pt_battery_current_a. */
+typedef struct pt_battery_point {
+    double current_a;          /* > 0 discharging */
+    double terminal_voltage_v; /* V_oc - R I */
+    double efficiency;         /* 0..1 */
+    int limited;               /* the discharge power was beyond V_oc^2 / (4R) */
+} pt_battery_point;
+PT_API void pt_battery_operating_point(double voc_v, double r_ohm, double power_w, pt_battery_point *out);
+
+/* The change of state of charge of a pack of capacity_ah (> 0) carrying current_a (> 0
+ * discharging) for time_s: dSOC = -I t / (3600 Q_Ah) (coulomb counting, coulombic efficiency 1). */
+PT_API double pt_battery_delta_soc(double capacity_ah, double current_a, double time_s);
+
 /* Largest discharge terminal power (W) within the current limit i_max_a (0 = none) and the
  * matched-load limit V_oc^2 / (4R); and the largest charge power magnitude within i_max_a
  * (0 = none) and the voltage rise V_oc + R I <= v_max_v (v_max_v = 0: none). */

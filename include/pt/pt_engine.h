@@ -475,7 +475,8 @@ typedef enum pt_correction_standard {
     PT_CORR_SAE_J1349 = 0,      /* current (2004 on): 1.176 (99/pd) sqrt(T/298) - 0.176 */
     PT_CORR_SAE_J1349_1990 = 1, /* JUN90: 1.18 (99/pd) sqrt(T/298) - 0.18 */
     PT_CORR_DIN_70020 = 2,      /* (101.3/p) sqrt(T/293), total pressure */
-    PT_CORR_ISO_1585 = 3        /* = 80/1269/EEC: (99/pd)^1.2 (T/298)^0.6 */
+    PT_CORR_ISO_1585 = 3,       /* = 80/1269/EEC: (99/pd)^1.2 (T/298)^0.6 */
+    PT_CORR_DENSITY = 4         /* plain air density: (p_ref/pd) (T/T_ref), reference in the opts */
 } pt_correction_standard;
 
 typedef struct pt_ambient {
@@ -488,6 +489,8 @@ typedef struct pt_correction_opts {
     pt_ignition ignition;      /* compression ignition uses the diesel forms */
     int turbocharged;          /* CI only: fa = (99/pd)^0.7 (T/298)^1.5 instead of (99/pd)(T/298)^0.7 */
     double engine_factor;      /* CI only: engine factor fm (ISO 1585); 0 means 1.2 (its upper limit) */
+    double reference_pressure_pa;   /* PT_CORR_DENSITY only: reference dry-air pressure, > 0 */
+    double reference_temperature_k; /* PT_CORR_DENSITY only: reference temperature, > 150 K */
 } pt_correction_opts;
 
 /* Saturation vapour pressure of water over water (Magnus form, Alduchov & Eskridge 1996). */
@@ -497,7 +500,9 @@ PT_API double pt_isa_pressure_pa(double altitude_m);
 
 /* Correction factor CF (corrected = CF x observed) and the dry-air pressure used. Errors
  * (PT_ERR_OUT_OF_RANGE): pressure or temperature not positive, humidity outside 0..1, vapour
- * pressure above the barometric; fields "pressure_kpa", "temperature_c", "humidity_pct". */
+ * pressure above the barometric; fields "pressure_kpa", "temperature_c", "humidity_pct";
+ * PT_CORR_DENSITY: a reference not given or not positive, fields "reference_pressure_kpa",
+ * "reference_temperature_c" (opts required). The density ratio holds for any ignition. */
 PT_API pt_status pt_correction_factor(pt_correction_standard standard, const pt_correction_opts *opts,
                                       const pt_ambient *ambient, double *cf, double *dry_pressure_pa, pt_diag *diag);
 

@@ -2,7 +2,9 @@
  * J1349 and ISO 1585: 99 kPa dry, 25 C; DIN 70020: 1013 mbar, 20 C), the SAE J1349 form at a
  * hand-computed condition, direction of the corrections, the Magnus vapour pressure against the
  * steam table (2.339 kPa at 20 C, 4.247 kPa at 30 C; IAPWS-IF97), the ISA pressure at 1000 m
- * (89.876 kPa, ICAO standard atmosphere table), diesel forms, and the input errors. */
+ * (89.876 kPa, ICAO standard atmosphere table), diesel forms, the plain density correction
+ * (the ideal-gas ratio (p_ref / p_d)(T / T_ref), 1 at its reference, the same for both
+ * ignitions), and the input errors. */
 #include "testutil.h"
 
 #include <math.h>
@@ -12,7 +14,7 @@
 
 static double cf(pt_correction_standard s, pt_ignition ign, double p_kpa, double t_c, double rh)
 {
-    pt_correction_opts o = {ign, 0, 0.0};
+    pt_correction_opts o = {ign, 0, 0.0, 0.0, 0.0};
     pt_ambient a = {p_kpa * 1e3, t_c + 273.15, rh};
     double c = NAN;
     assert_int_equal(pt_correction_factor(s, &o, &a, &c, NULL, NULL), PT_OK);
@@ -51,6 +53,37 @@ static void test_values_and_direction(void **state)
                 pow(99.0 / 90.0 * pow(308.15 / 298.0, 0.7), 1.2), 1e-12);
 }
 
+static void test_density(void **state)
+{
+    (void)state;
+    /* 60 F = 288.7056 K, 29.92 inHg = 101.3206 kPa (1 inHg = 3.38639 kPa) */
+    pt_correction_opts o = {PT_IGNITION_SPARK, 0, 0.0, 101.3206e3, 288.7056};
+    pt_ambient a = {101.3206e3, 288.7056, 0.0};
+    double c = NAN, pd = NAN;
+    assert_int_equal(pt_correction_factor(PT_CORR_DENSITY, &o, &a, &c, &pd, NULL), PT_OK);
+    assert_near(c, 1.0, 1e-15);
+    /* 95 kPa, 30 C, 40 % humidity: the dry-air pressure 95 - 0.4 p_sat(30 C) */
+    a = (pt_ambient){95e3, 303.15, 0.4};
+    assert_int_equal(pt_correction_factor(PT_CORR_DENSITY, &o, &a, &c, &pd, NULL), PT_OK);
+    assert_near(pd, 95e3 - 0.4 * pt_vapour_pressure_pa(303.15), 1e-9);
+    assert_near(c, 101.3206e3 / pd * 303.15 / 288.7056, 1e-14);
+    o.ignition = PT_IGNITION_COMPRESSION;
+    double cd = NAN;
+    assert_int_equal(pt_correction_factor(PT_CORR_DENSITY, &o, &a, &cd, NULL, NULL), PT_OK);
+    assert_true(cd == c);
+    /* no reference: an error naming it */
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    o.reference_pressure_pa = 0.0;
+    assert_int_equal(pt_correction_factor(PT_CORR_DENSITY, &o, &a, &c, NULL, &diag), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(diag.field, "reference_pressure_kpa");
+    o.reference_pressure_pa = 1e5;
+    o.reference_temperature_k = 0.0;
+    assert_int_equal(pt_correction_factor(PT_CORR_DENSITY, &o, &a, &c, NULL, &diag), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(diag.field, "reference_temperature_c");
+    assert_int_equal(pt_correction_factor(PT_CORR_DENSITY, NULL, &a, &c, NULL, &diag), PT_ERR_OUT_OF_RANGE);
+}
+
 static void test_vapour_isa(void **state)
 {
     (void)state;
@@ -64,7 +97,7 @@ static void test_vapour_isa(void **state)
 static void test_errors(void **state)
 {
     (void)state;
-    pt_correction_opts o = {PT_IGNITION_SPARK, 0, 0.0};
+    pt_correction_opts o = {PT_IGNITION_SPARK, 0, 0.0, 0.0, 0.0};
     pt_ambient a = {99e3, 298.0, 1.5};
     double c;
     pt_diag diag;
@@ -82,6 +115,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reference_conditions),
         cmocka_unit_test(test_values_and_direction),
+        cmocka_unit_test(test_density),
         cmocka_unit_test(test_vapour_isa),
         cmocka_unit_test(test_errors),
     };

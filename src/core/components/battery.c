@@ -21,6 +21,23 @@ double pt_battery_current_a(double voc, double r, double p, int *limited)
     return pti_battery_current_a(voc, r, p, limited);
 }
 
+void pt_battery_operating_point(double voc, double r, double p, pt_battery_point *out)
+{
+    out->current_a = pti_battery_current_a(voc, r, p, &out->limited);
+    out->terminal_voltage_v = voc - (r > 0.0 ? r : 0.0) * out->current_a;
+    if (out->current_a > 0.0)
+        out->efficiency = voc > 0.0 ? out->terminal_voltage_v / voc : 0.0;
+    else if (out->current_a < 0.0)
+        out->efficiency = out->terminal_voltage_v > 0.0 ? voc / out->terminal_voltage_v : 0.0;
+    else
+        out->efficiency = 1.0;
+}
+
+double pt_battery_delta_soc(double capacity_ah, double current_a, double time_s)
+{
+    return -current_a * time_s / (3600.0 * capacity_ah);
+}
+
 double pt_battery_max_discharge_w(double voc, double r, double i_max)
 {
     return pti_battery_max_discharge_w(voc, r, i_max);

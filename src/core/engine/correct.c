@@ -10,6 +10,9 @@
  *     f_a = (99 / p_d) (T / 298)^0.7 naturally aspirated, (99 / p_d)^0.7 (T / 298)^1.5 turbocharged,
  *     and the engine factor f_m (0.036 q_c - 1.14 within 0.3..1.2; 1.2 by default)
  *   SAE J1349 JUN90, compression ignition:          CF = (99 / p_d)^0.65 (T / 298)^0.5
+ *   plain air density at reference conditions (p_ref, T_ref), any ignition: CF = rho_ref / rho =
+ *     (p_ref / p_d) (T / T_ref), the ideal-gas density ratio of the dry air (older standards such as
+ *     SAE J607 and the DIN/SAE forms of before 1970 refer to 60 F and 29.92 inHg)
  * Saturation vapour pressure: Magnus form with the coefficients of Alduchov & Eskridge (1996),
  *   p_sat = 610.94 exp(17.625 t / (t + 243.04)) Pa, t in C.
  * ISA troposphere: p = 101325 (1 - 2.25577e-5 h)^5.25588 Pa.
@@ -45,6 +48,18 @@ pt_status pt_correction_factor(pt_correction_standard std, const pt_correction_o
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "humidity_pct",
                                   "the vapour pressure exceeds the barometric pressure", 100.0 * a->relative_humidity,
                                   "a drier air");
+    if (std == PT_CORR_DENSITY) {
+        double pr = opts ? opts->reference_pressure_pa : 0.0, tr = opts ? opts->reference_temperature_k : 0.0;
+        if (!isfinite(pr) || !(pr > 0.0))
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "reference_pressure_kpa", "must be positive", pr / 1e3,
+                                      "> 0");
+        if (!isfinite(tr) || !(tr > 150.0))
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "reference_temperature_c", "must be above -123 C",
+                                      tr - PT_K_AT_0C, "> -123");
+        *cf = (pr / pd) * (a->temperature_k / tr);
+        if (pd_out) *pd_out = pd;
+        return PT_OK;
+    }
     double pdk = pd / 1e3, t = a->temperature_k;
     int ci = opts && opts->ignition == PT_IGNITION_COMPRESSION;
     double fm = opts && opts->engine_factor > 0.0 ? opts->engine_factor : 1.2;
@@ -65,7 +80,7 @@ pt_status pt_correction_factor(pt_correction_standard std, const pt_correction_o
         break;
     default:
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "standard", "unknown standard",
-                            "sae-j1349, sae-j1349-1990, din70020 or iso1585");
+                            "sae-j1349, sae-j1349-1990, din70020, iso1585 or density");
     }
     if (pd_out) *pd_out = pd;
     return PT_OK;
