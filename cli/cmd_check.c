@@ -30,7 +30,7 @@ int cmd_check(int argc, char **argv)
         "Every error is one line, FILE:LINE:COL: key.path: what is wrong (got X, expected Y), exit code 2.",
         1, 1};
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, NULL, 0, &c);
+    int rc = cli_parse_using(argc, argv, &info, NULL, 0, CLI_NO_OUT, &c);
     if (rc) return rc;
     pt_vehicle_doc *doc;
     pt_model *m;

@@ -145,17 +145,17 @@ int cmd_coastdown(int argc, char **argv)
 {
     double from_kmh = 120.0, to_kmh = 5.0, mass = 0.0, grade_pct = 0.0, dt = 0.5, rho = 1.225, g = 9.81;
     const char *fit = NULL;
-    int no_rot = 0, no_b = 0, mass_given = 0;
+    int no_rot = 0, no_b = 0, mass_given = 0, sim_only = 0, rho_given = 0;
     cli_option opts[] = {
-        {"--from-kmh", OPT_DOUBLE, &from_kmh, "V", "simulate: initial speed, default 120", NULL},
-        {"--to-kmh", OPT_DOUBLE, &to_kmh, "V", "simulate: end speed, default 5", NULL},
-        {"--grade-pct", OPT_DOUBLE, &grade_pct, "G", "simulate: road grade in per cent, default 0", NULL},
+        {"--from-kmh", OPT_DOUBLE, &from_kmh, "V", "simulate: initial speed, default 120", &sim_only},
+        {"--to-kmh", OPT_DOUBLE, &to_kmh, "V", "simulate: end speed, default 5", &sim_only},
+        {"--grade-pct", OPT_DOUBLE, &grade_pct, "G", "simulate: road grade in per cent, default 0", &sim_only},
         {"--dt-s", OPT_DOUBLE, &dt, "S", "sample interval, default 0.5", NULL},
-        {"--no-rotating-masses", OPT_FLAG, &no_rot, NULL, "simulate: ignore the wheels' inertia", NULL},
+        {"--no-rotating-masses", OPT_FLAG, &no_rot, NULL, "simulate: ignore the wheels' inertia", &sim_only},
         {"--fit", OPT_STRING, &fit, "DATA.csv", "fit A, B, C to time_s, speed_mps|speed_kmh|speed_mph data", NULL},
         {"--mass-kg", OPT_DOUBLE, &mass, "M", "fit: effective (inertia-equivalent) mass", &mass_given},
         {"--no-b", OPT_FLAG, &no_b, NULL, "fit: hold B = 0 (fit A and C only)", NULL},
-        {"--air-density", OPT_DOUBLE, &rho, "KG_M3", "fit: air density for CdA, default 1.225", NULL},
+        {"--air-density", OPT_DOUBLE, &rho, "KG_M3", "fit: air density for CdA, default 1.225", &rho_given},
     };
     static const cli_command_info info = {
         "coastdown", "VEHICLE.yaml [--from-kmh V] [--json] [--out DIR]\n       ptsim coastdown --fit DATA.csv --mass-kg M [--json] [--out DIR]",
@@ -173,13 +173,19 @@ int cmd_coastdown(int argc, char **argv)
     if (!(dt > 0.0 && dt <= 60.0)) return cli_usage_error("--dt-s: out of range (got %g, expected 0 to 60)", dt);
     if (fit) {
         if (c.n_positional) return cli_usage_error("coastdown --fit takes no VEHICLE argument (got '%s')", c.positional[0]);
+        if (sim_only)
+            return cli_usage_error("coastdown --fit: --from-kmh, --to-kmh, --grade-pct and --no-rotating-masses are for "
+                                   "the simulation (a VEHICLE.yaml)");
+        if (c.n_sets) return cli_usage_error("--set is not used by ptsim coastdown --fit (no vehicle file)");
         if (!mass_given) return cli_usage_error("coastdown --fit needs --mass-kg M");
         if (!(mass > 0.0 && mass < 1e6)) return cli_usage_error("--mass-kg: out of range (got %g, expected > 0)", mass);
         if (!(rho > 0.0 && rho < 10.0)) return cli_usage_error("--air-density: out of range (got %g, expected 0 to 10)", rho);
         return do_fit(&c, fit, mass, no_b, rho, g);
     }
     if (c.n_positional != 1) return cli_usage_error("coastdown: missing VEHICLE.yaml (or --fit DATA.csv --mass-kg M)");
-    if (mass_given || no_b) return cli_usage_error("coastdown: --mass-kg and --no-b are for --fit");
+    if (mass_given || no_b || rho_given)
+        return cli_usage_error("coastdown: --mass-kg, --no-b and --air-density are for --fit (the simulation takes the "
+                               "vehicle's environment.air_density_kg_m3)");
     if (!(from_kmh > 0.0 && from_kmh < 1000.0 && to_kmh >= 0.0 && to_kmh < from_kmh))
         return cli_usage_error("--from-kmh / --to-kmh: out of range (got %g / %g, expected 0 <= to < from)", from_kmh, to_kmh);
     if (!(grade_pct > -100.0 && grade_pct < 200.0))

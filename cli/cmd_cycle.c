@@ -11,10 +11,11 @@ static int cycle_list(int argc, char **argv)
 {
     static const cli_command_info info = {"cycle list", "[--json]",
                                           "List the built-in driving cycles with their duration and distance.",
-                                          "Aliases: wltc3b = wltc_class3b, wltc3a = wltc_class3a (the whole class 3 cycles).",
+                                          "The list ends with the aliases (wltc3b = wltc_class3b, ...). Names and aliases\n"
+                                          "are case-insensitive wherever a cycle is named.",
                                           0, 0};
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, NULL, 0, &c);
+    int rc = cli_parse_using(argc, argv, &info, NULL, 0, CLI_NO_OUT | CLI_NO_SET, &c);
     if (rc) return rc;
     cJSON *root = c.json ? cJSON_CreateObject() : NULL;
     cJSON *arr = c.json ? cJSON_AddArrayToObject(root, "cycles") : NULL;
@@ -45,6 +46,19 @@ static int cycle_list(int argc, char **argv)
         }
         pt_series_destroy(s);
     }
+    cJSON *al = c.json ? cJSON_AddArrayToObject(root, "aliases") : NULL;
+    const char *alias, *target;
+    for (int i = 0; (alias = pt_io_builtin_cycle_alias(i, &target)) != NULL; i++) {
+        if (c.json) {
+            cJSON *o = cJSON_CreateObject();
+            cJSON_AddStringToObject(o, "alias", alias);
+            cJSON_AddStringToObject(o, "name", target);
+            cJSON_AddItemToArray(al, o);
+        } else {
+            printf("%s%s = %s", i ? ", " : "aliases: ", alias, target);
+        }
+    }
+    if (!c.json) printf("\n");
     return c.json ? cli_print_json(root) : CLI_OK;
 }
 
@@ -89,7 +103,7 @@ static int cycle_stats(int argc, char **argv)
         "accelerations are forward differences between samples; max_decel_mps2 is a magnitude.",
         1, 1};
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, NULL, 0, &c);
+    int rc = cli_parse_using(argc, argv, &info, NULL, 0, CLI_NO_SET, &c);
     if (rc) return rc;
     pt_series *s;
     pt_diag diag;

@@ -175,7 +175,7 @@ static int engine_cycle(int argc, char **argv)
         {"--gamma", OPT_DOUBLE, &d.gamma, "G", "ratio of specific heats (1.4)", NULL},
     };
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
+    int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_SET, &c);
     if (rc) return rc;
     if (!type) return cli_usage_error("engine cycle: --type is required (otto, diesel or dual)");
     if (strcmp(type, "otto") == 0)
@@ -1088,6 +1088,7 @@ static int engine_fit_mt(int argc, char **argv)
     cli_common c;
     int rc = cli_parse(argc, argv, &info, opts, 1, &c);
     if (rc) return rc;
+    if (c.n_sets && !engf) return cli_usage_error("--set is not used by ptsim engine fit-mt without --engine (no file to change)");
     double *x, *y, *z;
     int m;
     if ((rc = read_map_csv(c.positional[0], "speed_rpm", "throttle_pct", "torque_nm", 0, &m, &x, &y, &z, NULL))) return rc;
@@ -1200,7 +1201,7 @@ static int engine_table(int argc, char **argv)
         {"--load", OPT_DOUBLE, &load, "X", "load of the query (in the file's unit)", &have_load},
     };
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, 2, &c);
+    int rc = cli_parse_using(argc, argv, &info, opts, 2, CLI_NO_SET, &c);
     if (rc) return rc;
     if (have_rpm != have_load) return cli_usage_error("engine table: --speed-rpm and --load go together");
     double *x, *y, *z;
@@ -1559,8 +1560,11 @@ static int engine_correct(int argc, char **argv)
         }
         return cli_print_json(o);
     }
-    printf("%s (%s ignition): correction factor %.5f\n", stdn, co.ignition == PT_IGNITION_COMPRESSION ? "compression" : "spark",
-           cf);
+    if (sd == PT_CORR_DENSITY)
+        printf("density (to %.6g kPa dry air, %.6g C): correction factor %.5f\n", ref_pk, ref_tc, cf);
+    else
+        printf("%s (%s ignition): correction factor %.5f\n", stdn,
+               co.ignition == PT_IGNITION_COMPRESSION ? "compression" : "spark", cf);
     printf("barometric %.3f kPa, dry air %.3f kPa, intake %.2f K\n", am.pressure_pa / 1e3, pd / 1e3, am.temperature_k);
     if (n)
         printf("peak power %s %.2f kW -> %s %.2f kW\n", reverse ? "reference" : "observed", peak_o,

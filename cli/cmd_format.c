@@ -11,7 +11,7 @@ int cmd_format(int argc, char **argv)
                                           "List every key of the YAML vehicle format: meaning; unit; default; allowed range.",
                                           "docs/vehicle-format.md explains the format with a complete example.", 0, 0};
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, NULL, 0, &c);
+    int rc = cli_parse_using(argc, argv, &info, NULL, 0, CLI_NO_OUT | CLI_NO_SET, &c);
     if (rc) return rc;
     pt_vehicle_key_info ki;
     if (c.json) {

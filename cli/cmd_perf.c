@@ -216,7 +216,7 @@ int cmd_perf(int argc, char **argv)
 {
     const char *mode_s = NULL, *pedal = NULL, *shift_s = "max-speed", *grade_file = NULL;
     double power_w = 0.0, torque_nm = 0.0, grade_pct = 0.0, shift_time = -1.0, shift_rpm = 0.0, launch_rpm = 0.0;
-    double throttle = 1.0, t_max = 120.0, target_s = 0.0, loss_t0 = 0.0, loss_kw = 0.0, loss_kt = 0.0;
+    double throttle = 1.0, t_max = 120.0, target_s = 0.0, loss_t0 = 0.0, loss_kw = 0.0, loss_kt = 0.0, v0_kmh = 0.0;
     int no_rot = 0, no_tl = 0, no_slip = 0, power_given = 0, torque_given = 0;
     int loss_t0_given = 0, loss_kw_given = 0, loss_kt_given = 0;
     const char *pt_model_s = NULL;
@@ -238,6 +238,7 @@ int cmd_perf(int argc, char **argv)
         {"--no-traction-limit", OPT_FLAG, &no_tl, NULL, "ignore the adhesion limit", NULL},
         {"--no-slip", OPT_FLAG, &no_slip, NULL, "ignore tyre slip (tyres.slip_model)", NULL},
         {"--t-max-s", OPT_DOUBLE, &t_max, "S", "longest run, default 120", NULL},
+        {"--v0-kmh", OPT_DOUBLE, &v0_kmh, "V", "start the run from this speed, default 0 (times are from the start)", NULL},
         {"--target-0-100-s", OPT_DOUBLE, &target_s, "S", "cpp: also find the power for this 0-100 km/h time", NULL},
         {"--loss-torque-nm", OPT_DOUBLE, &loss_t0, "T0",
          "driveline loss model: constant loss torque at the input (overrides transmission.loss_torque_nm)", &loss_t0_given},
@@ -279,7 +280,13 @@ int cmd_perf(int argc, char **argv)
         return cli_usage_error("--grade-pct: out of range (got %g, expected -100 to 200)", grade_pct);
     if (!(throttle >= 0.0 && throttle <= 1.0))
         return cli_usage_error("--throttle: out of range (got %g, expected 0 to 1)", throttle);
-    if (!(t_max > 0.0 && t_max <= 1e5)) return cli_usage_error("--t-max-s: out of range (got %g, expected 0 to 1e5)", t_max);
+    if (!(t_max > 0.0 && t_max <= 1e5))
+        return cli_usage_error("--t-max-s: out of range (got %g, expected > 0 and <= 1e5)", t_max);
+    if (!(v0_kmh >= 0.0 && v0_kmh < 1000.0))
+        return cli_usage_error("--v0-kmh: out of range (got %g, expected >= 0 and < 1000)", v0_kmh);
+    if (power_given && po.mode != PT_PERF_CPP) return cli_usage_error("--power-w is not used by ptsim perf --mode %s (only cpp)", mode_s);
+    if (torque_given && po.mode != PT_PERF_CTP)
+        return cli_usage_error("--torque-nm is not used by ptsim perf --mode %s (only ctp)", mode_s);
     if (shift_rpm < 0.0 || launch_rpm < 0.0) return cli_usage_error("--shift-rpm / --launch-rpm must be positive");
     if (po.mode == PT_PERF_PCP && !pedal) return cli_usage_error("perf: --mode pcp needs --pedal FILE.csv");
     if (pedal && po.mode != PT_PERF_PCP) return cli_usage_error("perf: --pedal is for --mode pcp");
@@ -305,6 +312,7 @@ int cmd_perf(int argc, char **argv)
     po.traction_limit = !no_tl;
     po.tyre_slip = !no_slip;
     po.t_max_s = t_max;
+    po.v0_mps = pt_kmh_to_mps(v0_kmh);
     pt_table1d *grade_tab = NULL, *thr_tab = NULL, *gear_tab = NULL;
     if (grade_file) {
         const char *names[2] = {"grade", "grade_pct"};
@@ -390,6 +398,7 @@ int cmd_perf(int argc, char **argv)
             cJSON *o = cJSON_CreateObject();
             cJSON_AddStringToObject(o, "mode", mode_s);
             cJSON_AddStringToObject(o, "shift_rule", shift_s);
+            cli_json_number(o, "v0_kmh", v0_kmh);
             {
                 pt_part_throttle_fn ptf = po.part_throttle ? po.part_throttle : pt_part_throttle_default(m);
                 cJSON_AddStringToObject(o, "part_throttle_model", ptf == pt_part_throttle_linear ? "linear" : "mt");

@@ -535,7 +535,7 @@ static void constant_speed(const pt_model *m, const pt_run_opts *o, cJSON *root)
 {
     int ng = pt_model_gear_count(m);
     if (!pt_model_has_engine(m) || ng == 0 || !pt_model_fuel_map(m)) return;
-    double rho = pt_fuel_properties(pt_model_def(m)->engine.fuel).density_kg_per_m3;
+    double rho = pt_model_fuel_properties(m).density_kg_per_m3;
     cJSON *arr = root ? cJSON_AddArrayToObject(root, "constant_speed") : NULL;
     if (!root) {
         printf("constant speed, flat (L/100km)  ");

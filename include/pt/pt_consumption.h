@@ -39,6 +39,11 @@ typedef struct pt_fuel_props {
 /* Properties of a fuel (sources in src/core/consumption/fuel.c). Unknown kinds give gasoline. */
 PT_API pt_fuel_props pt_fuel_properties(pt_fuel_kind kind);
 
+/* The fuel a model burns: the properties of its engine.fuel, with the lower heating value and
+ * the density of its fuel: section where given (> 0). Every analysis that converts fuel takes
+ * its figures from here. */
+PT_API pt_fuel_props pt_model_fuel_properties(const pt_model *model);
+
 /* Brake efficiency from BSFC: eta = 1 / (bsfc * LHV) (bsfc in kg/J). 0 for bsfc <= 0. */
 PT_API double pt_bsfc_to_efficiency(double bsfc_kg_per_j, double lhv_j_per_kg);
 /* BSFC from brake efficiency: bsfc = 1 / (eta * LHV), kg/J. 0 for eta <= 0. */

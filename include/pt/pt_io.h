@@ -160,7 +160,10 @@ PT_API pt_status pt_io_cycle_load(const char *name_or_path, pt_series **out, pt_
 /* The built-in (embedded) cycles, in alphabetical order. Aliases are not listed. */
 PT_API int pt_io_builtin_cycle_count(void);
 PT_API const char *pt_io_builtin_cycle_name(int index);
-/* Returns 1 when name is a built-in cycle or an alias (wltc3b, wltc3a). */
+/* The aliases of built-in cycles: alias i ("wltc3b") and, in *name (may be NULL), the cycle it
+ * names; NULL past the last. */
+PT_API const char *pt_io_builtin_cycle_alias(int index, const char **name);
+/* Returns 1 when name is a built-in cycle or an alias (wltc3b, wltc3a), in any case. */
 PT_API int pt_io_builtin_cycle_exists(const char *name);
 
 /* ---- vehicle files -------------------------------------------------------------------- */

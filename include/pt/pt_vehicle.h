@@ -55,6 +55,20 @@ typedef struct pt_environment_def {
     X(NUM, wind_speed_mps, "wind_speed_mps", "m/s", 1, 0, PT_DEFAULT, NULL, "any", _,                     \
       "wind along the road, positive against the vehicle")
 
+/* Fuel properties that override the built-in values of engine.fuel (pt_fuel_properties,
+ * pt_consumption.h); 0 keeps the built-in value. The CO2 per kg stays the fuel kind's. */
+typedef struct pt_fuel_def {
+    double lower_heating_value_j_per_kg;
+    double density_kg_m3;
+} pt_fuel_def;
+
+/* The keys of the `fuel:` section. */
+#define PT_FUEL_DEF_FIELDS(X)                                                                                   \
+    X(NUM, lower_heating_value_j_per_kg, "lower_heating_value_j_per_kg", "J/kg", 1, 0, PT_DERIVED,             \
+      "engine.fuel's value", "0 to 1.5e8 (0: engine.fuel's)", _, "lower heating value of the fuel")                                       \
+    X(NUM, density_kg_m3, "density_kg_m3", "kg/m^3", 1, 0, PT_DERIVED, "engine.fuel's value",                  \
+      "0 to 2000 (0: engine.fuel's)", _, "fuel density (litres of fuel from kg)")
+
 typedef enum pt_rolling_model {
     PT_ROLLING_CONSTANT = 0,   /* F = c_r m g cos(theta) */
     PT_ROLLING_POLYNOMIAL = 1, /* F = (f0 + f1 v + f2 v^2) m g cos(theta) */
@@ -100,7 +114,7 @@ typedef struct pt_body_def {
     X(NUM, frontal_area_m2, "frontal_area_m2", "m^2", 1, 0, PT_REQUIRED_UNLESS_ROAD_LOAD,                                         \
       "required unless road_load", "> 0", _, "frontal area")                                                                      \
     X(NUM, drag_coefficient, "drag_coefficient", "-", 1, 0, PT_REQUIRED_UNLESS_ROAD_LOAD,                                         \
-      "required unless road_load", "0 to 3", _, "aerodynamic drag coefficient Cd")                                                \
+      "required unless road_load", "> 0 and <= 3", _, "aerodynamic drag coefficient Cd")                                                \
     X(NUM, rolling_resistance_coefficient, "rolling_resistance_coefficient", "-", 1, 0.01, PT_DEFAULT, NULL,                      \
       "0 to 0.5", _, "constant rolling resistance coefficient")                                                                   \
     X(NUM, f0, "rolling_resistance.f0", "-", 1, 0, PT_DEFAULT, NULL, ">= 0", _,                                                   \
@@ -159,7 +173,7 @@ typedef struct pt_tyre_def {
 
 /* The keys of the `tyres:` section. */
 #define PT_TYRE_DEF_FIELDS(X)                                                                                \
-    X(NUM, rolling_radius_m, "rolling_radius_m", "m", 1, 0, PT_REQUIRED, "required", "0 to 3", _,            \
+    X(NUM, rolling_radius_m, "rolling_radius_m", "m", 1, 0, PT_REQUIRED, "required", "> 0 and <= 3", _,            \
       "effective rolling radius")                                                                            \
     X(NUM, wheels_inertia_kgm2, "wheels_inertia_kgm2", "kg m^2", 1, 0, PT_DEFAULT, NULL, ">= 0", _,          \
       "inertia of all wheels together")                                                                      \
@@ -362,6 +376,7 @@ typedef struct pt_vehicle_def {
     pt_body_def body;
     pt_tyre_def tyres;
     pt_engine_def engine;
+    pt_fuel_def fuel;                  /* the `fuel:` section */
     pt_transmission_def transmission;
     pt_driveline_def driveline;
     pt_motor_def motor;

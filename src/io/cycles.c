@@ -3,7 +3,9 @@
  * Accepted columns: time_s (required); exactly one of speed_mps, speed_kmh, speed_mph; at most
  * one of grade (fraction) and grade_pct. Speeds are converted to m/s and grades to fractions
  * here, at the edge. Built-in names are the data/cycles file names without ".csv"; "wltc3b" and
- * "wltc3a" are aliases of the whole class 3 cycles (wltc_class3b, wltc_class3a).
+ * "wltc3a" are aliases of the whole class 3 cycles (wltc_class3b, wltc_class3a), "wltc3" of
+ * wltc_class3b. Names and aliases match without regard to case; an unknown name near one gets
+ * a "did you mean" hint.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "embedded.h"
@@ -128,13 +130,63 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
     return st;
 }
 
+/* names compare without regard to ASCII case ("WLTC3b" is wltc3b); no locale involved */
+static int same_name(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        unsigned char x = (unsigned char)*a, y = (unsigned char)*b;
+        if (x >= 'A' && x <= 'Z') x = (unsigned char)(x - 'A' + 'a');
+        if (y >= 'A' && y <= 'Z') y = (unsigned char)(y - 'A' + 'a');
+        if (x != y) return 0;
+    }
+    return *a == *b;
+}
+
 static const pt_embedded_file *find_builtin(const char *name)
 {
     for (size_t a = 0; a < sizeof aliases / sizeof aliases[0]; a++)
-        if (strcmp(name, aliases[a].alias) == 0) name = aliases[a].name;
+        if (same_name(name, aliases[a].alias)) name = aliases[a].name;
     for (int i = 0; i < pti_embedded_file_count; i++)
-        if (strcmp(pti_embedded_files[i].name, name) == 0) return &pti_embedded_files[i];
+        if (same_name(pti_embedded_files[i].name, name)) return &pti_embedded_files[i];
     return NULL;
+}
+
+/* the built-in name or alias nearest to an unknown name, for "did you mean": at most 1 edit
+ * for a name of up to 4 letters, 2 for a longer one, or a name the unknown one begins (a
+ * prefix of at least 3 letters: "wltc" -> "wltc3b"); NULL when none is near */
+static const char *nearest_builtin(const char *name)
+{
+    char lower[64];
+    size_t n = strlen(name);
+    if (n >= sizeof lower) return NULL;
+    for (size_t i = 0; i <= n; i++) {
+        char ch = name[i];
+        lower[i] = ch >= 'A' && ch <= 'Z' ? (char)(ch - 'A' + 'a') : ch;
+    }
+    const char *best = NULL;
+    int bd = n <= 4 ? 2 : 3;
+    int na = (int)(sizeof aliases / sizeof aliases[0]);
+    for (int k = 0; k < na + pti_embedded_file_count; k++) {
+        const char *cand = k < na ? aliases[k].alias : pti_embedded_files[k - na].name;
+        int d = pt_edit_distance(lower, cand);
+        if (d < bd) {
+            bd = d;
+            best = cand;
+        }
+    }
+    if (best || n < 3) return best;
+    for (int k = 0; k < na + pti_embedded_file_count; k++) {
+        const char *cand = k < na ? aliases[k].alias : pti_embedded_files[k - na].name;
+        if (strncmp(cand, lower, n) == 0) return cand;
+    }
+    return NULL;
+}
+
+const char *pt_io_builtin_cycle_alias(int i, const char **name)
+{
+    if (i < 0 || i >= (int)(sizeof aliases / sizeof aliases[0])) return NULL;
+    if (name) *name = aliases[i].name;
+    return aliases[i].alias;
 }
 
 int pt_io_builtin_cycle_count(void) { return pti_embedded_file_count; }
@@ -161,7 +213,13 @@ pt_status pt_io_cycle_load(const char *arg, pt_series **out, pt_diag *diag)
             pt_diag_fail(diag, PT_ERR_INVALID_ARG, "cycle", "unknown cycle name and no such file", NULL);
             if (diag) {
                 pt_diag_set_got_text(diag, arg);
-                pt_diag_set_hint(diag, "run 'ptsim cycle list' for the built-in names, or give a CSV file");
+                const char *near = nearest_builtin(arg);
+                char hint[PT_DIAG_TEXT_MAX];
+                if (near)
+                    snprintf(hint, sizeof hint, "did you mean '%s'? ('ptsim cycle list' lists the built-in names)", near);
+                else
+                    snprintf(hint, sizeof hint, "run 'ptsim cycle list' for the built-in names, or give a CSV file");
+                pt_diag_set_hint(diag, hint);
             }
             return PT_ERR_INVALID_ARG;
         }

@@ -47,7 +47,7 @@
 
 const char *const pti_vehicle_sections[] = {
     "environment", "vehicle", "vehicle.rolling_resistance", "vehicle.road_load", "tyres", "engine",
-    "engine.full_load_torque", "engine.closed_throttle_torque", "transmission", "transmission.clutch",
+    "engine.full_load_torque", "engine.closed_throttle_torque", "fuel", "transmission", "transmission.clutch",
     "driveline", "motor", "battery", "hybrid", "hybrid.generator", "fastsim", NULL};
 
 const key_spec pti_vehicle_keys[] = {
@@ -75,6 +75,11 @@ const key_spec pti_vehicle_keys[] = {
 #define SEC "engine."
 #define SECTION engine
     PT_ENGINE_DEF_FIELDS(ROW)
+#undef SEC
+#undef SECTION
+#define SEC "fuel."
+#define SECTION fuel
+    PT_FUEL_DEF_FIELDS(ROW)
 #undef SEC
 #undef SECTION
 #define SEC "transmission."

@@ -112,6 +112,14 @@ pt_fuel_props pt_fuel_properties(pt_fuel_kind kind)
     return p;
 }
 
+pt_fuel_props pt_model_fuel_properties(const pt_model *m)
+{
+    pt_fuel_props p = pt_fuel_properties(m->def.engine.fuel);
+    if (m->def.fuel.lower_heating_value_j_per_kg > 0.0) p.lhv_j_per_kg = m->def.fuel.lower_heating_value_j_per_kg;
+    if (m->def.fuel.density_kg_m3 > 0.0) p.density_kg_per_m3 = m->def.fuel.density_kg_m3;
+    return p;
+}
+
 double pt_bsfc_to_efficiency(double b, double lhv) { return b > 0.0 && lhv > 0.0 ? 1.0 / (b * lhv) : 0.0; }
 double pt_efficiency_to_bsfc(double eta, double lhv) { return eta > 0.0 && lhv > 0.0 ? 1.0 / (eta * lhv) : 0.0; }
 
@@ -156,7 +164,7 @@ double pt_engine_fuel_rate_kgps(const pt_model *m, const pt_run_opts *o, double 
     if (o->fuel_model == PT_FUEL_MODEL_WILLANS) {
         pt_willans_def wd = o->willans;
         if (!(wd.efficiency > 0.0)) wd = pt_willans_def_default(m);
-        return pt_willans_fuel_power_w(&wd, w, t * w) / pt_fuel_properties(m->def.engine.fuel).lhv_j_per_kg;
+        return pt_willans_fuel_power_w(&wd, w, t * w) / pt_model_fuel_properties(m).lhv_j_per_kg;
     }
     if (!m->fuel_map) return NAN;
     double f = pt_table2d_eval(m->fuel_map, w, t, hint);

@@ -236,7 +236,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
     d->wheel_side_kgm2 = pti_wheel_side_inertia_kgm2(def, t->final_drive_ratio);
     d->gamma_neutral = pt_model_mass_factor(m, -1);
     d->acc_w = o->accessory_power_w >= 0.0 ? o->accessory_power_w : def->engine.accessory_power_w;
-    d->fuel = pt_fuel_properties(def->engine.fuel);
+    d->fuel = pt_model_fuel_properties(m);
     d->lhv = d->fuel.lhv_j_per_kg;
     d->drive_axle = def->body.drive;
     double l = def->body.wheelbase_m, lf = def->body.cg_to_front_axle_m;

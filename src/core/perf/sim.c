@@ -621,6 +621,15 @@ static int lowest_gear_for(const pt_perf_sim *s, double v)
     return 0;
 }
 
+/* a rolling start of a wot or ctp run: the lowest gear whose engine speed stays below the
+ * upshift speed (the gear the run would be in had it accelerated to v) */
+static int start_gear_for(const pt_perf_sim *s, double v)
+{
+    for (int g = 0; g < s->n_gears; g++)
+        if (v * s->ratio[g] / s->r < s->w_shift) return g;
+    return s->n_gears - 1;
+}
+
 static int gear_from_table(const pt_perf_sim *s, double t)
 {
     const pt_table1d *tb = s->o.gear_by_time;
@@ -730,7 +739,9 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
         else if (s->o.start_gear >= 0)
             s->gear = s->o.start_gear < s->n_gears ? s->o.start_gear : s->n_gears - 1;
         else
-            s->gear = y[0] > 0.0 ? lowest_gear_for(s, y[0]) : 0;
+            s->gear = !(y[0] > 0.0)                ? 0
+                      : s->o.mode == PT_PERF_PCP ? lowest_gear_for(s, y[0])
+                                                 : start_gear_for(s, y[0]);
     } else {
         s->gear = 0;
     }

@@ -35,6 +35,8 @@ static pt_body_def body_default(void) { PT_DEF_DEFAULT_OF(pt_body_def, PT_BODY_D
 
 static pt_tyre_def tyre_default(void) { PT_DEF_DEFAULT_OF(pt_tyre_def, PT_TYRE_DEF_FIELDS(PT_DEF_FILL)) }
 
+static pt_fuel_def fuel_default(void) { PT_DEF_DEFAULT_OF(pt_fuel_def, PT_FUEL_DEF_FIELDS(PT_DEF_FILL)) }
+
 static pt_transmission_def transmission_default(void)
 {
     PT_DEF_DEFAULT_OF(pt_transmission_def, PT_TRANSMISSION_DEF_FIELDS(PT_DEF_FILL))
@@ -63,6 +65,7 @@ pt_vehicle_def pt_vehicle_def_default(void)
     d.body.rolling_model = PT_ROLLING_CONSTANT; /* not a key: the loader sets it from the sections given */
     d.tyres = tyre_default();
     d.engine = pt_engine_def_default();
+    d.fuel = fuel_default();
     d.transmission = transmission_default();
     d.driveline = driveline_default();
     d.motor = pt_motor_def_default();
@@ -250,7 +253,7 @@ pt_status pt_vehicle_def_validate(const pt_vehicle_def *d, pt_diag *diag)
         PTI_CHECK(pti_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
         if (b->drag_coefficient > 3.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "vehicle.drag_coefficient",
-                                      "implausibly large drag coefficient", b->drag_coefficient, "0 to 3");
+                                      "implausibly large drag coefficient", b->drag_coefficient, "> 0 and <= 3");
     }
     PTI_CHECK(pti_need_positive(b->cg_height_m, "vehicle.cg_height_m", diag));
     PTI_CHECK(pti_need_positive(b->wheelbase_m, "vehicle.wheelbase_m", diag));
@@ -265,7 +268,7 @@ pt_status pt_vehicle_def_validate(const pt_vehicle_def *d, pt_diag *diag)
     PTI_CHECK(pti_need_positive(t->rolling_radius_m, "tyres.rolling_radius_m", diag));
     if (t->rolling_radius_m > 3.0)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "tyres.rolling_radius_m",
-                                  "implausibly large wheel radius", t->rolling_radius_m, "0 to 3 m");
+                                  "implausibly large wheel radius", t->rolling_radius_m, "> 0 and <= 3 m");
     PTI_CHECK(pti_need_nonneg(t->wheels_inertia_kgm2, "tyres.wheels_inertia_kgm2", diag));
     PTI_CHECK(pti_need_positive(t->slip_stiffness, "tyres.slip_stiffness", diag));
     PTI_CHECK(pti_need_positive(t->magic_b, "tyres.magic_b", diag));
@@ -277,6 +280,10 @@ pt_status pt_vehicle_def_validate(const pt_vehicle_def *d, pt_diag *diag)
 
     const pt_driveline_def *dl = &d->driveline;
     PTI_CHECK(pti_need_nonneg(dl->propshaft_inertia_kgm2, "driveline.propshaft_inertia_kgm2", diag));
+    PTI_CHECK(pti_need_range(d->fuel.lower_heating_value_j_per_kg, 0.0, 1.5e8, "fuel.lower_heating_value_j_per_kg",
+                             "0 to 1.5e8 (0: engine.fuel's value)", diag));
+    PTI_CHECK(pti_need_range(d->fuel.density_kg_m3, 0.0, 2000.0, "fuel.density_kg_m3", "0 to 2000 (0: engine.fuel's value)",
+                             diag));
     PTI_CHECK(pti_need_nonneg(dl->axle_inertia_kgm2, "driveline.axle_inertia_kgm2", diag));
     PTI_CHECK(pti_need_nonneg(dl->clutch_stiffness_nm_per_rad, "driveline.clutch_stiffness_nm_per_rad", diag));
     PTI_CHECK(pti_need_nonneg(dl->clutch_damping_nms_per_rad, "driveline.clutch_damping_nms_per_rad", diag));
