@@ -92,7 +92,7 @@ static int fastsim_batch(int argc, char **argv)
     int jobs = 2;
     cli_option opts[] = {{"--jobs", OPT_INT, &jobs, "N", "worker threads (1 to 64; default 2)", NULL}};
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, 1, &c);
+    int rc = cli_parse_using(argc, argv, &info, opts, 1, CLI_NO_SET, &c);
     if (rc) return rc;
     if (jobs < 1 || jobs > MAX_JOBS) return cli_usage_error("fastsim batch: --jobs: out of range (got %d, expected 1 to 64)", jobs);
     pt_diag diag;

@@ -67,7 +67,7 @@ static int import_fastsim(int argc, char **argv)
         {"--list", OPT_FLAG, &list, NULL, "list the vehicles of the database", NULL},
     };
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
+    int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_OUT | CLI_NO_SET, &c);
     if (rc) return rc;
     if (!list && !id_given) return cli_usage_error("import fastsim: --id N is required (or --list)");
     cli_note_output(output); /* -o names the output, not an input to protect */

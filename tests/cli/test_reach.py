@@ -335,7 +335,13 @@ for args, opt, cmd in [(["check", COMPACT, "--out", tmp], "--out", "check"),
                        (["cycle", "stats", "udds", "--set", "vehicle.mass_kg=1"], "--set", "cycle stats"),
                        (["engine", "cycle", "--type", "otto", "--compression-ratio", "9", "--set", "x=1"], "--set", "engine cycle"),
                        (["engine", "table", COMPACT, "--set", "x=1"], "--set", "engine table"),
-                       (["battery", "--set", "x=1"], "--set", "battery")]:
+                       (["battery", "--set", "x=1"], "--set", "battery"),
+                       (["import", "fastsim", os.path.join(VEH, "fastsim", "FASTSim_py_veh_db.csv"), "--id", "1", "--out", tmp],
+                        "--out", "import fastsim"),
+                       (["import", "fastsim", os.path.join(VEH, "fastsim", "FASTSim_py_veh_db.csv"), "--id", "1", "--set",
+                         "vehicle.mass_kg=1"], "--set", "import fastsim"),
+                       (["fastsim", "batch", os.path.join(VEH, "fastsim", "FASTSim_py_veh_db.csv"), "--set", "x=1"], "--set",
+                        "fastsim batch")]:
     bad(f"{cmd} {opt}", args, f"{opt} is not used by ptsim {cmd}")
 bad("coastdown --fit with --from-kmh", ["coastdown", "--fit", COMPACT, "--mass-kg", "1000", "--from-kmh", "100"], "--from-kmh")
 bad("coastdown --fit with --set", ["coastdown", "--fit", COMPACT, "--mass-kg", "1000", "--set", "x=1"], "--set is not used")
