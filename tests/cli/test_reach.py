@@ -324,6 +324,9 @@ check(rc == 0 and all(os.path.exists(os.path.join(outd, f)) for f in ("efcc.csv"
 rows = list(csv.DictReader(open(os.path.join(outd, "efcc.csv")))) if rc == 0 else []
 check(len(rows) == 21 and list(rows[0].keys()) == ["speed_rpm", "torque_nm", "power_w", "fuel_rate_g_per_s", "bsfc_g_per_kwh"],
       "efcc.csv header and rows")
+# BSFC = fuel rate / power: g/s over kW, x 3600 s/h; the CSV's 10 digits set the tolerance
+check(len(rows) == 21 and all(rel(float(r["bsfc_g_per_kwh"]), float(r["fuel_rate_g_per_s"]) / (float(r["power_w"]) / 1e3) * 3600)
+                              < 1e-8 for r in rows[1:]) and rows[0]["bsfc_g_per_kwh"] == "", "efcc.csv BSFC = fuel rate / power")
 bad("efcc on a BEV", ["engine", "efcc", BEV], "engine")
 bad("efcc points 1", ["engine", "efcc", COMPACT, "--points", "1"], "--points")
 
