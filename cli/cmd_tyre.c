@@ -51,6 +51,19 @@ static int parse_magic(int argc, char **argv, const cli_command_info *info, int 
     return CLI_OK;
 }
 
+/* the JSON object with the inputs of a Magic Formula command */
+static cJSON *magic_json(const magic_opts *m, int with_slip)
+{
+    cJSON *o = cJSON_CreateObject();
+    cli_json_number(o, "fz_n", m->fz_n);
+    if (with_slip) cli_json_number(o, "slip", m->slip);
+    cli_json_number(o, "b", m->b);
+    cli_json_number(o, "c", m->c);
+    cli_json_number(o, "mu", m->mu);
+    cli_json_number(o, "e", m->e);
+    return o;
+}
+
 static int tyre_force(int argc, char **argv)
 {
     static const cli_command_info info = {
@@ -65,13 +78,7 @@ static int tyre_force(int argc, char **argv)
     if (rc) return rc;
     double f = pt_tyre_force_n(&t, m.mu, m.slip, m.fz_n);
     if (json) {
-        cJSON *o = cJSON_CreateObject();
-        cli_json_number(o, "fz_n", m.fz_n);
-        cli_json_number(o, "slip", m.slip);
-        cli_json_number(o, "b", m.b);
-        cli_json_number(o, "c", m.c);
-        cli_json_number(o, "mu", m.mu);
-        cli_json_number(o, "e", m.e);
+        cJSON *o = magic_json(&m, 1);
         cli_json_number(o, "force_n", f);
         return cli_print_json(o);
     }
@@ -94,12 +101,7 @@ static int tyre_peak(int argc, char **argv)
     double f, s;
     pt_tyre_peak(&t, m.mu, m.fz_n, &f, &s);
     if (json) {
-        cJSON *o = cJSON_CreateObject();
-        cli_json_number(o, "fz_n", m.fz_n);
-        cli_json_number(o, "b", m.b);
-        cli_json_number(o, "c", m.c);
-        cli_json_number(o, "mu", m.mu);
-        cli_json_number(o, "e", m.e);
+        cJSON *o = magic_json(&m, 0);
         cli_json_number(o, "slip_at_peak", s);
         cli_json_number(o, "peak_force_n", f);
         return cli_print_json(o);

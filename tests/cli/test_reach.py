@@ -385,5 +385,34 @@ check(rc == 2 and "> 0" in err, f"drag_coefficient 0 refused with a range that e
 rc, out, err = run("check", COMPACT, "--set", "vehicle.drag_coefficient=4")
 check(rc == 2 and "> 0 and <= 3" in err, f"drag_coefficient 4: the same range ({err.strip()})")
 
+# ---- allocation failures of the new commands (the PTSIM_FAIL_ALLOC hook of cli/main.c, as in
+# test_alloc_fail.py): each refused allocation exits 1 with one line; normal build only (a
+# sanitizer process costs too much for the sweep)
+if "ASAN_OPTIONS" not in os.environ:
+    small = os.path.join(tmp, "small.yaml")
+    with open(small, "w") as f:
+        f.write("vehicle: {mass_kg: 1250, frontal_area_m2: 2.1, drag_coefficient: 0.31}\n"
+                "tyres: {rolling_radius_m: 0.30}\n"
+                "engine:\n  full_load_torque: {speed_rpm: [1000, 3000, 6000], torque_nm: [120, 160, 130]}\n"
+                "  idle_speed_rpm: 800\n  max_speed_rpm: 6000\n"
+                "transmission: {gear_ratios: [3.5, 2.1, 1.4, 1.0, 0.8], final_drive_ratio: 4.1}\n")
+    for args in (["engine", "efcc", small, "--fuel-model", "willans", "--json"], ["engine", "map", flonly, "--json"],
+                 ["battery", "--ocv-v", "400", "--resistance-ohm", "0.1", "--power-w", "1000", "--json"],
+                 ["tyre", "peak", "--fz-n", "4000", "--json"]):
+        env = dict(ENV)
+        k, bad_runs = 0, []
+        while k < 3000:
+            k += 1
+            env["PTSIM_FAIL_ALLOC"] = str(k)
+            rc, out, err = clitest.run_ptsim(PTSIM, env, *args)
+            if rc == 0:
+                break
+            # the criterion of test_alloc_fail.py: exit 1 and one line (the hook refuses every
+            # later allocation too, so the line's text may be lost when formatting it allocates)
+            if rc != 1 or len(err.splitlines()) != 1 or "test hook" in err:
+                bad_runs.append(f"{k}: exit {rc}, {err.strip()[:200]}")
+        check(rc == 0 and k > 1 and not bad_runs, f"{' '.join(args[:2])}: {k - 1} allocations failed in turn, each exit 1 "
+                                                  f"with one line ({bad_runs[:2]})")
+
 shutil.rmtree(tmp, ignore_errors=True)
 sys.exit(T.summary())
