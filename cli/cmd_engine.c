@@ -1,6 +1,7 @@
 /* cmd_engine.c - `ptsim engine ...`: the engine chapter (docs/engine.md).
  *
- * Subcommands: cycle, kinematics, torque, flywheel, multi, map, fit-mt, table, net, correct.
+ * Subcommands: cycle, kinematics, torque, flywheel, multi, map, fit-mt, table, net, correct, mep,
+ * efcc.
  * Engine files are the engine: section of a vehicle file, or a file of engine keys only. All
  * physics lives in pt_core (include/pt/pt_engine.h); this file reads inputs, prints, writes
  * CSV and plots. Everything is computed before anything is written.
@@ -1731,7 +1732,8 @@ int cmd_engine(int argc, char **argv)
         fprintf(f, "usage: ptsim engine SUBCOMMAND ... [--json] [--out DIR]\n\n"
                    "The engine chapter: air-standard cycles, slider-crank kinematics, single-cylinder torque,\n"
                    "flywheel, multi-cylinder balance, torque maps and the MT formula, look-up tables, net\n"
-                   "power and ambient corrections.\n\nsubcommands:");
+                   "power, ambient corrections, mean effective pressure and the efficient fuel consumption\n"
+                   "curve.\n\nsubcommands:");
         for (int i = 0; i < n; i++) fprintf(f, " %s", subs[i].name);
         fprintf(f, "\n'ptsim engine SUBCOMMAND --help' describes each.\n");
         return argc < 1 ? CLI_BAD_INPUT : CLI_OK;
