@@ -36,6 +36,12 @@ set(PT_CORE_FASTSIM_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/fastsim/fastsim_label.c
   ${PROJECT_SOURCE_DIR}/src/core/fastsim/fastsim_model.c
   ${PROJECT_SOURCE_DIR}/src/core/fastsim/fastsim_run.c)
+set(PT_CORE_MECHANICS_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/linalg.c
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/model.c
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/net.c
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/signal.c
+  ${PROJECT_SOURCE_DIR}/src/core/mechanics/sim.c)
 set(PT_CORE_PERF_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/perf/analysis.c
   ${PROJECT_SOURCE_DIR}/src/core/perf/closed_forms.c
@@ -46,7 +52,7 @@ set(PT_CORE_PERF_SOURCES
 set(PT_CORE_VEHICLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/vehicle/model.c
   ${PROJECT_SOURCE_DIR}/src/core/vehicle/vehicle_def.c)
-set(PT_CORE_SOURCES ${PT_CORE_BASE_SOURCES} ${PT_CORE_COMPONENTS_SOURCES} ${PT_CORE_CONSUMPTION_SOURCES} ${PT_CORE_ENGINE_SOURCES} ${PT_CORE_FASTSIM_SOURCES} ${PT_CORE_PERF_SOURCES} ${PT_CORE_VEHICLE_SOURCES})
+set(PT_CORE_SOURCES ${PT_CORE_BASE_SOURCES} ${PT_CORE_COMPONENTS_SOURCES} ${PT_CORE_CONSUMPTION_SOURCES} ${PT_CORE_ENGINE_SOURCES} ${PT_CORE_FASTSIM_SOURCES} ${PT_CORE_MECHANICS_SOURCES} ${PT_CORE_PERF_SOURCES} ${PT_CORE_VEHICLE_SOURCES})
 
 set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/csv.c

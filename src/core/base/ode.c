@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 struct pt_ode {
@@ -34,9 +35,12 @@ struct pt_ode {
     void *user;
     SUNContext ctx;
     void *cvode;
-    N_Vector y;
+    N_Vector y, yd;             /* the state; a scratch vector for the dense output */
     SUNMatrix jac;
     SUNLinearSolver ls;
+    SUNNonlinearSolver nls;
+    double t_stop;               /* +inf when none */
+    int root_event, root_dir;    /* the last advance's event (-1 none) and its direction */
     int *roots;
     int last_error_code;
 };
@@ -74,9 +78,11 @@ void pt_ode_destroy(pt_ode *o)
 {
     if (!o) return;
     if (o->cvode) CVodeFree(&o->cvode);
+    if (o->nls) SUNNonlinSolFree(o->nls);
     if (o->ls) SUNLinSolFree(o->ls);
     if (o->jac) SUNMatDestroy(o->jac);
     if (o->y) N_VDestroy(o->y);
+    if (o->yd) N_VDestroy(o->yd);
     if (o->ctx) SUNContext_Free(&o->ctx);
     pt_free(o->roots);
     pt_free(o->dp5_mem);
@@ -123,7 +129,8 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     if (!(o.rel_tol > 0.0) || !(o.abs_tol > 0.0) || !isfinite(o.rel_tol) || !isfinite(o.abs_tol))
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "ode.tolerance", "tolerances must be positive",
                             "> 0");
-    if (o.method != PT_ODE_ADAMS && o.method != PT_ODE_BDF && o.method != PT_ODE_DP5)
+    if (o.method != PT_ODE_ADAMS && o.method != PT_ODE_BDF && o.method != PT_ODE_DP5 &&
+        o.method != PT_ODE_ADAMS_FIXED_POINT)
         return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "ode.method", "unknown method", (double)o.method,
                                   NULL);
     if (o.n_controlled < 0 || o.n_controlled > n)
@@ -145,6 +152,8 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     s->event = event;
     s->user = user;
     s->method = o.method;
+    s->t_stop = HUGE_VAL;
+    s->root_event = -1;
     if (o.method == PT_ODE_DP5) {
         pt_status st = dp5_create(s, t0, y0, &o, diag);
         if (st == PT_OK) *out = s;
@@ -152,7 +161,8 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     }
     if (SUNContext_Create(NULL, &s->ctx) != 0) goto solver_fail;
     s->y = N_VNew_Serial(n, s->ctx);
-    if (!s->y) goto solver_fail;
+    s->yd = N_VNew_Serial(n, s->ctx);
+    if (!s->y || !s->yd) goto solver_fail;
     double *yv = N_VGetArrayPointer(s->y);
     for (int i = 0; i < n; i++) yv[i] = y0[i];
     s->cvode = CVodeCreate(o.method == PT_ODE_BDF ? CV_BDF : CV_ADAMS, s->ctx);
@@ -165,11 +175,16 @@ pt_status pt_ode_create(int n, double t0, const double *y0, pt_ode_rhs_fn rhs, i
     if (o.init_step_s > 0.0 && CVodeSetInitStep(s->cvode, o.init_step_s) != CV_SUCCESS) goto solver_fail;
     if (CVodeSetMaxNumSteps(s->cvode, o.max_steps > 0 ? o.max_steps : 100000) != CV_SUCCESS)
         goto solver_fail;
-    s->jac = SUNDenseMatrix(n, n, s->ctx);
-    if (!s->jac) goto solver_fail;
-    s->ls = SUNLinSol_Dense(s->y, s->jac, s->ctx);
-    if (!s->ls) goto solver_fail;
-    if (CVodeSetLinearSolver(s->cvode, s->ls, s->jac) != CV_SUCCESS) goto solver_fail;
+    if (o.method == PT_ODE_ADAMS_FIXED_POINT) {
+        s->nls = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx);
+        if (!s->nls || CVodeSetNonlinearSolver(s->cvode, s->nls) != CV_SUCCESS) goto solver_fail;
+    } else {
+        s->jac = SUNDenseMatrix(n, n, s->ctx);
+        if (!s->jac) goto solver_fail;
+        s->ls = SUNLinSol_Dense(s->y, s->jac, s->ctx);
+        if (!s->ls) goto solver_fail;
+        if (CVodeSetLinearSolver(s->cvode, s->ls, s->jac) != CV_SUCCESS) goto solver_fail;
+    }
     if (n_events > 0) {
         s->roots = pt_calloc((size_t)n_events, sizeof *s->roots);
         if (!s->roots) {
@@ -186,20 +201,23 @@ solver_fail:
     return pt_diag_fail(diag, PT_ERR_SOLVER, "ode", "the integrator could not be set up", NULL);
 }
 
-pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *event,
-                         int *direction, pt_diag *diag)
+static pt_status advance(pt_ode *o, double t_out, double *t_s, double *y, int *event, int *direction, int one_step,
+                         pt_diag *diag)
 {
     sunrealtype t = 0.0;
     if (event) *event = -1;
     if (direction) *direction = 0;
+    if (t_out > o->t_stop) t_out = o->t_stop;
+    o->root_event = -1;
     if (o->method == PT_ODE_DP5) {
         pt_dp5 *d = &o->dp5;
-        int ev = -1, rc = 0;
+        int ev = -1, rc = 0, dloc = 0;
         if (!o->dp5_started) {
             rc = pti_dp5_reset(d, d->t, d->y);
             o->dp5_started = rc == 0;
         }
-        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, direction);
+        if (rc == 0) rc = pti_dp5_advance(d, t_out, &t, y, &ev, &dloc, one_step);
+        if (direction) *direction = dloc;
         if (rc != 0) {
             for (int i = 0; i < o->n; i++) y[i] = d->y[i];
             if (t_s) *t_s = d->t;
@@ -207,14 +225,23 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
         }
         if (t_s) *t_s = t;
         if (event) *event = ev;
+        o->root_event = ev;
+        o->root_dir = dloc;
         return PT_OK;
     }
-    int flag = CVode(o->cvode, t_out, o->y, &t, CV_NORMAL);
+    if (o->t_stop < HUGE_VAL) {
+        sunrealtype t_cur = 0.0;
+        CVodeGetCurrentTime(o->cvode, &t_cur);
+        if (o->t_stop > t_cur && CVodeSetStopTime(o->cvode, o->t_stop) != CV_SUCCESS)
+            return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", "the stop time was refused", o->t_stop, NULL);
+    }
+    int flag = CVode(o->cvode, t_out, o->y, &t, one_step ? CV_ONE_STEP : CV_NORMAL);
     const double *yv = N_VGetArrayPointer(o->y);
     for (int i = 0; i < o->n; i++) y[i] = yv[i];
     if (t_s) *t_s = t;
     if (flag == CV_ROOT_RETURN) {
         CVodeGetRootInfo(o->cvode, o->roots);
+        o->root_event = 0;
         for (int k = 0; k < o->n_events; k++) {
             if (o->roots[k] != 0) {
                 if (event) *event = k;
@@ -233,6 +260,29 @@ pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *e
                               : "the integrator stopped";
         return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", why, t, NULL);
     }
+    return PT_OK;
+}
+
+pt_status pt_ode_advance(pt_ode *o, double t_out, double *t_s, double *y, int *event, int *direction, pt_diag *diag)
+{
+    return advance(o, t_out, t_s, y, event, direction, 0, diag);
+}
+
+pt_status pt_ode_step(pt_ode *o, double t_out, double *t_s, double *y, int *event, int *direction, pt_diag *diag)
+{
+    return advance(o, t_out, t_s, y, event, direction, 1, diag);
+}
+
+pt_status pt_ode_dense(pt_ode *o, double t_s, double *y, pt_diag *diag)
+{
+    if (o->method == PT_ODE_DP5) {
+        pti_dp5_dense(&o->dp5, t_s, y);
+        return PT_OK;
+    }
+    if (CVodeGetDky(o->cvode, t_s, 0, o->yd) != CV_SUCCESS)
+        return pt_diag_fail_value(diag, PT_ERR_SOLVER, "ode", "the time lies outside the last step", t_s, NULL);
+    const double *v = N_VGetArrayPointer(o->yd);
+    for (int i = 0; i < o->n; i++) y[i] = v[i];
     return PT_OK;
 }
 
@@ -268,6 +318,25 @@ static pt_status restart(pt_ode *o, double t_s, const double *y, int fresh, pt_d
     for (int i = 0; i < o->n; i++) yv[i] = y[i];
     if (CVodeReInit(o->cvode, t_s, o->y) != CV_SUCCESS)
         return pt_diag_fail(diag, PT_ERR_SOLVER, "ode", "the integrator could not restart", NULL);
+    return PT_OK;
+}
+
+void pt_ode_event_flags(const pt_ode *o, int *flags)
+{
+    for (int k = 0; k < o->n_events; k++) flags[k] = 0;
+    if (o->root_event < 0) return;
+    if (o->method == PT_ODE_DP5) {
+        flags[o->root_event] = o->root_dir;
+        return;
+    }
+    for (int k = 0; k < o->n_events; k++) flags[k] = o->roots[k];
+}
+
+pt_status pt_ode_set_stop_time(pt_ode *o, double t_stop_s, pt_diag *diag)
+{
+    if (!(t_stop_s == t_stop_s))
+        return pt_diag_fail(diag, PT_ERR_NOT_FINITE, "ode.t_stop", "stop time must be a number", NULL);
+    o->t_stop = t_stop_s;
     return PT_OK;
 }
 
