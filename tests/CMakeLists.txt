@@ -70,3 +70,25 @@ if(NOT PTSIM_SANITIZE AND NOT PTSIM_FUZZ)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/subproject/run.cmake)
   set_tests_properties(build.subproject PROPERTIES LABELS build TIMEOUT 900)
 endif()
+
+# mechanics examples: the independent references (tests/mechanics/reference.py, written into the
+# build tree at test time by the fixture, a few seconds, together with a check that twice the step
+# changes nothing that the tube could see), the tube rule's self-test, and every example of
+# examples/mechanics against its reference. The examples test needs the `ptsim mechanics` command;
+# until the CLI has it the test is registered disabled, so that ctest lists it as not run.
+set(PT_MECH_REF_DIR ${CMAKE_CURRENT_BINARY_DIR}/mechanics_ref)
+add_test(NAME mechanics.reference COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/reference.py
+  all --check --out ${PT_MECH_REF_DIR})
+set_tests_properties(mechanics.reference PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_SETUP mechanics_ref)
+add_test(NAME mechanics.tube COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/test_tube.py)
+set_tests_properties(mechanics.tube PROPERTIES LABELS mechanics TIMEOUT 300)
+add_test(NAME mechanics.examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/test_examples.py
+  $<TARGET_FILE:ptsim> ${PT_MECH_REF_DIR})
+set_tests_properties(mechanics.examples PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_REQUIRED mechanics_ref
+  ENVIRONMENT "PTSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+file(READ ${PROJECT_SOURCE_DIR}/cli/commands.h PT_CLI_COMMANDS_TEXT)
+string(FIND "${PT_CLI_COMMANDS_TEXT}" "\"mechanics\"" PT_HAS_MECHANICS_COMMAND)
+if(PT_HAS_MECHANICS_COMMAND EQUAL -1)
+  message(STATUS "ptsim has no mechanics command yet: test mechanics.examples is disabled")
+  set_tests_properties(mechanics.examples PROPERTIES DISABLED TRUE)
+endif()

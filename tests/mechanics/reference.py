@@ -11,7 +11,7 @@ Method
   * First is linear: x' = A x with the sine drive as two more states (s' = w c, c' = -w s), so
     x(t + dt) = expm(A dt) x(t) exactly; expm by scaling and squaring of a Taylor series.
   * The springDamper pendulum of Backlash is a damped oscillator with a closed form.
-  * Everything else: classical RK4 with a fixed step H_DEFAULT (5e-5 s), restarted at every event.
+  * Everything else: classical RK4 with a fixed step H_DEFAULT (1e-4 s), restarted at every event.
     Every discontinuity is an event: a mode change of a friction element, a branch change of the
     lossy-gear law, a region change of the backlash law, a signal step or kink (time events,
     reached exactly). Between events every right-hand side is smooth, so RK4 keeps its order.
@@ -19,9 +19,10 @@ Method
     BISECT_TOL_S (1e-12 s). At an event the CSV gets two rows with the same time: the left
     limit (old modes), then the right limit (new modes).
   * The step: the fastest dynamics are about 80 rad/s (First, Backlash: sqrt(c/J)); the RK4
-    error per unit time scales as (w h)^4 ~ (80 * 5e-5)^4 = 2.6e-10, relative, against a tube of
+    error per unit time scales as (w h)^4 ~ (80 * 1e-4)^4 = 4e-9, relative, against a tube of
     2e-3 relative. `reference.py check` halves the step and reports the largest change of every
-    signal as a fraction of its tube value half-width (it must stay << 1).
+    signal as a fraction of its tube value half-width (it must stay << 1; it is below 1e-7 for
+    every system); `all --check` (the CTest fixture) compares with twice the step.
 
 Friction logic (the specification's Coulomb-friction rules): modes -1 backward, 0 stuck,
 +1 forward, 2 free. A free element engages when its normal force becomes positive: sliding in
@@ -43,7 +44,7 @@ import sys
 
 FREE = 2
 STUCK = 0
-H_DEFAULT = 5e-5
+H_DEFAULT = 1e-4
 BISECT_TOL_S = 1e-12
 SIG_EPS_S = 1e-12   # signals are read this far inside the current interval between time events
 INF = float("inf")
@@ -875,29 +876,49 @@ def tube_half_widths(sys_, rows):
     return dv, 2e-3 * sys_.t_end
 
 
-def halving_check(cls, h):
-    """solves with h and h/2; the largest change of each signal on the output grid as a fraction of
-    its tube value half-width, and the largest event time change as a fraction of the time one"""
-    s, (rows1, ev1) = solve(cls, h, "rk4")
-    _, (rows2, ev2) = solve(cls, h / 2.0, "rk4")
-    dv, dt = tube_half_widths(s, rows2)
-    g1 = {round(t / s.dt_out): v for t, v, side in rows1 if side >= 0}
-    g2 = {round(t / s.dt_out): v for t, v, side in rows2 if side >= 0}
+def compare_runs(s, run_a, run_b):
+    """the largest difference of each signal between two runs on the output grid as a fraction of
+    its tube value half-width, the largest event time difference as a fraction of the time
+    half-width (inf if the event counts differ) and whether the modes agree on the grid"""
+    (rows_a, ev_a), (rows_b, ev_b) = run_a, run_b
+    dv, dt = tube_half_widths(s, rows_b)
+    ga = {round(t / s.dt_out): v for t, v, side in rows_a if side >= 0}
+    gb = {round(t / s.dt_out): v for t, v, side in rows_b if side >= 0}
+    keys = ga.keys() & gb.keys()
     worst = {}
-    for k in g1.keys() & g2.keys():
-        for j, name in enumerate(s.columns):
-            if name.endswith(System.mode_suffixes):
-                continue
-            d = abs(g1[k][j] - g2[k][j]) / dv[j] if dv[j] > 0 else 0.0
-            worst[name] = max(worst.get(name, 0.0), d)
-    ev = 0.0
-    if len(ev1) != len(ev2):
+    modes_equal = True
+    for j, name in enumerate(s.columns):
+        if name.endswith(System.mode_suffixes):
+            modes_equal = modes_equal and all(ga[k][j] == gb[k][j] for k in keys)
+            continue
+        worst[name] = max(abs(ga[k][j] - gb[k][j]) / dv[j] if dv[j] > 0 else 0.0 for k in keys)
+    if len(ev_a) != len(ev_b):
         ev = INF
     else:
-        ev = max([abs(a - b) / dt for a, b in zip(ev1, ev2)] + [0.0])
-    modes_equal = all(g1[k][j] == g2[k][j] for k in g1.keys() & g2.keys()
-                      for j, name in enumerate(s.columns) if name.endswith(System.mode_suffixes))
-    return s, worst, ev, len(ev1), modes_equal
+        ev = max([abs(a - b) / dt for a, b in zip(ev_a, ev_b)] + [0.0])
+    return worst, ev, modes_equal
+
+
+def report_check(s, what, worst, ev, n_ev, modes_equal, limit=1e-2):
+    """prints one line; True when every change is below limit (a fraction of the tube)"""
+    w = max(worst.values()) if worst else 0.0
+    print("%-18s %s: worst signal change %.2e of the tube value half-width (%s), event times %.2e of "
+          "the time half-width, %d events, modes %s" % (s.name, what, w, max(worst, key=worst.get) if worst else "-",
+                                                          ev, n_ev, "equal" if modes_equal else "DIFFER"))
+    return w < limit and ev < limit and modes_equal
+
+
+def check_step(cls, h, h2):
+    """solves with steps h and h2 (First: RK4 both, and RK4 h against the closed form)"""
+    s, run_a = solve(cls, h, "rk4")
+    _, run_b = solve(cls, h2, "rk4")
+    worst, ev, me = compare_runs(s, run_a, run_b)
+    ok = report_check(s, "h=%g vs %g" % (h, h2), worst, ev, len(run_a[1]), me)
+    if isinstance(s, First):
+        _, exact = solve(cls, h)
+        worst, ev, me = compare_runs(s, run_a, exact)
+        ok = report_check(s, "RK4 h=%g vs closed form" % h, worst, ev, 0, me) and ok
+    return ok
 
 
 def main(argv):
@@ -905,6 +926,10 @@ def main(argv):
     ap.add_argument("what", nargs="+", help="all | list | check | a system's file stem (coupled_clutches, ...)")
     ap.add_argument("--out", help="directory for STEM.csv")
     ap.add_argument("--step", type=float, default=H_DEFAULT, help="RK4 step in s (default %g)" % H_DEFAULT)
+    ap.add_argument("--check", action="store_true",
+                    help="with all/SYSTEM: also solve with twice the step; exit 1 if a signal changes by more "
+                         "than 1e-2 of its tube value half-width, an event by 1e-2 of the time half-width, "
+                         "or a mode on the grid")
     a = ap.parse_args(argv)
     if a.what[0] == "list":
         for s in SYSTEMS:
@@ -912,28 +937,29 @@ def main(argv):
         return 0
     if a.what[0] == "check":
         stems = a.what[1:] or [s.stem for s in SYSTEMS]
-        bad = 0
+        ok = True
         for stem in stems:
-            s, worst, ev, n_ev, modes_equal = halving_check(BY_STEM[stem], a.step)
-            w = max(worst.values()) if worst else 0.0
-            print("%-18s h=%g vs h/2: worst signal change %.2e of the tube value half-width (%s), "
-                  "event times %.2e of the time half-width, %d events, modes %s"
-                  % (s.name, a.step, w, max(worst, key=worst.get) if worst else "-", ev, n_ev,
-                     "equal" if modes_equal else "DIFFER"))
-            if not (w < 1e-2 and ev < 1e-2 and modes_equal):
-                bad = 1
-        return bad
+            ok = check_step(BY_STEM[stem], a.step, a.step / 2.0) and ok
+        return 0 if ok else 1
     stems = [s.stem for s in SYSTEMS] if a.what[0] == "all" else a.what
     if not a.out:
         ap.error("--out DIR is needed")
     os.makedirs(a.out, exist_ok=True)
+    if a.check and 2.0 * a.step > min(s.dt_out for s in SYSTEMS):
+        ap.error("--check needs twice the step within the output interval")
+    ok = True
     for stem in stems:
         if stem not in BY_STEM:
             ap.error("unknown system %s (reference.py list)" % stem)
-        s, (rows, events) = solve(BY_STEM[stem], a.step)
+        s, run = solve(BY_STEM[stem], a.step)
+        rows, events = run
         write_csv(os.path.join(a.out, stem + ".csv"), s, rows)
         print("%-18s %d rows, %d events" % (s.name, len(rows), len(events)))
-    return 0
+        if a.check:
+            _, coarse = solve(BY_STEM[stem], 2.0 * a.step, "rk4")
+            worst, ev, me = compare_runs(s, coarse, run)
+            ok = report_check(s, "step %g vs %g" % (2.0 * a.step, a.step), worst, ev, len(events), me) and ok
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
