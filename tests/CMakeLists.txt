@@ -73,13 +73,17 @@ endif()
 
 # mechanics examples: the independent references (tests/mechanics/reference.py, written into the
 # build tree at test time by the fixture, a few seconds, together with a check that twice the step
-# changes nothing that the tube could see), the tube rule's self-test, and every example of
+# changes nothing that the tube could see), their physical properties (momentum, energy, modes
+# against speeds), the tube rule's self-test, and every example of
 # examples/mechanics against its reference. The examples test needs the `ptsim mechanics` command;
 # until the CLI has it the test is registered disabled, so that ctest lists it as not run.
 set(PT_MECH_REF_DIR ${CMAKE_CURRENT_BINARY_DIR}/mechanics_ref)
 add_test(NAME mechanics.reference COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/reference.py
   all --check --out ${PT_MECH_REF_DIR})
 set_tests_properties(mechanics.reference PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_SETUP mechanics_ref)
+add_test(NAME mechanics.reference_properties COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/test_reference.py ${PT_MECH_REF_DIR})
+set_tests_properties(mechanics.reference_properties PROPERTIES LABELS mechanics TIMEOUT 300 FIXTURES_REQUIRED mechanics_ref)
 add_test(NAME mechanics.tube COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/test_tube.py)
 set_tests_properties(mechanics.tube PROPERTIES LABELS mechanics TIMEOUT 300)
 add_test(NAME mechanics.examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/test_examples.py
