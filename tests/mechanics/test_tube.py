@@ -88,6 +88,9 @@ check(r.ok, "a step between the test's rows (no event rows) passes: %s" % r.text
 r = tube.compare(ref, synthetic(drop="y"))
 check(not r.ok and "missing" in " ".join(r.failures), "a missing column fails: %s" % r.text())
 
+r = tube.compare(ref, tube.Series(["time", "y", "m.mode"], [], "empty"))
+check(not r.ok and "no rows" in " ".join(r.failures), "an empty test result fails: %s" % r.text())
+
 # a sparse reference (rows every 10 ms, wider than the 4 ms window): the tube interpolates it
 sparse = tube.Series(["time", "y"], [[k * 0.01, 3.0 * k * 0.01] for k in range(101)], "sparse")
 dense = tube.Series(["time", "y"], [[k * 0.001, 3.0 * k * 0.001] for k in range(1001)], "dense")

@@ -125,6 +125,9 @@ class Report:
 def compare(ref, test, rel=REL_DEFAULT):
     """compares Series test with Series ref; returns a Report"""
     rep = Report()
+    if not ref.t or not test.t:
+        rep.failures.append("%s has no rows" % (ref.what if not ref.t else test.what))
+        return rep
     t_start, t_end = ref.t[0], ref.t[-1]
     dt = rel * (t_end - t_start)
     ref_events = sorted(set(ref.events()) | {t_start})
