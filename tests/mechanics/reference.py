@@ -305,14 +305,36 @@ def chain(J, F, link_stuck, link_tau, ground_stuck):
     return a, need_link, need_ground
 
 
+class FrictionSystem(System):
+    """a system whose discrete state is the modes of its friction elements `elems` (the generic
+    rules above); subclasses give v, fn, engaged, limit and needed"""
+    elems = ()
+    one_way = frozenset()
+
+    def gfun(self, t, x, m):
+        return friction_gfun(self, t, x, m, self.elems, self.needed(t, x, m))
+
+    def resolve(self, t, x, m):
+        m, flags = resolve_friction(self, t, x, m, self.elems)
+        return x, m, flags
+
+
+class ChainSystem(FrictionSystem):
+    """bodies in a row (chain()): x = [angles..., speeds...]; subclasses give _chain(t, x, m)"""
+
+    def rhs(self, t, x, m):
+        a, _, _ = self._chain(self.ts(t), x, m)
+        n = len(x) // 2
+        return x[n:] + a
+
+
 # ---- CoupledClutches ------------------------------------------------------------------------------
 
-class CoupledClutches(System):
+class CoupledClutches(ChainSystem):
     name, stem = "CoupledClutches", "coupled_clutches"
     t_end, dt_out = 1.5, 0.0005
     time_events = (0.4, 0.9)
-    clutches = ("clutch1", "clutch2", "clutch3")
-    one_way = frozenset()
+    elems = ("clutch1", "clutch2", "clutch3")
     columns = (["J1.phi", "J1.w"]
                + [c + q for c in ("clutch1", "clutch2", "clutch3") for q in (".phi_rel", ".w_rel")]
                + [c + q for c in ("clutch1", "clutch2", "clutch3") for q in (".mode", ".startBackward", ".startForward")])
@@ -334,41 +356,30 @@ class CoupledClutches(System):
         return self.peak * self.cgeo_m * self.fn(e, t) * self.mu
 
     def v(self, e, x):
-        k = self.clutches.index(e)
+        k = self.elems.index(e)
         return x[5 + k] - x[4 + k]
 
     def x0(self):
         return [0.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0]
 
     def m0(self):
-        return {c: FREE for c in self.clutches}
+        return {c: FREE for c in self.elems}
 
     def _chain(self, t, x, m):
         F = [sig_sine(t, 10.0, 5.0), 0.0, 0.0, 0.0]
-        stuck = [m[c] == STUCK for c in self.clutches]
-        tau = [m[c] * self.cgeo_m * self.fn(c, t) * self.mu if m[c] in (1, -1) else 0.0 for c in self.clutches]
+        stuck = [m[c] == STUCK for c in self.elems]
+        tau = [m[c] * self.cgeo_m * self.fn(c, t) * self.mu if m[c] in (1, -1) else 0.0 for c in self.elems]
         return chain(self.J, F, stuck, tau, [False] * 4)
 
     def needed(self, t, x, m):
         _, nl, _ = self._chain(t, x, m)
-        return {c: nl.get(k, 0.0) for k, c in enumerate(self.clutches)}
-
-    def rhs(self, t, x, m):
-        a, _, _ = self._chain(self.ts(t), x, m)
-        return x[4:8] + a
-
-    def gfun(self, t, x, m):
-        return friction_gfun(self, t, x, m, self.clutches, self.needed(t, x, m))
-
-    def resolve(self, t, x, m):
-        m, flags = resolve_friction(self, t, x, m, self.clutches)
-        return x, m, flags
+        return {c: nl.get(k, 0.0) for k, c in enumerate(self.elems)}
 
     def out(self, t, x, m, flags, show_flags):
         r = [x[0], x[4]]
         for k in range(3):
             r += [x[k + 1] - x[k], x[5 + k] - x[4 + k]]
-        for c in self.clutches:
+        for c in self.elems:
             r += friction_out(m, flags, show_flags, c)
         return r
 
@@ -451,14 +462,13 @@ class First(System):
 
 # ---- Friction -------------------------------------------------------------------------------------
 
-class Friction(System):
+class Friction(ChainSystem):
     """chain inertia3 (J 1) -clutch- inertia2 (J 0.05) -spring-damper- inertia1 (J 1), brake on
     inertia1 against ground. x = [phi3, phi2, phi1, w3, w2, w1]"""
     name, stem = "Friction", "friction"
     t_end, dt_out = 3.0, 0.0005
     time_events = (0.5,)
     elems = ("clutch", "brake")
-    one_way = frozenset()
     columns = ["clutch.phi_rel", "clutch.w_rel", "inertia3.phi", "inertia3.w", "spring.phi_rel", "spring.w_rel",
                "brake.mode", "brake.startBackward", "brake.startForward",
                "clutch.mode", "clutch.startBackward", "clutch.startForward"]
@@ -494,17 +504,6 @@ class Friction(System):
     def needed(self, t, x, m):
         _, nl, ng = self._chain(t, x, m)
         return {"clutch": nl.get(0, 0.0), "brake": ng.get(2, 0.0)}
-
-    def rhs(self, t, x, m):
-        a, _, _ = self._chain(self.ts(t), x, m)
-        return x[3:6] + a
-
-    def gfun(self, t, x, m):
-        return friction_gfun(self, t, x, m, self.elems, self.needed(t, x, m))
-
-    def resolve(self, t, x, m):
-        m, flags = resolve_friction(self, t, x, m, self.elems)
-        return x, m, flags
 
     def out(self, t, x, m, flags, show_flags):
         return ([x[1] - x[0], x[4] - x[3], x[0], x[3], x[2] - x[1], x[5] - x[4]]
@@ -616,7 +615,7 @@ class LossyGearDemo2(LossyGearDemo1):
 
 # ---- SimpleGearShift ----------------------------------------------------------------------------
 
-class SimpleGearShift(System):
+class SimpleGearShift(FrictionSystem):
     """engine (J 1) on the sun of a planetary r = 1.5, load (J 10) on the carrier, massless ring;
     clutch sun (a) - ring (b), brake ring - ground. x = [phi_sun, w_sun, phi_carrier, w_carrier];
     the ring follows from (1 + r) w_c = w_s + r w_r. tau_s: cut torque into the gear at the sun
@@ -625,7 +624,6 @@ class SimpleGearShift(System):
     t_end, dt_out = 5.0, 0.005
     time_events = (0.5, 2.0, 2.1)
     elems = ("brake", "clutch")
-    one_way = frozenset()
     columns = ["clutch.phi_rel", "clutch.w_rel", "engine.phi", "engine.w", "load.phi", "load.w",
                "brake.mode", "brake.startBackward", "brake.startForward",
                "clutch.mode", "clutch.startBackward", "clutch.startForward"]
@@ -691,13 +689,6 @@ class SimpleGearShift(System):
         a_s, ac, _ = self.dyn(self.ts(t), x, m)
         return [x[1], a_s, x[3], ac]
 
-    def gfun(self, t, x, m):
-        return friction_gfun(self, t, x, m, self.elems, self.needed(t, x, m))
-
-    def resolve(self, t, x, m):
-        m, flags = resolve_friction(self, t, x, m, self.elems)
-        return x, m, flags
-
     def out(self, t, x, m, flags, show_flags):
         phi_r = ((1.0 + self.r) * x[2] - x[0]) / self.r
         return ([phi_r - x[0], self.w_ring(x) - x[1], x[0], x[1], x[2], x[3]]
@@ -706,7 +697,7 @@ class SimpleGearShift(System):
 
 # ---- OneWayClutch -------------------------------------------------------------------------------
 
-class OneWayClutch(System):
+class OneWayClutch(ChainSystem):
     """inertiaIn (J 1) -one-way clutch- inertiaOut (J 1); x = [phi_in, phi_out, w_in, w_out];
     mode 0 stuck, +1 overrunning (w_rel = w_out - w_in > 0)."""
     name, stem = "OneWayClutch", "one_way_clutch"
@@ -746,17 +737,6 @@ class OneWayClutch(System):
 
     def needed(self, t, x, m):
         return {"oneWayClutch": self._chain(t, x, m)[1].get(0, 0.0)}
-
-    def rhs(self, t, x, m):
-        a, _, _ = self._chain(self.ts(t), x, m)
-        return x[2:4] + a
-
-    def gfun(self, t, x, m):
-        return friction_gfun(self, t, x, m, self.elems, self.needed(t, x, m))
-
-    def resolve(self, t, x, m):
-        m, flags = resolve_friction(self, t, x, m, self.elems)
-        return x, m, flags
 
     def out(self, t, x, m, flags, show_flags):
         return [x[0], x[2], x[1] - x[0], x[3] - x[2]]

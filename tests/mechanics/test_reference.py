@@ -15,18 +15,12 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "cli"))
+import clitest  # noqa: E402
 import tube  # noqa: E402
 
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL " + what)
+tally = clitest.Tally()
+check = tally.check
 
 
 def load(refdir, stem):
@@ -124,8 +118,7 @@ def main(refdir):
         rise = worst([b_ - a_ for a_, b_ in zip(e, e[1:])])
         check(rise < 1e-9 * e[0], "Backlash %s: energy never rises (largest rise %.3g J)" % (name, rise))
         check(e[-1] < 0.5 * e[0], "Backlash %s: energy is dissipated (%.3g of %.3g J left)" % (name, e[-1], e[0]))
-    print("%d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+    return tally.summary()
 
 
 def sign_check(s, pairs, what):

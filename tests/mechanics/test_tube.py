@@ -10,20 +10,13 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "cli"))
+import clitest  # noqa: E402
 import reference  # noqa: E402
 import tube  # noqa: E402
 
-failed = 0
-passed = 0
-
-
-def check(cond, what):
-    global failed, passed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL " + what)
+tally = clitest.Tally()
+check = tally.check
 
 
 def synthetic(event_s=0.5, shift_s=0.0, dy=0.0, mode_flip_at=None, extra_event=None, double_row=True, drop=None):
@@ -113,5 +106,4 @@ r = tube.compare(first, moved)
 check(not r.ok and r.margins["inertia3.w"][0] > 1.0 and r.margins["inertia3.phi"][0] == 0.0,
       "First with inertia3.w moved by 2 dv fails on that signal only: %s" % r.text())
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+sys.exit(tally.summary())
