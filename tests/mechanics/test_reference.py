@@ -6,17 +6,20 @@ reference.py), checks that do not depend on how they were computed:
     the integral of the drive torque (closed forms below);
   * modes and speeds agree: stuck means zero relative speed, forward sliding a positive one;
   * energy: the Backlash pendula never gain energy (spring energy plus kinetic energy);
+  * the model files list the reference's columns and run times;
   * the modes the description fixes: CoupledClutches' clutch1 free after 1.25 s, clutch2 and
     clutch3 free before 0.4 s and 0.9 s; SimpleGearShift's brake stuck and clutch free before the
     shift and the clutch locked after it; LossyGearDemo1's gear starting backward at t = 0."""
 import math
 import os
+import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "cli"))
 import clitest  # noqa: E402
+import reference  # noqa: E402
 import tube  # noqa: E402
 
 tally = clitest.Tally()
@@ -41,7 +44,24 @@ def worst(values):
     return max(values) if values else 0.0
 
 
+def model_files():
+    """each example file lists the reference's columns in its outputs and has its run times (the
+    files' flow list and two keys read with a pattern: no YAML parser needed for that)"""
+    src = os.path.dirname(os.path.dirname(HERE))
+    for cls in reference.SYSTEMS:
+        path = os.path.join(src, "examples", "mechanics", cls.stem + ".yaml")
+        text = open(path).read()
+        m = re.search(r"^outputs:\s*\[(.*?)\]", text, re.S | re.M)
+        outs = [o.strip() for o in m.group(1).split(",")] if m else []
+        check(outs == list(cls.columns), "%s: outputs %s, the reference has %s" % (path, outs, list(cls.columns)))
+        for key, want in (("t_end_s", cls.t_end), ("dt_out_s", cls.dt_out)):
+            m = re.search(r"^\s+%s:\s*(\S+)" % key, text, re.M)
+            check(m is not None and float(m.group(1)) == want, "%s: %s is %s, the reference uses %g"
+                  % (path, key, m.group(1) if m else "missing", want))
+
+
 def main(refdir):
+    model_files()
     # CoupledClutches: sum of J w = 10 + int_0^t 10 sin(10 pi s) ds, J = 1 each
     cc = load(refdir, "coupled_clutches")
     err = []
