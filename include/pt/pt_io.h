@@ -14,6 +14,7 @@
 #include <stddef.h>
 
 #include "pt/pt_alloc.h"
+#include "pt/pt_mechanics.h"
 #include "pt/pt_series.h"
 #include "pt/pt_status.h"
 #include "pt/pt_vehicle.h"
@@ -263,6 +264,48 @@ PT_API pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_v
 /* Appends the vehicle file (YAML) for a def made by pt_io_fastsim_db_vehicle. */
 PT_API pt_status pt_io_fastsim_vehicle_yaml(const pt_vehicle_def *def, const pt_fastsim_import_info *info, const char *db_source,
                                             pt_strbuf *out);
+
+/* ---- mechanics model files (src/io/mechanics_yaml.c; docs/mechanics.md "The model file") ---
+ *
+ * A model file describes a lumped mechanical network: signals, elements, connections, initial
+ * values, outputs and simulation options. The parser builds the pt_mech_net as it reads (signals,
+ * elements, connections, initial values in that order, whatever their order in the file), so
+ * every error of the core's builder is reported at the node that caused it. */
+typedef struct pt_mech_doc pt_mech_doc;
+
+/* Parses a model file from memory; base_dir resolves the CSV files of table signals (NULL or ""
+ * = the working directory). Errors: PT_ERR_PARSE, PT_ERR_TYPE, PT_ERR_MISSING, PT_ERR_UNKNOWN_KEY,
+ * PT_ERR_INVALID_ARG, PT_ERR_OUT_OF_RANGE, PT_ERR_NOT_FINITE, PT_ERR_NOT_MONOTONIC, PT_ERR_SIZE,
+ * PT_ERR_IO (a table file), PT_ERR_NO_MEMORY; diag holds the file, line and column. */
+PT_API pt_status pt_io_mech_parse(const char *data, size_t size, const char *source, const char *base_dir,
+                                  pt_mech_doc **out, pt_diag *diag);
+/* Reads and parses a model file (tables relative to its folder). */
+PT_API pt_status pt_io_mech_load(const char *path, pt_mech_doc **out, pt_diag *diag);
+PT_API void pt_mech_doc_destroy(pt_mech_doc *doc);
+
+/* The network as built (owned by the doc). */
+PT_API const pt_mech_net *pt_mech_doc_net(const pt_mech_doc *doc);
+/* The name key, or the file name without its folder when the file has none. */
+PT_API const char *pt_mech_doc_name(const pt_mech_doc *doc);
+/* The simulation options of the file (defaults for what it does not give; dt_out_s defaults to
+ * t_end_s / 500). */
+PT_API pt_mech_sim_opts pt_mech_doc_sim_opts(const pt_mech_doc *doc);
+/* 1 when the file gave simulation.KEY ("t_end_s", "dt_out_s", ...). */
+PT_API int pt_mech_doc_has_sim(const pt_mech_doc *doc, const char *key);
+/* The outputs: the file's list, or the default one (phi and w, or s and v, of every body, then
+ * the mode of every friction element, lossy gear, backlash and end stop). */
+PT_API int pt_mech_doc_output_count(const pt_mech_doc *doc);
+PT_API const pt_mech_output *pt_mech_doc_outputs(const pt_mech_doc *doc);
+PT_API const char *pt_mech_doc_output_name(const pt_mech_doc *doc, int index);
+/* The name of element index (the order of the elements section), or NULL outside the range. */
+PT_API const char *pt_mech_doc_element_name(const pt_mech_doc *doc, int element);
+
+/* Creates the model (pt_mech_model_create); an error naming an element gets the file, line and
+ * column of that element. */
+PT_API pt_status pt_mech_doc_model(const pt_mech_doc *doc, pt_mech_model **out, pt_diag *diag);
+/* Fills diag's file, line and column from an element name at the start of its field (the
+ * errors of pt_mech_model_create and pt_mech_simulate); nothing when the field names none. */
+PT_API void pt_mech_doc_locate(const pt_mech_doc *doc, pt_diag *diag);
 
 #ifdef __cplusplus
 }

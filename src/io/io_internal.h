@@ -22,4 +22,23 @@ struct pt_plot_spec;
 pt_status pti_plot_render(const struct pt_plot_spec *spec, const char *device, const char *file, char **data,
                          size_t *size, pt_diag *diag);
 
+/* The YAML layer of the vehicle reader (vehicle_yaml.c), shared with the mechanics reader: one
+ * loader with one set of bounds and one wording of every message. pti_yaml_load refuses binary
+ * text, bounds nesting, anchors, aliases and nodes, loads exactly one document (*loaded = 1 when
+ * *ydoc must be deleted) and reports syntax errors at their line and column. pti_yaml_fail fills
+ * diag for a node of source (line and column of the node; got copied when given). pti_yaml_number
+ * reads a plain decimal number (quoted text, hex, nan, inf refused). is_null: an empty, ~ or null
+ * scalar; node_kind: "a mapping", "a list", "nothing" or "text"; has_nul: a scalar holding NUL. */
+struct yaml_document_s;
+struct yaml_node_s;
+pt_status pti_yaml_load(const char *data, size_t size, const char *source, struct yaml_document_s *ydoc, int *loaded,
+                        pt_diag *diag);
+pt_status pti_yaml_fail(const char *source, const struct yaml_node_s *node, pt_status st, const char *field,
+                        const char *reason, const char *got, const char *expected, pt_diag *diag);
+pt_status pti_yaml_number(const char *source, const struct yaml_node_s *node, const char *field, double *out,
+                          pt_diag *diag);
+int pti_yaml_is_null(const struct yaml_node_s *node);
+const char *pti_yaml_node_kind(const struct yaml_node_s *node);
+int pti_yaml_has_nul(const struct yaml_node_s *node);
+
 #endif

@@ -588,7 +588,7 @@ static pt_status yaml_fail(walker *w, const yaml_parser_t *p, const char *data, 
     int at_end = p->problem && strstr(p->problem, "end of stream") != NULL;
     if (at_end && p->context) at = p->context_mark;
     int line = (int)at.line + 1, column = (int)at.column + 1;
-    if (w->source != w->doc->file) {
+    if (w->doc && w->source != w->doc->file) {
         /* a --set value is one line; libyaml may place the end of the text on a second one */
         line = 1;
         if ((size_t)column > size + 1 || at.line > 0) column = (int)size + 1;
@@ -926,6 +926,26 @@ static int looks_like_engine(walker *w, const yaml_node_t *root)
     return 1;
 }
 
+/* control characters other than tab, CR and LF: a binary file, reported at its line */
+static pt_status check_text(const char *source, const char *data, size_t size, pt_diag *diag)
+{
+    for (size_t i = 0; i < size; i++) {
+        unsigned char c = (unsigned char)data[i];
+        if (c == 0 || (c < 0x20 && c != '\t' && c != '\r' && c != '\n')) {
+            int line = 1;
+            for (size_t j = 0; j < i; j++) line += data[j] == '\n';
+            pt_diag_fail(diag, PT_ERR_PARSE, "", "binary data in a YAML file", "YAML text");
+            if (diag) {
+                snprintf(diag->file, sizeof diag->file, "%s", source);
+                diag->line = line;
+                diag->column = 1;
+            }
+            return PT_ERR_PARSE;
+        }
+    }
+    return PT_OK;
+}
+
 pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source, const char *base_dir,
                               const pt_vehicle_load_opts *opts, pt_vehicle_doc **out, pt_diag *diag)
 {
@@ -938,20 +958,9 @@ pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source,
     doc->engine_only = opts && opts->engine_only;
     walker w = {doc, NULL, doc->file, 0, 0, diag};
 
-    for (size_t i = 0; i < size; i++) {
-        unsigned char c = (unsigned char)data[i];
-        if (c == 0 || (c < 0x20 && c != '\t' && c != '\r' && c != '\n')) {
-            int line = 1;
-            for (size_t j = 0; j < i; j++) line += data[j] == '\n';
-            pt_vehicle_doc_destroy(doc);
-            pt_diag_fail(diag, PT_ERR_PARSE, "", "binary data in a YAML file", "YAML text");
-            if (diag) {
-                snprintf(diag->file, sizeof diag->file, "%s", source ? source : "<memory>");
-                diag->line = line;
-                diag->column = 1;
-            }
-            return PT_ERR_PARSE;
-        }
+    if (check_text(doc->file, data, size, diag) != PT_OK) {
+        pt_vehicle_doc_destroy(doc);
+        return PT_ERR_PARSE;
     }
     yaml_document_t ydoc;
     int loaded;
@@ -1044,3 +1053,34 @@ pt_status pt_vehicle_doc_model(const pt_vehicle_doc *doc, pt_model **out, pt_dia
     }
     return st;
 }
+
+/* ---- shared with the other YAML readers (io_internal.h) ------------------------------- */
+
+pt_status pti_yaml_load(const char *data, size_t size, const char *source, yaml_document_t *ydoc, int *loaded,
+                        pt_diag *diag)
+{
+    *loaded = 0;
+    pt_status st = check_text(source, data, size, diag);
+    if (st != PT_OK) return st;
+    walker w = {NULL, NULL, source, 0, 0, diag};
+    return load_yaml(&w, data, size, ydoc, loaded);
+}
+
+pt_status pti_yaml_fail(const char *source, const yaml_node_t *node, pt_status st, const char *field, const char *reason,
+                        const char *got, const char *expected, pt_diag *diag)
+{
+    walker w = {NULL, NULL, source, 0, 0, diag};
+    return fail_node(&w, node, st, field, reason, got, expected);
+}
+
+pt_status pti_yaml_number(const char *source, const yaml_node_t *node, const char *field, double *out, pt_diag *diag)
+{
+    walker w = {NULL, NULL, source, 0, 0, diag};
+    return number_at(&w, node, field, out);
+}
+
+int pti_yaml_is_null(const yaml_node_t *node) { return is_null_scalar(node); }
+
+const char *pti_yaml_node_kind(const yaml_node_t *node) { return node_kind(node); }
+
+int pti_yaml_has_nul(const yaml_node_t *node) { return scalar_has_nul(node); }
