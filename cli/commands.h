@@ -13,6 +13,7 @@ int cmd_coastdown(int argc, char **argv);
 int cmd_import(int argc, char **argv);
 int cmd_fastsim(int argc, char **argv);
 int cmd_engine(int argc, char **argv);
+int cmd_mechanics(int argc, char **argv);
 
 #define PT_CLI_COMMANDS                                                                         \
     PT_CLI_COMMAND("check", cmd_check, "validate a vehicle file and describe the vehicle")      \
@@ -24,6 +25,7 @@ int cmd_engine(int argc, char **argv);
     PT_CLI_COMMAND("coastdown", cmd_coastdown, "coast-down simulation and A, B, C fit") \
     PT_CLI_COMMAND("import", cmd_import, "import vehicles from other tools (FASTSim database rows)") \
     PT_CLI_COMMAND("fastsim", cmd_fastsim, "FASTSim 1-s model: run one vehicle, batch a database") \
-    PT_CLI_COMMAND("engine", cmd_engine, "engine chapter: cycles, kinematics, torque, flywheel, balance, maps, corrections")
+    PT_CLI_COMMAND("engine", cmd_engine, "engine chapter: cycles, kinematics, torque, flywheel, balance, maps, corrections") \
+    PT_CLI_COMMAND("mechanics", cmd_mechanics, "lumped mechanics: clutches, gears, backlash from a model file")
 
 #endif

@@ -68,6 +68,7 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/cmd_fastsim.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_format.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_import.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_mechanics.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_perf.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_roadload.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_run.c
