@@ -1304,10 +1304,9 @@ static pt_status read_root(reader *r, const yaml_node_t *root)
     yaml_node_t *v;
     if ((v = find_value(r, root, "name", NULL)) && (st = text_at(r, v, "name", d->name, sizeof d->name, "a name")) != PT_OK)
         return st;
-    char description[8];
-    if ((v = find_value(r, root, "description", NULL)) && !pti_yaml_is_null(v)) {
-        st = text_at(r, v, "description", description, sizeof description, "text");
-        if (st != PT_OK && st != PT_ERR_SIZE) return st; /* any length */
+    if ((v = find_value(r, root, "description", NULL)) && !pti_yaml_is_null(v) && !is_plain_text(v)) {
+        char none[1];
+        return text_at(r, v, "description", none, sizeof none, "text"); /* the reason it is not text */
     }
     if ((v = find_value(r, root, "simulation", NULL)) && (st = read_simulation(r, v)) != PT_OK) return st;
     if ((v = find_value(r, root, "signals", NULL)) && !pti_yaml_is_null(v)) {

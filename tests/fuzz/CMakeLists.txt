@@ -8,6 +8,9 @@
 set(PT_FUZZ_TARGETS fuzz_vehicle_yaml fuzz_csv)
 set(fuzz_corpus_fuzz_vehicle_yaml ${CMAKE_CURRENT_SOURCE_DIR}/corpus/yaml)
 set(fuzz_corpus_fuzz_csv ${CMAKE_CURRENT_SOURCE_DIR}/corpus/csv)
+# the mechanics model file reader (src/io/mechanics_yaml.c)
+list(APPEND PT_FUZZ_TARGETS fuzz_mechanics_yaml)
+set(fuzz_corpus_fuzz_mechanics_yaml ${CMAKE_CURRENT_SOURCE_DIR}/corpus/mechanics)
 
 if(PTSIM_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")

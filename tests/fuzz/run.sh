@@ -9,7 +9,7 @@ build=${1:?usage: run.sh BUILD_DIR [SECONDS]}
 seconds=${2:-60}
 here=$(cd "$(dirname "$0")" && pwd)
 status=0
-for t in vehicle_yaml:yaml csv:csv; do
+for t in vehicle_yaml:yaml csv:csv mechanics_yaml:mechanics; do
   name=fuzz_${t%%:*}
   seeds=$here/corpus/${t##*:}
   bin=$build/tests/fuzz/$name
