@@ -7,10 +7,10 @@
  * only signals above it), elements (an `input:` that is a number adds a constant signal named
  * ELEMENT.input), connections, initial values, outputs. Every call into the core's builder is
  * made while the node that caused it is at hand, so an error the core finds (a negative
- * stiffness, a flange connected to itself) is reported at that node: the core names the def
- * member in the diagnostic's field, and the element's key table below maps the member back to
- * the key of the file. The doc keeps each element's place for the errors found later, at model
- * create or during a simulation, whose field starts with the element's name.
+ * stiffness, a flange connected to itself) is reported at that node: the core names the item
+ * and the key as the file spells them ("J2.inertia_kgm2"), and locate_core finds the key's value
+ * in the item's mapping. The doc keeps each element's place for the errors found later, at
+ * model create or during a simulation, whose field starts with the element's name.
  *
  * Element keys are one table (ekeys): which kinds and domain a key belongs to, how it is read
  * (a number, a [[speed, value], ...] table or a single value for a one-row table, an input, a
@@ -258,8 +258,8 @@ static pt_status number_key(const reader *r, const yaml_node_t *map, const char 
     return pti_yaml_number(r->source, v, path, out, r->diag);
 }
 
-/* Points an error of the core (r->diag, whose field names a member) at node: the file's field
- * path replaces the core's, the reason and the offending value are kept. */
+/* Points the error in r->diag at node: the file's field path replaces the core's, the reason
+ * and the offending value are kept. */
 static pt_status relocate(const reader *r, pt_status st, const yaml_node_t *n, const char *field)
 {
     pt_diag *d = r->diag;
@@ -270,6 +270,39 @@ static pt_status relocate(const reader *r, pt_status st, const yaml_node_t *n, c
     d->line = n ? (int)n->start_mark.line + 1 : 1;
     d->column = n ? (int)n->start_mark.column + 1 : 1;
     return st;
+}
+
+/* Points an error of the core's builder at the file. The core names the element's or signal's
+ * key as the file spells it, after the name: "J2.inertia_kgm2", "clutch3.mu_table[2]",
+ * "tab.points[1]". The place is that key's value in the item's mapping (row i of a list, and in
+ * a [x, y] row the x for an error about speeds or times), else the item's name; the field
+ * becomes "section.NAME.KEY[i]". */
+static pt_status locate_core(const reader *r, pt_status st, const yaml_node_t *map, const yaml_node_t *kn,
+                             const char *section, const char *name)
+{
+    pt_diag *d = r->diag;
+    if (!d || st == PT_ERR_NO_MEMORY) return st;
+    size_t nl = strlen(name);
+    const char *rest = d->field;
+    if (strncmp(rest, name, nl) == 0 && (rest[nl] == '.' || rest[nl] == '\0')) rest += nl + (rest[nl] == '.');
+    char key[64];
+    size_t kl = strcspn(rest, "[");
+    snprintf(key, sizeof key, "%.*s", (int)(kl < sizeof key ? kl : sizeof key - 1), rest);
+    int row = rest[kl] == '[' ? atoi(rest + kl + 1) : -1;
+    /* the core names the table form; the file may have given the one-row number or a file */
+    static const char *const alias[][2] = {{"mu_table", "mu"}, {"tau_table_nm", "tau_nm"}, {"f_table_n", "f_n"},
+                                           {"points", "file"}};
+    const yaml_node_t *node = key[0] ? find_value(r, map, key, NULL) : NULL;
+    for (size_t i = 0; !node && key[0] && i < sizeof alias / sizeof alias[0]; i++)
+        if (strcmp(alias[i][0], key) == 0) node = find_value(r, map, alias[i][1], NULL);
+    if (node && row >= 0 && node->type == YAML_SEQUENCE_NODE && row < list_len(node)) {
+        node = list_item(r, node, row);
+        int x = d->reason && (strstr(d->reason, "speed") || strstr(d->reason, "time"));
+        if (node->type == YAML_SEQUENCE_NODE && list_len(node) == 2) node = list_item(r, node, x ? 0 : 1);
+    }
+    char field[FIELD_LEN + PT_DIAG_FIELD_MAX];
+    snprintf(field, sizeof field, "%s.%s%s%s", section, name, rest[0] ? "." : "", rest);
+    return relocate(r, st, node ? node : kn, field);
 }
 
 /* grows an array of elem bytes to hold one more; 0 when out of memory */
@@ -513,28 +546,6 @@ static pt_status read_table_file(reader *r, const yaml_node_t *n, const char *fi
     return PT_OK;
 }
 
-/* the key of the file behind a member of pt_signal_def that the core names in a diagnostic */
-static const yaml_node_t *signal_member_node(const reader *r, const yaml_node_t *map, const char *member,
-                                             const char **key)
-{
-    char m[64];
-    snprintf(m, sizeof m, "%s", member);
-    char *br = strchr(m, '[');
-    if (br) *br = '\0';
-    static const char *const alias[][2] = {{"table_t_s", "points"}, {"table_y", "points"}, {"n_points", "points"},
-                                            {"terms", "terms"},      {"n_terms", "terms"},  {"offset", "value"}};
-    yaml_node_t *v = m[0] ? find_value(r, map, m, NULL) : NULL;
-    *key = v ? member : NULL;
-    for (size_t i = 0; !v && i < sizeof alias / sizeof alias[0]; i++) {
-        if (strcmp(alias[i][0], m) == 0) {
-            v = find_value(r, map, alias[i][1], NULL);
-            if (!v && strcmp(alias[i][1], "points") == 0) v = find_value(r, map, "file", NULL);
-            if (v) *key = member;
-        }
-    }
-    return v;
-}
-
 static pt_status read_signal(reader *r, const yaml_node_t *signals, const yaml_node_t *kn, const yaml_node_t *n)
 {
     char name[NAME_LEN];
@@ -680,16 +691,9 @@ static pt_status read_signal(reader *r, const yaml_node_t *signals, const yaml_n
     }
     if (st == PT_OK) {
         int index;
-        pt_diag sub;
-        pt_diag_clear(&sub);
+        def.name = name;
         st = add_signal(r, &def, name, &index);
-        if (st != PT_OK && st != PT_ERR_NO_MEMORY && r->diag) {
-            const char *key = NULL;
-            const yaml_node_t *at = signal_member_node(r, n, r->diag->field, &key);
-            char full[FIELD_LEN];
-            snprintf(full, sizeof full, "%s.%s", field, r->diag->field);
-            st = relocate(r, st, at ? at : kn, r->diag->field[0] ? full : field);
-        }
+        if (st != PT_OK) st = locate_core(r, st, n, kn, "signals", name);
     }
     pt_free(block);
     return st;
@@ -711,8 +715,7 @@ typedef struct ekey {
     int domain;     /* PT_MECH_ROTATIONAL, PT_MECH_TRANSLATIONAL, or -1 for both */
     const char *key;
     ekey_type type;
-    size_t offset;      /* of the member in pt_mech_element_def */
-    const char *member; /* the member's name, as the core names it in a diagnostic */
+    size_t offset; /* of the member in pt_mech_element_def */
     int required;
 } ekey;
 
@@ -727,48 +730,48 @@ typedef struct ekey {
 #define K_SOURCE (KB(PT_MECH_TORQUE_SOURCE) | KB(PT_MECH_SPEED_SOURCE))
 
 static const ekey ekeys[] = {
-    {KB(PT_MECH_INERTIA), -1, "inertia_kgm2", EK_NUM, OFF(inertia_kgm2), "inertia_kgm2", 1},
-    {KB(PT_MECH_MASS), -1, "mass_kg", EK_NUM, OFF(mass_kg), "mass_kg", 1},
-    {KB(PT_MECH_MASS), -1, "s_min_m", EK_NUM, OFF(s_min_m), "s_min_m", 0},
-    {KB(PT_MECH_MASS), -1, "s_max_m", EK_NUM, OFF(s_max_m), "s_max_m", 0},
-    {K_SPRING, ROT, "stiffness_nm_per_rad", EK_NUM, OFF(stiffness), "stiffness", 1},
-    {K_SPRING, TRA, "stiffness_n_per_m", EK_NUM, OFF(stiffness), "stiffness", 1},
-    {K_DAMPER, ROT, "damping_nms_per_rad", EK_NUM, OFF(damping), "damping", 1},
-    {K_DAMPER, TRA, "damping_ns_per_m", EK_NUM, OFF(damping), "damping", 1},
-    {KB(PT_MECH_ELASTO_BACKLASH), ROT, "backlash_rad", EK_NUM, OFF(backlash), "backlash", 1},
-    {KB(PT_MECH_ELASTO_BACKLASH), TRA, "backlash_m", EK_NUM, OFF(backlash), "backlash", 1},
-    {K_COULOMB, -1, "fn_max_n", EK_NUM, OFF(fn_max_n), "fn_max_n", 1},
-    {K_COULOMB, ROT, "cgeo_m", EK_NUM, OFF(cgeo), "cgeo", 0},
-    {K_COULOMB, TRA, "cgeo", EK_NUM, OFF(cgeo), "cgeo", 0},
-    {K_COULOMB | K_BEARING, -1, "peak", EK_NUM, OFF(peak), "peak", 0},
-    {K_COULOMB, -1, "mu", EK_TABLE1, 0, "table_value", 0},
-    {K_COULOMB, -1, "mu_table", EK_TABLE, 0, "table_value", 0},
-    {K_COULOMB, -1, "input", EK_INPUT, OFF(signal), "signal", 0},
-    {K_BEARING, ROT, "tau_nm", EK_TABLE1, 0, "table_value", 0},
-    {K_BEARING, ROT, "tau_table_nm", EK_TABLE, 0, "table_value", 0},
-    {K_BEARING, TRA, "f_n", EK_TABLE1, 0, "table_value", 0},
-    {K_BEARING, TRA, "f_table_n", EK_TABLE, 0, "table_value", 0},
-    {K_BEARING, TRA, "f_coulomb_n", EK_NUM, OFF(f_coulomb), "f_coulomb", 0},
-    {K_BEARING, TRA, "f_stribeck_n", EK_NUM, OFF(f_stribeck), "f_stribeck", 0},
-    {K_BEARING, TRA, "fexp_s_per_m", EK_NUM, OFF(fexp), "fexp", 0},
-    {K_BEARING, TRA, "f_prop_ns_per_m", EK_NUM, OFF(f_prop), "f_prop", 0},
-    {KB(PT_MECH_IDEAL_GEAR) | KB(PT_MECH_LOSSY_GEAR), -1, "ratio", EK_NUM, OFF(ratio), "ratio", 1},
-    {KB(PT_MECH_LOSSY_GEAR), -1, "eta1", EK_NUM, OFF(eta1), "eta1", 0},
-    {KB(PT_MECH_LOSSY_GEAR), -1, "eta2", EK_NUM, OFF(eta2), "eta2", 0},
-    {KB(PT_MECH_LOSSY_GEAR), -1, "tau_bf1_nm", EK_NUM, OFF(tau_bf1_nm), "tau_bf1_nm", 0},
-    {KB(PT_MECH_LOSSY_GEAR), -1, "tau_bf2_nm", EK_NUM, OFF(tau_bf2_nm), "tau_bf2_nm", 0},
-    {KB(PT_MECH_PLANETARY), -1, "ratio", EK_NUM, OFF(ratio), "ratio", 0},
-    {KB(PT_MECH_PLANETARY), -1, "ring_teeth", EK_LOCAL, 0, "ratio", 0},
-    {KB(PT_MECH_PLANETARY), -1, "sun_teeth", EK_LOCAL, 0, "ratio", 0},
-    {KB(PT_MECH_ROLLING_WHEEL), -1, "radius_m", EK_NUM, OFF(radius_m), "radius_m", 1},
-    {K_SOURCE, -1, "input", EK_INPUT, OFF(signal), "signal", 1},
-    {KB(PT_MECH_QUADRATIC_LOAD), ROT, "tau_nominal_nm", EK_NUM, OFF(tau_nominal), "tau_nominal", 1},
-    {KB(PT_MECH_QUADRATIC_LOAD), TRA, "f_nominal_n", EK_NUM, OFF(tau_nominal), "tau_nominal", 1},
-    {KB(PT_MECH_QUADRATIC_LOAD), ROT, "w_nominal_radps", EK_NUM, OFF(w_nominal), "w_nominal", 1},
-    {KB(PT_MECH_QUADRATIC_LOAD), TRA, "v_nominal_mps", EK_NUM, OFF(w_nominal), "w_nominal", 1},
-    {KB(PT_MECH_QUADRATIC_LOAD), -1, "odd", EK_BOOL, OFF(odd_law), "odd_law", 0},
-    {KB(PT_MECH_FIXED), ROT, "phi_rad", EK_NUM, OFF(fixed_position), "fixed_position", 0},
-    {KB(PT_MECH_FIXED), TRA, "s_m", EK_NUM, OFF(fixed_position), "fixed_position", 0},
+    {KB(PT_MECH_INERTIA), -1, "inertia_kgm2", EK_NUM, OFF(inertia_kgm2), 1},
+    {KB(PT_MECH_MASS), -1, "mass_kg", EK_NUM, OFF(mass_kg), 1},
+    {KB(PT_MECH_MASS), -1, "s_min_m", EK_NUM, OFF(s_min_m), 0},
+    {KB(PT_MECH_MASS), -1, "s_max_m", EK_NUM, OFF(s_max_m), 0},
+    {K_SPRING, ROT, "stiffness_nm_per_rad", EK_NUM, OFF(stiffness), 1},
+    {K_SPRING, TRA, "stiffness_n_per_m", EK_NUM, OFF(stiffness), 1},
+    {K_DAMPER, ROT, "damping_nms_per_rad", EK_NUM, OFF(damping), 1},
+    {K_DAMPER, TRA, "damping_ns_per_m", EK_NUM, OFF(damping), 1},
+    {KB(PT_MECH_ELASTO_BACKLASH), ROT, "backlash_rad", EK_NUM, OFF(backlash), 1},
+    {KB(PT_MECH_ELASTO_BACKLASH), TRA, "backlash_m", EK_NUM, OFF(backlash), 1},
+    {K_COULOMB, -1, "fn_max_n", EK_NUM, OFF(fn_max_n), 1},
+    {K_COULOMB, ROT, "cgeo_m", EK_NUM, OFF(cgeo), 0},
+    {K_COULOMB, TRA, "cgeo", EK_NUM, OFF(cgeo), 0},
+    {K_COULOMB | K_BEARING, -1, "peak", EK_NUM, OFF(peak), 0},
+    {K_COULOMB, -1, "mu", EK_TABLE1, 0, 0},
+    {K_COULOMB, -1, "mu_table", EK_TABLE, 0, 0},
+    {K_COULOMB, -1, "input", EK_INPUT, OFF(signal), 0},
+    {K_BEARING, ROT, "tau_nm", EK_TABLE1, 0, 0},
+    {K_BEARING, ROT, "tau_table_nm", EK_TABLE, 0, 0},
+    {K_BEARING, TRA, "f_n", EK_TABLE1, 0, 0},
+    {K_BEARING, TRA, "f_table_n", EK_TABLE, 0, 0},
+    {K_BEARING, TRA, "f_coulomb_n", EK_NUM, OFF(f_coulomb), 0},
+    {K_BEARING, TRA, "f_stribeck_n", EK_NUM, OFF(f_stribeck), 0},
+    {K_BEARING, TRA, "fexp_s_per_m", EK_NUM, OFF(fexp), 0},
+    {K_BEARING, TRA, "f_prop_ns_per_m", EK_NUM, OFF(f_prop), 0},
+    {KB(PT_MECH_IDEAL_GEAR) | KB(PT_MECH_LOSSY_GEAR), -1, "ratio", EK_NUM, OFF(ratio), 1},
+    {KB(PT_MECH_LOSSY_GEAR), -1, "eta1", EK_NUM, OFF(eta1), 0},
+    {KB(PT_MECH_LOSSY_GEAR), -1, "eta2", EK_NUM, OFF(eta2), 0},
+    {KB(PT_MECH_LOSSY_GEAR), -1, "tau_bf1_nm", EK_NUM, OFF(tau_bf1_nm), 0},
+    {KB(PT_MECH_LOSSY_GEAR), -1, "tau_bf2_nm", EK_NUM, OFF(tau_bf2_nm), 0},
+    {KB(PT_MECH_PLANETARY), -1, "ratio", EK_NUM, OFF(ratio), 0},
+    {KB(PT_MECH_PLANETARY), -1, "ring_teeth", EK_LOCAL, 0, 0},
+    {KB(PT_MECH_PLANETARY), -1, "sun_teeth", EK_LOCAL, 0, 0},
+    {KB(PT_MECH_ROLLING_WHEEL), -1, "radius_m", EK_NUM, OFF(radius_m), 1},
+    {K_SOURCE, -1, "input", EK_INPUT, OFF(signal), 1},
+    {KB(PT_MECH_QUADRATIC_LOAD), ROT, "tau_nominal_nm", EK_NUM, OFF(tau_nominal), 1},
+    {KB(PT_MECH_QUADRATIC_LOAD), TRA, "f_nominal_n", EK_NUM, OFF(tau_nominal), 1},
+    {KB(PT_MECH_QUADRATIC_LOAD), ROT, "w_nominal_radps", EK_NUM, OFF(w_nominal), 1},
+    {KB(PT_MECH_QUADRATIC_LOAD), TRA, "v_nominal_mps", EK_NUM, OFF(w_nominal), 1},
+    {KB(PT_MECH_QUADRATIC_LOAD), -1, "odd", EK_BOOL, OFF(odd_law), 0},
+    {KB(PT_MECH_FIXED), ROT, "phi_rad", EK_NUM, OFF(fixed_position), 0},
+    {KB(PT_MECH_FIXED), TRA, "s_m", EK_NUM, OFF(fixed_position), 0},
 };
 #define N_EKEYS ((int)(sizeof ekeys / sizeof ekeys[0]))
 
@@ -798,6 +801,7 @@ static pt_status read_input(reader *r, const yaml_node_t *v, const char *path, c
         def.offset = x;
         char name[NAME_LEN + 8];
         snprintf(name, sizeof name, "%s.input", element);
+        if (strlen(name) < NAME_LEN) def.name = name; /* the core's names are shorter than 64 */
         pt_status st = add_signal(r, &def, name, signal);
         return st == PT_OK || st == PT_ERR_NO_MEMORY ? st : relocate(r, st, v, path);
     }
@@ -844,13 +848,6 @@ static void suggest_types(const reader *r, const char *word)
     suggest_end(r, &s, "docs/mechanics.md lists the element types");
 }
 
-/* where each member of the def came from, to place the core's errors */
-typedef struct member_place {
-    const char *member;
-    const char *key;
-    const yaml_node_t *node;
-} member_place;
-
 static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_t *n)
 {
     pt_mech_doc *d = r->doc;
@@ -896,8 +893,6 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
     pt_mech_element_def def = pt_mech_element_def_default(kind);
     def.domain = domain;
     def.name = name;
-    member_place places[24];
-    int np = 0;
     const yaml_node_t *given[N_EKEYS] = {0};
     double teeth[2] = {0.0, 0.0};
     for (int i = 0; i < N_EKEYS; i++) {
@@ -917,7 +912,6 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
             return st;
         }
         given[i] = v;
-        if (np < 24) places[np++] = (member_place){k->member, k->key, v};
         switch (k->type) {
         case EK_NUM: {
             double x;
@@ -1039,33 +1033,7 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
     if (!grow((void **)&d->elements, d->n_elements, &d->cap_elements, sizeof *d->elements)) return no_memory(r);
     int index;
     st = pt_mech_add_element(d->net, &def, &index, r->diag);
-    if (st != PT_OK) {
-        if (st == PT_ERR_NO_MEMORY || !r->diag) return st;
-        /* the core names the member: point at the key that gave it */
-        char member[64];
-        snprintf(member, sizeof member, "%s", r->diag->field);
-        char *br = strchr(member, '[');
-        int row = br ? atoi(br + 1) : -1;
-        if (br) *br = '\0';
-        const member_place *at = NULL;
-        for (int i = 0; i < np && !at; i++)
-            if (strcmp(places[i].member, member) == 0 ||
-                (strncmp(member, "table_", 6) == 0 && strcmp(places[i].member, "table_value") == 0))
-                at = &places[i];
-        if (!at) {
-            snprintf(path, sizeof path, "%s%s%s", field, member[0] ? "." : "", r->diag->field);
-            return relocate(r, st, kn, path);
-        }
-        const yaml_node_t *node = at->node;
-        snprintf(path, sizeof path, "%s.%s", field, at->key);
-        if (row >= 0 && node->type == YAML_SEQUENCE_NODE && row < list_len(node)) {
-            const yaml_node_t *rn = list_item(r, node, row);
-            int col = strcmp(member, "table_speed") == 0 ? 0 : 1;
-            if (rn->type == YAML_SEQUENCE_NODE && list_len(rn) == 2) node = list_item(r, rn, col);
-            snprintf(path, sizeof path, "%s.%s[%d][%d]", field, at->key, row, col);
-        }
-        return relocate(r, st, node, path);
-    }
+    if (st != PT_OK) return locate_core(r, st, n, kn, "elements", name);
     mech_element *e = &d->elements[d->n_elements++];
     snprintf(e->name, sizeof e->name, "%s", name);
     e->kind = kind;

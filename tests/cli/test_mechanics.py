@@ -15,7 +15,7 @@ import json, math, os, re, sys, tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from clitest import Tally, run_ptsim, test_env
 
-exe = sys.argv[1]
+exe = os.path.abspath(sys.argv[1])
 src = os.environ.get("PTSIM_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 env = test_env(src)
 t = Tally()
@@ -67,7 +67,8 @@ def write(name, text):
 
 
 def run(*args):
-    return run_ptsim(exe, env, *args, cwd=tmp)
+    """ptsim mechanics ARGS, in the folder of the models"""
+    return run_ptsim(exe, env, "mechanics", *args, cwd=tmp)
 
 
 def run_json(*args):
@@ -124,8 +125,8 @@ csv_path = os.path.join(outdir, "mechanics.csv")
 t.check(os.path.isfile(csv_path), "--out writes mechanics.csv")
 for name in ("outputs.svg", "outputs.png", "modes.svg", "modes.png"):
     t.check(os.path.isfile(os.path.join(outdir, name)) and os.path.getsize(os.path.join(outdir, name)) > 0, "--out writes " + name)
-t.check(sorted(os.listdir(outdir)) == sorted(["mechanics.csv", "outputs.svg", "outputs.png", "modes.svg", "modes.png"]),
-        "--out writes nothing else (%r)" % os.listdir(outdir))
+t.check(os.path.isdir(outdir) and sorted(os.listdir(outdir)) == sorted(["mechanics.csv", "outputs.svg", "outputs.png", "modes.svg", "modes.png"]),
+        "--out writes nothing else (%r)" % (os.listdir(outdir) if os.path.isdir(outdir) else None))
 if os.path.isfile(csv_path):
     header, rows = read_csv(csv_path)
     t.check(header == ["time"] + OUTPUTS, "CSV header is time then the outputs (got %r)" % header)
@@ -281,14 +282,14 @@ write("backwards.csv", "time_s,value\n0,0\n0.5,1\n0.25,2\n")
 txt = CLUTCHES.replace("  drive: {type: sine, amplitude: 10, freq_hz: 5}", "  drive: {type: table, file: backwards.csv}")
 bad("table_file_backwards", txt, r"^backwards\.csv:4:1: time_s: times must increase from row to row")
 txt = CLUTCHES.replace("  clutch1: {type: clutch, mu: 0.5,", "  clutch1: {type: clutch, mu: 0.5, mu_table: [[0, 1]],")
-at("two_forms", txt, "mu_table", r"elements\.clutch1\.mu_table: give one form of the law, not two")
+at("two_forms", txt, "[[0, 1]]", r"elements\.clutch1\.mu_table: give one form of the law, not two")
 txt = CLUTCHES.replace("fn_max_n: 20, input: u1}", "input: u1}")
 at("missing_key", txt, "clutch1:", r"elements\.clutch1\.fn_max_n: required key missing; add 'fn_max_n: VALUE' to element 'clutch1'$")
 txt = CLUTCHES.replace("  J1.w: 10\n", "  J1.w: 10\n  J1.w: 11\n")
 at("duplicate_initial", txt, "J1.w", r"initial\.J1\.w: duplicate key", nth=2)
 txt = "elements: [J1]\nconnections: []\n"
 at("elements_not_mapping", txt, "[J1]", r"elements: expected a mapping \(got a list")
-at("syntax_error", CLUTCHES.replace("  J1.w: 10", "  J1.w: [10"), "J1.w", r"YAML syntax error")
+bad("syntax_error", CLUTCHES.replace("  J1.w: 10", "  J1.w: [10"), r"^syntax_error\.yaml:\d+:\d+: YAML syntax error; did not find expected ',' or '\]' while parsing a flow sequence that starts at line 29, column 9$")
 txt = CLUTCHES.replace("  dt_out_s: 0.01\n", "  dt_out_s: 0.01\n  method: euler\n")
 at("unknown_method", txt, "euler", r"simulation\.method: unknown method \(got euler, expected cvode\|dp5\)$")
 
