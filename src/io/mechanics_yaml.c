@@ -141,6 +141,19 @@ static void suggest_end(const reader *r, const suggestion *s, const char *otherw
     set_hint(r, hint);
 }
 
+/* "did you mean" among the names of the elements (or the signals) so far, for the first len bytes
+ * of word */
+static void suggest_name(const reader *r, const char *word, size_t len, int signals, const char *otherwise)
+{
+    char w[OUT_NAME_LEN];
+    snprintf(w, sizeof w, "%.*s", (int)(len < sizeof w ? len : sizeof w - 1), word);
+    suggestion sg = suggest_begin(w);
+    const pt_mech_doc *d = r->doc;
+    for (int i = 0; i < (signals ? d->n_signals : d->n_elements); i++)
+        suggest_try(&sg, signals ? d->signals[i].name : d->elements[i].name);
+    suggest_end(r, &sg, otherwise);
+}
+
 /* A mapping's keys: plain text, each once, each one of allowed (NULL-terminated). */
 static pt_status check_keys(const reader *r, const yaml_node_t *map, const char *field, const char *const *allowed,
                             const char *what)
@@ -682,9 +695,7 @@ static pt_status read_signal(reader *r, const yaml_node_t *signals, const yaml_n
                 return st;
             }
             st = fail(r, item, PT_ERR_UNKNOWN_KEY, ipath, "unknown signal", term, NULL);
-            suggestion sg = suggest_begin(term);
-            for (int j = 0; j < r->doc->n_signals; j++) suggest_try(&sg, r->doc->signals[j].name);
-            suggest_end(r, &sg, "terms name signals defined above in 'signals'");
+            suggest_name(r, term, strlen(term), 1, "terms name signals defined above in 'signals'");
             return st;
         }
         def.n_terms = count;
@@ -811,9 +822,7 @@ static pt_status read_input(reader *r, const yaml_node_t *v, const char *path, c
     *signal = find_signal(r->doc, name);
     if (*signal >= 0) return PT_OK;
     st = fail(r, v, PT_ERR_UNKNOWN_KEY, path, "unknown signal", name, NULL);
-    suggestion sg = suggest_begin(name);
-    for (int j = 0; j < r->doc->n_signals; j++) suggest_try(&sg, r->doc->signals[j].name);
-    suggest_end(r, &sg, "an input is a signal of 'signals' or a number");
+    suggest_name(r, name, strlen(name), 1, "an input is a signal of 'signals' or a number");
     return st;
 }
 
@@ -1061,11 +1070,7 @@ static pt_status read_flange(reader *r, const yaml_node_t *v, const char *path, 
     *element = find_element(r->doc, text, (size_t)(dot - text));
     if (*element < 0) {
         st = fail(r, v, PT_ERR_UNKNOWN_KEY, path, "unknown element", text, NULL);
-        char elem[NAME_LEN + 32];
-        snprintf(elem, sizeof elem, "%.*s", (int)(dot - text), text);
-        suggestion sg = suggest_begin(elem);
-        for (int i = 0; i < r->doc->n_elements; i++) suggest_try(&sg, r->doc->elements[i].name);
-        suggest_end(r, &sg, "a connection names elements of 'elements'");
+        suggest_name(r, text, (size_t)(dot - text), 0, "a connection names elements of 'elements'");
         return st;
     }
     const mech_element *e = &r->doc->elements[*element];
@@ -1141,11 +1146,7 @@ static pt_status read_initial(reader *r, const yaml_node_t *n)
         if (!dot) return fail(r, kn, PT_ERR_INVALID_ARG, path, "expected element.quantity", key, "J1.w");
         if (e < 0) {
             st = fail(r, kn, PT_ERR_UNKNOWN_KEY, path, "unknown element", key, NULL);
-            char elem[FIELD_LEN];
-            snprintf(elem, sizeof elem, "%.*s", (int)(dot - key), key);
-            suggestion sg = suggest_begin(elem);
-            for (int i = 0; i < r->doc->n_elements; i++) suggest_try(&sg, r->doc->elements[i].name);
-            suggest_end(r, &sg, NULL);
+            suggest_name(r, key, (size_t)(dot - key), 0, NULL);
             return st;
         }
         int trans = r->doc->elements[e].domain == PT_MECH_TRANSLATIONAL;
@@ -1186,11 +1187,8 @@ static pt_status add_output(reader *r, const char *name, const yaml_node_t *node
         const char *dot = strchr(name, '.');
         int e = dot ? find_element(d, name, (size_t)(dot - name)) : -1;
         if (e < 0) {
-            char elem[OUT_NAME_LEN];
-            snprintf(elem, sizeof elem, "%.*s", dot ? (int)(dot - name) : (int)strlen(name), name);
-            suggestion sg = suggest_begin(elem);
-            for (int i = 0; i < d->n_elements; i++) suggest_try(&sg, d->elements[i].name);
-            suggest_end(r, &sg, "an output is element.quantity: J1.w, clutch1.mode");
+            suggest_name(r, name, dot ? (size_t)(dot - name) : strlen(name), 0,
+                         "an output is element.quantity: J1.w, clutch1.mode");
         } else {
             static const char *const quantities[] = {"phi",  "w",    "a",           "s",             "v",     "phi_rel",
                                                      "w_rel", "s_rel", "v_rel",     "tau",           "f",     "mode",
