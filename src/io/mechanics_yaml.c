@@ -306,8 +306,11 @@ static pt_status locate_core(const reader *r, pt_status st, const yaml_node_t *m
     static const char *const alias[][2] = {{"mu_table", "mu"}, {"tau_table_nm", "tau_nm"}, {"f_table_n", "f_n"},
                                            {"points", "file"}};
     const yaml_node_t *node = key[0] ? find_value(r, map, key, NULL) : NULL;
-    for (size_t i = 0; !node && key[0] && i < sizeof alias / sizeof alias[0]; i++)
-        if (strcmp(alias[i][0], key) == 0) node = find_value(r, map, alias[i][1], NULL);
+    for (size_t i = 0; !node && key[0] && i < sizeof alias / sizeof alias[0]; i++) {
+        if (strcmp(alias[i][0], key) != 0 || !(node = find_value(r, map, alias[i][1], NULL))) continue;
+        rest = alias[i][1]; /* the file's key; a number or a file has no rows */
+        row = -1;
+    }
     if (node && row >= 0 && node->type == YAML_SEQUENCE_NODE && row < list_len(node)) {
         node = list_item(r, node, row);
         int x = d->reason && (strstr(d->reason, "speed") || strstr(d->reason, "time"));
@@ -896,7 +899,7 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
     }
     allowed[na] = NULL;
     char what[80];
-    snprintf(what, sizeof what, "a %s", type);
+    snprintf(what, sizeof what, "type %s", type);
     if ((st = check_keys(r, n, field, allowed, what)) != PT_OK) return st;
 
     pt_mech_element_def def = pt_mech_element_def_default(kind);

@@ -317,6 +317,31 @@ static pt_status seq_vehicle_parse(pt_diag *diag)
     return st;
 }
 
+/* ptsim mechanics, the reader: signals of several types, a number as an input (a constant
+ * signal), connections, initial values, default outputs */
+static const char mech_yaml[] = "signals:\n"
+                                "  s: {type: step, height: 2, start_s: 0.5}\n"
+                                "  t: {type: table, points: [[0, 0], [1, 2]]}\n"
+                                "  p: {type: product, terms: [s, t]}\n"
+                                "elements:\n"
+                                "  src: {type: torque_source, input: p}\n"
+                                "  J1: {type: inertia, inertia_kgm2: 1}\n"
+                                "  c: {type: clutch, mu_table: [[0, 0.3], [5, 0.2]], fn_max_n: 10, input: 0.5}\n"
+                                "  J2: {type: inertia, inertia_kgm2: 2}\n"
+                                "connections:\n"
+                                "  - [src.flange, J1.flange_a]\n"
+                                "  - [J1.flange_b, c.flange_a]\n"
+                                "  - [c.flange_b, J2.flange_a]\n"
+                                "initial: {J1.w: 3, c.w_rel: -3}\n";
+
+static pt_status seq_mech_parse(pt_diag *diag)
+{
+    pt_mech_doc *doc = NULL;
+    pt_status st = pt_io_mech_parse(mech_yaml, sizeof mech_yaml - 1, "mech.yaml", NULL, &doc, diag);
+    pt_mech_doc_destroy(doc);
+    return st;
+}
+
 static pt_status seq_fastsim_db_parse(pt_diag *diag)
 {
     pt_fastsim_db *db = NULL;
@@ -627,6 +652,7 @@ SWEEP_TEST(grid_from_rows)
 SWEEP_TEST(csv_parse)
 SWEEP_TEST(cycle_parse)
 SWEEP_TEST(vehicle_parse)
+SWEEP_TEST(mech_parse)
 SWEEP_TEST(fastsim_db_parse)
 SWEEP_TEST(model_create)
 SWEEP_TEST(drive_create)
@@ -682,6 +708,7 @@ int main(void)
         cmocka_unit_test(test_csv_parse),
         cmocka_unit_test(test_cycle_parse),
         cmocka_unit_test(test_vehicle_parse),
+        cmocka_unit_test(test_mech_parse),
         cmocka_unit_test(test_fastsim_db_parse),
         cmocka_unit_test(test_model_create),
         cmocka_unit_test(test_drive_create),
