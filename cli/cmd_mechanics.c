@@ -234,6 +234,7 @@ int cmd_mechanics(int argc, char **argv)
     pt_diag_clear(&diag);
     pt_mech_doc *doc = NULL;
     if (pt_io_mech_load(path, &doc, &diag) != PT_OK) return cli_fail(&diag, CLI_BAD_INPUT);
+    for (int i = 0; i < pt_mech_doc_file_count(doc); i++) cli_note_input(pt_mech_doc_file(doc, i));
     pt_mech_sim_opts so = pt_mech_doc_sim_opts(doc);
     if (t_end_given) {
         so.t_end_s = t_end;

@@ -300,6 +300,11 @@ PT_API const char *pt_mech_doc_output_name(const pt_mech_doc *doc, int index);
 /* The name of element index (the order of the elements section), or NULL outside the range. */
 PT_API const char *pt_mech_doc_element_name(const pt_mech_doc *doc, int element);
 
+/* The table files the model read, as opened (joined to the model file's folder): inputs that an
+ * output must not replace. */
+PT_API int pt_mech_doc_file_count(const pt_mech_doc *doc);
+PT_API const char *pt_mech_doc_file(const pt_mech_doc *doc, int index);
+
 /* Creates the model (pt_mech_model_create); an error naming an element gets the file, line and
  * column of that element. */
 PT_API pt_status pt_mech_doc_model(const pt_mech_doc *doc, pt_mech_model **out, pt_diag *diag);

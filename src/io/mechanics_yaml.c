@@ -62,6 +62,8 @@ struct pt_mech_doc {
     pt_mech_output *outputs;
     char (*output_names)[OUT_NAME_LEN];
     int n_outputs, cap_outputs, cap_names;
+    char **files; /* the table files read */
+    int n_files, cap_files;
 };
 
 typedef struct reader {
@@ -545,11 +547,19 @@ static pt_status read_table_file(reader *r, const yaml_node_t *n, const char *fi
         pt_csv_destroy(csv);
         return st;
     }
-    double *b = pt_malloc((size_t)csv->nrows * 2 * sizeof *b);
+    pt_mech_doc *d = r->doc;
+    size_t pl = strlen(path) + 1;
+    char *kept = NULL;
+    double *b = NULL;
+    if (grow((void **)&d->files, d->n_files, &d->cap_files, sizeof *d->files) && (kept = pt_malloc(pl)))
+        b = pt_malloc((size_t)csv->nrows * 2 * sizeof *b);
     if (!b) {
+        pt_free(kept);
         pt_csv_destroy(csv);
         return no_memory(r);
     }
+    memcpy(kept, path, pl);
+    d->files[d->n_files++] = kept;
     for (int i = 0; i < csv->nrows; i++) {
         b[i] = pt_csv_at(csv, i, 0);
         b[csv->nrows + i] = pt_csv_at(csv, i, 1);
@@ -1380,6 +1390,8 @@ void pt_mech_doc_destroy(pt_mech_doc *doc)
     pt_free(doc->signals);
     pt_free(doc->outputs);
     pt_free(doc->output_names);
+    for (int i = 0; i < doc->n_files; i++) pt_free(doc->files[i]);
+    pt_free(doc->files);
     pt_free(doc);
 }
 
@@ -1405,6 +1417,13 @@ const pt_mech_output *pt_mech_doc_outputs(const pt_mech_doc *doc) { return doc->
 const char *pt_mech_doc_output_name(const pt_mech_doc *doc, int index)
 {
     return index >= 0 && index < doc->n_outputs ? doc->output_names[index] : NULL;
+}
+
+int pt_mech_doc_file_count(const pt_mech_doc *doc) { return doc->n_files; }
+
+const char *pt_mech_doc_file(const pt_mech_doc *doc, int index)
+{
+    return index >= 0 && index < doc->n_files ? doc->files[index] : NULL;
 }
 
 const char *pt_mech_doc_element_name(const pt_mech_doc *doc, int element)

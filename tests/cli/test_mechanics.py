@@ -209,6 +209,19 @@ with open(os.path.join(tmp, "sub", "torque.csv"), "w") as f:
 rc, j7, err = run_json(os.path.join("sub", "table.yaml"), "--t-end-s", "0.2")
 t.check(rc == 0, "table from a CSV relative to the model file, a number as input, a sum (rc %d, %r)" % (rc, err))
 
+# a table file is an input: --out into its folder must not replace it (here it is named like
+# the CSV output); nothing is written, exit 2
+os.makedirs(os.path.join(tmp, "prot"), exist_ok=True)
+with open(os.path.join(tmp, "prot", "model.yaml"), "w") as f:
+    f.write(TABLE.replace("file: torque.csv", "file: mechanics.csv"))
+with open(os.path.join(tmp, "prot", "mechanics.csv"), "w") as f:
+    f.write("time_s,value\n0,0\n0.1,5\n1,5\n")
+rc, out, err = run(os.path.join("prot", "model.yaml"), "--t-end-s", "0.1", "--out", "prot")
+with open(os.path.join(tmp, "prot", "mechanics.csv")) as f:
+    kept = f.read()
+t.check(rc == 2 and kept == "time_s,value\n0,0\n0.1,5\n1,5\n" and sorted(os.listdir(os.path.join(tmp, "prot"))) ==
+        ["mechanics.csv", "model.yaml"], "--out does not replace a table file the model reads (rc %d, %r)" % (rc, err))
+
 # ---- bad input: one line FILE:LINE:COL: field: reason, exit 2 ----------------------------
 def bad(name, text, pattern, extra=()):
     path = write(name + ".yaml", text)

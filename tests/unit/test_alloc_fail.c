@@ -322,6 +322,7 @@ static pt_status seq_vehicle_parse(pt_diag *diag)
 static const char mech_yaml[] = "signals:\n"
                                 "  s: {type: step, height: 2, start_s: 0.5}\n"
                                 "  t: {type: table, points: [[0, 0], [1, 2]]}\n"
+                                "  f: {type: table, file: ece15.csv}\n"
                                 "  p: {type: product, terms: [s, t]}\n"
                                 "elements:\n"
                                 "  src: {type: torque_source, input: p}\n"
@@ -337,7 +338,8 @@ static const char mech_yaml[] = "signals:\n"
 static pt_status seq_mech_parse(pt_diag *diag)
 {
     pt_mech_doc *doc = NULL;
-    pt_status st = pt_io_mech_parse(mech_yaml, sizeof mech_yaml - 1, "mech.yaml", NULL, &doc, diag);
+    /* a table file: a cycle has the two numeric columns (time_s, speed) */
+    pt_status st = pt_io_mech_parse(mech_yaml, sizeof mech_yaml - 1, "mech.yaml", pt_test_path("data/cycles"), &doc, diag);
     pt_mech_doc_destroy(doc);
     return st;
 }
