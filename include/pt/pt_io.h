@@ -309,7 +309,10 @@ PT_API const char *pt_mech_doc_file(const pt_mech_doc *doc, int index);
  * column of that element. */
 PT_API pt_status pt_mech_doc_model(const pt_mech_doc *doc, pt_mech_model **out, pt_diag *diag);
 /* Fills diag's file, line and column from an element name at the start of its field (the
- * errors of pt_mech_model_create and pt_mech_simulate); nothing when the field names none. */
+ * errors of pt_mech_model_create and pt_mech_simulate; the field becomes "elements.FIELD"), or
+ * with the place of the elements section when it names none. Nothing for a diag that has a file
+ * already, for PT_ERR_NO_MEMORY and for PT_ERR_SOLVER (the integrator's failure is no place in
+ * the file). */
 PT_API void pt_mech_doc_locate(const pt_mech_doc *doc, pt_diag *diag);
 
 #ifdef __cplusplus

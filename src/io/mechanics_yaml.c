@@ -1433,12 +1433,12 @@ const char *pt_mech_doc_element_name(const pt_mech_doc *doc, int element)
 
 void pt_mech_doc_locate(const pt_mech_doc *doc, pt_diag *diag)
 {
-    if (!diag || diag->file[0] || diag->status == PT_ERR_NO_MEMORY) return;
+    /* the integrator's failures name the time, not a place in the file */
+    if (!diag || diag->file[0] || diag->status == PT_ERR_NO_MEMORY || diag->status == PT_ERR_SOLVER) return;
     size_t len = strcspn(diag->field, ".[");
     int e = find_element(doc, diag->field, len);
     if (e < 0) {
         /* no element named: the elements section as a whole */
-        if (diag->status == PT_ERR_SOLVER) return;
         snprintf(diag->file, sizeof diag->file, "%s", doc->file);
         diag->line = doc->elements_line ? doc->elements_line : 1;
         diag->column = doc->elements_column ? doc->elements_column : 1;
