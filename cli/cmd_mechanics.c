@@ -100,8 +100,31 @@ static int write_csv(const char *dir, const pt_mech_doc *doc, const recording *r
     return rc;
 }
 
-/* outputs.svg: the continuous outputs over time; modes.svg: the mode outputs as steps. A plot
- * with no series of its kind is not written. */
+/* The panel of a continuous output in the outputs plot, by the quantity its name ends with:
+ * one panel per kind and unit. */
+static const struct {
+    const char *quantities[3];
+    const char *label;
+} panels[] = {
+    {{"phi", "phi_rel", NULL}, "angle [rad]"},   {{"s", "s_rel", NULL}, "position [m]"},
+    {{"w", "w_rel", NULL}, "speed [rad/s]"},     {{"v", "v_rel", NULL}, "velocity [m/s]"},
+    {{"a", NULL, NULL}, "acceleration [SI]"},    {{"tau", "tau_loss", NULL}, "torque [N m]"},
+    {{"f", NULL, NULL}, "force [N]"},
+};
+#define N_PANELS ((int)(sizeof panels / sizeof panels[0]))
+
+static int panel_of(const char *output_name)
+{
+    const char *dot = strrchr(output_name, '.');
+    const char *q = dot ? dot + 1 : output_name;
+    for (int p = 0; p < N_PANELS; p++)
+        for (int i = 0; i < 3 && panels[p].quantities[i]; i++)
+            if (strcmp(panels[p].quantities[i], q) == 0) return p;
+    return N_PANELS - 1;
+}
+
+/* outputs: the continuous outputs over time, stacked panels by quantity; modes: the mode outputs
+ * as steps. A plot with no series of its kind is not written. */
 static int write_plots(const char *dir, const pt_mech_doc *doc, const recording *r, int *written)
 {
     int n = (int)r->n_rows, m = r->n_outputs;
@@ -109,9 +132,11 @@ static int write_plots(const char *dir, const pt_mech_doc *doc, const recording 
     if (n < 1 || m < 1) return CLI_OK;
     double *cols = pt_malloc((size_t)n * (size_t)(m + 1) * sizeof *cols);
     pt_plot_series *series = pt_malloc((size_t)m * sizeof *series);
-    if (!cols || !series) {
+    int *panel = pt_malloc((size_t)m * sizeof *panel);
+    if (!cols || !series || !panel) {
         pt_free(cols);
         pt_free(series);
+        pt_free(panel);
         return cli_out_of_memory();
     }
     size_t width = 2 + (size_t)m;
@@ -122,22 +147,38 @@ static int write_plots(const char *dir, const pt_mech_doc *doc, const recording 
     const pt_mech_output *outs = pt_mech_doc_outputs(doc);
     int rc = CLI_OK;
     for (int pass = 0; pass < 2 && rc == CLI_OK; pass++) {
-        int ns = 0;
-        for (int k = 0; k < m; k++) {
-            if (is_discrete(outs[k].quantity) != (pass == 1)) continue;
-            series[ns++] = (pt_plot_series){t, cols + (size_t)(k + 1) * (size_t)n, n, pt_mech_doc_output_name(doc, k),
-                                            pass ? PT_PLOT_STEP : PT_PLOT_LINE, 0};
+        /* the continuous outputs panel by panel, the panels that have some numbered from the top */
+        int ns = 0, n_panels = 0, used[N_PANELS];
+        const char *labels[N_PANELS];
+        for (int p = 0; p < (pass ? 1 : N_PANELS); p++) {
+            used[p] = 0;
+            for (int k = 0; k < m; k++) {
+                if (is_discrete(outs[k].quantity) != (pass == 1)) continue;
+                const char *name = pt_mech_doc_output_name(doc, k);
+                if (!pass && panel_of(name) != p) continue;
+                panel[ns] = n_panels;
+                series[ns++] = (pt_plot_series){t, cols + (size_t)(k + 1) * (size_t)n, n, name,
+                                                pass ? PT_PLOT_STEP : PT_PLOT_LINE, 0};
+                used[p] = 1;
+            }
+            if (used[p]) labels[n_panels++] = panels[p].label;
         }
         if (!ns) continue;
         pt_plot_spec sp = {0};
         sp.title = pass ? "Modes" : "Outputs";
         sp.x_label = "time [s]";
-        sp.y_label = pass ? "mode" : "value [SI units]";
+        sp.y_label = pass ? "mode" : labels[0];
         sp.series = series;
         sp.n_series = ns;
+        if (!pass && n_panels > 1) {
+            sp.n_panels = n_panels;
+            sp.series_panel = panel;
+            sp.panel_labels = labels;
+        }
         rc = cli_write_plot(dir, pass ? "modes" : "outputs", &sp);
         if (rc == CLI_OK) *written |= 1 << pass;
     }
+    pt_free(panel);
     pt_free(series);
     pt_free(cols);
     return rc;

@@ -47,6 +47,13 @@ typedef struct pt_plot_spec {
     /* optional category labels: x_categories[i] is written under x = i + 1 instead of numbers */
     const char *const *x_categories;
     int n_categories;
+    /* optional stacked panels sharing the x axis: with n_panels > 1 and series_panel given,
+     * series k is drawn in panel series_panel[k] (0 at the top), each panel with its own y range,
+     * legend and axis label panel_labels[p] in place of y_label (none when panel_labels is NULL);
+     * the x numbers and label go under the lowest panel, the title above the highest. */
+    int n_panels;
+    const int *series_panel;
+    const char *const *panel_labels;
 } pt_plot_spec;
 
 /* Adds name.svg and name.png to the output set (renamed into place by pt_io_outset_commit).

@@ -181,17 +181,15 @@ done:
     return rc;
 }
 
-/* Draws the figure on the initialised stream; returns -1 when some part could not be drawn for
- * lack of memory. */
-static int draw(const pt_plot_spec *s)
+/* Draws one panel of the figure in the viewport rows vy0..vy1: its axes (x numbers and the x
+ * label when x_numbers, the title when title), series and legend; returns -1 when some part
+ * could not be drawn for lack of memory. */
+static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbers, int title)
 {
     int rc = 0;
-    plfontld(1);
-    plschr(0.0, 0.9);
-    pladv(0);
     int has_right = 0;
     for (int k = 0; k < s->n_series; k++) has_right |= s->series[k].right_axis;
-    plvpor(0.10, has_right ? 0.88 : 0.95, 0.12, 0.90);
+    plvpor(0.10, has_right ? 0.88 : 0.95, vy0, vy1);
     double x0, x1, y0, y1;
     range_of(s, 0, &x0, &x1, 1);
     range_of(s, 0, &y0, &y1, 0);
@@ -207,13 +205,13 @@ static int draw(const pt_plot_spec *s)
     plcol0(10);
     plbox("g", 0.0, 0, "g", 0.0, 0);
     plcol0(1);
-    plbox(s->x_categories ? "bc" : "bcnst", 0.0, 0, has_right ? "bnstv" : "bcnstv", 0.0, 0);
+    plbox(s->x_categories ? "bc" : x_numbers ? "bcnst" : "bcst", 0.0, 0, has_right ? "bnstv" : "bcnstv", 0.0, 0);
     for (int k = 0; s->x_categories && k < s->n_categories; k++) {
         double pos = (k + 1 - x0) / (x1 - x0);
         if (pos < 0.0 || pos > 1.0 || !s->x_categories[k]) continue;
         plmtex("b", k % 2 ? 2.6 : 1.2, pos, 0.5, s->x_categories[k]); /* two rows so long labels fit */
     }
-    pllab(s->x_label ? s->x_label : "", s->y_label ? s->y_label : "", s->title ? s->title : "");
+    pllab(s->x_label && x_numbers ? s->x_label : "", s->y_label ? s->y_label : "", s->title && title ? s->title : "");
     if (s->contour) rc |= draw_contour(s);
     int colour = FIRST_SERIES_COLOUR, n_legend = 0;
     int colours[64];
@@ -258,6 +256,40 @@ static int draw(const pt_plot_spec *s)
                  0.1, 0, 1, 1, 0, 0, m, opt, 1.0, 0.8, 1.5, 1.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol,
                  sscale, snum, sym);
     }
+    return rc;
+}
+
+/* Draws the figure on the initialised stream: one panel, or n_panels stacked ones sharing the x
+ * axis (the x range of all the series, numbers and label under the lowest panel, the title
+ * above the highest); returns -1 when some part could not be drawn for lack of memory. */
+static int draw(const pt_plot_spec *s)
+{
+    plfontld(1);
+    plschr(0.0, 0.9);
+    pladv(0);
+    if (s->n_panels <= 1 || !s->series_panel) return draw_panel(s, 0.12, 0.90, 1, 1);
+    pt_plot_series *sub = pt_malloc((size_t)s->n_series * sizeof *sub);
+    if (!sub) return -1;
+    double x0, x1;
+    range_of(s, 0, &x0, &x1, 1);
+    int rc = 0;
+    const double top = 0.92, bottom = 0.10, gap = 0.02;
+    double h = (top - bottom - gap * (s->n_panels - 1)) / s->n_panels;
+    for (int p = 0; p < s->n_panels; p++) {
+        pt_plot_spec one = *s;
+        one.series = sub;
+        one.n_series = 0;
+        for (int k = 0; k < s->n_series; k++)
+            if (s->series_panel[k] == p) sub[one.n_series++] = s->series[k];
+        if (!one.n_series) continue;
+        one.x_min = s->x_min != 0.0 || s->x_max != 0.0 ? s->x_min : x0;
+        one.x_max = s->x_min != 0.0 || s->x_max != 0.0 ? s->x_max : x1;
+        one.y_label = s->panel_labels ? s->panel_labels[p] : NULL;
+        double vy1 = top - p * (h + gap);
+        plschr(0.0, s->n_panels > 3 ? 0.7 : 0.8);
+        rc |= draw_panel(&one, vy1 - h, vy1, p == s->n_panels - 1, p == 0);
+    }
+    pt_free(sub);
     return rc;
 }
 

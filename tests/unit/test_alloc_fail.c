@@ -623,6 +623,14 @@ static pt_status seq_plot(pt_diag *diag)
     sp.contour = map;
     sp.n_levels = 3;
     if (st == PT_OK) st = pt_plot_write(plot_dir, "alloc", &sp, diag);
+    /* the same series in two stacked panels (their scratch is allocated) */
+    const int panel[2] = {0, 1};
+    const char *const labels[2] = {"top", "bottom"};
+    sp.contour = NULL;
+    sp.n_panels = 2;
+    sp.series_panel = panel;
+    sp.panel_labels = labels;
+    if (st == PT_OK) st = pt_plot_write(plot_dir, "alloc_panels", &sp, diag);
     pt_table2d_destroy(map);
     return st;
 }
