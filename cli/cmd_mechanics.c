@@ -251,8 +251,8 @@ int cmd_mechanics(int argc, char **argv)
         "The model file lists signals, elements, connections, initial values and outputs\n"
         "(docs/mechanics.md). The text output gives the events and the final value of every output;\n"
         "--out writes mechanics.csv (a time column and the outputs, two rows at each event: the left\n"
-        "and the right limit), outputs (.svg, .png) with the continuous outputs and modes (.svg, .png)\n"
-        "with the mode outputs. A solver failure exits 1; a network that cannot be solved exits 2.",
+        "and the right limit), outputs (.svg, .png) with the continuous outputs in panels by quantity\n"
+        "and modes (.svg, .png) with the mode outputs. A solver failure exits 1; a network that cannot be solved exits 2.",
         1, 1};
     cli_common c;
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
