@@ -135,8 +135,10 @@ if os.path.isfile(csv_path):
     t.check(all(times[i] <= times[i + 1] for i in range(len(times) - 1)), "CSV times never decrease")
     grid = [k * 0.01 for k in range(151)]
     t.check(all(any(abs(x - g) < 1e-9 for x in times) for g in grid), "CSV has every dt_out_s row")
+    # cJSON writes 15 significant digits when they read back within its relative epsilon, the
+    # CSV 17: the same double agrees to ~1e-15 relative, far inside 1e-12
     for e in (j2 or {}).get("events", []):
-        same = [i for i, x in enumerate(times) if x == e["time_s"]]
+        same = [i for i, x in enumerate(times) if abs(x - e["time_s"]) <= 1e-12 * max(1.0, abs(x))]
         t.check(len(same) >= 2, "event at %r has two rows (left and right limit), got %d" % (e["time_s"], len(same)))
     # every value written with 17 significant digits reads back as the same double
     with open(csv_path, encoding="utf-8") as f:
