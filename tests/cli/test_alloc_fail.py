@@ -38,6 +38,17 @@ with open(small, "w") as f:
             "  idle_speed_rpm: 800\n  max_speed_rpm: 6000\n"
             "transmission: {gear_ratios: [3.5, 2.1, 1.4, 1.0, 0.8], final_drive_ratio: 4.1}\n")
 out = os.path.join(tmp, "out")
+# a mechanics model: two inertias and a clutch that engages by a step (one event)
+mech = os.path.join(tmp, "mech.yaml")
+with open(mech, "w") as f:
+    f.write("simulation: {t_end_s: 0.1, dt_out_s: 0.01}\n"
+            "signals: {u: {type: step, height: 1, start_s: 0.05}}\n"
+            "elements:\n"
+            "  J1: {type: inertia, inertia_kgm2: 1}\n"
+            "  c: {type: clutch, mu: 0.5, fn_max_n: 20, input: u}\n"
+            "  J2: {type: inertia, inertia_kgm2: 2}\n"
+            "connections: [[J1.flange_b, c.flange_a], [c.flange_b, J2.flange_a]]\n"
+            "initial: {J1.w: 10}\n")
 
 commands = [
     ["cycle", "stats", "hwfet"],
@@ -45,6 +56,7 @@ commands = [
     ["perf", small],
     ["coastdown", small],
     ["roadload", small],
+    ["mechanics", mech],
 ]
 # More allocations: --json (cJSON allocates through the same hook), the engine fit, the batch
 # (a database of ~90 text columns, about 300 allocations), --out (plots, 0.1 s a run). Under the
@@ -58,6 +70,7 @@ if "ASAN_OPTIONS" not in os.environ:
          "--engine", small],
         ["fastsim", "batch", db, "--jobs", "1"],
         ["run", small, "--cycle", cycle, "--fuel-model", "willans", "--out", out],
+        ["mechanics", mech, "--json", "--out", os.path.join(tmp, "mech_out")],
     ]
 
 env = dict(os.environ)
