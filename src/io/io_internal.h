@@ -31,6 +31,9 @@ pt_status pti_plot_render(const struct pt_plot_spec *spec, const char *device, c
  * scalar; node_kind: "a mapping", "a list", "nothing" or "text"; has_nul: a scalar holding NUL. */
 struct yaml_document_s;
 struct yaml_node_s;
+/* Reads a YAML file (at most PT_IO_MAX_YAML_BYTES; *data freed with pt_free) and writes its
+ * folder into dir ("" for a bare file name): the base of the file names inside it. */
+pt_status pti_yaml_read(const char *path, char **data, size_t *size, char *dir, size_t dir_cap, pt_diag *diag);
 pt_status pti_yaml_load(const char *data, size_t size, const char *source, struct yaml_document_s *ydoc, int *loaded,
                         pt_diag *diag);
 pt_status pti_yaml_fail(const char *source, const struct yaml_node_s *node, pt_status st, const char *field,

@@ -1366,17 +1366,10 @@ pt_status pt_io_mech_parse(const char *data, size_t size, const char *source, co
 pt_status pt_io_mech_load(const char *path, pt_mech_doc **out, pt_diag *diag)
 {
     *out = NULL;
-    char *data;
+    char *data, dir[PT_DIAG_FILE_MAX];
     size_t size;
-    pt_status st = pt_io_read_file(path, PT_IO_MAX_YAML_BYTES, &data, &size, diag);
+    pt_status st = pti_yaml_read(path, &data, &size, dir, sizeof dir, diag);
     if (st != PT_OK) return st;
-    char dir[PT_DIAG_FILE_MAX];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = '\0';
-    else
-        dir[0] = '\0';
     st = pt_io_mech_parse(data, size, path, dir, out, diag);
     pt_free(data);
     return st;

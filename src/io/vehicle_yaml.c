@@ -1013,17 +1013,10 @@ pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source,
 pt_status pt_io_vehicle_load(const char *path, const pt_vehicle_load_opts *opts, pt_vehicle_doc **out, pt_diag *diag)
 {
     *out = NULL;
-    char *data;
+    char *data, dir[PT_DIAG_FILE_MAX];
     size_t size;
-    pt_status st = pt_io_read_file(path, PT_IO_MAX_YAML_BYTES, &data, &size, diag);
+    pt_status st = pti_yaml_read(path, &data, &size, dir, sizeof dir, diag);
     if (st != PT_OK) return st;
-    char dir[PT_DIAG_FILE_MAX];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = '\0';
-    else
-        dir[0] = '\0';
     st = pt_io_vehicle_parse(data, size, path, dir, opts, out, diag);
     pt_free(data);
     return st;
@@ -1064,6 +1057,19 @@ pt_status pti_yaml_load(const char *data, size_t size, const char *source, yaml_
     if (st != PT_OK) return st;
     walker w = {NULL, NULL, source, 0, 0, diag};
     return load_yaml(&w, data, size, ydoc, loaded);
+}
+
+pt_status pti_yaml_read(const char *path, char **data, size_t *size, char *dir, size_t dir_cap, pt_diag *diag)
+{
+    pt_status st = pt_io_read_file(path, PT_IO_MAX_YAML_BYTES, data, size, diag);
+    if (st != PT_OK) return st;
+    snprintf(dir, dir_cap, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        dir[0] = '\0';
+    return PT_OK;
 }
 
 pt_status pti_yaml_fail(const char *source, const yaml_node_t *node, pt_status st, const char *field, const char *reason,
