@@ -175,11 +175,15 @@ if t.check(rc == 0, "a file without dt_out_s runs (%r)" % err):
             "default dt_out_s is t_end / 500: 501 grid rows plus the event rows (got %d rows)" % len(rows))
 rc, j5, err = run_json("clutches.yaml", "--method", "dp5")
 t.check(rc == 0 and j5 is not None, "--method dp5 runs (%r)" % err)
-if j5 and final:
+rc, jc, err = run_json("clutches.yaml", "--method", "cvode")
+t.check(rc == 0 and jc is not None, "--method cvode runs (%r)" % err)
+if j5 and jc:
     # both integrators run to rel_tol 1e-8 / abs_tol 1e-10 with located events; 1e-5 rad/s on
     # speeds of order 10 is far above those tolerances and far below any modelling difference
-    t.check(all(abs(j5["final"][k] - final[k]) < 1e-5 for k in ("J1.w", "clutch1.w_rel", "clutch2.w_rel")),
-            "dp5 and cvode agree on the final speeds: %r vs %r" % (j5.get("final"), final))
+    t.check(all(abs(j5["final"][k] - jc["final"][k]) < 1e-5 for k in ("J1.w", "clutch1.w_rel", "clutch2.w_rel")),
+            "dp5 and cvode agree on the final speeds: %r vs %r" % (j5.get("final"), jc.get("final")))
+    t.check(j5["steps"] != jc["steps"] or j5["rhs_evaluations"] != jc["rhs_evaluations"],
+            "--method changes the integrator (steps and evaluations differ)")
 rc, out, err = run("clutches.yaml", "--method", "rk4")
 t.check(rc == 2 and "--method" in err and out == "", "an unknown --method is a usage error (rc %d, %r)" % (rc, err))
 rc, out, err = run("clutches.yaml", "--t-end-s", "0")
