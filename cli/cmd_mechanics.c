@@ -242,7 +242,7 @@ int cmd_mechanics(int argc, char **argv)
         {"--t-end-s", OPT_DOUBLE, &t_end, "T", "simulate to T seconds (default: the file's simulation.t_end_s, or 1)",
          &t_end_given},
         {"--dt-out-s", OPT_DOUBLE, &dt_out, "D", "output interval (default: the file's, or t_end / 500)", &dt_given},
-        {"--method", OPT_STRING, &method, "cvode|dp5", "integrator: CVODE (default) or Dormand-Prince 5(4)", NULL},
+        {"--method", OPT_STRING, &method, "cvode|dp5", "integrator: Dormand-Prince 5(4) (the default) or CVODE (Adams)", NULL},
     };
     static const cli_command_info info = {
         "mechanics", "MODEL.yaml [--t-end-s T] [--dt-out-s D] [--method cvode|dp5] [--json] [--out DIR]",
