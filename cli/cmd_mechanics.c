@@ -221,16 +221,18 @@ static void print_text(const char *path, const pt_mech_doc *doc, const pt_mech_r
     for (int k = 0; k < r->n_outputs; k++) printf("  %-*s %.10g\n", wide, pt_mech_doc_output_name(doc, k), final[k]);
 }
 
-/* the exit code of a failed simulation: a network that cannot go on is bad input, the
- * integrator giving up or memory running out is a failed run */
+/* the exit code of a failed simulation: the integrator giving up or memory running out is a
+ * failed run; options out of range (from the file or the command line: no one place) and a
+ * network that cannot go on (at its element) are bad input */
 static int simulate_failed(const pt_mech_doc *doc, pt_diag *diag, const recording *r)
 {
     if (r->out_of_memory) return cli_out_of_memory();
-    if (diag->status == PT_ERR_INFEASIBLE || diag->status == PT_ERR_INVALID_ARG) {
-        pt_mech_doc_locate(doc, diag);
-        return cli_fail(diag, CLI_BAD_INPUT);
-    }
-    return cli_fail(diag, CLI_RUN_FAILED);
+    if (diag->status == PT_ERR_SOLVER || diag->status == PT_ERR_NO_MEMORY) return cli_fail(diag, CLI_RUN_FAILED);
+    static const char *const options[] = {"t_end_s", "dt_out_s", "rel_tol", "abs_tol", "method", "max_events"};
+    int option = 0;
+    for (size_t i = 0; i < sizeof options / sizeof options[0]; i++) option |= strcmp(diag->field, options[i]) == 0;
+    if (!option) pt_mech_doc_locate(doc, diag);
+    return cli_fail(diag, CLI_BAD_INPUT);
 }
 
 int cmd_mechanics(int argc, char **argv)
