@@ -257,9 +257,8 @@ int cmd_mechanics(int argc, char **argv)
         "and modes (.svg, .png) with the mode outputs. A solver failure exits 1; a network that cannot be solved exits 2.",
         1, 1};
     cli_common c;
-    int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
+    int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_SET, &c);
     if (rc) return rc;
-    if (c.n_sets) return cli_usage_error("--set is not used by ptsim mechanics (edit the model file)");
     if (t_end_given && !(t_end > 0.0)) return cli_usage_error("--t-end-s: must be positive (got %g, expected > 0)", t_end);
     if (dt_given && !(dt_out > 0.0)) return cli_usage_error("--dt-out-s: must be positive (got %g, expected > 0)", dt_out);
     pt_ode_method m = PT_ODE_ADAMS;
