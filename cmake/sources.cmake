@@ -59,6 +59,7 @@ set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/cycles.c
   ${PROJECT_SOURCE_DIR}/src/io/fastsim_import.c
   ${PROJECT_SOURCE_DIR}/src/io/fileio.c
+  ${PROJECT_SOURCE_DIR}/src/io/mechanics_yaml.c
   ${PROJECT_SOURCE_DIR}/src/io/maps.c
   ${PROJECT_SOURCE_DIR}/src/io/outset.c
   ${PROJECT_SOURCE_DIR}/src/io/plot.c
@@ -74,6 +75,7 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/cmd_fastsim.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_format.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_import.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_mechanics.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_perf.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_roadload.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_run.c
