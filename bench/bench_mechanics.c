@@ -42,6 +42,7 @@ static void run(void *p)
     }
 }
 
+static void report(const char *name, ctx *c, int samples);
 static void report(const char *name, ctx *c, int samples)
 {
     double lo, hi;
@@ -192,9 +193,54 @@ static void chain(void)
     pt_mech_model_destroy(cx.m);
 }
 
+/* every shipped example, through the file reader, with the file's options (DP5) and CVODE */
+static void examples(void)
+{
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s/examples/mechanics", PT_SOURCE_DIR);
+    DIR *dh = opendir(dir);
+    if (!dh) {
+        fprintf(stderr, "bench_mechanics: no %s\n", dir);
+        return;
+    }
+    char names[32][128];
+    int nf = 0;
+    struct dirent *de;
+    while ((de = readdir(dh)) != NULL && nf < 32) {
+        size_t l = strlen(de->d_name);
+        if (l > 5 && strcmp(de->d_name + l - 5, ".yaml") == 0) snprintf(names[nf++], 128, "%s", de->d_name);
+    }
+    closedir(dh);
+    qsort(names, (size_t)nf, sizeof names[0], (int (*)(const void *, const void *))strcmp);
+    for (int i = 0; i < nf; i++) {
+        char path[1200];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        pt_mech_doc *doc = NULL;
+        pt_diag dg = {0};
+        ctx cx = {0};
+        if (pt_io_mech_load(path, &doc, &dg) != PT_OK || pt_mech_doc_model(doc, &cx.m, &dg) != PT_OK) {
+            fprintf(stderr, "%s: %s %s\n", names[i], dg.field, dg.reason ? dg.reason : "");
+            abort();
+        }
+        cx.opts = pt_mech_doc_sim_opts(doc);
+        cx.n_out = pt_mech_doc_output_count(doc) < 64 ? pt_mech_doc_output_count(doc) : 64;
+        memcpy(cx.outs, pt_mech_doc_outputs(doc), (size_t)cx.n_out * sizeof cx.outs[0]);
+        char label[200];
+        snprintf(label, sizeof label, "example %s (DP5)", names[i]);
+        cx.opts.method = PT_ODE_DP5;
+        report(label, &cx, 21);
+        snprintf(label, sizeof label, "example %s (CVODE)", names[i]);
+        cx.opts.method = PT_ODE_ADAMS_FIXED_POINT;
+        report(label, &cx, 11);
+        pt_mech_model_destroy(cx.m);
+        pt_mech_doc_destroy(doc);
+    }
+}
+
 int main(void)
 {
     coupled_clutches();
     if (!getenv("PT_BENCH_ONLY_CC")) chain();
+    examples();
     return 0;
 }

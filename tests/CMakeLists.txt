@@ -75,8 +75,7 @@ endif()
 # build tree at test time by the fixture, a few seconds, together with a check that twice the step
 # changes nothing that the tube could see), their physical properties (momentum, energy, modes
 # against speeds), the tube rule's self-test, and every example of
-# examples/mechanics against its reference. The examples test needs the `ptsim mechanics` command;
-# until the CLI has it the test is registered disabled, so that ctest lists it as not run.
+# examples/mechanics against its reference, with the default integrator and with CVODE.
 set(PT_MECH_REF_DIR ${CMAKE_CURRENT_BINARY_DIR}/mechanics_ref)
 add_test(NAME mechanics.reference COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/reference.py
   all --check --out ${PT_MECH_REF_DIR})
@@ -90,10 +89,8 @@ add_test(NAME mechanics.examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_S
   $<TARGET_FILE:ptsim> ${PT_MECH_REF_DIR})
 set_tests_properties(mechanics.examples PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_REQUIRED mechanics_ref
   ENVIRONMENT "PTSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/commands.h)
-file(READ ${PROJECT_SOURCE_DIR}/cli/commands.h PT_CLI_COMMANDS_TEXT)
-string(FIND "${PT_CLI_COMMANDS_TEXT}" "\"mechanics\"" PT_HAS_MECHANICS_COMMAND)
-if(PT_HAS_MECHANICS_COMMAND EQUAL -1)
-  message(STATUS "ptsim has no mechanics command yet: test mechanics.examples is disabled")
-  set_tests_properties(mechanics.examples PROPERTIES DISABLED TRUE)
-endif()
+# the same examples through SUNDIALS' CVODE (Adams): the second integration route
+add_test(NAME mechanics.examples_cvode COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mechanics/test_examples.py
+  $<TARGET_FILE:ptsim> ${PT_MECH_REF_DIR} --method cvode)
+set_tests_properties(mechanics.examples_cvode PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_REQUIRED mechanics_ref
+  ENVIRONMENT "PTSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

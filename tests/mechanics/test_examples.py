@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""test_examples.py PTSIM REFDIR - every mechanics example against its independent reference.
+"""test_examples.py PTSIM REFDIR [OPTION ...] - every mechanics example against its independent reference.
 
 For each system of reference.py: runs `ptsim mechanics examples/mechanics/STEM.yaml --out DIR`,
 reads DIR/mechanics.csv, requires exactly the reference's columns in the reference's order, and
@@ -21,10 +21,10 @@ import tube  # noqa: E402
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: test_examples.py PTSIM REFDIR", file=sys.stderr)
+    if len(argv) < 2:
+        print("usage: test_examples.py PTSIM REFDIR [PTSIM_OPTION ...]", file=sys.stderr)
         return 2
-    ptsim, refdir = argv
+    ptsim, refdir, extra = argv[0], argv[1], argv[2:]
     env = clitest.test_env(SRC)
     tally = clitest.Tally()
     work = tempfile.mkdtemp(prefix="ptsim_mech_")
@@ -36,7 +36,7 @@ def main(argv):
             out = os.path.join(work, stem)
             if not tally.check(os.path.isfile(model), "%s: model file %s missing" % (stem, model)):
                 continue
-            rc, so, se = clitest.run_ptsim(ptsim, env, "mechanics", model, "--out", out)
+            rc, so, se = clitest.run_ptsim(ptsim, env, "mechanics", model, "--out", out, *extra)
             if not tally.check(rc == 0, "%s: ptsim mechanics exited %d: %s" % (stem, rc, (se or so).strip()[:400])):
                 continue
             csv_path = os.path.join(out, "mechanics.csv")

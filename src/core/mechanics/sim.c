@@ -1191,8 +1191,14 @@ pt_status pt_mech_simulate(const pt_mech_model *m, const pt_mech_sim_opts *opts,
         pt_ode_set_stop_time(ode, t_stop, NULL);
         double tr = t;
         int ev = -1, dir = 0;
-        st = pt_ode_step(ode, t_stop, &tr, ycur, &ev, &dir, diag);
-        if (st != PT_OK) goto done;
+        if (t_stop < t_end && t_stop - t <= 1e-11 * (1.0 + t)) {
+            /* an event located a hair before a break: the break is here (CVODE refuses a
+             * step that short) */
+            tr = t_stop;
+        } else {
+            st = pt_ode_step(ode, t_stop, &tr, ycur, &ev, &dir, diag);
+            if (st != PT_OK) goto done;
+        }
         int at_break = ev < 0 && tr >= t_stop && t_stop < t_end;
         int special = ev >= 0 || at_break;
         /* the output rows inside the step, from the integrator's interpolation */
