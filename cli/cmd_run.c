@@ -115,6 +115,7 @@ static void summary_json(cJSON *o, const pt_run_summary *s, int electric)
     cli_json_number(o, "engine_on_s", s->engine_on_s);
     cli_json_number(o, "fuel_cutoff_s", s->fuel_cutoff_s);
     cli_json_number(o, "idle_s", s->idle_s);
+    cli_json_number(o, "accessory_unserved_j", s->accessory_unserved_j);
     cli_json_number(o, "mean_engine_efficiency", s->mean_engine_efficiency);
     if (isfinite(s->mean_engine_efficiency) || !(s->energy.fuel_j > 0.0))
         cJSON_AddNullToObject(o, "mean_engine_efficiency_null_reason");
@@ -514,6 +515,9 @@ static void print_text(const char *veh, const char *cyc, const pt_run_opts *o, c
            s->trace_miss_steps);
     printf("map out of range         %ld queries (fuel map), %ld (motor map); %d steps above full load\n",
            s->fuel_map_out_of_range, s->motor_map_out_of_range, s->above_full_load_steps);
+    if (s->accessory_unserved_j > 0.0)
+        printf("accessories              %.1f kJ asked beyond the engine's full load, not served\n",
+               s->accessory_unserved_j / 1e3);
     printf("tractive energy          +%.3f / %.3f kWh/100km (aero %.0f %%, rolling %.0f %%, grade %.0f %%, kinetic %.0f %%)\n",
            pt_j_to_kwh(s->tractive.positive_j_per_m) * 1e5, pt_j_to_kwh(s->tractive.negative_j_per_m) * 1e5,
            100 * s->tractive.share_aero, 100 * s->tractive.share_rolling, 100 * s->tractive.share_grade,

@@ -166,8 +166,11 @@ typedef struct pt_run_summary {
                                             or beyond the motor envelope or battery limits */
     int shifts;
     double engine_on_s, fuel_cutoff_s, idle_s;
-    double mean_engine_efficiency;       /* positive brake energy / fuel energy; NaN above 1 (work
-                                            asked beyond full load) or without fuel */
+    double mean_engine_efficiency;       /* positive brake energy / fuel energy; NaN above 1 or
+                                            without fuel */
+    double accessory_unserved_j;         /* accessory energy asked beyond the engine's full load (an
+                                            accessory load it cannot serve at the speeds of the run):
+                                            not in energy.accessory_j, which is what was served */
     pt_energy_audit energy;
     pt_tractive_energy tractive;
 } pt_run_summary;

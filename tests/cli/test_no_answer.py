@@ -17,8 +17,10 @@ Cases:
 - engine cycle at extreme ratios (compression, cut-off, pressure 1e300, heat input 1e300): exit
   2 with one line naming the option and the allowed range; the edge r = 1000 computes;
 - run with an accessory load the engine cannot serve: --accessory-w 1e9 exits 1 with one line;
-  a load above what the engine gives at the run's speeds (70 kW) leaves mean_engine_efficiency
-  null with its reason (it was 1.43, and 20 411 at 1 GW), a normal one (1 kW) a number below 1.
+  a load above what the engine gives at the run's speeds (70 kW) is counted as the engine's work
+  up to full load (engine_loss_j > 0: it was -29 MJ, the efficiency 1.43), the accessories
+  getting the rest and accessory_unserved_j the remainder of their demand; a normal load (1 kW)
+  is served in full.
 Prints "N passed, N failed".
 """
 import json
@@ -165,11 +167,15 @@ p = run("run", CAR, "--cycle", "udds", "--accessory-w", "1e9", "--json")
 T.check(p.returncode == 1 and one_line(p.stderr, "engine.accessory_power_w: the engine cannot serve") and p.stdout == "",
         f"run --accessory-w 1e9: exit 1, one line ({p.returncode}: {p.stderr!r})")
 rc, d, err = run_json("run", CAR, "--cycle", "udds", "--accessory-w", "70000")
-T.check(rc == 0 and d is not None and d["mean_engine_efficiency"] is None and
-        "more than its full load" in (d.get("mean_engine_efficiency_null_reason") or ""),
-        f"run --accessory-w 70000: efficiency null with the reason ({rc}: {d and d.get('mean_engine_efficiency')})")
+e = d["energy"] if d else {}
+T.check(rc == 0 and d is not None and d["accessory_unserved_j"] > 0 and e["engine_loss_j"] > 0 and
+        0 < d["mean_engine_efficiency"] < 1 and
+        abs(e["accessory_j"] + d["accessory_unserved_j"] - 70000 * d["engine_on_s"]) <= 1e-9 * 70000 * d["engine_on_s"],
+        f"run --accessory-w 70000: the engine's work up to full load, the rest unserved "
+        f"({rc}: {d and (d.get('accessory_unserved_j'), e.get('engine_loss_j'), d.get('mean_engine_efficiency'))})")
 rc, d, err = run_json("run", CAR, "--cycle", "udds", "--accessory-w", "1000")
-T.check(rc == 0 and d is not None and 0 < d["mean_engine_efficiency"] < 1 and d["mean_engine_efficiency_null_reason"] is None,
+T.check(rc == 0 and d is not None and 0 < d["mean_engine_efficiency"] < 1 and d["mean_engine_efficiency_null_reason"] is None
+        and d["accessory_unserved_j"] == 0,
         f"run --accessory-w 1000: an efficiency ({rc}: {d and d.get('mean_engine_efficiency')})")
 
 sys.exit(T.summary())

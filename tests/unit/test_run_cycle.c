@@ -422,6 +422,7 @@ static void assert_same_run(const pt_run_summary *fast, const pt_run_summary *ge
     SAME(energy.engine_loss_j, te);    SAME(energy.motor_loss_j, te);  SAME(energy.battery_loss_j, te);
     SAME(energy.accessory_j, te);      SAME(energy.regen_j, te);       SAME(energy.residual_j, te);
     SAME(battery_out_j, te);           SAME(battery_terminal_j, te);   SAME(wall_j, te);
+    SAME(accessory_unserved_j, te);
     SAME(tractive.positive_j, te);     SAME(tractive.negative_j, te);  SAME(tractive.braking_j, te);
     SAME(tractive.positive_j_per_m, rel(general->tractive.positive_j_per_m));
     SAME(tractive.negative_j_per_m, rel(general->tractive.negative_j_per_m));
@@ -565,6 +566,49 @@ static void test_specialised_loops_match_general(void **state)
     }
 }
 
+/* An accessory load between what the engine gives at idle and its peak power: the engine runs
+ * at full load where it is asked for more, and the audit says so term by term: the engine's
+ * work is at most its full load (engine_loss_j = fuel - work > 0; it was -15 MJ at 60 kW on the
+ * UDDS, the accessories counted at their demand), the accessories' energy is what they got and
+ * the rest is accessory_unserved_j (together the demand over the engine-on time), the balance
+ * closes, and the specialised loop agrees with the general code. */
+static void test_accessory_beyond_full_load(void **state)
+{
+    (void)state;
+    fixture f;
+    load("data/vehicles/compact_gasoline.yaml", NULL, 0, &f);
+    pt_series *c = cycle("udds");
+    const double loads_w[] = {1000.0, 20000.0, 60000.0};
+    for (int k = 0; k < 3; k++) {
+        for (int meth = 0; meth < 2; meth++) {
+            pt_run_opts o = pt_run_opts_default();
+            o.accessory_power_w = loads_w[k];
+            o.method = meth ? PT_METHOD_FORWARD : PT_METHOD_BACKWARD;
+            pt_drive *d;
+            assert_int_equal(pt_drive_create(f.model, &o, &d, NULL), PT_OK);
+            pt_run_summary fast, general;
+            assert_int_equal(pt_drive_run(d, c, NULL, NULL, &fast, NULL), PT_OK);
+            assert_int_equal(pt_drive_run(d, c, null_rec, NULL, &general, NULL), PT_OK);
+            if (!meth) assert_same_run(&fast, &general, "accessory beyond full load");
+            const pt_energy_audit *e = &general.energy;
+            double demand_j = loads_w[k] * general.engine_on_s;
+            assert_true(e->engine_loss_j > 0.0);
+            assert_true(e->accessory_j >= 0.0 && general.accessory_unserved_j >= 0.0);
+            /* the demand, split into served and unserved: 1e-12 per step over ~1400 steps */
+            assert_near(e->accessory_j + general.accessory_unserved_j, demand_j, 1e-9 * demand_j);
+            assert_near(e->residual_j, 0.0, 1e-9 * e->fuel_j);
+            assert_true(general.mean_engine_efficiency > 0.1 && general.mean_engine_efficiency < 0.5);
+            if (k == 0)
+                assert_true(general.accessory_unserved_j == 0.0);
+            else
+                assert_true(general.accessory_unserved_j > 0.1 * demand_j);
+            pt_drive_destroy(d);
+        }
+    }
+    pt_series_destroy(c);
+    unload(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -573,6 +617,7 @@ int main(void)
         cmocka_unit_test(test_bev),                 cmocka_unit_test(test_shift_strategies),
         cmocka_unit_test(test_cvt_and_unsupported), cmocka_unit_test(test_recorder),
         cmocka_unit_test(test_specialised_loops_match_general), cmocka_unit_test(test_loss_model),
+        cmocka_unit_test(test_accessory_beyond_full_load),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

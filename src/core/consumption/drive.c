@@ -314,6 +314,23 @@ static void step_take(const pt_drive *d, run_state *s, double v0, double v1, dou
     r->above_full_load = 1;
 }
 
+/* the part of the engine torque t_e (N m) at w_e beyond the full load t_max: work asked of the
+ * engine that it cannot deliver (>= 0). A step taken gets there only with an accessory load the
+ * engine cannot serve (at idle, clutch open, on overrun, or a step lowered to its limit): the
+ * audit counts the engine's work up to full load and the accessories' energy as what they got,
+ * the rest as accessory_unserved_j. */
+static inline double engine_short_nm(double t_e, double t_max)
+{
+    return t_e > t_max * (1.0 + 1e-9) ? t_e - t_max : 0.0; /* the step's feasibility margin */
+}
+
+/* the full-load torque at w_e, or +inf when t_e is below the curve's floor (no lookup) */
+static double engine_t_max_nm(const pt_drive *d, run_state *s, double w_e, double t_e)
+{
+    return pti_below_floor(&d->fl_floor, w_e, t_e) ? (double)INFINITY
+                                                    : pt_table1d_eval_hinted(d->model->full_load, w_e, &s->fl_hint);
+}
+
 static void commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_summary *sum)
 {
     double dt = r->dt, vm = r->vm;
@@ -339,9 +356,13 @@ static void commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_su
         e->fuel_j += fj;
         sum->fuel_kg += r->fuel_kgps * dt;
         if (r->engine_on) {
-            e->accessory_j += r->p_acc * dt;
-            e->engine_loss_j += fj - r->p_e * dt;
-            if (r->p_e > 0.0) sum->mean_engine_efficiency += r->p_e * dt; /* J here, a ratio at the end */
+            double short_w = engine_short_nm(r->t_e, engine_t_max_nm(d, s, r->w_e, r->t_e)) * r->w_e;
+            double p_e = r->p_e - short_w; /* the brake power delivered */
+            double unserved_w = fmin(short_w, r->p_acc);
+            e->accessory_j += (r->p_acc - unserved_w) * dt;
+            sum->accessory_unserved_j += unserved_w * dt;
+            e->engine_loss_j += fj - p_e * dt;
+            if (p_e > 0.0) sum->mean_engine_efficiency += p_e * dt; /* J here, a ratio at the end */
             sum->engine_on_s += dt;
         }
         if (r->cutoff) sum->fuel_cutoff_s += dt;
@@ -462,6 +483,7 @@ typedef struct lean_sums {
     /* the vehicle's steps */
     double aero_j, rolling_j, grade_j, kinetic_j, braking_j, driveline_j, distance_m;
     double fuel_kg, engine_j, engine_neg_j, off_s, cutoff_s, idle_s, general_s;
+    double acc_short_j; /* work asked beyond full load (engine_short_nm): accessory demand not served */
     double motor_el_j, motor_mech_j, battery_loss_j, regen_j;
     long fuel_oor, motor_oor;
     int shifts;
@@ -501,8 +523,10 @@ PTI_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
         pti_standstill e = pti_engine_standstill(o->start_stop, d->w_idle, d->acc_w, d->idle_fuel_kgps);
         L->idle_s += dt;
         if (e.on) {
+            double short_w = engine_short_nm(e.t_nm, engine_t_max_nm(d, s, e.w_radps, e.t_nm)) * e.w_radps;
             L->fuel_kg += e.fuel_kgps * dt;
-            L->engine_j += e.p_w * dt;
+            L->engine_j += (e.p_w - short_w) * dt;
+            L->acc_short_j += short_w * dt;
         } else {
             L->off_s += dt;
         }
@@ -569,7 +593,12 @@ PTI_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
      * energy, the fuel energy and the engine loss are formed at the end) */
     L->kinetic_j += f_inertia * vm * dt;
     L->driveline_j += p_dl * dt;
-    L->engine_j += t_e * we * dt;
+    {
+        /* t_max was found for the torque before the clutch and overrun rules, which only lower it */
+        double short_nm = engine_short_nm(t_e, t_max);
+        L->engine_j += (t_e - short_nm) * we * dt;
+        L->acc_short_j += short_nm * we * dt;
+    }
     if (s->gear >= 0 && k != s->gear) {
         L->shifts++;
         s->since_shift_s = 0.0;
@@ -1013,7 +1042,9 @@ PTI_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
         e->fuel_j += fuel_j;
         sum->fuel_kg += L.fuel_kg;
         double on_s = lean_s - L.off_s;
-        e->accessory_j += d->acc_w * on_s;
+        double unserved_j = fmin(L.acc_short_j, d->acc_w * on_s);
+        e->accessory_j += d->acc_w * on_s - unserved_j;
+        sum->accessory_unserved_j += unserved_j;
         e->engine_loss_j += fuel_j - L.engine_j;
         sum->mean_engine_efficiency += L.engine_j - L.engine_neg_j;
         sum->engine_on_s += on_s;
