@@ -10,6 +10,14 @@
 pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag);
 pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag);
 
+/* The same readers on a parsed table (the path loaders of maps.c and pt_io.h call these; the
+ * fuzz target feeds them one table each). Nothing is owned by c; *block as above. */
+pt_status pti_map_fuel_csv(const pt_csv *c, pt_grid *out, double **block, pt_diag *diag);
+pt_status pti_map_efficiency_csv(const pt_csv *c, pt_grid *out, double **block, pt_diag *diag);
+pt_status pti_map_full_load_csv(const pt_csv *c, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag);
+pt_status pti_map_envelope_csv(const pt_csv *c, pt_curve *motoring, pt_curve *generating, pt_diag *diag);
+pt_status pti_map_battery_csv(const pt_csv *c, double temperature_c, pt_battery_def *battery, pt_diag *diag);
+
 /* Index of the first column among the candidate names (NULL-terminated), or -1. */
 int pti_csv_find(const pt_csv *csv, const char *const *names);
 

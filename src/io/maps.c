@@ -238,11 +238,9 @@ static pt_status missing_cols(pt_diag *diag, const pt_csv *c, const char *reason
     return map_fail(diag, c, c->header_line > 0 ? c->header_line : 1, "header", reason, expected);
 }
 
-pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
+pt_status pti_map_fuel_csv(const pt_csv *c, pt_grid *out, double **block, pt_diag *diag)
 {
-    pt_csv *c;
-    pt_status st = pt_csv_load(path, &c, diag);
-    if (st != PT_OK) return st;
+    pt_status st;
     double ss;
     int ks = speed_column(c, &ss), kt = pti_csv_find(c, torque_names);
     static const char *const gps[] = {"fuel_g_per_s", "fuel_gps", NULL};
@@ -264,6 +262,15 @@ pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_d
         if (st == PT_OK) st = check_fuel_values(c, cols[0], diag);
         if (st == PT_OK) st = build_grid(c, ks, ss, kt, 1.0, fn, cols, out, block, diag);
     }
+    return st;
+}
+
+pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
+{
+    pt_csv *c;
+    pt_status st = pt_csv_load(path, &c, diag);
+    if (st != PT_OK) return st;
+    st = pti_map_fuel_csv(c, out, block, diag);
     pt_csv_destroy(c);
     return st;
 }
@@ -287,11 +294,9 @@ static pt_status fill_curve(const pt_csv *c, int kx, double sx, int ky, double s
     return PT_OK;
 }
 
-pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag)
+pt_status pti_map_full_load_csv(const pt_csv *c, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag)
 {
-    pt_csv *c;
-    pt_status st = pt_csv_load(path, &c, diag);
-    if (st != PT_OK) return st;
+    pt_status st = PT_OK;
     double ss;
     static const char *const tq[] = {"max_torque_nm", "max_torque_Nm", "torque_nm", "torque_Nm", NULL};
     static const char *const ct[] = {"closed_throttle_torque_nm", "closed_throttle_torque_Nm", NULL};
@@ -301,6 +306,15 @@ pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *
                           "speed_rpm or speed_radps, max_torque_nm");
     if (st == PT_OK) st = fill_curve(c, ks, ss, kt, 1.0, full_load, diag);
     if (st == PT_OK && kc >= 0 && closed_throttle) st = fill_curve(c, ks, ss, kc, 1.0, closed_throttle, diag);
+    return st;
+}
+
+pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag)
+{
+    pt_csv *c;
+    pt_status st = pt_csv_load(path, &c, diag);
+    if (st != PT_OK) return st;
+    st = pti_map_full_load_csv(c, full_load, closed_throttle, diag);
     pt_csv_destroy(c);
     return st;
 }
@@ -311,11 +325,9 @@ static double eff_value(const pt_csv *c, int r, const int *cols, double sx)
     return pt_csv_at(c, r, cols[0]);
 }
 
-pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag)
+pt_status pti_map_efficiency_csv(const pt_csv *c, pt_grid *out, double **block, pt_diag *diag)
 {
-    pt_csv *c;
-    pt_status st = pt_csv_load(path, &c, diag);
-    if (st != PT_OK) return st;
+    pt_status st;
     double ss;
     static const char *const eff[] = {"efficiency", NULL};
     int ks = speed_column(c, &ss), kt = pti_csv_find(c, torque_names);
@@ -325,15 +337,22 @@ pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block
                           "speed_rpm or speed_radps, torque_nm, efficiency");
     else if ((st = check_speeds(c, ks, ss, diag)) == PT_OK)
         st = build_grid(c, ks, ss, kt, 1.0, eff_value, cols, out, block, diag);
-    pt_csv_destroy(c);
     return st;
 }
 
-pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_curve *generating, pt_diag *diag)
+pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
     if (st != PT_OK) return st;
+    st = pti_map_efficiency_csv(c, out, block, diag);
+    pt_csv_destroy(c);
+    return st;
+}
+
+pt_status pti_map_envelope_csv(const pt_csv *c, pt_curve *motoring, pt_curve *generating, pt_diag *diag)
+{
+    pt_status st = PT_OK;
     double ss;
     static const char *const mot[] = {"max_torque_nm", "max_motoring_torque_nm", "max_motoring_torque_Nm",
                                       "max_motoring_torque_peak_Nm", NULL};
@@ -349,15 +368,22 @@ pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_cur
         st = fill_curve(c, ks, ss, kg, 1.0, generating, diag);
         for (int i = 0; st == PT_OK && i < generating->n; i++) generating->y[i] = fabs(generating->y[i]);
     }
-    pt_csv_destroy(c);
     return st;
 }
 
-pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_def *b, pt_diag *diag)
+pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_curve *generating, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
     if (st != PT_OK) return st;
+    st = pti_map_envelope_csv(c, motoring, generating, diag);
+    pt_csv_destroy(c);
+    return st;
+}
+
+pt_status pti_map_battery_csv(const pt_csv *c, double temperature_c, pt_battery_def *b, pt_diag *diag)
+{
+    pt_status st = PT_OK;
     static const char *const tn[] = {"temperature_c", "temperature_C", NULL};
     static const char *const socn[] = {"soc", NULL};
     static const char *const ocvn[] = {"ocv_v", "ocv_V", NULL};
@@ -369,7 +395,6 @@ pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_
     if (ks < 0 || ko < 0 || kd < 0) {
         st = missing_cols(diag, c, "a battery table needs soc, ocv and resistance columns",
                           "soc, ocv_v, r_discharge_ohm [, r_charge_ohm, capacity_ah, temperature_c]");
-        pt_csv_destroy(c);
         return st;
     }
     /* the temperature nearest the one asked for */
@@ -421,6 +446,15 @@ pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_
         b->r_charge_ohm = rc;
         if (b->capacity_ah == 0.0) b->capacity_ah = cap;
     }
+    return st;
+}
+
+pt_status pt_io_load_battery(const char *path, double temperature_c, pt_battery_def *b, pt_diag *diag)
+{
+    pt_csv *c;
+    pt_status st = pt_csv_load(path, &c, diag);
+    if (st != PT_OK) return st;
+    st = pti_map_battery_csv(c, temperature_c, b, diag);
     pt_csv_destroy(c);
     return st;
 }

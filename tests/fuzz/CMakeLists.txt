@@ -1,13 +1,19 @@
-# Fuzz targets for the input layer: the YAML vehicle loader and the CSV loaders.
+# Fuzz targets for the input layer: the YAML vehicle loader, the CSV tables, the driving cycles,
+# the component maps and the FASTSim vehicle database.
 #
 # Always (gcc or clang, normal and ASan builds): a replay driver per target (fuzz_replay.c, a
 # main() feeding every corpus file to LLVMFuzzerTestOneInput) and CTest tests replaying
-# corpus/yaml and corpus/csv. With PTSIM_FUZZ=ON (clang): real libFuzzer binaries
-# (fuzz_vehicle_yaml, fuzz_csv) with ASan + UBSan, the libraries instrumented for coverage;
+# each target's corpus folders. With PTSIM_FUZZ=ON (clang): real libFuzzer binaries with ASan + UBSan, the libraries instrumented for coverage;
 # tests/fuzz/run.sh BUILD_DIR SECONDS fuzzes each of them.
-set(PT_FUZZ_TARGETS fuzz_vehicle_yaml fuzz_csv)
-set(fuzz_corpus_fuzz_vehicle_yaml ${CMAKE_CURRENT_SOURCE_DIR}/corpus/yaml)
-set(fuzz_corpus_fuzz_csv ${CMAKE_CURRENT_SOURCE_DIR}/corpus/csv)
+# the corpus folders of each target: the first is its own, the others are shared seeds (the CSV
+# corpus holds cycles and maps too); tests/fuzz/run.sh uses the same lists
+set(PT_FUZZ_TARGETS fuzz_vehicle_yaml fuzz_csv fuzz_cycle fuzz_maps fuzz_fastsim)
+set(c ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+set(fuzz_corpus_fuzz_vehicle_yaml ${c}/yaml)
+set(fuzz_corpus_fuzz_csv ${c}/csv)
+set(fuzz_corpus_fuzz_cycle ${c}/cycle ${c}/csv)
+set(fuzz_corpus_fuzz_maps ${c}/maps ${c}/csv)
+set(fuzz_corpus_fuzz_fastsim ${c}/fastsim)
 
 if(PTSIM_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
