@@ -78,8 +78,9 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
 /* Makes cJSON allocate through pt_malloc / pt_free (called once by main). */
 void cli_json_init(void);
 
-/* Prints a JSON object on stdout and frees it. Returns CLI_OK, or CLI_RUN_FAILED when the object
- * could not be printed. */
+/* Prints a JSON object on stdout and frees it, after committing the command's pending output
+ * set (cli_outputs_commit): when the commit fails nothing is printed. Returns CLI_OK, or
+ * CLI_RUN_FAILED when the object could not be printed or the outputs not committed. */
 int cli_print_json(cJSON *obj);
 
 /* Adds a number, writing null for non-finite values. */

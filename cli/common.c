@@ -248,10 +248,15 @@ int cli_print_json(cJSON *obj)
         fprintf(stderr, "ptsim: out of memory while printing JSON\n");
         return CLI_RUN_FAILED;
     }
-    fputs(text, stdout);
-    fputc('\n', stdout);
+    /* the command's files first: a JSON result that names outputs which were never written
+     * must not reach stdout (the commit reports its failure on stderr) */
+    int rc = cli_outputs_commit();
+    if (rc == CLI_OK) {
+        fputs(text, stdout);
+        fputc('\n', stdout);
+    }
     cJSON_free(text);
-    return CLI_OK;
+    return rc;
 }
 
 void cli_json_number(cJSON *obj, const char *key, double v)

@@ -10,6 +10,10 @@ Cases:
   close or rename with ENOSPC; for cycle stats, run and perf, every k from 1 until the command
   succeeds: exit 1, one line on stderr, and the output directory exactly as before (files that
   existed keep their old content, new ones are absent, no temporary left);
+- --json with --out: for every k until the command succeeds, the k-th output operation failing
+  (the commit's renames and directory fsync included) leaves stdout empty: the JSON is printed
+  only after the set is committed (roadload, engine cycle and kinematics, coastdown printed it
+  first);
 - a real full disk and a file system without free inodes (a small tmpfs; skipped with a message
   where mounting is not permitted): exit 1, one line, no PLplot abort, nothing of the set left;
 - symlinks planted at the names of the old temporaries (".NAME.tmp.PID") and at final names are
@@ -126,6 +130,45 @@ def test_fault_sweep(tmp):
         check(after == snapshot(ref) and not [n for n in after if n.startswith(".")],
               "%s: with the hook past the last operation the set is complete and identical to a clean run" % label)
         shutil.rmtree(base)
+
+
+# commands whose JSON result was printed before their files were committed (roadload, engine
+# cycle and kinematics, coastdown), and one that committed first all along (cycle stats)
+JSON_COMMANDS = {
+    "cycle stats": ["cycle", "stats", "udds"],
+    "roadload": ["roadload", VEHICLE],
+    "engine cycle": ["engine", "cycle", "--type", "otto", "--compression-ratio", "10"],
+    "engine kinematics": ["engine", "kinematics", VEHICLE, "--speed-rpm", "3000"],
+    "coastdown": ["coastdown", VEHICLE],
+}
+
+
+def test_json_after_commit(tmp):
+    """--json with --out: the JSON goes to stdout only once every file is in place; for every k
+    until the command succeeds, a failing k-th output operation leaves stdout empty."""
+    for label, args in JSON_COMMANDS.items():
+        base = os.path.join(tmp, "json_" + label.replace(" ", "_"))
+
+        def one(k):
+            out = os.path.join(base, "k%d" % k)
+            rc, stdout, err = run(*args, "--json", "--out", out, fail_at=k)
+            return k, rc, stdout, err
+
+        results, k0, batch = {}, 1, 8
+        with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+            while k0 < 1000 and not any(r[1] == 0 for r in results.values()):
+                for r in pool.map(one, range(k0, k0 + batch)):
+                    results[r[0]] = r
+                k0 += batch
+        ok = sorted(k for k, r in results.items() if r[1] == 0)
+        if not check(ok, "%s --json --out: succeeds once the hook is past the last operation" % label):
+            continue
+        bad = ["k=%d: rc %d, %d bytes on stdout" % (k, results[k][1], len(results[k][2]))
+               for k in range(1, ok[0]) if results[k][1] != 1 or results[k][2] != "" or len(results[k][3].splitlines()) != 1]
+        check(not bad and ok[0] > 1, "%s --json --out: each of the %d faults (the commit's renames included) exits 1 "
+              "with one line and prints nothing on stdout%s" % (label, ok[0] - 1, (": " + "; ".join(bad[:3])) if bad else ""))
+        check(results[ok[0]][2].startswith("{"), "%s --json --out: the JSON is printed when the set is committed" % label)
+        shutil.rmtree(base, ignore_errors=True)
 
 
 def mount_tmpfs(path, options):
@@ -273,6 +316,7 @@ def test_import_outputs(tmp):
 def main():
     with tempfile.TemporaryDirectory(prefix="ptsim_outputs_") as tmp:
         test_fault_sweep(tmp)
+        test_json_after_commit(tmp)
         test_full_disk(tmp)
         test_symlinks(tmp)
         test_inputs(tmp)
