@@ -118,6 +118,10 @@ int cli_outputs_finish(int rc);
  * positional argument and string option, cli_load_model the vehicle file). */
 void cli_note_input(const char *path);
 
+/* Notes the map files a loaded vehicle (or engine) file read as inputs too (cli_load_model
+ * calls it; so does every command that loads a doc itself). */
+void cli_note_doc_inputs(const pt_vehicle_doc *doc);
+
 /* Undoes cli_note_input for an option value that names an output (import's -o), by pointer. */
 void cli_note_output(const char *path);
 

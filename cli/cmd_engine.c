@@ -28,6 +28,7 @@ static int load_engine(const char *path, const cli_common *c, pt_vehicle_doc **d
     if (pt_io_vehicle_load(path, &opts, doc, &diag) != PT_OK) {
         return cli_fail(&diag, CLI_BAD_INPUT);
     }
+    cli_note_doc_inputs(*doc);
     if (pt_engine_build(&pt_vehicle_doc_def(*doc)->engine, eng, &diag) != PT_OK) {
         pt_vehicle_doc_locate(*doc, &diag);
         if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", path);
@@ -1039,6 +1040,7 @@ static int engine_fit_mt(int argc, char **argv)
             pt_free(x), pt_free(y), pt_free(z);
             return report_plain(&d, CLI_BAD_INPUT);
         }
+        cli_note_doc_inputs(doc);
         const pt_curve *cu = &pt_vehicle_doc_def(doc)->engine.full_load_torque;
         pt_status fst = cu->n >= 2 ? pt_table1d_create(cu->n, cu->x, cu->y, PT_OOR_CLAMP, &fl, NULL) : PT_OK;
         pt_vehicle_doc_destroy(doc);
@@ -1405,6 +1407,7 @@ static int engine_correct(int argc, char **argv)
         pt_diag_clear(&d);
         pt_vehicle_load_opts lo = {c.sets, c.n_sets, 1};
         if (pt_io_vehicle_load(engf, &lo, &doc, &d) != PT_OK) return report_plain(&d, CLI_BAD_INPUT);
+        cli_note_doc_inputs(doc);
         ed = pt_vehicle_doc_def(doc)->engine;
         pt_vehicle_doc_destroy(doc);
         co.ignition = ed.ignition;

@@ -214,6 +214,7 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
         *doc = NULL;
         return rc;
     }
+    cli_note_doc_inputs(*doc);
     warn_gear_order(*doc);
     return CLI_OK;
 }
@@ -303,6 +304,21 @@ static int n_inputs;
 void cli_note_input(const char *path)
 {
     if (path && strcmp(path, "-") != 0 && n_inputs < CLI_MAX_INPUTS) inputs[n_inputs++] = path;
+}
+
+/* the map paths of loaded docs, kept for the process (inputs holds pointers) */
+#define CLI_MAX_MAP_INPUTS 16
+static char map_inputs[CLI_MAX_MAP_INPUTS][PT_DIAG_FILE_MAX + 1100];
+static int n_map_inputs;
+
+void cli_note_doc_inputs(const pt_vehicle_doc *doc)
+{
+    for (int i = 0; i < pt_vehicle_doc_file_count(doc) && n_map_inputs < CLI_MAX_MAP_INPUTS; i++) {
+        char *p = map_inputs[n_map_inputs];
+        if (pt_vehicle_doc_file_path(doc, i, p, sizeof map_inputs[0]) != 0) continue;
+        n_map_inputs++;
+        cli_note_input(p);
+    }
 }
 
 void cli_note_output(const char *path)

@@ -164,6 +164,7 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
     if (pt_io_vehicle_load(vehicle_path, &opts, &doc, &diag) != PT_OK) {
         return cli_fail(&diag, CLI_BAD_INPUT);
     }
+    cli_note_doc_inputs(doc);
     const pt_vehicle_def *def = pt_vehicle_doc_def(doc);
     pt_fastsim *m = NULL;
     int frc = cli_fastsim_model(doc, vehicle_path, &m);

@@ -196,6 +196,12 @@ PT_API void pt_vehicle_doc_locate(const pt_vehicle_doc *doc, pt_diag *diag);
 /* 1 when the key path was given in the file or by an override. */
 PT_API int pt_vehicle_doc_has(const pt_vehicle_doc *doc, const char *path);
 
+/* The map files the doc read (fuel map, full-load curve, motor map and envelope, battery
+ * table): their number, and the i-th path as it was opened (relative ones joined to the vehicle
+ * file's folder) into buf. Returns 0, or -1 when i is out of range or the path does not fit. */
+PT_API int pt_vehicle_doc_file_count(const pt_vehicle_doc *doc);
+PT_API int pt_vehicle_doc_file_path(const pt_vehicle_doc *doc, int i, char *buf, size_t cap);
+
 /* The keys of the vehicle format, in the order `ptsim format` lists them, from the def tables
  * (pt_def.h): the YAML path, its meaning, the file's unit, the default as the reference prints it
  * (the number in the file's unit, or what is used without the key), the allowed values, the one

@@ -780,13 +780,31 @@ static void join_path(char *out, size_t cap, const char *dir, const char *file)
         snprintf(out, cap, "%s/%s", dir, file);
 }
 
+/* the path of map file f as it is opened: a --set value as given, a file's relative to its folder */
+static void file_path(const pt_vehicle_doc *doc, const pending_file *f, char *out, size_t cap)
+{
+    join_path(out, cap, f->source[0] ? "" : doc->base_dir, f->value);
+}
+
+int pt_vehicle_doc_file_count(const pt_vehicle_doc *doc) { return doc->n_files; }
+
+int pt_vehicle_doc_file_path(const pt_vehicle_doc *doc, int i, char *buf, size_t cap)
+{
+    if (i < 0 || i >= doc->n_files || cap == 0) return -1;
+    char path[PT_DIAG_FILE_MAX + 1100];
+    file_path(doc, &doc->files[i], path, sizeof path);
+    if (strlen(path) >= cap) return -1;
+    memcpy(buf, path, strlen(path) + 1);
+    return 0;
+}
+
 static pt_status load_files(pt_vehicle_doc *doc, pt_diag *diag)
 {
     pt_vehicle_def *d = &doc->def;
     for (int i = 0; i < doc->n_files; i++) {
         pending_file *f = &doc->files[i];
         char path[PT_DIAG_FILE_MAX + 1100];
-        join_path(path, sizeof path, f->source[0] ? "" : doc->base_dir, f->value);
+        file_path(doc, f, path, sizeof path);
         pt_status st = PT_OK;
         pt_diag sub;
         pt_diag_clear(&sub);

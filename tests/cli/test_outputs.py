@@ -18,7 +18,8 @@ Cases:
   where mounting is not permitted): exit 1, one line, no PLplot abort, nothing of the set left;
 - symlinks planted at the names of the old temporaries (".NAME.tmp.PID") and at final names are
   never followed;
-- --out never replaces an input (same device and inode, any spelling): exit 2, one line;
+- --out never replaces an input (same device and inode, any spelling), the map files a vehicle
+  or engine file names included: exit 2, one line;
 - import fastsim -o: a FIFO is written in place, /dev/full fails cleanly and stays a device, a
   directory and the database itself are refused, -o - is stdout.
 Prints "N passed, N failed".
@@ -255,6 +256,26 @@ def test_inputs(tmp):
     perf_csv = os.path.join(vtrip, "perf.csv")
     shutil.copy(VEHICLE, perf_csv)
     cases.append((["perf", perf_csv, "--t-max-s", "10", "--out", vtrip], "perf with the vehicle file at an output's name", vtrip))
+    # map files named inside a vehicle file are inputs too: a fuel map at an output's name (run
+    # writes run.csv, engine map torque_map.csv), loaded by the vehicle loader of run and by the
+    # engine-file loader of the engine commands
+    mtrip = os.path.join(tmp, "m", "trip")
+    os.makedirs(mtrip)
+    engines = os.path.join(SRC, "data", "components", "engines")
+    for name in ("run.csv", "torque_map.csv"):
+        shutil.copy(os.path.join(engines, "saturn_1l9_dohc_si_95kw.csv"), os.path.join(mtrip, name))
+    vehicle_text = open(VEHICLE).read()
+    for name, command in (("run.csv", ["run", "{v}", "--cycle", "ece15"]), ("torque_map.csv", ["engine", "map", "{v}"])):
+        text = "".join(
+            "  full_load_torque_file: %s\n" % os.path.join(engines, "saturn_1l9_dohc_si_95kw_wot.csv")
+            if line.startswith("  full_load_torque_file:") else
+            "  fuel_map_file: trip/%s\n" % name if line.startswith("  fuel_map_file:") else line
+            for line in vehicle_text.splitlines(keepends=True))
+        v = os.path.join(tmp, "m", "map_" + name.replace(".csv", ".yaml"))
+        with open(v, "w") as f:
+            f.write(text)
+        args = [a.replace("{v}", v) for a in command] + ["--out", mtrip]
+        cases.append((args, "%s with the vehicle's fuel map at trip/%s --out trip" % (command[0] if command[0] == "run" else "engine map", name), mtrip))
     for args, what, d in cases:
         before = snapshot(d)
         rc, out, err = run(*args)
