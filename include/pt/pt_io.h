@@ -99,6 +99,25 @@ PT_API int pt_edit_distance(const char *a, const char *b);
 /* Renders the diagnostic as one line (no newline) into buf of cap bytes. */
 PT_API void pt_io_format_diag(const pt_diag *diag, char *buf, size_t cap);
 
+/* ---- text ------------------------------------------------------------------------------ */
+
+/* The UTF-8 sequence at s (at most n bytes): its length (1 to 4) with the code point in *cp, or
+ * 0 when the bytes there are not UTF-8 (a stray continuation, an overlong form, a surrogate,
+ * beyond U+10FFFF, cut short by n). */
+PT_API int pt_utf8_decode(const char *s, size_t n, unsigned *cp);
+
+/* 1 when the code point must not reach a terminal as it is: C0 controls (tab, CR, LF and ESC
+ * among them), DEL, C1 controls (U+0080-009F), the bidirectional marks, embeddings, overrides
+ * and isolates (U+061C, U+200E-200F, U+202A-202E, U+2066-2069) and the line and paragraph
+ * separators (U+2028-2029). */
+PT_API int pt_text_unsafe(unsigned cp);
+
+/* Copies s into out (cap bytes, always terminated, cut at a character) with every unsafe code
+ * point written as an escape (\n, \r, \t, \xNN for the other C0 controls and DEL, \uNNNN
+ * above) and every byte that is not UTF-8 as \xNN: text from an input (a name, a file name, a
+ * key) printed as one harmless line. Returns out. */
+PT_API char *pt_text_escape(const char *s, char *out, size_t cap);
+
 /* A growable text buffer for building output in memory. */
 typedef struct pt_strbuf {
     char *data;

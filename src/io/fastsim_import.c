@@ -468,7 +468,18 @@ pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_
     pt_vehicle_def d = pt_vehicle_def_default();
     pt_fastsim_def f = pt_fastsim_def_default();
     inf.id = pt_fastsim_db_id(db, row);
-    snprintf(d.name, sizeof d.name, "%s", cell(db, row, C_NAME));
+    /* the name goes into the vehicle file: UTF-8 text, cut at a character when too long */
+    const char *name = cell(db, row, C_NAME);
+    size_t nn = 0;
+    for (size_t n = strlen(name); nn < n;) {
+        unsigned cp;
+        int len = pt_utf8_decode(name + nn, n - nn, &cp);
+        if (len == 0) return cell_fail(&rc, C_NAME, "not UTF-8 text", NULL, "a name in UTF-8");
+        if (nn + (size_t)len >= sizeof d.name) break;
+        nn += (size_t)len;
+    }
+    memcpy(d.name, name, nn);
+    d.name[nn] = '\0';
 
     /* identity */
     const char *pt = cell(db, row, C_PT_TYPE);
@@ -696,12 +707,27 @@ static void put_list(pt_strbuf *sb, const char *key, const double *v, int n, dou
     pt_strbuf_append(sb, "]\n");
 }
 
+/* a YAML double-quoted scalar of UTF-8 text s (the caller checked it): what YAML does not allow
+ * raw (controls, the byte-order mark, U+FFFE-FFFF) and what a terminal must not see raw
+ * (pt_text_unsafe) as \u escapes, which YAML reads back as the same characters */
 static void put_quoted(pt_strbuf *sb, const char *key, const char *s)
 {
     pt_strbuf_printf(sb, "%s: \"", key);
-    for (; *s; s++) {
-        if (*s == '"' || *s == '\\') pt_strbuf_printf(sb, "\\%c", *s);
-        else if ((unsigned char)*s >= 0x20) pt_strbuf_printf(sb, "%c", *s);
+    size_t n = strlen(s);
+    for (size_t i = 0; i < n;) {
+        unsigned cp;
+        int len = pt_utf8_decode(s + i, n - i, &cp);
+        if (len == 0) { /* not reached for a checked name; never written raw */
+            i++;
+            continue;
+        }
+        if (cp == '"' || cp == '\\')
+            pt_strbuf_printf(sb, "\\%c", (char)cp);
+        else if (pt_text_unsafe(cp) || cp == 0xFEFF || cp == 0xFFFE || cp == 0xFFFF)
+            pt_strbuf_printf(sb, "\\u%04x", cp);
+        else
+            pt_strbuf_printf(sb, "%.*s", len, s + i);
+        i += (size_t)len;
     }
     pt_strbuf_append(sb, "\"\n");
 }
@@ -712,7 +738,9 @@ pt_status pt_io_fastsim_vehicle_yaml(const pt_vehicle_def *d, const pt_fastsim_i
     static const char *const pt_names[] = {"none", "conv", "hev", "phev", "bev"};
     static const char *const fc_names[] = {"si", "atkinson", "diesel", "h2fc", "hd_diesel"};
     const pt_fastsim_def *f = &d->fastsim;
-    pt_strbuf_printf(sb, "# Imported by 'ptsim import fastsim' from %s, row Selection = %d.\n", db_source, inf->id);
+    char src[PT_DIAG_FILE_MAX * 4];
+    pt_strbuf_printf(sb, "# Imported by 'ptsim import fastsim' from %s, row Selection = %d.\n",
+                     pt_text_escape(db_source, src, sizeof src), inf->id); /* one comment line */
     pt_strbuf_append(sb, "# The fastsim model (ptsim run --model fastsim) reads the fastsim: section and the body,\n"
                          "# tyre, environment and transmission.efficiency keys below; see docs/fastsim.md.\n");
     if (!inf->simulated) pt_strbuf_printf(sb, "# NOTE: %s.\n", inf->note);

@@ -164,6 +164,68 @@ void pt_io_format_diag(const pt_diag *d, char *buf, size_t cap)
     pt_strbuf_free(&sb);
 }
 
+/* ---- text ---------------------------------------------------------------------------- */
+
+int pt_utf8_decode(const char *s, size_t n, unsigned *cp)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    if (n == 0) return 0;
+    if (u[0] < 0x80) {
+        *cp = u[0];
+        return 1;
+    }
+    int len = u[0] >= 0xC2 && u[0] <= 0xDF ? 2 : u[0] >= 0xE0 && u[0] <= 0xEF ? 3 : u[0] >= 0xF0 && u[0] <= 0xF4 ? 4 : 0;
+    if (len == 0 || (size_t)len > n) return 0;
+    unsigned c = u[0] & (0x7Fu >> len);
+    for (int i = 1; i < len; i++) {
+        if ((u[i] & 0xC0) != 0x80) return 0;
+        c = (c << 6) | (u[i] & 0x3Fu);
+    }
+    /* overlong 3- and 4-byte forms, surrogates, beyond the last code point */
+    if ((len == 3 && c < 0x800) || (len == 4 && (c < 0x10000 || c > 0x10FFFF)) || (c >= 0xD800 && c <= 0xDFFF))
+        return 0;
+    *cp = c;
+    return len;
+}
+
+int pt_text_unsafe(unsigned cp)
+{
+    return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
+           (cp >= 0x2028 && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
+}
+
+char *pt_text_escape(const char *s, char *out, size_t cap)
+{
+    size_t n = strlen(s), k = 0;
+    if (cap == 0) return out;
+    for (size_t i = 0; i < n;) {
+        unsigned cp = 0;
+        int len = pt_utf8_decode(s + i, n - i, &cp);
+        char esc[16];
+        const char *piece = esc;
+        size_t plen;
+        if (len == 0) {
+            snprintf(esc, sizeof esc, "\\x%02x", (unsigned char)s[i]);
+            len = 1;
+        } else if (!pt_text_unsafe(cp)) {
+            piece = s + i;
+        } else if (cp == '\n' || cp == '\r' || cp == '\t') {
+            snprintf(esc, sizeof esc, "\\%c", cp == '\n' ? 'n' : cp == '\r' ? 'r' : 't');
+        } else if (cp < 0x80) {
+            snprintf(esc, sizeof esc, "\\x%02x", cp);
+        } else {
+            snprintf(esc, sizeof esc, "\\u%04x", cp);
+        }
+        plen = piece == esc ? strlen(esc) : (size_t)len;
+        if (k + plen >= cap) break; /* cut before a character or an escape, never inside one */
+        memcpy(out + k, piece, plen);
+        k += plen;
+        i += (size_t)len;
+    }
+    out[k] = '\0';
+    return out;
+}
+
 void pt_strbuf_init(pt_strbuf *sb)
 {
     sb->data = NULL;
