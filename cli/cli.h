@@ -54,6 +54,12 @@ typedef struct cli_command_info {
 int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_option *opts, int n_opts,
               cli_common *common);
 
+/* s as one harmless line of text (pt_text_escape: controls, CR and LF, terminal escapes, bidi
+ * overrides and bytes that are not UTF-8 written as escapes), in one of 8 static buffers used in
+ * turn: for every name, file name or key from an input that text output or a message prints
+ * (cli_report and cli_usage_error escape their whole line). */
+const char *cli_esc(const char *s);
+
 /* Prints the diagnostic as one line on stderr, prefixed "ptsim: " when it names no file. */
 void cli_report(const pt_diag *diag);
 

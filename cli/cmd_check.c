@@ -81,7 +81,7 @@ int cmd_check(int argc, char **argv)
         if (pt_model_has_battery(m)) cli_json_number(o, "battery_capacity_ah", d->battery.capacity_ah);
         rc = cli_print_json(o);
     } else {
-        printf("%s  (%s)\n", d->name, c.positional[0]);
+        printf("%s  (%s)\n", cli_esc(d->name), cli_esc(c.positional[0]));
         printf("  architecture   %s\n", architecture_name(m));
         printf("  mass           %.1f kg, mass factor %.3f (neutral)", d->body.mass_kg, pt_model_mass_factor(m, -1));
         if (ng) printf(" .. %.3f (1st gear)", pt_model_mass_factor(m, 0));
@@ -144,7 +144,7 @@ int cmd_check(int argc, char **argv)
             }
             printf(", SOC window %.2f to %.2f\n", d->battery.soc_min, d->battery.soc_max);
         }
-        printf("ok: %s is a valid vehicle file\n", c.positional[0]);
+        printf("ok: %s is a valid vehicle file\n", cli_esc(c.positional[0]));
     }
     pt_model_destroy(m);
     pt_vehicle_doc_destroy(doc);

@@ -86,7 +86,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
     int cm = pt_csv_column(csv, "speed_mph");
     if (ct < 0 || (cv < 0 && ck < 0 && cm < 0)) {
         fprintf(stderr, "%s:1:1: header: missing column (got '%s', expected time_s and one of speed_mps, speed_kmh, speed_mph)\n",
-                path, csv->ncols ? csv->names[0] : "");
+                cli_esc(path), cli_esc(csv->ncols ? csv->names[0] : ""));
         pt_csv_destroy(csv);
         return CLI_BAD_INPUT;
     }
@@ -101,7 +101,7 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
         t[i] = pt_csv_at(csv, i, ct);
         v[i] = cv >= 0 ? pt_csv_at(csv, i, cv) : ck >= 0 ? pt_kmh_to_mps(pt_csv_at(csv, i, ck)) : pt_mph_to_mps(pt_csv_at(csv, i, cm));
         if (!isfinite(t[i]) || !isfinite(v[i]) || v[i] <= 0.0 || (i > 0 && !(t[i] > t[i - 1]))) {
-            fprintf(stderr, "%s:%d:1: row %d: %s (got time %g, speed %g)\n", path, csv->row_line[i], i + 1,
+            fprintf(stderr, "%s:%d:1: row %d: %s (got time %g, speed %g)\n", cli_esc(path), csv->row_line[i], i + 1,
                     !(v[i] > 0.0) ? "speed must be positive (expected > 0; cut the data before the stop)"
                                   : "times must increase (expected > previous time)",
                     t[i], v[i]);
@@ -127,13 +127,13 @@ static int do_fit(const cli_common *c, const char *path, double mass, int no_b, 
             fit_json(o, &f);
             rc = cli_print_json(o);
         } else {
-            printf("%s: %d points, effective mass %.1f kg\n", path, n, mass);
+            printf("%s: %d points, effective mass %.1f kg\n", cli_esc(path), n, mass);
             printf("A  %12.4f N          +- %.4f   (%.4f lbf)\n", f.a_n, f.sd_a_n, f.a_n / PT_N_PER_LBF);
             printf("B  %12.6f N/(m/s)    +- %.6f\n", f.b_n_per_mps, f.sd_b_n_per_mps);
             printf("C  %12.6f N/(m/s)^2  +- %.6f\n", f.c_n_per_mps2, f.sd_c_n_per_mps2);
             printf("rms speed residual %.3g m/s; f0 = A/(m g) = %.5f, CdA = 2C/rho = %.4f m^2\n", f.rms_residual_mps,
                    f.f0, f.cda_m2);
-            if (c->out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/coastdown_fit.csv, coastdown_fit (.svg, .png)\n", c->out_dir);
+            if (c->out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/coastdown_fit.csv, coastdown_fit (.svg, .png)\n", cli_esc(c->out_dir));
         }
     }
     pt_free(buf);
@@ -271,7 +271,7 @@ int cmd_coastdown(int argc, char **argv)
             if (fit_ok)
                 printf("fit of the simulated curve: A %.2f, B %.4f, C %.5f (rms %.2g m/s)\n", f.a_n, f.b_n_per_mps,
                        f.c_n_per_mps2, f.rms_residual_mps);
-            if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/coastdown.csv, coastdown (.svg, .png)\n", c.out_dir);
+            if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/coastdown.csv, coastdown (.svg, .png)\n", cli_esc(c.out_dir));
         }
     }
     pt_free(buf);

@@ -133,7 +133,7 @@ static int cycle_stats(int argc, char **argv)
         }
         rc = cli_print_json(o);
     } else {
-        printf("cycle                    %s (%d samples)\n", c.positional[0], s->n);
+        printf("cycle                    %s (%d samples)\n", cli_esc(c.positional[0]), s->n);
         printf("duration                 %.0f s\n", st.duration_s);
         printf("distance                 %.3f km\n", st.distance_m / 1000.0);
         printf("mean speed               %.2f km/h (running %.2f km/h)\n", pt_mps_to_kmh(st.mean_speed_mps),
@@ -147,7 +147,7 @@ static int cycle_stats(int argc, char **argv)
         printf("positive kinetic energy  %.4f m/s^2\n", st.positive_kinetic_energy_mps2);
         printf("RMS acceleration         %.4f m/s^2\n", st.rms_accel_mps2);
         if (s->has_grade) printf("grade                    %.4f to %.4f\n", st.min_grade, st.max_grade);
-        if (c.out_dir) printf("wrote                    %s/cycle.csv, cycle_speed.svg, cycle_speed.png\n", c.out_dir);
+        if (c.out_dir) printf("wrote                    %s/cycle.csv, cycle_speed.svg, cycle_speed.png\n", cli_esc(c.out_dir));
     }
     pt_series_destroy(s);
     return rc;

@@ -82,7 +82,8 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
     if (ca < 0 || cp < 0) {
         fprintf(stderr, "%s:1:1: header: missing column (got '%s%s%s', expected crank_deg and pressure_pa, "
                         "pressure_kpa or pressure_bar)\n",
-                file, csv->ncols > 0 ? csv->names[0] : "", csv->ncols > 1 ? "," : "", csv->ncols > 1 ? csv->names[1] : "");
+                cli_esc(file), cli_esc(csv->ncols > 0 ? csv->names[0] : ""), csv->ncols > 1 ? "," : "",
+                cli_esc(csv->ncols > 1 ? csv->names[1] : ""));
         pt_csv_destroy(csv);
         return CLI_BAD_INPUT;
     }
@@ -101,7 +102,7 @@ static int cycle_pressure(const pt_engine *e, const char *file, double load, int
         else if (!isfinite(pp[i]) || pp[i] < 0.0)
             what = "pressure: must be a non-negative number", got = pt_csv_at(csv, i, cp), exp_ = ">= 0";
         if (what) {
-            fprintf(stderr, "%s:%d:1: %s (got %g, expected %s)\n", file, csv->row_line[i], what, got, exp_);
+            fprintf(stderr, "%s:%d:1: %s (got %g, expected %s)\n", cli_esc(file), csv->row_line[i], what, got, exp_);
             rc = CLI_BAD_INPUT;
         }
     }
@@ -222,7 +223,7 @@ static int engine_cycle(int argc, char **argv)
            r.pumping_mep_pa / 1e3);
     printf("peak pressure        %.1f kPa\n", r.peak_pressure_pa / 1e3);
     printf("peak temperature     %.1f K\n", r.peak_temperature_k);
-    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                %s/pv_diagram.csv, pv_diagram.svg/.png\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                %s/pv_diagram.csv, pv_diagram.svg/.png\n", cli_esc(c.out_dir));
     return CLI_OK;
 }
 
@@ -359,7 +360,7 @@ static int engine_kinematics(int argc, char **argv)
     printf("mean piston speed      %.3f m/s\n", mean_speed);
     printf("max piston speed       %.3f m/s\n", vmax);
     printf("piston acceleration    %.1f (TDC) to %.1f m/s^2\n", amax, amin);
-    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                  %s/kinematics.csv and plots\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                  %s/kinematics.csv and plots\n", cli_esc(c.out_dir));
     return CLI_OK;
 }
 
@@ -490,14 +491,14 @@ static int engine_torque(int argc, char **argv)
         cli_json_number(o, "rod_inertia_correction_kgm2", e.rod_inertia_correction_kgm2);
         return cli_print_json(o);
     }
-    printf("single cylinder at %g rpm, pressure from %s\n", t.rpm, t.pressure ? t.pressure : "the built-in model");
+    printf("single cylinder at %g rpm, pressure from %s\n", t.rpm, t.pressure ? cli_esc(t.pressure) : "the built-in model");
     printf("torque mean / max / min   %.2f / %.1f / %.1f N m (engine mean %.1f N m)\n", st.mean_nm, st.max_nm, st.min_nm,
            st.mean_nm * e.cylinders);
     printf("imep                      %.1f kPa; peak pressure %.1f bar at %g deg\n", imep / 1e3, pmax / 1e5, pmax_deg);
     printf("two-mass rod              small end %.3f kg, big end %.3f kg, inertia correction %.5f kg m^2\n",
            e.rod_small_end_kg, e.rod_big_end_kg, e.rod_inertia_correction_kgm2);
     printf("max side thrust / rod force / main bearing  %.0f / %.0f / %.0f N\n", smax, rmax, bmax);
-    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                     %s/cylinder_torque.csv and plots\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                     %s/cylinder_torque.csv and plots\n", cli_esc(c.out_dir));
     return CLI_OK;
 }
 
@@ -652,7 +653,7 @@ static int engine_multi(int argc, char **argv)
     printf("primary force / moment   %.1f N / %.2f N m\n", b.primary_force_n, b.primary_moment_nm);
     printf("secondary force / moment %.1f N / %.2f N m (one cylinder's primary: %.1f N)\n", b.secondary_force_n,
            b.secondary_moment_nm, b.primary_force_ref_n);
-    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                    %s/multi_torque.csv and plots\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote                    %s/multi_torque.csv and plots\n", cli_esc(c.out_dir));
     return CLI_OK;
 }
 
@@ -760,7 +761,7 @@ static int engine_flywheel(int argc, char **argv)
     printf("with I = %.4f kg m^2 (%s): speed ripple %.5f (simulated), %.5f (dE / I w^2)\n", ia, src, sim.speed_ripple,
            ripple_a);
     printf("speed %.1f to %.1f rpm\n", pt_radps_to_rpm(sim.omega_min_radps), pt_radps_to_rpm(sim.omega_max_radps));
-    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/flywheel.csv, flywheel_speed.svg/.png\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote %s/flywheel.csv, flywheel_speed.svg/.png\n", cli_esc(c.out_dir));
     return CLI_OK;
 }
 
@@ -799,11 +800,11 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
         cz = by_position ? 2 : pt_csv_column(csv, zn);
     if (cx < 0 || cy < 0 || cz < 0 || cz >= csv->ncols || cy >= csv->ncols) {
         if (by_position)
-            fprintf(stderr, "%s:1:1: header: a table needs three columns (got %d, expected speed, load, value)\n", file,
+            fprintf(stderr, "%s:1:1: header: a table needs three columns (got %d, expected speed, load, value)\n", cli_esc(file),
                     csv->ncols);
         else
-            fprintf(stderr, "%s:1:1: header: missing column (got '%s', expected %s, %s, %s)\n", file,
-                    csv->ncols ? csv->names[0] : "", xn, yn, zn);
+            fprintf(stderr, "%s:1:1: header: missing column (got '%s', expected %s, %s, %s)\n", cli_esc(file),
+                    cli_esc(csv->ncols ? csv->names[0] : ""), xn, yn, zn);
         pt_csv_destroy(csv);
         return CLI_BAD_INPUT;
     }
@@ -820,7 +821,7 @@ static int read_map_csv(const char *file, const char *xn, const char *yn, const 
     for (int i = 0; rc == CLI_OK && i < m; i++) {
         (*x)[i] = pt_csv_at(csv, i, cx), (*y)[i] = pt_csv_at(csv, i, cy), (*z)[i] = pt_csv_at(csv, i, cz);
         if (!isfinite((*x)[i]) || !isfinite((*y)[i]) || !isfinite((*z)[i])) {
-            fprintf(stderr, "%s:%d:1: row: every cell must be a number (got an empty or non-finite cell)\n", file,
+            fprintf(stderr, "%s:%d:1: row: every cell must be a number (got an empty or non-finite cell)\n", cli_esc(file),
                     csv->row_line[i]);
             rc = CLI_BAD_INPUT;
         }
@@ -998,7 +999,7 @@ static int engine_map(int argc, char **argv)
         cJSON_AddItemToObject(o, "full_load_torque_nm", cli_json_array(flt, NS));
         return cli_print_json(o);
     }
-    printf("full-load curve from %s\n", src);
+    printf("full-load curve from %s\n", cli_esc(src));
     printf("peak torque   %.1f N m at %.0f rpm\n", cs.peak_torque_nm, pt_radps_to_rpm(cs.peak_torque_speed_radps));
     printf("peak power    %.1f kW at %.0f rpm\n", cs.peak_power_w / 1e3, pt_radps_to_rpm(cs.peak_power_speed_radps));
     printf("flexibility   torque %.3f, speed %.3f, engine %.3f\n", cs.torque_flexibility, cs.speed_flexibility,
@@ -1006,7 +1007,7 @@ static int engine_map(int argc, char **argv)
     printf("cycle model   peak torque %.1f N m, peak power %.1f kW\n", ccs.peak_torque_nm, ccs.peak_power_w / 1e3);
     if (have_rpm)
         printf("throttle for %g N m at %g rpm: %.2f %%%s\n", tq, rpm, thr, inverse_ok ? "" : " (torque out of reach)");
-    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote         %s/torque_map.csv, torque_family and torque_map_contour (.svg/.png)\n", c.out_dir);
+    if (c.out_dir && cli_outputs_commit() == CLI_OK) printf("wrote         %s/torque_map.csv, torque_family and torque_map_contour (.svg/.png)\n", cli_esc(c.out_dir));
     return CLI_OK;
 }
 
@@ -1060,7 +1061,7 @@ static int engine_fit_mt(int argc, char **argv)
         if (isnan(tw[i])) {
             fprintf(stderr, "%s: row %d: no full-load torque at %g rpm (got no 100 %% throttle row, expected one "
                             "per speed or --engine with a full-load curve)\n",
-                    c.positional[0], i + 1, x[i]);
+                    cli_esc(c.positional[0]), i + 1, x[i]);
             rc = CLI_BAD_INPUT;
         }
     }
@@ -1213,11 +1214,11 @@ static int engine_table(int argc, char **argv)
         }
         return cli_print_json(o);
     }
-    printf("table %s: %s over %s (%d points, %g to %g) x %s (%d points, %g to %g)\n", c.positional[0], names[2], names[0],
-           nx, x0, x1, names[1], ny, y0, y1);
+    printf("table %s: %s over %s (%d points, %g to %g) x %s (%d points, %g to %g)\n", cli_esc(c.positional[0]),
+           cli_esc(names[2]), cli_esc(names[0]), nx, x0, x1, cli_esc(names[1]), ny, y0, y1);
     printf("values %g to %g\n", zmin, zmax);
     if (have_rpm)
-        printf("%s at %s = %g, %s = %g: %g%s\n", names[2], names[0], rpm, names[1], load, val,
+        printf("%s at %s = %g, %s = %g: %g%s\n", cli_esc(names[2]), cli_esc(names[0]), rpm, cli_esc(names[1]), load, val,
                h.out_of_range_count ? " (outside the grid: clamped)" : "");
     return CLI_OK;
 }
@@ -1252,7 +1253,7 @@ static int engine_net(int argc, char **argv)
         int cx = pt_csv_column(csv, "speed_rpm"), cy = pt_csv_column(csv, "fmep_pa");
         if (cx < 0 || cy < 0 || csv->nrows < 2) {
             fprintf(stderr, "%s:1:1: header: a friction table needs columns speed_rpm and fmep_pa and 2 rows or more\n",
-                    fmepf);
+                    cli_esc(fmepf));
             pt_csv_destroy(csv);
             return CLI_BAD_INPUT;
         }
@@ -1264,7 +1265,7 @@ static int engine_net(int argc, char **argv)
             if (ys[i] < 0.0) {
                 fprintf(stderr, "%s:%d:%d: fmep_pa: friction must not be negative, a mechanical efficiency above 1 "
                                 "(got %.10g, expected >= 0)\n",
-                        fmepf, csv->row_line[i], pt_csv_cell_column(csv, i, cy), ys[i]);
+                        cli_esc(fmepf), csv->row_line[i], pt_csv_cell_column(csv, i, cy), ys[i]);
                 pt_csv_destroy(csv);
                 return CLI_BAD_INPUT;
             }
@@ -1338,7 +1339,7 @@ static int engine_net(int argc, char **argv)
         cJSON_AddItemToObject(o, "fmep_pa", cli_json_array(fm, n));
         return cli_print_json(o);
     }
-    printf("gross curve from %s; friction from %s\n", src, fmepf ? fmepf : "the fmep model");
+    printf("gross curve from %s; friction from %s\n", cli_esc(src), fmepf ? cli_esc(fmepf) : "the fmep model");
     printf("%8s %10s %10s %10s %10s %10s %8s\n", "rpm", "T_ind", "T_gross", "T_net", "P_gross_kW", "P_net_kW", "eta_m");
     for (int i = 0; i < n; i++)
         printf("%8.0f %10.1f %10.1f %10.1f %10.2f %10.2f %8.3f\n", rpm[i], it[i], gt[i], nt[i], gp[i], np[i], eta[i]);
@@ -1412,7 +1413,7 @@ static int engine_correct(int argc, char **argv)
         pt_vehicle_doc_destroy(doc);
         co.ignition = ed.ignition;
         if (ed.full_load_torque.n < 2) {
-            fprintf(stderr, "%s: engine.full_load_torque: the engine has no full-load curve to correct\n", engf);
+            fprintf(stderr, "%s: engine.full_load_torque: the engine has no full-load curve to correct\n", cli_esc(engf));
             return CLI_BAD_INPUT;
         }
     }

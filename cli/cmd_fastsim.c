@@ -243,7 +243,7 @@ static int fastsim_batch(int argc, char **argv)
             printf("\n");
         }
         for (int r = 0; r < nrows; r++)
-            if (why[r][0]) printf("%4d  %-4s %-42.42s %s\n", pt_fastsim_db_id(db, r), "-", pt_fastsim_db_name(db, r), why[r]);
+            if (why[r][0]) printf("%4d  %-4s %-42.42s %s\n", pt_fastsim_db_id(db, r), "-", cli_esc(pt_fastsim_db_name(db, r)), why[r]);
         printf("%d runs (%d vehicles x %d cycles) on %d threads in %.3f ms; * = trace miss\n", n_items, nmodels, BATCH_CYCLES,
                jobs, wall * 1e3);
     }

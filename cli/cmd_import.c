@@ -100,7 +100,7 @@ static int import_fastsim(int argc, char **argv)
                 }
                 cJSON_AddItemToArray(arr, o);
             } else {
-                printf("%4d  %-5s %s%s\n", pt_fastsim_db_id(db, r), pt, pt_fastsim_db_name(db, r),
+                printf("%4d  %-5s %s%s\n", pt_fastsim_db_id(db, r), pt, cli_esc(pt_fastsim_db_name(db, r)),
                        st == PT_OK && !inf.simulated ? "  (not yet simulated)" : "");
             }
         }
@@ -115,7 +115,7 @@ static int import_fastsim(int argc, char **argv)
     int row = pt_fastsim_db_find(db, id);
     if (row < 0) {
         int n = pt_fastsim_db_count(db);
-        fprintf(stderr, "ptsim: %s: --id: no vehicle with Selection %d (got %d, expected %d to %d)\n", c.positional[0], id,
+        fprintf(stderr, "ptsim: %s: --id: no vehicle with Selection %d (got %d, expected %d to %d)\n", cli_esc(c.positional[0]), id,
                 id, n ? pt_fastsim_db_id(db, 0) : 0, n ? pt_fastsim_db_id(db, n - 1) : 0);
         pt_fastsim_db_destroy(db);
         return CLI_BAD_INPUT;
@@ -143,7 +143,7 @@ static int import_fastsim(int argc, char **argv)
     }
     pt_strbuf_free(&sb);
     if (rc) return rc;
-    if (!inf.simulated) fprintf(stderr, "ptsim: note: %s: %s\n", d.name, inf.note);
+    if (!inf.simulated) fprintf(stderr, "ptsim: note: %s: %s\n", cli_esc(d.name), inf.note);
     if (c.json) {
         cJSON *o = cJSON_CreateObject();
         cJSON_AddNumberToObject(o, "id", inf.id);
@@ -156,7 +156,7 @@ static int import_fastsim(int argc, char **argv)
         if (output) cJSON_AddStringToObject(o, "file", output);
         return cli_print_json(o);
     }
-    if (output) printf("wrote %s: %s (%s, %.1f kg)\n", output, d.name, pt_names[d.fastsim.powertrain], inf.mass_kg);
+    if (output) printf("wrote %s: %s (%s, %.1f kg)\n", cli_esc(output), cli_esc(d.name), pt_names[d.fastsim.powertrain], inf.mass_kg);
     return CLI_OK;
 }
 

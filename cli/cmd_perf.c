@@ -33,8 +33,8 @@ static int table_from_csv(const char *path, const char *xname, const char *const
             pt_csv_destroy(csv);
             return CLI_OK;
         }
-        fprintf(stderr, "%s:1:1: header: missing column (got '%s'%s, expected %s and %s", path,
-                csv->ncols ? csv->names[0] : "", csv->ncols > 1 ? ", ..." : "", xname, ynames[0]);
+        fprintf(stderr, "%s:1:1: header: missing column (got '%s'%s, expected %s and %s", cli_esc(path),
+                cli_esc(csv->ncols ? csv->names[0] : ""), csv->ncols > 1 ? ", ..." : "", xname, ynames[0]);
         for (int j = 1; j < ny; j++) fprintf(stderr, " or %s", ynames[j]);
         fprintf(stderr, ")\n");
         pt_csv_destroy(csv);
@@ -50,7 +50,7 @@ static int table_from_csv(const char *path, const char *xname, const char *const
         x[i] = pt_csv_at(csv, i, cx);
         y[i] = pt_csv_at(csv, i, cy) * yscale[k];
         if (!isfinite(x[i]) || !isfinite(y[i])) {
-            fprintf(stderr, "%s:%d:1: %s: empty or non-finite cell (expected a number)\n", path, csv->row_line[i],
+            fprintf(stderr, "%s:%d:1: %s: empty or non-finite cell (expected a number)\n", cli_esc(path), csv->row_line[i],
                     !isfinite(x[i]) ? xname : ynames[k]);
             pt_free(x);
             pt_csv_destroy(csv);
@@ -424,7 +424,7 @@ int cmd_perf(int argc, char **argv)
             cJSON_AddNumberToObject(o, "integrator_steps", (double)r.steps);
             rc = cli_print_json(o);
         } else {
-            printf("%s: %s run%s\n", c.positional[0], mode_s,
+            printf("%s: %s run%s\n", cli_esc(c.positional[0]), mode_s,
                    po.mode != PT_PERF_WOT ? ""
                    : !geared              ? " (continuous or single ratio, no gears)"
                    : po.shift == PT_SHIFT_BEST ? ", best-acceleration shifts"
@@ -455,7 +455,7 @@ int cmd_perf(int argc, char **argv)
                    a->kinetic_translational_j / 1e3, a->kinetic_rotational_j / 1e3, a->residual_j);
             if (c.out_dir)
                 printf("wrote %s/perf.csv, gradeability.csv, perf_speed, perf_accel, perf_engine_speed, traction_diagram,"
-                       " gradeability (.svg, .png)\n", c.out_dir);
+                       " gradeability (.svg, .png)\n", cli_esc(c.out_dir));
         }
     }
     pt_perf_sim_destroy(sim);

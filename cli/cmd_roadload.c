@@ -245,7 +245,7 @@ int cmd_roadload(int argc, char **argv)
             cli_json_number(o, "c_n_per_mps2", cc);
             rc = cli_print_json(o);
         } else {
-            printf("%s at %.1f km/h, grade %.1f %%\n", c.positional[0], speed_kmh, grade_pct);
+            printf("%s at %.1f km/h, grade %.1f %%\n", cli_esc(c.positional[0]), speed_kmh, grade_pct);
             printf("rolling     %10.1f N\naero        %10.1f N\ngrade       %10.1f N\ntotal       %10.1f N\n"
                    "power       %10.2f kW\n",
                    r.rolling_n, r.aero_n, r.grade_n, r.total_n, pt_w_to_kw(r.power_w));
@@ -274,7 +274,7 @@ int cmd_roadload(int argc, char **argv)
             cJSON_AddItemToObject(o, "power_w", cli_json_array(pw, n));
             rc = cli_print_json(o);
         } else {
-            printf("%s: road load, grade %.1f %% (A %.1f N, B %.3f N/(m/s), C %.4f N/(m/s)^2)\n", c.positional[0],
+            printf("%s: road load, grade %.1f %% (A %.1f N, B %.3f N/(m/s), C %.4f N/(m/s)^2)\n", cli_esc(c.positional[0]),
                    grade_pct, a, b, cc);
             printf("%10s %10s %10s %10s %10s %10s\n", "speed_kmh", "rolling_n", "aero_n", "grade_n", "total_n", "power_kw");
             for (int i = 0; i < n; i++)
@@ -282,7 +282,7 @@ int cmd_roadload(int argc, char **argv)
         }
     }
     if (!c.json && c.out_dir && cli_outputs_commit() == CLI_OK)
-        printf("wrote %s/roadload.csv, roadload_forces, roadload_power, traction_diagram (.svg, .png)\n", c.out_dir);
+        printf("wrote %s/roadload.csv, roadload_forces, roadload_power, traction_diagram (.svg, .png)\n", cli_esc(c.out_dir));
     pt_model_destroy(m);
     pt_vehicle_doc_destroy(doc);
     return rc;

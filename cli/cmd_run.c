@@ -494,8 +494,8 @@ static void print_text(const char *veh, const char *cyc, const pt_run_opts *o, c
     run_figures f;
     figures(s, &f);
     const pt_energy_audit *e = &s->energy;
-    printf("vehicle                  %s\n", veh);
-    printf("cycle                    %s (%.0f s, %.3f km driven of %.3f km)\n", cyc, s->duration_s, f.distance_km,
+    printf("vehicle                  %s\n", cli_esc(veh));
+    printf("cycle                    %s (%.0f s, %.3f km driven of %.3f km)\n", cli_esc(cyc), s->duration_s, f.distance_km,
            s->target_distance_m / 1000.0);
     printf("method                   %s, %s%s\n", o->method == PT_METHOD_FORWARD ? "forward" : "backward",
            el ? "battery-electric" : (o->fuel_model == PT_FUEL_MODEL_WILLANS ? "Willans line" : "fuel map"),
@@ -684,7 +684,7 @@ int cmd_run(int argc, char **argv)
             print_text(pt_model_def(m)->name, cycle, &o, &s, pt_drive_is_electric(d), label ? lab : NULL);
             if (const_speed) constant_speed(m, &o, NULL);
             if (c.out_dir)
-                printf("wrote                    %s/run.csv, run_speed, %s, run_energy (.svg, .png)\n", c.out_dir,
+                printf("wrote                    %s/run.csv, run_speed, %s, run_energy (.svg, .png)\n", cli_esc(c.out_dir),
                        pt_drive_is_electric(d) ? "run_motor_map" : "run_bsfc_map");
         }
     }

@@ -26,14 +26,28 @@ static void print_help(const cli_command_info *info, const cli_option *opts, int
     printf("\nexit codes: 0 success, 1 the run failed, 2 bad input or usage\n");
 }
 
+/* a ring of buffers, so that one printf may take several escaped arguments */
+#define CLI_ESC_RING 8
+#define CLI_ESC_CAP 8192
+
+const char *cli_esc(const char *s)
+{
+    static char ring[CLI_ESC_RING][CLI_ESC_CAP];
+    static int next;
+    if (!s) return "(null)";
+    char *out = ring[next];
+    next = (next + 1) % CLI_ESC_RING;
+    return pt_text_escape(s, out, CLI_ESC_CAP);
+}
+
 int cli_usage_error(const char *fmt, ...)
 {
+    char line[4096];
     va_list ap;
     va_start(ap, fmt);
-    fputs("ptsim: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
+    fprintf(stderr, "ptsim: %s\n", cli_esc(line)); /* the message quotes arguments: one harmless line */
     return CLI_BAD_INPUT;
 }
 
@@ -161,10 +175,7 @@ void cli_report(const pt_diag *diag)
 {
     char line[2048];
     pt_io_format_diag(diag, line, sizeof line);
-    if (diag->file[0])
-        fprintf(stderr, "%s\n", line);
-    else
-        fprintf(stderr, "ptsim: %s\n", line);
+    fprintf(stderr, "%s%s\n", diag->file[0] ? "" : "ptsim: ", line); /* escaped by pt_io_format_diag */
 }
 
 int cli_fail(const pt_diag *diag, int code)
@@ -347,7 +358,8 @@ static pt_io_outset *output_set(const char *dir, int *rc)
     *rc = CLI_OK;
     if (out_set) {
         if (strcmp(pt_io_outset_dir(out_set), dir) == 0) return out_set;
-        fprintf(stderr, "ptsim: internal error: outputs into two directories (%s, %s)\n", pt_io_outset_dir(out_set), dir);
+        fprintf(stderr, "ptsim: internal error: outputs into two directories (%s, %s)\n", cli_esc(pt_io_outset_dir(out_set)),
+                cli_esc(dir));
         *rc = CLI_RUN_FAILED;
         return NULL;
     }
@@ -364,7 +376,7 @@ static pt_io_outset *output_set(const char *dir, int *rc)
 int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
 {
     if (text->failed) {
-        fprintf(stderr, "ptsim: out of memory while writing %s/%s\n", dir, name);
+        fprintf(stderr, "ptsim: out of memory while writing %s/%s\n", cli_esc(dir), cli_esc(name));
         return CLI_RUN_FAILED;
     }
     int rc;

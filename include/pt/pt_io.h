@@ -96,7 +96,8 @@ PT_API pt_status pt_io_mkdirs(const char *dir, pt_diag *diag);
  * characters. */
 PT_API int pt_edit_distance(const char *a, const char *b);
 
-/* Renders the diagnostic as one line (no newline) into buf of cap bytes. */
+/* Renders the diagnostic as one line (no newline) into buf of cap bytes, the text from inputs
+ * (file names, keys, quoted cells) escaped by pt_text_escape. */
 PT_API void pt_io_format_diag(const pt_diag *diag, char *buf, size_t cap);
 
 /* ---- text ------------------------------------------------------------------------------ */

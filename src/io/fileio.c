@@ -150,17 +150,9 @@ void pt_io_format_diag(const pt_diag *d, char *buf, size_t cap)
         pt_strbuf_append(&sb, "; ");
         pt_strbuf_append(&sb, d->hint);
     }
-    /* one line: control characters from user text become spaces */
-    size_t n = 0;
-    if (cap == 0) {
-        pt_strbuf_free(&sb);
-        return;
-    }
-    for (size_t i = 0; sb.data && i < sb.len && n + 1 < cap; i++) {
-        unsigned char c = (unsigned char)sb.data[i];
-        buf[n++] = (c < 0x20 || c == 0x7f) ? ' ' : (char)c;
-    }
-    buf[n] = '\0';
+    /* one harmless line: controls, CR/LF, terminal escapes and bidi overrides from user text
+     * (file names, keys, quoted cells) become escapes */
+    if (cap > 0) pt_text_escape(sb.data && !sb.failed ? sb.data : "out of memory", buf, cap);
     pt_strbuf_free(&sb);
 }
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Inputs that parse but are suspect or impossible, checked on the real ptsim binary where the
 bad-input corpus (one stderr line, exit 2) cannot express the case: a warning that lets the
-command go on, and the FASTSim importer's rows made in the test.
+command go on, the FASTSim importer's rows made in the test, and names, file names and keys
+carrying terminal escapes, CR/LF, C1 controls and bidi overrides, which text output and
+messages print escaped (never raw, always on their one line).
 
 usage: test_inputs.py PTSIM   (PTSIM_SOURCE_DIR in the environment names the source tree)
 Prints "N passed, N failed".
@@ -9,6 +11,7 @@ Prints "N passed, N failed".
 import csv
 import os
 import re
+import subprocess
 import sys
 import tempfile
 
@@ -104,11 +107,79 @@ def test_check_fastsim(tmp, good):
     check(rc == 0 and err == "", "the valid imported file passes check (%r)" % err)
 
 
+# what must not reach a terminal raw from an input: C0 controls but the line feed that ends a
+# line (ESC, CR, tab among them), DEL, C1 controls, bidi marks, embeddings, overrides and isolates,
+# the line and paragraph separators
+UNSAFE = re.compile("[\x00-\x09\x0b-\x1f\x7f-\x9f\u061c\u200e\u200f\u2028-\u202e\u2066-\u2069]")
+EVIL = "a\x1b[31m\r\nb\u202ec\u2066\x85d"  # colour escape, CR LF, an override, an isolate, NEL
+
+
+def run_bytes(*args):
+    r = subprocess.run([PTSIM] + list(args), capture_output=True, timeout=300, env=ENV)
+    return r.returncode, r.stdout.decode("utf-8", "replace"), r.stderr.decode("utf-8", "replace"), r.stdout + r.stderr
+
+
+def harmless(text, lines=None):
+    """no unsafe character, each line ending in the only line feeds; lines: the expected count"""
+    return UNSAFE.search(text) is None and (lines is None or len(text.splitlines()) == lines)
+
+
+def test_escapes(tmp):
+    """Names, file names and keys from inputs are escaped in text output and in messages."""
+    with open(BASE) as f:
+        base = f.read()
+    # a vehicle name with a colour escape, CR/LF, an override and a C1 control (YAML escapes)
+    named = os.path.join(tmp, "named.yaml")
+    yaml_name = EVIL.encode("unicode_escape").decode("ascii").replace("\\x1b", "\\e").replace("\\x85", "\\N")
+    with open(named, "w") as f:
+        f.write('name: "%s"\n' % yaml_name + re.sub(r"^name:.*\n", "", base, flags=re.M))
+    rc, out, err, raw = run_bytes("check", named)
+    first = out.splitlines()[0] if out else ""
+    check(rc == 0 and harmless(out) and first.startswith("a\\x1b[31m\\r\\nb\\u202ec\\u2066\\u0085d  ("),
+          "check: the vehicle name is printed escaped on its one line (rc %d, %r)" % (rc, first))
+    rc, out, err, raw = run_bytes("check", named, "--json")
+    check(rc == 0 and b"\x1b" not in raw and b"\r" not in raw, "check --json: the name is a JSON escape (rc %d)" % rc)
+    # a file name with the same characters: the message names it escaped, on one line
+    evil_file = os.path.join(tmp, "cy" + EVIL + ".csv")
+    rc, out, err, raw = run_bytes("cycle", "stats", evil_file)
+    check(rc == 2 and harmless(err, 1) and "cy" + EVIL not in err and "cya\\x1b[31m\\r\\nb\\u202e" in err,
+          "a missing file with controls in its name: one escaped line (rc %d, %r)" % (rc, err))
+    with open(os.path.join(SRC, "data", "cycles", "ece15.csv")) as f, open(evil_file, "w") as g:
+        g.write(f.read())
+    rc, out, err, raw = run_bytes("cycle", "stats", evil_file)
+    check(rc == 0 and harmless(out) and "cya\\x1b[31m" in out, "cycle stats: the file name printed escaped (rc %d)" % rc)
+    out_dir = os.path.join(tmp, "out" + EVIL)
+    rc, out, err, raw = run_bytes("cycle", "stats", "ece15", "--out", out_dir)
+    check(rc == 0 and harmless(out) and "outa\\x1b[31m" in out and os.path.isdir(out_dir),
+          "--out DIR with controls: the 'wrote' line escaped, the directory as named (rc %d)" % rc)
+    # a key with them (quoted in the message), an unknown option and an unknown command
+    keyed = os.path.join(tmp, "keyed.yaml")
+    with open(keyed, "w") as f:
+        f.write(base + '"ev%s": 1\n' % yaml_name)
+    rc, out, err, raw = run_bytes("check", keyed)
+    check(rc == 2 and harmless(err, 1) and "eva\\x1b[31m" in err, "an unknown key with controls: one escaped line (%r)" % err)
+    for args in (["cycle", "stats", "udds", "--x" + EVIL], ["cy" + EVIL], ["check", BASE, "--set", "ev" + EVIL + "=1"]):
+        rc, out, err, raw = run_bytes(*args)
+        check(rc == 2 and harmless(err, 1) and "\\x1b[31m" in err, "%r: one escaped line (%r)" % (args[-1][:8], err))
+    # a FASTSim database whose names carry them: import --list and the imported file
+    db = os.path.join(SRC, "tests", "fuzz", "corpus", "fastsim", "name_controls.csv")
+    rc, out, err, raw = run_bytes("import", "fastsim", db, "--list")
+    check(rc == 0 and harmless(out) and "\\x1b[31mTOYOTA\\u0085 \\u202eCorolla" in out,
+          "import --list: the names escaped (rc %d)" % rc)
+    imported = os.path.join(tmp, "imported.yaml")
+    rc, out, err, raw = run_bytes("import", "fastsim", db, "--id", "1", "-o", imported)
+    check(rc == 0 and harmless(out + err), "import -o: the 'wrote' line escaped (rc %d, %r)" % (rc, out))
+    rc, out, err, raw = run_bytes("check", imported)
+    check(rc == 0 and harmless(out) and "\\x1b[31mTOYOTA" in out,
+          "the imported name reads back as the same characters, printed escaped (rc %d, %r)" % (rc, err))
+
+
 def main():
     with tempfile.TemporaryDirectory(prefix="ptsim_inputs_") as tmp:
         test_gear_order_warning(tmp)
         good = test_import_rows(tmp)
         test_check_fastsim(tmp, good)
+        test_escapes(tmp)
     return TALLY.summary()
 
 

@@ -151,17 +151,48 @@ static void test_format_one_line(void **state)
     d.line = 1;
     d.column = 7;
     format(&d, line, sizeof line);
-    assert_string_equal(line, "bad name.yaml:1:7: name: expected text (got two lines  and [31m colour )");
+    assert_string_equal(line, "bad\\nname.yaml:1:7: name: expected text (got two\\nlines\\r\\tand\\x1b[31m colour\\x7f)");
     for (const char *p = line; *p; p++) assert_true((unsigned char)*p >= 0x20 && *p != 0x7f);
-    /* truncation keeps the result terminated */
+    /* truncation keeps the result terminated, and never cuts an escape */
     char small[12];
     memset(small, 'x', sizeof small);
     format(&d, small, sizeof small);
-    assert_int_equal(strlen(small), sizeof small - 1);
-    assert_string_equal(small, "bad name.ya");
+    assert_string_equal(small, "bad\\nname.y");
+    char cut[5];
+    format(&d, cut, sizeof cut);
+    assert_string_equal(cut, "bad"); /* "bad\n" does not fit in 4 */
     char one[1] = {'x'};
     format(&d, one, 1);
     assert_int_equal(one[0], '\0');
+    /* C1 controls, bidi overrides and isolates, line separators and bytes that are not UTF-8
+     * become escapes; other UTF-8 text stays as it is */
+    pt_diag_clear(&d);
+    pt_diag_fail(&d, PT_ERR_TYPE, "name", "expected text", NULL);
+    pt_diag_set_got_text(&d, "a\xc2\x85" "b \xe2\x80\xae" "evil\xe2\x81\xa6 \xe2\x80\xa8 caf\xc3\xa9 \xff\xc0\xaf \xe2\x82");
+    format(&d, line, sizeof line);
+    assert_string_equal(line, "name: expected text (got a\\u0085b \\u202eevil\\u2066 \\u2028 caf\xc3\xa9 \\xff\\xc0\\xaf \\xe2\\x82)");
+}
+
+/* the UTF-8 decoder refuses what is not UTF-8 (RFC 3629): overlong forms, surrogates, code
+ * points beyond U+10FFFF, stray continuation bytes, sequences cut short */
+static void test_utf8_decode(void **state)
+{
+    (void)state;
+    unsigned cp = 0;
+    assert_int_equal(pt_utf8_decode("A", 1, &cp), 1);
+    assert_int_equal(cp, 'A');
+    assert_int_equal(pt_utf8_decode("\xc3\xa9", 2, &cp), 2);
+    assert_int_equal(cp, 0xE9);
+    assert_int_equal(pt_utf8_decode("\xe2\x80\xae", 3, &cp), 3);
+    assert_int_equal(cp, 0x202E);
+    assert_int_equal(pt_utf8_decode("\xf4\x8f\xbf\xbf", 4, &cp), 4);
+    assert_int_equal(cp, 0x10FFFF);
+    const char *bad[] = {"\x80", "\xc0\x80", "\xc1\xbf", "\xe0\x80\x80", "\xed\xa0\x80", "\xf0\x80\x80\x80",
+                         "\xf4\x90\x80\x80", "\xf5\x80\x80\x80", "\xff", "\xc3", "\xe2\x80", "\xc3("};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) assert_int_equal(pt_utf8_decode(bad[i], strlen(bad[i]), &cp), 0);
+    assert_int_equal(pt_utf8_decode("\xc3\xa9", 1, &cp), 0); /* cut short by n */
+    assert_true(pt_text_unsafe(0x1B) && pt_text_unsafe(0x9B) && pt_text_unsafe(0x202D) && pt_text_unsafe(0x2069));
+    assert_true(!pt_text_unsafe(' ') && !pt_text_unsafe(0xE9) && !pt_text_unsafe(0x2070) && !pt_text_unsafe(0x2029 + 0x100));
 }
 
 int main(void)
@@ -171,6 +202,7 @@ int main(void)
         cmocka_unit_test(test_diag_helpers),
         cmocka_unit_test(test_format),
         cmocka_unit_test(test_format_one_line),
+        cmocka_unit_test(test_utf8_decode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
