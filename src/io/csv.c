@@ -6,11 +6,13 @@
  * line at a time so every row knows the line it started on.
  */
 #define _POSIX_C_SOURCE 200809L
+#include "io_internal.h"
 #include "pt/pt_io.h"
 #include "pt/pt_alloc.h"
 
 #include <csv.h>
 #include <ctype.h>
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -171,6 +173,16 @@ static void on_row(int term, void *user)
                 return;
             }
         }
+        /* one column whose name holds a ';' or a tab: another separator (every table ptsim
+         * reads has two columns or more) */
+        const char *sep = nf != 1                        ? NULL
+                          : strchr(c->names[0], ';')      ? "one column only: the header looks separated by ';'"
+                          : strchr(c->names[0], '\t')     ? "one column only: the header looks separated by tabs"
+                                                          : NULL;
+        if (sep) {
+            fail_at(ps, ps->row_line, 1, "header", sep, c->names[0], "columns separated by ','");
+            if (ps->diag) pt_diag_set_hint(ps->diag, "ptsim reads comma-separated values: save the file with ',' between columns");
+        }
         return;
     }
     if (nf != c->ncols) {
@@ -215,9 +227,14 @@ static void on_row(int term, void *user)
             continue;
         }
         char *end = NULL;
+        errno = 0;
         double v = strtod(s, &end);
         if (end == s || *end != '\0') {
             fail_at(ps, ps->row_line, cols[k], c->names[k], "not a number", s, "a decimal number");
+            return;
+        }
+        if (errno == ERANGE && fabs(v) == HUGE_VAL) { /* 1e400: a number, too large for a double */
+            fail_at(ps, ps->row_line, cols[k], c->names[k], "number out of range", s, "a magnitude below 1.8e308");
             return;
         }
         if (!isfinite(v)) {
@@ -280,6 +297,11 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
     size_t pos = 0;
     if (size >= 3 && (unsigned char)data[0] == 0xEF && (unsigned char)data[1] == 0xBB && (unsigned char)data[2] == 0xBF)
         pos = 3;
+    const char *utf16 = pti_utf16_kind(data, size);
+    if (utf16) {
+        fail_at(ps, 1, 1, "", "the file is UTF-16 text, not UTF-8", utf16, "CSV text in UTF-8 (save it as UTF-8)");
+        goto done;
+    }
     /* binary data: NUL or control bytes other than tab, CR, LF */
     for (size_t i = pos; i < size; i++) {
         unsigned char ch = (unsigned char)data[i];

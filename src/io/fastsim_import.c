@@ -25,6 +25,7 @@
 #include <stdio.h>
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -202,7 +203,11 @@ pt_status pt_io_fastsim_db_parse(const char *data, size_t size, const char *sour
     csv_set_realloc_func(&p, pt_realloc); /* libcsv's field buffer from the library's allocator */
     csv_set_free_func(&p, pt_free);
     pt_status st = PT_OK;
-    if (memchr(data, '\0', size)) {
+    const char *utf16 = pti_utf16_kind(data, size);
+    if (utf16) {
+        st = pt_diag_fail(diag, PT_ERR_PARSE, "", "the file is UTF-16 text, not UTF-8", "CSV text in UTF-8 (save it as UTF-8)");
+        pt_diag_set_got_text(diag, utf16);
+    } else if (memchr(data, '\0', size)) {
         st = pt_diag_fail(diag, PT_ERR_PARSE, "", "binary data, not a CSV file", "text");
     } else if (csv_parse(&p, data, size, on_field, on_row, &ps) != size) {
         st = csv_error(&p) == CSV_ENOMEM ? pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL)
@@ -270,7 +275,24 @@ static const char *cell(const pt_fastsim_db *db, int row, col_id c)
 
 const char *pt_fastsim_db_name(const pt_fastsim_db *db, int row) { return cell(db, row, C_NAME); }
 
-int pt_fastsim_db_id(const pt_fastsim_db *db, int row) { return atoi(cell(db, row, C_SELECTION)); }
+/* the Selection cell as a whole number: 0 ok, 1 not one, 3 beyond an int */
+static int selection_of(const char *s, int *id)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    while (*end && isspace((unsigned char)*end)) end++;
+    if (end == s || *end) return 1;
+    if (errno == ERANGE || v < 0 || v > INT_MAX) return 3;
+    *id = (int)v;
+    return 0;
+}
+
+int pt_fastsim_db_id(const pt_fastsim_db *db, int row)
+{
+    int id = -1;
+    return selection_of(cell(db, row, C_SELECTION), &id) == 0 ? id : -1;
+}
 
 int pt_fastsim_db_find(const pt_fastsim_db *db, int id)
 {
@@ -339,8 +361,19 @@ static pt_status num(const row_ctx *rc, col_id c, double *v)
     errno = 0;
     double d = strtod(buf, &end);
     while (*end && isspace((unsigned char)*end)) end++;
-    if (end == buf || *end || errno == ERANGE || !isfinite(d)) return cell_fail(rc, c, "not a number", s, "a number");
+    if (end == buf || *end) return cell_fail(rc, c, "not a number", s, "a number");
+    if (errno == ERANGE && fabs(d) == HUGE_VAL) return cell_fail(rc, c, "number out of range", s, "a magnitude below 1.8e308");
+    if (!isfinite(d)) return cell_fail(rc, c, "not a finite number", s, "a finite number");
     *v = pct ? d / 100.0 : d;
+    return PT_OK;
+}
+
+/* a whole number v (read by num or req) within lo..hi: a count or a year */
+static pt_status whole(const row_ctx *rc, col_id c, double v, double lo, double hi, const char *range)
+{
+    if (isnan(v)) return PT_OK;
+    if (v != floor(v)) return cell_fail(rc, c, "not a whole number", cell(rc->db, rc->row, c), range);
+    if (v < lo || v > hi) return cell_fail(rc, c, "whole number out of range", cell(rc->db, rc->row, c), range);
     return PT_OK;
 }
 
@@ -467,7 +500,10 @@ pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_
     if (row < 0 || row >= db->nrows) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "--id", "no such row", NULL);
     pt_vehicle_def d = pt_vehicle_def_default();
     pt_fastsim_def f = pt_fastsim_def_default();
-    inf.id = pt_fastsim_db_id(db, row);
+    int sel = selection_of(cell(db, row, C_SELECTION), &inf.id);
+    if (sel != 0)
+        return cell_fail(&rc, C_SELECTION, sel == 3 ? "whole number out of range" : "not a whole number",
+                         cell(db, row, C_SELECTION), "a row number, 0 to 2147483647");
     /* the name goes into the vehicle file: UTF-8 text, cut at a character when too long */
     const char *name = cell(db, row, C_NAME);
     size_t nn = 0;
@@ -497,6 +533,7 @@ pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_
     else return cell_fail(&rc, C_FC_EFF_TYPE, "unknown engine type", ft, "SI, Atkinson, Diesel, H2FC or HD_Diesel");
     double year;
     TRY(num(&rc, C_YEAR, &year));
+    TRY(whole(&rc, C_YEAR, year, 0.0, 9999.0, "a year, 0 to 9999"));
     if (isnan(year)) {
         const char *nm = d.name;
         year = (isdigit((unsigned char)nm[0]) && isdigit((unsigned char)nm[1]) && isdigit((unsigned char)nm[2]) &&
@@ -520,6 +557,7 @@ pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_
     TRY(req(&rc, C_WHEEL_RADIUS, &radius));
     TRY(req(&rc, C_WHEEL_INERTIA, &inertia));
     TRY(req(&rc, C_NUM_WHEELS, &nwheels));
+    TRY(whole(&rc, C_NUM_WHEELS, nwheels, 0.0, 1000.0, "0 to 1000"));
     TRY(req(&rc, C_MU, &mu));
     TRY(req(&rc, C_TRANS_KG, &trans_kg));
     TRY(req(&rc, C_TRANS_EFF, &trans_eff));

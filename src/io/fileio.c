@@ -1,6 +1,7 @@
 /* fileio.c - whole-file reads, directories, text buffers and the error line. Files are written
  * by output sets (outset.c). */
 #define _POSIX_C_SOURCE 200809L
+#include "io_internal.h"
 #include "pt/pt_io.h"
 #include "pt/pt_alloc.h"
 
@@ -157,6 +158,22 @@ void pt_io_format_diag(const pt_diag *d, char *buf, size_t cap)
 }
 
 /* ---- text ---------------------------------------------------------------------------- */
+
+const char *pti_utf16_kind(const char *data, size_t size)
+{
+    const unsigned char *u = (const unsigned char *)data;
+    if (size >= 2 && u[0] == 0xFF && u[1] == 0xFE) return "UTF-16 little-endian";
+    if (size >= 2 && u[0] == 0xFE && u[1] == 0xFF) return "UTF-16 big-endian";
+    /* no mark: ASCII characters as (c, 0) or (0, c) pairs over the first 64 bytes (at least 2) */
+    size_t n = size < 64 ? size & ~(size_t)1 : 64;
+    if (n < 4) return NULL;
+    int le = 1, be = 1;
+    for (size_t i = 0; i < n; i += 2) {
+        le &= u[i] != 0 && u[i] < 0x80 && u[i + 1] == 0;
+        be &= u[i] == 0 && u[i + 1] != 0 && u[i + 1] < 0x80;
+    }
+    return le ? "UTF-16 little-endian" : be ? "UTF-16 big-endian" : NULL;
+}
 
 int pt_utf8_decode(const char *s, size_t n, unsigned *cp)
 {

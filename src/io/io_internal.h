@@ -18,6 +18,12 @@ pt_status pti_map_full_load_csv(const pt_csv *c, pt_curve *full_load, pt_curve *
 pt_status pti_map_envelope_csv(const pt_csv *c, pt_curve *motoring, pt_curve *generating, pt_diag *diag);
 pt_status pti_map_battery_csv(const pt_csv *c, double temperature_c, pt_battery_def *battery, pt_diag *diag);
 
+/* Text that is UTF-16, not UTF-8 (fileio.c): a UTF-16 byte-order mark, or the NUL pattern of
+ * ASCII in UTF-16 (a NUL in every other byte of the first line). Returns "UTF-16 little-endian",
+ * "UTF-16 big-endian" or NULL. The readers (CSV, vehicle YAML, FASTSim database) name it in
+ * their error instead of "binary data". */
+const char *pti_utf16_kind(const char *data, size_t size);
+
 /* Index of the first column among the candidate names (NULL-terminated), or -1. */
 int pti_csv_find(const pt_csv *csv, const char *const *names);
 

@@ -14,6 +14,7 @@
 #include "vehicle_schema.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +57,11 @@ typedef struct walker {
     const char *source; /* file name for messages */
     int line_offset, column_offset; /* added to marks (for --set values) */
     pt_diag *diag;
+    /* the first node with an explicit YAML tag (!!str 1250, !kg 1250): found by the event pass
+     * (the loaded document cannot tell !!str from no tag), refused at the node by the walk */
+    int tagged;
+    yaml_mark_t tag_mark;
+    char tag[64];
 } walker;
 
 /* ---- bookkeeping ---------------------------------------------------------------------- */
@@ -223,6 +229,33 @@ static pt_status fail_node(walker *w, const yaml_node_t *node, pt_status st, con
     return st;
 }
 
+/* a node carrying the YAML tag the event pass found: an error at it, like a quoted number (the
+ * format gives each key its type; a tag would only restate it or contradict it) */
+static pt_status tag_check(walker *w, const yaml_node_t *n, const char *path)
+{
+    if (!w->tagged || n->start_mark.line != w->tag_mark.line || n->start_mark.column != w->tag_mark.column)
+        return PT_OK;
+    char got[PT_DIAG_TEXT_MAX];
+    if (n->type == YAML_SCALAR_NODE)
+        snprintf(got, sizeof got, "%s %.100s", w->tag, (const char *)n->data.scalar.value);
+    else
+        snprintf(got, sizeof got, "%s before %s", w->tag, n->type == YAML_MAPPING_NODE ? "a mapping" : "a list");
+    return fail_node(w, n, PT_ERR_TYPE, path, "a YAML tag is not part of the vehicle format", got, "the value without a tag");
+}
+
+/* a tag the walk did not meet at a value (on a key, say): refused at its place */
+static pt_status tag_unwalked(walker *w)
+{
+    if (!w->tagged) return PT_OK;
+    pt_status st = fail_node(w, NULL, PT_ERR_TYPE, "", "a YAML tag is not part of the vehicle format", w->tag,
+                             "no tags");
+    if (w->diag) {
+        w->diag->line = (int)w->tag_mark.line + 1 + w->line_offset;
+        w->diag->column = (int)w->tag_mark.column + 1 + w->column_offset;
+    }
+    return st;
+}
+
 /* Optimal string alignment distance: insertions, deletions, substitutions and swaps of two
  * adjacent letters each count one ("mass_gk" is one edit from "mass_kg"). */
 int pt_edit_distance(const char *a, const char *b)
@@ -302,7 +335,7 @@ static const char *node_kind(const yaml_node_t *n)
     return "text";
 }
 
-/* parses a number; 0 ok, 1 not a number, 2 not finite */
+/* parses a number; 0 ok, 1 not a number, 2 not finite, 3 beyond the largest double (1e400) */
 static int parse_number(const yaml_node_t *n, double *out)
 {
     if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return 1;
@@ -318,22 +351,39 @@ static int parse_number(const yaml_node_t *n, double *out)
     for (const char *q = s; *q; q++)
         if (!(isdigit((unsigned char)*q) || *q == '.' || *q == 'e' || *q == 'E' || *q == '+' || *q == '-')) return 1;
     char *end = NULL;
+    errno = 0;
     double v = strtod(s, &end);
     if (end == s || *end) return 1;
+    if (errno == ERANGE && fabs(v) == HUGE_VAL) return 3;
     if (!isfinite(v)) return 2;
     *out = v;
     return 0;
 }
+
+/* parses a whole number; 0 ok, 1 not a whole number, 3 beyond +-PT_YAML_INT_MAX */
+#define PT_YAML_INT_MAX 1000000L
 
 static int parse_int(const yaml_node_t *n, int *out)
 {
     if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return 1;
     const char *s = scalar_text(n);
     char *end = NULL;
+    errno = 0;
     long v = strtol(s, &end, 10);
-    if (end == s || *end || v < -1000000 || v > 1000000) return 1;
+    if (end == s || *end) return 1;
+    if (errno == ERANGE || v < -PT_YAML_INT_MAX || v > PT_YAML_INT_MAX) return 3;
     *out = (int)v;
     return 0;
+}
+
+/* the error of parse_int's result r (1 or 3) at node n */
+static pt_status int_fail(walker *w, const yaml_node_t *n, const char *path, int r)
+{
+    if (r == 3)
+        return fail_node(w, n, PT_ERR_OUT_OF_RANGE, path, "whole number out of range", scalar_text(n),
+                         "-1000000 to 1000000");
+    return fail_node(w, n, PT_ERR_TYPE, path, "expected a whole number",
+                     n->type == YAML_SCALAR_NODE ? scalar_text(n) : node_kind(n), "an integer");
 }
 
 static pt_status number_at(walker *w, const yaml_node_t *n, const char *path, double *out)
@@ -341,6 +391,9 @@ static pt_status number_at(walker *w, const yaml_node_t *n, const char *path, do
     int r = parse_number(n, out);
     if (r == 0) return PT_OK;
     if (r == 2) return fail_node(w, n, PT_ERR_NOT_FINITE, path, "must be a finite number", scalar_text(n), "finite");
+    if (r == 3)
+        return fail_node(w, n, PT_ERR_OUT_OF_RANGE, path, "number out of range", scalar_text(n),
+                         "a magnitude below 1.8e308");
     if (n->type == YAML_SCALAR_NODE && n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
         char got[PT_DIAG_TEXT_MAX];
         snprintf(got, sizeof got, "quoted text \"%.100s\"", scalar_text(n));
@@ -372,10 +425,8 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
         return PT_OK;
     }
     case KT_INT: {
-        int v;
-        if (parse_int(n, &v) != 0)
-            return fail_node(w, n, PT_ERR_TYPE, path, "expected a whole number",
-                             n->type == YAML_SCALAR_NODE ? scalar_text(n) : node_kind(n), "an integer");
+        int v, r = parse_int(n, &v);
+        if (r != 0) return int_fail(w, n, path, r);
         put_int(base, k->offset, v);
         return PT_OK;
     }
@@ -436,11 +487,11 @@ static pt_status store_leaf(walker *w, const key_spec *k, const yaml_node_t *n, 
             char ipath[PATH_MAX_LEN];
             snprintf(ipath, sizeof ipath, "%s[%d]", path, i);
             if (!add_location(w, ipath, item)) return pt_diag_fail(w->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+            pt_status ts = tag_check(w, item, ipath);
+            if (ts != PT_OK) return ts;
             if (k->type == KT_INT_LIST) {
-                int v;
-                if (parse_int(item, &v) != 0)
-                    return fail_node(w, item, PT_ERR_TYPE, ipath, "expected a whole number",
-                                     item->type == YAML_SCALAR_NODE ? scalar_text(item) : node_kind(item), "an integer");
+                int v, r = parse_int(item, &v);
+                if (r != 0) return int_fail(w, item, ipath, r);
                 put_int(base, k->offset + (size_t)i * sizeof(int), v);
                 continue;
             }
@@ -549,6 +600,8 @@ static pt_status walk_mapping(walker *w, const yaml_node_t *n, const char *prefi
 
 static pt_status walk_node(walker *w, const yaml_node_t *n, const char *path, int depth)
 {
+    pt_status ts = tag_check(w, n, path);
+    if (ts != PT_OK) return ts;
     const key_spec *k = find_key(path);
     if (k) return store_leaf(w, k, n, path);
     if (is_section(path)) {
@@ -641,6 +694,20 @@ static pt_status check_nesting(walker *w, const char *data, size_t size)
                                     : ev.type == YAML_SEQUENCE_START_EVENT ? ev.data.sequence_start.anchor
                                     : ev.type == YAML_MAPPING_START_EVENT  ? ev.data.mapping_start.anchor
                                                                            : NULL;
+        const yaml_char_t *tag = ev.type == YAML_SCALAR_EVENT           ? ev.data.scalar.tag
+                                 : ev.type == YAML_SEQUENCE_START_EVENT ? ev.data.sequence_start.tag
+                                 : ev.type == YAML_MAPPING_START_EVENT  ? ev.data.mapping_start.tag
+                                                                        : NULL;
+        if (tag && !w->tagged) {
+            /* as written: !!str for the standard tags, !kg for a local one */
+            const char *t = (const char *)tag, *std = "tag:yaml.org,2002:";
+            w->tagged = 1;
+            w->tag_mark = ev.start_mark;
+            if (strncmp(t, std, strlen(std)) == 0)
+                snprintf(w->tag, sizeof w->tag, "!!%s", t + strlen(std));
+            else
+                snprintf(w->tag, sizeof w->tag, "%s", t);
+        }
         if ((anchor && ++anchors > MAX_YAML_ANCHORS) || (ev.type == YAML_ALIAS_EVENT && ++aliases > MAX_YAML_ALIASES)) {
             int is_anchor = anchors > MAX_YAML_ANCHORS;
             st = fail_node(w, NULL, PT_ERR_SIZE, "", is_anchor ? "too many YAML anchors (&name)" : "too many YAML aliases (*name)",
@@ -722,7 +789,7 @@ static pt_status load_yaml(walker *w, const char *data, size_t size, yaml_docume
 
 static pt_status apply_override(pt_vehicle_doc *doc, const char *arg, pt_diag *diag)
 {
-    walker w = {doc, NULL, "--set", 0, 0, diag};
+    walker w = {doc, NULL, "--set", 0, 0, diag, 0, {0, 0, 0}, {0}};
     const char *eq = strchr(arg, '=');
     if (!eq || eq == arg) {
         pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "--set takes key.path=value", "key.path=value");
@@ -767,6 +834,7 @@ static pt_status apply_override(pt_vehicle_doc *doc, const char *arg, pt_diag *d
     }
     if (!add_location(&w, path, root)) st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     if (st == PT_OK) st = walk_node(&w, root, path, 1);
+    if (st == PT_OK) st = tag_unwalked(&w);
     if (st == PT_ERR_UNKNOWN_KEY && diag) diag->column = 1;
     yaml_document_delete(&ydoc);
     return st;
@@ -954,8 +1022,20 @@ pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source,
     snprintf(doc->file, sizeof doc->file, "%s", source ? source : "<memory>");
     snprintf(doc->base_dir, sizeof doc->base_dir, "%s", base_dir ? base_dir : "");
     doc->engine_only = opts && opts->engine_only;
-    walker w = {doc, NULL, doc->file, 0, 0, diag};
+    walker w = {doc, NULL, doc->file, 0, 0, diag, 0, {0, 0, 0}, {0}};
 
+    const char *utf16 = pti_utf16_kind(data, size);
+    if (utf16) {
+        pt_vehicle_doc_destroy(doc);
+        pt_diag_fail(diag, PT_ERR_PARSE, "", "the file is UTF-16 text, not UTF-8", "YAML text in UTF-8 (save it as UTF-8)");
+        if (diag) {
+            snprintf(diag->file, sizeof diag->file, "%s", source ? source : "<memory>");
+            diag->line = 1;
+            diag->column = 1;
+            pt_diag_set_got_text(diag, utf16);
+        }
+        return PT_ERR_PARSE;
+    }
     for (size_t i = 0; i < size; i++) {
         unsigned char c = (unsigned char)data[i];
         if (c == 0 || (c < 0x20 && c != '\t' && c != '\r' && c != '\n')) {
@@ -989,6 +1069,7 @@ pt_status pt_io_vehicle_parse(const char *data, size_t size, const char *source,
                 if (!add_location(&w, "engine", root)) st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             }
             if (st == PT_OK) st = walk_mapping(&w, root, prefix, 1);
+            if (st == PT_OK) st = tag_unwalked(&w);
             for (int i = 0; st == PT_OK && opts && i < opts->n_overrides; i++)
                 st = apply_override(doc, opts->overrides[i], diag);
             if (st == PT_OK) st = check_required(doc, root, &w);
