@@ -120,7 +120,9 @@ static void test_errors_with_position(void **state)
     expect_error("a,b\n1,2\n\"3\",y\n", 3, 5, "not a number");      /* after a quoted cell */
     expect_error("a,b\n1,2\n3,4,5\n", 3, 5, "ragged");              /* the extra field */
     expect_error("a,b\n1,2\n3\n", 3, 2, "ragged");                  /* the end of a short row */
-    expect_error("a,b\n1,1e999\n", 2, 3, "finite");
+    expect_error("a,b\n1,1e999\n", 2, 3, "out of range"); /* a number, too large for a double */
+    expect_error("a,b\n1,-1e999\n", 2, 3, "out of range");
+    expect_error("a,b\n1,inf\n", 2, 3, "finite");
     expect_error("a,b\n1,\"2\n", 2, 3, "unterminated"); /* at the opening quote */
     expect_error("a,a\n1,2\n", 1, 3, "duplicate column");
     expect_error("a,,b\n1,2,3\n", 1, 3, "empty column name");
