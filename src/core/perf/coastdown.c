@@ -7,8 +7,9 @@
  * squares of -m_eff dv/dt (central differences) on (1, v, v^2) (LAPACKE dgels); then
  * Levenberg-Marquardt on the speed residual of the integrated model (classical RK4 with 8
  * sub-steps per sample interval), parameters A, B, C and the initial speed v0; each step a
- * damped linear least-squares solve (dgels). The spread is the standard error
- * sqrt(diag(s^2 (J^T J)^-1)), s^2 = SSR/(n - p) (dpotrf/dpotri).
+ * damped linear least-squares solve on the QR factors of the Jacobian (dgeqrf once, dgels on
+ * the small damped system per try). The spread is the standard error
+ * sqrt(diag(s^2 (J^T J)^-1)), s^2 = SSR/(n - p), J^T J = R^T R (dpotri).
  * Splitting C into rolling f2 and aero CdA is not possible from one coast-down: CdA = 2 C / rho
  * is reported with f2 = 0, and f0 = A/(m g).
  */
@@ -112,7 +113,7 @@ typedef struct fit_ctx {
     int fit_b;
 } fit_ctx;
 
-static double cd_accel(const double *p, double v, double inv_meff)
+static inline double cd_accel(const double *p, double v, double inv_meff)
 {
     return -(p[0] + p[1] * v + p[2] * v * v) * inv_meff;
 }
@@ -132,8 +133,16 @@ static double rk4_substep(double dt_s, int *sub)
     return dt_s / *sub;
 }
 
+/* forced inline (gcc, clang): the Jacobian's lanes of independent RK4 chains then overlap; as a
+ * call per lane and sub-step they ran one after the other (a third of the fit's time) */
+#if defined(__GNUC__)
+#define CD_INLINE static inline __attribute__((always_inline))
+#else
+#define CD_INLINE static inline
+#endif
+
 /* one classical RK4 step of m_eff dv/dt = -(A + B v + C v^2) */
-static double rk4_step(const double *p, double v, double h, double inv_meff)
+CD_INLINE double rk4_step(const double *p, double v, double h, double inv_meff)
 {
     double k1 = cd_accel(p, v, inv_meff), k2 = cd_accel(p, v + 0.5 * h * k1, inv_meff);
     double k3 = cd_accel(p, v + 0.5 * h * k2, inv_meff), k4 = cd_accel(p, v + h * k3, inv_meff);
@@ -153,12 +162,13 @@ static void model_speeds(const fit_ctx *c, const double *p, double *out)
     }
 }
 
-static double residuals(const fit_ctx *c, const double *p, double *vm, double *r)
+/* speed residuals r = model - data at p; returns their sum of squares */
+static double residuals(const fit_ctx *c, const double *p, double *r)
 {
-    model_speeds(c, p, vm);
+    model_speeds(c, p, r);
     double ss = 0.0;
     for (int i = 0; i < c->n; i++) {
-        r[i] = vm[i] - c->v[i];
+        r[i] -= c->v[i];
         ss += r[i] * r[i];
     }
     return ss;
@@ -174,8 +184,8 @@ static void expand(const fit_ctx *c, const double *q, double *p)
     }
 }
 
-/* Forward-difference Jacobian of the speed residual in the free parameters q (row-major n x np,
- * column k = (r(q + h_k e_k) - r0) / h_k, the pt_lsq_jacobian_fd formula): the np perturbed
+/* Forward-difference Jacobian of the speed residual in the free parameters q (column-major
+ * n x np, column k at jac + k n = (r(q + h_k e_k) - r0) / h_k, the pt_lsq_jacobian_fd formula): the np perturbed
  * models are integrated in one pass over the rows, np independent RK4 chains side by side instead
  * of np passes each waiting on its own chain. Each lane does the operations of model_speeds. */
 static void jacobian_fd(const fit_ctx *c, const double *q, int np, const double *r0, const double *h, double *jac)
@@ -187,7 +197,7 @@ static void jacobian_fd(const fit_ctx *c, const double *q, int np, const double 
         qw[k] = q[k] + h[k];
         expand(c, qw, pk[k]);
         v[k] = pk[k][3];
-        jac[k] = (v[k] - c->v[0] - r0[0]) / h[k];
+        jac[(size_t)k * (size_t)c->n] = (v[k] - c->v[0] - r0[0]) / h[k];
     }
     for (int i = 1; i < c->n; i++) {
         int sub;
@@ -195,7 +205,7 @@ static void jacobian_fd(const fit_ctx *c, const double *q, int np, const double 
         for (int s = 0; s < sub; s++) {
             for (int k = 0; k < np; k++) v[k] = rk4_step(pk[k], v[k], hs, inv_meff);
         }
-        for (int k = 0; k < np; k++) jac[(size_t)i * (size_t)np + (size_t)k] = (v[k] - c->v[i] - r0[i]) / h[k];
+        for (int k = 0; k < np; k++) jac[(size_t)k * (size_t)c->n + (size_t)i] = (v[k] - c->v[i] - r0[i]) / h[k];
     }
 }
 
@@ -217,20 +227,37 @@ static void fd_steps(const double *q, int np, double *h)
     for (int k = 0; k < np; k++) h[k] = 1e-6 * (fabs(q[k]) + (k == np - 1 ? 1.0 : 1e-2 * fabs(q[0]) + 1e-3));
 }
 
-/* reciprocal condition number of the n x np Jacobian with its columns scaled to unit norm (the
- * coefficients' units taken out): smallest over largest singular value; 0 when a column is zero
- * or the SVD fails. a: n x np scratch. */
-static double scaled_rcond(const double *jac, int n, int np, double *a)
+/* the n x np column-major Jacobian's column norms into cn; 0 when a column is zero or not finite */
+static int column_norms(const double *jac, int n, int np, double *cn)
 {
+    int ok = 1;
     for (int k = 0; k < np; k++) {
+        const double *col = jac + (size_t)k * (size_t)n;
         double s2 = 0.0;
-        for (int i = 0; i < n; i++) s2 += jac[(size_t)i * (size_t)np + (size_t)k] * jac[(size_t)i * (size_t)np + (size_t)k];
-        if (!(s2 > 0.0) || !isfinite(s2)) return 0.0;
-        double inv = 1.0 / sqrt(s2);
-        for (int i = 0; i < n; i++) a[(size_t)i * (size_t)np + (size_t)k] = jac[(size_t)i * (size_t)np + (size_t)k] * inv;
+        for (int i = 0; i < n; i++) s2 += col[i] * col[i];
+        cn[k] = sqrt(s2);
+        ok &= s2 > 0.0 && isfinite(s2);
     }
-    double sv[4], superb[4];
-    if (LAPACKE_dgesvd(LAPACK_ROW_MAJOR, 'N', 'N', n, np, a, np, sv, NULL, 1, NULL, 1, superb) != 0) return 0.0;
+    return ok;
+}
+
+/* R (np x np, upper) of the QR factorisation J = Q R that dgeqrf left in jac, column-major into rr */
+static void copy_r(const double *jac, int n, int np, double *rr)
+{
+    for (int k = 0; k < np; k++)
+        for (int j = 0; j < np; j++) rr[k * np + j] = j <= k ? jac[(size_t)k * (size_t)n + (size_t)j] : 0.0;
+}
+
+/* reciprocal condition number of J with its columns scaled to unit norm (the coefficients' units
+ * taken out): smallest over largest singular value, from R (J = Q R has R's singular values) with
+ * its columns scaled by J's column norms cn; 0 when a column is zero or the SVD fails */
+static double scaled_rcond(const double *rr, int np, const double *cn, int cols_ok)
+{
+    if (!cols_ok) return 0.0;
+    double a[16], sv[4], superb[4];
+    for (int k = 0; k < np; k++)
+        for (int j = 0; j < np; j++) a[k * np + j] = rr[k * np + j] / cn[k];
+    if (LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'N', 'N', np, np, a, np, sv, NULL, 1, NULL, 1, superb) != 0) return 0.0;
     return sv[0] > 0.0 ? sv[np - 1] / sv[0] : 0.0;
 }
 
@@ -268,32 +295,37 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
     }
     const int np = fit_b ? 4 : 3;
     fit_ctx c = {t, v, n, meff, fit_b};
-    size_t nn = (size_t)(n + np);
-    double *work = pt_malloc((nn * (size_t)np * 2 + nn * 2 + (size_t)n * 4) * sizeof *work);
+    const size_t un = (size_t)n;
+    /* workspace sizes of the three LAPACK calls on n rows: the linear start's dgels, the QR of the
+     * Jacobian (dgeqrf) and Q^T applied to the residual (dormqr) */
+    double wq[3] = {0.0, 0.0, 0.0}, tau[4];
+    LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n - 2, fit_b ? 3 : 2, 1, NULL, n - 2, NULL, n - 2, &wq[0], -1);
+    LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, n, np, NULL, n, tau, &wq[1], -1);
+    LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', n, 1, np, NULL, n, tau, NULL, n, &wq[2], -1);
+    double wmax = fmax(fmax(wq[0], wq[1]), fmax(wq[2], 64.0));
+    lapack_int nlwork = (lapack_int)wmax;
+    double *work = pt_malloc((un * (size_t)np + un * 3 + (size_t)nlwork) * sizeof *work);
     if (!work) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-    double *jac = work;                                  /* (n + np) x np, row-major */
-    double *rhs = jac + (size_t)(n + np) * (size_t)np;   /* n + np */
-    double *vm = rhs + (n + np);                          /* n */
-    double *r = vm + n;                                   /* n */
-    double *vp = r + n;                                   /* n */
-    double *rp = vp + n;                                  /* n */
-    double *am = rp + n;                                  /* (n + np) x np, damped system */
-    double *bm = am + nn * (size_t)np;                    /* n + np */
+    double *jac = work;                 /* n x np, column-major; the QR factors after dgeqrf */
+    double *r = jac + un * (size_t)np;  /* n: residuals at q */
+    double *rp = r + un;                /* n: residuals at a trial step */
+    double *qtr = rp + un;              /* n: Q^T (-r); the linear start's right-hand side */
+    double *lwork = qtr + un;           /* LAPACK workspace */
     pt_status st = PT_OK;
-    /* 1. linear start: -meff dv/dt = A + B v + C v^2 on central differences */
+    /* 1. linear start: -meff dv/dt = A + B v + C v^2 on central differences (column-major) */
     {
         int rows = n - 2;
         int cols = fit_b ? 3 : 2;
-        double *a = jac, *b = rhs;
+        double *a = jac, *b = qtr;
         for (int i = 1; i < n - 1; i++) {
             double dvdt = (v[i + 1] - v[i - 1]) / (t[i + 1] - t[i - 1]);
-            double *row = a + (size_t)(i - 1) * (size_t)cols;
-            row[0] = 1.0;
-            if (fit_b) row[1] = v[i], row[2] = v[i] * v[i];
-            else row[1] = v[i] * v[i];
-            b[i - 1] = -meff * dvdt;
+            size_t row = (size_t)(i - 1);
+            a[row] = 1.0;
+            if (fit_b) a[(size_t)rows + row] = v[i], a[2 * (size_t)rows + row] = v[i] * v[i];
+            else a[(size_t)rows + row] = v[i] * v[i];
+            b[row] = -meff * dvdt;
         }
-        lapack_int info = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', rows, cols, 1, a, cols, b, 1);
+        lapack_int info = LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', rows, cols, 1, a, rows, b, rows, lwork, nlwork);
         if (info != 0) {
             pt_free(work);
             return pt_diag_fail(diag, PT_ERR_SOLVER, "coastdown.fit", "the linear start failed (degenerate data)", NULL);
@@ -301,55 +333,47 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
         double q0[4];
         if (fit_b) q0[0] = b[0], q0[1] = b[1], q0[2] = b[2], q0[3] = v[0];
         else q0[0] = b[0], q0[1] = b[1], q0[2] = v[0];
-        /* 2. Levenberg-Marquardt on the integrated speed residual; the damped solve's
-         * workspace from a size query */
-        double wq = 0.0;
-        LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n + np, np, 1, am, (lapack_int)nn, bm, (lapack_int)nn, &wq, -1);
-        lapack_int nlwork = wq >= (double)np ? (lapack_int)wq : np;
-        double *lwork = pt_malloc((size_t)nlwork * sizeof *lwork);
-        if (!lwork) {
-            pt_free(work);
-            return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-        }
+        /* 2. Levenberg-Marquardt on the integrated speed residual. Each step minimises
+         * |J d + r|^2 + lambda |D d|^2; with J = Q R (one QR of the n rows per Jacobian) that is
+         * |R d - Q^T (-r)|^2 + lambda |D d|^2 up to a constant, so each try of lambda solves a
+         * 2 np x np problem instead of n + np rows (MINPACK's lmpar idea, here through dgels). */
         double q[4], p[4], lambda = 1e-3;
         memcpy(q, q0, sizeof q);
         expand(&c, q, p);
-        double ss = residuals(&c, p, vm, r);
+        double ss = residuals(&c, p, r);
         int it;
         for (it = 0; it < 200; it++) {
-            /* forward-difference Jacobian */
-            double h[4];
+            /* forward-difference Jacobian, its column scales for the damping, its QR */
+            double h[4], dcol[4];
             fd_steps(q, np, h);
             jacobian_fd(&c, q, np, r, h, jac);
-            /* column scales for the damping */
-            double dcol[4];
-            for (int k = 0; k < np; k++) {
-                double s2 = 0.0;
-                for (int i = 0; i < n; i++) s2 += jac[(size_t)i * (size_t)np + (size_t)k] * jac[(size_t)i * (size_t)np + (size_t)k];
-                dcol[k] = sqrt(s2) > 0.0 ? sqrt(s2) : 1.0;
-            }
+            column_norms(jac, n, np, dcol);
+            for (int k = 0; k < np; k++) dcol[k] = dcol[k] > 0.0 ? dcol[k] : 1.0;
+            for (int i = 0; i < n; i++) qtr[i] = -r[i];
+            int qr_ok = LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, n, np, jac, n, tau, lwork, nlwork) == 0 &&
+                        LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', n, 1, np, jac, n, tau, qtr, n, lwork, nlwork) == 0;
+            double rr[16];
+            copy_r(jac, n, np, rr);
             int accepted = 0;
             for (int tries = 0; tries < 30 && !accepted; tries++) {
-                /* A = [J; sqrt(lambda) D], b = [-r; 0]; dgels overwrites, so rebuild each try.
-                 * A is built column-major for dgels_work with a workspace allocated once: the
-                 * row-major LAPACKE_dgels would transpose, NaN-scan and allocate n rows per try. */
-                for (int k = 0; k < np; k++) {
-                    double *col = am + (size_t)k * nn;
-                    for (int i = 0; i < n; i++) col[i] = jac[(size_t)i * (size_t)np + (size_t)k];
-                    for (int j = 0; j < np; j++) col[n + j] = j == k ? sqrt(lambda) * dcol[k] : 0.0;
-                }
-                for (int i = 0; i < n; i++) bm[i] = -r[i];
-                for (int j = 0; j < np; j++) bm[n + j] = 0.0;
-                lapack_int info2 = LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', n + np, np, 1, am, (lapack_int)nn, bm,
-                                                      (lapack_int)nn, lwork, nlwork);
+                /* A = [R; sqrt(lambda) D], b = [Q^T (-r); 0], 2 np x np column-major */
+                double a2[32], b2[8], w2[64];
+                int m2 = 2 * np;
+                for (int k = 0; k < np; k++)
+                    for (int j = 0; j < np; j++) {
+                        a2[k * m2 + j] = rr[k * np + j];
+                        a2[k * m2 + np + j] = j == k ? sqrt(lambda) * dcol[k] : 0.0;
+                    }
+                for (int j = 0; j < np; j++) b2[j] = qtr[j], b2[np + j] = 0.0;
+                lapack_int info2 = qr_ok ? LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', m2, np, 1, a2, m2, b2, m2, w2, 64) : -1;
                 double qn[4], pn[4];
-                for (int k = 0; k < np; k++) qn[k] = q[k] + (info2 == 0 ? bm[k] : 0.0);
+                for (int k = 0; k < np; k++) qn[k] = q[k] + (info2 == 0 ? b2[k] : 0.0);
                 expand(&c, qn, pn);
-                double ssn = residuals(&c, pn, vp, rp);
+                double ssn = residuals(&c, pn, rp);
                 if (info2 == 0 && ssn <= ss) {
                     double rel = max_rel_change(q, qn, np);
                     memcpy(q, qn, sizeof q);
-                    memcpy(r, rp, (size_t)n * sizeof *r);
+                    memcpy(r, rp, un * sizeof *r);
                     double dss = ss - ssn;
                     ss = ssn;
                     lambda = lambda * 0.3 > 1e-12 ? lambda * 0.3 : 1e-12;
@@ -368,7 +392,6 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             }
             if (!accepted) break;
         }
-        pt_free(lwork);
         if (st == PT_OK) {
             out->iterations = it >= 1000 ? 0 : it;
             expand(&c, q, p);
@@ -376,22 +399,20 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             out->b_n_per_mps = p[1];
             out->c_n_per_mps2 = p[2];
             out->rms_residual_mps = sqrt(ss / n);
-            /* spread: s^2 (J^T J)^-1 at the solution */
-            double h[4];
+            /* spread: s^2 (J^T J)^-1 at the solution, J^T J = R^T R (dpotri on R); the scaled
+             * condition number from R too */
+            double h[4], cn[4], rr[16];
             fd_steps(q, np, h);
             jacobian_fd(&c, q, np, r, h, jac);
-            double jtj[16] = {0};
-            for (int a1 = 0; a1 < np; a1++)
-                for (int b1 = 0; b1 < np; b1++) {
-                    double sum = 0.0;
-                    for (int i = 0; i < n; i++) sum += jac[(size_t)i * (size_t)np + (size_t)a1] * jac[(size_t)i * (size_t)np + (size_t)b1];
-                    jtj[a1 * np + b1] = sum;
-                }
+            int cols_ok = column_norms(jac, n, np, cn);
+            int qr_ok = LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, n, np, jac, n, tau, lwork, nlwork) == 0;
+            copy_r(jac, n, np, rr);
             double s2 = n > np ? ss / (n - np) : 0.0;
-            if (LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'U', np, jtj, np) == 0 &&
-                LAPACKE_dpotri(LAPACK_ROW_MAJOR, 'U', np, jtj, np) == 0) {
-                double sd[4] = {0.0, 0.0, 0.0, 0.0}; /* np is 2 or 3 */
-                for (int k = 0; k < np; k++) sd[k] = sqrt(fabs(jtj[k * np + k]) * s2);
+            double inv[16];
+            memcpy(inv, rr, sizeof inv);
+            if (qr_ok && LAPACKE_dpotri(LAPACK_COL_MAJOR, 'U', np, inv, np) == 0) {
+                double sd[4] = {0.0, 0.0, 0.0, 0.0}; /* np is 3 or 4 */
+                for (int k = 0; k < np; k++) sd[k] = sqrt(fabs(inv[k * np + k]) * s2);
                 out->sd_a_n = sd[0];
                 if (fit_b) {
                     out->sd_b_n_per_mps = sd[1];
@@ -406,7 +427,7 @@ pt_status pt_coastdown_fit_data(const double *t, const double *v, int n, double 
             out->f2_s2_per_m2 = 0.0;
             out->cda_m2 = rho > 0.0 ? 2.0 * out->c_n_per_mps2 / rho : 0.0;
             /* what the data can say: the coefficients identified, the road load a drag */
-            out->rcond = scaled_rcond(jac, n, np, am);
+            out->rcond = qr_ok ? scaled_rcond(rr, np, cn, cols_ok) : 0.0;
             double vlo = v[0], vhi = v[0];
             for (int i = 1; i < n; i++) {
                 if (v[i] < vlo) vlo = v[i];
