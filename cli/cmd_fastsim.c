@@ -232,7 +232,7 @@ static int fastsim_batch(int argc, char **argv)
         for (int mdl = 0; mdl < nmodels; mdl++) {
             int r = model_row[mdl];
             int bev = items[mdl * BATCH_CYCLES].res.powertrain == PT_FASTSIM_BEV;
-            printf("%4d  %-4s %-42.42s", pt_fastsim_db_id(db, r), bev ? "bev" : "conv", pt_fastsim_db_name(db, r));
+            printf("%4d  %-4s %-42.42s", pt_fastsim_db_id(db, r), bev ? "bev" : "conv", cli_esc(pt_fastsim_db_name(db, r)));
             for (int k = 0; k < BATCH_CYCLES; k++) {
                 const pt_fastsim_result *res = &items[mdl * BATCH_CYCLES + k].res;
                 char cellv[40];

@@ -278,8 +278,8 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
             }
             rc = cli_print_json(o);
         } else {
-            printf("vehicle                %s (fastsim model, %s)\n", def->name, bev ? "BEV" : "conventional");
-            printf("cycle                  %s: %.3f km in %.0f s\n", cycle_arg, km, res.duration_s);
+            printf("vehicle                %s (fastsim model, %s)\n", cli_esc(def->name), bev ? "BEV" : "conventional");
+            printf("cycle                  %s: %.3f km in %.0f s\n", cli_esc(cycle_arg), km, res.duration_s);
             if (bev) {
                 printf("battery                %.4f kWh/mi DC, %.2f kWh/100 km at the wall, SOC %.4f -> %.4f\n",
                        res.battery_kwh_per_mi, km > 0.0 ? batt_kwh / chg / km * 100.0 : 0.0, res.soc_start, res.soc_end);
@@ -305,7 +305,7 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
                            lab.lab_city_mpgge, lab.adj_city_mpgge, lab.lab_highway_mpgge, lab.adj_highway_mpgge,
                            lab.lab_combined_mpgge, lab.adj_combined_mpgge);
             }
-            if (c->out_dir) printf("wrote                  %s/fastsim_timeseries.csv, fastsim_speed.svg/png, fastsim_power.svg/png\n", c->out_dir);
+            if (c->out_dir) printf("wrote                  %s/fastsim_timeseries.csv, fastsim_speed.svg/png, fastsim_power.svg/png\n", cli_esc(c->out_dir));
         }
     }
     rec_free(&rec);
