@@ -265,14 +265,25 @@ pt_status pti_map_fuel_csv(const pt_csv *c, pt_grid *out, double **block, pt_dia
     return st;
 }
 
-pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
+/* the path loaders: the file as a table, then its reader, a grid reader (out, block) or, when
+ * grid is NULL, a curves reader (a, b) */
+typedef pt_status (*grid_reader)(const pt_csv *c, pt_grid *out, double **block, pt_diag *diag);
+typedef pt_status (*curves_reader)(const pt_csv *c, pt_curve *a, pt_curve *b, pt_diag *diag);
+
+static pt_status read_file(const char *path, grid_reader grid, pt_grid *out, double **block, curves_reader curves,
+                           pt_curve *a, pt_curve *b, pt_diag *diag)
 {
     pt_csv *c;
     pt_status st = pt_csv_load(path, &c, diag);
     if (st != PT_OK) return st;
-    st = pti_map_fuel_csv(c, out, block, diag);
+    st = grid ? grid(c, out, block, diag) : curves(c, a, b, diag);
     pt_csv_destroy(c);
     return st;
+}
+
+pt_status pti_map_read_fuel(const char *path, pt_grid *out, double **block, pt_diag *diag)
+{
+    return read_file(path, pti_map_fuel_csv, out, block, NULL, NULL, NULL, diag);
 }
 
 static pt_status fill_curve(const pt_csv *c, int kx, double sx, int ky, double sy, pt_curve *out, pt_diag *diag)
@@ -311,12 +322,7 @@ pt_status pti_map_full_load_csv(const pt_csv *c, pt_curve *full_load, pt_curve *
 
 pt_status pt_io_load_full_load(const char *path, pt_curve *full_load, pt_curve *closed_throttle, pt_diag *diag)
 {
-    pt_csv *c;
-    pt_status st = pt_csv_load(path, &c, diag);
-    if (st != PT_OK) return st;
-    st = pti_map_full_load_csv(c, full_load, closed_throttle, diag);
-    pt_csv_destroy(c);
-    return st;
+    return read_file(path, NULL, NULL, NULL, pti_map_full_load_csv, full_load, closed_throttle, diag);
 }
 
 static double eff_value(const pt_csv *c, int r, const int *cols, double sx)
@@ -342,12 +348,7 @@ pt_status pti_map_efficiency_csv(const pt_csv *c, pt_grid *out, double **block, 
 
 pt_status pti_map_read_efficiency(const char *path, pt_grid *out, double **block, pt_diag *diag)
 {
-    pt_csv *c;
-    pt_status st = pt_csv_load(path, &c, diag);
-    if (st != PT_OK) return st;
-    st = pti_map_efficiency_csv(c, out, block, diag);
-    pt_csv_destroy(c);
-    return st;
+    return read_file(path, pti_map_efficiency_csv, out, block, NULL, NULL, NULL, diag);
 }
 
 pt_status pti_map_envelope_csv(const pt_csv *c, pt_curve *motoring, pt_curve *generating, pt_diag *diag)
@@ -373,12 +374,7 @@ pt_status pti_map_envelope_csv(const pt_csv *c, pt_curve *motoring, pt_curve *ge
 
 pt_status pt_io_load_motor_envelope(const char *path, pt_curve *motoring, pt_curve *generating, pt_diag *diag)
 {
-    pt_csv *c;
-    pt_status st = pt_csv_load(path, &c, diag);
-    if (st != PT_OK) return st;
-    st = pti_map_envelope_csv(c, motoring, generating, diag);
-    pt_csv_destroy(c);
-    return st;
+    return read_file(path, NULL, NULL, NULL, pti_map_envelope_csv, motoring, generating, diag);
 }
 
 pt_status pti_map_battery_csv(const pt_csv *c, double temperature_c, pt_battery_def *b, pt_diag *diag)
