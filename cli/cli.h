@@ -63,6 +63,12 @@ int cli_parse(int argc, char **argv, const cli_command_info *info, const cli_opt
 int cli_parse_using(int argc, char **argv, const cli_command_info *info, const cli_option *opts, int n_opts,
                     unsigned not_used, cli_common *common);
 
+/* s as one harmless line of text (pt_text_escape: controls, CR and LF, terminal escapes, bidi
+ * overrides and bytes that are not UTF-8 written as escapes), in one of 8 static buffers used in
+ * turn: for every name, file name or key from an input that text output or a message prints
+ * (cli_report and cli_usage_error escape their whole line). */
+const char *cli_esc(const char *s);
+
 /* Prints the diagnostic as one line on stderr, prefixed "ptsim: " when it names no file. */
 void cli_report(const pt_diag *diag);
 
@@ -87,8 +93,9 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
 /* Makes cJSON allocate through pt_malloc / pt_free (called once by main). */
 void cli_json_init(void);
 
-/* Prints a JSON object on stdout and frees it. Returns CLI_OK, or CLI_RUN_FAILED when the object
- * could not be printed. */
+/* Prints a JSON object on stdout and frees it, after committing the command's pending output
+ * set (cli_outputs_commit): when the commit fails nothing is printed. Returns CLI_OK, or
+ * CLI_RUN_FAILED when the object could not be printed or the outputs not committed. */
 int cli_print_json(cJSON *obj);
 
 /* Adds a number, writing null for non-finite values. */
@@ -125,6 +132,10 @@ int cli_outputs_finish(int rc);
 /* Protects a file the command reads from being replaced by an output (cli_parse notes every
  * positional argument and string option, cli_load_model the vehicle file). */
 void cli_note_input(const char *path);
+
+/* Notes the map files a loaded vehicle (or engine) file read as inputs too (cli_load_model
+ * calls it; so does every command that loads a doc itself). */
+void cli_note_doc_inputs(const pt_vehicle_doc *doc);
 
 /* Undoes cli_note_input for an option value that names an output (import's -o), by pointer. */
 void cli_note_output(const char *path);

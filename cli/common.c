@@ -30,14 +30,28 @@ static void print_help(const cli_command_info *info, const cli_option *opts, int
     printf("\nexit codes: 0 success, 1 the run failed, 2 bad input or usage\n");
 }
 
+/* a ring of buffers, so that one printf may take several escaped arguments */
+#define CLI_ESC_RING 8
+#define CLI_ESC_CAP 8192
+
+const char *cli_esc(const char *s)
+{
+    static char ring[CLI_ESC_RING][CLI_ESC_CAP];
+    static int next;
+    if (!s) return "(null)";
+    char *out = ring[next];
+    next = (next + 1) % CLI_ESC_RING;
+    return pt_text_escape(s, out, CLI_ESC_CAP);
+}
+
 int cli_usage_error(const char *fmt, ...)
 {
+    char line[4096];
     va_list ap;
     va_start(ap, fmt);
-    fputs("ptsim: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
+    fprintf(stderr, "ptsim: %s\n", cli_esc(line)); /* the message quotes arguments: one harmless line */
     return CLI_BAD_INPUT;
 }
 
@@ -182,10 +196,7 @@ void cli_report(const pt_diag *diag)
 {
     char line[2048];
     pt_io_format_diag(diag, line, sizeof line);
-    if (diag->file[0])
-        fprintf(stderr, "%s\n", line);
-    else
-        fprintf(stderr, "ptsim: %s\n", line);
+    fprintf(stderr, "%s%s\n", diag->file[0] ? "" : "ptsim: ", line); /* escaped by pt_io_format_diag */
 }
 
 int cli_fail(const pt_diag *diag, int code)
@@ -235,6 +246,7 @@ int cli_load_model(const char *path, const cli_common *c, pt_vehicle_doc **doc, 
         *doc = NULL;
         return rc;
     }
+    cli_note_doc_inputs(*doc);
     warn_gear_order(*doc);
     return CLI_OK;
 }
@@ -269,10 +281,15 @@ int cli_print_json(cJSON *obj)
         fprintf(stderr, "ptsim: out of memory while printing JSON\n");
         return CLI_RUN_FAILED;
     }
-    fputs(text, stdout);
-    fputc('\n', stdout);
+    /* the command's files first: a JSON result that names outputs which were never written
+     * must not reach stdout (the commit reports its failure on stderr) */
+    int rc = cli_outputs_commit();
+    if (rc == CLI_OK) {
+        fputs(text, stdout);
+        fputc('\n', stdout);
+    }
     cJSON_free(text);
-    return CLI_OK;
+    return rc;
 }
 
 void cli_json_number(cJSON *obj, const char *key, double v)
@@ -321,6 +338,21 @@ void cli_note_input(const char *path)
     if (path && strcmp(path, "-") != 0 && n_inputs < CLI_MAX_INPUTS) inputs[n_inputs++] = path;
 }
 
+/* the map paths of loaded docs, kept for the process (inputs holds pointers) */
+#define CLI_MAX_MAP_INPUTS 16
+static char map_inputs[CLI_MAX_MAP_INPUTS][PT_DIAG_FILE_MAX + 1100];
+static int n_map_inputs;
+
+void cli_note_doc_inputs(const pt_vehicle_doc *doc)
+{
+    for (int i = 0; i < pt_vehicle_doc_file_count(doc) && n_map_inputs < CLI_MAX_MAP_INPUTS; i++) {
+        char *p = map_inputs[n_map_inputs];
+        if (pt_vehicle_doc_file_path(doc, i, p, sizeof map_inputs[0]) != 0) continue;
+        n_map_inputs++;
+        cli_note_input(p);
+    }
+}
+
 void cli_note_output(const char *path)
 {
     for (int i = 0; i < n_inputs; i++)
@@ -347,7 +379,8 @@ static pt_io_outset *output_set(const char *dir, int *rc)
     *rc = CLI_OK;
     if (out_set) {
         if (strcmp(pt_io_outset_dir(out_set), dir) == 0) return out_set;
-        fprintf(stderr, "ptsim: internal error: outputs into two directories (%s, %s)\n", pt_io_outset_dir(out_set), dir);
+        fprintf(stderr, "ptsim: internal error: outputs into two directories (%s, %s)\n", cli_esc(pt_io_outset_dir(out_set)),
+                cli_esc(dir));
         *rc = CLI_RUN_FAILED;
         return NULL;
     }
@@ -364,7 +397,7 @@ static pt_io_outset *output_set(const char *dir, int *rc)
 int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
 {
     if (text->failed) {
-        fprintf(stderr, "ptsim: out of memory while writing %s/%s\n", dir, name);
+        fprintf(stderr, "ptsim: out of memory while writing %s/%s\n", cli_esc(dir), cli_esc(name));
         return CLI_RUN_FAILED;
     }
     int rc;

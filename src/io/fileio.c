@@ -1,6 +1,7 @@
 /* fileio.c - whole-file reads, directories, text buffers and the error line. Files are written
  * by output sets (outset.c). */
 #define _POSIX_C_SOURCE 200809L
+#include "io_internal.h"
 #include "pt/pt_io.h"
 #include "pt/pt_alloc.h"
 
@@ -150,18 +151,88 @@ void pt_io_format_diag(const pt_diag *d, char *buf, size_t cap)
         pt_strbuf_append(&sb, "; ");
         pt_strbuf_append(&sb, d->hint);
     }
-    /* one line: control characters from user text become spaces */
-    size_t n = 0;
-    if (cap == 0) {
-        pt_strbuf_free(&sb);
-        return;
-    }
-    for (size_t i = 0; sb.data && i < sb.len && n + 1 < cap; i++) {
-        unsigned char c = (unsigned char)sb.data[i];
-        buf[n++] = (c < 0x20 || c == 0x7f) ? ' ' : (char)c;
-    }
-    buf[n] = '\0';
+    /* one harmless line: controls, CR/LF, terminal escapes and bidi overrides from user text
+     * (file names, keys, quoted cells) become escapes */
+    if (cap > 0) pt_text_escape(sb.data && !sb.failed ? sb.data : "out of memory", buf, cap);
     pt_strbuf_free(&sb);
+}
+
+/* ---- text ---------------------------------------------------------------------------- */
+
+const char *pti_utf16_kind(const char *data, size_t size)
+{
+    const unsigned char *u = (const unsigned char *)data;
+    if (size >= 2 && u[0] == 0xFF && u[1] == 0xFE) return "UTF-16 little-endian";
+    if (size >= 2 && u[0] == 0xFE && u[1] == 0xFF) return "UTF-16 big-endian";
+    /* no mark: ASCII characters as (c, 0) or (0, c) pairs over the first 64 bytes (at least 2) */
+    size_t n = size < 64 ? size & ~(size_t)1 : 64;
+    if (n < 4) return NULL;
+    int le = 1, be = 1;
+    for (size_t i = 0; i < n; i += 2) {
+        le &= u[i] != 0 && u[i] < 0x80 && u[i + 1] == 0;
+        be &= u[i] == 0 && u[i + 1] != 0 && u[i + 1] < 0x80;
+    }
+    return le ? "UTF-16 little-endian" : be ? "UTF-16 big-endian" : NULL;
+}
+
+int pt_utf8_decode(const char *s, size_t n, unsigned *cp)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    if (n == 0) return 0;
+    if (u[0] < 0x80) {
+        *cp = u[0];
+        return 1;
+    }
+    int len = u[0] >= 0xC2 && u[0] <= 0xDF ? 2 : u[0] >= 0xE0 && u[0] <= 0xEF ? 3 : u[0] >= 0xF0 && u[0] <= 0xF4 ? 4 : 0;
+    if (len == 0 || (size_t)len > n) return 0;
+    unsigned c = u[0] & (0x7Fu >> len);
+    for (int i = 1; i < len; i++) {
+        if ((u[i] & 0xC0) != 0x80) return 0;
+        c = (c << 6) | (u[i] & 0x3Fu);
+    }
+    /* overlong 3- and 4-byte forms, surrogates, beyond the last code point */
+    if ((len == 3 && c < 0x800) || (len == 4 && (c < 0x10000 || c > 0x10FFFF)) || (c >= 0xD800 && c <= 0xDFFF))
+        return 0;
+    *cp = c;
+    return len;
+}
+
+int pt_text_unsafe(unsigned cp)
+{
+    return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
+           (cp >= 0x2028 && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
+}
+
+char *pt_text_escape(const char *s, char *out, size_t cap)
+{
+    size_t n = strlen(s), k = 0;
+    if (cap == 0) return out;
+    for (size_t i = 0; i < n;) {
+        unsigned cp = 0;
+        int len = pt_utf8_decode(s + i, n - i, &cp);
+        char esc[16];
+        const char *piece = esc;
+        size_t plen;
+        if (len == 0) {
+            snprintf(esc, sizeof esc, "\\x%02x", (unsigned char)s[i]);
+            len = 1;
+        } else if (!pt_text_unsafe(cp)) {
+            piece = s + i;
+        } else if (cp == '\n' || cp == '\r' || cp == '\t') {
+            snprintf(esc, sizeof esc, "\\%c", cp == '\n' ? 'n' : cp == '\r' ? 'r' : 't');
+        } else if (cp < 0x80) {
+            snprintf(esc, sizeof esc, "\\x%02x", cp);
+        } else {
+            snprintf(esc, sizeof esc, "\\u%04x", cp);
+        }
+        plen = piece == esc ? strlen(esc) : (size_t)len;
+        if (k + plen >= cap) break; /* cut before a character or an escape, never inside one */
+        memcpy(out + k, piece, plen);
+        k += plen;
+        i += (size_t)len;
+    }
+    out[k] = '\0';
+    return out;
 }
 
 void pt_strbuf_init(pt_strbuf *sb)
