@@ -1153,7 +1153,7 @@ pt_status pti_yaml_load(const char *data, size_t size, const char *source, yaml_
     *loaded = 0;
     pt_status st = check_text(source, data, size, diag);
     if (st != PT_OK) return st;
-    walker w = {NULL, NULL, source, 0, 0, diag};
+    walker w = {.source = source, .diag = diag};
     return load_yaml(&w, data, size, ydoc, loaded);
 }
 
@@ -1173,13 +1173,13 @@ pt_status pti_yaml_read(const char *path, char **data, size_t *size, char *dir, 
 pt_status pti_yaml_fail(const char *source, const yaml_node_t *node, pt_status st, const char *field, const char *reason,
                         const char *got, const char *expected, pt_diag *diag)
 {
-    walker w = {NULL, NULL, source, 0, 0, diag};
+    walker w = {.source = source, .diag = diag};
     return fail_node(&w, node, st, field, reason, got, expected);
 }
 
 pt_status pti_yaml_number(const char *source, const yaml_node_t *node, const char *field, double *out, pt_diag *diag)
 {
-    walker w = {NULL, NULL, source, 0, 0, diag};
+    walker w = {.source = source, .diag = diag};
     return number_at(&w, node, field, out);
 }
 
