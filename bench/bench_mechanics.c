@@ -36,6 +36,7 @@ static void run(void *p)
 {
     ctx *c = p;
     pt_diag dg = {0};
+    c->sum = 0.0; /* the checksum of the last run */
     if (pt_mech_simulate(c->m, &c->opts, c->outs, c->n_out, on_row, NULL, c, NULL, &c->res, &dg) != PT_OK) {
         fprintf(stderr, "simulate failed: %s %s\n", dg.field, dg.reason ? dg.reason : "");
         abort();
@@ -46,7 +47,6 @@ static void report(const char *name, ctx *c, int samples);
 static void report(const char *name, ctx *c, int samples)
 {
     double lo, hi;
-    c->sum = 0.0;
     double med = bench_time(run, c, 1, samples, &lo, &hi);
     printf("%s: median %.3f ms (%.3f, %.3f), steps %ld, rhs %ld, events %d, checksum %.9g\n", name, med * 1e3,
            lo * 1e3, hi * 1e3, c->res.steps, c->res.rhs_evaluations, c->res.n_events, c->sum);
@@ -125,11 +125,12 @@ static void coupled_clutches(void)
     cx.opts = pt_mech_sim_opts_default();
     cx.opts.t_end_s = 1.5, cx.opts.dt_out_s = 0.0005;
     all_outputs(&cx, 0);
-    report("coupled_clutches (C API, CVODE Adams)", &cx, 21);
+    cx.opts.method = PT_ODE_DP5;
+    report("coupled_clutches (C API, DP5, the default)", &cx, 21);
     cx.opts.method = PT_ODE_ADAMS_FIXED_POINT;
     report("coupled_clutches (C API, CVODE Adams fixed point)", &cx, 21);
-    cx.opts.method = PT_ODE_DP5;
-    report("coupled_clutches (C API, DP5)", &cx, 21);
+    cx.opts.method = PT_ODE_ADAMS;
+    report("coupled_clutches (C API, CVODE Adams Newton)", &cx, 21);
     pt_mech_model_destroy(cx.m);
 }
 
@@ -182,10 +183,10 @@ static void chain(void)
     cx.opts = pt_mech_sim_opts_default();
     cx.opts.t_end_s = 10.0, cx.opts.dt_out_s = 0.001;
     all_outputs(&cx, 1);
-    cx.opts.method = PT_ODE_ADAMS_FIXED_POINT;
-    report("chain of 50 inertias, 25 clutches, 24 spring-dampers, 10 s (CVODE Adams fixed point)", &cx, 5);
     cx.opts.method = PT_ODE_DP5;
-    report("chain of 50 inertias (DP5)", &cx, 5);
+    report("chain of 50 inertias, 25 clutches, 24 spring-dampers, 10 s (DP5, the default)", &cx, 7);
+    cx.opts.method = PT_ODE_ADAMS_FIXED_POINT;
+    report("chain of 50 inertias (CVODE Adams fixed point)", &cx, 5);
     if (getenv("PT_BENCH_NEWTON")) {
         cx.opts.method = PT_ODE_ADAMS;
         report("chain of 50 inertias (CVODE Adams, Newton with a dense Jacobian)", &cx, 3);
