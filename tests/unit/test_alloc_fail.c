@@ -344,6 +344,25 @@ static pt_status seq_mech_parse(pt_diag *diag)
     return st;
 }
 
+/* the mechanics engine: the model of the reader's file created and simulated over 1 s (events at
+ * the step, the clutch sliding and locking) */
+static pt_status seq_mech_run(pt_diag *diag)
+{
+    pt_mech_doc *doc = NULL;
+    pt_mech_model *m = NULL;
+    pt_status st = pt_io_mech_parse(mech_yaml, sizeof mech_yaml - 1, "mech.yaml", pt_test_path("data/cycles"), &doc, diag);
+    if (st == PT_OK) st = pt_mech_doc_model(doc, &m, diag);
+    if (st == PT_OK) {
+        pt_mech_sim_opts o = pt_mech_doc_sim_opts(doc);
+        o.t_end_s = 1.0, o.dt_out_s = 0.1;
+        st = pt_mech_simulate(m, &o, pt_mech_doc_outputs(doc), pt_mech_doc_output_count(doc), NULL, NULL, NULL, NULL,
+                              NULL, diag);
+    }
+    pt_mech_model_destroy(m);
+    pt_mech_doc_destroy(doc);
+    return st;
+}
+
 static pt_status seq_fastsim_db_parse(pt_diag *diag)
 {
     pt_fastsim_db *db = NULL;
@@ -663,6 +682,7 @@ SWEEP_TEST(csv_parse)
 SWEEP_TEST(cycle_parse)
 SWEEP_TEST(vehicle_parse)
 SWEEP_TEST(mech_parse)
+SWEEP_TEST(mech_run)
 SWEEP_TEST(fastsim_db_parse)
 SWEEP_TEST(model_create)
 SWEEP_TEST(drive_create)
@@ -719,6 +739,7 @@ int main(void)
         cmocka_unit_test(test_cycle_parse),
         cmocka_unit_test(test_vehicle_parse),
         cmocka_unit_test(test_mech_parse),
+        cmocka_unit_test(test_mech_run),
         cmocka_unit_test(test_fastsim_db_parse),
         cmocka_unit_test(test_model_create),
         cmocka_unit_test(test_drive_create),
