@@ -112,6 +112,7 @@ static const struct {
     {{"f", NULL, NULL}, "force [N]"},
 };
 #define N_PANELS ((int)(sizeof panels / sizeof panels[0]))
+#define MODE_PANELS 6 /* elements drawn in panels of their own in the modes plot */
 
 static int panel_of(const char *output_name)
 {
@@ -147,18 +148,41 @@ static int write_plots(const char *dir, const pt_mech_doc *doc, const recording 
     const pt_mech_output *outs = pt_mech_doc_outputs(doc);
     int rc = CLI_OK;
     for (int pass = 0; pass < 2 && rc == CLI_OK; pass++) {
-        /* the continuous outputs panel by panel, the panels that have some numbered from the top */
+        /* outputs: the continuous outputs panel by panel (by quantity), the panels that have
+         * some numbered from the top; modes: one panel per element (its mode and start flags),
+         * up to MODE_PANELS elements, all in one panel beyond */
         int ns = 0, n_panels = 0, used[N_PANELS];
-        const char *labels[N_PANELS];
-        for (int p = 0; p < (pass ? 1 : N_PANELS); p++) {
+        const char *labels[MODE_PANELS > N_PANELS ? MODE_PANELS : N_PANELS];
+        if (pass) {
+            int elems[MODE_PANELS], n_el = 0, many = 0;
+            for (int k = 0; k < m; k++) {
+                if (!is_discrete(outs[k].quantity)) continue;
+                int e = outs[k].element, p = -1;
+                for (int j = 0; j < n_el; j++)
+                    if (elems[j] == e) p = j;
+                if (p < 0 && n_el < MODE_PANELS) p = n_el, elems[n_el++] = e;
+                if (p < 0) many = 1;
+            }
+            for (int k = 0; k < m; k++) {
+                if (!is_discrete(outs[k].quantity)) continue;
+                int p = 0;
+                for (int j = 0; j < n_el; j++)
+                    if (elems[j] == outs[k].element) p = j;
+                panel[ns] = many ? 0 : p;
+                series[ns++] = (pt_plot_series){t, cols + (size_t)(k + 1) * (size_t)n, n, pt_mech_doc_output_name(doc, k),
+                                                PT_PLOT_STEP, 0};
+            }
+            n_panels = many ? 1 : n_el;
+            for (int j = 0; j < n_panels; j++) labels[j] = many ? "mode" : pt_mech_doc_element_name(doc, elems[j]);
+        }
+        for (int p = 0; p < (pass ? 0 : N_PANELS); p++) {
             used[p] = 0;
             for (int k = 0; k < m; k++) {
-                if (is_discrete(outs[k].quantity) != (pass == 1)) continue;
+                if (is_discrete(outs[k].quantity)) continue;
                 const char *name = pt_mech_doc_output_name(doc, k);
-                if (!pass && panel_of(name) != p) continue;
+                if (panel_of(name) != p) continue;
                 panel[ns] = n_panels;
-                series[ns++] = (pt_plot_series){t, cols + (size_t)(k + 1) * (size_t)n, n, name,
-                                                pass ? PT_PLOT_STEP : PT_PLOT_LINE, 0};
+                series[ns++] = (pt_plot_series){t, cols + (size_t)(k + 1) * (size_t)n, n, name, PT_PLOT_LINE, 0};
                 used[p] = 1;
             }
             if (used[p]) labels[n_panels++] = panels[p].label;
@@ -170,7 +194,7 @@ static int write_plots(const char *dir, const pt_mech_doc *doc, const recording 
         sp.y_label = pass ? "mode" : labels[0];
         sp.series = series;
         sp.n_series = ns;
-        if (!pass && n_panels > 1) {
+        if (n_panels > 1) {
             sp.n_panels = n_panels;
             sp.series_panel = panel;
             sp.panel_labels = labels;

@@ -255,7 +255,9 @@ typedef struct pt_mech_sim_opts {
     double dt_out_s;     /* > 0: output interval (rows at 0, dt, 2 dt, ... and t_end) */
     double rel_tol;      /* default 1e-8 */
     double abs_tol;      /* default 1e-10 */
-    pt_ode_method method;/* default PT_ODE_ADAMS (CVODE); PT_ODE_DP5 for a second route */
+    pt_ode_method method;/* default PT_ODE_DP5 (explicit, events on its dense output); PT_ODE_ADAMS_FIXED_POINT
+                          * (CVODE Adams with its root finding) the second route, PT_ODE_BDF for
+                          * stiff networks (docs/mechanics.md, "Integration") */
     int max_events;      /* default 100000 */
 } pt_mech_sim_opts;
 
