@@ -49,6 +49,7 @@ test-asan: deps-test $(ASAN)/CMakeCache.txt
 	  ctest --output-on-failure --no-tests=error -j $(JOBS)
 
 test: test-normal test-asan
+	@echo "make test: both builds passed (normal -O2 with warnings as errors, and ASan + UBSan)"
 
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target benchmarks

@@ -5,11 +5,12 @@
  * Context: FASTSim's Python takes ~100 ms and its Rust core ~1.3 ms for one such run (issue 5).
  * `bench_fastsim conv|bev [N]` runs only that UDDS run N times (default 100), untimed, for
  * instruction counts: valgrind --tool=callgrind --toggle-collect=pt_fastsim_run bench_fastsim bev */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* sched_setaffinity, CPU_SET: pinning the fleet threads */
 #include "benchutil.h"
 
 #include <math.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,12 +56,41 @@ typedef struct fleet {
 typedef struct worker_arg {
     fleet *f;
     int slot;
+    int cpu; /* the CPU this thread is pinned to (BENCH_FLEET_CPUS), -1 none */
 } worker_arg;
+
+/* BENCH_FLEET_CPUS="N,M" (bench/run.sh sets it with BENCH_CPU): the fleet's threads are pinned
+ * one to each of these CPUs, so that the two-thread row can use two cores while the other rows
+ * stay on BENCH_CPU */
+static int fleet_cpu(int slot)
+{
+    const char *e = getenv("BENCH_FLEET_CPUS");
+    if (!e || !*e) return -1;
+    int cpus[8], n = 0;
+    for (const char *p = e; *p && n < 8;) {
+        char *end;
+        long c = strtol(p, &end, 10);
+        if (end == p) break;
+        cpus[n++] = (int)c;
+        p = *end == ',' ? end + 1 : end;
+    }
+    return n ? cpus[slot % n] : -1;
+}
+
+static void pin_to(int cpu)
+{
+    if (cpu < 0) return;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    sched_setaffinity(0, sizeof set, &set);
+}
 
 static void *worker(void *p)
 {
     worker_arg *a = p;
     fleet *f = a->f;
+    pin_to(a->cpu);
     double s = 0.0;
     for (;;) {
         int k = atomic_fetch_add(&f->next, 1);
@@ -78,17 +108,33 @@ static double fleet_run(fleet *f, int jobs, double *checksum)
     pthread_t th[8];
     worker_arg args[8];
     atomic_store(&f->next, 0);
+    cpu_set_t saved;
+    int have_saved = jobs > 1 && sched_getaffinity(0, sizeof saved, &saved) == 0;
     double t0 = bench_now_s();
     for (int j = 1; j < jobs; j++) {
         args[j].f = f;
         args[j].slot = j;
-        pthread_create(&th[j], NULL, worker, &args[j]);
+        args[j].cpu = fleet_cpu(j);
+        /* pinned from its creation: a thread that had to wait for the busy first CPU to pin
+         * itself would start after most of the batch is done */
+        pthread_attr_t attr;
+        pthread_attr_init(&attr);
+        if (args[j].cpu >= 0) {
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(args[j].cpu, &one);
+            pthread_attr_setaffinity_np(&attr, sizeof one, &one);
+        }
+        pthread_create(&th[j], &attr, worker, &args[j]);
+        pthread_attr_destroy(&attr);
     }
     args[0].f = f;
     args[0].slot = 0;
+    args[0].cpu = jobs > 1 ? fleet_cpu(0) : -1;
     worker(&args[0]);
     for (int j = 1; j < jobs; j++) pthread_join(th[j], NULL);
     double t = bench_now_s() - t0;
+    if (have_saved) sched_setaffinity(0, sizeof saved, &saved); /* back to BENCH_CPU for the next rows */
     *checksum = 0.0;
     for (int j = 0; j < jobs; j++) *checksum += f->sums[j];
     return t;

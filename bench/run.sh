@@ -2,11 +2,17 @@
 # run.sh BUILD_DIR - runs every benchmark executable and prints their lines; record figures
 # worth keeping in bench/RESULTS.md with the machine (see its header).
 # BENCH_CPU=N pins the benchmarks to CPU N (taskset): on a shared virtual machine one core can be
-# much slower than the other (bench/RESULTS.md), and an unpinned run lands on either.
+# much slower than the other (bench/RESULTS.md), and an unpinned run lands on either. The
+# fleet benchmark's two-thread row pins its threads to BENCH_CPU and the next CPU
+# (BENCH_FLEET_CPUS), so that row can scale.
 set -eu
 build=${1:-build}
 pin=""
 if [ -n "${BENCH_CPU:-}" ]; then
+  # the fleet benchmark's two-thread row gets a second CPU (the next one) for its second thread
+  ncpu=$(nproc 2>/dev/null || echo 1)
+  BENCH_FLEET_CPUS="$BENCH_CPU,$(( (BENCH_CPU + 1) % ncpu ))"
+  export BENCH_FLEET_CPUS
   if command -v taskset >/dev/null 2>&1; then pin="taskset -c $BENCH_CPU"
   else echo "run.sh: BENCH_CPU set but taskset not found; running unpinned" >&2; fi
 fi
