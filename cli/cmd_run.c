@@ -534,7 +534,7 @@ static void print_text(const char *veh, const char *cyc, const pt_run_opts *o, c
                el ? "mpgge " : "mpg US", label[0], label[1], label[2], label[3], label[4], label[5]);
 }
 
-/* constant-speed consumption on the flat in each gear, 20 to 160 km/h (MODELS.md 5.3) */
+/* constant-speed consumption on the flat in each gear, 20 to 160 km/h (docs/consumption.md) */
 static void constant_speed(const pt_model *m, const pt_run_opts *o, cJSON *root)
 {
     int ng = pt_model_gear_count(m);

@@ -47,6 +47,8 @@ struct yaml_document_s;
 struct yaml_node_s;
 /* Reads a YAML file (at most PT_IO_MAX_YAML_BYTES; *data freed with pt_free) and writes its
  * folder into dir ("" for a bare file name): the base of the file names inside it. */
+/* file relative to dir (as given when absolute or dir is empty), into out (cap bytes) */
+void pti_path_join(char *out, size_t cap, const char *dir, const char *file);
 pt_status pti_yaml_read(const char *path, char **data, size_t *size, char *dir, size_t dir_cap, pt_diag *diag);
 pt_status pti_yaml_load(const char *data, size_t size, const char *source, struct yaml_document_s *ydoc, int *loaded,
                         pt_diag *diag);

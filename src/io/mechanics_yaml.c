@@ -482,14 +482,6 @@ static pt_status read_points(const reader *r, const yaml_node_t *n, const char *
     return PT_OK;
 }
 
-static void join_path(char *out, size_t cap, const char *dir, const char *file)
-{
-    if (file[0] == '/' || !dir[0])
-        snprintf(out, cap, "%s", file);
-    else
-        snprintf(out, cap, "%s/%s", dir, file);
-}
-
 /* a table signal's CSV file: a header row, two numeric columns (time_s, value) */
 static pt_status read_table_file(reader *r, const yaml_node_t *n, const char *field, pt_signal_def *def, double **block)
 {
@@ -497,7 +489,7 @@ static pt_status read_table_file(reader *r, const yaml_node_t *n, const char *fi
     pt_status st = text_at(r, n, field, rel, sizeof rel, "a CSV file path");
     if (st != PT_OK) return st;
     char path[2 * PT_DIAG_FILE_MAX + 2];
-    join_path(path, sizeof path, r->doc->base_dir, rel);
+    pti_path_join(path, sizeof path, r->doc->base_dir, rel);
     pt_csv *csv = NULL;
     pt_diag sub;
     pt_diag_clear(&sub);

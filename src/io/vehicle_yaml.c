@@ -840,7 +840,7 @@ static pt_status apply_override(pt_vehicle_doc *doc, const char *arg, pt_diag *d
     return st;
 }
 
-static void join_path(char *out, size_t cap, const char *dir, const char *file)
+void pti_path_join(char *out, size_t cap, const char *dir, const char *file)
 {
     if (file[0] == '/' || !dir[0])
         snprintf(out, cap, "%s", file);
@@ -851,7 +851,7 @@ static void join_path(char *out, size_t cap, const char *dir, const char *file)
 /* the path of map file f as it is opened: a --set value as given, a file's relative to its folder */
 static void file_path(const pt_vehicle_doc *doc, const pending_file *f, char *out, size_t cap)
 {
-    join_path(out, cap, f->source[0] ? "" : doc->base_dir, f->value);
+    pti_path_join(out, cap, f->source[0] ? "" : doc->base_dir, f->value);
 }
 
 int pt_vehicle_doc_file_count(const pt_vehicle_doc *doc) { return doc->n_files; }
