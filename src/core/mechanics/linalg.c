@@ -72,8 +72,27 @@ int pti_mech_lu(int n, double *a, int *ipiv)
     return 0;
 }
 
+/* the triangular solves of pti_mech_lu's factors by hand: the systems are small and solved at
+ * every right-hand side, where a LAPACK call costs more than the arithmetic */
 void pti_mech_lu_solve(int n, const double *lu, const int *ipiv, double *b)
 {
-    if (n == 0) return;
-    LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, lu, n, (const lapack_int *)ipiv, b, n);
+    for (int i = 0; i < n; i++) {
+        int p = ipiv[i] - 1;
+        if (p != i) {
+            double t = b[i];
+            b[i] = b[p];
+            b[p] = t;
+        }
+    }
+    for (int j = 0; j < n; j++) {
+        double bj = b[j];
+        if (bj != 0.0)
+            for (int i = j + 1; i < n; i++) b[i] -= lu[i + (size_t)j * n] * bj;
+    }
+    for (int j = n - 1; j >= 0; j--) {
+        b[j] /= lu[j + (size_t)j * n];
+        double bj = b[j];
+        if (bj != 0.0)
+            for (int i = 0; i < j; i++) b[i] -= lu[i + (size_t)j * n] * bj;
+    }
 }

@@ -96,6 +96,18 @@ typedef struct pti_mech_row {
     double pos;  /* PTI_ROW_FIXED and PTI_ROW_STOP: the held position */
 } pti_mech_row;
 
+/* model.c: the rows that hold the fixed nodes (an unconnected support, a fixed element), one per
+ * node, appended at rows; returns how many */
+int pti_mech_fixed_rows(const pt_mech_model *m, pti_mech_row *rows);
+/* the root of i in a union-find forest p (with path halving) */
+static inline int pti_mech_uf_find(int *p, int i)
+{
+    while (p[i] != i) {
+        p[i] = p[p[i]];
+        i = p[i];
+    }
+    return i;
+}
 /* model.c: the rows of element e in discrete state (mode, branch), appended at out; returns how
  * many (0..2). Permanent elements ignore mode. */
 int pti_mech_element_rows(const pt_mech_model *m, int e, int mode, int branch, pti_mech_row *out);
@@ -113,6 +125,7 @@ int pti_mech_constraint_space(int n, int m, const double *a, double *s, double *
                               double *null_space, double *pinv);
 /* LU in place; 0 ok, 1 singular, -1 error. ipiv: n ints */
 int pti_mech_lu(int n, double *a, int *ipiv);
+/* solves with the factors of pti_mech_lu in place of b (by hand: small systems, hot loop) */
 void pti_mech_lu_solve(int n, const double *lu, const int *ipiv, double *b);
 
 /* ---- signal.c ---- */

@@ -24,18 +24,9 @@
 
 #define SLOT(e, f) ((e) * PT_MECH_MAX_FLANGES + (f))
 
-static int uf_find(int *p, int i)
-{
-    while (p[i] != i) {
-        p[i] = p[p[i]];
-        i = p[i];
-    }
-    return i;
-}
-
 static void uf_union(int *p, int a, int b)
 {
-    a = uf_find(p, a), b = uf_find(p, b);
+    a = pti_mech_uf_find(p, a), b = pti_mech_uf_find(p, b);
     if (a != b) p[a < b ? b : a] = a < b ? a : b;
 }
 
@@ -219,8 +210,7 @@ void pt_mech_model_destroy(pt_mech_model *m)
     pt_free(m);
 }
 
-/* all rows of the permanent constraints (held nodes first); returns the count */
-static int permanent_rows(const pt_mech_model *m, pti_mech_row *rows, int with_speed)
+int pti_mech_fixed_rows(const pt_mech_model *m, pti_mech_row *rows)
 {
     int nr = 0;
     for (int k = 0; k < m->n_nodes; k++) {
@@ -230,6 +220,13 @@ static int permanent_rows(const pt_mech_model *m, pti_mech_row *rows, int with_s
         r->el = m->node_owner[k] / PT_MECH_MAX_FLANGES, r->role = PTI_ROW_FIXED, r->src = -1, r->nn = 1;
         r->node[0] = k, r->coef[0] = 1.0, r->fcol[0] = 1.0, r->pos = m->node_fixed_pos[k];
     }
+    return nr;
+}
+
+/* all rows of the permanent constraints (held nodes first); returns the count */
+static int permanent_rows(const pt_mech_model *m, pti_mech_row *rows, int with_speed)
+{
+    int nr = pti_mech_fixed_rows(m, rows);
     for (int e = 0; e < m->n_el; e++) {
         pt_mech_kind k = m->el[e].def.kind;
         if (k == PT_MECH_SPEED_SOURCE && !with_speed) continue;
@@ -340,7 +337,7 @@ static pt_status check_constraints(const pt_mech_model *m, pti_mech_row *rows, s
             if (m->node_fixed[k]) continue;
             if (first < 0) first = k;
             nfree++;
-            int rt = uf_find(comp, k), seen = 0;
+            int rt = pti_mech_uf_find(comp, k), seen = 0;
             for (int j = 0; j < nroot; j++) seen |= roots[j] == rt;
             if (!seen) roots[nroot++] = rt;
         }
@@ -351,7 +348,7 @@ static pt_status check_constraints(const pt_mech_model *m, pti_mech_row *rows, s
         if (!(m->mass[k] > 0.0) || m->node_fixed[k]) continue;
         double acc = 0.0;
         for (int j = 0; j < d; j++) acc += w->nul[k + (size_t)j * n] * w->nul[k + (size_t)j * n];
-        if (acc < 1e-16 && uf_find(comp, k) == uf_find(comp, n_loop))
+        if (acc < 1e-16 && pti_mech_uf_find(comp, k) == pti_mech_uf_find(comp, n_loop))
             return fail_el(diag, PT_ERR_INFEASIBLE, &m->el[*loop], NULL,
                            "a loop of gears whose ratios do not multiply to one locks the network");
     }
@@ -493,7 +490,7 @@ pt_status pt_mech_model_create(const pt_mech_net *net, pt_mech_model **out, pt_d
         for (int f = 0; f < PT_MECH_MAX_FLANGES; f++) {
             m->node[SLOT(e, f)] = -1;
             if (!pti_mech_flange_valid(m->el[e].def.kind, f)) continue;
-            int r = uf_find(parent, SLOT(e, f));
+            int r = pti_mech_uf_find(parent, SLOT(e, f));
             if (gid[r] < 0) gid[r] = nn++;
             m->node[SLOT(e, f)] = gid[r];
         }

@@ -162,7 +162,7 @@ void pti_signals_eval(const pti_signal *sig, int n, double t, int left, double *
                 double w = 2.0 * PT_PI * d->freq_hz;
                 double arg = w * (t - d->start_s) + d->phase_rad;
                 v = d->amplitude * sin(arg);
-                dv = d->amplitude * w * cos(arg);
+                if (der) dv = d->amplitude * w * cos(arg);
             }
             break;
         case PT_SIGNAL_PULSE:

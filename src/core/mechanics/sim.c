@@ -179,29 +179,14 @@ static int is_redundant(const sim *S, int r)
     return 0;
 }
 
-static int uf_root(int *p, int i)
-{
-    while (p[i] != i) {
-        p[i] = p[p[i]];
-        i = p[i];
-    }
-    return i;
-}
-
 /* Builds the rows, groups, tree and the factorised group system of the current mode. Returns
  * 0, the element index + 1 whose row over-constrains the network, -2 for a motion without
  * inertia, -1 for a failure of the linear algebra. */
 static int build_mode(sim *S)
 {
     const pt_mech_model *m = S->m;
-    int n = S->n, nr = 0, ground = n;
-    for (int k = 0; k < n; k++) {
-        if (!m->node_fixed[k]) continue;
-        pti_mech_row *r = &S->rows[nr++];
-        memset(r, 0, sizeof *r);
-        r->el = m->node_owner[k] / PT_MECH_MAX_FLANGES, r->role = PTI_ROW_FIXED, r->src = -1, r->nn = 1;
-        r->node[0] = k, r->coef[0] = 1.0, r->fcol[0] = 1.0;
-    }
+    int n = S->n, ground = n;
+    int nr = pti_mech_fixed_rows(m, S->rows);
     /* the friction elements' rows last, so that one of them is the redundant row of a loop */
     for (int pass = 0; pass < 2; pass++)
         for (int e = 0; e < S->ne; e++) {
@@ -219,7 +204,7 @@ static int build_mode(sim *S)
         const pti_mech_row *row = &S->rows[r];
         if (!simple_row(row)) continue;
         int a = row->node[0], b = row->nn > 1 ? row->node[1] : ground;
-        int ra = uf_root(uf, a), rb = uf_root(uf, b);
+        int ra = pti_mech_uf_find(uf, a), rb = pti_mech_uf_find(uf, b);
         if (ra == rb) {
             /* a stuck friction element in parallel with a lock already there: it shares the
              * torque (see solve); anything else closing a loop over-constrains the network */
@@ -239,7 +224,7 @@ static int build_mode(sim *S)
     for (int k = 0; k <= n; k++) S->gid[k] = -2;
     S->gid[ground] = -1;
     for (int k = 0; k < n; k++) {
-        int rt = uf_root(uf, k);
+        int rt = pti_mech_uf_find(uf, k);
         if (rt == ground) S->grp[k] = -1;
         else {
             if (S->gid[rt] == -2) S->gid[rt] = ng++;
@@ -396,30 +381,6 @@ static void motion(sim *S, const double *y)
 
 static double rel(const double *x, int pos, int neg) { return (pos >= 0 ? x[pos] : 0.0) - (neg >= 0 ? x[neg] : 0.0); }
 
-/* the triangular solves of an LU from pti_mech_lu (row interchanges, then L, then U) */
-static void lu_solve_small(int n, const double *lu, const int *ipiv, double *b)
-{
-    for (int i = 0; i < n; i++) {
-        int p = ipiv[i] - 1;
-        if (p != i) {
-            double t = b[i];
-            b[i] = b[p];
-            b[p] = t;
-        }
-    }
-    for (int j = 0; j < n; j++) {
-        double bj = b[j];
-        if (bj != 0.0)
-            for (int i = j + 1; i < n; i++) b[i] -= lu[i + (size_t)j * n] * bj;
-    }
-    for (int j = n - 1; j >= 0; j--) {
-        b[j] /= lu[j + (size_t)j * n];
-        double bj = b[j];
-        if (bj != 0.0)
-            for (int i = 0; i < j; i++) b[i] -= lu[i + (size_t)j * n] * bj;
-    }
-}
-
 /* forces, then accelerations and constraint torques; tau[e] each element's torque */
 static int solve(sim *S)
 {
@@ -490,7 +451,7 @@ static int solve(sim *S)
             S->ap[g] = ap;
             z[g] -= S->gmass[g] * ap;
         }
-        lu_solve_small(ng, S->k, S->ipiv, z);
+        pti_mech_lu_solve(ng, S->k, S->ipiv, z);
         for (int g = 0; g < ng; g++) {
             double acc = S->ap[g];
             for (int j = 0; j < d; j++) acc += S->nul[g + (size_t)j * ng] * z[j];
@@ -568,9 +529,22 @@ static int solve(sim *S)
     return 0;
 }
 
+/* the scale of the motion (at least 1): the largest node speed and coordinate magnitude */
+static void motion_scale(const sim *S, double *vs, double *xs)
+{
+    *vs = 1.0, *xs = 1.0;
+    for (int k = 0; k < S->n; k++) {
+        *vs = fmax(*vs, fabs(S->v[k]));
+        *xs = fmax(*xs, fabs(S->x[k]));
+    }
+}
+
+/* The signals and the motion at t. The signals' time derivatives feed only the speed sources
+ * here (an engagement test at an event evaluates them apart), so a network without one skips
+ * them. */
 static int eval_at(sim *S, double t, int left, const double *y)
 {
-    pti_signals_eval(S->m->sig, S->m->n_sig, t, left, S->sigv, S->sigd);
+    pti_signals_eval(S->m->sig, S->m->n_sig, t, left, S->sigv, S->n_src ? S->sigd : NULL);
     motion(S, y);
     return solve(S);
 }
@@ -622,11 +596,8 @@ static void lossy_laws(const pt_mech_element_def *d, double tau_a, double *lf, d
  * inside the transition tolerance of 1e-9). */
 static void event_values(sim *S, double *g)
 {
-    double vs = 1.0, xs = 1.0;
-    for (int k = 0; k < S->n; k++) {
-        vs = fmax(vs, fabs(S->v[k]));
-        xs = fmax(xs, fabs(S->x[k]));
-    }
+    double vs, xs;
+    motion_scale(S, &vs, &xs);
     double bias_v = 1e-13 * vs, bias_x = 1e-13 * xs;
     const pt_mech_model *m = S->m;
     for (int e = 0; e < S->ne; e++) {
@@ -792,11 +763,8 @@ static pt_status mode_fail(sim *S, int code, double t)
 static void natural_transitions(sim *S, const int *fired)
 {
     const pt_mech_model *m = S->m;
-    double vs = 1.0, xs = 1.0;
-    for (int i = 0; i < S->n; i++) {
-        vs = fmax(vs, fabs(S->v[i]));
-        xs = fmax(xs, fabs(S->x[i]));
-    }
+    double vs, xs;
+    motion_scale(S, &vs, &xs);
     double eps_v = 1e-9 * vs, eps_x = 1e-10 * xs;
     for (int e = 0; e < S->ne; e++) {
         const pt_mech_element_def *d = &m->el[e].def;
@@ -881,7 +849,7 @@ static void restart_state(sim *S, double *y)
         }
         memcpy(S->svd_scratch, S->hm, (size_t)d * (size_t)d * sizeof *S->hm);
         if (d > 0 && pti_mech_lu(d, S->svd_scratch, S->ipiv_h) == 0) {
-            lu_solve_small(d, S->svd_scratch, S->ipiv_h, rhs);
+            pti_mech_lu_solve(d, S->svd_scratch, S->ipiv_h, rhs);
         } else {
             /* a motion without inertia: the plain projection */
             for (int j = 0; j < d; j++) {
