@@ -142,12 +142,12 @@ static int same_name(const char *a, const char *b)
     return *a == *b;
 }
 
-static const pt_embedded_file *find_builtin(const char *name)
+static const pt_embedded_cycle *find_builtin(const char *name)
 {
     for (size_t a = 0; a < sizeof aliases / sizeof aliases[0]; a++)
         if (same_name(name, aliases[a].alias)) name = aliases[a].name;
-    for (int i = 0; i < pti_embedded_file_count; i++)
-        if (same_name(pti_embedded_files[i].name, name)) return &pti_embedded_files[i];
+    for (int i = 0; i < pti_embedded_cycle_count; i++)
+        if (same_name(pti_embedded_cycles[i].name, name)) return &pti_embedded_cycles[i];
     return NULL;
 }
 
@@ -166,8 +166,8 @@ static const char *nearest_builtin(const char *name)
     const char *best = NULL;
     int bd = n <= 4 ? 2 : 3;
     int na = (int)(sizeof aliases / sizeof aliases[0]);
-    for (int k = 0; k < na + pti_embedded_file_count; k++) {
-        const char *cand = k < na ? aliases[k].alias : pti_embedded_files[k - na].name;
+    for (int k = 0; k < na + pti_embedded_cycle_count; k++) {
+        const char *cand = k < na ? aliases[k].alias : pti_embedded_cycles[k - na].name;
         int d = pt_edit_distance(lower, cand);
         if (d < bd) {
             bd = d;
@@ -175,8 +175,8 @@ static const char *nearest_builtin(const char *name)
         }
     }
     if (best || n < 3) return best;
-    for (int k = 0; k < na + pti_embedded_file_count; k++) {
-        const char *cand = k < na ? aliases[k].alias : pti_embedded_files[k - na].name;
+    for (int k = 0; k < na + pti_embedded_cycle_count; k++) {
+        const char *cand = k < na ? aliases[k].alias : pti_embedded_cycles[k - na].name;
         if (strncmp(cand, lower, n) == 0) return cand;
     }
     return NULL;
@@ -189,10 +189,10 @@ const char *pt_io_builtin_cycle_alias(int i, const char **name)
     return aliases[i].alias;
 }
 
-int pt_io_builtin_cycle_count(void) { return pti_embedded_file_count; }
+int pt_io_builtin_cycle_count(void) { return pti_embedded_cycle_count; }
 const char *pt_io_builtin_cycle_name(int i)
 {
-    return i >= 0 && i < pti_embedded_file_count ? pti_embedded_files[i].name : NULL;
+    return i >= 0 && i < pti_embedded_cycle_count ? pti_embedded_cycles[i].name : NULL;
 }
 int pt_io_builtin_cycle_exists(const char *name) { return find_builtin(name) != NULL; }
 
@@ -203,12 +203,8 @@ pt_status pt_io_cycle_load(const char *arg, pt_series **out, pt_diag *diag)
     size_t n = strlen(arg);
     int looks_like_file = strchr(arg, '/') || (n > 4 && strcmp(arg + n - 4, ".csv") == 0);
     if (!looks_like_file) {
-        const pt_embedded_file *f = find_builtin(arg);
-        if (f) {
-            char source[160];
-            snprintf(source, sizeof source, "builtin:%s", f->name);
-            return pt_io_cycle_parse(f->data, f->size, source, out, diag);
-        }
+        const pt_embedded_cycle *f = find_builtin(arg);
+        if (f) return pt_series_create(f->n, f->time_s, f->speed_mps, f->grade, out, diag);
         if (stat(arg, &sb) != 0) {
             pt_diag_fail(diag, PT_ERR_INVALID_ARG, "cycle", "unknown cycle name and no such file", NULL);
             if (diag) {

@@ -1,15 +1,17 @@
-/* embedded.h - files compiled into the library (the built-in driving cycles). */
+/* embedded.h - the built-in driving cycles, compiled into the library as numbers
+ * (tools/embed_files.c writes them from data/cycles at build time). */
 #ifndef PT_EMBEDDED_H
 #define PT_EMBEDDED_H
-#include <stddef.h>
 
-typedef struct pt_embedded_file {
-    const char *name; /* file name without extension */
-    const char *data; /* NUL-terminated contents */
-    size_t size;
-} pt_embedded_file;
+typedef struct pt_embedded_cycle {
+    const char *name;           /* file name without extension */
+    int n;                      /* samples */
+    const double *time_s;       /* n values */
+    const double *speed_mps;    /* n values */
+    const double *grade;        /* n values (fraction), or NULL: level */
+} pt_embedded_cycle;
 
-extern const pt_embedded_file pti_embedded_files[];
-extern const int pti_embedded_file_count;
+extern const pt_embedded_cycle pti_embedded_cycles[];
+extern const int pti_embedded_cycle_count;
 
 #endif
