@@ -212,6 +212,38 @@ static void audit_json(cJSON *o, const pt_perf_audit *a)
     cli_json_number(j, "residual", a->residual_j);
 }
 
+/* the JSON names of what sets a top speed and a gradeability (pt_vmax_limit, pt_grade_limit) */
+static const char *const vmax_limit_name[] = {"power", "engine_speed", "search_limit"};
+static const char *const grade_limit_name[] = {"power", "traction", "search_limit"};
+
+/* "1st", "2nd", "3rd", "4th" ... */
+static const char *ordinal(int n)
+{
+    static char buf[16];
+    int t = n % 100;
+    const char *suf = (t >= 11 && t <= 13) ? "th" : n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+    snprintf(buf, sizeof buf, "%d%s", n, suf);
+    return buf;
+}
+
+/* the gear of the steepest gradeability (the first of equals) */
+static int steepest_gear(const pt_perf_static *st)
+{
+    int best = 0;
+    for (int g = 1; g < st->n_gears; g++)
+        if (st->gradeability_gear[g] > st->gradeability_gear[best]) best = g;
+    return best;
+}
+
+/* why gears g and g + 1 have no best-acceleration crossing */
+static void best_shift_note(const pt_perf_static *st, int g, char *buf, size_t size)
+{
+    if (st->best_shift_kind[g] == PT_BEST_SHIFT_AT_LIMIT)
+        snprintf(buf, size, "gear %d accelerates harder up to its maximum speed: shift there", g + 1);
+    else
+        snprintf(buf, size, "gear %d accelerates harder from the lowest speed it runs at: shift as soon as it can", g + 2);
+}
+
 int cmd_perf(int argc, char **argv)
 {
     const char *mode_s = NULL, *pedal = NULL, *shift_s = "max-speed", *grade_file = NULL;
@@ -417,8 +449,28 @@ int cmd_perf(int argc, char **argv)
             cJSON_AddNumberToObject(o, "v_max_gear", geared ? st.v_max_gear + 1 : 0);
             cJSON_AddItemToObject(o, "v_max_by_gear_kmh", cli_json_array(vmax_kmh, geared ? ng : 0));
             cJSON_AddItemToObject(o, "shift_speeds_kmh", cli_json_array(shift_kmh, r.n_shifts));
-            cJSON_AddItemToObject(o, "best_shift_speeds_kmh", cli_json_array(best_kmh, geared ? ng - 1 : 0));
+            cJSON_AddStringToObject(o, "v_max_limited_by", vmax_limit_name[st.v_max_limited_by[st.v_max_gear]]);
+            {
+                cJSON *lb = cJSON_AddArrayToObject(o, "v_max_limited_by_gear");
+                for (int g = 0; geared && g < ng; g++)
+                    cJSON_AddItemToArray(lb, cJSON_CreateString(vmax_limit_name[st.v_max_limited_by[g]]));
+            }
+            /* a best-acceleration shift speed only where the curves cross; null with the reason
+             * otherwise */
+            {
+                cJSON *bs = cJSON_AddArrayToObject(o, "best_shift_speeds_kmh");
+                cJSON *notes = cJSON_AddArrayToObject(o, "best_shift_notes");
+                for (int g = 0; geared && g + 1 < ng; g++) {
+                    int cross = st.best_shift_kind[g] == PT_BEST_SHIFT_CROSSING;
+                    cJSON_AddItemToArray(bs, cross ? cJSON_CreateNumber(best_kmh[g]) : cJSON_CreateNull());
+                    char why[160];
+                    best_shift_note(&st, g, why, sizeof why);
+                    cJSON_AddItemToArray(notes, cross ? cJSON_CreateNull() : cJSON_CreateString(why));
+                }
+            }
             cli_json_number(o, "gradeability_pct", 100.0 * st.gradeability_max);
+            cJSON_AddStringToObject(o, "gradeability_limited_by",
+                                    grade_limit_name[st.gradeability_limited_by[steepest_gear(&st)]]);
             cJSON_AddItemToObject(o, "gradeability_by_gear_pct", cli_json_array(grad_pct, ng));
             cJSON *tl = cJSON_AddArrayToObject(o, "gradeability_traction_limited_by_gear");
             for (int g = 0; g < ng; g++) cJSON_AddItemToArray(tl, cJSON_CreateBool(st.gradeability_traction_limited[g]));
@@ -455,13 +507,28 @@ int cmd_perf(int argc, char **argv)
             if (isfinite(t_elast)) printf("   (top gear: %.2f s)", t_elast);
             printf("\nv_max             %8.1f km/h", pt_mps_to_kmh(st.v_max_mps));
             if (geared) printf(" in gear %d", st.v_max_gear + 1);
+            if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_ENGINE_SPEED && geared)
+                printf(" (rev-limited in %s)", ordinal(st.v_max_gear + 1));
+            else if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_ENGINE_SPEED)
+                printf(" (limited by the maximum speed of the %s)", pt_model_has_engine(m) ? "engine" : "motor");
+            else if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_SEARCH_LIMIT)
+                printf(" (a bound: still accelerating at the end of the speeds searched)");
             printf("\n");
             if (geared) {
                 printf("shift speeds      ");
                 for (int i = 0; i < r.n_shifts; i++) printf(" %.1f", shift_kmh[i]);
                 printf(" km/h\n%-6s %12s %16s %18s\n", "gear", "v_max_kmh", "gradeability_pct", "best_shift_kmh");
-                for (int g = 0; g < ng; g++)
-                    printf("%-6d %12.1f %16.1f %18.1f\n", g + 1, vmax_kmh[g], grad_pct[g], g + 1 < ng ? best_kmh[g] : 0.0);
+                for (int g = 0; g < ng; g++) {
+                    printf("%-6d %12.1f %16.1f", g + 1, vmax_kmh[g], grad_pct[g]);
+                    if (g + 1 < ng && st.best_shift_kind[g] == PT_BEST_SHIFT_CROSSING) printf(" %18.1f\n", best_kmh[g]);
+                    else printf(" %18s\n", "-");
+                }
+                for (int g = 0; g + 1 < ng; g++)
+                    if (st.best_shift_kind[g] != PT_BEST_SHIFT_CROSSING) {
+                        char why[160];
+                        best_shift_note(&st, g, why, sizeof why);
+                        printf("  best shift %d-%d: %s\n", g + 1, g + 2, why);
+                    }
             } else {
                 printf("gradeability      %8.1f %%\n", 100.0 * st.gradeability_max);
             }

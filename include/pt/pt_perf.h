@@ -254,11 +254,30 @@ PT_API int pt_perf_gear_count(const pt_perf_sim *sim);
  * speed. Negative beyond the governor is not produced: 0 there. */
 PT_API double pt_perf_tractive_force_n(const pt_perf_sim *sim, int gear, double speed_mps, double *engine_speed_radps);
 
+/* What sets a top speed: the power balance with the road load, the prime mover's maximum speed
+ * (the engine's, or an electric drive's motor's), or the end of the speed range searched (the
+ * vehicle could go faster than the analysis looks: the figure is a bound, not an answer). */
+typedef enum pt_vmax_limit { PT_VMAX_POWER = 0, PT_VMAX_ENGINE_SPEED = 1, PT_VMAX_SEARCH_LIMIT = 2 } pt_vmax_limit;
+
+/* What sets a gradeability: the power (tractive force), the adhesion of the driven axle, or the
+ * 100 % (45 degree) end of the grades searched. */
+typedef enum pt_grade_limit { PT_GRADE_POWER = 0, PT_GRADE_TRACTION = 1, PT_GRADE_SEARCH_LIMIT = 2 } pt_grade_limit;
+
+/* Why a best-acceleration shift speed exists or not: the acceleration curves of gears g and g+1
+ * cross (the speed is given); gear g accelerates harder up to its maximum speed (shift there);
+ * gear g+1 accelerates harder from the lowest speed it runs at (shift as soon as it can run). */
+typedef enum pt_best_shift_kind {
+    PT_BEST_SHIFT_CROSSING = 0, PT_BEST_SHIFT_AT_LIMIT = 1, PT_BEST_SHIFT_AT_ONCE = 2
+} pt_best_shift_kind;
+
 /* Static analyses on the options' grade (flat when a grade table is given). */
 typedef struct pt_perf_static {
     int n_gears;                         /* entries below; 1 for continuous / single ratio */
     double v_max_gear_mps[PT_MAX_GEARS]; /* top speed in each gear (0 if it cannot move) */
     int v_max_engine_limited[PT_MAX_GEARS]; /* 1: limited by engine max speed, 0: by resistance */
+    pt_vmax_limit v_max_limited_by[PT_MAX_GEARS]; /* what sets v_max_gear_mps */
+    pt_grade_limit gradeability_limited_by[PT_MAX_GEARS]; /* what sets gradeability_gear */
+    pt_best_shift_kind best_shift_kind[PT_MAX_GEARS]; /* for best_shift_speed_mps (g < n_gears - 1) */
     double v_max_mps;
     int v_max_gear;                      /* 0-based gear of the overall top speed */
     double gradeability_gear[PT_MAX_GEARS];       /* max steady grade (rise/run) in each gear */
@@ -266,7 +285,7 @@ typedef struct pt_perf_static {
     int gradeability_traction_limited[PT_MAX_GEARS];
     double gradeability_max;
     double startability;                 /* steepest grade to move off in first gear */
-    double best_shift_speed_mps[PT_MAX_GEARS]; /* acceleration curves of g and g+1 cross; 0 none */
+    double best_shift_speed_mps[PT_MAX_GEARS]; /* acceleration curves of g and g+1 cross; 0 none (see kind) */
 } pt_perf_static;
 
 PT_API pt_status pt_perf_static_analysis(const pt_perf_sim *sim, pt_perf_static *out, pt_diag *diag);

@@ -284,6 +284,35 @@ nospeed = os.path.join(tmp, "nospeed.csv")
 open(nospeed, "w").write("time_s,velocity\n0,30\n")
 bad("coastdown fit no speed column", ["coastdown", "--fit", nospeed, "--mass-kg", "1000"], "speed_mps")
 bad("coastdown no vehicle", ["coastdown"], "VEHICLE")
+# caps and "no answer" say so: what sets each top speed and gradeability, and a best shift speed
+# only where the acceleration curves of two gears cross (null with the reason otherwise)
+for v in ("compact_gasoline", "diesel_car", "bev_compact"):
+    j = run_json(f"perf {v} limits", "perf", os.path.join(veh_dir, v + ".yaml"))
+    check(f"perf {v}: v_max_limited_by", j.get("v_max_limited_by") in ("power", "engine_speed", "search_limit"), str(j.get("v_max_limited_by")))
+    check(f"perf {v}: gradeability_limited_by", j.get("gradeability_limited_by") in ("power", "traction", "search_limit"))
+    bs, notes = j.get("best_shift_speeds_kmh", []), j.get("best_shift_notes", [])
+    check(f"perf {v}: one note per best shift", len(bs) == len(notes))
+    check(f"perf {v}: a best shift speed or a reason, never both, never 0",
+          all((b is None) != (n is None) and (b is None or b > 0) for b, n in zip(bs, notes)), f"{bs} {notes}")
+    lim = j.get("v_max_limited_by_gear", [])
+    check(f"perf {v}: limits per gear", len(lim) == len(j.get("v_max_by_gear_kmh", [])))
+# the diesel's upper gears cross (3-4 and 4-5), its lower ones run to the rev limit
+j = run_json("perf diesel best shift", "perf", os.path.join(veh_dir, "diesel_car.yaml"))
+bs = j.get("best_shift_speeds_kmh", [])
+check("perf diesel: crossings in the upper gears", len(bs) == 4 and bs[0] is None and bs[2] is not None and bs[3] is not None, str(bs))
+# the top speed of the petrol compact ends at the rev limit: the text says so
+rc, out, err = run("perf", os.path.join(veh_dir, "compact_gasoline.yaml"))
+check("perf compact text: rev-limited", "(rev-limited in 5th)" in out, out[:400])
+check("perf compact text: a dash, not 0.0, for no best shift", "best shift 1-2: gear 1 accelerates harder" in out)
+# a top speed the search could not bound: a constant-force source on a car with almost no drag
+j = run_json("perf ctp no drag", "perf", compact, "--mode", "ctp", "--torque-nm", "150",
+             "--set", "vehicle.drag_coefficient=0.0001", "--set", "vehicle.rolling_resistance_coefficient=0.0001")
+check("perf ctp without drag: v_max is a search bound", j.get("v_max_limited_by") == "search_limit", str(j.get("v_max_limited_by")))
+# constant tractive torque runs in first gear's ratio, and its trace says gear 1
+out_ctp = os.path.join(tmp, "ctp")
+rc, out, err = run("perf", compact, "--mode", "ctp", "--torque-nm", "150", "--out", out_ctp)
+rows = open(os.path.join(out_ctp, "perf.csv")).read().split("\n")[1:-1] if rc == 0 else []
+check("perf ctp trace: gear 1", rows and all(r.split(",")[4] == "1" for r in rows), rows[:2])
 rc, out, err = run("perf", "--help")
 check("perf --help exit 0", rc == 0 and "--mode" in out)
 

@@ -58,7 +58,7 @@ static double net_force(const pt_perf_sim *s, int g, double v, double grade)
     return e.f_avail - fr - fa - fg;
 }
 
-static double top_speed_gear(const pt_perf_sim *s, int g, double grade, int *engine_limited)
+static double top_speed_gear(const pt_perf_sim *s, int g, double grade, int *engine_limited, pt_vmax_limit *limit)
 {
     double lo, hi;
     speed_range(s, g, &lo, &hi);
@@ -66,8 +66,13 @@ static double top_speed_gear(const pt_perf_sim *s, int g, double grade, int *eng
     const int n = 24;
     double v_prev = hi, f_prev = net_force(s, g, hi, grade);
     *engine_limited = 0;
+    *limit = PT_VMAX_POWER;
     if (f_prev >= 0.0) {
+        /* still accelerating at the top of the range: the prime mover's speed limit where the
+         * range ends there (geared, CVT, electric), else the end of the search */
         *engine_limited = 1;
+        *limit = s->kind == DT_GEARED || s->kind == DT_CVT || s->kind == DT_ELECTRIC ? PT_VMAX_ENGINE_SPEED
+                                                                                    : PT_VMAX_SEARCH_LIMIT;
         return hi;
     }
     /* walk down from the top of the range to the first speed that can still accelerate */
@@ -95,6 +100,7 @@ static double top_speed_gear(const pt_perf_sim *s, int g, double grade, int *eng
             double vm = fabs(fa_) < fabs(fb) ? a : b;
             if (s->kind == DT_GEARED && s->src == SRC_ENGINE)
                 *engine_limited = vm * s->ratio[g] / s->r > s->m->def.engine.max_speed_radps * (1.0 + 1e-9);
+            if (*engine_limited) *limit = PT_VMAX_ENGINE_SPEED;
             return vm;
         }
         v_prev = v;
@@ -179,7 +185,7 @@ pt_status pt_perf_static_analysis(const pt_perf_sim *s, pt_perf_static *out, pt_
     out->v_max_gear = 0;
     for (int g = 0; g < ng; g++) {
         int el = 0;
-        double vm = top_speed_gear(s, g, grade, &el);
+        double vm = top_speed_gear(s, g, grade, &el, &out->v_max_limited_by[g]);
         out->v_max_gear_mps[g] = vm;
         out->v_max_engine_limited[g] = el;
         if (vm > out->v_max_mps) {
@@ -230,6 +236,10 @@ pt_status pt_perf_static_analysis(const pt_perf_sim *s, pt_perf_static *out, pt_
         out->gradeability_gear[g] = best > 0.0 ? best : 0.0;
         out->gradeability_speed_mps[g] = best_v;
         out->gradeability_traction_limited[g] = tl;
+        out->gradeability_limited_by[g] = out->gradeability_gear[g] >= tan(MAX_GRADE_ANGLE_RAD) * (1.0 - 1e-9)
+                                              ? PT_GRADE_SEARCH_LIMIT
+                                          : tl ? PT_GRADE_TRACTION
+                                               : PT_GRADE_POWER;
         if (out->gradeability_gear[g] > out->gradeability_max) out->gradeability_max = out->gradeability_gear[g];
         /* best shift point to the next gear */
         if (s->kind == DT_GEARED && g + 1 < ng) {
@@ -239,6 +249,7 @@ pt_status pt_perf_static_analysis(const pt_perf_sim *s, pt_perf_static *out, pt_
             out->best_shift_speed_mps[g] = 0.0;
             const int m = 40;
             double prev = accel_in(s, g, v_lo) - accel_in(s, g + 1, v_lo);
+            out->best_shift_kind[g] = prev > 0.0 ? PT_BEST_SHIFT_AT_LIMIT : PT_BEST_SHIFT_AT_ONCE;
             for (int i = 1; i <= m && prev > 0.0; i++) {
                 double v = v_lo + (v_hi - v_lo) * i / m;
                 double d = accel_in(s, g, v) - accel_in(s, g + 1, v);
@@ -252,6 +263,7 @@ pt_status pt_perf_static_analysis(const pt_perf_sim *s, pt_perf_static *out, pt_
                             bb = mid;
                     }
                     out->best_shift_speed_mps[g] = 0.5 * (aa + bb);
+                    out->best_shift_kind[g] = PT_BEST_SHIFT_CROSSING;
                     break;
                 }
                 prev = d;
@@ -365,7 +377,8 @@ pt_status pt_perf_design_figures(const pt_perf_sim *s, double *v_max, double *gr
     double vm = 0.0;
     for (int g = ng >= 2 ? ng - 2 : 0; g < ng; g++) {
         int el;
-        double v = top_speed_gear(s, g, gr, &el);
+        pt_vmax_limit lim;
+        double v = top_speed_gear(s, g, gr, &el, &lim);
         if (v > vm) vm = v;
     }
     *v_max = vm;

@@ -31,6 +31,7 @@ struct pt_perf_sim {
     double i_ws, i_gs[PT_MAX_GEARS], i_e;
     double w_shift, w_down, w_launch, w_idle, w_pp;
     double power_w, ctp_force_n;
+    int ctp_gear; /* CTP: 0 (first gear's ratio) for a geared vehicle, -1 otherwise (the trace's gear) */
     double shift_time_s;
     /* transmissions: conv = an automatic with its torque converter (the engine side's inertia
      * i_e then includes the pump, the gearbox side's i_gs the turbine); c2c = clutch-to-clutch

@@ -597,6 +597,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         s->n_gears = 0;
     } else if (o.mode == PT_PERF_CTP) {
         s->kind = DT_CTP;
+        s->ctp_gear = s->n_gears > 0 ? 0 : -1;
         if (s->n_gears == 0) {
             /* no gears: the CVT's lowest ratio, a motor's reduction, or direct drive */
             s->gear_ratio[0] = has_e || !has_m ? 1.0 : d->motor.gear_ratio;
@@ -741,7 +742,10 @@ static void record(pt_perf_sim *s, double t, const double *y, pt_perf_result *r)
     p->speed_mps = e.v;
     p->accel_mps2 = e.a;
     p->distance_m = y[1];
-    p->gear = (s->kind == DT_GEARED && s->phase != PH_SHIFT && s->phase != PH_NEUTRAL) ? s->gear : -1;
+    /* constant tractive torque runs in first gear's ratio: it reports gear 1 (0 here) */
+    p->gear = (s->kind == DT_GEARED && s->phase != PH_SHIFT && s->phase != PH_NEUTRAL) ? s->gear
+              : s->kind == DT_CTP ? s->ctp_gear
+                                  : -1;
     p->engine_speed_radps = e.we;
     p->engine_torque_nm = e.torque;
     p->tractive_force_n = e.fx;
