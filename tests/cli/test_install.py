@@ -37,21 +37,25 @@ try:
     flags = subprocess.run(["pkg-config", "--cflags", "--libs", "ptsim"], env=env, capture_output=True, text=True)
     check("pkg-config ptsim", flags.returncode == 0, flags.stderr)
     exe = os.path.join(tmp, "road_load_pc")
-    r = subprocess.run(["cc", os.path.join(src, "examples", "road_load.c"), "-o", exe, f"-Wl,-rpath,{libdir}"] + flags.stdout.split(),
+    # exactly the command of examples/README.md: no -rpath of our own, and the program runs
+    # without LD_LIBRARY_PATH (ptsim.pc puts the run path of its libdir in Libs)
+    r = subprocess.run(["cc", os.path.join(src, "examples", "road_load.c"), "-o", exe] + flags.stdout.split(),
                        capture_output=True, text=True)
     check("compile with pkg-config", r.returncode == 0, r.stderr[-800:])
+    bare = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
     if r.returncode == 0:
-        out = subprocess.run([exe, vehicle], capture_output=True, text=True)
-        check("run pkg-config build", out.returncode == 0 and "Compact gasoline car" in out.stdout, out.stderr)
+        out = subprocess.run([exe, vehicle], capture_output=True, text=True, env=bare)
+        check("run pkg-config build without LD_LIBRARY_PATH", out.returncode == 0 and "Compact gasoline car" in out.stdout, out.stderr)
     exb = os.path.join(tmp, "cmake-example")
     r = subprocess.run(["cmake", "-S", os.path.join(src, "examples"), "-B", exb, f"-DCMAKE_PREFIX_PATH={prefix}"], capture_output=True, text=True)
     check("configure with find_package(ptsim)", r.returncode == 0, r.stderr[-800:])
     if r.returncode == 0:
         r = subprocess.run(["cmake", "--build", exb], capture_output=True, text=True)
         check("build with find_package(ptsim)", r.returncode == 0, r.stdout[-800:])
-        out = subprocess.run([os.path.join(exb, "road_load"), vehicle], capture_output=True, text=True)
-        check("run find_package build", out.returncode == 0 and "power_kw" in out.stdout, out.stderr)
-    out = subprocess.run([os.path.join(prefix, "bin", "ptsim"), "cycle", "stats", "udds", "--json"], capture_output=True, text=True)
+        out = subprocess.run([os.path.join(exb, "road_load"), vehicle], capture_output=True, text=True, env=bare)
+        check("run find_package build without LD_LIBRARY_PATH", out.returncode == 0 and "power_kw" in out.stdout, out.stderr)
+    out = subprocess.run([os.path.join(prefix, "bin", "ptsim"), "cycle", "stats", "udds", "--json"], capture_output=True, text=True,
+                         env={k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"})
     check("installed ptsim runs with embedded cycles", out.returncode == 0 and "distance_km" in out.stdout, out.stderr)
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
