@@ -184,22 +184,96 @@ done:
 /* Draws one panel of the figure in the viewport rows vy0..vy1: its axes (x numbers and the x
  * label when x_numbers, the title when title), series and legend; returns -1 when some part
  * could not be drawn for lack of memory. */
+/* The legend's box as fractions of the panel's viewport, estimated from PLplot's character
+ * height and the legend's own layout (text scale 0.8, line spacing 1.5, a sample line 0.1 of
+ * the width, offsets 0.02): enough to keep data out from under it. */
+static void legend_extent(const pt_plot_spec *s, double vx0, double vx1, double vy0, double vy1, double *wf,
+                          double *hf)
+{
+    PLFLT def_mm, ht_mm, px0, px1, py0, py1;
+    plgchr(&def_mm, &ht_mm);
+    plgspa(&px0, &px1, &py0, &py1);
+    double vw_mm = (vx1 - vx0) * (px1 - px0), vh_mm = (vy1 - vy0) * (py1 - py0);
+    int m = 0;
+    size_t longest = 0;
+    for (int k = 0; k < s->n_series; k++)
+        if (s->series[k].label) {
+            m++;
+            size_t len = strlen(s->series[k].label);
+            if (len > longest) longest = len;
+        }
+    double ch = 0.8 * ht_mm;
+    *hf = vh_mm > 0.0 ? ((1.5 * m + 0.6) * ch) / vh_mm + 0.03 : 1.0;
+    *wf = vw_mm > 0.0 ? 0.1 + (2.2 + 0.62 * (double)longest) * ch / vw_mm + 0.03 : 1.0;
+}
+
+/* data of the series on one axis (window x0..x1, y0..y1) inside each corner box of the viewport
+ * (wf x hf): points and the midpoints of segments, so a line crossing a corner counts */
+static void corner_counts(const pt_plot_spec *s, int right, double x0, double x1, double y0, double y1, double wf,
+                          double hf, long count[4])
+{
+    for (int k = 0; k < s->n_series; k++) {
+        const pt_plot_series *p = &s->series[k];
+        if (p->right_axis != right) continue;
+        for (int i = 0; i < p->n; i++)
+            for (int h = 0; h < (i + 1 < p->n && p->style != PT_PLOT_POINTS ? 4 : 1); h++) {
+                double f = 0.25 * h;
+                double x = h ? p->x[i] + f * (p->x[i + 1] - p->x[i]) : p->x[i];
+                double y = h ? p->y[i] + f * (p->y[i + 1] - p->y[i]) : p->y[i];
+                if (!isfinite(x) || !isfinite(y)) continue;
+                double u = (x - x0) / (x1 - x0), w = (y - y0) / (y1 - y0);
+                int top = w > 1.0 - hf, bottom = w < hf, rgt = u > 1.0 - wf, lft = u < wf;
+                count[0] += top && rgt;
+                count[1] += top && lft;
+                count[2] += bottom && rgt;
+                count[3] += bottom && lft;
+            }
+    }
+}
+
 static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbers, int title)
 {
     int rc = 0;
     int has_right = 0;
     for (int k = 0; k < s->n_series; k++) has_right |= s->series[k].right_axis;
-    plvpor(0.10, has_right ? 0.88 : 0.95, vy0, vy1);
-    double x0, x1, y0, y1;
+    double vx0 = 0.10, vx1 = has_right ? 0.88 : 0.95;
+    plvpor(vx0, vx1, vy0, vy1);
+    double x0, x1, y0, y1, r0 = 0.0, r1 = 1.0;
     range_of(s, 0, &x0, &x1, 1);
     range_of(s, 0, &y0, &y1, 0);
+    if (has_right) range_of(s, 1, &r0, &r1, 0);
     if (s->x_min != 0.0 || s->x_max != 0.0) {
         x0 = s->x_min;
         x1 = s->x_max;
     }
-    if (s->y_min != 0.0 || s->y_max != 0.0) {
+    int fixed_y = s->y_min != 0.0 || s->y_max != 0.0;
+    if (fixed_y) {
         y0 = s->y_min;
         y1 = s->y_max;
+    }
+    /* the legend goes into the corner with the least data under it; when every corner has some
+     * (and the y range is automatic), the y ranges grow at the top by the legend's height so that
+     * the top corners are free */
+    int n_labels = 0;
+    for (int k = 0; k < s->n_series; k++) n_labels += s->series[k].label != NULL;
+    PLINT legend_pos = PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
+    if (n_labels > 0) {
+        double wf, hf;
+        legend_extent(s, vx0, vx1, vy0, vy1, &wf, &hf);
+        long count[4] = {0, 0, 0, 0};
+        corner_counts(s, 0, x0, x1, y0, y1, wf, hf, count);
+        if (has_right) corner_counts(s, 1, x0, x1, r0, r1, wf, hf, count);
+        static const PLINT corner[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
+                                        PL_POSITION_BOTTOM | PL_POSITION_RIGHT, PL_POSITION_BOTTOM | PL_POSITION_LEFT};
+        int best = 0;
+        for (int c = 1; c < 4; c++)
+            if (count[c] < count[best]) best = c;
+        if (count[best] > 0 && !fixed_y && hf < 0.5) {
+            y1 = y0 + (y1 - y0) / (1.0 - hf);
+            r1 = r0 + (r1 - r0) / (1.0 - hf);
+            best = 0;
+        }
+        legend_pos = corner[best] | PL_POSITION_INSIDE;
     }
     plwind(x0, x1, y0, y1);
     plcol0(10);
@@ -222,8 +296,6 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
     }
     (void)colour;
     if (has_right) {
-        double r0, r1;
-        range_of(s, 1, &r0, &r1, 0);
         plwind(x0, x1, r0, r1);
         plcol0(1);
         plbox("", 0.0, 0, "cmstv", 0.0, 0);
@@ -252,7 +324,7 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
         }
         PLFLT lw_out, lh_out;
         plscol0a(0, 255, 255, 255, 0.85);
-        pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02,
+        pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, legend_pos, 0.02, 0.02,
                  0.1, 0, 1, 1, 0, 0, m, opt, 1.0, 0.8, 1.5, 1.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol,
                  sscale, snum, sym);
     }
@@ -315,6 +387,8 @@ pt_status pti_plot_render(const pt_plot_spec *spec, const char *device, const ch
 {
     *data = NULL;
     *size = 0;
+    const char *load_error = pti_plplot_load();
+    if (load_error) return pt_diag_fail(diag, PT_ERR_IO, "plot", "the plotting library cannot be loaded", load_error);
     char *buf = NULL;
     size_t len = 0;
     FILE *volatile mem = NULL; /* set before setjmp, read after */

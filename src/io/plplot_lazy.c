@@ -29,7 +29,7 @@
     X(c_pllegend) X(c_plline) X(c_pllsty) X(c_plmtex) X(c_plpoin) X(c_plptex) X(plsabort)              \
     X(c_plschr) X(c_plscol0) X(c_plscol0a) X(c_plsdev) X(c_plsetopt) X(plsexit) X(plsfile)             \
     X(c_plsfnam) X(c_plspage) X(c_plsstrm) X(c_plssym) X(c_plvpor) X(c_plwidth) X(c_plwind) X(pltr1)   \
-    X(plAlloc2dGrid) X(plFree2dGrid)
+    X(plAlloc2dGrid) X(plFree2dGrid) X(c_plgchr) X(c_plgspa)
 
 typedef struct plplot_table {
 #define PTI_MEMBER(name) __typeof__(&name) name;
@@ -138,3 +138,6 @@ PTI_FORWARD_VOID(pltr1, (PLFLT x, PLFLT y, PLFLT_NC_SCALAR tx, PLFLT_NC_SCALAR t
                         ty, pltr_data))
 PTI_FORWARD_VOID(plAlloc2dGrid, (PLFLT_NC_MATRIX * f, PLINT nx, PLINT ny), (f, nx, ny))
 PTI_FORWARD_VOID(plFree2dGrid, (PLFLT_NC_MATRIX f, PLINT nx, PLINT ny), (f, nx, ny))
+PTI_FORWARD_VOID(c_plgchr, (PLFLT_NC_SCALAR p_def, PLFLT_NC_SCALAR p_ht), (p_def, p_ht))
+PTI_FORWARD_VOID(c_plgspa, (PLFLT_NC_SCALAR xmin, PLFLT_NC_SCALAR xmax, PLFLT_NC_SCALAR ymin, PLFLT_NC_SCALAR ymax),
+                 (xmin, xmax, ymin, ymax))
