@@ -35,6 +35,23 @@ find_library(CSV_LIB csv REQUIRED)
 find_path(CSV_INCLUDE csv.h REQUIRED)
 find_library(LAPACKE_LIB lapacke REQUIRED)
 find_path(LAPACKE_INCLUDE lapacke.h REQUIRED)
+# The core binds LAPACKE on first use (src/core/base/lapack_lazy.c) by its soname, so that a
+# process that solves no matrix never loads LAPACK and the BLAS behind it.
+if(NOT PTSIM_LAPACKE_SONAME)
+  file(REAL_PATH ${LAPACKE_LIB} _lapacke_real)
+  get_filename_component(_lapacke_name ${_lapacke_real} NAME)
+  string(REGEX REPLACE "^(.*\\.so\\.[0-9]+).*$" "\\1" _lapacke_soname ${_lapacke_name})
+  set(PTSIM_LAPACKE_SONAME ${_lapacke_soname} CACHE STRING "soname of the LAPACKE library the core loads on first use")
+endif()
+# pt_io binds PLplot the same way when it draws its first figure (src/io/plplot_lazy.c).
+if(NOT PTSIM_PLPLOT_SONAME)
+  find_library(_plplot_lib NAMES plplot HINTS ${PLPLOT_LIBRARY_DIRS} REQUIRED)
+  file(REAL_PATH ${_plplot_lib} _plplot_real)
+  get_filename_component(_plplot_name ${_plplot_real} NAME)
+  string(REGEX REPLACE "^(.*\\.so\\.[0-9]+).*$" "\\1" _plplot_soname ${_plplot_name})
+  set(PTSIM_PLPLOT_SONAME ${_plplot_soname} CACHE STRING "soname of the PLplot library pt_io loads on first use")
+endif()
+find_package(Threads REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_library(MATH_LIB m REQUIRED)
 
@@ -90,14 +107,15 @@ endfunction()
 add_library(pt_core_objects OBJECT ${PT_CORE_SOURCES})
 target_include_directories(pt_core_objects PRIVATE ${PROJECT_SOURCE_DIR}/include ${LAPACKE_INCLUDE})
 target_compile_options(pt_core_objects PRIVATE ${PT_WARNINGS})
-target_compile_definitions(pt_core_objects PRIVATE PT_BUILDING_LIBRARY)
+target_compile_definitions(pt_core_objects PRIVATE PT_BUILDING_LIBRARY
+  PTI_LAPACKE_SONAME="${PTSIM_LAPACKE_SONAME}")
 set_target_properties(pt_core_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_link_libraries(pt_core_objects PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense PkgConfig::NLOPT)
 pt_library(pt_core ptsim_core pt_core_objects)
 foreach(t pt_core pt_core_internal)
   target_link_libraries(${t} PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-    SUNDIALS::sunlinsoldense PkgConfig::NLOPT ${LAPACKE_LIB} PUBLIC ${MATH_LIB})
+    SUNDIALS::sunlinsoldense PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS} PUBLIC ${MATH_LIB})
 endforeach()
 
 # ---- pt_io: files and formats ----------------------------------------------------------
@@ -105,14 +123,16 @@ add_library(pt_io_objects OBJECT ${PT_IO_SOURCES} ${PROJECT_BINARY_DIR}/generate
 target_include_directories(pt_io_objects PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src/io
   ${CSV_INCLUDE})
 target_compile_options(pt_io_objects PRIVATE ${PT_WARNINGS})
-target_compile_definitions(pt_io_objects PRIVATE PT_BUILDING_LIBRARY)
+target_compile_definitions(pt_io_objects PRIVATE PT_BUILDING_LIBRARY PTI_PLPLOT_SONAME="${PTSIM_PLPLOT_SONAME}")
 set_source_files_properties(${PROJECT_BINARY_DIR}/generated/embedded_cycles.c PROPERTIES COMPILE_OPTIONS "-w")
 set_target_properties(pt_io_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
-target_link_libraries(pt_io_objects PRIVATE PkgConfig::YAML PkgConfig::CJSON PkgConfig::PLPLOT)
+target_link_libraries(pt_io_objects PRIVATE PkgConfig::YAML PkgConfig::CJSON)
+target_include_directories(pt_io_objects PRIVATE ${PLPLOT_INCLUDE_DIRS})
 pt_library(pt_io ptsim_io pt_io_objects)
-target_link_libraries(pt_io PUBLIC pt_core PRIVATE PkgConfig::YAML PkgConfig::CJSON PkgConfig::PLPLOT ${CSV_LIB})
+target_link_libraries(pt_io PUBLIC pt_core PRIVATE PkgConfig::YAML PkgConfig::CJSON ${CSV_LIB} Threads::Threads
+  ${CMAKE_DL_LIBS})
 target_link_libraries(pt_io_internal PUBLIC pt_core_internal PRIVATE PkgConfig::YAML PkgConfig::CJSON
-  PkgConfig::PLPLOT ${CSV_LIB})
+  ${CSV_LIB} Threads::Threads ${CMAKE_DL_LIBS})
 
 # ---- ptsim: the command line -----------------------------------------------------------
 add_executable(ptsim ${PT_CLI_SOURCES})

@@ -11,3 +11,6 @@ foreach(src IN LISTS PT_BENCHES)
   target_link_libraries(${name} PRIVATE pt_io pt_core)
   add_dependencies(benchmarks ${name})
 endforeach()
+# the start-up benchmark times the ptsim built beside it
+target_compile_definitions(bench_startup PRIVATE PTSIM_EXE="$<TARGET_FILE:ptsim>")
+add_dependencies(bench_startup ptsim)

@@ -4,6 +4,7 @@
 set(PT_CORE_BASE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/base/alloc.c
   ${PROJECT_SOURCE_DIR}/src/core/base/def_check.c
+  ${PROJECT_SOURCE_DIR}/src/core/base/lapack_lazy.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode.c
   ${PROJECT_SOURCE_DIR}/src/core/base/ode_dp5.c
   ${PROJECT_SOURCE_DIR}/src/core/base/optimize.c
@@ -82,6 +83,7 @@ set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/maps.c
   ${PROJECT_SOURCE_DIR}/src/io/outset.c
   ${PROJECT_SOURCE_DIR}/src/io/plot.c
+  ${PROJECT_SOURCE_DIR}/src/io/plplot_lazy.c
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_schema.c
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_yaml.c)
 

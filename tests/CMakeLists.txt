@@ -62,6 +62,9 @@ if(BUILD_SHARED_LIBS)
     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:pt_core> $<TARGET_FILE:pt_io>
     --internal $<TARGET_FILE:pt_core_internal> $<TARGET_FILE:pt_io_internal>)
   set_tests_properties(build.exports PROPERTIES LABELS build)
+  add_test(NAME build.lazy_libs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_lazy_libs.py
+    $<TARGET_FILE:ptsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(build.lazy_libs PROPERTIES LABELS build)
 endif()
 if(NOT PTSIM_SANITIZE AND NOT PTSIM_FUZZ)
   add_test(NAME build.subproject COMMAND ${CMAKE_COMMAND}

@@ -33,6 +33,9 @@ int pti_csv_find(const pt_csv *csv, const char *const *names);
  * library's free(), not an allocator hook. Errors: PT_ERR_IO with PLplot's message (its fatal
  * errors are caught, the process goes on), PT_ERR_NO_MEMORY. */
 struct pt_plot_spec;
+/* plplot_lazy.c: loads PLplot (once per process) and binds the functions plot.c calls; NULL
+ * when they are bound, else the loader's message */
+const char *pti_plplot_load(void);
 pt_status pti_plot_render(const struct pt_plot_spec *spec, const char *device, const char *file, char **data,
                          size_t *size, pt_diag *diag);
 

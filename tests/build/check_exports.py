@@ -6,7 +6,9 @@ Every function and object declared at file scope in include/pt/*.h must carry PT
 program linking the shared library cannot use it), and the libraries must export nothing else
 (internal functions shared between the library's files stay hidden). Every other global symbol
 defined in the library's objects (the static archives given after --internal) is internal and
-must be named pti_*. Reads the symbol tables with nm."""
+must be named pti_*, except in the lazy-binding objects (*_lazy.c), whose forwarders carry the
+names of the library functions they stand for (LAPACKE_*, PLplot's c_pl*). Reads the symbol
+tables with nm."""
 import re, subprocess, sys, glob, os
 
 def strip_comments(s):
@@ -72,8 +74,14 @@ def main():
         errors.append('declared PT_API but not exported (not defined?): %s' % n)
     for lib in internal:
         out = subprocess.run(['nm', '--defined-only', '-g', lib], capture_output=True, text=True, check=True).stdout
+        member = ''
         for line in out.splitlines():
+            if line.endswith(':'):
+                member = line[:-1]
+                continue
             parts = line.split()
+            if member.endswith('_lazy.c.o'):
+                continue
             if len(parts) == 3 and parts[2] not in exported and not parts[2].startswith(('pti_', '_')):
                 errors.append('internal symbol without the pti_ prefix: %s (%s)' % (parts[2], os.path.basename(lib)))
     for e in errors:
