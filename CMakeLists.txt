@@ -37,6 +37,7 @@ find_library(LAPACKE_LIB lapacke REQUIRED)
 find_path(LAPACKE_INCLUDE lapacke.h REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_library(MATH_LIB m REQUIRED)
+find_package(Threads REQUIRED)  # the DP solver's worker threads (src/core/dp)
 
 set(PT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wvla -Wdouble-promotion -Wformat=2
     -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wwrite-strings -Wundef
@@ -97,7 +98,7 @@ target_link_libraries(pt_core_objects PRIVATE SUNDIALS::cvode SUNDIALS::nvecseri
 pt_library(pt_core ptsim_core pt_core_objects)
 foreach(t pt_core pt_core_internal)
   target_link_libraries(${t} PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-    SUNDIALS::sunlinsoldense PkgConfig::NLOPT ${LAPACKE_LIB} PUBLIC ${MATH_LIB})
+    SUNDIALS::sunlinsoldense PkgConfig::NLOPT ${LAPACKE_LIB} Threads::Threads PUBLIC ${MATH_LIB})
 endforeach()
 
 # ---- pt_io: files and formats ----------------------------------------------------------

@@ -1,0 +1,482 @@
+/* dp_solve.c - the grid dynamic-programming solver of pt_dp.h.
+ *
+ * Data: the state grid x_i = state_min + i h (h = (state_max - state_min) / (points - 1)); the
+ * value function V, (N + 1) x points doubles, row k is V_k (kept whole so that the forward pass
+ * can re-minimise at off-grid states); the control records, N x C records of `stride` bytes
+ * (pre_bytes rounded up to a multiple of 8) and a feasibility byte per (stage, control); the
+ * boundary lines low/high with their costs, N + 1 each; the trajectory.
+ *
+ * Invariant of the backward pass: when stage k is computed, row k + 1 of V is final. Each worker
+ * owns the grid slice [a, b) and writes only V_k[a, b), so the workers need one barrier per stage
+ * and no lock. Inner loop per (stage, control): one states_fn call for the whole slice (the
+ * caller's battery model, vectorisable), then per state the interpolated cost-to-go and the
+ * running minimum.
+ *
+ * Interpolation of V_{k+1} at x: infeasible outside the grid; a NaN or infinite neighbour makes
+ * the result infeasible, except that a query exactly on a grid point uses that point alone. With
+ * boundary lines, the neighbour outside [low, high] is replaced by the line's point (low or high)
+ * and its cost, and a query outside the band is infeasible (to a slack of 1e-12 of the grid
+ * range, then clamped onto the line).
+ */
+#define _POSIX_C_SOURCE 200809L /* pthreads */
+#include "pt/pt_dp.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <string.h>
+
+#include "pt/pt_alloc.h"
+
+typedef struct dp_barrier {
+    pthread_mutex_t mutex;
+    pthread_cond_t cond;
+    int parties, arrived;
+    unsigned long generation;
+} dp_barrier;
+
+typedef struct dp_worker {
+    pt_dp_solver *s;
+    int id;
+    double *next, *cost, *best; /* points doubles each */
+    pthread_t thread;
+} dp_worker;
+
+struct pt_dp_solver {
+    pt_dp_problem p;
+    pt_dp_opts o;
+    int S, N, C;
+    double h, inv_h, slack;
+    double *grid;          /* S */
+    double *value;         /* (N + 1) * S */
+    double *pre;           /* N * C * stride bytes */
+    size_t stride;         /* bytes per record, multiple of 8 */
+    unsigned char *feas;   /* N * C */
+    double *low, *high, *jlow, *jhigh; /* N + 1 each, boundary lines (NULL with the penalty) */
+    double *tr_state, *tr_cost;        /* N + 1, N */
+    int *tr_control;                   /* N */
+    dp_worker *workers;                /* thread_count */
+    double *scratch;
+    dp_barrier bar;
+    int nthreads;                      /* threads running this solve (final after the first barrier) */
+    int threaded;                      /* workers exist: barriers are needed (fixed while they run) */
+    int boundary_failures;
+};
+
+static void barrier_wait(dp_barrier *b)
+{
+    pthread_mutex_lock(&b->mutex);
+    unsigned long gen = b->generation;
+    if (++b->arrived >= b->parties) {
+        b->arrived = 0;
+        b->generation++;
+        pthread_cond_broadcast(&b->cond);
+    } else {
+        while (gen == b->generation) pthread_cond_wait(&b->cond, &b->mutex);
+    }
+    pthread_mutex_unlock(&b->mutex);
+}
+
+static void sync_workers(pt_dp_solver *s)
+{
+    if (s->threaded) barrier_wait(&s->bar);
+}
+
+pt_dp_opts pt_dp_opts_default(void)
+{
+    pt_dp_opts o;
+    o.method = PT_DP_BOUNDARY_LINE;
+    o.penalty = HUGE_VAL;
+    o.boundary_iterations = 5;
+    o.boundary_tol = 1e-8;
+    o.thread_count = 1;
+    return o;
+}
+
+static const void *record(const pt_dp_solver *s, int k, int c)
+{
+    return (const char *)s->pre + ((size_t)k * (size_t)s->C + (size_t)c) * s->stride;
+}
+
+/* linear interpolation between (xa, va) and (xb, vb) at x, infinite neighbours infeasible */
+static double lerp_point(double xa, double va, double xb, double vb, double x)
+{
+    if (x == xa) return va;
+    if (x == xb) return vb;
+    if (!(va < HUGE_VAL) || !(vb < HUGE_VAL)) return HUGE_VAL;
+    return va + (vb - va) * ((x - xa) / (xb - xa));
+}
+
+/* V_k at x (see the file comment) */
+static double value_at(const pt_dp_solver *s, int k, double x)
+{
+    const double *v = s->value + (size_t)k * (size_t)s->S;
+    if (s->low) {
+        double lo = s->low[k], hi = s->high[k];
+        if (x < lo) {
+            if (x < lo - s->slack) return HUGE_VAL;
+            x = lo;
+        }
+        if (x > hi) {
+            if (x > hi + s->slack) return HUGE_VAL;
+            x = hi;
+        }
+    }
+    if (!(x >= s->p.state_min && x <= s->p.state_max)) return HUGE_VAL;
+    double t = (x - s->p.state_min) * s->inv_h;
+    int j = (int)t;
+    if (j > s->S - 2) j = s->S - 2;
+    double xl = s->grid[j], xr = s->grid[j + 1];
+    double vl = v[j], vr = v[j + 1];
+    if (s->low) {
+        if (xl < s->low[k]) {
+            xl = s->low[k];
+            vl = s->jlow[k];
+        }
+        if (xr > s->high[k]) {
+            xr = s->high[k];
+            vr = s->jhigh[k];
+        }
+        if (xr <= xl) return fmin(vl, vr);
+        return lerp_point(xl, vl, xr, vr, x);
+    }
+    double f = t - (double)j;
+    if (f <= 0.0) return vl;
+    if (f >= 1.0) return vr;
+    if (!(vl < HUGE_VAL) || !(vr < HUGE_VAL)) return HUGE_VAL;
+    return vl + (vr - vl) * f;
+}
+
+pt_status pt_dp_create(const pt_dp_problem *p, const pt_dp_opts *opts, pt_dp_solver **out, pt_diag *diag)
+{
+    if (!out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "out", "must not be NULL", NULL);
+    *out = NULL;
+    if (!p) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "problem", "must not be NULL", NULL);
+    pt_dp_opts o = opts ? *opts : pt_dp_opts_default();
+    if (p->state_dims != 1)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "state_dims", "only one state dimension is implemented", "1");
+    if (p->stage_count < 1) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "stage_count", "must be positive", ">= 1");
+    if (p->control_count < 1)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "control_count", "must be positive", ">= 1");
+    if (p->state_points < 2) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "state_points", "too few", ">= 2");
+    if (!(isfinite(p->state_min) && isfinite(p->state_max) && p->state_min < p->state_max))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "state_max", "must be finite and above state_min", NULL);
+    if (!(p->state_initial >= p->state_min && p->state_initial <= p->state_max))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "state_initial", "outside the state grid", NULL);
+    if (!(p->final_min >= p->state_min && p->final_max <= p->state_max && p->final_min <= p->final_max))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "final_min", "final window outside the state grid", NULL);
+    if (p->pre_bytes > PT_DP_PRE_MAX_BYTES)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "pre_bytes", "too large", "<= 256");
+    if (!p->states_fn) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "states_fn", "must not be NULL", NULL);
+    if (o.method != PT_DP_BOUNDARY_LINE && o.method != PT_DP_PENALTY)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "method", "unknown method", NULL);
+    if (o.method == PT_DP_PENALTY && !(o.penalty > 0.0))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "penalty", "must be positive", "> 0");
+    if (o.method == PT_DP_BOUNDARY_LINE && (o.boundary_iterations < 1 || !(o.boundary_tol >= 0.0)))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "boundary_iterations", "must be positive", ">= 1");
+    if (o.thread_count < 1 || o.thread_count > 256)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "thread_count", "out of range", "1 .. 256");
+
+    pt_dp_solver *s = pt_calloc(1, sizeof *s);
+    if (!s) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, NULL, NULL, NULL);
+    s->p = *p;
+    s->o = o;
+    s->S = p->state_points;
+    s->N = p->stage_count;
+    s->C = p->control_count;
+    s->h = (p->state_max - p->state_min) / (double)(s->S - 1);
+    s->inv_h = 1.0 / s->h;
+    s->slack = 1e-12 * (p->state_max - p->state_min);
+    s->stride = (p->pre_bytes + 7u) / 8u * 8u;
+    size_t S = (size_t)s->S, N = (size_t)s->N, C = (size_t)s->C;
+    int ok = 1;
+    ok = ok && (s->grid = pt_malloc(S * sizeof(double))) != NULL;
+    ok = ok && (s->value = pt_malloc((N + 1) * S * sizeof(double))) != NULL;
+    if (s->stride) ok = ok && (s->pre = pt_malloc(N * C * s->stride)) != NULL;
+    ok = ok && (s->feas = pt_malloc(N * C)) != NULL;
+    if (o.method == PT_DP_BOUNDARY_LINE) {
+        ok = ok && (s->low = pt_malloc((N + 1) * sizeof(double))) != NULL;
+        ok = ok && (s->high = pt_malloc((N + 1) * sizeof(double))) != NULL;
+        ok = ok && (s->jlow = pt_malloc((N + 1) * sizeof(double))) != NULL;
+        ok = ok && (s->jhigh = pt_malloc((N + 1) * sizeof(double))) != NULL;
+    }
+    ok = ok && (s->tr_state = pt_malloc((N + 1) * sizeof(double))) != NULL;
+    ok = ok && (s->tr_cost = pt_malloc(N * sizeof(double))) != NULL;
+    ok = ok && (s->tr_control = pt_malloc(N * sizeof(int))) != NULL;
+    ok = ok && (s->workers = pt_calloc((size_t)o.thread_count, sizeof(dp_worker))) != NULL;
+    ok = ok && (s->scratch = pt_malloc((size_t)o.thread_count * 3 * (S > C ? S : C) * sizeof(double))) != NULL;
+    if (!ok) {
+        pt_dp_destroy(s);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, NULL, NULL, NULL);
+    }
+    size_t w = S > C ? S : C;
+    for (int t = 0; t < o.thread_count; t++) {
+        dp_worker *wk = &s->workers[t];
+        wk->s = s;
+        wk->id = t;
+        wk->next = s->scratch + (size_t)t * 3 * w;
+        wk->cost = wk->next + w;
+        wk->best = wk->cost + w;
+    }
+    for (int i = 0; i < s->S; i++) s->grid[i] = p->state_min + (double)i * s->h;
+    s->grid[s->S - 1] = p->state_max;
+    *out = s;
+    return PT_OK;
+}
+
+void pt_dp_destroy(pt_dp_solver *s)
+{
+    if (!s) return;
+    pt_free(s->grid);
+    pt_free(s->value);
+    pt_free(s->pre);
+    pt_free(s->feas);
+    pt_free(s->low);
+    pt_free(s->high);
+    pt_free(s->jlow);
+    pt_free(s->jhigh);
+    pt_free(s->tr_state);
+    pt_free(s->tr_cost);
+    pt_free(s->tr_control);
+    pt_free(s->workers);
+    pt_free(s->scratch);
+    pt_free(s);
+}
+
+/* every feasible control at one state: next states and costs into the worker's scratch
+ * (indexed by control); returns how many controls had a finite cost */
+static int eval_all_controls(const pt_dp_solver *s, const dp_worker *w, int k, double x)
+{
+    int finite = 0;
+    for (int c = 0; c < s->C; c++) {
+        w->cost[c] = HUGE_VAL;
+        if (!s->feas[(size_t)k * (size_t)s->C + (size_t)c]) continue;
+        s->p.states_fn(s->p.ctx, k, c, record(s, k, c), 1, &x, &w->next[c], &w->cost[c]);
+        if (w->cost[c] < HUGE_VAL) finite++;
+        else w->cost[c] = HUGE_VAL; /* NaN counts as infeasible */
+    }
+    return finite;
+}
+
+/* one boundary line point at stage k: the x whose extreme (max when upper = 0) next state is
+ * target; returns 0 when no control is feasible on the way */
+static int boundary_point(pt_dp_solver *s, const dp_worker *w, int k, double target, int upper, double *x_out,
+                          double *cost_out)
+{
+    double x = target;
+    int cbest = -1;
+    for (int it = 0; it <= s->o.boundary_iterations; it++) {
+        if (eval_all_controls(s, w, k, x) == 0) return 0;
+        cbest = -1;
+        for (int c = 0; c < s->C; c++) {
+            if (!(w->cost[c] < HUGE_VAL)) continue;
+            if (cbest < 0 || (upper ? w->next[c] < w->next[cbest] : w->next[c] > w->next[cbest])) cbest = c;
+        }
+        if (it == s->o.boundary_iterations) break; /* last pass: only the control and cost at x */
+        double step = target - w->next[cbest];
+        x += step;
+        if (fabs(step) <= s->o.boundary_tol) {
+            if (eval_all_controls(s, w, k, x) == 0) return 0;
+            cbest = -1;
+            for (int c = 0; c < s->C; c++) {
+                if (!(w->cost[c] < HUGE_VAL)) continue;
+                if (cbest < 0 || (upper ? w->next[c] < w->next[cbest] : w->next[c] > w->next[cbest])) cbest = c;
+            }
+            break;
+        }
+    }
+    *x_out = x;
+    *cost_out = w->cost[cbest];
+    return 1;
+}
+
+static void boundary_lines(pt_dp_solver *s, const dp_worker *w)
+{
+    int N = s->N;
+    s->low[N] = s->p.final_min;
+    s->high[N] = s->p.final_max;
+    s->jlow[N] = 0.0;
+    s->jhigh[N] = 0.0;
+    s->boundary_failures = 0;
+    for (int k = N - 1; k >= 0; k--) {
+        double x, g;
+        if (boundary_point(s, w, k, s->low[k + 1], 0, &x, &g)) {
+            s->low[k] = x;
+            s->jlow[k] = g + s->jlow[k + 1];
+        } else {
+            s->low[k] = s->low[k + 1];
+            s->jlow[k] = HUGE_VAL;
+            if (s->low[k] >= s->p.state_min) s->boundary_failures++;
+        }
+        if (boundary_point(s, w, k, s->high[k + 1], 1, &x, &g)) {
+            s->high[k] = x;
+            s->jhigh[k] = g + s->jhigh[k + 1];
+        } else {
+            s->high[k] = s->high[k + 1];
+            s->jhigh[k] = HUGE_VAL;
+            if (s->high[k] <= s->p.state_max) s->boundary_failures++;
+        }
+    }
+}
+
+/* V_k on the worker's slice [a, b) */
+static void backward_slice(pt_dp_solver *s, dp_worker *w, int k, int a, int b)
+{
+    int n = b - a;
+    double *best = w->best;
+    for (int i = 0; i < n; i++) best[i] = HUGE_VAL;
+    const double *x = s->grid + a;
+    for (int c = 0; c < s->C; c++) {
+        if (!s->feas[(size_t)k * (size_t)s->C + (size_t)c]) continue;
+        s->p.states_fn(s->p.ctx, k, c, record(s, k, c), n, x, w->next, w->cost);
+        for (int i = 0; i < n; i++) {
+            if (!(w->cost[i] < HUGE_VAL)) continue;
+            double v = w->cost[i] + value_at(s, k + 1, w->next[i]);
+            if (v < best[i]) best[i] = v;
+        }
+    }
+    memcpy(s->value + (size_t)k * (size_t)s->S + (size_t)a, best, (size_t)n * sizeof(double));
+}
+
+static void worker_run(dp_worker *w)
+{
+    pt_dp_solver *s = w->s;
+    sync_workers(s); /* every thread started: nthreads is final */
+    int T = s->nthreads, id = w->id;
+    for (int k = id; k < s->N; k += T) {
+        for (int c = 0; c < s->C; c++) {
+            size_t r = (size_t)k * (size_t)s->C + (size_t)c;
+            void *pre = (char *)s->pre + r * s->stride;
+            if (s->stride) memset(pre, 0, s->stride);
+            s->feas[r] = (unsigned char)(s->p.control_fn ? (s->p.control_fn(s->p.ctx, k, c, pre) != 0) : 1);
+        }
+    }
+    sync_workers(s);
+    if (id == 0 && s->low) boundary_lines(s, w);
+    sync_workers(s);
+    int a = (int)((long)s->S * id / T), b = (int)((long)s->S * (id + 1) / T);
+    for (int k = s->N - 1; k >= 0; k--) {
+        if (b > a) backward_slice(s, w, k, a, b);
+        sync_workers(s);
+    }
+}
+
+static void *worker_main(void *arg)
+{
+    worker_run(arg);
+    return NULL;
+}
+
+static void forward_pass(pt_dp_solver *s, pt_dp_result *r)
+{
+    const dp_worker *w = &s->workers[0];
+    double x = s->p.state_initial, total = 0.0;
+    s->tr_state[0] = x;
+    for (int k = 0; k < s->N; k++) {
+        eval_all_controls(s, w, k, x);
+        int cb = -1;
+        double vb = HUGE_VAL;
+        for (int c = 0; c < s->C; c++) {
+            if (!(w->cost[c] < HUGE_VAL)) continue;
+            double v = w->cost[c] + value_at(s, k + 1, w->next[c]);
+            if (v < vb) {
+                vb = v;
+                cb = c;
+            }
+        }
+        if (cb < 0) { /* no feasible continuation: stop the trajectory here */
+            for (int j = k; j < s->N; j++) {
+                s->tr_control[j] = -1;
+                s->tr_cost[j] = HUGE_VAL;
+                s->tr_state[j + 1] = x;
+            }
+            total = HUGE_VAL;
+            break;
+        }
+        s->tr_control[k] = cb;
+        s->tr_cost[k] = w->cost[cb];
+        total += w->cost[cb];
+        x = w->next[cb];
+        s->tr_state[k + 1] = x;
+    }
+    r->cost_total = total;
+    r->state_final = s->tr_state[s->N];
+    double tol = 1e-9 * (s->p.state_max - s->p.state_min);
+    r->final_in_window = r->state_final >= s->p.final_min - tol && r->state_final <= s->p.final_max + tol;
+}
+
+pt_status pt_dp_solve(pt_dp_solver *s, pt_dp_result *r, pt_diag *diag)
+{
+    if (!s || !r) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "solver", "must not be NULL", NULL);
+    memset(r, 0, sizeof *r);
+    /* terminal values */
+    double *vN = s->value + (size_t)s->N * (size_t)s->S;
+    double tol = 1e-9 * s->h;
+    for (int i = 0; i < s->S; i++) {
+        int inside = s->grid[i] >= s->p.final_min - tol && s->grid[i] <= s->p.final_max + tol;
+        vN[i] = inside ? 0.0 : (s->low ? HUGE_VAL : s->o.penalty);
+    }
+    s->boundary_failures = 0;
+
+    int T = s->o.thread_count, started = 1;
+    s->nthreads = 1;
+    s->threaded = 0;
+    if (T > 1) {
+        if (pthread_mutex_init(&s->bar.mutex, NULL) != 0)
+            return pt_diag_fail(diag, PT_ERR_SOLVER, "thread_count", "cannot create a mutex", NULL);
+        if (pthread_cond_init(&s->bar.cond, NULL) != 0) {
+            pthread_mutex_destroy(&s->bar.mutex);
+            return pt_diag_fail(diag, PT_ERR_SOLVER, "thread_count", "cannot create a condition variable", NULL);
+        }
+        s->bar.arrived = 0;
+        s->bar.generation = 0;
+        s->bar.parties = T + 1; /* cannot release before the main thread fixes it below */
+        s->nthreads = T;
+        s->threaded = 1;
+        for (int t = 1; t < T; t++) {
+            if (pthread_create(&s->workers[t].thread, NULL, worker_main, &s->workers[t]) != 0) break;
+            started++;
+        }
+        /* the first barrier (in worker_run) has not released: fix the party count and the
+         * thread count to the threads that did start */
+        pthread_mutex_lock(&s->bar.mutex);
+        s->bar.parties = started;
+        s->nthreads = started;
+        pthread_mutex_unlock(&s->bar.mutex);
+        if (started == 1) s->threaded = 0; /* no worker exists: nobody else reads it */
+    }
+    worker_run(&s->workers[0]);
+    for (int t = 1; t < started; t++) pthread_join(s->workers[t].thread, NULL);
+    if (T > 1) {
+        pthread_cond_destroy(&s->bar.cond);
+        pthread_mutex_destroy(&s->bar.mutex);
+    }
+
+    forward_pass(s, r);
+    r->value_initial = value_at(s, 0, s->p.state_initial);
+    r->feasible = r->value_initial < HUGE_VAL && r->cost_total < HUGE_VAL;
+    r->state = s->tr_state;
+    r->control = s->tr_control;
+    r->cost = s->tr_cost;
+    long pairs = 0;
+    for (size_t q = 0; q < (size_t)s->N * (size_t)s->C; q++) pairs += s->feas[q];
+    r->feasible_pairs = pairs;
+    r->triples = pairs * (long)s->S;
+    r->boundary_failures = s->boundary_failures;
+    return PT_OK;
+}
+
+double pt_dp_value(const pt_dp_solver *s, int stage, int i)
+{
+    if (!s || stage < 0 || stage > s->N || i < 0 || i >= s->S) return NAN;
+    return s->value[(size_t)stage * (size_t)s->S + (size_t)i];
+}
+
+const double *pt_dp_boundary_lower(const pt_dp_solver *s)
+{
+    return s ? s->low : NULL;
+}
+
+const double *pt_dp_boundary_upper(const pt_dp_solver *s)
+{
+    return s ? s->high : NULL;
+}
