@@ -100,6 +100,7 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/cmd_fastsim.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_format.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_gears.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_hybrid.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_import.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_mechanics.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_perf.c
