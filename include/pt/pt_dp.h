@@ -29,7 +29,8 @@
  *     first grid point inside it the cost-to-go is interpolated from the line's own cost, so the
  *     grid points outside the feasible band never blur the value near the constraint.
  *   PT_DP_PENALTY: V_N = penalty outside the window (INFINITY allowed; a finite value is the
- *     "MyInf" of DPM or the "rift" of DynaProg) and plain linear interpolation everywhere.
+ *     "MyInf" of DPM or the "rift" of DynaProg), V_k capped at the penalty (a state without a
+ *     feasible control costs the penalty, as in both toolboxes) and plain linear interpolation.
  * Forward pass: from state_initial, at every stage every feasible control is re-evaluated at the
  * actual (off-grid) state and the one minimising g_k + V_{k+1}(f_k) is applied (re-minimisation,
  * not interpolation of a stored policy); ties go to the lowest control index.
@@ -64,9 +65,13 @@ extern "C" {
 typedef int (*pt_dp_control_fn)(const void *ctx, int stage, int control, void *pre);
 
 /* For n states state[0..n-1] at (stage, control), with pre as filled by control_fn: writes
- * next_state[i] and cost[i] (+INFINITY when infeasible; next_state is then ignored). Must be
- * pure and safe to call from several threads at once. */
-typedef void (*pt_dp_states_fn)(const void *ctx, int stage, int control, const void *pre, int n,
+ * next_state[i] and cost[i] (+INFINITY when infeasible; next_state is then ignored). first is
+ * the grid index of state[0] when the states are consecutive grid points (the backward pass), so
+ * a model may use per-grid-point tables; -1 for off-grid states (boundary lines, forward pass).
+ * Must be pure and safe to call from several threads at once. When pre_bytes > 0 the result may
+ * depend on (stage, control) only through pre: the solver skips a control whose record equals
+ * the first or the previous kept record of its stage (same result; the lower index wins ties). */
+typedef void (*pt_dp_states_fn)(const void *ctx, int stage, int control, const void *pre, int n, int first,
                                 const double *state, double *next_state, double *cost);
 
 typedef struct pt_dp_problem {
@@ -105,12 +110,12 @@ typedef struct pt_dp_result {
     double cost_total;          /* sum of the stage costs along the trajectory */
     double state_final;         /* x_N */
     int final_in_window;        /* 1 when final_min <= x_N <= final_max (to 1e-9 of the grid range) */
-    int feasible;               /* 0 when V_0(state_initial) is infinite: no trajectory found */
+    int feasible;               /* 1 when the forward pass found a trajectory ending inside the window */
     double value_initial;       /* V_0(state_initial), the cost-to-go the backward pass predicts */
     const double *state;        /* N + 1 states */
     const int *control;         /* N control indices */
     const double *cost;         /* N stage costs */
-    long feasible_pairs;        /* (stage, control) pairs that control_fn kept */
+    long feasible_pairs;        /* (stage, control) pairs that control_fn kept, duplicates left out */
     long triples;               /* (stage, state, control) evaluations of the backward pass */
     int boundary_failures;      /* stages where a boundary line found no feasible control */
 } pt_dp_result;
@@ -127,7 +132,7 @@ PT_API pt_status pt_dp_create(const pt_dp_problem *problem, const pt_dp_opts *op
 PT_API void pt_dp_destroy(pt_dp_solver *solver);
 
 /* Runs the control records, the boundary lines (if chosen), the backward and the forward pass.
- * Returns PT_OK also when no feasible trajectory exists (then result->feasible = 0);
+ * Returns PT_OK also when no trajectory reaches the window (then result->feasible = 0);
  * PT_ERR_SOLVER if a worker thread cannot be started. */
 PT_API pt_status pt_dp_solve(pt_dp_solver *solver, pt_dp_result *result, pt_diag *diag);
 

@@ -384,34 +384,29 @@ static pt_status load_b(loader *L, const pt_dp_hev_load_opts *o, pt_dp_hev **out
         int cs = 0, ct = 0, cg = 0, ce = 0;
         if ((st = col(L, gb, f, "output_speed_radps", &cs)) == PT_OK && (st = col(L, gb, f, "output_torque_Nm", &ct)) == PT_OK &&
             (st = col(L, gb, f, "gear", &cg)) == PT_OK && (st = col(L, gb, f, "efficiency", &ce)) == PT_OK) {
-            /* the axes are the distinct values in order of first appearance */
-            int ns = 0, nt = 0;
-            for (int r = 0; r < gb->nrows && st == PT_OK; r++) {
-                double s = pt_csv_at(gb, r, cs), t = pt_csv_at(gb, r, ct);
-                if (ns == 0 || s > d->gb_speed_radps[ns - 1]) {
-                    if (ns >= PT_DP_HEV_MAX_AXIS) st = fail_in(L, f, PT_ERR_SIZE, "output_speed_radps", "too many speeds");
-                    else d->gb_speed_radps[ns++] = s;
-                }
-                if (ns == 1 && (nt == 0 || t > d->gb_torque_nm[nt - 1])) {
-                    if (nt >= PT_DP_HEV_MAX_AXIS) st = fail_in(L, f, PT_ERR_SIZE, "output_torque_Nm", "too many torques");
-                    else d->gb_torque_nm[nt++] = t;
-                }
-            }
+            /* the file's order: speed fastest, then torque, then gear (MATLAB's column order of
+             * the 3-D array); the speed axis is the first run of increasing speeds */
+            int ns = 1, nt = 0;
+            while (ns < gb->nrows && pt_csv_at(gb, ns, cs) > pt_csv_at(gb, ns - 1, cs)) ns++;
+            if (ns > PT_DP_HEV_MAX_AXIS || d->gear_count < 1 || gb->nrows % (ns * d->gear_count) != 0)
+                st = fail_in(L, f, PT_ERR_SIZE, "efficiency", "rows must be speeds x torques x gears");
+            else nt = gb->nrows / (ns * d->gear_count);
+            if (st == PT_OK && nt > PT_DP_HEV_MAX_AXIS) st = fail_in(L, f, PT_ERR_SIZE, "output_torque_Nm", "too many torques");
+            for (int i = 0; st == PT_OK && i < ns; i++) d->gb_speed_radps[i] = pt_csv_at(gb, i, cs);
+            for (int t = 0; st == PT_OK && t < nt; t++) d->gb_torque_nm[t] = pt_csv_at(gb, t * ns, ct);
             d->gb_speeds = ns;
             d->gb_torques = nt;
-            if (st == PT_OK && (long)ns * nt * d->gear_count != gb->nrows)
-                st = fail_in(L, f, PT_ERR_SIZE, "efficiency", "rows must be speeds x torques x gears");
             if (st == PT_OK && !(gmap = pt_malloc((size_t)gb->nrows * sizeof(double))))
                 st = pt_diag_fail(L->diag, PT_ERR_NO_MEMORY, NULL, NULL, NULL);
             for (int r = 0; st == PT_OK && r < gb->nrows; r++) {
-                int i = r / (nt * d->gear_count), t = (r / d->gear_count) % nt, g = r % d->gear_count;
+                int i = r % ns, t = (r / ns) % nt, g = r / (ns * nt);
                 if (pt_csv_at(gb, r, cs) != d->gb_speed_radps[i] || pt_csv_at(gb, r, ct) != d->gb_torque_nm[t] ||
                     pt_csv_at(gb, r, cg) != (double)(g + 1)) {
-                    st = fail_in(L, f, PT_ERR_INVALID_ARG, "gear", "rows must be ordered by speed, torque, gear");
+                    st = fail_in(L, f, PT_ERR_INVALID_ARG, "gear", "rows must be ordered: speed fastest, then torque, then gear");
                     if (L->diag) L->diag->line = gb->row_line[r];
                     break;
                 }
-                gmap[r] = pt_csv_at(gb, r, ce);
+                gmap[((size_t)i * (size_t)nt + (size_t)t) * (size_t)d->gear_count + (size_t)g] = pt_csv_at(gb, r, ce);
             }
             d->gb_efficiency = gmap;
         }

@@ -43,9 +43,10 @@ static int toy_control(const void *ctx, int k, int c, void *pre)
     return !(k == t->reject_stage && c == 2);
 }
 
-static void toy_states(const void *ctx, int k, int c, const void *pre, int n, const double *x, double *nx,
+static void toy_states(const void *ctx, int k, int c, const void *pre, int n, int first, const double *x, double *nx,
                        double *cost)
 {
+    (void)first;
     const toy *t = ctx;
     const double *p = pre;
     if (k == t->reject_stage && c == 2) ((toy *)(size_t)ctx)->bad_eval = 1;

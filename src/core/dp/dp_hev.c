@@ -28,6 +28,9 @@ struct pt_dp_hev {
     double *speed, *accel;   /* N each */
     int *gear;               /* N (A only) */
     double *gb;              /* B gearbox map copy */
+    /* the battery tables at the model's own SOC grid points (the backward pass's states) */
+    int S;
+    double *grid, *ocv, *r_dis, *r_chg, *lim_dis, *lim_chg;
     pt_dp_hev_a_def a;
     pt_dp_hev_b_def b;
 };
@@ -141,7 +144,13 @@ static int a_control(const void *ctx, int k, int c, void *pre)
     return ok;
 }
 
-static void a_states(const void *ctx, int k, int c, const void *pre, int n, const double *soc, double *next,
+/* 1 when state[0 .. n-1] are the model's grid points first .. first + n - 1 */
+static int on_grid(const pt_dp_hev *m, int n, int first, const double *soc)
+{
+    return first >= 0 && n > 0 && first + n <= m->S && soc[0] == m->grid[first] && soc[n - 1] == m->grid[first + n - 1];
+}
+
+static void a_states(const void *ctx, int k, int c, const void *pre, int n, int first, const double *soc, double *next,
                      double *cost)
 {
     (void)k;
@@ -149,17 +158,27 @@ static void a_states(const void *ctx, int k, int c, const void *pre, int n, cons
     const pt_dp_hev *m = ctx;
     const pt_dp_hev_a_def *d = &m->a;
     const hev_record *r = pre;
-    double P = r->power_w;
+    double P = r->power_w, fuel = r->fuel;
     int dis = P > 0.0;
     double e = dis ? 1.0 : d->coulombic_eff_charge, imax = dis ? d->max_discharge_a : d->max_charge_a;
-    const pt_dp_curve *rc = dis ? &d->battery_r_dis_ohm : &d->battery_r_chg_ohm;
     double q = d->battery_capacity_ah * 3600.0 / d->time_step_s;
+    if (on_grid(m, n, first, soc)) {
+        const double *V = m->ocv + first, *R = (dis ? m->r_dis : m->r_chg) + first;
+        for (int i = 0; i < n; i++) {
+            double disc = V[i] * V[i] - 4.0 * R[i] * P;
+            double I = e * (V[i] - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R[i]);
+            next[i] = soc[i] - I / q;
+            cost[i] = (disc < 0.0 || fabs(I) > imax) ? HUGE_VAL : fuel;
+        }
+        return;
+    }
+    const pt_dp_curve *rc = dis ? &d->battery_r_dis_ohm : &d->battery_r_chg_ohm;
     for (int i = 0; i < n; i++) {
         double V = curve_lin(&d->battery_ocv_v, soc[i]), R = curve_lin(rc, soc[i]);
         double disc = V * V - 4.0 * R * P;
         double I = e * (V - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R);
         next[i] = soc[i] - I / q;
-        cost[i] = (disc < 0.0 || fabs(I) > imax) ? HUGE_VAL : r->fuel;
+        cost[i] = (disc < 0.0 || fabs(I) > imax) ? HUGE_VAL : fuel;
     }
 }
 
@@ -243,7 +262,7 @@ static int b_control(const void *ctx, int k, int c, void *pre)
     return ok;
 }
 
-static void b_states(const void *ctx, int k, int c, const void *pre, int n, const double *soc, double *next,
+static void b_states(const void *ctx, int k, int c, const void *pre, int n, int first, const double *soc, double *next,
                      double *cost)
 {
     (void)k;
@@ -251,21 +270,59 @@ static void b_states(const void *ctx, int k, int c, const void *pre, int n, cons
     const pt_dp_hev *m = ctx;
     const pt_dp_hev_b_def *d = &m->b;
     const hev_record *r = pre;
-    double P = r->power_w;
+    double P = r->power_w, fuel = r->fuel;
     int dis = P > 0.0;
     double e = dis ? 1.0 : d->coulombic_eff_charge;
+    double q = d->battery_capacity_ah * 3600.0 / d->time_step_s;
+    if (on_grid(m, n, first, soc)) {
+        const double *V = m->ocv + first, *R = (dis ? m->r_dis : m->r_chg) + first;
+        const double *L = (dis ? m->lim_dis : m->lim_chg) + first;
+        for (int i = 0; i < n; i++) {
+            double disc = V[i] * V[i] - 4.0 * R[i] * P;
+            double I = e * (V[i] - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R[i]); /* real part, as the source */
+            int bad = dis ? P > L[i] : I < L[i];
+            next[i] = soc[i] - I / q;
+            cost[i] = bad ? HUGE_VAL : fuel;
+        }
+        return;
+    }
     const pt_dp_curve *rc = dis ? &d->battery_r_dis_ohm : &d->battery_r_chg_ohm;
     const pt_dp_curve *lim = dis ? &d->battery_max_power_w : &d->battery_min_current_a;
-    double q = d->battery_capacity_ah * 3600.0 / d->time_step_s;
     for (int i = 0; i < n; i++) {
         double V = curve_lin(&d->battery_ocv_v, soc[i]), R = curve_lin(rc, soc[i]);
         double disc = V * V - 4.0 * R * P;
-        double I = e * (V - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R); /* real part, as the source */
+        double I = e * (V - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R);
         double L = curve_lin(lim, soc[i]);
         int bad = dis ? P > L : I < L;
         next[i] = soc[i] - I / q;
-        cost[i] = bad ? HUGE_VAL : r->fuel;
+        cost[i] = bad ? HUGE_VAL : fuel;
     }
+}
+
+/* the battery tables at the grid points, computed as the solver spaces its grid */
+static pt_status grid_tables(pt_dp_hev *m, double lo, double hi, int S, const pt_dp_curve *ocv, const pt_dp_curve *rd,
+                             const pt_dp_curve *rc, const pt_dp_curve *ld, const pt_dp_curve *lc, pt_diag *diag)
+{
+    m->S = S;
+    double *b = pt_malloc((size_t)S * 6 * sizeof(double));
+    if (!b) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, NULL, NULL, NULL);
+    m->grid = b;
+    m->ocv = b + S;
+    m->r_dis = b + 2 * S;
+    m->r_chg = b + 3 * S;
+    m->lim_dis = b + 4 * S;
+    m->lim_chg = b + 5 * S;
+    double h = (hi - lo) / (double)(S - 1);
+    for (int i = 0; i < S; i++) {
+        double x = i == S - 1 ? hi : lo + (double)i * h;
+        m->grid[i] = x;
+        m->ocv[i] = curve_lin(ocv, x);
+        m->r_dis[i] = curve_lin(rd, x);
+        m->r_chg[i] = curve_lin(rc, x);
+        m->lim_dis[i] = ld ? curve_lin(ld, x) : 0.0;
+        m->lim_chg[i] = lc ? curve_lin(lc, x) : 0.0;
+    }
+    return PT_OK;
 }
 
 /* ---- create ------------------------------------------------------------------------------ */
@@ -360,6 +417,12 @@ pt_status pt_dp_hev_a_create(const pt_dp_hev_a_def *d, pt_dp_hev **out, pt_diag 
         pt_dp_hev_destroy(m);
         return st;
     }
+    st = grid_tables(m, d->soc_min, d->soc_max, d->soc_points, &d->battery_ocv_v, &d->battery_r_dis_ohm,
+                     &d->battery_r_chg_ohm, NULL, NULL, diag);
+    if (st != PT_OK) {
+        pt_dp_hev_destroy(m);
+        return st;
+    }
     m->a.speed_mps = m->speed;
     m->a.accel_mps2 = m->accel;
     m->a.gear = m->gear;
@@ -408,6 +471,8 @@ pt_status pt_dp_hev_b_create(const pt_dp_hev_b_def *d, pt_dp_hev **out, pt_diag 
         memcpy(m->gb, d->gb_efficiency, ng * sizeof(double));
         /* forward difference, the last value 0 */
         for (int k = 0; k < m->N; k++) m->accel[k] = k + 1 < m->N ? (m->speed[k + 1] - m->speed[k]) / d->time_step_s : 0.0;
+        st = grid_tables(m, d->soc_min, d->soc_max, d->soc_points, &d->battery_ocv_v, &d->battery_r_dis_ohm,
+                         &d->battery_r_chg_ohm, &d->battery_max_power_w, &d->battery_min_current_a, diag);
     }
     if (st != PT_OK) {
         pt_dp_hev_destroy(m);
@@ -426,6 +491,7 @@ void pt_dp_hev_destroy(pt_dp_hev *m)
     pt_free(m->accel);
     pt_free(m->gear);
     pt_free(m->gb);
+    pt_free(m->grid);
     pt_free(m);
 }
 

@@ -12,6 +12,10 @@
  * caller's battery model, vectorisable), then per state the interpolated cost-to-go and the
  * running minimum.
  *
+ * Penalty method: a state with no feasible control, or whose every continuation costs more, gets
+ * V = penalty (DPM's MyInf, DynaProg's rift), so V <= penalty everywhere: a finite penalty keeps
+ * the value finite near states that are infeasible (the SOC floor), and the interpolation blends
+ * towards it instead of spreading the infeasibility by a grid point per stage.
  * Interpolation of V_{k+1} at x: infeasible outside the grid; a NaN or infinite neighbour makes
  * the result infeasible, except that a query exactly on a grid point uses that point alone. With
  * boundary lines, the neighbour outside [low, high] is replaced by the line's point (low or high)
@@ -107,7 +111,7 @@ static double lerp_point(double xa, double va, double xb, double vb, double x)
 }
 
 /* V_k at x (see the file comment) */
-static double value_at(const pt_dp_solver *s, int k, double x)
+static inline double value_at(const pt_dp_solver *s, int k, double x)
 {
     const double *v = s->value + (size_t)k * (size_t)s->S;
     if (s->low) {
@@ -125,9 +129,10 @@ static double value_at(const pt_dp_solver *s, int k, double x)
     double t = (x - s->p.state_min) * s->inv_h;
     int j = (int)t;
     if (j > s->S - 2) j = s->S - 2;
-    double xl = s->grid[j], xr = s->grid[j + 1];
     double vl = v[j], vr = v[j + 1];
-    if (s->low) {
+    if (s->low && (s->grid[j] < s->low[k] || s->grid[j + 1] > s->high[k])) {
+        /* a neighbour outside the band: the line's point and cost replace it */
+        double xl = s->grid[j], xr = s->grid[j + 1];
         if (xl < s->low[k]) {
             xl = s->low[k];
             vl = s->jlow[k];
@@ -249,8 +254,8 @@ static int eval_all_controls(const pt_dp_solver *s, const dp_worker *w, int k, d
     int finite = 0;
     for (int c = 0; c < s->C; c++) {
         w->cost[c] = HUGE_VAL;
-        if (!s->feas[(size_t)k * (size_t)s->C + (size_t)c]) continue;
-        s->p.states_fn(s->p.ctx, k, c, record(s, k, c), 1, &x, &w->next[c], &w->cost[c]);
+        if (s->feas[(size_t)k * (size_t)s->C + (size_t)c] != 1) continue;
+        s->p.states_fn(s->p.ctx, k, c, record(s, k, c), 1, -1, &x, &w->next[c], &w->cost[c]);
         if (w->cost[c] < HUGE_VAL) finite++;
         else w->cost[c] = HUGE_VAL; /* NaN counts as infeasible */
     }
@@ -318,23 +323,53 @@ static void boundary_lines(pt_dp_solver *s, const dp_worker *w)
     }
 }
 
-/* V_k on the worker's slice [a, b) */
+/* V_k on the worker's slice [a, b); with boundary lines only the grid points inside the band
+ * [low_k, high_k] are computed (the others are never read: value_at replaces them by the line) */
 static void backward_slice(pt_dp_solver *s, dp_worker *w, int k, int a, int b)
 {
+    double *vk = s->value + (size_t)k * (size_t)s->S;
+    double cap = s->low ? HUGE_VAL : s->o.penalty; /* penalty method: V <= penalty (see the file comment) */
+    int a0 = a, b0 = b;
+    if (s->low) {
+        while (a < b && s->grid[a] < s->low[k]) a++;
+        while (b > a && s->grid[b - 1] > s->high[k]) b--;
+        for (int i = a0; i < a; i++) vk[i] = HUGE_VAL;
+        for (int i = b; i < b0; i++) vk[i] = HUGE_VAL;
+    }
     int n = b - a;
+    if (n <= 0) return;
     double *best = w->best;
-    for (int i = 0; i < n; i++) best[i] = HUGE_VAL;
+    for (int i = 0; i < n; i++) best[i] = cap;
     const double *x = s->grid + a;
     for (int c = 0; c < s->C; c++) {
-        if (!s->feas[(size_t)k * (size_t)s->C + (size_t)c]) continue;
-        s->p.states_fn(s->p.ctx, k, c, record(s, k, c), n, x, w->next, w->cost);
+        if (s->feas[(size_t)k * (size_t)s->C + (size_t)c] != 1) continue;
+        s->p.states_fn(s->p.ctx, k, c, record(s, k, c), n, a, x, w->next, w->cost);
         for (int i = 0; i < n; i++) {
             if (!(w->cost[i] < HUGE_VAL)) continue;
             double v = w->cost[i] + value_at(s, k + 1, w->next[i]);
             if (v < best[i]) best[i] = v;
         }
     }
-    memcpy(s->value + (size_t)k * (size_t)s->S + (size_t)a, best, (size_t)n * sizeof(double));
+    memcpy(vk + a, best, (size_t)n * sizeof(double));
+}
+
+/* duplicates of the first or the previous kept record of stage k are marked 2: they are kept
+ * for the forward pass (same result) but skipped by the backward pass and the boundary lines */
+static void dedupe_stage(pt_dp_solver *s, int k)
+{
+    size_t base = (size_t)k * (size_t)s->C;
+    int first = -1, prev = -1;
+    for (int c = 0; c < s->C; c++) {
+        if (!s->feas[base + (size_t)c]) continue;
+        const void *rc = record(s, k, c);
+        if ((first >= 0 && memcmp(rc, record(s, k, first), s->stride) == 0) ||
+            (prev >= 0 && memcmp(rc, record(s, k, prev), s->stride) == 0)) {
+            s->feas[base + (size_t)c] = 2;
+            continue;
+        }
+        if (first < 0) first = c;
+        prev = c;
+    }
 }
 
 static void worker_run(dp_worker *w)
@@ -349,6 +384,7 @@ static void worker_run(dp_worker *w)
             if (s->stride) memset(pre, 0, s->stride);
             s->feas[r] = (unsigned char)(s->p.control_fn ? (s->p.control_fn(s->p.ctx, k, c, pre) != 0) : 1);
         }
+        if (s->stride) dedupe_stage(s, k);
     }
     sync_workers(s);
     if (id == 0 && s->low) boundary_lines(s, w);
@@ -453,12 +489,12 @@ pt_status pt_dp_solve(pt_dp_solver *s, pt_dp_result *r, pt_diag *diag)
 
     forward_pass(s, r);
     r->value_initial = value_at(s, 0, s->p.state_initial);
-    r->feasible = r->value_initial < HUGE_VAL && r->cost_total < HUGE_VAL;
+    r->feasible = r->cost_total < HUGE_VAL && r->final_in_window;
     r->state = s->tr_state;
     r->control = s->tr_control;
     r->cost = s->tr_cost;
     long pairs = 0;
-    for (size_t q = 0; q < (size_t)s->N * (size_t)s->C; q++) pairs += s->feas[q];
+    for (size_t q = 0; q < (size_t)s->N * (size_t)s->C; q++) pairs += s->feas[q] == 1;
     r->feasible_pairs = pairs;
     r->triples = pairs * (long)s->S;
     r->boundary_failures = s->boundary_failures;
