@@ -1,0 +1,71 @@
+/* bench_dp.c - the DP solver of pt_dp.h on the two reference HEV problems (data/hev_dp): problem A
+ * (DPM, JN 10-15, 61 x 21 x 661) and problem B (DynaProg, UDDS, 301 x 105 x 1370) on their shipped
+ * grids with the boundary-line method, on one thread and on two. Each line is the median of whole
+ * pt_dp_solve calls (control records, boundary lines, backward and forward pass; the problem is
+ * loaded and the solver allocated once), with ns per (stage, state, control) triple of the grid
+ * (feasible, distinct control records x SOC points) and the optimal fuel as checksum. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "benchutil.h"
+#include "pt/pt_dp.h"
+#include "pt/pt_dp_io.h"
+
+typedef struct ctx {
+    pt_dp_solver *s;
+    pt_dp_result r;
+} ctx;
+
+static void solve(void *p)
+{
+    ctx *c = p;
+    if (pt_dp_solve(c->s, &c->r, NULL) != PT_OK || !c->r.feasible) abort();
+}
+
+static int bench_problem(const char *name, const char *folder, int threads, int samples)
+{
+    pt_dp_hev_load_opts lo = pt_dp_hev_load_opts_default();
+    pt_dp_hev *m = NULL;
+    pt_diag d = {0};
+    int kind = 0;
+    if (pt_io_dp_hev_load(folder, &lo, &m, &kind, &d) != PT_OK) {
+        fprintf(stderr, "%s: load failed: %s %s\n", folder, d.field, d.reason ? d.reason : "");
+        return 1;
+    }
+    pt_dp_problem p = pt_dp_hev_problem(m);
+    pt_dp_opts o = pt_dp_opts_default();
+    o.thread_count = threads;
+    ctx c;
+    if (pt_dp_create(&p, &o, &c.s, &d) != PT_OK) {
+        pt_dp_hev_destroy(m);
+        return 1;
+    }
+    double mn, mx;
+    struct timespec c0, c1;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    double med = bench_time(solve, &c, 1, samples, &mn, &mx);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+    double cpu = ((double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec)) / (double)(samples + 1);
+    char line[160];
+    snprintf(line, sizeof line, "%s %dx%dx%d, %d thread%s", name, p.state_points, p.control_count, p.stage_count, threads,
+             threads == 1 ? "" : "s");
+    bench_report(line, med, mn, mx, "ms", 1e3, c.r.cost_total);
+    printf("  %.2f ns per triple (%ld triples); process CPU time per solve %.3f ms (all threads; the wall\n"
+           "  median above includes waiting for the CPU on a loaded machine)\n",
+           1e9 * med / (double)c.r.triples, c.r.triples, 1e3 * cpu);
+    pt_dp_destroy(c.s);
+    pt_dp_hev_destroy(m);
+    return 0;
+}
+
+int main(void)
+{
+    int rc = 0;
+    rc |= bench_problem("problem A (DPM JN10-15)", PT_SOURCE_DIR "/data/hev_dp/dpm_jn1015_parallel", 1, 21);
+    rc |= bench_problem("problem A (DPM JN10-15)", PT_SOURCE_DIR "/data/hev_dp/dpm_jn1015_parallel", 2, 21);
+    rc |= bench_problem("problem B (DynaProg UDDS)", PT_SOURCE_DIR "/data/hev_dp/dynaprog_udds_p2", 1, 7);
+    rc |= bench_problem("problem B (DynaProg UDDS)", PT_SOURCE_DIR "/data/hev_dp/dynaprog_udds_p2", 2, 7);
+    return rc;
+}
