@@ -53,8 +53,8 @@ static pt_status load_json(loader *L, cJSON **out)
     return PT_OK;
 }
 
-/* the number at a dotted path ("vehicle.mass_kg") */
-static pt_status jnum(loader *L, const cJSON *root, const char *path, double *out)
+/* the node at a dotted path ("vehicle.mass_kg"), or NULL */
+static const cJSON *jpath(const cJSON *root, const char *path)
 {
     char buf[128];
     snprintf(buf, sizeof buf, "%s", path);
@@ -64,6 +64,13 @@ static pt_status jnum(loader *L, const cJSON *root, const char *path, double *ou
         if (dot) *dot = '\0';
         node = cJSON_GetObjectItemCaseSensitive(node, tok);
     }
+    return node;
+}
+
+/* the number at a dotted path */
+static pt_status jnum(loader *L, const cJSON *root, const char *path, double *out)
+{
+    const cJSON *node = jpath(root, path);
     if (!node) return fail_in(L, L->file, PT_ERR_MISSING, path, "key missing");
     if (!cJSON_IsNumber(node)) return fail_in(L, L->file, PT_ERR_TYPE, path, "must be a number");
     *out = node->valuedouble;
@@ -73,14 +80,7 @@ static pt_status jnum(loader *L, const cJSON *root, const char *path, double *ou
 /* a numeric array at a dotted path into out[0..max-1]; *n receives the length */
 static pt_status jarr(loader *L, const cJSON *root, const char *path, double *out, int max, int *n)
 {
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", path);
-    const cJSON *node = root;
-    for (char *tok = buf, *dot; node && tok; tok = dot ? dot + 1 : NULL) {
-        dot = strchr(tok, '.');
-        if (dot) *dot = '\0';
-        node = cJSON_GetObjectItemCaseSensitive(node, tok);
-    }
+    const cJSON *node = jpath(root, path);
     if (!node) return fail_in(L, L->file, PT_ERR_MISSING, path, "key missing");
     if (!cJSON_IsArray(node)) return fail_in(L, L->file, PT_ERR_TYPE, path, "must be an array of numbers");
     int k = 0;

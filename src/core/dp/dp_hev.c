@@ -18,6 +18,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "../components/components_inline.h"
 #include "pt/pt_alloc.h"
 
 enum { HEV_A = 1, HEV_B = 2 };
@@ -124,7 +125,7 @@ static int a_signals(const pt_dp_hev *m, int k, int c, pt_dp_hev_signals *s)
     }
     double Tmax = curve_lin(&d->motor_max_torque_nm, wg);
     if (Tm < 0.0 ? Tm < -Tmax : Tm > Tmax) feasible = 0;
-    double Pm = Tm < 0.0 ? wg * Tm * em : wg * Tm / em;
+    double Pm = pti_machine_power_at_eta_w(wg, Tm, em); /* T w / eta motoring, T w eta generating */
     s->engine_torque_nm = Te;
     s->motor_torque_nm = Tm;
     s->crank_speed_radps = wg;
@@ -134,20 +135,19 @@ static int a_signals(const pt_dp_hev *m, int k, int c, pt_dp_hev_signals *s)
     return s->feasible;
 }
 
-static int a_control(const void *ctx, int k, int c, void *pre)
-{
-    pt_dp_hev_signals s;
-    int ok = a_signals(ctx, k, c, &s);
-    hev_record *r = pre;
-    r->power_w = s.battery_power_w;
-    r->fuel = s.fuel;
-    return ok;
-}
-
 /* 1 when state[0 .. n-1] are the model's grid points first .. first + n - 1 */
 static int on_grid(const pt_dp_hev *m, int n, int first, const double *soc)
 {
     return first >= 0 && n > 0 && first + n <= m->S && soc[0] == m->grid[first] && soc[n - 1] == m->grid[first + n - 1];
+}
+
+/* the Rint battery of the component layer (pti_battery_current_a: I = (V - sqrt(V^2 - 4 R P)) / (2 R),
+ * the real part when V^2 < 4 R P, as both sources), times the coulombic efficiency e; *disc_out
+ * receives V^2 - 4 R P (problem A's infeasibility test) */
+static inline double rint_current(double V, double R, double P, double e, double *disc_out)
+{
+    *disc_out = V * V - 4.0 * R * P;
+    return e * pti_battery_current_a(V, R, P, NULL);
 }
 
 static void a_states(const void *ctx, int k, int c, const void *pre, int n, int first, const double *soc, double *next,
@@ -162,21 +162,12 @@ static void a_states(const void *ctx, int k, int c, const void *pre, int n, int 
     int dis = P > 0.0;
     double e = dis ? 1.0 : d->coulombic_eff_charge, imax = dis ? d->max_discharge_a : d->max_charge_a;
     double q = d->battery_capacity_ah * 3600.0 / d->time_step_s;
-    if (on_grid(m, n, first, soc)) {
-        const double *V = m->ocv + first, *R = (dis ? m->r_dis : m->r_chg) + first;
-        for (int i = 0; i < n; i++) {
-            double disc = V[i] * V[i] - 4.0 * R[i] * P;
-            double I = e * (V[i] - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R[i]);
-            next[i] = soc[i] - I / q;
-            cost[i] = (disc < 0.0 || fabs(I) > imax) ? HUGE_VAL : fuel;
-        }
-        return;
-    }
     const pt_dp_curve *rc = dis ? &d->battery_r_dis_ohm : &d->battery_r_chg_ohm;
+    int on = on_grid(m, n, first, soc);
+    const double *Vg = on ? m->ocv + first : NULL, *Rg = on ? (dis ? m->r_dis : m->r_chg) + first : NULL;
     for (int i = 0; i < n; i++) {
-        double V = curve_lin(&d->battery_ocv_v, soc[i]), R = curve_lin(rc, soc[i]);
-        double disc = V * V - 4.0 * R * P;
-        double I = e * (V - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R);
+        double V = on ? Vg[i] : curve_lin(&d->battery_ocv_v, soc[i]), R = on ? Rg[i] : curve_lin(rc, soc[i]);
+        double disc, I = rint_current(V, R, P, e, &disc);
         next[i] = soc[i] - I / q;
         cost[i] = (disc < 0.0 || fabs(I) > imax) ? HUGE_VAL : fuel;
     }
@@ -237,7 +228,7 @@ static int b_signals(const pt_dp_hev *m, int k, int c, pt_dp_hev_signals *s)
                                         d->motor_efficiency, em_spd, Tm)
                                  : 1.0;
     if (isnan(em)) em = 1.0;
-    double P_em = Tm < 0.0 ? em_spd * Tm * em : em_spd * Tm / em;
+    double P_em = pti_machine_power_at_eta_w(em_spd, Tm, em);
     if (Tm < 0.0 ? Tm < curve_lin(&d->motor_min_torque_nm, em_spd) : Tm > curve_lin(&d->motor_max_torque_nm, em_spd))
         feasible = 0;
     /* electrical bus */
@@ -252,10 +243,13 @@ static int b_signals(const pt_dp_hev *m, int k, int c, pt_dp_hev_signals *s)
     return s->feasible;
 }
 
-static int b_control(const void *ctx, int k, int c, void *pre)
+/* the control record of (stage, control) for either problem: the split trick's state-independent
+ * part */
+static int hev_control(const void *ctx, int k, int c, void *pre)
 {
+    const pt_dp_hev *m = ctx;
     pt_dp_hev_signals s;
-    int ok = b_signals(ctx, k, c, &s);
+    int ok = m->kind == HEV_A ? a_signals(m, k, c, &s) : b_signals(m, k, c, &s);
     hev_record *r = pre;
     r->power_w = s.battery_power_w;
     r->fuel = s.fuel;
@@ -274,25 +268,15 @@ static void b_states(const void *ctx, int k, int c, const void *pre, int n, int 
     int dis = P > 0.0;
     double e = dis ? 1.0 : d->coulombic_eff_charge;
     double q = d->battery_capacity_ah * 3600.0 / d->time_step_s;
-    if (on_grid(m, n, first, soc)) {
-        const double *V = m->ocv + first, *R = (dis ? m->r_dis : m->r_chg) + first;
-        const double *L = (dis ? m->lim_dis : m->lim_chg) + first;
-        for (int i = 0; i < n; i++) {
-            double disc = V[i] * V[i] - 4.0 * R[i] * P;
-            double I = e * (V[i] - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R[i]); /* real part, as the source */
-            int bad = dis ? P > L[i] : I < L[i];
-            next[i] = soc[i] - I / q;
-            cost[i] = bad ? HUGE_VAL : fuel;
-        }
-        return;
-    }
     const pt_dp_curve *rc = dis ? &d->battery_r_dis_ohm : &d->battery_r_chg_ohm;
     const pt_dp_curve *lim = dis ? &d->battery_max_power_w : &d->battery_min_current_a;
+    int on = on_grid(m, n, first, soc);
+    const double *Vg = on ? m->ocv + first : NULL, *Rg = on ? (dis ? m->r_dis : m->r_chg) + first : NULL;
+    const double *Lg = on ? (dis ? m->lim_dis : m->lim_chg) + first : NULL;
     for (int i = 0; i < n; i++) {
-        double V = curve_lin(&d->battery_ocv_v, soc[i]), R = curve_lin(rc, soc[i]);
-        double disc = V * V - 4.0 * R * P;
-        double I = e * (V - sqrt(disc > 0.0 ? disc : 0.0)) / (2.0 * R);
-        double L = curve_lin(lim, soc[i]);
+        double V = on ? Vg[i] : curve_lin(&d->battery_ocv_v, soc[i]), R = on ? Rg[i] : curve_lin(rc, soc[i]);
+        double L = on ? Lg[i] : curve_lin(lim, soc[i]);
+        double disc, I = rint_current(V, R, P, e, &disc); /* the real part, as the source */
         int bad = dis ? P > L : I < L;
         next[i] = soc[i] - I / q;
         cost[i] = bad ? HUGE_VAL : fuel;
@@ -511,7 +495,7 @@ pt_dp_problem pt_dp_hev_problem(const pt_dp_hev *m)
         p.state_initial = m->a.soc_initial;
         p.final_min = m->a.soc_final_min;
         p.final_max = m->a.soc_final_max;
-        p.control_fn = a_control;
+        p.control_fn = hev_control;
         p.states_fn = a_states;
     } else {
         p.state_points = m->b.soc_points;
@@ -520,7 +504,7 @@ pt_dp_problem pt_dp_hev_problem(const pt_dp_hev *m)
         p.state_initial = m->b.soc_initial;
         p.final_min = m->b.soc_final_min;
         p.final_max = m->b.soc_final_max;
-        p.control_fn = b_control;
+        p.control_fn = hev_control;
         p.states_fn = b_states;
     }
     return p;
