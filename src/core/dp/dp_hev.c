@@ -343,6 +343,18 @@ static pt_status grid_check(double lo, double hi, double x0, double fmin, double
     return PT_OK;
 }
 
+/* the checks both problems share: out, the SOC grid and window, the split grid, the gears */
+static pt_status create_prologue(pt_dp_hev **out, double lo, double hi, double x0, double fmin, double fmax, int pts,
+                                 int split, int gears, pt_diag *diag)
+{
+    if (!out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "out", "must not be NULL", NULL);
+    *out = NULL;
+    pt_status st = grid_check(lo, hi, x0, fmin, fmax, pts, split, diag);
+    if (st != PT_OK) return st;
+    if (gears < 1 || gears > 8) return pt_diag_fail(diag, PT_ERR_SIZE, "gear_ratio", NULL, "1 .. 8");
+    return PT_OK;
+}
+
 static pt_status cycle_copy(pt_dp_hev *m, int n, const double *speed, pt_diag *diag)
 {
     if (n < 2 || !speed) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "stage_count", "needs a cycle of 2 or more samples", NULL);
@@ -360,13 +372,13 @@ static pt_status cycle_copy(pt_dp_hev *m, int n, const double *speed, pt_diag *d
 
 pt_status pt_dp_hev_a_create(const pt_dp_hev_a_def *d, pt_dp_hev **out, pt_diag *diag)
 {
-    if (!out || !d) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "def", "must not be NULL", NULL);
-    *out = NULL;
-    pt_status st;
-    if ((st = grid_check(d->soc_min, d->soc_max, d->soc_initial, d->soc_final_min, d->soc_final_max, d->soc_points,
-                         d->split_points, diag)) != PT_OK)
-        return st;
-    if (d->gear_count < 1 || d->gear_count > 8) return pt_diag_fail(diag, PT_ERR_SIZE, "gear_ratio", NULL, "1 .. 8");
+    if (!d) {
+        if (out) *out = NULL;
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "def", "must not be NULL", NULL);
+    }
+    pt_status st = create_prologue(out, d->soc_min, d->soc_max, d->soc_initial, d->soc_final_min, d->soc_final_max,
+                                   d->soc_points, d->split_points, d->gear_count, diag);
+    if (st != PT_OK) return st;
     if (!d->accel_mps2 || !d->gear) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "accel_mps2", "must not be NULL", NULL);
     if ((st = curve_check(&d->engine_drag_nm, "engine_drag_nm", diag)) != PT_OK ||
         (st = curve_check(&d->engine_efficiency, "engine_efficiency", diag)) != PT_OK ||
@@ -416,13 +428,13 @@ pt_status pt_dp_hev_a_create(const pt_dp_hev_a_def *d, pt_dp_hev **out, pt_diag 
 
 pt_status pt_dp_hev_b_create(const pt_dp_hev_b_def *d, pt_dp_hev **out, pt_diag *diag)
 {
-    if (!out || !d) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "def", "must not be NULL", NULL);
-    *out = NULL;
-    pt_status st;
-    if ((st = grid_check(d->soc_min, d->soc_max, d->soc_initial, d->soc_final_min, d->soc_final_max, d->soc_points,
-                         d->split_points, diag)) != PT_OK)
-        return st;
-    if (d->gear_count < 1 || d->gear_count > 8) return pt_diag_fail(diag, PT_ERR_SIZE, "gear_ratio", NULL, "1 .. 8");
+    if (!d) {
+        if (out) *out = NULL;
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "def", "must not be NULL", NULL);
+    }
+    pt_status st = create_prologue(out, d->soc_min, d->soc_max, d->soc_initial, d->soc_final_min, d->soc_final_max,
+                                   d->soc_points, d->split_points, d->gear_count, diag);
+    if (st != PT_OK) return st;
     if (!d->gb_efficiency) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "gb_efficiency", "must not be NULL", NULL);
     if ((st = curve_check(&d->engine_max_torque_nm, "engine_max_torque_nm", diag)) != PT_OK ||
         (st = curve_check(&d->motor_max_torque_nm, "motor_max_torque_nm", diag)) != PT_OK ||
