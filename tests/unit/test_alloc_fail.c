@@ -27,6 +27,8 @@
 #include "pt/pt.h"
 #include "pt/pt_shift.h"
 #include "pt/pt_bondgraph_io.h"
+#include "pt/pt_dp.h"
+#include "pt/pt_dp_io.h"
 
 /* ---- the counting allocator ---------------------------------------------------------- */
 
@@ -741,6 +743,29 @@ static pt_status seq_bondgraph(pt_diag *diag)
     return st;
 }
 
+/* the DP sequence of `ptsim hybrid dp`: problem A read from its folder (a coarse SOC grid) and
+ * solved; the solve itself allocates nothing */
+static pt_status seq_dp(pt_diag *diag)
+{
+    pt_dp_hev_load_opts lo = pt_dp_hev_load_opts_default();
+    lo.soc_points = 11;
+    lo.split_points = 5;
+    pt_dp_hev *m = NULL;
+    int kind = 0;
+    pt_status st = pt_io_dp_hev_load(PT_SOURCE_DIR "/data/hev_dp/dpm_jn1015_parallel", &lo, &m, &kind, diag);
+    pt_dp_solver *s = NULL;
+    if (st == PT_OK) {
+        pt_dp_problem p = pt_dp_hev_problem(m);
+        pt_dp_opts o = pt_dp_opts_default();
+        st = pt_dp_create(&p, &o, &s, diag);
+    }
+    pt_dp_result r;
+    if (st == PT_OK) st = pt_dp_solve(s, &r, diag);
+    pt_dp_destroy(s);
+    pt_dp_hev_destroy(m);
+    return st;
+}
+
 /* ---- tests ---------------------------------------------------------------------------- */
 
 #define SWEEP_TEST(fn)                                                                                                 \
@@ -782,6 +807,7 @@ SWEEP_TEST(perf_target)
 SWEEP_TEST(plot)
 SWEEP_TEST(gear_design)
 SWEEP_TEST(gearset_parse)
+SWEEP_TEST(dp)
 
 /* the hook itself: an incomplete allocator is refused, NULL restores the C library's */
 static void test_set_allocator(void **state)
@@ -844,6 +870,7 @@ int main(void)
         cmocka_unit_test(test_gear_design),
         cmocka_unit_test(test_gearset_parse),
         cmocka_unit_test(test_shift),
+        cmocka_unit_test(test_dp),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
