@@ -238,7 +238,8 @@ static int hybrid_psd(int argc, char **argv)
     static const cli_command_info info = {
         "hybrid psd",
         "--sun-teeth ZS --ring-teeth ZR [two of --engine-rpm, --mg1-rpm, --ring-rpm]\n"
-        "       [--engine-torque-nm T] [--wheel-torque-nm T --final-drive R] [--mg2-reduction ZS2:ZR2] [--json]",
+        "       [--engine-torque-nm T] [--wheel-torque-nm T --final-drive R] [--mg2-reduction ZS2:ZR2] [--json]\n"
+        "       [--out DIR]",
         "The power-split device of a Toyota-type hybrid: a simple planetary with the engine on the\n"
         "carrier, MG1 on the sun and the ring to the wheels; MG2 on the ring (Gen2) or through a\n"
         "reduction set (Gen3). Speeds by Willis, torque shares, and each machine's power.",
@@ -247,10 +248,11 @@ static int hybrid_psd(int argc, char **argv)
         "when the machine drives (motoring) and < 0 when it generates: mg1_power_w = -T_e/(1 + k) w_s\n"
         "(MG1 holds the sun against the engine); MG2 supplies the ring torque the wheels need beyond the\n"
         "engine's share, T_mg2,ring = T_wheel / R - k T_e / (1 + k), so mg2_power_w = T_mg2,ring w_r\n"
-        "(lossless; the reduction changes MG2's speed by ZR2/ZS2, not its power).",
+        "(lossless; the reduction changes MG2's speed by ZR2/ZS2, not its power).\n"
+        "--out DIR writes the lever diagram psd_lever (CSV, SVG, PNG).",
         0, 0};
     cli_common c;
-    int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_OUT | CLI_NO_SET, &c);
+    int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_SET, &c);
     if (rc) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     if (!g_zs || !g_zr) return cli_usage_error("hybrid psd: --sun-teeth and --ring-teeth are required");
     if (zs <= 0 || zs > 10000) return cli_usage_error("--sun-teeth: out of range (got %d, expected 1 to 10000)", zs);
@@ -290,6 +292,30 @@ static int hybrid_psd(int argc, char **argv)
     double mg2_ring_nm = tw / fd - ring_out_nm;       /* what MG2 adds at the ring */
     double mg2_power_w = mg2_ring_nm * w_r;
     double engine_power_w = te * w_c;
+    if (c.out_dir) {
+        /* the lever diagram: sun at 0, ring at 1, carrier at k/(1 + k) (Willis makes the carrier's
+         * speed the k-weighted mean, so the three speeds lie on one straight lever) */
+        double lx[3] = {0.0, k / (1.0 + k), 1.0};
+        double ly[3] = {pt_radps_to_rpm(w_s), pt_radps_to_rpm(w_c), pt_radps_to_rpm(w_r)};
+        double zx[2] = {0.0, 1.0}, zy[2] = {0.0, 0.0};
+        pt_plot_series ps[2] = {{lx, ly, 3, "speeds: sun (MG1), carrier (engine), ring", PT_PLOT_LINE, 0},
+                                {zx, zy, 2, "zero speed", PT_PLOT_DASHED, 0}};
+        pt_plot_spec spec = {0};
+        spec.title = "power-split device: lever diagram";
+        spec.x_label = "lever position: sun 0, carrier k/(1+k), ring 1";
+        spec.y_label = "speed [rpm]";
+        spec.series = ps;
+        spec.n_series = 2;
+        pt_strbuf sb;
+        pt_strbuf_init(&sb);
+        pt_strbuf_append(&sb, "member,lever_position,speed_rpm\n");
+        static const char *const names[3] = {"sun", "carrier", "ring"};
+        for (int i = 0; i < 3; i++) pt_strbuf_printf(&sb, "%s,%.10g,%.10g\n", names[i], lx[i], ly[i]);
+        rc = cli_write_output(c.out_dir, "psd_lever.csv", &sb);
+        pt_strbuf_free(&sb);
+        if (rc == CLI_OK && cli_write_plot(c.out_dir, "psd_lever", &spec) != CLI_OK) rc = CLI_RUN_FAILED;
+        if (rc) return rc;
+    }
     if (c.json) {
         cJSON *j = cJSON_CreateObject();
         cli_json_number(j, "k", k);

@@ -129,6 +129,15 @@ if j:
     wheel = 1000 / 4.113 * w(1000)
     t.check(abs(j["engine_power_w"] + j["mg1_power_w"] + j["mg2_power_w"] - wheel) < 1e-6 * wheel,
             "power balance engine + MG1 + MG2 = wheels")
+lever = os.path.join(tmp, "psd")
+rc, o, e = run_ptsim(ptsim, env, "hybrid", "psd", "--sun-teeth", "30", "--ring-teeth", "78", "--engine-rpm", "2000",
+                     "--ring-rpm", "1000", "--out", lever)
+if t.check(rc == 0 and os.path.isfile(os.path.join(lever, "psd_lever.svg")), "psd --out writes the lever diagram (%s)" % e):
+    with open(os.path.join(lever, "psd_lever.csv")) as f:
+        pts = [(float(r["lever_position"]), float(r["speed_rpm"])) for r in csv.DictReader(f)]
+    # the three speeds on one straight lever: the carrier's on the line through sun and ring
+    (x0, y0), (x1, y1), (x2, y2) = pts
+    t.check(abs(y0 + (y2 - y0) * (x1 - x0) / (x2 - x0) - y1) < 1e-6, "lever diagram points are collinear")
 # Willis with the sun held still (MG1 at 0): ring = (1 + k)/k engine
 j = psd("--sun-teeth", "30", "--ring-teeth", "78", "--engine-rpm", "2600", "--mg1-rpm", "0")
 if j:
