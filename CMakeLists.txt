@@ -51,9 +51,9 @@ if(NOT PTSIM_PLPLOT_SONAME)
   string(REGEX REPLACE "^(.*\\.so\\.[0-9]+).*$" "\\1" _plplot_soname ${_plplot_name})
   set(PTSIM_PLPLOT_SONAME ${_plplot_soname} CACHE STRING "soname of the PLplot library pt_io loads on first use")
 endif()
-find_package(Threads REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_library(MATH_LIB m REQUIRED)
+find_package(Threads REQUIRED)  # the DP solver's worker threads (src/core/dp), the lazy bindings' pthread_once
 
 set(PT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wvla -Wdouble-promotion -Wformat=2
     -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wwrite-strings -Wundef
