@@ -167,6 +167,53 @@ static void test_validation(void **state)
     pt_vehicle_doc_destroy(doc);
 }
 
+/* the generic inversion the converter used before its per-interval solution: bisection on
+ * [x0, x_last] to a relative width of 1e-12 (the reference the new one must reproduce) */
+static double bisect_reference(const pt_transmission_def *t, double target, int overrun)
+{
+    double lo = t->converter_speed_ratio[0], hi = t->converter_speed_ratio[t->n_converter_speed_ratios - 1];
+    for (int it = 0; it < 60 && hi - lo > 1e-12 * hi; ++it) {
+        double mid = 0.5 * (lo + hi), k, tr;
+        pt_converter_characteristic(t, mid, &k, &tr);
+        double f = overrun ? k : k * mid / sqrt(tr);
+        if (f < target) lo = mid; else hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* pti_converter_invert (the table's interval, then the root inside it: exact for the linear K of
+ * overrun, bracketed Newton on the quartic of drive) at 40 targets inside every interval of the
+ * table and at its points: the root satisfies its equation to rounding (2e-15 relative on
+ * f = K sr / sqrt(TR) or K, a few eps for the two products and the square root) and lies within
+ * the old bisection's width (1e-12 of sr) of the old result. */
+static void test_inversion_exact_per_interval(void **state)
+{
+    (void)state;
+    pt_transmission_def t = converter();
+    int n = t.n_converter_speed_ratios;
+    for (int overrun = 0; overrun <= 1; ++overrun) {
+        for (int i = 0; i + 1 < n; ++i) {
+            for (int j = 0; j <= 40; ++j) {
+                double sr_true = t.converter_speed_ratio[i] + (j / 40.0) * (t.converter_speed_ratio[i + 1] - t.converter_speed_ratio[i]);
+                double k, tr;
+                pt_converter_characteristic(&t, sr_true, &k, &tr);
+                double target = overrun ? k : k * sr_true / sqrt(tr);
+                /* K dips below K(0) between the first points: two roots in overrun, either is right */
+                if (overrun && target <= t.converter_capacity_factor[0]) continue;
+                if (!overrun && sr_true == 0.0) continue;
+                double sr = pti_converter_invert(&t, target, overrun);
+                pt_converter_characteristic(&t, sr, &k, &tr);
+                double f = overrun ? k : k * sr / sqrt(tr);
+                if (fabs(f - target) > 2e-15 * target) print_message("ov %d i %d j %d sr %.17g true %.17g\n", overrun, i, j, sr, sr_true);
+                assert_rel(f, target, 2e-15);
+                assert_true(fabs(sr - bisect_reference(&t, target, overrun)) <= 1e-12 * sr_true + 1e-300);
+            }
+        }
+    }
+    /* below the first point's value: the first point */
+    assert_true(pti_converter_invert(&t, 1e-3, 1) == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -176,6 +223,7 @@ int main(void)
         cmocka_unit_test(test_match_constant_engine),
         cmocka_unit_test(test_overrun_is_a_coupling),
         cmocka_unit_test(test_validation),
+        cmocka_unit_test(test_inversion_exact_per_interval),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

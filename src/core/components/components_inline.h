@@ -399,22 +399,62 @@ PTI_INLINE double pti_converter_kout(const pt_transmission_def *t, double sr)
     return k * sr / sqrt(tr);
 }
 
-/* Speed ratio in [x0, x_last] where f(sr) = target for an increasing f given at the ends:
- * bisection to a relative width of 1e-12 (f is kout or, in overrun, K). */
+/* The output-side capacity factor at the table's point i (pti_converter_kout there). */
+PTI_INLINE double pti_converter_kout_at(const pt_transmission_def *t, int i)
+{
+    return t->converter_capacity_factor[i] * t->converter_speed_ratio[i] / sqrt(t->converter_torque_ratio[i]);
+}
+
+/* Speed ratio in [x0, x_last] where f(sr) = target for an increasing f (f is kout or, in
+ * overrun, K) with f(x_last) >= target; x0 when f(x0) >= target already. The characteristic is
+ * linear between its points, so the crossing is found in two exact steps instead of a generic
+ * iteration: the interval [x_i, x_i+1] with f(x_i) < target <= f(x_i+1) by bisection over the
+ * table's points (drive on the squares: (K sr)^2 / TR against target^2, no root or division),
+ * then the root inside it. Overrun: K is linear there, so
+ * sr = x_i + (target - K_i) / (K_i+1 - K_i) (x_i+1 - x_i). Drive: with K = k0 + kk u and
+ * TR = t0 + tt u at sr = x_i + u, kout = target is the quartic
+ * g(u) = ((k0 + kk u)(x_i + u))^2 - target^2 (t0 + tt u) = 0 with g(0) < 0 <= g(h): Newton's
+ * method from the point where kout, taken linear between the two points, meets the target, kept
+ * inside the shrinking bracket (a step leaving it bisects), stopped when a step is
+ * below 1e-13 of sr, after which (quadratic convergence) sr is correct to rounding. */
 PTI_INLINE double pti_converter_invert(const pt_transmission_def *t, double target, int overrun)
 {
-    double lo = t->converter_speed_ratio[0], hi = t->converter_speed_ratio[t->n_converter_speed_ratios - 1];
-    for (int it = 0; it < 60 && hi - lo > 1e-12 * hi; ++it) {
-        double mid = 0.5 * (lo + hi), f;
-        if (overrun) {
-            double tr;
-            pti_converter_at(t, mid, &f, &tr);
-        } else {
-            f = pti_converter_kout(t, mid);
-        }
-        if (f < target) lo = mid; else hi = mid;
+    const double *x = t->converter_speed_ratio, *kf = t->converter_capacity_factor, *trt = t->converter_torque_ratio;
+    int lo = 0, hi = t->n_converter_speed_ratios - 1;
+    double t2 = target * target;
+    /* drive compares kout^2 = (K x)^2 / TR with target^2 (no root, no division) */
+#define PTI_CONV_BELOW(i) (overrun ? kf[i] < target : (kf[i] * x[i]) * (kf[i] * x[i]) < t2 * trt[i])
+    if (!PTI_CONV_BELOW(0)) return x[0];
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (PTI_CONV_BELOW(mid)) lo = mid; else hi = mid;
     }
-    return 0.5 * (lo + hi);
+#undef PTI_CONV_BELOW
+    double h = x[hi] - x[lo], kk = (kf[hi] - kf[lo]) / h;
+    if (overrun) {
+        double u = (target - kf[lo]) / kk;
+        return u < h ? x[lo] + u : x[hi];
+    }
+    double k0 = kf[lo], x0 = x[lo], t0 = trt[lo], tt = (trt[hi] - trt[lo]) / h;
+    double f_lo = pti_converter_kout_at(t, lo), f_hi = pti_converter_kout_at(t, hi);
+    double a = 0.0, b = h;
+    double u = h * (target - f_lo) / (f_hi - f_lo); /* kout linear between the points: the start */
+    if (!(u > 0.0 && u < h)) u = 0.5 * h;
+    for (int it = 0; it < 100; ++it) {
+        double kx = k0 + kk * u, xu = x0 + u, A = kx * xu;
+        double g = A * A - t2 * (t0 + tt * u);
+        if (g == 0.0) break;
+        if (g < 0.0) a = u; else b = u;
+        double dg = 2.0 * A * (kk * xu + kx) - t2 * tt;
+        double un = u - g / dg;
+        if (fabs(un - u) <= 1e-13 * (x0 + u)) { /* converged: the step is at rounding after it */
+            u = un < a ? a : un > b ? b : un;
+            break;
+        }
+        u = un > a && un < b ? un : 0.5 * (a + b);
+        if (b - a <= 1e-15 * (x0 + b)) break;
+    }
+    return x0 + u;
 }
 
 /* The steady state from the turbine side (speeds >= 0): turbine speed w_t and torque T_t give the
@@ -435,7 +475,7 @@ PTI_INLINE double pti_converter_from_turbine(const pt_transmission_def *t, doubl
             sr = t->converter_speed_ratio[0];
         } else {
             double target = w_t / sqrt(t_t);
-            sr = target >= pti_converter_kout(t, sr_end) ? sr_end : pti_converter_invert(t, target, 0);
+            sr = target >= pti_converter_kout_at(t, n - 1) ? sr_end : pti_converter_invert(t, target, 0);
         }
         pti_converter_at(t, sr, &k, &tr);
         *t_p = t_t / tr;
