@@ -103,7 +103,8 @@ int main(int argc, char **argv)
     o.method = PT_METHOD_FORWARD;
     bench("udds BEV, forward (0.1 s steps)", bm, &o, udds);
     /* transmissions over the WLTC: the manual car (lean loop, its interruptions included) against
-     * the automatic (torque converter, clutch-to-clutch shifts: the general step) */
+     * the automatic (torque converter, clutch-to-clutch shifts) and the dual-clutch car, both in
+     * the lean loop's converter / clutch-to-clutch step (drive_automatic.inc) */
     pt_series *wltc;
     if (pt_io_cycle_load("wltc3b", &wltc, NULL) != PT_OK) return 1;
     pt_vehicle_doc *adoc;
@@ -111,7 +112,13 @@ int main(int argc, char **argv)
     setup("data/vehicles/compact_automatic.yaml", NULL, 0, &adoc, &am);
     o = pt_run_opts_default();
     bench("wltc3b manual gearbox, backward", m, &o, wltc);
-    bench("wltc3b automatic (converter, general code), backward", am, &o, wltc);
+    bench("wltc3b automatic (converter, lean loop), backward", am, &o, wltc);
+    pt_vehicle_doc *ddoc;
+    pt_model *dm;
+    setup("data/vehicles/compact_dct.yaml", NULL, 0, &ddoc, &dm);
+    bench("wltc3b dual-clutch (lean loop), backward", dm, &o, wltc);
+    pt_model_destroy(dm);
+    pt_vehicle_doc_destroy(ddoc);
     pt_model_destroy(am);
     pt_vehicle_doc_destroy(adoc);
     pt_series_destroy(wltc);

@@ -443,6 +443,10 @@ static void assert_same_run(const pt_run_summary *fast, const pt_run_summary *ge
     SAME(fuel_cutoff_s, rel(general->fuel_cutoff_s));
     SAME(idle_s, rel(general->idle_s));
     SAME(mean_engine_efficiency, rel(general->mean_engine_efficiency));
+    /* transmissions: the converter's loss, the clutch-to-clutch shift work paid and unpaid,
+     * the distance share with the lock-up clutch closed */
+    SAME(converter_loss_j, te);        SAME(shift_loss_j, te);         SAME(shift_unpaid_j, te);
+    SAME(lockup_share, 1e-12);
 }
 
 /* the torque-loss driveline model (transmission.loss_*, perf's model) in a cycle run */
@@ -515,6 +519,9 @@ static void test_specialised_loops_match_general(void **state)
         {"data/vehicles/bev_compact.yaml", heavy_bev, 2, 1, 0},
         {"data/vehicles/bev_compact.yaml", windy, 1, 0, 0},
         {"data/vehicles/bev_compact.yaml", heavy_bev, 2, 1, 1},
+        {"data/vehicles/compact_automatic.yaml", NULL, 0, 0, 0},
+        {"data/vehicles/compact_automatic.yaml", heavy_car, 1, 1, 0},
+        {"data/vehicles/compact_dct.yaml", NULL, 0, 0, 0},
     };
     const char *cycles[] = {"udds", "us06", "wltc_class3b"};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {

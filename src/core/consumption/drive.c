@@ -524,6 +524,7 @@ typedef struct lean_sums {
     long fuel_oor, motor_oor;
     int shifts;
     double shift_fuel_kg; /* the interruptions' idle fuel (path_engine's shift_fuel_kg) */
+    double converter_j, shift_paid_j, lockup_m; /* lean_auto_step: converter loss, shift work paid, locked distance */
     /* the trace itself: tractive energy (kinetic as the sum of a v dt), target distance */
     double tr_pos_j, tr_neg_j, tr_aero_j, tr_roll_j, tr_grade_j, tr_av, target_m;
 } lean_sums;
@@ -645,6 +646,8 @@ PTI_HOT int lean_conv_step(const pt_drive *restrict d, run_state *restrict s, do
     s->since_shift_s += dt;
     return 1;
 }
+
+#include "drive_automatic.inc"
 
 /* the block's fuel: pt_engine_fuel_rate_kgps at each query (t >= 0; t = 0 only without cut-off) */
 PTI_HOT void lean_block_fuel(const pt_drive *restrict d, run_state *restrict s, const lean_block *restrict B,
@@ -1024,7 +1027,7 @@ PTI_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
                 }
                 done = mk->status && lean_bev_commit(d, s, &soc, &bl, dt, B.vm[k], mk, &L);
             } else if (v == sp[i]) {
-                done = lean_conv_step(d, s, v, v1, dt, B.vm[k], B.a[k], B.fres[k], &B, &L);
+                done = lean_engine_step(d, s, v, v1, dt, B.vm[k], B.a[k], B.fres[k], &B, &L);
             } else {
                 /* after a miss: the step from the speed reached */
                 double grade = 0.5 * (gr[i] + gr[i + 1]);
@@ -1032,7 +1035,7 @@ PTI_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
                 road_load(d, vmv, grade, &frv, &fav, &fgv);
                 double fres = frv + fav + fgv;
                 done = bev ? lean_bev_step(d, s, &soc, &bl, v, v1, dt, vmv, av, fres, &L)
-                           : lean_conv_step(d, s, v, v1, dt, vmv, av, fres, &B, &L);
+                           : lean_engine_step(d, s, v, v1, dt, vmv, av, fres, &B, &L);
                 if (done) lean_road_swap(d, B.vm[k], vmv, 1, grade, dt, &L);
             }
             if (done) {
@@ -1077,7 +1080,9 @@ PTI_HOT void run_lean_backward(const pt_drive *restrict d, const pt_series *c, r
         s_out->mot_hint.out_of_range_count += L.motor_oor;
     } else {
         L.fuel_kg += L.shift_fuel_kg;
-        sum->shift_loss_j += L.shift_fuel_kg * d->lhv;
+        sum->shift_loss_j += L.shift_fuel_kg * d->lhv + L.shift_paid_j;
+        sum->converter_loss_j += L.converter_j;
+        sum->lockup_share += L.lockup_m;
         double fuel_j = L.fuel_kg * d->lhv;
         e->fuel_j += fuel_j;
         sum->fuel_kg += L.fuel_kg;
@@ -1146,9 +1151,8 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
     tractive_acc tr;
     memset(&tr, 0, sizeof tr);
     int backward_fast = d->opts.method == PT_METHOD_BACKWARD && !rec && !d->loss_model;
-    /* the lean loop knows the interruption's cost, not a converter's or a clutch-to-clutch shift */
-    int conv_fast = backward_fast && !d->electric && !d->cvt && d->n_gears > 0 && !d->converter &&
-                    !(d->shift_cost && d->shift_kind == PTI_SHIFT_CLUTCH_TO_CLUTCH) &&
+    /* the lean loop knows the interruption's cost, the converter and the clutch-to-clutch shift */
+    int conv_fast = backward_fast && !d->electric && !d->cvt && d->n_gears > 0 &&
                     (d->opts.fuel_model == PT_FUEL_MODEL_MAP || d->opts.fuel_model == PT_FUEL_MODEL_WILLANS) &&
                     (d->opts.shift == PT_SHIFT_DEFAULT || d->opts.shift == PT_SHIFT_ENGINE_SPEED);
     int bev_fast = backward_fast && d->electric && d->opts.shift != PT_SHIFT_AGC;
