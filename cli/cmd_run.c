@@ -7,6 +7,7 @@
 #include "run_fastsim.h"
 #include "pt/pt_consumption.h"
 #include "pt/pt_electric.h"
+#include "pt/pt_component.h"
 #include "pt/pt_plot.h"
 #include "pt/pt_units.h"
 
@@ -65,7 +66,7 @@ static void figures(const pt_run_summary *s, run_figures *f)
     f->range_km = s->range_m / 1000.0;
 }
 
-static cJSON *energy_json(const pt_energy_audit *e)
+static cJSON *energy_json(const pt_energy_audit *e, const pt_run_summary *hybrid)
 {
     cJSON *o = cJSON_CreateObject();
     cli_json_number(o, "fuel_j", e->fuel_j);
@@ -81,11 +82,28 @@ static cJSON *energy_json(const pt_energy_audit *e)
     cli_json_number(o, "battery_loss_j", e->battery_loss_j);
     cli_json_number(o, "accessory_j", e->accessory_j);
     cli_json_number(o, "regen_j", e->regen_j);
+    if (hybrid) { /* a hybrid's second machine and the split's circulating power */
+        cli_json_number(o, "generator_loss_j", e->generator_loss_j);
+        cli_json_number(o, "power_circulation_j", hybrid->power_circulation_j);
+    }
     cli_json_number(o, "residual_j", e->residual_j);
     return o;
 }
 
-static void summary_json(cJSON *o, const pt_run_summary *s, int electric)
+/* the hybrid's figures (docs/hybrids.md): charge balance, engine use, regeneration */
+static void hybrid_json(cJSON *o, const pt_run_summary *s, const pt_model *m)
+{
+    double km = s->distance_m / 1000.0;
+    double rho = pt_model_fuel_properties(m).density_kg_per_m3;
+    cli_json_number(o, "soc_corrected_fuel_kg", s->soc_corrected_fuel_kg);
+    cli_json_number(o, "soc_corrected_fuel_l_per_100km", km > 0.0 ? s->soc_corrected_fuel_kg / rho * 1e3 / km * 100.0 : (double)NAN);
+    cli_json_number(o, "engine_starts", s->engine_starts);
+    cli_json_number(o, "electric_drive_fraction", s->traction_s > 0.0 ? s->electric_drive_s / s->traction_s : (double)NAN);
+    cli_json_number(o, "regen_recovered_j", s->regen_recovered_j);
+    cli_json_number(o, "ecms_equivalence", s->ecms_equivalence); /* null for the rules */
+}
+
+static void summary_json(cJSON *o, const pt_run_summary *s, int electric, int hybrid)
 {
     run_figures f;
     figures(s, &f);
@@ -126,7 +144,7 @@ static void summary_json(cJSON *o, const pt_run_summary *s, int electric)
     else
         cJSON_AddStringToObject(o, "mean_engine_efficiency_null_reason",
                                 "the engine was asked for more than its full load: the work counted was not supplied");
-    cJSON_AddItemToObject(o, "energy", energy_json(&s->energy));
+    cJSON_AddItemToObject(o, "energy", energy_json(&s->energy, hybrid ? s : NULL));
     cJSON *t = cJSON_CreateObject();
     const pt_tractive_energy *te = &s->tractive;
     cli_json_number(t, "positive_kwh_per_100km", pt_j_to_kwh(te->positive_j_per_m) * 1e5);
@@ -364,6 +382,45 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_drive *d, 
     if (!rc) rc = plot_energy(dir, &s->energy, el);
     pt_free(work);
     return rc;
+}
+
+/* a hybrid's battery: SOC and terminal power over the cycle */
+static int plot_battery(const char *dir, const rec_buf *b, const char *title)
+{
+    int n = b->n;
+    double *t = pt_malloc((size_t)(3 * n + 1) * sizeof *t);
+    if (!t) return cli_out_of_memory();
+    double *soc = t + n, *pk = t + 2 * n;
+    for (int i = 0; i < n; i++) {
+        t[i] = b->s[i].time_s;
+        soc[i] = b->s[i].soc;
+        pk[i] = b->s[i].battery_power_w / 1000.0;
+    }
+    pt_plot_series ps[2] = {{t, soc, n, "state of charge", PT_PLOT_LINE, 0},
+                            {t, pk, n, "battery power [kW] (> 0 discharging)", PT_PLOT_LINE, 1}};
+    pt_plot_spec spec = {0};
+    spec.title = title;
+    spec.x_label = "time [s]";
+    spec.y_label = "state of charge [-]";
+    spec.y2_label = "battery power [kW]";
+    spec.series = ps;
+    spec.n_series = 2;
+    int rc = cli_write_plot(dir, "run_battery", &spec);
+    pt_free(t);
+    return rc;
+}
+
+static void print_hybrid(const pt_model *m, const pt_run_opts *o, const pt_run_summary *s)
+{
+    double km = s->distance_m / 1000.0, rho = pt_model_fuel_properties(m).density_kg_per_m3;
+    printf("hybrid                   %s control", pt_energy_control_name(o->controller));
+    if (isfinite(s->ecms_equivalence)) printf(" (equivalence factor %.4g)", s->ecms_equivalence);
+    printf(", SOC %.4f -> %.4f, SOC-corrected %.3f L/100km\n", s->soc_start, s->soc_end,
+           km > 0.0 ? s->soc_corrected_fuel_kg / rho * 1e5 / km : (double)NAN);
+    printf("                         %d engine starts, electric drive %.0f %% of the driven time, regeneration %.1f kJ"
+           ", generator loss %.1f kJ, circulation %.1f kJ\n",
+           s->engine_starts, s->traction_s > 0.0 ? 100.0 * s->electric_drive_s / s->traction_s : 0.0,
+           s->regen_recovered_j / 1e3, s->energy.generator_loss_j / 1e3, s->power_circulation_j / 1e3);
 }
 
 /* ---- the command ---------------------------------------------------------------------- */
@@ -615,6 +672,8 @@ int cmd_run(int argc, char **argv)
         "See docs/consumption.md for the models and the JSON keys.",
         1, 1};
     const char *cycle = NULL, *method = "backward", *model = "native", *shift = "default", *fuel_model = "map";
+    const char *controller = "rules";
+    double ecms_s = 0.0;
     int label = 0, start_stop = 0, no_cutoff = 0, const_speed = 0;
     double reserve = 0.1, up_rpm = 0.0, down_rpm = 0.0, acc_w = -1.0, willans_e = 0.0, tol = 0.0;
     int acc_given = 0;
@@ -634,6 +693,8 @@ int cmd_run(int argc, char **argv)
         {"--downshift-rpm", OPT_DOUBLE, &down_rpm, "RPM", "engine-speed strategy: downshift speed (default 1300 SI, 1150 CI)", NULL},
         {"--accessory-w", OPT_DOUBLE, &acc_w, "W", "accessory load (default engine.accessory_power_w)", &acc_given},
         {"--trace-tolerance-mps", OPT_DOUBLE, &tol, "V", "trace miss tolerance (default 0.894 m/s = 2 mph)", NULL},
+        {"--controller", OPT_STRING, &controller, "C", "hybrids: energy management rules (default) or ecms", NULL},
+        {"--ecms-s", OPT_DOUBLE, &ecms_s, "S", "hybrids, ECMS: equivalence factor (default: searched for charge balance)", NULL},
     };
     cli_common c;
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
@@ -664,6 +725,11 @@ int cmd_run(int argc, char **argv)
     if (willans_e < 0.0 || willans_e > 1.0)
         return cli_usage_error("run: --willans-efficiency: must be a fraction (got %g, expected 0 < e <= 1)", willans_e);
     if (tol < 0.0) return cli_usage_error("run: --trace-tolerance-mps: must be positive (got %g)", tol);
+    int ctl = pt_energy_control_parse(controller);
+    if (ctl < 0) return cli_usage_error("run: --controller: unknown controller '%s' (expected rules or ecms)", controller);
+    if (ecms_s < 0.0) return cli_usage_error("run: --ecms-s: must not be negative (got %g)", ecms_s);
+    o.controller = (pt_energy_control)ctl;
+    o.ecms_equivalence = ecms_s;
     o.torque_reserve = reserve;
     o.upshift_speed_radps = pt_rpm_to_radps(up_rpm);
     o.downshift_speed_radps = pt_rpm_to_radps(down_rpm);
@@ -690,6 +756,9 @@ int cmd_run(int argc, char **argv)
     rec_buf b = {0, 0, NULL, 0};
     pt_run_summary s;
     rc = run_once(d, cyc, c.out_dir ? &b : NULL, &s);
+    pt_powertrain ptr = PT_POWERTRAIN_ENGINE;
+    pt_model_powertrain(m, &ptr, NULL);
+    int hybrid = ptr == PT_POWERTRAIN_HYBRID;
     double dt_at_s, dt_max = max_time_step(cyc, &dt_at_s);
     double lab[6];
     cJSON *root = NULL;
@@ -699,9 +768,15 @@ int cmd_run(int argc, char **argv)
         cJSON_AddStringToObject(root, "cycle", cycle);
         cJSON_AddStringToObject(root, "model", "native");
         cJSON_AddStringToObject(root, "method", o.method == PT_METHOD_FORWARD ? "forward" : "backward");
-        cJSON_AddStringToObject(root, "powertrain", pt_drive_is_electric(d) ? "bev" : "conventional");
+        cJSON_AddStringToObject(root, "powertrain", hybrid ? "hybrid" : pt_drive_is_electric(d) ? "bev" : "conventional");
         cJSON_AddStringToObject(root, "shift", pt_shift_strategy_name(o.shift));
-        summary_json(root, &s, pt_drive_is_electric(d));
+        if (hybrid) {
+            static const char *const arch[] = {"conventional", "bev", "series", "parallel", "power_split"};
+            cJSON_AddStringToObject(root, "architecture", arch[pt_model_def(m)->hybrid.architecture]);
+            cJSON_AddStringToObject(root, "controller", pt_energy_control_name(o.controller));
+        }
+        summary_json(root, &s, pt_drive_is_electric(d), hybrid);
+        if (hybrid) hybrid_json(root, &s, m);
         cli_json_number(root, "time_step_max_s", dt_max);
     }
     if (!rc && label) rc = do_label(d, root, root != NULL, lab);
@@ -711,6 +786,7 @@ int cmd_run(int argc, char **argv)
         snprintf(title, sizeof title, "%s over %s (%s)", pt_model_def(m)->name, cycle,
                  o.method == PT_METHOD_FORWARD ? "forward" : "backward");
         rc = write_outputs(c.out_dir, m, d, &b, &s, title);
+        if (!rc && hybrid) rc = plot_battery(c.out_dir, &b, title);
     }
     if (!rc) {
         if (c.json) {
@@ -725,10 +801,11 @@ int cmd_run(int argc, char **argv)
         }
         if (!rc && !c.json) {
             print_text(pt_model_def(m)->name, cycle, &o, &s, pt_drive_is_electric(d), label ? lab : NULL);
+            if (hybrid) print_hybrid(m, &o, &s);
             if (const_speed) constant_speed(m, &o, NULL);
             if (c.out_dir)
-                printf("wrote                    %s/run.csv, run_speed, %s, run_energy (.svg, .png)\n", cli_esc(c.out_dir),
-                       pt_drive_is_electric(d) ? "run_motor_map" : "run_bsfc_map");
+                printf("wrote                    %s/run.csv, run_speed, %s, run_energy%s (.svg, .png)\n", cli_esc(c.out_dir),
+                       pt_drive_is_electric(d) ? "run_motor_map" : "run_bsfc_map", hybrid ? ", run_battery" : "");
         }
     }
     if (!rc) warn_coarse_step(cycle, dt_max, dt_at_s); /* after the results: a failed run says one line */

@@ -19,6 +19,7 @@
 #include "pt/pt_perf.h"
 #include "pt/pt_electric.h"
 #include "pt/pt_consumption.h"
+#include "pt/pt_hybrid.h"
 #include "pt/pt_gears.h"
 #include "pt/pt_gearset_io.h"
 #include "pt/pt_clutch.h"

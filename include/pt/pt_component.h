@@ -17,12 +17,12 @@ extern "C" {
 #endif
 
 /* The powertrain an analysis simulates for the model: the engine path (a conventional vehicle,
- * and a vehicle with an engine whose architecture is not given: its motor is not driven) or the
- * machine path (a BEV, or a vehicle without an engine). The one decision for every analysis
- * (the cycle run, perf): a hybrid architecture (series, parallel, power split) returns
- * PT_ERR_UNSUPPORTED with field "hybrid.architecture"; the machine path without a motor
- * PT_ERR_MISSING with field "motor". out may be NULL. */
-typedef enum pt_powertrain { PT_POWERTRAIN_ENGINE = 0, PT_POWERTRAIN_ELECTRIC = 1 } pt_powertrain;
+ * and a vehicle with an engine whose architecture is not given: its motor is not driven), the
+ * machine path (a BEV, or a vehicle without an engine) or both (a hybrid architecture: series,
+ * parallel, power split; it needs an engine, a motor and a battery, PT_ERR_MISSING naming the
+ * section otherwise). The one decision for every analysis (the cycle run, perf): the machine path
+ * without a motor returns PT_ERR_MISSING with field "motor". out may be NULL. */
+typedef enum pt_powertrain { PT_POWERTRAIN_ENGINE = 0, PT_POWERTRAIN_ELECTRIC = 1, PT_POWERTRAIN_HYBRID = 2 } pt_powertrain;
 PT_API pt_status pt_model_powertrain(const pt_model *model, pt_powertrain *out, pt_diag *diag);
 
 /* Driveline of gear (0-based; any index for a single reduction or CVT: the overall efficiency)

@@ -94,6 +94,16 @@ typedef enum pt_shift_strategy {
 PT_API const char *pt_shift_strategy_name(pt_shift_strategy s);
 PT_API int pt_shift_strategy_parse(const char *name);
 
+/* The energy management of a hybrid (series, parallel, power split; docs/hybrids.md): rule-based
+ * (thermostat for a series hybrid, power follower with electric launch for parallel and power
+ * split) or ECMS (least fuel + s x battery power in each step, s found by bisection for charge
+ * sustenance over the cycle). Other vehicles ignore it. */
+typedef enum pt_energy_control { PT_CONTROL_RULES = 0, PT_CONTROL_ECMS = 1, PT_CONTROL_COUNT_ = 2 } pt_energy_control;
+
+/* Name of a controller ("rules", "ecms"); pt_energy_control_parse returns -1 for an unknown name. */
+PT_API const char *pt_energy_control_name(pt_energy_control c);
+PT_API int pt_energy_control_parse(const char *name);
+
 typedef struct pt_run_opts {
     pt_run_method method;
     pt_fuel_model fuel_model;
@@ -119,6 +129,8 @@ typedef struct pt_run_opts {
     double max_brake_decel_mps2;      /* friction brake capacity as a deceleration; default 9 */
     double regen_min_speed_mps;       /* BEV: no regeneration below this speed; default 1.5 */
     int strict;                       /* 1: a run that misses the trace returns PT_ERR_INFEASIBLE */
+    pt_energy_control controller;     /* hybrids: rules (default) or ecms */
+    double ecms_equivalence;          /* ECMS equivalence factor s; 0 (default): searched for charge balance */
 } pt_run_opts;
 
 /* Defaults as documented above (method backward, map fuel model, default shifting). The
@@ -131,8 +143,8 @@ PT_API pt_run_opts pt_run_opts_default(void);
 /* Where the energy went, J, over the whole run. Sources: fuel_j (chemical, LHV) and
  * battery_j (electrochemical, integral of OCV x current; negative when the run charged it).
  *   fuel_j + battery_j = aero_j + rolling_j + grade_j + kinetic_j + braking_j
- *                        + driveline_loss_j + engine_loss_j + motor_loss_j + battery_loss_j
- *                        + accessory_j + residual_j
+ *                        + driveline_loss_j + engine_loss_j + motor_loss_j + generator_loss_j
+ *                        + battery_loss_j + accessory_j + residual_j
  * where residual_j is the rounding left over (the audit check). kinetic_j is the net change of
  * translational and rotating kinetic energy (about 0 for a cycle that ends at rest). */
 typedef struct pt_energy_audit {
@@ -140,6 +152,7 @@ typedef struct pt_energy_audit {
     double aero_j, rolling_j, grade_j, kinetic_j, braking_j;
     double driveline_loss_j, engine_loss_j, motor_loss_j, battery_loss_j, accessory_j;
     double regen_j;          /* electrical energy recovered into the battery terminals */
+    double generator_loss_j; /* hybrids: the second machine's loss (series generator, MG1); a sink */
     double residual_j;
 } pt_energy_audit;
 
@@ -186,6 +199,15 @@ typedef struct pt_run_summary {
      * the share of the distance driven with the lock-up clutch closed (NaN without a converter) */
     double shift_loss_j, shift_unpaid_j;
     double converter_loss_j, lockup_share;
+    /* hybrids (docs/hybrids.md; 0 otherwise): engine starts, the time driven with the engine off
+     * (electric drive: moving, wheels driven), the electrical energy the machines returned while
+     * braking, the mechanical power circulated through the power-split machines (MG1 motoring
+     * while MG2 generates: the smaller of the two), the fuel corrected for the battery's net
+     * energy (pt_soc_corrected_fuel_kg), and the ECMS equivalence factor used (NaN for rules) */
+    int engine_starts;
+    double traction_s;                   /* time with the wheels driven (wheel power > 0) */
+    double electric_drive_s, regen_recovered_j, power_circulation_j;
+    double soc_corrected_fuel_kg, ecms_equivalence;
 } pt_run_summary;
 
 /* One recorded step (at the end of each cycle interval, and at t0). */
@@ -238,7 +260,6 @@ typedef struct pt_drive pt_drive;
 
 /* Validates opts against the model and builds the run set-up. Errors: PT_ERR_MISSING with field
  * "engine.fuel_map_file" (map model without a map), "battery" (BEV without a battery),
- * PT_ERR_UNSUPPORTED with field "hybrid.architecture" (hybrids: a later issue),
  * PT_ERR_OUT_OF_RANGE with the option's name for a bad option value, PT_ERR_NO_MEMORY. */
 PT_API pt_status pt_drive_create(const pt_model *model, const pt_run_opts *opts, pt_drive **out, pt_diag *diag);
 PT_API void pt_drive_destroy(pt_drive *drive);

@@ -424,10 +424,52 @@ typedef enum pt_architecture {
     PT_ARCH_POWER_SPLIT = 4
 } pt_architecture;
 
+/* Where the traction motor of a parallel hybrid sits (hybrid.motor_position): P0 belt-driven on
+ * the engine's front end, P1 on the crankshaft, P2 between the disconnect clutch and the gearbox
+ * input, P3 at the gearbox output, P4 on the wheels (its own axle or hub). */
+typedef enum pt_motor_position {
+    PT_MOTOR_P0 = 0, PT_MOTOR_P1 = 1, PT_MOTOR_P2 = 2, PT_MOTOR_P3 = 3, PT_MOTOR_P4 = 4
+} pt_motor_position;
+
+/* The energy-management controller's settings (hybrid.controller; docs/hybrids.md). */
+typedef struct pt_hybrid_controller_def {
+    double soc_target;                 /* charge-sustaining target of the power follower and ECMS */
+    double soc_on, soc_off;            /* series thermostat: engine on below soc_on, off above soc_off */
+    double electric_launch_speed_mps;  /* parallel/split: electric drive below this speed */
+    double electric_power_w;           /* parallel/split: electric drive below this wheel power */
+    double engine_min_power_w;         /* power follower: the engine runs at least this (0: 10 % of peak) */
+    double genset_power_w;             /* series thermostat: genset power (0: the engine's best efficiency point) */
+    double charge_power_w_per_soc;     /* power follower: extra engine power per unit SOC below the target */
+    double soc_tolerance;              /* ECMS: |soc_end - soc_start| the equivalence search accepts */
+} pt_hybrid_controller_def;
+
+#define PT_HYBRID_CONTROLLER_DEF_FIELDS(X)                                                                      \
+    X(NUM, soc_target, "soc_target", "-", 1, 0.6, PT_DEFAULT, NULL, "0 to 1", _,                              \
+      "charge-sustaining SOC target (power follower, ECMS)")                                                 \
+    X(NUM, soc_on, "soc_on", "-", 1, 0.5, PT_DEFAULT, NULL, "0 to 1", _, "thermostat: engine on below this SOC") \
+    X(NUM, soc_off, "soc_off", "-", 1, 0.7, PT_DEFAULT, NULL, "soc_on to 1", _,                               \
+      "thermostat: engine off above this SOC")                                                               \
+    X(NUM, electric_launch_speed_mps, "electric_launch_speed_kmh", "km/h", 1.0 / 3.6, 25, PT_DEFAULT, NULL,    \
+      ">= 0", _, "electric drive below this speed (parallel, power split)")                                 \
+    X(NUM, electric_power_w, "electric_power_kw", "kW", 1000, 6, PT_DEFAULT, NULL, ">= 0", _,                 \
+      "electric drive below this wheel power (parallel, power split)")                                      \
+    X(NUM, engine_min_power_w, "engine_min_power_kw", "kW", 1000, 0, PT_DEFAULT, "10 % of peak power", ">= 0", \
+      _, "power follower: least engine power when on")                                                      \
+    X(NUM, genset_power_w, "genset_power_kw", "kW", 1000, 0, PT_DEFAULT, "best-efficiency point", ">= 0", _,  \
+      "series thermostat: engine-generator power when on")                                                  \
+    X(NUM, charge_power_w_per_soc, "charge_power_kw_per_soc", "kW", 1000, 100, PT_DEFAULT, NULL, ">= 0", _,    \
+      "power follower: extra engine power per unit SOC below the target")                                   \
+    X(NUM, soc_tolerance, "soc_tolerance", "-", 1, 0.002, PT_DEFAULT, NULL, "> 0", _,                         \
+      "ECMS: accepted |SOC end - SOC start| of the equivalence-factor search")
+
 typedef struct pt_hybrid_def {
     pt_architecture architecture;      /* default: conventional with an engine, BEV without */
     int ring_teeth, sun_teeth;         /* power-split planetary */
+    double mg2_reduction;              /* power split: MG2 speed / ring speed (1: MG2 on the ring) */
+    pt_motor_position motor_position;  /* parallel: where the motor sits */
+    double motor_ratio;                /* parallel: motor speed / speed of the shaft it drives */
     pt_motor_def generator;            /* second machine (series generator, MG1) */
+    pt_hybrid_controller_def controller;
 } pt_hybrid_def;
 
 /* The keys of the `hybrid:` section; `hybrid.generator:` takes the X rows of PT_MOTOR_DEF_FIELDS. */
@@ -437,7 +479,13 @@ typedef struct pt_hybrid_def {
     X(INT, ring_teeth, "ring_teeth", "-", 1, 0, PT_DEFAULT, NULL, "> 0", _,                               \
       "power-split planetary ring gear teeth")                                                            \
     X(INT, sun_teeth, "sun_teeth", "-", 1, 0, PT_DEFAULT, NULL, "> 0", _,                                 \
-      "power-split planetary sun gear teeth")
+      "power-split planetary sun gear teeth")                                                             \
+    X(NUM, mg2_reduction, "mg2_reduction", "-", 1, 1, PT_DEFAULT, NULL, "> 0", _,                          \
+      "power split: MG2 speed over ring speed (Gen3 reduction 58/22 = 2.636)")                            \
+    X(ENUM, motor_position, "motor_position", "-", 1, PT_MOTOR_P2, PT_DEFAULT, NULL, "", "p0|p1|p2|p3|p4", \
+      "parallel: where the motor sits")                                                                   \
+    X(NUM, motor_ratio, "motor_ratio", "-", 1, 1, PT_DEFAULT, NULL, "> 0", _,                              \
+      "parallel: motor speed over the speed of the shaft it couples to")
 
 typedef struct pt_vehicle_def {
     char name[PT_NAME_MAX];

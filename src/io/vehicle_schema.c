@@ -49,7 +49,7 @@ const char *const pti_vehicle_sections[] = {
     "environment", "vehicle", "vehicle.rolling_resistance", "vehicle.road_load", "tyres", "engine",
     "engine.full_load_torque", "engine.closed_throttle_torque", "fuel", "transmission", "transmission.clutch",
     "transmission.clutch.spring", "transmission.converter", "transmission.shift",
-    "driveline", "motor", "battery", "hybrid", "hybrid.generator", "fastsim", NULL};
+    "driveline", "motor", "battery", "hybrid", "hybrid.generator", "hybrid.controller", "fastsim", NULL};
 
 const key_spec pti_vehicle_keys[] = {
     {"name", KT_STR, OFF(name), 0, 0, 1.0, NULL, FL_NONE, 0, "vehicle name", "text", "", 0.0, PT_DERIVED,
@@ -115,6 +115,11 @@ const key_spec pti_vehicle_keys[] = {
     PT_MOTOR_DEF_FIELDS(ROW, PT_DEF_SKIP)
 #undef MEANING
 #define MEANING(m) m
+#undef SEC
+#undef SECTION
+#define SEC "hybrid.controller."
+#define SECTION hybrid.controller
+    PT_HYBRID_CONTROLLER_DEF_FIELDS(ROW)
 #undef SEC
 #undef SECTION
     /* FASTSim's 1-s model (pt_fastsim.h, docs/fastsim.md) */

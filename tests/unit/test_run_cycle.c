@@ -320,14 +320,18 @@ static void test_cvt_and_unsupported(void **state)
     assert_near(efcc.energy.residual_j, 0.0, 1e-9 * efcc.energy.fuel_j);
     pt_series_destroy(c);
     unload(&f);
-    /* as shipped (power split): a clear "not yet" */
-    load("data/vehicles/prius_hybrid.yaml", NULL, 0, &f);
+    /* as shipped (power split) the run drives the hybrid (tests/unit/test_hybrid.c); without
+     * its planetary's teeth a power split is refused, naming the key */
+    const char *no_gen[] = {"hybrid.ring_teeth=0"};
+    load("data/vehicles/prius_hybrid.yaml", no_gen, 1, &f);
     pt_drive *d;
     pt_diag diag;
     pt_diag_clear(&diag);
     o = pt_run_opts_default();
-    assert_int_equal(pt_drive_create(f.model, &o, &d, &diag), PT_ERR_UNSUPPORTED);
-    assert_string_equal(diag.field, "hybrid.architecture");
+    pt_status st = pt_drive_create(f.model, &o, &d, &diag);
+    if (st == PT_OK) pt_drive_destroy(d);
+    assert_int_equal(st, PT_ERR_MISSING);
+    assert_string_equal(diag.field, "hybrid.ring_teeth");
     unload(&f);
 }
 

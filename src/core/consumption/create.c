@@ -357,6 +357,10 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         pt_drive_destroy(d);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
+    if (ptr == PT_POWERTRAIN_HYBRID && (st = pti_hybrid_setup(d, diag)) != PT_OK) { /* src/core/hybrid */
+        pt_drive_destroy(d);
+        return st;
+    }
     *out = d;
     return PT_OK;
 }

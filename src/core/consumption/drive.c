@@ -36,6 +36,7 @@
  */
 #include "drive_internal.h"
 #include "../base/distance_internal.h"
+#include "pt/pt_hybrid.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -311,6 +312,10 @@ void pti_controller_default(pt_drive *d)
 static void step_any(const pt_drive *d, run_state *s, double v0, double v1, double dt, double grade, step_out *r)
 {
     step_begin(d, v0, v1, dt, grade, r);
+    if (d->hy.arch != PT_ARCH_CONVENTIONAL) {
+        pti_hybrid_step(d, s, r); /* a hybrid: its controller and powertrain (src/core/hybrid) */
+        return;
+    }
     double engine_share = d->controller.engine_share(d, s, r, d->controller.user);
     if (engine_share > 0.0) path_engine(d, s, r);
     else path_machine(d, s, r);
@@ -373,7 +378,9 @@ static void commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_su
     e->braking_j += r->p_brake * dt;
     e->driveline_loss_j += r->p_dl_loss * dt;
     sum->distance_m += vm * dt;
-    if (d->electric) {
+    if (d->hy.arch != PT_ARCH_CONVENTIONAL) {
+        pti_hybrid_commit(d, s, r, sum);
+    } else if (d->electric) {
         e->accessory_j += r->p_acc * dt;
         e->motor_loss_j += (r->p_el - r->p_m) * dt;
         e->battery_loss_j += r->i_a * r->i_a * r->r_ohm * dt;
@@ -443,7 +450,7 @@ static void fill_sample(const pt_drive *d, const run_state *s, const step_out *r
     o->motor_torque_nm = r->t_m;
     o->motor_power_w = r->p_m;
     o->battery_power_w = r->p_batt;
-    o->soc = d->electric ? s->soc : (double)NAN;
+    o->soc = d->electric || d->hy.arch != PT_ARCH_CONVENTIONAL ? s->soc : (double)NAN;
     o->brake_power_w = r->p_brake;
     o->pedal = r->pedal;
 }
@@ -1113,11 +1120,12 @@ static void run_bev_backward(const pt_drive *d, const pt_series *c, run_state *s
     run_lean_backward(d, c, s, tr, sum, 1);
 }
 
-pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum,
-                       pt_diag *diag)
+/* one run over the cycle; ecms_s: a hybrid's ECMS equivalence factor */
+static pt_status run_cycle(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum,
+                           pt_diag *diag, double ecms_s)
 {
-    if (!d || !c || !sum) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
     memset(sum, 0, sizeof *sum);
+    int hybrid = d->hy.arch != PT_ARCH_CONVENTIONAL;
     const pt_model *m = d->model;
     run_state s;
     memset(&s, 0, sizeof s);
@@ -1129,7 +1137,8 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
     pt_table_hint_init(&s.mot_hint);
     pt_table_hint_init(&s.env_hint);
     pt_table_hint_init(&s.ocv_hint);
-    s.soc = d->electric ? m->def.battery.soc_initial : (double)NAN;
+    s.soc = d->electric || hybrid ? m->def.battery.soc_initial : (double)NAN;
+    s.ecms_s = ecms_s;
     s.need_pedal = rec != NULL || d->opts.shift == PT_SHIFT_LOAD || d->opts.shift == PT_SHIFT_AGC;
     sum->soc_start = s.soc;
     sum->duration_s = pt_series_duration_s(c);
@@ -1145,7 +1154,7 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
     double integ = 0.0;
     tractive_acc tr;
     memset(&tr, 0, sizeof tr);
-    int backward_fast = d->opts.method == PT_METHOD_BACKWARD && !rec && !d->loss_model;
+    int backward_fast = d->opts.method == PT_METHOD_BACKWARD && !rec && !d->loss_model && !hybrid;
     /* the lean loop knows the interruption's cost, not a converter's or a clutch-to-clutch shift */
     int conv_fast = backward_fast && !d->electric && !d->cvt && d->n_gears > 0 && !d->converter &&
                     !(d->shift_cost && d->shift_kind == PTI_SHIFT_CLUTCH_TO_CLUTCH) &&
@@ -1221,12 +1230,58 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
      * serve at the speeds of the run) and the work counted was never supplied: no efficiency */
     if (!(sum->mean_engine_efficiency <= 1.0)) sum->mean_engine_efficiency = (double)NAN;
     double sinks = e->aero_j + e->rolling_j + e->grade_j + e->kinetic_j + e->braking_j + e->driveline_loss_j +
-                   e->engine_loss_j + e->motor_loss_j + e->battery_loss_j + e->accessory_j;
+                   e->engine_loss_j + e->motor_loss_j + e->generator_loss_j + e->battery_loss_j + e->accessory_j;
     e->residual_j = e->fuel_j + e->battery_j - sinks;
     tractive_finish(&tr, sum->target_distance_m, &sum->tractive);
+    if (hybrid) {
+        double eta = isfinite(sum->mean_engine_efficiency) ? sum->mean_engine_efficiency : d->hy.eta_best;
+        sum->soc_corrected_fuel_kg = pt_soc_corrected_fuel_kg(sum->fuel_kg, e->battery_j, eta, d->lhv);
+        sum->ecms_equivalence = d->opts.controller == PT_CONTROL_ECMS ? ecms_s : (double)NAN;
+        sum->usable_battery_j = d->usable_j;
+    }
     if (d->opts.strict && (sum->trace_miss_steps > 0 || sum->above_full_load_steps > 0))
         return pt_diag_fail(diag, PT_ERR_INFEASIBLE, "cycle", "the vehicle cannot follow the trace", NULL);
     return PT_OK;
+}
+
+/* The ECMS equivalence factor for charge sustenance: the run's SOC change falls as s falls (a
+ * cheaper battery is used more), so s is bisected on [ECMS_S_LO, ECMS_S_HI] until the run ends
+ * within hybrid.controller.soc_tolerance of its start (or for ECMS_ITER runs, then the s of the
+ * smallest SOC change seen). */
+#define ECMS_S_LO 0.5
+#define ECMS_S_HI 8.0
+#define ECMS_ITER 24
+static double ecms_search(const pt_drive *d, const pt_series *c, pt_run_summary *sum)
+{
+    double tol = d->hy.ctl->soc_tolerance, lo = ECMS_S_LO, hi = ECMS_S_HI;
+    double best_s = lo, best_err = (double)INFINITY;
+    for (int it = 0; it < ECMS_ITER; it++) {
+        double mid = it == 0 ? lo : it == 1 ? hi : 0.5 * (lo + hi);
+        run_cycle(d, c, NULL, NULL, sum, NULL, mid);
+        double err = sum->soc_end - sum->soc_start;
+        if (fabs(err) < best_err) {
+            best_err = fabs(err);
+            best_s = mid;
+        }
+        if (fabs(err) <= tol) break;
+        if (it == 0 && err > 0.0) break; /* charges even at the cheapest battery: lo */
+        if (it == 1 && err < 0.0) break; /* depletes even at the dearest: hi */
+        if (it >= 2) {
+            if (err < 0.0) lo = mid;
+            else hi = mid;
+        }
+    }
+    return best_s;
+}
+
+pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum,
+                       pt_diag *diag)
+{
+    if (!d || !c || !sum) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
+    double ecms_s = (double)NAN;
+    if (d->hy.arch != PT_ARCH_CONVENTIONAL && d->opts.controller == PT_CONTROL_ECMS)
+        ecms_s = d->opts.ecms_equivalence > 0.0 ? d->opts.ecms_equivalence : ecms_search(d, c, sum);
+    return run_cycle(d, c, rec, ctx, sum, diag, ecms_s);
 }
 
 pt_status pt_tractive_energy_compute(const pt_model *m, const pt_series *c, pt_tractive_energy *out)

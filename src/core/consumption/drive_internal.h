@@ -11,6 +11,7 @@
 #include "pt/pt_component.h"
 #include "pt/pt_electric.h"
 #include "../vehicle/model_internal.h"
+#include "../hybrid/hybrid_internal.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -64,6 +65,9 @@ struct step_out;
 typedef struct pti_controller {
     double (*engine_share)(const struct pt_drive *d, const struct run_state *s, const struct step_out *r, void *user);
     void *user;
+    /* a hybrid's energy management (src/core/hybrid, hybrid_internal.h): the control of the step
+     * whose wheel demand r holds; s may be changed only in its table hints */
+    pti_hcontrol (*hybrid)(const struct pt_drive *d, struct run_state *s, const struct step_out *r, void *user);
 } pti_controller;
 
 struct pt_drive {
@@ -117,6 +121,7 @@ struct pt_drive {
     int n_batt_lines;
     double inv_q_c;
     double h_over_lg; /* h/(L g) */
+    pti_hybrid hy;    /* hybrids (hy.arch series, parallel, power split): src/core/hybrid */
 };
 
 /* one SOC interval's battery line (d->batt_lines): the interval [LO, HI], the OCV V = V0 + VS soc,
@@ -140,6 +145,10 @@ typedef struct run_state {
     int need_pedal;      /* the pedal is computed only for a recorder and the load/AGC strategies */
     double shift_debt_j; /* clutch-to-clutch shift work not yet paid (beyond full load in its step) */
     double cvt_n;        /* the CVT's overall ratio of the last step (0: none yet) */
+    /* hybrids: the engine ran in the last step, the series thermostat's state, the cycle
+     * interval (a DP controller's stage), the ECMS equivalence factor */
+    int engine_was_on, thermostat_on, stage;
+    double ecms_s;
 } run_state;
 
 /* all that one step computes */
@@ -160,6 +169,10 @@ typedef struct step_out {
     double p_shift;      /* clutch-to-clutch shift work paid in this step (part of p_dl_loss) */
     double shift_debt_j; /* run_state.shift_debt_j after the step */
     double shift_fuel_kg; /* an interruption's idle fuel (in fuel_kgps x dt) */
+    /* hybrids: the second machine (generator, MG1: speed, torque, mechanical and electrical
+     * power), the power circulated in the split, the wheel power (> 0 driving), the
+     * electrochemical battery power V_oc I */
+    double w_g, t_g, p_g, p_g_el, p_circ, p_wheel, p_chem;
 } step_out;
 
 
@@ -244,6 +257,18 @@ PTI_HOT double pti_lmap_eval(const pti_lmap *lm, double x, double y, long *oor)
 /* drive.c: the controller for the vehicle's paths (all engine; all machine for a BEV) */
 void pti_controller_default(pt_drive *d);
 
+/* ---- hybrids (src/core/hybrid) ------------------------------------------------------ */
+/* hybrid_step.c: the set-up (after the engine's in pt_drive_create: the EFCC, gears); the
+ * powertrain of a step for control u (r from step_begin: speeds, road load; fills the rest of r);
+ * the step with the drive's controller; its sums into the summary and the state */
+pt_status pti_hybrid_setup(pt_drive *d, pt_diag *diag);
+void pti_hybrid_eval(const pt_drive *d, run_state *s, step_out *r, pti_hcontrol u);
+void pti_hybrid_step(const pt_drive *d, run_state *s, step_out *r);
+void pti_hybrid_commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_summary *sum);
+/* hybrid_control.c: the controllers (pt_drive.controller.hybrid) */
+pti_hcontrol pti_hybrid_rules(const pt_drive *d, run_state *s, const step_out *r, void *user);
+pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r, void *user);
+
 /* create.c */
 /* prepares t (may be NULL) for the lean loops; PT_ERR_NO_MEMORY when out of memory;
  * pti_lmap_free releases it */
@@ -251,6 +276,8 @@ pt_status pti_lmap_build(const pt_table2d *t, pti_lmap *lm);
 void pti_lmap_free(pti_lmap *lm);
 
 /* shift.c */
+/* the EFCC's speed at engine power p (linear between its points, held at its ends) */
+double pti_efcc_speed(const pt_drive *d, double p);
 void pti_gear_eval(const pt_drive *d, double t_w, double w_w, double n, double k_d, double k_o, double reserve,
                    int conv_open, pt_table_hint *fh, pt_table_hint *flh, gear_point *p);
 int pti_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double f_res, double *pedal_out,

@@ -14,7 +14,7 @@
 #include <math.h>
 #include <string.h>
 
-static double efcc_speed(const pt_drive *d, double p)
+double pti_efcc_speed(const pt_drive *d, double p)
 {
     const pt_efcc *e = &d->efcc;
     if (e->n < 2) return d->w_idle;
@@ -148,7 +148,7 @@ int pti_choose_gear(const pt_drive *d, run_state *s, double vm, double a, double
             if (k > 0 && w_w * d->ratio[k] < d->w_down) continue; /* do not lug the engine */
             double cost;
             if (perf) cost = -(q.t_max - q.t_e) * d->ratio[k]; /* the largest wheel-torque reserve */
-            else if (strat == PT_SHIFT_EFCC) cost = fabs(q.w_e - efcc_speed(d, q.t_e * q.w_e));
+            else if (strat == PT_SHIFT_EFCC) cost = fabs(q.w_e - pti_efcc_speed(d, q.t_e * q.w_e));
             else cost = q.fuel;
             if (cost < best) {
                 best = cost;
@@ -222,7 +222,7 @@ double pti_choose_cvt_ratio(const pt_drive *d, run_state *s, double vm, double a
         double pedal = fmax(0.0, fmin(1.0, p_e / (tmax_here * d->w_peak_power)));
         w_t = d->w_idle + pedal * (d->w_peak_power - d->w_idle);
     } else {
-        w_t = efcc_speed(d, p_e);
+        w_t = pti_efcc_speed(d, p_e);
     }
     if (w_t < d->w_idle) w_t = d->w_idle;
     *pedal_out = 0.0;

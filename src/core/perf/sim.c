@@ -569,6 +569,11 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     /* the one decision of what is simulated (pt_model_powertrain, as the cycle run) */
     pt_powertrain ptr;
     pt_status pst = pt_model_powertrain(m, &ptr, diag);
+    if (pst == PT_OK && ptr == PT_POWERTRAIN_HYBRID)
+        pst = pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "hybrid.architecture",
+                           "the performance simulation does not drive hybrids yet (ptsim run does); "
+                           "--set hybrid.architecture=conventional runs the engine path alone",
+                           "conventional or bev");
     if (pst != PT_OK) {
         pt_free(s);
         return pst;

@@ -255,11 +255,23 @@ int pt_model_has_battery(const pt_model *m)
 pt_status pt_model_powertrain(const pt_model *m, pt_powertrain *out, pt_diag *diag)
 {
     pt_architecture arch = m->def.hybrid.architecture;
-    if (arch == PT_ARCH_SERIES || arch == PT_ARCH_PARALLEL || arch == PT_ARCH_POWER_SPLIT)
-        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "hybrid.architecture",
-                            "hybrid vehicles are not simulated yet; "
-                            "--set hybrid.architecture=conventional runs the engine path alone",
-                            "conventional or bev");
+    if (arch == PT_ARCH_SERIES || arch == PT_ARCH_PARALLEL || arch == PT_ARCH_POWER_SPLIT) {
+        if (!pt_model_has_engine(m))
+            return pt_diag_fail(diag, PT_ERR_MISSING, "engine", "a hybrid needs an engine", "an engine section");
+        if (!pt_model_has_motor(m))
+            return pt_diag_fail(diag, PT_ERR_MISSING, "motor", "a hybrid needs a traction motor", "a motor section");
+        if (!pt_model_has_battery(m))
+            return pt_diag_fail(diag, PT_ERR_MISSING, "battery", "a hybrid needs a battery", "a battery section");
+        int gen = m->def.hybrid.generator.max_power_w > 0.0 || m->def.hybrid.generator.envelope_torque.n > 0;
+        if (arch != PT_ARCH_PARALLEL && !gen)
+            return pt_diag_fail(diag, PT_ERR_MISSING, "hybrid.generator",
+                                "a series or power-split hybrid needs its generator (MG1)", "a hybrid.generator section");
+        if (arch == PT_ARCH_POWER_SPLIT && !(m->def.hybrid.ring_teeth > 0 && m->def.hybrid.sun_teeth > 0))
+            return pt_diag_fail(diag, PT_ERR_MISSING, "hybrid.ring_teeth", "a power split needs its planetary's teeth",
+                                "ring_teeth and sun_teeth");
+        if (out) *out = PT_POWERTRAIN_HYBRID;
+        return PT_OK;
+    }
     int electric = arch == PT_ARCH_BEV || !pt_model_has_engine(m);
     if (electric && !pt_model_has_motor(m))
         return pt_diag_fail(diag, PT_ERR_MISSING, "motor", "a battery-electric vehicle needs a motor", NULL);

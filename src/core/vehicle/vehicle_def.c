@@ -53,6 +53,12 @@ static pt_hybrid_def hybrid_default(void)
     memset(&pt_def_, 0, sizeof pt_def_);
     PT_HYBRID_DEF_FIELDS(PT_DEF_FILL)
     pt_def_.generator = pt_motor_def_default();
+    {
+        pt_hybrid_controller_def *c = &pt_def_.controller;
+#define PT_HCTL_FILL(kind, member, key, unit, scale, dflt, dkind, dtext, range, aux, meaning) c->member = (dflt) * (scale);
+        PT_HYBRID_CONTROLLER_DEF_FIELDS(PT_HCTL_FILL)
+#undef PT_HCTL_FILL
+    }
     return pt_def_;
 }
 
@@ -307,6 +313,30 @@ static pt_status check_transmission(const pt_transmission_def *t, pt_diag *diag)
     return PT_OK;
 }
 
+/* the hybrid.controller keys: SOC settings are fractions, the thermostat's band is ordered, the
+ * powers and speeds are not negative */
+static pt_status check_hybrid_controller(const pt_hybrid_controller_def *c, pt_diag *diag)
+{
+    static const char *const frac_keys[] = {"hybrid.controller.soc_target", "hybrid.controller.soc_on",
+                                            "hybrid.controller.soc_off"};
+    const double frac[] = {c->soc_target, c->soc_on, c->soc_off};
+    for (int k = 0; k < 3; k++)
+        if (!(frac[k] >= 0.0 && frac[k] <= 1.0))
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, frac_keys[k], "must be a fraction", frac[k], "0 to 1");
+    if (!(c->soc_off >= c->soc_on))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "hybrid.controller.soc_off",
+                                  "must not be below soc_on", c->soc_off, ">= soc_on");
+    PTI_CHECK(pti_need_nonneg(c->electric_launch_speed_mps, "hybrid.controller.electric_launch_speed_kmh", diag));
+    PTI_CHECK(pti_need_nonneg(c->electric_power_w, "hybrid.controller.electric_power_kw", diag));
+    PTI_CHECK(pti_need_nonneg(c->engine_min_power_w, "hybrid.controller.engine_min_power_kw", diag));
+    PTI_CHECK(pti_need_nonneg(c->genset_power_w, "hybrid.controller.genset_power_kw", diag));
+    PTI_CHECK(pti_need_nonneg(c->charge_power_w_per_soc, "hybrid.controller.charge_power_kw_per_soc", diag));
+    if (!(c->soc_tolerance > 0.0 && c->soc_tolerance < 1.0))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "hybrid.controller.soc_tolerance", "must be a small fraction",
+                                  c->soc_tolerance, "0 < tolerance < 1");
+    return PT_OK;
+}
+
 pt_status pt_vehicle_def_validate_road(const pt_vehicle_def *d, pt_diag *diag)
 {
     if (!d) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL vehicle description", NULL);
@@ -389,6 +419,16 @@ pt_status pt_vehicle_def_validate_road(const pt_vehicle_def *d, pt_diag *diag)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "hybrid.architecture", "unknown architecture", NULL);
     if (d->hybrid.ring_teeth < 0 || d->hybrid.sun_teeth < 0)
         return pt_diag_fail(diag, PT_ERR_OUT_OF_RANGE, "hybrid.ring_teeth", "tooth numbers must be positive", "> 0");
+    if (!(d->hybrid.mg2_reduction > 0.0))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "hybrid.mg2_reduction", "must be positive",
+                                  d->hybrid.mg2_reduction, "> 0");
+    if (!(d->hybrid.motor_ratio > 0.0))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "hybrid.motor_ratio", "must be positive",
+                                  d->hybrid.motor_ratio, "> 0");
+    if ((int)d->hybrid.motor_position < PT_MOTOR_P0 || (int)d->hybrid.motor_position > PT_MOTOR_P4)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "hybrid.motor_position", "unknown motor position",
+                            "p0, p1, p2, p3 or p4");
+    PTI_CHECK(check_hybrid_controller(&d->hybrid.controller, diag));
 
     return PT_OK;
 }

@@ -1,0 +1,138 @@
+/* hybrid_control.c - the energy management of a hybrid (MODELS.md 7.6; Guzzella & Sciarretta
+ * ch. 7; docs/hybrids.md): the controllers that choose a step's control (pti_hcontrol), and the
+ * step that evaluates it (pti_hybrid_eval, hybrid_step.c) with a fall-back when the powertrain
+ * cannot follow it.
+ *   rules  series: thermostat - the engine-generator set at hybrid.controller.genset_power_kw
+ *          (default the engine's best-efficiency EFCC point) from SOC below soc_on until SOC
+ *          above soc_off. Parallel and power split: power follower - electric drive at rest,
+ *          below electric_launch_speed_kmh or below electric_power_kw of wheel power while SOC is
+ *          above soc_on; otherwise the engine gives the wheel power (over the reduction's
+ *          efficiency) plus the accessories plus charge_power_kw_per_soc x (soc_target - SOC),
+ *          within [engine_min_power_kw, peak power]; braking: engine off.
+ *   ecms   least equivalent power P_fuel + s P_batt over the candidate controls (engine off, and
+ *          on at powers 0 to peak in equal steps and at the power follower's demand), P_fuel the
+ *          fuel's LHV power, P_batt the electrochemical battery power V_oc I (> 0 discharging).
+ *          s (dimensionless) in run_state.ecms_s: pt_drive_run finds it by bisection so that the
+ *          run ends at its starting SOC within hybrid.controller.soc_tolerance.
+ * The fall-back: a control that is infeasible (a machine or battery limit) is replaced by the
+ * feasible candidate closest in engine power (engine off counting as -1 W); when none is, the
+ * step stays infeasible and the run lowers its end speed (drive.c, step_take).
+ */
+#include "../consumption/drive_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+static const char *const control_names[PT_CONTROL_COUNT_] = {"rules", "ecms"};
+
+const char *pt_energy_control_name(pt_energy_control c)
+{
+    return c >= 0 && c < PT_CONTROL_COUNT_ ? control_names[c] : "rules";
+}
+
+int pt_energy_control_parse(const char *name)
+{
+    for (int i = 0; name && i < PT_CONTROL_COUNT_; i++)
+        if (strcmp(name, control_names[i]) == 0) return i;
+    return -1;
+}
+
+/* the wheel power the controller sees: the step's demand with the neutral mass factor */
+static double demand_w(const pt_drive *d, const step_out *r)
+{
+    return (d->m_kg * d->gamma_neutral * r->a + r->f_roll + r->f_aero + r->f_grade) * r->vm;
+}
+
+/* the engine power that meets the wheel demand and the accessories */
+static double follower_w(const pt_drive *d, const step_out *r)
+{
+    return demand_w(d, r) / d->hy.eta_d + d->acc_w;
+}
+
+/* the candidate controls: engine off; on at PTI_HYBRID_CANDIDATES - 2 powers from 0 to peak;
+ * on at the follower's power */
+static int candidates(const pt_drive *d, const step_out *r, pti_hcontrol *u)
+{
+    int n = 0, levels = PTI_HYBRID_CANDIDATES - 2;
+    u[n].engine_on = 0;
+    u[n++].p_e_w = 0.0;
+    for (int k = 0; k < levels; k++) {
+        u[n].engine_on = 1;
+        u[n++].p_e_w = d->hy.p_peak_w * k / (levels - 1);
+    }
+    double p = follower_w(d, r);
+    if (p > 0.0) {
+        u[n].engine_on = 1;
+        u[n++].p_e_w = fmin(p, d->hy.p_peak_w);
+    }
+    return n;
+}
+
+pti_hcontrol pti_hybrid_rules(const pt_drive *d, run_state *s, const step_out *r, void *user)
+{
+    (void)user;
+    const pti_hybrid *h = &d->hy;
+    const pt_hybrid_controller_def *c = h->ctl;
+    pti_hcontrol u = {0, 0.0};
+    if (h->arch == PT_ARCH_SERIES) {
+        if (s->thermostat_on || s->soc < c->soc_on) {
+            u.engine_on = 1;
+            u.p_e_w = h->p_genset_w;
+        }
+        return u;
+    }
+    double p_w = demand_w(d, r);
+    if ((r->v0 == 0.0 && r->v1 == 0.0) || p_w <= 0.0) return u;
+    if ((r->vm < c->electric_launch_speed_mps || p_w < c->electric_power_w) && s->soc > c->soc_on) return u;
+    double p = follower_w(d, r) + c->charge_power_w_per_soc * (c->soc_target - s->soc);
+    u.engine_on = 1;
+    u.p_e_w = p < h->p_min_w ? h->p_min_w : p > h->p_peak_w ? h->p_peak_w : p;
+    return u;
+}
+
+pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r, void *user)
+{
+    pti_hcontrol u[PTI_HYBRID_CANDIDATES];
+    int n = candidates(d, r, u);
+    double best = (double)INFINITY;
+    int kb = -1;
+    for (int k = 0; k < n; k++) {
+        step_out t = *r;
+        run_state c = *s;
+        pti_hybrid_eval(d, &c, &t, u[k]);
+        if (!t.feasible) continue;
+        double j = t.fuel_kgps * d->lhv + s->ecms_s * t.p_chem;
+        if (j < best) {
+            best = j;
+            kb = k;
+        }
+    }
+    return kb >= 0 ? u[kb] : pti_hybrid_rules(d, s, r, user);
+}
+
+static double control_power(pti_hcontrol u) { return u.engine_on ? u.p_e_w : -1.0; }
+
+void pti_hybrid_step(const pt_drive *d, run_state *s, step_out *r)
+{
+    const step_out base = *r;
+    pti_hcontrol u = d->controller.hybrid(d, s, &base, d->controller.user);
+    run_state c = *s;
+    pti_hybrid_eval(d, &c, r, u);
+    if (!r->feasible) {
+        pti_hcontrol cand[PTI_HYBRID_CANDIDATES];
+        int n = candidates(d, &base, cand);
+        double best = (double)INFINITY;
+        for (int k = 0; k < n; k++) {
+            step_out t = base;
+            run_state cs = *s;
+            pti_hybrid_eval(d, &cs, &t, cand[k]);
+            double dist = fabs(control_power(cand[k]) - control_power(u));
+            if (t.feasible && dist < best) {
+                best = dist;
+                *r = t;
+                c = cs;
+            }
+        }
+    }
+    *s = c;
+}

@@ -1,0 +1,56 @@
+/* hybrid_internal.h - the hybrid run's set-up and its control (not installed). The step and the
+ * controllers live in src/core/hybrid (hybrid_step.c, hybrid_control.c); their entry points are
+ * declared in src/core/consumption/drive_internal.h, which embeds pti_hybrid in pt_drive.
+ *
+ * The control of one step is pti_hcontrol: the engine on or off and the engine power asked of it
+ * (series and power split: the engine runs at the point of its efficient fuel consumption curve
+ * for that power; parallel: at the speed the gear sets, the torque P / w within full load). The
+ * step function pti_hybrid_eval computes the whole powertrain (engine, machines, battery,
+ * brakes) for a given control; every controller chooses a control and the step is evaluated by
+ * that one function:
+ *   rules  pti_hybrid_rules: thermostat (series), power follower with electric launch (parallel,
+ *          power split);
+ *   ecms   pti_hybrid_ecms: the least fuel power + s x battery (electrochemical) power over a
+ *          candidate set of controls, s in run_state.ecms_s (pt_drive_run searches it);
+ *   a DP controller plugs into the same slot (pt_drive.controller.hybrid): a table u[stage][soc] of the
+ *          optimal control per stage (the cycle interval run_state.stage) and SOC grid point,
+ *          interpolated in SOC at run_state.soc, returned as a pti_hcontrol; the step is then
+ *          evaluated by pti_hybrid_eval like the others, so the DP's cost model and the run are
+ *          one physics.
+ */
+#ifndef PT_HYBRID_INTERNAL_H
+#define PT_HYBRID_INTERNAL_H
+
+#include "pt/pt_vehicle.h"
+
+/* the control of one step */
+typedef struct pti_hcontrol {
+    int engine_on;
+    double p_e_w; /* engine power asked (>= 0) when on */
+} pti_hcontrol;
+
+#define PTI_HYBRID_CANDIDATES 16 /* ECMS and the rules' fall-back: engine off + 15 engine powers */
+
+/* the hybrid run set-up (pti_hybrid_setup; arch = PT_ARCH_CONVENTIONAL for other vehicles) */
+typedef struct pti_hybrid {
+    pt_architecture arch;
+    pt_motor_position pos;     /* parallel */
+    int input_coupled;         /* parallel P0, P1, P2: the motor on the gearbox input shaft */
+    int engine_decouples;      /* parallel P2, P3, P4: a clutch lets the engine stop while moving */
+    double motor_ratio;        /* parallel: motor speed / its shaft's speed */
+    double k;                  /* power split: Z_ring / Z_sun */
+    double mg2_n;              /* power split: MG2 speed / ring speed */
+    double n_final;            /* final drive ratio */
+    double eta_d, eta_o;       /* single reductions (final drive, motor reduction): drive, overrun */
+    double motor_n;            /* series, P3, P4: motor speed / wheel speed */
+    double gamma;              /* series and power split: the mass factor (wheel side and MG2/motor) */
+    double p_peak_w;           /* engine peak power */
+    double p_best_w;           /* the EFCC power of best engine efficiency */
+    double eta_best;           /* that efficiency */
+    double p_min_w;            /* power follower's least engine power */
+    double p_genset_w;         /* thermostat's genset power */
+    double inv_q_c;            /* 1 / (capacity in A s) */
+    const pt_hybrid_controller_def *ctl;
+} pti_hybrid;
+
+#endif
