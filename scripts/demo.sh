@@ -12,7 +12,7 @@ echo
 echo "== ptsim run compact_gasoline.yaml --cycle wltc3b --out $out"
 "$ptsim" run "$vehicle" --cycle wltc3b --out "$out"
 echo
-echo "== summary over wltc3b (backward and forward methods, shift strategies, a battery-electric car)"
+echo "== summary over wltc3b (backward and forward methods, shift strategies, a battery-electric car, a hybrid)"
 printf '%-34s %10s %9s %9s %11s %11s\n' "run" "L/100km" "mpg_us" "CO2_g/km" "kWh/100km" "misses"
 row() {
     label=$1
@@ -33,5 +33,6 @@ row "compact, 4-speed automatic" "$root/data/vehicles/compact_automatic.yaml" --
 row "compact, 6-speed dual-clutch" "$root/data/vehicles/compact_dct.yaml" --cycle wltc3b
 row "diesel compact" "$root/data/vehicles/diesel_car.yaml" --cycle wltc3b
 row "BEV compact (mpg column: mpgge)" "$root/data/vehicles/bev_compact.yaml" --cycle wltc3b
+row "Prius power-split hybrid, ECMS" "$root/data/vehicles/prius_hybrid.yaml" --cycle wltc3b --controller ecms
 echo
 echo "plots and CSV are in $out: run.csv, run_speed, run_bsfc_map, run_energy (.svg, .png)"

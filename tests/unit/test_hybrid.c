@@ -118,6 +118,7 @@ static void test_step_identities(void **state)
                         pti_hybrid_eval(d, &s, &r, u);
                         double scale = fabs(r.p_wheel) + fabs(r.p_e) + fabs(r.p_m) + fabs(r.p_g) + 1.0;
                         assert_true(r.p_dl_loss >= -1e-9 * scale);
+                        if (a < 0.0 && !on) assert_true(r.feasible); /* braking: the friction brake takes the rest */
                         if (h->arch != PT_ARCH_POWER_SPLIT) continue;
                         double w_ring = r.w_m / h->mg2_n;
                         assert_near(r.w_g, (1.0 + h->k) * r.w_e - h->k * w_ring, 1e-9 * (r.w_e + w_ring + 1.0));
@@ -160,6 +161,54 @@ static void test_audit(void **state)
         }
         pt_test_vehicle_free(&tv);
     }
+}
+
+typedef struct trace_rec {
+    int n, braking_miss;
+    double last_target, last_speed;
+} trace_rec;
+
+/* a decelerating target that the vehicle was on at the last sample must be followed (the friction
+ * brake takes what the machines cannot; 9 m/s^2 is beyond every cycle's deceleration), and where
+ * the target does not decelerate the vehicle does not brake either (a step it cannot follow is
+ * lowered to the fastest feasible end speed, which braking always offers: a lowering by more than
+ * 1 m/s in a 1 s step means a braking step was found infeasible) */
+static int trace_cb(void *ctx, const pt_run_sample *smp)
+{
+    trace_rec *t = ctx;
+    if (t->n > 0 && smp->speed_target_mps < t->last_target && fabs(t->last_speed - t->last_target) < 1e-6 &&
+        smp->speed_target_mps - smp->speed_mps > 1e-6)
+        t->braking_miss++;
+    if (t->n > 0 && smp->speed_target_mps >= t->last_target && smp->speed_mps < t->last_speed - 1.0) t->braking_miss++;
+    t->last_target = smp->speed_target_mps;
+    t->last_speed = smp->speed_mps;
+    t->n++;
+    return 0;
+}
+
+/* braking never misses the trace, in every architecture and controller, on the hardest cycle */
+static void test_braking_follows(void **state)
+{
+    (void)state;
+    pt_series *c = cycle("us06");
+    for (int v_i = 0; v_i < 4; v_i++) {
+        pt_test_vehicle tv;
+        pt_test_vehicle_load(HYBRIDS[v_i], NULL, 0, &tv);
+        for (int ctl = 0; ctl < PT_CONTROL_COUNT_; ctl++) {
+            pt_run_opts o = pt_run_opts_default();
+            o.controller = (pt_energy_control)ctl;
+            o.ecms_equivalence = 2.5; /* a fixed factor: one run */
+            pt_drive *d = NULL;
+            assert_int_equal(pt_drive_create(tv.model, &o, &d, NULL), PT_OK);
+            trace_rec t = {0, 0, 0.0, 0.0};
+            pt_run_summary s;
+            assert_int_equal(pt_drive_run(d, c, trace_cb, &t, &s, NULL), PT_OK);
+            assert_int_equal(t.braking_miss, 0);
+            pt_drive_destroy(d);
+        }
+        pt_test_vehicle_free(&tv);
+    }
+    pt_series_destroy(c);
 }
 
 /* ECMS: charge-sustaining within hybrid.controller.soc_tolerance, and no more SOC-corrected fuel
@@ -255,6 +304,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_planetary),         cmocka_unit_test(test_step_identities),
         cmocka_unit_test(test_audit),             cmocka_unit_test(test_ecms),
+        cmocka_unit_test(test_braking_follows),
         cmocka_unit_test(test_regen_worked_example), cmocka_unit_test(test_power_follower),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -160,7 +160,7 @@ static void battery_side(const pt_drive *d, run_state *s, step_out *r, double *t
         if (p_b > pti_battery_discharge_limit_w(b, voc, rr, s->soc) * (1.0 + 1e-9)) r->feasible = 0;
     } else if (p_b < 0.0) {
         double cmax = pti_battery_charge_limit_w(b, voc, rr);
-        if (braking && *t_m < 0.0 && -p_b > cmax && r->p_g_el < 0.0) {
+        if (braking && *t_m < 0.0 && -p_b > cmax && r->engine_on && r->p_g_el < 0.0) {
             r->feasible = 0; /* a generator charging while braking takes no room from regeneration */
         } else if (braking && *t_m < 0.0 && -p_b > cmax) {
             double lo = *t_m, hi = 0.0;
