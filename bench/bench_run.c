@@ -115,6 +115,17 @@ int main(int argc, char **argv)
     pt_model_destroy(am);
     pt_vehicle_doc_destroy(adoc);
     pt_series_destroy(wltc);
+    /* hybrids (docs/hybrids.md): the power split under the rules, and ECMS with its search for the
+     * charge-balancing equivalence factor (every run of the search in the time) */
+    pt_vehicle_doc *hdoc;
+    pt_model *hm;
+    setup("data/vehicles/prius_hybrid.yaml", NULL, 0, &hdoc, &hm);
+    o = pt_run_opts_default();
+    bench("udds power-split HEV, backward, rules", hm, &o, udds);
+    o.controller = PT_CONTROL_ECMS;
+    bench("udds power-split HEV, backward, ECMS with its equivalence search", hm, &o, udds);
+    pt_model_destroy(hm);
+    pt_vehicle_doc_destroy(hdoc);
     pt_model_destroy(m);
     pt_model_destroy(bm);
     pt_model_destroy(lm);
