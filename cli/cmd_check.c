@@ -65,10 +65,8 @@ int cmd_check(int argc, char **argv)
     pt_model *m;
     rc = cli_load_model(c.positional[0], &c, &doc, &m);
     if (rc) return rc;
-    /* a fastsim: section is checked as `run --model fastsim` checks it, but for the hybrids that
-     * model does not simulate yet (their native model is what check describes) */
-    pt_fastsim_powertrain fpt = pt_vehicle_doc_def(doc)->fastsim.powertrain;
-    if (pt_vehicle_doc_has(doc, "fastsim") && fpt != PT_FASTSIM_HEV && fpt != PT_FASTSIM_PHEV) {
+    /* a fastsim: section is checked as `run --model fastsim` checks it */
+    if (pt_vehicle_doc_has(doc, "fastsim")) {
         pt_fastsim *fm = NULL;
         rc = cli_fastsim_model(doc, c.positional[0], &fm);
         pt_fastsim_destroy(fm);

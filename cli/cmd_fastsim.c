@@ -29,8 +29,8 @@ static int fastsim_run(int argc, char **argv)
         "fastsim run", "VEHICLE.yaml --cycle NAME|FILE.csv [--label] [--json] [--out DIR] [--set KEY.PATH=VALUE]...",
         "Run FASTSim's 1-s model (the vehicle's fastsim: section) over a cycle: fuel (mpgge) or battery\n"
         "energy (kWh/mi), trace misses, the energy audit; --label adds FASTSim's label procedure.",
-        "The same as 'ptsim run VEHICLE.yaml --model fastsim'. Conventional and battery-electric vehicles\n"
-        "only; hybrids are read but not yet simulated (exit code 2). See docs/fastsim.md.",
+        "The same as 'ptsim run VEHICLE.yaml --model fastsim'. Every FASTSim powertrain: conventional,\n"
+        "HEV (charge-balanced as FASTSim does), PHEV (from max_soc), BEV and fuel cell. See docs/fastsim.md.",
         1, 1};
     const char *cycle = NULL;
     int label = 0;
@@ -79,15 +79,21 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static const char *pt_name(pt_fastsim_powertrain pt)
+{
+    static const char *const names[] = {"none", "conv", "hev", "phev", "bev"};
+    return pt >= PT_FASTSIM_CONV && pt <= PT_FASTSIM_BEV ? names[pt] : "none";
+}
+
 static int fastsim_batch(int argc, char **argv)
 {
     static const cli_command_info info = {
         "fastsim batch", "DB.csv [--jobs N] [--json] [--out DIR]",
-        "Fleet run: every conventional and battery-electric vehicle of a FASTSim database over udds,\n"
-        "hwfet and us06 with FASTSim's 1-s model, on N worker threads (default 2).",
-        "Hybrids and fuel-cell vehicles are listed as skipped (not yet simulated); a row that cannot be\n"
-        "read is listed with its error. --out DIR writes fastsim_batch.csv. wall_s is the time of the\n"
-        "runs alone (models built and cycles loaded before).",
+        "Fleet run: every vehicle of a FASTSim database (conventional, HEV, PHEV, BEV, fuel cell) over\n"
+        "udds, hwfet and us06 with FASTSim's 1-s model, on N worker threads (default 2).",
+        "A row that cannot be read is listed as skipped, with its error. --out DIR writes\n"
+        "fastsim_batch.csv. wall_s is the time of the runs alone (models built and cycles loaded before).\n"
+        "A vehicle that burns no fuel on a cycle (BEV, a PHEV on the battery) shows kWh/mi there.",
         1, 1};
     int jobs = 2;
     cli_option opts[] = {{"--jobs", OPT_INT, &jobs, "N", "worker threads (1 to 64; default 2)", NULL}};
@@ -182,7 +188,7 @@ static int fastsim_batch(int argc, char **argv)
             for (char *p = name; *p; p++)
                 if (*p == ',' || *p == '"') *p = ' ';
             pt_strbuf_printf(&sb, "%d,%s,%s,%s,%.9g,%.9g,%.9g,%d,%.6g\n", pt_fastsim_db_id(db, r), name,
-                             it->res.powertrain == PT_FASTSIM_BEV ? "bev" : "conv", batch_cycle_names[it->cycle],
+                             pt_name(it->res.powertrain), batch_cycle_names[it->cycle],
                              it->res.distance_mi, it->res.mpgge, it->res.battery_kwh_per_mi, it->res.trace_miss,
                              it->res.trace_miss_max_mps);
         }
@@ -206,7 +212,7 @@ static int fastsim_batch(int argc, char **argv)
             cJSON *e = cJSON_CreateObject();
             cJSON_AddNumberToObject(e, "id", pt_fastsim_db_id(db, r));
             cJSON_AddStringToObject(e, "name", pt_fastsim_db_name(db, r));
-            cJSON_AddStringToObject(e, "powertrain", it->res.powertrain == PT_FASTSIM_BEV ? "bev" : "conv");
+            cJSON_AddStringToObject(e, "powertrain", pt_name(it->res.powertrain));
             cJSON_AddStringToObject(e, "cycle", batch_cycle_names[it->cycle]);
             cli_json_number(e, "distance_mi", it->res.distance_mi);
             cli_json_number(e, "mpgge", it->res.mpgge);
@@ -232,10 +238,11 @@ static int fastsim_batch(int argc, char **argv)
         printf("%4s  %-4s %-42s %12s %12s %12s\n", "id", "type", "name", "udds", "hwfet", "us06");
         for (int mdl = 0; mdl < nmodels; mdl++) {
             int r = model_row[mdl];
-            int bev = items[mdl * BATCH_CYCLES].res.powertrain == PT_FASTSIM_BEV;
-            printf("%4d  %-4s %-42.42s", pt_fastsim_db_id(db, r), bev ? "bev" : "conv", cli_esc(pt_fastsim_db_name(db, r)));
+            printf("%4d  %-4s %-42.42s", pt_fastsim_db_id(db, r), pt_name(items[mdl * BATCH_CYCLES].res.powertrain),
+                   cli_esc(pt_fastsim_db_name(db, r)));
             for (int k = 0; k < BATCH_CYCLES; k++) {
                 const pt_fastsim_result *res = &items[mdl * BATCH_CYCLES + k].res;
+                int bev = res->mpgge == 0.0 && res->powertrain != PT_FASTSIM_CONV;
                 char cellv[40];
                 snprintf(cellv, sizeof cellv, "%.4g%s%s", bev ? res->battery_kwh_per_mi : res->mpgge, bev ? " kWh/mi" : " mpg",
                          res->trace_miss ? "*" : "");

@@ -54,8 +54,8 @@ static int import_fastsim(int argc, char **argv)
         "every FASTSim parameter of the 1-s model, and synthesized native parts (engine curve, gears,\n"
         "motor torque, battery voltage) so that the file passes 'ptsim check'.",
         "The test mass is FASTSim's: vehOverrideKg when given, else its component roll-up.\n"
-        "Hybrids (HEV, PHEV) and fuel-cell vehicles are imported with a note: the fastsim model does not\n"
-        "simulate them yet. Without -o the file is printed on stdout. --list prints the rows.\n"
+        "Every powertrain (Conv, HEV, PHEV, BEV, fuel cell) imports and runs with the fastsim model.\n"
+        "Without -o the file is printed on stdout. --list prints the rows.\n"
         "Example: ptsim import fastsim data/vehicles/fastsim/FASTSim_py_veh_db.csv --id 1 -o corolla.yaml",
         1, 1};
     int id = -1, id_given = 0, list = 0;

@@ -206,6 +206,12 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
         pt_series_destroy(hwfet);
     }
     int bev = res.powertrain == PT_FASTSIM_BEV;
+    int hybrid = res.powertrain == PT_FASTSIM_HEV || res.powertrain == PT_FASTSIM_PHEV;
+    static const char *const pt_json[] = {"none", "conv", "hev", "phev", "bev"};
+    static const char *const pt_text[] = {"none", "conventional", "HEV", "PHEV", "BEV"};
+    const char *pt_name = res.powertrain >= PT_FASTSIM_CONV && res.powertrain <= PT_FASTSIM_BEV ? pt_json[res.powertrain] : "none";
+    const char *pt_long = res.powertrain >= PT_FASTSIM_CONV && res.powertrain <= PT_FASTSIM_BEV ? pt_text[res.powertrain] : "none";
+    int fuel_cell = def->fastsim.fc_eff_type == PT_FASTSIM_FC_H2FC;
     if (rc == CLI_OK && c->out_dir) rc = write_outputs(c->out_dir, &rec, bev, def->name);
     if (rc == CLI_OK) {
         double km = res.distance_m / 1000.0;
@@ -217,7 +223,8 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
             cJSON *o = cJSON_CreateObject();
             cJSON_AddStringToObject(o, "model", "fastsim");
             cJSON_AddStringToObject(o, "vehicle", def->name);
-            cJSON_AddStringToObject(o, "powertrain", bev ? "bev" : "conv");
+            cJSON_AddStringToObject(o, "powertrain", pt_name);
+            cJSON_AddBoolToObject(o, "fuel_cell", fuel_cell);
             cJSON_AddStringToObject(o, "cycle", cycle_arg);
             cli_json_number(o, "distance_km", km);
             cli_json_number(o, "distance_mi", res.distance_mi);
@@ -236,6 +243,14 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
             cli_json_number(o, "wall_kwh_per_100km", moved ? batt_kwh / chg / km * 100.0 : none);
             cli_json_number(o, "soc_start", res.soc_start);
             cli_json_number(o, "soc_end", res.soc_end);
+            if (hybrid) {
+                /* FASTSim's SOC-corrected fuel (estimate_soc_corrected_fuel_kJ) beside the raw figure */
+                double corr_l = res.soc_corrected_fuel_j / 3.6e6 / PT_FASTSIM_KWH_PER_GGE * L_PER_GAL;
+                cli_json_number(o, "charge_balance_runs", res.charge_balance_runs);
+                cli_json_number(o, "soc_corrected_fuel_l", corr_l);
+                cli_json_number(o, "soc_corrected_fuel_l_per_100km", moved ? corr_l / km * 100.0 : none);
+                cli_json_number(o, "soc_corrected_mpgge", moved ? res.soc_corrected_mpgge : none);
+            }
             cli_json_number(o, "trace_miss_max_mps", res.trace_miss_max_mps);
             cli_json_number(o, "trace_miss_steps", res.trace_miss_steps);
             cli_json_number(o, "trace_miss_distance_frac", res.trace_miss_dist_frac);
@@ -279,7 +294,8 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
         /* text: the set (summary.json with it) committed before its files are named */
         if (!c->json && rc == CLI_OK && c->out_dir) rc = cli_outputs_commit();
         if (!c->json && rc == CLI_OK) {
-            printf("vehicle                %s (fastsim model, %s)\n", cli_esc(def->name), bev ? "BEV" : "conventional");
+            printf("vehicle                %s (fastsim model, %s%s)\n", cli_esc(def->name), pt_long,
+                   fuel_cell ? ", fuel cell" : "");
             printf("cycle                  %s: %.3f km in %.0f s\n", cli_esc(cycle_arg), km, res.duration_s);
             if (bev) {
                 printf("battery                %.4f kWh/mi DC, %.2f kWh/100 km at the wall, SOC %.4f -> %.4f\n",
@@ -287,6 +303,14 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
             } else {
                 printf("fuel                   %.4f L gasoline-equivalent, %.3f L/100 km, %.3f mpgge\n", fuel_l,
                        km > 0.0 ? fuel_l / km * 100.0 : 0.0, res.mpgge);
+            }
+            if (hybrid) {
+                printf("battery                %.4f kWh/mi DC, SOC %.4f -> %.4f", res.battery_kwh_per_mi, res.soc_start, res.soc_end);
+                if (res.charge_balance_runs) printf(" (charge balance: %d runs before this one)", res.charge_balance_runs);
+                printf("\n");
+                if (res.powertrain == PT_FASTSIM_HEV)
+                    printf("SOC-corrected fuel     %.3f mpgge (FASTSim's estimate; the line above is raw, as FASTSim reports)\n",
+                           res.soc_corrected_mpgge);
             }
             printf("trace miss             max %.3f m/s, %d steps not met%s\n", res.trace_miss_max_mps, res.trace_miss_steps,
                    res.trace_miss ? " (FASTSim would flag a trace miss)" : "");

@@ -148,9 +148,18 @@ typedef struct pt_fastsim_result {
         fc_loss_j, ke_j, wheel_inertia_j;
     double regen_j;                /* energy recovered by regen at the wheels */
     double energy_audit_error;     /* (inputs - losses) / inputs; FASTSim warns above 2e-3 */
+    /* hybrids */
+    int charge_balance_runs;       /* HEV with FASTSim's initial SOC: runs of the charge-balance loop
+                                    * before the reported run (FASTSim hev_sim_count); else 0 */
+    double soc_corrected_fuel_j;   /* HEV: fuel + the fuel worth of the SOC change, FASTSim's
+                                    * estimate_soc_corrected_fuel_kJ; other powertrains: fuel_j */
+    double soc_corrected_mpgge;    /* miles / (soc_corrected_fuel / 33.7 kWh); 0 without fuel */
 } pt_fastsim_result;
 
-/* Runs the cycle. init_soc: NaN picks FASTSim's choice (Conv: mid-window, BEV: max_soc).
+/* Runs the cycle. init_soc: NaN picks FASTSim's choice (Conv: mid-window; HEV: the charge balance
+ * of FASTSim's sim_drive, from mid-window, repeated from the final SOC until
+ * |delta SOC x E| / fuel <= ess_to_fuel_ok_error or 30 runs, then one more run; PHEV and BEV:
+ * max_soc). A given init_soc outside [min_soc, max_soc] becomes max_soc, as in FASTSim.
  * recorder may be NULL. Errors: PT_ERR_INVALID_ARG (NULL pointers, a cycle with < 2 samples).
  * A trace the vehicle cannot follow is not an error: see the trace-miss figures. */
 PT_API pt_status pt_fastsim_run(const pt_fastsim *model, const pt_series *cycle, double init_soc,

@@ -286,8 +286,8 @@ typedef struct pt_fastsim_import_info {
     int mass_from_override;    /* 1: vehOverrideKg; 0: the component roll-up */
     double cargo_kg, glider_kg, trans_mass_kg, ess_mass_kg, mc_mass_kg, fc_mass_kg, fs_mass_kg;
     double comp_mass_multiplier;
-    int simulated;             /* 0 for HEV, PHEV, fuel cell: read, not yet simulated */
-    char note[160];            /* why not simulated */
+    int simulated;             /* 1: the fastsim model simulates the row (every FASTSim powertrain now) */
+    char note[160];            /* why not simulated (empty when simulated) */
 } pt_fastsim_import_info;
 
 /* Converts one row into a vehicle def: the native keys where they map, synthesized native parts

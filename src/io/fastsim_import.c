@@ -705,10 +705,7 @@ pt_status pt_io_fastsim_db_vehicle(const pt_fastsim_db *db, int row, pt_vehicle_
     else if (f.powertrain == PT_FASTSIM_CONV) d.hybrid.architecture = PT_ARCH_CONVENTIONAL;
     else d.hybrid.architecture = PT_ARCH_PARALLEL;
 
-    inf.simulated = (f.powertrain == PT_FASTSIM_CONV || f.powertrain == PT_FASTSIM_BEV) && f.fc_eff_type != PT_FASTSIM_FC_H2FC;
-    if (!inf.simulated)
-        snprintf(inf.note, sizeof inf.note, "%s vehicles are read but not yet simulated by the fastsim model",
-                 f.fc_eff_type == PT_FASTSIM_FC_H2FC ? "fuel-cell" : (f.powertrain == PT_FASTSIM_HEV ? "HEV" : "PHEV"));
+    inf.simulated = 1; /* every FASTSim powertrain is simulated by the fastsim model */
     d.fastsim = f;
     TRY(check_row(&rc, &d, inf.simulated));
     *out = d;

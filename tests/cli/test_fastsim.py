@@ -130,15 +130,23 @@ with tempfile.TemporaryDirectory() as tmp:
     else:
         check("run --model fastsim available", False, r.stderr)
 
-    # hybrids: imported with a note, not simulated (exit 2, one line)
+    # hybrids: imported and simulated, charge-balanced as FASTSim does (mpgge as master_benchmark_vars.csv)
     hev = os.path.join(tmp, "cmax.yaml")
     r = run("import", "fastsim", DB, "--id", "9", "-o", hev)
     check("import HEV exit 0", r.returncode == 0, r.stderr)
-    check("import HEV notes it", "not yet simulated" in r.stderr, r.stderr)
+    check("import HEV has no note", "not yet simulated" not in r.stderr, r.stderr)
     check("HEV file passes check", run("check", hev).returncode == 0)
+    r = run("fastsim", "run", hev, "--cycle", "udds", "--json")
+    check("HEV run exit 0", r.returncode == 0, r.stderr)
+    jh = json.loads(r.stdout) if r.returncode == 0 else {}
+    check("HEV powertrain", jh.get("powertrain") == "hev", str(jh.get("powertrain")))
+    # 1e-9: the unit agreement test finds ~3e-16; the margin is for the JSON round trip
+    check("HEV udds mpgge = FASTSim's", rel(jh.get("mpgge", 0), float(bench[("9", "udds")]["mpgge"])) < 1e-9,
+          str(jh.get("mpgge")))
+    check("HEV charge balance ran", jh.get("charge_balance_runs", 0) >= 1, str(jh.get("charge_balance_runs")))
+    check("HEV SOC-corrected fuel given", jh.get("soc_corrected_fuel_l_per_100km", 0) > 0)
     r = run("fastsim", "run", hev, "--cycle", "udds")
-    check("HEV run exit 2", r.returncode == 2, r.stderr)
-    check("HEV run message", one_line_error(r) and "not yet simulated" in r.stderr and "fastsim.powertrain" in r.stderr, r.stderr)
+    check("HEV text names the SOC-corrected fuel", r.returncode == 0 and "SOC-corrected fuel" in r.stdout, r.stdout)
 
     # list
     r = run("import", "fastsim", DB, "--list", "--json")
@@ -176,14 +184,14 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("fastsim", "batch", DB, "--jobs", "2", "--json", "--out", out)
     check("batch exit 0", r.returncode == 0, r.stderr[-500:])
     j = json.loads(r.stdout) if r.returncode == 0 else {}
-    check("batch runs", j.get("runs") == 3 * j.get("simulated", -1) and j.get("simulated", 0) >= 40, str(j.get("runs")))
-    check("batch skipped hybrids", len(j.get("skipped", [])) == 68 - j.get("simulated", 0))
+    check("batch runs", j.get("runs") == 3 * 68 and j.get("simulated") == 68, str(j.get("runs")))
+    check("batch skips nothing", len(j.get("skipped", [])) == 0, str(j.get("skipped")))
     res = {(e["id"], e["cycle"]): e for e in j.get("results", [])}
     check("batch = single run (vehicle 1 udds)", rel(res.get((1, "udds"), {}).get("mpgge", 0), ref) < 1e-12)
     for (vid, cyc), row in bench.items():
         e = res.get((int(vid), cyc))
-        if e and e["powertrain"] == "conv":
-            check(f"batch vehicle {vid} {cyc} within 1 % of FASTSim", rel(e["mpgge"], float(row["mpgge"])) < 0.01)
+        if e and e["powertrain"] != "bev" and float(row["mpgge"]) > 0:
+            check(f"batch vehicle {vid} {cyc} within 0.1 % of FASTSim", rel(e["mpgge"], float(row["mpgge"])) < 1e-3)
     check("batch csv", os.path.isfile(os.path.join(out, "fastsim_batch.csv")))
     r1 = run("fastsim", "batch", DB, "--jobs", "1", "--json")
     j1 = json.loads(r1.stdout) if r1.returncode == 0 else {}

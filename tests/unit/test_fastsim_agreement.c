@@ -27,6 +27,7 @@
 #define ISSUE_TOL 0.01  /* issue 5: within 1 % of FASTSim */
 #define SIGNAL_TOL 1e-6 /* regression guard, see above */
 #define SIGNAL_ABS_KJ 1e-3
+#define HYBRID_TOL 1e-3 /* issue 15: hybrids within 0.1 % of FASTSim, mpgge and every signal integral */
 
 enum { S_FC_IN, S_FC_OUT, S_ESS_OUT, S_ESS_LOSS, S_TRANS_OUT, S_TRANS_IN, S_FRIC, S_REGEN, S_MC_MECH, S_MC_ELEC, S_DRAG,
        S_AUX, S_WHEEL, S_COUNT };
@@ -126,6 +127,8 @@ static pt_fastsim *build(const pt_fastsim_db *db, int id, pt_fastsim_powertrain 
     return m;
 }
 
+static const char *const pt_names[] = {"none", "conv", "hev", "phev", "bev"};
+
 static void test_master_benchmark(void **state)
 {
     (void)state;
@@ -156,7 +159,7 @@ static void test_master_benchmark(void **state)
         pt_fastsim_result res;
         assert_int_equal(pt_fastsim_run(m, cyc, (double)NAN, integ_rec, &g, &res), PT_OK);
         double e_head;
-        if (pt == PT_FASTSIM_CONV) {
+        if (pt != PT_FASTSIM_BEV) {
             e_head = rel_err(res.mpgge, b->v[r][c_mpg]);
         } else {
             /* DC battery energy per mile from the reference integrals (trapz; the SOC difference
@@ -183,10 +186,11 @@ static void test_master_benchmark(void **state)
         }
         if (e_dist > e_sig) e_sig = e_dist;
         print_message("vehicle %2d %-4s %-6s headline rel err %.2e, distance %.2e, worst signal %.2e (%s)\n", b->vnum[r],
-                      pt == PT_FASTSIM_CONV ? "conv" : "bev", b->cycle[r], e_head, e_dist, e_sig, worst_name);
-        assert_true(e_head <= ISSUE_TOL);
-        assert_true(e_dist <= SIGNAL_TOL);
-        assert_true(e_sig <= SIGNAL_TOL);
+                      pt_names[pt], b->cycle[r], e_head, e_dist, e_sig, worst_name);
+        double sig_tol = (pt == PT_FASTSIM_CONV || pt == PT_FASTSIM_BEV) ? SIGNAL_TOL : HYBRID_TOL;
+        assert_true(e_head <= (pt == PT_FASTSIM_CONV || pt == PT_FASTSIM_BEV ? ISSUE_TOL : HYBRID_TOL));
+        assert_true(e_dist <= sig_tol);
+        assert_true(e_sig <= sig_tol);
         if (e_head > worst_headline) worst_headline = e_head;
         if (e_sig > worst_signal) worst_signal = e_sig;
         if (b->vnum[r] < 64) {
@@ -201,7 +205,7 @@ static void test_master_benchmark(void **state)
         if (veh_seen[v]) print_message("vehicle %2d worst headline rel err over udds/hwfet/us06: %.2e\n", v, veh_worst[v]);
     print_message("%d runs; worst headline rel err %.2e (limit 1e-2), worst signal %.2e (limit 1e-6)\n", runs,
                   worst_headline, worst_signal);
-    assert_int_equal(runs, 16 * 3); /* Conv 1-8, 25, 26 and BEV 17-22 */
+    assert_int_equal(runs, 26 * 3); /* every vehicle: Conv 1-8, 25, 26, HEV 9-11, PHEV 12-16, BEV 17-22, fuel cell 23, 24 */
     pt_fastsim_db_destroy(db);
     free(b);
 }
@@ -244,7 +248,17 @@ static void test_label_vs_excel(void **state)
         pt_fastsim_label lab;
         assert_int_equal(pt_fastsim_label_run(m, udds, hwfet, &lab), PT_OK);
         double e = 0.0;
-        if (pt == PT_FASTSIM_CONV) {
+        if (pt == PT_FASTSIM_PHEV) { /* the PHEV label procedure: test_phev_label */
+            pt_fastsim_destroy(m);
+            continue;
+        }
+        if (pt == PT_FASTSIM_HEV) {
+            const char *keys[7] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "adjUddsMpgge", "adjHwyMpgge",
+                                   "adjCombMpgge", "netRangeMiles"};
+            double got[7] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge, lab.adj_city_mpgge,
+                             lab.adj_highway_mpgge, lab.adj_combined_mpgge, lab.range_mi};
+            for (int k = 0; k < 7; k++) e = fmax(e, rel_err(got[k], excel_value(json, name, keys[k])));
+        } else if (pt == PT_FASTSIM_CONV) {
             const char *keys[6] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "adjUddsMpgge", "adjHwyMpgge", "adjCombMpgge"};
             double got[6] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge,
                              lab.adj_city_mpgge, lab.adj_highway_mpgge, lab.adj_combined_mpgge};
@@ -263,7 +277,7 @@ static void test_label_vs_excel(void **state)
         pt_fastsim_destroy(m);
     }
     print_message("%d vehicles; worst label rel err %.2e (limit 1e-2)\n", n, worst);
-    assert_int_equal(n, 15); /* Conv 1-8 and 25, BEV 17-22 appear in res_excel.json */
+    assert_int_equal(n, 20); /* Conv 1-8 and 25, HEV 9-11, BEV 17-22, fuel cell 23, 24 appear in res_excel.json */
     pt_series_destroy(udds);
     pt_series_destroy(hwfet);
     pt_fastsim_db_destroy(db);

@@ -33,7 +33,9 @@ static double run_udds(const pt_vehicle_def *d, const pt_series *udds)
     pt_fastsim_result r;
     assert_int_equal(pt_fastsim_run(m, udds, (double)NAN, NULL, NULL, &r), PT_OK);
     pt_fastsim_destroy(m);
-    return r.powertrain == PT_FASTSIM_BEV ? r.battery_kwh_per_mi : r.mpgge;
+    /* a PHEV drives udds on the battery alone (mpgge 0): its energy is the battery's */
+    return r.powertrain == PT_FASTSIM_BEV || (r.powertrain == PT_FASTSIM_PHEV && r.mpgge == 0.0) ? r.battery_kwh_per_mi
+                                                                                                 : r.mpgge;
 }
 
 static void test_mass_rollup(void **state)
@@ -58,11 +60,13 @@ static void test_mass_rollup(void **state)
     assert_int_equal(pt_io_fastsim_db_vehicle(db, pt_fastsim_db_find(db, 25), &d, &inf, NULL), PT_OK);
     assert_rel(d.body.mass_kg, 15076.0, 0);
     assert_int_equal(inf.mass_from_override, 1);
-    /* row 9 is a hybrid: read, flagged as not simulated */
+    /* row 9 is a hybrid, row 23 a fuel cell (stored as an HEV): both simulated */
     assert_int_equal(pt_io_fastsim_db_vehicle(db, pt_fastsim_db_find(db, 9), &d, &inf, NULL), PT_OK);
     assert_int_equal(d.fastsim.powertrain, PT_FASTSIM_HEV);
-    assert_int_equal(inf.simulated, 0);
-    assert_non_null(strstr(inf.note, "not yet simulated"));
+    assert_int_equal(inf.simulated, 1);
+    assert_int_equal(pt_io_fastsim_db_vehicle(db, pt_fastsim_db_find(db, 23), &d, &inf, NULL), PT_OK);
+    assert_int_equal(d.fastsim.fc_eff_type, PT_FASTSIM_FC_H2FC);
+    assert_int_equal(inf.simulated, 1);
     /* row 29's mcPeKgPerKw is written "83%" */
     assert_int_equal(pt_io_fastsim_db_vehicle(db, pt_fastsim_db_find(db, 29), &d, &inf, NULL), PT_OK);
     pt_fastsim_db_destroy(db);
@@ -121,9 +125,8 @@ static void test_round_trip_all_rows(void **state)
         pt_vehicle_doc_destroy(doc);
         pt_strbuf_free(&sb);
     }
-    print_message("%d of %d rows simulated (the others are hybrids or fuel-cell vehicles)\n", simulated,
-                  pt_fastsim_db_count(db));
-    assert_true(simulated >= 40);
+    print_message("%d of %d rows simulated\n", simulated, pt_fastsim_db_count(db));
+    assert_int_equal(simulated, pt_fastsim_db_count(db)); /* every row, hybrids and fuel cells too */
     pt_series_destroy(udds);
     pt_fastsim_db_destroy(db);
     pt_fastsim_db_destroy(db2);

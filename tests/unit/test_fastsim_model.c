@@ -285,10 +285,16 @@ static void test_validation(void **state)
     pt_fastsim *m = NULL;
     pt_diag diag;
     corolla(&d, &b);
-    d.powertrain = PT_FASTSIM_HEV;
+    d.powertrain = PT_FASTSIM_HEV; /* a hybrid needs a motor */
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_fastsim_create(&d, &b, &m, &diag), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(diag.field, "fastsim.mc_max_kw");
+    assert_null(m);
+    corolla(&d, &b);
+    d.fc_eff_type = PT_FASTSIM_FC_H2FC; /* FASTSim stores fuel cells as HEVs only */
     pt_diag_clear(&diag);
     assert_int_equal(pt_fastsim_create(&d, &b, &m, &diag), PT_ERR_UNSUPPORTED);
-    assert_string_equal(diag.field, "fastsim.powertrain");
+    assert_string_equal(diag.field, "fastsim.fc_eff_type");
     assert_null(m);
     corolla(&d, &b);
     d.powertrain = PT_FASTSIM_NONE;

@@ -24,8 +24,10 @@ struct pt_fastsim {
     double min_fc_time_on, idle_fc_kw;
     double ess_dischg_to_fc_max_eff_perc, ess_chg_to_fc_max_eff_perc;
     double max_accel_buffer_mph, max_accel_buffer_perc_of_useable_soc, perc_high_acc_buf;
-    double mph_fc_on, kw_demand_fc_on;
+    double mph_fc_on, kw_demand_fc_on, ess_to_fuel_ok_error;
     int stop_start, force_aux_on_fc;
+    int hybrid; /* HEV or PHEV: the forced-on engine states apply */
+    int h2fc;   /* fuel cell (fc_eff_type H2FC): it feeds the motor's bus, not the driveline */
     /* derived */
     int no_elec_sys, no_elec_aux;
     double fc_kw_out[PT_FASTSIM_FC_GRID];

@@ -125,16 +125,14 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
         return pt_diag_fail(diag, PT_ERR_MISSING, "fastsim.powertrain",
                             "the vehicle has no fastsim section (import one with 'ptsim import fastsim')",
                             "conv or bev");
-    if (d->powertrain == PT_FASTSIM_HEV || d->powertrain == PT_FASTSIM_PHEV)
-        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "fastsim.powertrain",
-                            "hybrids (HEV, PHEV) are not yet simulated by the fastsim model", "conv or bev");
-    if (d->powertrain != PT_FASTSIM_CONV && d->powertrain != PT_FASTSIM_BEV)
-        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "fastsim.powertrain", "unknown powertrain", "conv or bev");
+    if (d->powertrain != PT_FASTSIM_CONV && d->powertrain != PT_FASTSIM_BEV && d->powertrain != PT_FASTSIM_HEV &&
+        d->powertrain != PT_FASTSIM_PHEV)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "fastsim.powertrain", "unknown powertrain", "conv, hev, phev or bev");
     if (d->fc_eff_type < PT_FASTSIM_FC_SI || d->fc_eff_type > PT_FASTSIM_FC_HD_DIESEL)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "fastsim.fc_eff_type", "unknown engine type", NULL);
-    if (d->fc_eff_type == PT_FASTSIM_FC_H2FC)
+    if (d->fc_eff_type == PT_FASTSIM_FC_H2FC && d->powertrain != PT_FASTSIM_HEV)
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "fastsim.fc_eff_type",
-                            "fuel-cell vehicles are not yet simulated by the fastsim model", "si, atkinson, diesel");
+                            "a fuel cell (h2fc) is simulated in an hev powertrain only, as FASTSim stores it", "hev");
     TRY(pti_need_positive(b->mass_kg, "vehicle.mass_kg", diag));
     TRY(pti_need_positive(b->drag_coefficient, "vehicle.drag_coefficient", diag));
     TRY(pti_need_positive(b->frontal_area_m2, "vehicle.frontal_area_m2", diag));
@@ -206,12 +204,17 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.ess_max_kwh",
                                       "a conventional vehicle has no traction battery", d->ess_energy_j, "0");
     } else {
-        if (d->fc_max_w != 0.0)
+        if (d->powertrain == PT_FASTSIM_BEV && d->fc_max_w != 0.0)
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.fc_max_kw", "a BEV has no engine",
                                       d->fc_max_w, "0");
-        if (d->fs_max_w != 0.0 || d->fs_energy_j != 0.0)
+        if (d->powertrain == PT_FASTSIM_BEV && (d->fs_max_w != 0.0 || d->fs_energy_j != 0.0))
             return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "fastsim.fs_kwh", "a BEV has no fuel storage",
                                       d->fs_energy_j, "0");
+        if (d->powertrain != PT_FASTSIM_BEV) {
+            TRY(pti_need_positive(d->fc_max_w, "fastsim.fc_max_kw", diag));
+            TRY(pti_need_positive(d->fc_secs_to_peak_s, "fastsim.fc_sec_to_peak_pwr_s", diag));
+            TRY(pti_need_range(d->ess_to_fuel_ok_error, 1e-12, 1.0, "fastsim.ess_to_fuel_ok_error", "0 < value <= 1", diag));
+        }
         TRY(pti_need_positive(d->mc_max_w, "fastsim.mc_max_kw", diag));
         TRY(pti_need_positive(d->mc_secs_to_peak_s, "fastsim.mc_sec_to_peak_pwr_s", diag));
         TRY(pti_need_positive(d->ess_max_w, "fastsim.ess_max_kw", diag));
@@ -278,6 +281,9 @@ pt_status pt_fastsim_create(const pt_fastsim_def *d, const pt_fastsim_body *b, p
     m->kw_demand_fc_on = d->kw_demand_fc_on_w / 1000.0;
     m->stop_start = d->stop_start != 0;
     m->force_aux_on_fc = d->force_aux_on_fc != 0;
+    m->hybrid = m->powertrain == PT_FASTSIM_HEV || m->powertrain == PT_FASTSIM_PHEV;
+    m->h2fc = d->fc_eff_type == PT_FASTSIM_FC_H2FC;
+    m->ess_to_fuel_ok_error = d->ess_to_fuel_ok_error;
     m->regen_a = 500.0;
     m->regen_b = 0.99;
 
@@ -330,7 +336,7 @@ pt_status pt_fastsim_create(const pt_fastsim_def *d, const pt_fastsim_body *b, p
         if (m->mc_kw_in[k] > m->mc_max_elec_in_kw) m->mc_max_elec_in_kw = m->mc_kw_in[k];
         if (m->mc_full_eff[k] > m->mc_peak_eff) m->mc_peak_eff = m->mc_full_eff[k];
     }
-    if (m->powertrain == PT_FASTSIM_BEV) {
+    if (m->powertrain != PT_FASTSIM_CONV) {
         for (int k = 1; k < PT_FASTSIM_MC_GRID; k++)
             if (!(m->mc_full_eff[k] > 0.0)) {
                 pt_free(m);

@@ -117,14 +117,18 @@ static void set_limits(const pt_fastsim *m, const prev_state *p, step_vals *s)
     } else {
         s->cur_ess_max_kw_out = fs_ess_discharge_limit_kw(m, p->soc, s->inv_dt);
         s->cur_max_ess_chg_kw = fs_ess_charge_limit_kw(m, p->soc, s->inv_dt);
-        s->cur_max_elec_kw = s->cur_ess_max_kw_out - s->aux_in;
+        /* a fuel cell feeds the motor's bus (cur_max_fc + roadway 0 + battery - aux) */
+        s->cur_max_elec_kw = m->h2fc ? s->cur_max_fc_kw_out + 0.0 + s->cur_ess_max_kw_out - s->aux_in
+                                     : s->cur_ess_max_kw_out - s->aux_in;
         s->mc_elec_in_lim_kw = fs_mc_elec_in_limit_kw(m, s->cur_max_elec_kw);
         s->cur_max_mc_kw_out = fs_mc_out_limit_kw(m, s->mc_elec_in_lim_kw, p->mc_mech_kw_out, dt);
         s->cmmi_ready = 0; /* cur_max_mech_mc_kw_in and cur_max_mc_elec_kw_in: on demand */
     }
     s->cur_max_trac_kw = m->trac_kw_per_mps * s->max_trac_mps;
     double x = (m->no_elec_sys || m->no_elec_aux || s->high_acc_fc_on) ? s->aux_in : pmin(s->cur_max_elec_kw, 0.0);
-    s->cur_max_trans_kw_out = fs_trans_limit_kw(m, s->cur_max_mc_kw_out, s->cur_max_fc_kw_out, x, p->mps_ach, dt);
+    /* a fuel cell drives through the motor only */
+    s->cur_max_trans_kw_out =
+        fs_trans_limit_kw(m, s->cur_max_mc_kw_out, m->h2fc ? 0.0 : s->cur_max_fc_kw_out, x, p->mps_ach, dt);
 }
 
 /* road load, braking and the trace check at the achieved speed v (set_power_calcs) */
@@ -192,30 +196,41 @@ static double newton_speed(const pt_fastsim *m, double v0, double dt, double sin
     return pmax(best_x, 0.0);
 }
 
-/* the motor power FASTSim's hybrid rules ask for when the engine must run (mc_kw_if_fc_req), with
- * everything it depends on: the SOC buffers, the best-efficiency gap, the battery power "if the
- * engine is on" (set_hybrid_cont_calcs / set_hybrid_cont_decisions, roadway charging at 0) */
-static double mc_if_fc_req(const pt_fastsim *m, const prev_state *p, step_vals *s, double accel_buff_soc)
-{
-    double soc0 = p->soc, kwh = m->ess_max_kwh, k3600 = m->kwh_3600 * s->inv_dt;
-    double v2 = s->cyc_mps * s->cyc_mps;
-    double regen_buff_soc = pmax((kwh * m->max_soc - m->regen_buff_c * v2) * m->inv_kwh, m->min_soc);
-    double ess_regen_buff_dischg = pmin(s->cur_ess_max_kw_out, pmax(0.0, (soc0 - regen_buff_soc) * k3600));
-    double max_ess_regen_buff_chg = pmin(pmax(0.0, (regen_buff_soc - soc0) * k3600), s->cur_max_ess_chg_kw);
-    double ess_accel_buff_chg = pmax(0.0, (accel_buff_soc - soc0) * k3600);
-    double max_ess_accel_buff_dischg = pmin(pmax(0.0, (soc0 - accel_buff_soc) * k3600), s->cur_ess_max_kw_out);
-    double ess_accel_regen_dischg;
-    if (regen_buff_soc < accel_buff_soc)
-        ess_accel_regen_dischg =
-            pmax(pmin((soc0 - (regen_buff_soc + accel_buff_soc) * 0.5) * k3600, s->cur_ess_max_kw_out),
-                 -s->cur_max_ess_chg_kw);
-    else if (soc0 > regen_buff_soc)
-        ess_accel_regen_dischg = pmax(pmin(ess_regen_buff_dischg, s->cur_ess_max_kw_out), -s->cur_max_ess_chg_kw);
-    else if (soc0 < accel_buff_soc)
-        ess_accel_regen_dischg = pmax(pmin(-1.0 * ess_accel_buff_chg, s->cur_ess_max_kw_out), -s->cur_max_ess_chg_kw);
-    else
-        ess_accel_regen_dischg = pmax(pmin(0.0, s->cur_ess_max_kw_out), -s->cur_max_ess_chg_kw);
+/* the battery powers that move the SOC toward its buffers (set_hybrid_cont_calcs, roadway
+ * charging at 0): the regen buffer keeps room to absorb a stop from the target speed, the
+ * acceleration buffer keeps charge for a launch */
+typedef struct fs_hybrid_buffers {
+    double regen_buff_soc, regen_buff_dischg, max_regen_buff_chg, accel_buff_chg, max_accel_buff_dischg,
+        accel_regen_dischg;
+} fs_hybrid_buffers;
 
+static fs_hybrid_buffers fs_hybrid_buffer_powers(const pt_fastsim *m, double soc0, const step_vals *s,
+                                                 double accel_buff_soc)
+{
+    fs_hybrid_buffers b;
+    double kwh = m->ess_max_kwh, k3600 = m->kwh_3600 * s->inv_dt;
+    double v2 = s->cyc_mps * s->cyc_mps;
+    b.regen_buff_soc = pmax((kwh * m->max_soc - m->regen_buff_c * v2) * m->inv_kwh, m->min_soc);
+    b.regen_buff_dischg = pmin(s->cur_ess_max_kw_out, pmax(0.0, (soc0 - b.regen_buff_soc) * k3600));
+    b.max_regen_buff_chg = pmin(pmax(0.0, (b.regen_buff_soc - soc0) * k3600), s->cur_max_ess_chg_kw);
+    b.accel_buff_chg = pmax(0.0, (accel_buff_soc - soc0) * k3600);
+    b.max_accel_buff_dischg = pmin(pmax(0.0, (soc0 - accel_buff_soc) * k3600), s->cur_ess_max_kw_out);
+    if (b.regen_buff_soc < accel_buff_soc)
+        b.accel_regen_dischg = pmax(pmin((soc0 - (b.regen_buff_soc + accel_buff_soc) * 0.5) * k3600, s->cur_ess_max_kw_out),
+                                    -s->cur_max_ess_chg_kw);
+    else if (soc0 > b.regen_buff_soc)
+        b.accel_regen_dischg = pmax(pmin(b.regen_buff_dischg, s->cur_ess_max_kw_out), -s->cur_max_ess_chg_kw);
+    else if (soc0 < accel_buff_soc)
+        b.accel_regen_dischg = pmax(pmin(-1.0 * b.accel_buff_chg, s->cur_ess_max_kw_out), -s->cur_max_ess_chg_kw);
+    else
+        b.accel_regen_dischg = pmax(pmin(0.0, s->cur_ess_max_kw_out), -s->cur_max_ess_chg_kw);
+    return b;
+}
+
+/* the battery power that would move the engine toward its best-efficiency power: the motor's
+ * electrical power across the gap, times the discharge or charge share (ess_desired_kw_4fc_eff) */
+static double fs_ess_desired_4fc_eff(const pt_fastsim *m, const step_vals *s)
+{
     double gap = fabs(s->trans_out - m->max_fc_eff_kw);
     double mc_elec_in_for_max_fc_eff;
     if (s->trans_out < m->max_fc_eff_kw) {
@@ -232,8 +247,20 @@ static double mc_if_fc_req(const pt_fastsim *m, const prev_state *p, step_vals *
             mc_elec_in_for_max_fc_eff = m->mc_kw_in[k];
         }
     }
-    double ess_desired_4fc_eff = (-mc_elec_in_for_max_fc_eff) > 0.0 ? (-mc_elec_in_for_max_fc_eff) * m->ess_dischg_to_fc_max_eff_perc
-                                                                    : (-mc_elec_in_for_max_fc_eff) * m->ess_chg_to_fc_max_eff_perc;
+    return (-mc_elec_in_for_max_fc_eff) > 0.0 ? (-mc_elec_in_for_max_fc_eff) * m->ess_dischg_to_fc_max_eff_perc
+                                              : (-mc_elec_in_for_max_fc_eff) * m->ess_chg_to_fc_max_eff_perc;
+}
+
+/* the motor power FASTSim's hybrid rules ask for when the engine must run (mc_kw_if_fc_req), with
+ * everything it depends on: the SOC buffers, the best-efficiency gap, the battery power "if the
+ * engine is on" (set_hybrid_cont_calcs / set_hybrid_cont_decisions, roadway charging at 0) */
+static double mc_if_fc_req(const pt_fastsim *m, const prev_state *p, step_vals *s, double accel_buff_soc)
+{
+    fs_hybrid_buffers bf = fs_hybrid_buffer_powers(m, p->soc, s, accel_buff_soc);
+    double regen_buff_soc = bf.regen_buff_soc, ess_regen_buff_dischg = bf.regen_buff_dischg;
+    double max_ess_regen_buff_chg = bf.max_regen_buff_chg, ess_accel_buff_chg = bf.accel_buff_chg;
+    double max_ess_accel_buff_dischg = bf.max_accel_buff_dischg, ess_accel_regen_dischg = bf.accel_regen_dischg;
+    double ess_desired_4fc_eff = fs_ess_desired_4fc_eff(m, s);
     double lim_a = pmin(pmin(s->cur_ess_max_kw_out, m->mc_max_elec_in_kw + s->aux_in), cur_max_mc_elec_in(m, s) + s->aux_in);
     double ess_if_fc;
     if (accel_buff_soc > regen_buff_soc)
@@ -258,8 +285,36 @@ static double mc_if_fc_req(const pt_fastsim *m, const prev_state *p, step_vals *
                                                         : mc_elec_if_fc * m->inv_mc_eff[mc_in_idx(m, mc_elec_if_fc * -1.0)];
 }
 
+/* the motor power when the engine is held on by its minimum on-time while the drive could be
+ * all-electric (set_fc_forced_state: mc_mech_kw_4forced_fc): absorb a braking demand, leave the
+ * engine at its best-efficiency power, or let the motor take what is below the idle floor or
+ * above the best-efficiency power */
+static inline double mc_for_forced_fc(const pt_fastsim *m, const step_vals *s)
+{
+    double tin = s->trans_in;
+    if (tin < 0.0) return tin;
+    if (m->max_fc_eff_kw == tin) return 0.0;
+    if (m->idle_fc_kw > tin && s->road.accel >= 0.0) return tin - m->idle_fc_kw;
+    if (m->max_fc_eff_kw > tin) return 0.0;
+    return tin - m->max_fc_eff_kw;
+}
+
+/* the battery output of a fuel-cell vehicle (the fuel cell feeds the motor's bus): at least what
+ * the fuel cell cannot give, toward the buffers and the fuel cell's best efficiency, within the
+ * battery's limit and the bus demand (set_hybrid_cont_decisions, H2FC branch) */
+static double h2fc_ess_out(const pt_fastsim *m, const prev_state *p, const step_vals *s, double accel_buff_soc)
+{
+    double bus = s->mc_elec + s->aux_in - 0.0;
+    if (!(s->trans_out >= 0.0)) return bus;
+    fs_hybrid_buffers b = fs_hybrid_buffer_powers(m, p->soc, s, accel_buff_soc);
+    double min_ess_2help_fc = s->mc_elec + s->aux_in - s->cur_max_fc_kw_out - 0.0;
+    double desired = fs_ess_desired_4fc_eff(m, s);
+    return pmin(pmin(pmax(pmax(min_ess_2help_fc, desired), b.accel_regen_dischg), s->cur_ess_max_kw_out), bus);
+}
+
 /* the motor's mechanical and electrical power, the battery and the SOC for a vehicle with an
- * electrical system (BEV here): FASTSim's rules, each quantity computed only where the branch
+ * electrical system (BEV, HEV, PHEV, fuel cell): FASTSim's rules (set_hybrid_cont_calcs,
+ * set_fc_forced_state, set_hybrid_cont_decisions), each quantity computed only where the branch
  * taken needs it (the rest cannot change the result) */
 static inline void set_electric(const pt_fastsim *m, const prev_state *p, step_vals *s)
 {
@@ -276,12 +331,14 @@ static inline void set_electric(const pt_fastsim *m, const prev_state *p, step_v
     }
     int fc_forced_on = p->fc_time_on > 0.0 && p->fc_time_on < m->min_fc_time_on - dt;
 
-    /* motor mechanical power (the HEV/PHEV forced-on branch never applies here) */
+    /* motor mechanical power */
     if (m->mc_max_kw == 0.0) {
         s->mc_mech = 0.0;
+    } else if (fc_forced_on && can_all_elec && m->hybrid && !m->h2fc) {
+        s->mc_mech = mc_for_forced_fc(m, s);
     } else if (s->trans_in <= 0.0) {
         double c = cmmi(m, s);
-        if (m->fc_max_kw > 0.0) {
+        if (!m->h2fc && m->fc_max_kw > 0.0) {
             if (can_all_elec)
                 s->mc_mech = -pmin(c, -s->trans_in);
             else
@@ -292,15 +349,18 @@ static inline void set_electric(const pt_fastsim *m, const prev_state *p, step_v
     } else if (can_all_elec) {
         s->mc_mech = s->trans_in;
     } else {
-        double min_mc_2help_fc = s->met ? pmax(s->trans_in - s->cur_max_fc_kw_out, -cmmi(m, s))
-                                        : pmax(s->cur_max_mc_kw_out, -cmmi(m, s));
+        double help = m->h2fc ? s->trans_in : s->trans_in - s->cur_max_fc_kw_out;
+        double min_mc_2help_fc = s->met ? pmax(help, -cmmi(m, s)) : pmax(s->cur_max_mc_kw_out, -cmmi(m, s));
         s->mc_mech = pmax(min_mc_2help_fc, mc_if_fc_req(m, p, s, accel_buff_soc));
     }
 
     s->mc_elec = fs_mc_elec_kw(m, s->mc_mech);
-    s->ess_out = (m->ess_max_kw == 0.0 || m->ess_max_kwh == 0.0)
-                     ? 0.0
-                     : fs_ess_out_kw(m, s->mc_elec, s->high_acc_fc_on || m->no_elec_aux);
+    if (m->ess_max_kw == 0.0 || m->ess_max_kwh == 0.0)
+        s->ess_out = 0.0;
+    else if (m->h2fc)
+        s->ess_out = h2fc_ess_out(m, p, s, accel_buff_soc);
+    else
+        s->ess_out = fs_ess_out_kw(m, s->mc_elec, s->high_acc_fc_on || m->no_elec_aux);
     double loss;
     s->ess_cur_kwh = p->ess_cur_kwh - fs_ess_kwh_used(m, s->ess_out, dt, &loss);
     s->soc = s->ess_cur_kwh * m->inv_kwh;
@@ -313,6 +373,8 @@ static void set_fc(const pt_fastsim *m, step_vals *s)
 {
     if (m->fc_max_kw == 0.0)
         s->fc_out = 0.0;
+    else if (m->h2fc)
+        s->fc_out = pmin(s->cur_max_fc_kw_out, pmax(0.0, s->mc_elec + s->aux_in - s->ess_out - 0.0));
     else if (m->no_elec_sys || m->no_elec_aux || s->high_acc_fc_on)
         s->fc_out = fs_fc_out_kw(s->cur_max_fc_kw_out, s->trans_in, s->mc_mech, s->aux_in);
     else
@@ -334,6 +396,11 @@ typedef struct run_sums {
         ess_loss_kj, aux_kj, fc_kj, tire_kj, regen_kj, miss_max;
     int miss_steps;
     double soc_end, v_end;
+    /* the masked sums of FASTSim's SOC-corrected fuel estimate (estimate_soc_corrected_fuel_kJ):
+     * motor electrical and mechanical power where it generates / motors, motor electrical and
+     * battery power where the motor draws, engine output and fuel where the driveline drives */
+    double gen_elec, gen_mech, mot_mech, mot_elec, draw_elec, draw_ess, drive_fc_out, drive_fc_in, fc_out_sum, fc_in_sum;
+    int n_gen, n_mot, n_draw, n_drive;
 } run_sums;
 
 /* road load of a conventional vehicle at speed v (set_power_calcs without regen: no motor) */
@@ -457,6 +524,14 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
         ess_loss_kj += el * s.dt;
         aux_kj += s.aux_in * s.dt;
         fc_kj += (s.fc_in - s.fc_out) * s.dt;
+        if (m->hybrid) {
+            if (s.mc_mech < 0.0) r->gen_elec += s.mc_elec, r->gen_mech += s.mc_mech, r->n_gen++;
+            if (s.mc_mech > 0.0) r->mot_mech += s.mc_mech, r->mot_elec += s.mc_elec, r->n_mot++;
+            if (s.mc_elec > 0.0) r->draw_elec += s.mc_elec, r->draw_ess += s.ess_out, r->n_draw++;
+            if (s.trans_in > 0.0) r->drive_fc_out += s.fc_out, r->drive_fc_in += s.fc_in, r->n_drive++;
+            r->fc_out_sum += s.fc_out;
+            r->fc_in_sum += s.fc_in;
+        }
         double miss = fabs(s.mps_ach - s.cyc_mps);
         if (miss > miss_max) miss_max = miss;
 
@@ -524,30 +599,73 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
 }
 
 
+/* FASTSim's SOC-corrected fuel (estimate_soc_corrected_fuel_kJ): the SOC change is worth fuel at
+ * the cycle's mean motor, battery and engine efficiencies (a rise through the charging path, a
+ * fall through the discharging one) */
+static double soc_corrected_fuel_kj(const pt_fastsim *m, const run_sums *r, double soc_start, double fuel_kj)
+{
+    double delta_soc = r->soc_end - soc_start;
+    double ess_eff = m->sqrt_rte;
+    double mc_chg_eff = r->n_gen ? r->gen_elec / r->gen_mech : m->mc_peak_eff;
+    double mc_dis_eff = r->n_mot ? r->mot_mech / r->mot_elec : mc_chg_eff;
+    double ess_traction_frac = r->n_draw ? r->draw_elec / r->draw_ess : 1.0;
+    double fc_eff = r->n_drive ? r->drive_fc_out / r->drive_fc_in : r->fc_out_sum / r->fc_in_sum;
+    double k;
+    if (delta_soc >= 0.0)
+        k = (m->ess_max_kwh * 3600.0 * ess_eff * mc_dis_eff * ess_traction_frac) / fc_eff;
+    else
+        k = (m->ess_max_kwh * 3600.0) / (ess_eff * mc_chg_eff * fc_eff);
+    return fuel_kj + -1.0 * delta_soc * k;
+}
+
+#define HEV_SIM_COUNT_MAX 30 /* FASTSim's sim_count_max */
+
+/* one pass over the cycle from init_soc (FASTSim's sim_drive_walk); returns the SOC it started
+ * from (init_for_step: outside the window, max_soc) */
+static double run_once(const pt_fastsim *m, const pt_series *cyc, double init_soc, pt_fastsim_recorder recorder,
+                       void *ctx, int reference, run_sums *rs)
+{
+    if (init_soc > m->max_soc || init_soc < m->min_soc) init_soc = m->max_soc; /* FASTSim warns and does the same */
+    memset(rs, 0, sizeof *rs);
+    int conv = m->no_elec_sys && m->mc_max_kw == 0.0;
+    int bev = !m->no_elec_sys && m->fc_max_kw == 0.0 && m->ess_max_kwh > 0.0;
+    /* a BEV's 1-s run without a recorder takes the block loop, which checks the steps as it goes
+     * and gives up on the first that is not 1 s; with a recorder or uneven steps the reference */
+    if (conv && !reference) {
+        run_conv(m, cyc, recorder, ctx, rs);
+    } else if (bev && !reference && !recorder && run_bev_lean(m, cyc, init_soc, rs)) {
+        /* done */
+    } else {
+        memset(rs, 0, sizeof *rs);
+        run_reference(m, cyc, init_soc, recorder, ctx, rs);
+    }
+    return init_soc;
+}
+
 static pt_status run_impl(const pt_fastsim *m, const pt_series *cyc, double init_soc, pt_fastsim_recorder recorder,
                           void *ctx, pt_fastsim_result *out, int reference)
 {
     if (!m || !cyc || !out) return PT_ERR_INVALID_ARG;
     if (cyc->n < 2) return PT_ERR_INVALID_ARG;
     memset(out, 0, sizeof *out);
-    if (!isfinite(init_soc))
-        init_soc = m->powertrain == PT_FASTSIM_CONV ? (m->max_soc + m->min_soc) / 2.0 : m->max_soc;
-    else if (init_soc > m->max_soc || init_soc < m->min_soc)
-        init_soc = m->max_soc; /* FASTSim's init_for_step does the same, with a warning */
+    int balance_runs = 0;
     run_sums rs;
-    memset(&rs, 0, sizeof rs);
-    int conv = m->no_elec_sys && m->mc_max_kw == 0.0;
-    int bev = !m->no_elec_sys && m->fc_max_kw == 0.0 && m->ess_max_kwh > 0.0;
-    /* a BEV's 1-s run without a recorder takes the block loop, which checks the steps as it goes
-     * and gives up on the first that is not 1 s; with a recorder or uneven steps the reference */
-    if (conv && !reference) {
-        run_conv(m, cyc, recorder, ctx, &rs);
-    } else if (bev && !reference && !recorder && run_bev_lean(m, cyc, init_soc, &rs)) {
-        /* done */
-    } else {
-        memset(&rs, 0, sizeof rs);
-        run_reference(m, cyc, init_soc, recorder, ctx, &rs);
+    if (!isfinite(init_soc) && m->powertrain == PT_FASTSIM_HEV) {
+        /* FASTSim's charge balance (sim_drive): from mid-window, rerun from the final SOC until the
+         * battery's net energy is within ess_to_fuel_ok_error of the fuel energy (at most 30 runs),
+         * then run once more from the last start */
+        init_soc = (m->max_soc + m->min_soc) / 2.0;
+        double ess_2fuel = 1.0;
+        while (ess_2fuel > m->ess_to_fuel_ok_error && balance_runs < HEV_SIM_COUNT_MAX) {
+            balance_runs++;
+            double used = run_once(m, cyc, init_soc, NULL, NULL, reference, &rs);
+            ess_2fuel = rs.fuel_kj > 0.0 ? fabs((used - rs.soc_end) * m->ess_max_kwh * 3600.0 / rs.fuel_kj) : 0.0;
+            init_soc = pmin(1.0, pmax(0.0, rs.soc_end));
+        }
+    } else if (!isfinite(init_soc)) {
+        init_soc = m->powertrain == PT_FASTSIM_CONV ? (m->max_soc + m->min_soc) / 2.0 : m->max_soc;
     }
+    init_soc = run_once(m, cyc, init_soc, recorder, ctx, reference, &rs);
     double v_first = cyc->speed_mps[0];
     prev_state p;
     p.soc = rs.soc_end;
@@ -597,6 +715,11 @@ static pt_status run_impl(const pt_fastsim *m, const pt_series *cyc, double init
     double net = drag_kj + ascent_kj + rr_kj + brake_kj + trans_kj + mc_kj + ess_loss_kj + aux_kj + fc_kj;
     double in = ess_dischg_kj + fuel_kj + ke_kj;
     out->energy_audit_error = in != 0.0 ? (in - net) / in : 0.0;
+    out->charge_balance_runs = balance_runs;
+    out->soc_corrected_fuel_j = out->fuel_j;
+    if (m->powertrain == PT_FASTSIM_HEV) out->soc_corrected_fuel_j = soc_corrected_fuel_kj(m, &rs, init_soc, fuel_kj) * 1000.0;
+    double corr_kwh = out->soc_corrected_fuel_j / 3.6e6;
+    out->soc_corrected_mpgge = corr_kwh > 0.0 ? dist_mi / (corr_kwh / PT_FASTSIM_KWH_PER_GGE) : 0.0;
     return PT_OK;
 }
 
