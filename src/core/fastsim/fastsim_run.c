@@ -153,35 +153,39 @@ static inline void set_power(const pt_fastsim *m, const prev_state *p, step_vals
 static double newton_speed(const pt_fastsim *m, double v0, double dt, double sin_g, double cos_g, double trans_max_kw,
                            int *iters)
 {
-    double rho_cda = m->air_density * m->drag_coef * m->frontal_area_m2;
-    double kg = m->veh_kg, g = m->gravity, r2 = m->wheel_radius_m * m->wheel_radius_m, iw = m->wheels_inertia_kgm2;
-    double drag3 = 1.0 / 16.0 * rho_cda;
+    /* FASTSim's operation order (simdrive.py set_ach_speed), term by term: products left to
+     * right, v0**2 and v0**3 as pow (Python's ** on a float), so that the coefficients carry
+     * FASTSim's bits (a few ulps decide a floor look-up when the result lands on a grid point) */
+    double rho = m->air_density, cd = m->drag_coef, fa = m->frontal_area_m2;
+    double kg = m->veh_kg, g = m->gravity, r2 = pow(m->wheel_radius_m, 2.0), iw = m->wheels_inertia_kgm2;
+    double v0_2 = pow(v0, 2.0), v0_3 = pow(v0, 3.0);
+    double drag3 = 1.0 / 16.0 * rho * cd * fa;
     double accel2 = 0.5 * kg / dt;
-    double drag2 = 3.0 / 16.0 * rho_cda * v0;
+    double drag2 = 3.0 / 16.0 * rho * cd * fa * v0;
     double wheel2 = 0.5 * iw / (dt * r2);
-    double drag1 = 3.0 / 16.0 * rho_cda * v0 * v0;
+    double drag1 = 3.0 / 16.0 * rho * cd * fa * v0_2;
     double roll1 = 0.5 * kg * g * m->wheel_rr_coef * cos_g;
     double ascent1 = 0.5 * g * sin_g * kg;
-    double accel0 = -0.5 * kg * v0 * v0 / dt;
-    double drag0 = 1.0 / 16.0 * rho_cda * v0 * v0 * v0;
+    double accel0 = -0.5 * kg * v0_2 / dt;
+    double drag0 = 1.0 / 16.0 * rho * cd * fa * v0_3;
     double roll0 = 0.5 * kg * g * m->wheel_rr_coef * cos_g * v0;
     double ascent0 = 0.5 * g * sin_g * kg * v0;
-    double wheel0 = -0.5 * iw * v0 * v0 / (dt * r2);
+    double wheel0 = -0.5 * iw * v0_2 / (dt * r2);
     double t3 = drag3 / 1000.0;
     double t2 = (accel2 + drag2 + wheel2) / 1000.0;
     double t1 = (drag1 + roll1 + ascent1) / 1000.0;
     double t0 = (accel0 + drag0 + roll0 + ascent0 + wheel0) / 1000.0 - trans_max_kw;
 
     double x = pmax(1.0, v0);
-    double y = t3 * x * x * x + t2 * x * x + t1 * x + t0;
-    double mm = 3.0 * t3 * x * x + 2.0 * t2 * x + t1;
+    double y = t3 * pow(x, 3.0) + t2 * pow(x, 2.0) + t1 * x + t0;
+    double mm = 3.0 * t3 * pow(x, 2.0) + 2.0 * t2 * x + t1;
     double b = y - x * mm;
     double best_x = x, best_y = fabs(y);
     int it = 1, converged = 0;
     while (it < NEWTON_MAX_ITER && !converged) {
         double xn = x * (1.0 - NEWTON_GAIN) - NEWTON_GAIN * b / mm;
-        double yn = t3 * xn * xn * xn + t2 * xn * xn + t1 * xn + t0;
-        double mn = 3.0 * t3 * xn * xn + 2.0 * t2 * xn + t1;
+        double yn = t3 * pow(xn, 3.0) + t2 * pow(xn, 2.0) + t1 * xn + t0;
+        double mn = 3.0 * t3 * pow(xn, 2.0) + 2.0 * t2 * xn + t1;
         b = yn - xn * mn;
         if (fabs(yn) < best_y) {
             best_y = fabs(yn);
