@@ -154,6 +154,8 @@ typedef struct pt_fastsim_result {
     double soc_corrected_fuel_j;   /* HEV: fuel + the fuel worth of the SOC change, FASTSim's
                                     * estimate_soc_corrected_fuel_kJ; other powertrains: fuel_j */
     double soc_corrected_mpgge;    /* miles / (soc_corrected_fuel / 33.7 kWh); 0 without fuel */
+    double soc_min;                /* lowest SOC of the run, the start included (HEV, PHEV, fuel
+                                    * cell; NaN for the others) */
 } pt_fastsim_result;
 
 /* Runs the cycle. init_soc: NaN picks FASTSim's choice (Conv: mid-window; HEV: the charge balance
@@ -175,12 +177,24 @@ typedef struct pt_fastsim_label {
     /* BEV: kWh per mile; conventional: 0 */
     double lab_city_kwh_per_mi, lab_highway_kwh_per_mi, lab_combined_kwh_per_mi; /* DC battery */
     double adj_city_kwh_per_mi, adj_highway_kwh_per_mi, adj_combined_kwh_per_mi; /* at the wall */
-    double range_mi;               /* BEV: usable battery energy / adjusted combined DC kWh per mile;
-                                    * Conv: tank energy / 33.7 x adjusted combined mpgge */
-    pt_fastsim_result city, highway; /* the two runs */
+    double range_mi;               /* BEV: usable battery energy / adjusted combined DC kWh per mile
+                                    * (FASTSim's Excel results); Conv, HEV: tank energy / 33.7 x
+                                    * adjusted combined mpgge; PHEV: the charge-depleting miles plus
+                                    * the tank left after them at the charge-sustaining figure */
+    double range_python_mi;        /* BEV: the whole battery energy / adjusted combined DC kWh per
+                                    * mile, as FASTSim's Python computes it; others: range_mi */
+    /* PHEV (charge-depleting runs from max_soc, a transition run, charge-sustaining runs from
+     * min_soc + 0.01, weighted by the utility factor of the charge-depleting distance) */
+    double utility_factor;         /* combined (0.55 city + 0.45 highway charge-depleting miles) */
+    double cd_miles;               /* combined adjusted charge-depleting distance, mi */
+    double adj_cd_combined_mpgge, adj_cs_combined_mpgge;
+    pt_fastsim_result city_cs, highway_cs; /* PHEV: the charge-sustaining runs */
+    pt_fastsim_result city, highway; /* the two runs (PHEV: the charge-depleting ones) */
 } pt_fastsim_label;
 
-/* Runs udds and hwfet (the caller passes the cycles) and applies FASTSim's label rules:
+/* Runs udds and hwfet (the caller passes the cycles) and applies FASTSim's label rules
+ * (PHEV: FASTSim's charge-depleting / charge-sustaining procedure with its utility-factor table,
+ * docs/fastsim.md):
  * combined = 1/(0.55/city + 0.45/highway) for mpgge (0.55 city + 0.45 highway for kWh/mi),
  * adjusted = 1/(a + b/lab) with the 2008 or 2017 coefficients, BEV adjustment capped at 30 %,
  * wall energy through the 0.86 charger. Errors as pt_fastsim_run. */

@@ -24,6 +24,8 @@
 #include "pt/pt_fastsim.h"
 #include "pt/pt_io.h"
 
+#include "fastsim/fastsim_internal.h" /* the utility-factor table (pti_) */
+
 #define ISSUE_TOL 0.01  /* issue 5: within 1 % of FASTSim */
 #define SIGNAL_TOL 1e-6 /* regression guard, see above */
 #define SIGNAL_ABS_KJ 1e-3
@@ -248,11 +250,22 @@ static void test_label_vs_excel(void **state)
         pt_fastsim_label lab;
         assert_int_equal(pt_fastsim_label_run(m, udds, hwfet, &lab), PT_OK);
         double e = 0.0;
-        if (pt == PT_FASTSIM_PHEV) { /* the PHEV label procedure: test_phev_label */
-            pt_fastsim_destroy(m);
-            continue;
-        }
-        if (pt == PT_FASTSIM_HEV) {
+        if (pt == PT_FASTSIM_PHEV) {
+            const char *keys[14] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "labUddsKwhPerMile",
+                                    "labHwyKwhPerMile", "labCombKwhPerMile", "adjUddsMpgge", "adjHwyMpgge",
+                                    "adjCombMpgge", "adjUddsKwhPerMile", "adjHwyKwhPerMile", "adjCombKwhPerMile",
+                                    "UF", "netRangeMiles"};
+            double got[14] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge,
+                              lab.lab_city_kwh_per_mi, lab.lab_highway_kwh_per_mi, lab.lab_combined_kwh_per_mi,
+                              lab.adj_city_mpgge, lab.adj_highway_mpgge, lab.adj_combined_mpgge,
+                              lab.adj_city_kwh_per_mi, lab.adj_highway_kwh_per_mi, lab.adj_combined_kwh_per_mi,
+                              lab.utility_factor, lab.range_mi};
+            for (int k = 0; k < 14; k++) {
+                double ek = rel_err(got[k], excel_value(json, name, keys[k]));
+                if (ek > 2e-4) print_message("  %s: %.10g vs Excel %.10g\n", keys[k], got[k], excel_value(json, name, keys[k]));
+                e = fmax(e, ek);
+            }
+        } else if (pt == PT_FASTSIM_HEV) {
             const char *keys[7] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "adjUddsMpgge", "adjHwyMpgge",
                                    "adjCombMpgge", "netRangeMiles"};
             double got[7] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge, lab.adj_city_mpgge,
@@ -271,21 +284,69 @@ static void test_label_vs_excel(void **state)
             for (int k = 0; k < 7; k++) e = fmax(e, rel_err(got[k], excel_value(json, name, keys[k])));
         }
         print_message("label %-32.32s worst rel err vs FASTSim Excel %.2e\n", name, e);
-        assert_true(e <= ISSUE_TOL);
+        assert_true(e <= (pt == PT_FASTSIM_CONV || pt == PT_FASTSIM_BEV ? ISSUE_TOL : HYBRID_TOL));
         worst = fmax(worst, e);
         n++;
         pt_fastsim_destroy(m);
     }
     print_message("%d vehicles; worst label rel err %.2e (limit 1e-2)\n", n, worst);
-    assert_int_equal(n, 20); /* Conv 1-8 and 25, HEV 9-11, BEV 17-22, fuel cell 23, 24 appear in res_excel.json */
+    assert_int_equal(n, 25); /* Conv 1-8 and 25, HEV 9-11, PHEV 12-16, BEV 17-22, fuel cell 23, 24 appear in res_excel.json */
     pt_series_destroy(udds);
     pt_series_destroy(hwfet);
     pt_fastsim_db_destroy(db);
     pt_free(json);
 }
 
+/* the numbers of a JSON array "key": [a, b, ...] */
+static int json_array(const char *json, const char *key, double *v, int max)
+{
+    char pat[80];
+    snprintf(pat, sizeof pat, "\"%s\": [", key);
+    const char *p = strstr(json, pat);
+    assert_non_null(p);
+    p += strlen(pat);
+    int n = 0;
+    while (*p && *p != ']') {
+        char *end;
+        double x = strtod(p, &end);
+        if (end == p) {
+            p++;
+            continue;
+        }
+        assert_true(n < max);
+        v[n++] = x;
+        p = end;
+    }
+    return n;
+}
+
+/* The compiled-in utility-factor table is FASTSim's (longparams.json) value for value, and the
+ * look-up takes the value at the largest tabulated distance <= the distance (interp1d "previous") */
+static void test_utility_factor_table(void **state)
+{
+    (void)state;
+    char *json;
+    size_t size;
+    assert_int_equal(pt_io_read_file(pt_test_path("data/vehicles/fastsim/longparams.json"), 1u << 20, &json, &size, NULL), PT_OK);
+    static double x[1000], y[1000];
+    int nx = json_array(json, "rechgFreqMiles", x, 1000), ny = json_array(json, "ufArray", y, 1000);
+    const double *tx, *ty;
+    int n = pti_fastsim_uf_table(&tx, &ty);
+    assert_int_equal(nx, n);
+    assert_int_equal(ny, n);
+    for (int k = 0; k < n; k++) {
+        assert_true(tx[k] == x[k]);
+        assert_true(ty[k] == y[k]);
+        assert_true(pti_fastsim_utility_factor(x[k]) == y[k]);
+        if (k + 1 < n) assert_true(pti_fastsim_utility_factor(0.5 * (x[k] + x[k + 1])) == y[k]);
+    }
+    assert_true(pti_fastsim_utility_factor(x[n - 1] + 100.0) == y[n - 1]);
+    pt_free(json);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_master_benchmark), cmocka_unit_test(test_label_vs_excel)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_master_benchmark), cmocka_unit_test(test_label_vs_excel),
+                                       cmocka_unit_test(test_utility_factor_table)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

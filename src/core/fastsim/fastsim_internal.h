@@ -64,6 +64,11 @@ struct pt_fastsim {
 pt_status pti_fastsim_run_reference(const pt_fastsim *m, const pt_series *cycle, double init_soc,
                                    pt_fastsim_recorder recorder, void *ctx, pt_fastsim_result *out);
 
+/* FASTSim's PHEV utility factor at a charge-depleting distance (miles), and its table (the
+ * number of points; the arrays point into static data) */
+double pti_fastsim_utility_factor(double miles);
+int pti_fastsim_uf_table(const double **miles, const double **uf);
+
 /* First index k with a[k] > x, or 0 when there is none (numpy argmax of a boolean mask). */
 int pti_fastsim_first_above(const double *a, int n, int sorted, double x);
 

@@ -399,7 +399,7 @@ typedef struct run_sums {
     double dist_m, dist_mi, cyc_dist_m, fs_kwh, fuel_kj, drag_kj, ascent_kj, rr_kj, brake_kj, trans_kj, mc_kj,
         ess_loss_kj, aux_kj, fc_kj, tire_kj, regen_kj, miss_max;
     int miss_steps;
-    double soc_end, v_end;
+    double soc_end, v_end, soc_min;
     /* the masked sums of FASTSim's SOC-corrected fuel estimate (estimate_soc_corrected_fuel_kJ):
      * motor electrical and mechanical power where it generates / motors, motor electrical and
      * battery power where the motor draws, engine output and fuel where the driveline drives */
@@ -467,7 +467,7 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
     double drag_kj = 0.0, ascent_kj = 0.0, rr_kj = 0.0, brake_kj = 0.0, trans_kj = 0.0, mc_kj = 0.0, ess_loss_kj = 0.0,
            aux_kj = 0.0, fc_kj = 0.0, tire_kj = 0.0, regen_kj = 0.0, miss_max = 0.0;
     int miss_steps = 0;
-    double last_grade = 0.0, sin_g = 0.0, cos_g = 1.0, last_dt = -1.0, inv_dt = 0.0;
+    double last_grade = 0.0, sin_g = 0.0, cos_g = 1.0, last_dt = -1.0, inv_dt = 0.0, soc_min = init_soc;
     for (int i = 1; i < cyc->n; i++) {
         step_vals s;
         s.dt = cyc->time_s[i] - cyc->time_s[i - 1];
@@ -528,6 +528,7 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
         ess_loss_kj += el * s.dt;
         aux_kj += s.aux_in * s.dt;
         fc_kj += (s.fc_in - s.fc_out) * s.dt;
+        if (s.soc < soc_min) soc_min = s.soc;
         if (m->hybrid) {
             if (s.mc_mech < 0.0) r->gen_elec += s.mc_elec, r->gen_mech += s.mc_mech, r->n_gen++;
             if (s.mc_mech > 0.0) r->mot_mech += s.mc_mech, r->mot_elec += s.mc_elec, r->n_mot++;
@@ -600,6 +601,7 @@ static void run_reference(const pt_fastsim *m, const pt_series *cyc, double init
     r->miss_steps = miss_steps;
     r->soc_end = p.soc;
     r->v_end = p.mps_ach;
+    r->soc_min = m->fc_max_kw > 0.0 && m->ess_max_kwh > 0.0 ? soc_min : (double)NAN;
 }
 
 
@@ -720,6 +722,7 @@ static pt_status run_impl(const pt_fastsim *m, const pt_series *cyc, double init
     double in = ess_dischg_kj + fuel_kj + ke_kj;
     out->energy_audit_error = in != 0.0 ? (in - net) / in : 0.0;
     out->charge_balance_runs = balance_runs;
+    out->soc_min = m->fc_max_kw > 0.0 && m->ess_max_kwh > 0.0 ? rs.soc_min : (double)NAN;
     out->soc_corrected_fuel_j = out->fuel_j;
     if (m->powertrain == PT_FASTSIM_HEV) out->soc_corrected_fuel_j = soc_corrected_fuel_kj(m, &rs, init_soc, fuel_kj) * 1000.0;
     double corr_kwh = out->soc_corrected_fuel_j / 3.6e6;
