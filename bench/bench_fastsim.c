@@ -1,9 +1,11 @@
 /* bench_fastsim.c - FASTSim's 1-s model: one UDDS run of a conventional vehicle (row 1, 2016
  * Corolla) and of a BEV (row 19, Leaf 24 kWh), the run alone (vehicle and cycle loaded before);
- * and the fleet batch (every Conv and BEV row of the database x udds, hwfet, us06) on 1 and 2
- * threads, models built before timing. Issue 5 targets: <= 20 us (Conv UDDS), <= 30 us (BEV UDDS).
+ * of an HEV (row 9, 2016 C-MAX HEV) with FASTSim's charge balancing (the runs of the loop and the
+ * reported run); and the fleet batch (every row of the database x udds, hwfet, us06) on 1 and 2
+ * threads, models built before timing. Issue 5 targets: <= 20 us (Conv UDDS), <= 30 us (BEV UDDS);
+ * issue 15: <= 100 us (HEV UDDS with charge balancing; FASTSim's Python takes about 585 ms).
  * Context: FASTSim's Python takes ~100 ms and its Rust core ~1.3 ms for one such run (issue 5).
- * `bench_fastsim conv|bev [N]` runs only that UDDS run N times (default 100), untimed, for
+ * `bench_fastsim conv|bev|hev [N]` runs only that UDDS run N times (default 100), untimed, for
  * instruction counts: valgrind --tool=callgrind --toggle-collect=pt_fastsim_run bench_fastsim bev */
 #define _GNU_SOURCE /* sched_setaffinity, CPU_SET: pinning the fleet threads */
 #include "benchutil.h"
@@ -149,19 +151,20 @@ int main(int argc, char **argv)
     }
     pt_series *udds = NULL;
     pt_io_cycle_load("udds", &udds, NULL);
-    pt_fastsim *conv = build(db, 1), *bev = build(db, 19);
-    if (!udds || !conv || !bev) {
+    pt_fastsim *conv = build(db, 1), *bev = build(db, 19), *hev = build(db, 9);
+    if (!udds || !conv || !bev || !hev) {
         fprintf(stderr, "setup failed\n");
         return 1;
     }
     if (argc > 1) {
         /* one run type only, untimed (for callgrind / perf stat) */
         int reps = argc > 2 ? atoi(argv[2]) : 100;
-        one_run o = {strcmp(argv[1], "conv") == 0 ? conv : bev, udds, 0.0};
+        one_run o = {strcmp(argv[1], "conv") == 0 ? conv : strcmp(argv[1], "hev") == 0 ? hev : bev, udds, 0.0};
         for (int k = 0; k < reps; k++) run_once(&o);
         printf("%s x %d: checksum %.10g\n", argv[1], reps, o.checksum);
         pt_fastsim_destroy(conv);
         pt_fastsim_destroy(bev);
+        pt_fastsim_destroy(hev);
         pt_series_destroy(udds);
         pt_fastsim_db_destroy(db);
         return 0;
@@ -173,6 +176,9 @@ int main(int argc, char **argv)
     one_run rb = {bev, udds, 0.0};
     med = bench_time(run_once, &rb, 200, 31, &mn, &mx);
     bench_report("fastsim BEV UDDS run (row 19, 1370 steps)", med, mn, mx, "us", 1e6, rb.checksum);
+    one_run rh = {hev, udds, 0.0};
+    med = bench_time(run_once, &rh, 50, 31, &mn, &mx);
+    bench_report("fastsim HEV UDDS run with charge balancing (row 9)", med, mn, mx, "us", 1e6, rh.checksum);
 
     fleet f;
     f.models = calloc((size_t)pt_fastsim_db_count(db), sizeof *f.models);
@@ -197,6 +203,7 @@ int main(int argc, char **argv)
     for (int k = 0; k < 3; k++) pt_series_destroy(f.cycles[k]);
     pt_fastsim_destroy(conv);
     pt_fastsim_destroy(bev);
+    pt_fastsim_destroy(hev);
     pt_series_destroy(udds);
     pt_fastsim_db_destroy(db);
     return 0;

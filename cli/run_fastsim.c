@@ -287,6 +287,15 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
                                           label_entry(lab.lab_combined_mpgge, lab.adj_combined_mpgge, unit));
                 }
                 cli_json_number(o, "label_range_mi", lab.range_mi);
+                /* BEV: the whole battery over the adjusted energy per mile, FASTSim's Python figure
+                 * (label_range_mi is the usable window, as FASTSim's Excel results); others equal */
+                cli_json_number(o, "label_range_python_mi", lab.range_python_mi);
+                if (res.powertrain == PT_FASTSIM_PHEV) {
+                    cli_json_number(o, "label_utility_factor", lab.utility_factor);
+                    cli_json_number(o, "label_cd_miles", lab.cd_miles);
+                    cli_json_number(o, "label_adj_cd_combined_mpgge", lab.adj_cd_combined_mpgge);
+                    cli_json_number(o, "label_adj_cs_combined_mpgge", lab.adj_cs_combined_mpgge);
+                }
                 cJSON_AddStringToObject(o, "label_adjustment_set", lab.adj_set_2017 ? "2017" : "2008");
             }
             rc = cli_emit_json(o, c);
@@ -319,7 +328,14 @@ int cli_run_fastsim(const char *vehicle_path, const char *cycle_arg, const cli_c
                    res.drag_j / 1e3, res.rolling_j / 1e3, res.ascent_j / 1e3, res.friction_brake_j / 1e3,
                    res.trans_loss_j / 1e3, res.fc_loss_j / 1e3, res.mc_loss_j / 1e3, res.ess_loss_j / 1e3, res.aux_j / 1e3);
             if (label) {
-                if (bev)
+                if (res.powertrain == PT_FASTSIM_PHEV)
+                    printf("label                  mpgge city %.3f / %.3f, highway %.3f / %.3f, combined %.3f / %.3f; "
+                           "kWh/mi combined %.4f / %.4f (unadjusted / adjusted); utility factor %.3f over %.1f mi "
+                           "charge-depleting, range %.1f mi\n",
+                           lab.lab_city_mpgge, lab.adj_city_mpgge, lab.lab_highway_mpgge, lab.adj_highway_mpgge,
+                           lab.lab_combined_mpgge, lab.adj_combined_mpgge, lab.lab_combined_kwh_per_mi,
+                           lab.adj_combined_kwh_per_mi, lab.utility_factor, lab.cd_miles, lab.range_mi);
+                else if (bev)
                     printf("label (kWh/mi)         city %.4f / %.4f, highway %.4f / %.4f, combined %.4f / %.4f "
                            "(unadjusted DC / adjusted wall), range %.1f mi\n",
                            lab.lab_city_kwh_per_mi, lab.adj_city_kwh_per_mi, lab.lab_highway_kwh_per_mi,
