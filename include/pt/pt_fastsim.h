@@ -1,6 +1,7 @@
 /* pt_fastsim.h - a re-implementation of FASTSim's 1-s vehicle model (NREL FASTSim v1.3 /
- * fastsim-2 "SimDrive"), for conventional (Conv) and battery-electric (BEV) vehicles, and its
- * label fuel-economy procedure (EPA adjustment, 55/45 city/highway combining).
+ * fastsim-2 "SimDrive"), for conventional (Conv), hybrid (HEV, with FASTSim's charge balance),
+ * plug-in hybrid (PHEV), battery-electric (BEV) and fuel-cell vehicles, and its label
+ * fuel-economy procedure (EPA adjustment, 55/45 city/highway combining, the PHEV procedure).
  *
  * The model is described in ../shared/docs/FASTSIM_MODEL.md and docs/fastsim.md: a forward-
  * facing quasi-static model on the cycle's own time steps, with efficiency tables indexed by
@@ -70,8 +71,8 @@ typedef struct pt_fastsim_body {
 /* Validates and builds the model: the derived tables (engine efficiency on the 100-point grid,
  * motor efficiency on the 101-point grid, input-power array), the traction limit.
  * Errors (field paths of the vehicle file, "fastsim.fc_max_kw", "vehicle.mass_kg"):
- * PT_ERR_MISSING (no fastsim section), PT_ERR_UNSUPPORTED (HEV, PHEV, fuel cell: not yet
- * simulated), PT_ERR_OUT_OF_RANGE / PT_ERR_NOT_FINITE (a bad value), PT_ERR_INVALID_ARG,
+ * PT_ERR_MISSING (no fastsim section), PT_ERR_UNSUPPORTED (a fuel cell in another powertrain
+ * than hev), PT_ERR_OUT_OF_RANGE / PT_ERR_NOT_FINITE (a bad value), PT_ERR_INVALID_ARG,
  * PT_ERR_NO_MEMORY. *out is owned by the caller (pt_fastsim_destroy). */
 PT_API pt_status pt_fastsim_create(const pt_fastsim_def *def, const pt_fastsim_body *body, pt_fastsim **out,
                                    pt_diag *diag);

@@ -30,8 +30,8 @@ extern "C" {
 typedef enum pt_fastsim_powertrain {
     PT_FASTSIM_NONE = 0, /* no fastsim section */
     PT_FASTSIM_CONV = 1,
-    PT_FASTSIM_HEV = 2,  /* read, not yet simulated */
-    PT_FASTSIM_PHEV = 3, /* read, not yet simulated */
+    PT_FASTSIM_HEV = 2,  /* also a fuel cell (fc_eff_type h2fc), as FASTSim stores it */
+    PT_FASTSIM_PHEV = 3,
     PT_FASTSIM_BEV = 4
 } pt_fastsim_powertrain;
 
