@@ -124,7 +124,7 @@ static pt_status validate(const pt_fastsim_def *d, const pt_fastsim_body *b, pt_
     if (d->powertrain == PT_FASTSIM_NONE)
         return pt_diag_fail(diag, PT_ERR_MISSING, "fastsim.powertrain",
                             "the vehicle has no fastsim section (import one with 'ptsim import fastsim')",
-                            "conv or bev");
+                            "conv, hev, phev or bev");
     if (d->powertrain != PT_FASTSIM_CONV && d->powertrain != PT_FASTSIM_BEV && d->powertrain != PT_FASTSIM_HEV &&
         d->powertrain != PT_FASTSIM_PHEV)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "fastsim.powertrain", "unknown powertrain", "conv, hev, phev or bev");
