@@ -16,7 +16,9 @@
  *           P_trans,max by damped Newton (gain 0.9, |dx/x| < 1e-9, <= 100 iterations, smallest
  *           |residual| kept, >= 0); everything is then re-evaluated at that speed, and the shortfall
  *           carries into the next step through v0;
- *   split   motor (BEV) or engine (Conv) covers the driveline input; battery power = motor
+ *   split   motor (BEV) or engine (Conv) covers the driveline input, hybrids by FASTSim's rules
+ *           (SOC buffers, engine-on conditions, minimum on-time, best-efficiency gap; a fuel
+ *           cell feeds the motor's bus; docs/fastsim.md); battery power = motor
  *           electrical power (+ aux), SOC with sqrt(round-trip efficiency) each way; fuel power =
  *           engine output / efficiency by the floor look-up.
  * Sign convention: positive power flows toward the wheels (out of the battery, the engine, the
@@ -31,8 +33,8 @@
  * exactly FASTSim's). Results therefore agree with FASTSim to round-off (~1e-15 relative)
  * rather than bit for bit (tests/unit/test_fastsim_agreement.c).
  * One physics: the step's formulas are written once, in fastsim_step.h. Three time loops call
- * them: the reference path below (FASTSim's step functions in order; every vehicle, and a BEV
- * run with a recorder or uneven steps), the conventional vehicle's loop (fastsim_conv_loop.inc)
+ * them: the reference path below (FASTSim's step functions in order; every vehicle, the hybrids
+ * always, and a BEV run with a recorder or uneven steps), the conventional vehicle's loop (fastsim_conv_loop.inc)
  * and the BEV's common case (1-s steps, no recorder), which runs in blocks: the steps at the
  * target speeds first, then the time loop that checks whether each precomputed step is the real
  * one, then the sums (fastsim_bev_lean.inc). They give the reference path's bits.
