@@ -1,6 +1,7 @@
 /* pt_fastsim.h - a re-implementation of FASTSim's 1-s vehicle model (NREL FASTSim v1.3 /
- * fastsim-2 "SimDrive"), for conventional (Conv) and battery-electric (BEV) vehicles, and its
- * label fuel-economy procedure (EPA adjustment, 55/45 city/highway combining).
+ * fastsim-2 "SimDrive"), for conventional (Conv), hybrid (HEV, with FASTSim's charge balance),
+ * plug-in hybrid (PHEV), battery-electric (BEV) and fuel-cell vehicles, and its label
+ * fuel-economy procedure (EPA adjustment, 55/45 city/highway combining, the PHEV procedure).
  *
  * The model is described in ../shared/docs/FASTSIM_MODEL.md and docs/fastsim.md: a forward-
  * facing quasi-static model on the cycle's own time steps, with efficiency tables indexed by
@@ -70,8 +71,8 @@ typedef struct pt_fastsim_body {
 /* Validates and builds the model: the derived tables (engine efficiency on the 100-point grid,
  * motor efficiency on the 101-point grid, input-power array), the traction limit.
  * Errors (field paths of the vehicle file, "fastsim.fc_max_kw", "vehicle.mass_kg"):
- * PT_ERR_MISSING (no fastsim section), PT_ERR_UNSUPPORTED (HEV, PHEV, fuel cell: not yet
- * simulated), PT_ERR_OUT_OF_RANGE / PT_ERR_NOT_FINITE (a bad value), PT_ERR_INVALID_ARG,
+ * PT_ERR_MISSING (no fastsim section), PT_ERR_UNSUPPORTED (a fuel cell in another powertrain
+ * than hev), PT_ERR_OUT_OF_RANGE / PT_ERR_NOT_FINITE (a bad value), PT_ERR_INVALID_ARG,
  * PT_ERR_NO_MEMORY. *out is owned by the caller (pt_fastsim_destroy). */
 PT_API pt_status pt_fastsim_create(const pt_fastsim_def *def, const pt_fastsim_body *body, pt_fastsim **out,
                                    pt_diag *diag);
@@ -148,9 +149,20 @@ typedef struct pt_fastsim_result {
         fc_loss_j, ke_j, wheel_inertia_j;
     double regen_j;                /* energy recovered by regen at the wheels */
     double energy_audit_error;     /* (inputs - losses) / inputs; FASTSim warns above 2e-3 */
+    /* hybrids */
+    int charge_balance_runs;       /* HEV with FASTSim's initial SOC: runs of the charge-balance loop
+                                    * before the reported run (FASTSim hev_sim_count); else 0 */
+    double soc_corrected_fuel_j;   /* HEV: fuel + the fuel worth of the SOC change, FASTSim's
+                                    * estimate_soc_corrected_fuel_kJ; other powertrains: fuel_j */
+    double soc_corrected_mpgge;    /* miles / (soc_corrected_fuel / 33.7 kWh); 0 without fuel */
+    double soc_min;                /* lowest SOC of the run, the start included (HEV, PHEV, fuel
+                                    * cell; NaN for the others) */
 } pt_fastsim_result;
 
-/* Runs the cycle. init_soc: NaN picks FASTSim's choice (Conv: mid-window, BEV: max_soc).
+/* Runs the cycle. init_soc: NaN picks FASTSim's choice (Conv: mid-window; HEV: the charge balance
+ * of FASTSim's sim_drive, from mid-window, repeated from the final SOC until
+ * |delta SOC x E| / fuel <= ess_to_fuel_ok_error or 30 runs, then one more run; PHEV and BEV:
+ * max_soc). A given init_soc outside [min_soc, max_soc] becomes max_soc, as in FASTSim.
  * recorder may be NULL. Errors: PT_ERR_INVALID_ARG (NULL pointers, a cycle with < 2 samples).
  * A trace the vehicle cannot follow is not an error: see the trace-miss figures. */
 PT_API pt_status pt_fastsim_run(const pt_fastsim *model, const pt_series *cycle, double init_soc,
@@ -166,12 +178,24 @@ typedef struct pt_fastsim_label {
     /* BEV: kWh per mile; conventional: 0 */
     double lab_city_kwh_per_mi, lab_highway_kwh_per_mi, lab_combined_kwh_per_mi; /* DC battery */
     double adj_city_kwh_per_mi, adj_highway_kwh_per_mi, adj_combined_kwh_per_mi; /* at the wall */
-    double range_mi;               /* BEV: usable battery energy / adjusted combined DC kWh per mile;
-                                    * Conv: tank energy / 33.7 x adjusted combined mpgge */
-    pt_fastsim_result city, highway; /* the two runs */
+    double range_mi;               /* BEV: usable battery energy / adjusted combined DC kWh per mile
+                                    * (FASTSim's Excel results); Conv, HEV: tank energy / 33.7 x
+                                    * adjusted combined mpgge; PHEV: the charge-depleting miles plus
+                                    * the tank left after them at the charge-sustaining figure */
+    double range_python_mi;        /* BEV: the whole battery energy / adjusted combined DC kWh per
+                                    * mile, as FASTSim's Python computes it; others: range_mi */
+    /* PHEV (charge-depleting runs from max_soc, a transition run, charge-sustaining runs from
+     * min_soc + 0.01, weighted by the utility factor of the charge-depleting distance) */
+    double utility_factor;         /* combined (0.55 city + 0.45 highway charge-depleting miles) */
+    double cd_miles;               /* combined adjusted charge-depleting distance, mi */
+    double adj_cd_combined_mpgge, adj_cs_combined_mpgge;
+    pt_fastsim_result city_cs, highway_cs; /* PHEV: the charge-sustaining runs */
+    pt_fastsim_result city, highway; /* the two runs (PHEV: the charge-depleting ones) */
 } pt_fastsim_label;
 
-/* Runs udds and hwfet (the caller passes the cycles) and applies FASTSim's label rules:
+/* Runs udds and hwfet (the caller passes the cycles) and applies FASTSim's label rules
+ * (PHEV: FASTSim's charge-depleting / charge-sustaining procedure with its utility-factor table,
+ * docs/fastsim.md):
  * combined = 1/(0.55/city + 0.45/highway) for mpgge (0.55 city + 0.45 highway for kWh/mi),
  * adjusted = 1/(a + b/lab) with the 2008 or 2017 coefficients, BEV adjustment capped at 30 %,
  * wall energy through the 0.86 charger. Errors as pt_fastsim_run. */

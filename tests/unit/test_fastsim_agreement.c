@@ -24,9 +24,12 @@
 #include "pt/pt_fastsim.h"
 #include "pt/pt_io.h"
 
+#include "fastsim/fastsim_internal.h" /* the utility-factor table (pti_) */
+
 #define ISSUE_TOL 0.01  /* issue 5: within 1 % of FASTSim */
 #define SIGNAL_TOL 1e-6 /* regression guard, see above */
 #define SIGNAL_ABS_KJ 1e-3
+#define HYBRID_TOL 1e-3 /* issue 15: hybrids within 0.1 % of FASTSim, mpgge and every signal integral */
 
 enum { S_FC_IN, S_FC_OUT, S_ESS_OUT, S_ESS_LOSS, S_TRANS_OUT, S_TRANS_IN, S_FRIC, S_REGEN, S_MC_MECH, S_MC_ELEC, S_DRAG,
        S_AUX, S_WHEEL, S_COUNT };
@@ -126,6 +129,8 @@ static pt_fastsim *build(const pt_fastsim_db *db, int id, pt_fastsim_powertrain 
     return m;
 }
 
+static const char *const pt_names[] = {"none", "conv", "hev", "phev", "bev"};
+
 static void test_master_benchmark(void **state)
 {
     (void)state;
@@ -156,7 +161,7 @@ static void test_master_benchmark(void **state)
         pt_fastsim_result res;
         assert_int_equal(pt_fastsim_run(m, cyc, (double)NAN, integ_rec, &g, &res), PT_OK);
         double e_head;
-        if (pt == PT_FASTSIM_CONV) {
+        if (pt != PT_FASTSIM_BEV) {
             e_head = rel_err(res.mpgge, b->v[r][c_mpg]);
         } else {
             /* DC battery energy per mile from the reference integrals (trapz; the SOC difference
@@ -183,10 +188,11 @@ static void test_master_benchmark(void **state)
         }
         if (e_dist > e_sig) e_sig = e_dist;
         print_message("vehicle %2d %-4s %-6s headline rel err %.2e, distance %.2e, worst signal %.2e (%s)\n", b->vnum[r],
-                      pt == PT_FASTSIM_CONV ? "conv" : "bev", b->cycle[r], e_head, e_dist, e_sig, worst_name);
-        assert_true(e_head <= ISSUE_TOL);
-        assert_true(e_dist <= SIGNAL_TOL);
-        assert_true(e_sig <= SIGNAL_TOL);
+                      pt_names[pt], b->cycle[r], e_head, e_dist, e_sig, worst_name);
+        double sig_tol = (pt == PT_FASTSIM_CONV || pt == PT_FASTSIM_BEV) ? SIGNAL_TOL : HYBRID_TOL;
+        assert_true(e_head <= (pt == PT_FASTSIM_CONV || pt == PT_FASTSIM_BEV ? ISSUE_TOL : HYBRID_TOL));
+        assert_true(e_dist <= sig_tol);
+        assert_true(e_sig <= sig_tol);
         if (e_head > worst_headline) worst_headline = e_head;
         if (e_sig > worst_signal) worst_signal = e_sig;
         if (b->vnum[r] < 64) {
@@ -201,7 +207,7 @@ static void test_master_benchmark(void **state)
         if (veh_seen[v]) print_message("vehicle %2d worst headline rel err over udds/hwfet/us06: %.2e\n", v, veh_worst[v]);
     print_message("%d runs; worst headline rel err %.2e (limit 1e-2), worst signal %.2e (limit 1e-6)\n", runs,
                   worst_headline, worst_signal);
-    assert_int_equal(runs, 16 * 3); /* Conv 1-8, 25, 26 and BEV 17-22 */
+    assert_int_equal(runs, 26 * 3); /* every vehicle: Conv 1-8, 25, 26, HEV 9-11, PHEV 12-16, BEV 17-22, fuel cell 23, 24 */
     pt_fastsim_db_destroy(db);
     free(b);
 }
@@ -244,7 +250,28 @@ static void test_label_vs_excel(void **state)
         pt_fastsim_label lab;
         assert_int_equal(pt_fastsim_label_run(m, udds, hwfet, &lab), PT_OK);
         double e = 0.0;
-        if (pt == PT_FASTSIM_CONV) {
+        if (pt == PT_FASTSIM_PHEV) {
+            const char *keys[14] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "labUddsKwhPerMile",
+                                    "labHwyKwhPerMile", "labCombKwhPerMile", "adjUddsMpgge", "adjHwyMpgge",
+                                    "adjCombMpgge", "adjUddsKwhPerMile", "adjHwyKwhPerMile", "adjCombKwhPerMile",
+                                    "UF", "netRangeMiles"};
+            double got[14] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge,
+                              lab.lab_city_kwh_per_mi, lab.lab_highway_kwh_per_mi, lab.lab_combined_kwh_per_mi,
+                              lab.adj_city_mpgge, lab.adj_highway_mpgge, lab.adj_combined_mpgge,
+                              lab.adj_city_kwh_per_mi, lab.adj_highway_kwh_per_mi, lab.adj_combined_kwh_per_mi,
+                              lab.utility_factor, lab.range_mi};
+            for (int k = 0; k < 14; k++) {
+                double ek = rel_err(got[k], excel_value(json, name, keys[k]));
+                if (ek > 2e-4) print_message("  %s: %.10g vs Excel %.10g\n", keys[k], got[k], excel_value(json, name, keys[k]));
+                e = fmax(e, ek);
+            }
+        } else if (pt == PT_FASTSIM_HEV) {
+            const char *keys[7] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "adjUddsMpgge", "adjHwyMpgge",
+                                   "adjCombMpgge", "netRangeMiles"};
+            double got[7] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge, lab.adj_city_mpgge,
+                             lab.adj_highway_mpgge, lab.adj_combined_mpgge, lab.range_mi};
+            for (int k = 0; k < 7; k++) e = fmax(e, rel_err(got[k], excel_value(json, name, keys[k])));
+        } else if (pt == PT_FASTSIM_CONV) {
             const char *keys[6] = {"labUddsMpgge", "labHwyMpgge", "labCombMpgge", "adjUddsMpgge", "adjHwyMpgge", "adjCombMpgge"};
             double got[6] = {lab.lab_city_mpgge, lab.lab_highway_mpgge, lab.lab_combined_mpgge,
                              lab.adj_city_mpgge, lab.adj_highway_mpgge, lab.adj_combined_mpgge};
@@ -257,21 +284,69 @@ static void test_label_vs_excel(void **state)
             for (int k = 0; k < 7; k++) e = fmax(e, rel_err(got[k], excel_value(json, name, keys[k])));
         }
         print_message("label %-32.32s worst rel err vs FASTSim Excel %.2e\n", name, e);
-        assert_true(e <= ISSUE_TOL);
+        assert_true(e <= (pt == PT_FASTSIM_CONV || pt == PT_FASTSIM_BEV ? ISSUE_TOL : HYBRID_TOL));
         worst = fmax(worst, e);
         n++;
         pt_fastsim_destroy(m);
     }
     print_message("%d vehicles; worst label rel err %.2e (limit 1e-2)\n", n, worst);
-    assert_int_equal(n, 15); /* Conv 1-8 and 25, BEV 17-22 appear in res_excel.json */
+    assert_int_equal(n, 25); /* Conv 1-8 and 25, HEV 9-11, PHEV 12-16, BEV 17-22, fuel cell 23, 24 appear in res_excel.json */
     pt_series_destroy(udds);
     pt_series_destroy(hwfet);
     pt_fastsim_db_destroy(db);
     pt_free(json);
 }
 
+/* the numbers of a JSON array "key": [a, b, ...] */
+static int json_array(const char *json, const char *key, double *v, int max)
+{
+    char pat[80];
+    snprintf(pat, sizeof pat, "\"%s\": [", key);
+    const char *p = strstr(json, pat);
+    assert_non_null(p);
+    p += strlen(pat);
+    int n = 0;
+    while (*p && *p != ']') {
+        char *end;
+        double x = strtod(p, &end);
+        if (end == p) {
+            p++;
+            continue;
+        }
+        assert_true(n < max);
+        v[n++] = x;
+        p = end;
+    }
+    return n;
+}
+
+/* The compiled-in utility-factor table is FASTSim's (longparams.json) value for value, and the
+ * look-up takes the value at the largest tabulated distance <= the distance (interp1d "previous") */
+static void test_utility_factor_table(void **state)
+{
+    (void)state;
+    char *json;
+    size_t size;
+    assert_int_equal(pt_io_read_file(pt_test_path("data/vehicles/fastsim/longparams.json"), 1u << 20, &json, &size, NULL), PT_OK);
+    static double x[1000], y[1000];
+    int nx = json_array(json, "rechgFreqMiles", x, 1000), ny = json_array(json, "ufArray", y, 1000);
+    const double *tx, *ty;
+    int n = pti_fastsim_uf_table(&tx, &ty);
+    assert_int_equal(nx, n);
+    assert_int_equal(ny, n);
+    for (int k = 0; k < n; k++) {
+        assert_true(tx[k] == x[k]);
+        assert_true(ty[k] == y[k]);
+        assert_true(pti_fastsim_utility_factor(x[k]) == y[k]);
+        if (k + 1 < n) assert_true(pti_fastsim_utility_factor(0.5 * (x[k] + x[k + 1])) == y[k]);
+    }
+    assert_true(pti_fastsim_utility_factor(x[n - 1] + 100.0) == y[n - 1]);
+    pt_free(json);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_master_benchmark), cmocka_unit_test(test_label_vs_excel)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_master_benchmark), cmocka_unit_test(test_label_vs_excel),
+                                       cmocka_unit_test(test_utility_factor_table)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

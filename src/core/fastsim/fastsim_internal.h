@@ -24,8 +24,10 @@ struct pt_fastsim {
     double min_fc_time_on, idle_fc_kw;
     double ess_dischg_to_fc_max_eff_perc, ess_chg_to_fc_max_eff_perc;
     double max_accel_buffer_mph, max_accel_buffer_perc_of_useable_soc, perc_high_acc_buf;
-    double mph_fc_on, kw_demand_fc_on;
+    double mph_fc_on, kw_demand_fc_on, ess_to_fuel_ok_error;
     int stop_start, force_aux_on_fc;
+    int hybrid; /* HEV or PHEV: the forced-on engine states apply */
+    int h2fc;   /* fuel cell (fc_eff_type H2FC): it feeds the motor's bus, not the driveline */
     /* derived */
     int no_elec_sys, no_elec_aux;
     double fc_kw_out[PT_FASTSIM_FC_GRID];
@@ -61,6 +63,11 @@ struct pt_fastsim {
 /* pt_fastsim_run through FASTSim's step functions in order (no fast path); for tests. */
 pt_status pti_fastsim_run_reference(const pt_fastsim *m, const pt_series *cycle, double init_soc,
                                    pt_fastsim_recorder recorder, void *ctx, pt_fastsim_result *out);
+
+/* FASTSim's PHEV utility factor at a charge-depleting distance (miles), and its table (the
+ * number of points; the arrays point into static data) */
+double pti_fastsim_utility_factor(double miles);
+int pti_fastsim_uf_table(const double **miles, const double **uf);
 
 /* First index k with a[k] > x, or 0 when there is none (numpy argmax of a boolean mask). */
 int pti_fastsim_first_above(const double *a, int n, int sorted, double x);
