@@ -70,6 +70,10 @@ set(PT_CORE_VEHICLE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/vehicle/model.c
   ${PROJECT_SOURCE_DIR}/src/core/vehicle/vehicle_def.c)
 set(PT_CORE_SOURCES ${PT_CORE_BASE_SOURCES} ${PT_CORE_BONDGRAPH_SOURCES} ${PT_CORE_COMPONENTS_SOURCES} ${PT_CORE_CONSUMPTION_SOURCES} ${PT_CORE_ENGINE_SOURCES} ${PT_CORE_FASTSIM_SOURCES} ${PT_CORE_MECHANICS_SOURCES} ${PT_CORE_PERF_SOURCES} ${PT_CORE_TRANSMISSION_SOURCES} ${PT_CORE_VEHICLE_SOURCES})
+# chapter 6: driveline dynamics from the vehicle file (bond graphs), mode shapes
+list(APPEND PT_CORE_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/bondgraph/driveline.c
+  ${PROJECT_SOURCE_DIR}/src/core/bondgraph/modes.c)
 
 set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/bondgraph_yaml.c

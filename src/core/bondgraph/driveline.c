@@ -1,0 +1,791 @@
+/* driveline.c - the driveline of a vehicle model in one gear as a bond graph (book chapter 6,
+ * MODELS 6.1-6.3; docs/driveline.md).
+ *
+ * Positions p = 0..3: engine, gearbox input, wheels, body, with the inertias J_e
+ * (engine.inertia_kgm2), J_g (the component layer's gear inertia: clutch disc, gearbox, gear),
+ * J_w (the component layer's wheel-side inertia: wheels, axles, propeller shaft through the
+ * final drive) and the mass m, turning at k_p times the engine speed: k = 1, 1, 1/n, r/n (n the
+ * overall ratio, r the rolling radius). Couplings sit between p-1 and p at position p's speed:
+ * the clutch damper (k_c, c_c; p = 1), the drive shaft (k_s, c_s; p = 2) and the tyre's slip
+ * (p = 3: a force C_x (w r - v) / v0, a resistance C_x / v0 with C_x = slip_stiffness F_z of
+ * the driven axle). Positions between two couplings the model has form one section, lumped at
+ * the speed of its last position: J = sum J_p (k_p / k_last)^2, so the rigid model is m times
+ * the mass factor (pt_model_mass_factor; a unit test holds the two equal).
+ *
+ * The graph: per section a 1-junction w_NAME with its I; the engine torque an Se (through a TF
+ * of modulus k_last when the first section is not at engine speed); per coupling a 0-junction
+ * t_NAME (its effort the coupling torque) between TFs of the speed ratios (f2 = n f1), with a
+ * 1-junction dw_NAME carrying C (1/k) and R (c), or the tyre's R alone; on the last section the
+ * road load's resistance dF/dv = B + 2 C v0 and the road-load input (an Se through a TF of -1,
+ * so a positive input resists). The outputs are combinations of bond-graph outputs: the body's
+ * acceleration its I's effort / m; the engine speed the first I's flow / k; the shaft torque
+ * t_shaft's effort, or inside a rigid section n (T_in - J_up dw_g/dt) with T_in the section's
+ * driving torque (engine or clutch) and J_up its inertia up to the gearbox.
+ */
+#include "pt/pt_driveline.h"
+
+#include "../components/components_inline.h"
+#include "pt/pt_alloc.h"
+#include "pt/pt_component.h"
+#include "pt/pt_perf.h"
+#include "pt/pt_units.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define DL_POS 4
+enum { POS_ENGINE = 0, POS_GEARBOX, POS_WHEELS, POS_BODY };
+static const char *const pos_names[DL_POS] = {"engine", "gearbox", "wheels", "vehicle"};
+static const char *const coupling_names[DL_POS] = {"", "clutch", "shaft", "tyre"};
+static const char *const kind_names[PT_DL_KIND_COUNT_] = {"rigid", "clutch", "shaft", "full"};
+static const char *const input_names[PT_DL_INPUT_COUNT_] = {"engine_torque", "road_load"};
+static const char *const output_names[PT_DL_OUTPUT_COUNT_] = {"shaft_torque", "vehicle_accel", "engine_speed",
+                                                              "vehicle_speed"};
+
+#define DL_BASE_OUTPUTS 5 /* bond-graph outputs the four are combined from */
+
+typedef struct dl_section {
+    char name[16];
+    int first, last;   /* positions */
+    double value;      /* lumped inertia at the speed of `last` (kg m^2, or kg for the body) */
+    double ratio;      /* k_last */
+} dl_section;
+
+struct pt_dl {
+    pt_dl_kind kind;
+    int gear, tyre_slip;
+    double speed_mps, n, radius_m, road_nspm;
+    double m_eff_kg; /* mass times the mass factor (the rigid model's inertia) */
+    double j[DL_POS], k[DL_POS];
+    int coupled[DL_POS];        /* 1: a coupling between p-1 and p */
+    double stiffness[DL_POS];   /* N m/rad (0 for the tyre) */
+    double damping[DL_POS];     /* N m s/rad; the tyre's N s/m */
+    int n_sec;
+    dl_section sec[DL_POS];
+    pt_signal_def torque;
+    pt_bg_model *bg;
+    int ns;
+    int in_col[PT_DL_INPUT_COUNT_]; /* the bond graph's input index of each input */
+    double *a, *b, *c, *d;          /* one block */
+    pt_bg_output *xout;             /* the states as outputs (p or q), for the simulation */
+};
+
+/* ---- names -------------------------------------------------------------------------------- */
+
+static pt_status find_name(const char *name, const char *const *names, int n, int *out)
+{
+    for (int i = 0; name && i < n; i++)
+        if (strcmp(name, names[i]) == 0) {
+            *out = i;
+            return PT_OK;
+        }
+    return PT_ERR_UNKNOWN_KEY;
+}
+
+pt_status pt_dl_kind_from_name(const char *name, pt_dl_kind *kind)
+{
+    int i = 0;
+    pt_status st = find_name(name, kind_names, PT_DL_KIND_COUNT_, &i);
+    if (st == PT_OK) *kind = (pt_dl_kind)i;
+    return st;
+}
+
+pt_status pt_dl_input_from_name(const char *name, pt_dl_input *input)
+{
+    int i = 0;
+    pt_status st = find_name(name, input_names, PT_DL_INPUT_COUNT_, &i);
+    if (st == PT_OK) *input = (pt_dl_input)i;
+    return st;
+}
+
+pt_status pt_dl_output_from_name(const char *name, pt_dl_output *output)
+{
+    int i = 0;
+    pt_status st = find_name(name, output_names, PT_DL_OUTPUT_COUNT_, &i);
+    if (st == PT_OK) *output = (pt_dl_output)i;
+    return st;
+}
+
+const char *pt_dl_kind_name(pt_dl_kind kind) { return kind >= 0 && kind < PT_DL_KIND_COUNT_ ? kind_names[kind] : "?"; }
+const char *pt_dl_input_name(pt_dl_input input)
+{
+    return input >= 0 && input < PT_DL_INPUT_COUNT_ ? input_names[input] : "?";
+}
+const char *pt_dl_output_name(pt_dl_output output)
+{
+    return output >= 0 && output < PT_DL_OUTPUT_COUNT_ ? output_names[output] : "?";
+}
+
+pt_dl_opts pt_dl_opts_default(void)
+{
+    pt_dl_opts o;
+    memset(&o, 0, sizeof o);
+    o.kind = PT_DL_RIGID;
+    o.gear = 0;
+    o.speed_mps = 20.0 * PT_MPS_PER_KMH;
+    o.tyre_slip = 0;
+    o.engine_torque = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    return o;
+}
+
+/* ---- parameters from the model ------------------------------------------------------------ */
+
+static pt_status need_positive(double v, const char *field, const char *why, pt_diag *diag)
+{
+    if (v > 0.0 && isfinite(v)) return PT_OK;
+    return pt_diag_fail_value(diag, PT_ERR_MISSING, field, why, v, "> 0");
+}
+
+static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *o, pt_diag *diag)
+{
+    const pt_vehicle_def *d = pt_model_def(model);
+    const pt_transmission_def *t = &d->transmission;
+    if (!pt_model_has_engine(model) || pt_model_gear_count(model) < 1)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "transmission.gear_ratios",
+                            "the driveline models need an engine and a geared transmission", NULL);
+    if (o->gear < 0 || o->gear >= t->n_gears)
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "gear", "no such gear", o->gear + 1.0,
+                                  "1 to the number of gear_ratios");
+    if (!(o->speed_mps >= 0.0) || !isfinite(o->speed_mps))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "speed_mps", "must be finite and >= 0", o->speed_mps,
+                                  ">= 0");
+    if (o->kind < 0 || o->kind >= PT_DL_KIND_COUNT_)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "model", "unknown driveline model", "rigid|clutch|shaft|full");
+    dl->kind = o->kind;
+    dl->gear = o->gear;
+    dl->tyre_slip = o->tyre_slip != 0;
+    dl->speed_mps = o->speed_mps;
+    dl->n = pt_model_overall_ratio(model, o->gear);
+    dl->radius_m = d->tyres.rolling_radius_m;
+    dl->j[POS_ENGINE] = d->engine.inertia_kgm2;
+    dl->j[POS_GEARBOX] = pti_gear_inertia_kgm2(t, o->gear);
+    dl->j[POS_WHEELS] = pti_wheel_side_inertia_kgm2(d, t->final_drive_ratio);
+    dl->j[POS_BODY] = d->body.mass_kg;
+    dl->k[POS_ENGINE] = 1.0;
+    dl->k[POS_GEARBOX] = 1.0;
+    dl->k[POS_WHEELS] = 1.0 / dl->n;
+    dl->k[POS_BODY] = dl->radius_m / dl->n;
+    dl->m_eff_kg = d->body.mass_kg * pt_model_mass_factor(model, o->gear);
+    /* the road load linearised at v0 */
+    double ra, rb, rc;
+    pt_model_road_load_coefficients(model, &ra, &rb, &rc);
+    dl->road_nspm = rb + 2.0 * rc * o->speed_mps;
+    if (dl->road_nspm < 0.0) dl->road_nspm = 0.0; /* a falling road load is not a source here */
+
+    int clutch = o->kind == PT_DL_CLUTCH || o->kind == PT_DL_FULL;
+    int shaft = o->kind == PT_DL_SHAFT || o->kind == PT_DL_FULL;
+    pt_status st = PT_OK;
+    if (clutch) {
+        dl->coupled[1] = 1;
+        dl->stiffness[1] = d->driveline.clutch_stiffness_nm_per_rad;
+        dl->damping[1] = d->driveline.clutch_damping_nms_per_rad;
+        st = need_positive(dl->stiffness[1], "driveline.clutch_stiffness_nm_per_rad",
+                           "the clutch and full models need the clutch damper's stiffness", diag);
+        if (st == PT_OK)
+            st = need_positive(dl->j[POS_ENGINE], "engine.inertia_kgm2", "a compliant clutch needs the engine's inertia",
+                               diag);
+        if (st == PT_OK)
+            st = need_positive(dl->j[POS_GEARBOX], "transmission.gearbox_inertia_kgm2",
+                               "a compliant clutch needs an inertia behind it (gearbox, clutch or gear inertias)", diag);
+    }
+    if (st == PT_OK && shaft) {
+        dl->coupled[2] = 1;
+        dl->stiffness[2] = d->driveline.shaft_stiffness_nm_per_rad;
+        dl->damping[2] = d->driveline.shaft_damping_nms_per_rad;
+        st = need_positive(dl->stiffness[2], "driveline.shaft_stiffness_nm_per_rad",
+                           "the shaft and full models need the drive shaft's stiffness", diag);
+    }
+    if (st == PT_OK && dl->tyre_slip) {
+        if (!(o->speed_mps > 0.0))
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "speed_mps",
+                                      "the tyre's slip resistance C_x / v needs a moving vehicle", o->speed_mps, "> 0");
+        double aero = 0.0;
+        pt_model_road_load(model, o->speed_mps, 0.0, NULL, &aero, NULL);
+        double cx = d->tyres.slip_stiffness * pt_driven_axle_load(model, 0.0, 0.0, aero);
+        dl->coupled[3] = 1;
+        dl->damping[3] = cx / o->speed_mps;
+        st = need_positive(dl->j[POS_WHEELS], "tyres.wheels_inertia_kgm2", "the tyre's slip needs the wheels' inertia",
+                           diag);
+    }
+    if (st != PT_OK) return st;
+    if (o->kind == PT_DL_SHAFT && !(dl->j[POS_ENGINE] + dl->j[POS_GEARBOX] > 0.0))
+        return need_positive(0.0, "engine.inertia_kgm2", "a compliant shaft needs an inertia before it", diag);
+
+    /* the sections */
+    dl->n_sec = 0;
+    for (int p = 0; p < DL_POS; p++) {
+        if (p == 0 || dl->coupled[p]) {
+            dl_section *s = &dl->sec[dl->n_sec++];
+            s->first = p;
+        }
+        dl->sec[dl->n_sec - 1].last = p;
+    }
+    for (int s = 0; s < dl->n_sec; s++) {
+        dl_section *sc = &dl->sec[s];
+        sc->ratio = dl->k[sc->last];
+        sc->value = 0.0;
+        for (int p = sc->first; p <= sc->last; p++) {
+            double kr = dl->k[p] / sc->ratio;
+            sc->value += dl->j[p] * kr * kr;
+        }
+        const char *name = sc->last == POS_BODY ? pos_names[POS_BODY] : pos_names[sc->first];
+        snprintf(sc->name, sizeof sc->name, "%s", name);
+    }
+    return PT_OK;
+}
+
+/* ---- the bond graph ----------------------------------------------------------------------- */
+
+typedef struct builder {
+    pt_bg_graph *g;
+    pt_diag *diag;
+    pt_status st;
+} builder;
+
+static int el(builder *bl, pt_bg_kind kind, const char *name, double parameter)
+{
+    if (bl->st != PT_OK) return -1;
+    pt_bg_element_def d = pt_bg_element_def_default(kind);
+    d.name = name;
+    d.parameter = parameter;
+    int k = -1;
+    bl->st = pt_bg_add_element(bl->g, &d, &k, bl->diag);
+    return k;
+}
+
+static int el_source(builder *bl, const char *name, const pt_signal_def *signal)
+{
+    if (bl->st != PT_OK) return -1;
+    pt_bg_element_def d = pt_bg_element_def_default(PT_BG_SE);
+    d.name = name;
+    d.input = *signal;
+    int k = -1;
+    bl->st = pt_bg_add_element(bl->g, &d, &k, bl->diag);
+    if (bl->st != PT_OK) pt_diag_prefix_field(bl->diag, "engine_torque");
+    return k;
+}
+
+static void bond(builder *bl, int from, int to)
+{
+    if (bl->st == PT_OK) bl->st = pt_bg_add_bond(bl->g, from, to, NULL, bl->diag);
+}
+
+/* from -> (a TF of modulus ratio when it is not 1) -> to */
+static void bond_ratio(builder *bl, int from, int to, double ratio, const char *tf_name)
+{
+    if (ratio == 1.0) {
+        bond(bl, from, to);
+        return;
+    }
+    int tf = el(bl, PT_BG_TF, tf_name, ratio);
+    bond(bl, from, tf);
+    bond(bl, tf, to);
+}
+
+static void build_graph(const pt_dl *dl, builder *bl)
+{
+    char name[PT_BG_NAME_MAX];
+    int w[DL_POS];
+    int te = el_source(bl, input_names[PT_DL_IN_ENGINE_TORQUE], &dl->torque);
+    for (int s = 0; s < dl->n_sec; s++) {
+        snprintf(name, sizeof name, "w_%s", dl->sec[s].name);
+        w[s] = el(bl, PT_BG_J1, name, 0.0);
+        bond(bl, w[s], el(bl, PT_BG_I, dl->sec[s].name, dl->sec[s].value));
+    }
+    bond_ratio(bl, te, w[0], dl->sec[0].ratio, "engine_ratio");
+    for (int s = 1; s < dl->n_sec; s++) {
+        int p = dl->sec[s].first;
+        const char *cn = coupling_names[p];
+        snprintf(name, sizeof name, "t_%s", cn);
+        int t = el(bl, PT_BG_J0, name, 0.0);
+        snprintf(name, sizeof name, "%s_in", cn);
+        bond_ratio(bl, w[s - 1], t, dl->k[p] / dl->sec[s - 1].ratio, name);
+        if (dl->stiffness[p] > 0.0) {
+            snprintf(name, sizeof name, "dw_%s", cn);
+            int dw = el(bl, PT_BG_J1, name, 0.0);
+            bond(bl, t, dw);
+            snprintf(name, sizeof name, "%s_spring", cn);
+            bond(bl, dw, el(bl, PT_BG_C, name, 1.0 / dl->stiffness[p]));
+            snprintf(name, sizeof name, "%s_damper", cn);
+            bond(bl, dw, el(bl, PT_BG_R, name, dl->damping[p]));
+        } else {
+            snprintf(name, sizeof name, "%s_slip", cn);
+            bond(bl, t, el(bl, PT_BG_R, name, dl->damping[p]));
+        }
+        snprintf(name, sizeof name, "%s_out", cn);
+        bond_ratio(bl, t, w[s], dl->sec[s].ratio / dl->k[p], name);
+    }
+    int last = w[dl->n_sec - 1];
+    bond(bl, last, el(bl, PT_BG_R, "road", dl->road_nspm));
+    pt_signal_def zero = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    int rl = el_source(bl, input_names[PT_DL_IN_ROAD_LOAD], &zero);
+    bond_ratio(bl, rl, last, -1.0, "road_sign");
+}
+
+/* the bond-graph outputs and the weights that combine them into the three outputs */
+static pt_status output_rows(const pt_dl *dl, pt_bg_output *base, double w[PT_DL_OUTPUT_COUNT_][DL_BASE_OUTPUTS],
+                             pt_diag *diag)
+{
+    char name[PT_BG_NAME_MAX + 4];
+    const dl_section *body = &dl->sec[dl->n_sec - 1], *first = &dl->sec[0];
+    memset(w, 0, sizeof(double) * PT_DL_OUTPUT_COUNT_ * DL_BASE_OUTPUTS);
+    snprintf(name, sizeof name, "%s.e", body->name);
+    pt_status st = pt_bg_model_output(dl->bg, name, &base[0], diag);
+    w[PT_DL_OUT_VEHICLE_ACCEL][0] = 1.0 / body->value;
+    snprintf(name, sizeof name, "%s.f", first->name);
+    if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[1], diag);
+    w[PT_DL_OUT_ENGINE_SPEED][1] = 1.0 / first->ratio;
+    snprintf(name, sizeof name, "%s.f", body->name);
+    if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[4], diag);
+    w[PT_DL_OUT_VEHICLE_SPEED][4] = 1.0;
+    if (dl->coupled[POS_WHEELS]) {
+        if (st == PT_OK) st = pt_bg_model_output(dl->bg, "t_shaft.e", &base[2], diag);
+        w[PT_DL_OUT_SHAFT_TORQUE][2] = 1.0;
+        base[3] = base[2];
+        return st;
+    }
+    /* the shaft inside a rigid section S: n (T_in - J_up dw_g/dt), dw_g/dt = (k_g / k_S) a_S */
+    int s = 0;
+    while (dl->sec[s].last < POS_WHEELS) s++;
+    const dl_section *sc = &dl->sec[s];
+    double j_up = 0.0;
+    for (int p = sc->first; p <= POS_GEARBOX; p++) j_up += dl->j[p];
+    snprintf(name, sizeof name, "%s.e", sc->first == POS_ENGINE ? input_names[PT_DL_IN_ENGINE_TORQUE] : "t_clutch");
+    if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[2], diag);
+    snprintf(name, sizeof name, "%s.e", sc->name);
+    if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[3], diag);
+    w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->n;
+    w[PT_DL_OUT_SHAFT_TORQUE][3] = -dl->n * j_up * (dl->k[POS_GEARBOX] / sc->ratio) / sc->value;
+    return st;
+}
+
+static pt_status linearise(pt_dl *dl, pt_diag *diag)
+{
+    int n = dl->ns, ni = pt_bg_model_input_count(dl->bg);
+    size_t nn = (size_t)n, m = (size_t)ni, nu = PT_DL_INPUT_COUNT_, no = PT_DL_OUTPUT_COUNT_;
+    pt_bg_output base[DL_BASE_OUTPUTS];
+    double w[PT_DL_OUTPUT_COUNT_][DL_BASE_OUTPUTS];
+    pt_status st = output_rows(dl, base, w, diag);
+    if (st != PT_OK) return st;
+    /* the bond graph's matrices over the base outputs (scratch), then ours */
+    double *ab = pt_calloc(nn * nn + nn * m + (size_t)DL_BASE_OUTPUTS * (nn + m) + 1, sizeof *ab);
+    dl->a = pt_calloc(nn * nn + nn * nu + no * (nn + nu) + 1, sizeof *dl->a);
+    if (!ab || !dl->a) {
+        pt_free(ab);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    double *bb = ab + nn * nn, *cb = bb + nn * m, *db = cb + DL_BASE_OUTPUTS * nn;
+    st = pt_bg_model_linear(dl->bg, base, DL_BASE_OUTPUTS, ab, bb, cb, db, diag);
+    if (st == PT_OK) {
+        /* a; b with the inputs in pt_dl_input order; c = W C, d = W D */
+        dl->b = dl->a + nn * nn;
+        dl->c = dl->b + nn * nu;
+        dl->d = dl->c + no * nn;
+        memcpy(dl->a, ab, nn * nn * sizeof *ab);
+        for (size_t i = 0; i < nn; i++)
+            for (size_t u = 0; u < nu; u++) dl->b[i * nu + u] = bb[i * m + (size_t)dl->in_col[u]];
+        for (size_t o = 0; o < no; o++)
+            for (size_t q = 0; q < DL_BASE_OUTPUTS; q++) {
+                if (w[o][q] == 0.0) continue;
+                for (size_t i = 0; i < nn; i++) dl->c[o * nn + i] += w[o][q] * cb[q * nn + i];
+                for (size_t u = 0; u < nu; u++) dl->d[o * nu + u] += w[o][q] * db[q * m + (size_t)dl->in_col[u]];
+            }
+    }
+    pt_free(ab);
+    return st;
+}
+
+pt_status pt_dl_create(const pt_model *model, const pt_dl_opts *opts, pt_dl **out, pt_diag *diag)
+{
+    if (!model || !opts || !out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs a model, options and out", NULL);
+    *out = NULL;
+    pt_dl *dl = pt_calloc(1, sizeof *dl);
+    if (!dl) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    dl->torque = opts->engine_torque;
+    pt_status st = parameters(dl, model, opts, diag);
+    builder bl = {NULL, diag, PT_OK};
+    if (st == PT_OK) st = pt_bg_graph_create(&bl.g, diag);
+    if (st == PT_OK) {
+        build_graph(dl, &bl);
+        st = bl.st;
+    }
+    if (st == PT_OK) st = pt_bg_model_create(bl.g, &dl->bg, diag);
+    pt_bg_graph_destroy(bl.g);
+    if (st == PT_OK && !pt_bg_model_has_equations(dl->bg))
+        st = pt_diag_fail(diag, PT_ERR_SOLVER, "model", "the driveline graph has storage in derivative causality", NULL);
+    if (st == PT_OK) {
+        dl->ns = pt_bg_model_state_count(dl->bg);
+        for (int u = 0; u < PT_DL_INPUT_COUNT_; u++) dl->in_col[u] = pt_bg_model_find_input(dl->bg, input_names[u]);
+        dl->xout = pt_malloc(((size_t)dl->ns + 1) * sizeof *dl->xout);
+        if (!dl->xout) st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    if (st == PT_OK) {
+        for (int i = 0; i < dl->ns; i++) {
+            int e = pt_bg_model_state_element(dl->bg, i);
+            dl->xout[i].element = e;
+            dl->xout[i].quantity = pt_bg_model_element_kind(dl->bg, e) == PT_BG_I ? PT_BG_Q_P : PT_BG_Q_Q;
+        }
+        st = linearise(dl, diag);
+    }
+    if (st != PT_OK) {
+        pt_dl_destroy(dl);
+        return st;
+    }
+    *out = dl;
+    return PT_OK;
+}
+
+void pt_dl_destroy(pt_dl *dl)
+{
+    if (!dl) return;
+    pt_bg_model_destroy(dl->bg);
+    pt_free(dl->a);
+    pt_free(dl->xout);
+    pt_free(dl);
+}
+
+/* ---- accessors ---------------------------------------------------------------------------- */
+
+pt_dl_kind pt_dl_get_kind(const pt_dl *dl) { return dl->kind; }
+int pt_dl_gear(const pt_dl *dl) { return dl->gear; }
+double pt_dl_overall_ratio(const pt_dl *dl) { return dl->n; }
+const pt_bg_model *pt_dl_bg_model(const pt_dl *dl) { return dl->bg; }
+int pt_dl_state_count(const pt_dl *dl) { return dl->ns; }
+int pt_dl_inertia_count(const pt_dl *dl) { return dl->n_sec; }
+const char *pt_dl_inertia_name(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].name : ""; }
+double pt_dl_inertia_value(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].value : 0.0; }
+double pt_dl_inertia_speed_ratio(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].ratio : 0.0; }
+double pt_dl_road_resistance_nspm(const pt_dl *dl) { return dl->road_nspm; }
+const double *pt_dl_a(const pt_dl *dl) { return dl->a; }
+const double *pt_dl_b(const pt_dl *dl) { return dl->b; }
+const double *pt_dl_c(const pt_dl *dl) { return dl->c; }
+const double *pt_dl_d(const pt_dl *dl) { return dl->d; }
+
+/* ---- analyses ----------------------------------------------------------------------------- */
+
+pt_status pt_dl_modes(const pt_dl *dl, pt_dl_mode *modes, double *shapes, pt_diag *diag)
+{
+    int n = dl->ns;
+    size_t nn = (size_t)n;
+    double *work = pt_malloc((2 * nn * nn + 2 * nn + 1) * sizeof *work);
+    if (!work) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    double *vr = work, *vi = vr + nn * nn, *re = vi + nn * nn, *im = re + nn;
+    pt_status st = pt_bg_eigenvectors(n, dl->a, re, im, vr, vi, diag);
+    if (st == PT_OK) {
+        for (size_t k = 0; k < nn; k++) {
+            pt_dl_mode *md = &modes[k];
+            md->re = re[k], md->im = im[k];
+            pt_bg_mode(re[k], im[k], &md->freq_hz, &md->damping_ratio);
+            md->time_constant_s = im[k] == 0.0 && re[k] != 0.0 ? -1.0 / re[k] : 0.0;
+            if (!shapes) continue;
+            /* each inertia's speed p / J referred to the engine (/ k), relative to the largest */
+            double *row = shapes + k * (size_t)dl->n_sec;
+            double zr[DL_POS], zi[DL_POS], big = -1.0;
+            int ib = 0;
+            for (int s = 0; s < dl->n_sec; s++) zr[s] = zi[s] = 0.0;
+            for (int i = 0, s = 0; i < n; i++) {
+                int e = pt_bg_model_state_element(dl->bg, i);
+                if (pt_bg_model_element_kind(dl->bg, e) != PT_BG_I) continue;
+                double f = 1.0 / (dl->sec[s].value * dl->sec[s].ratio);
+                zr[s] = vr[(size_t)i * nn + k] * f, zi[s] = vi[(size_t)i * nn + k] * f;
+                double mod = hypot(zr[s], zi[s]);
+                if (mod > big) big = mod, ib = s;
+                s++;
+            }
+            double br = zr[ib], bi = zi[ib], b2 = br * br + bi * bi;
+            for (int s = 0; s < dl->n_sec; s++) row[s] = b2 > 0.0 ? (zr[s] * br + zi[s] * bi) / b2 : 0.0;
+        }
+    }
+    pt_free(work);
+    return st;
+}
+
+pt_status pt_dl_frf(const pt_dl *dl, pt_dl_input input, pt_dl_output output, const double *f_hz, int n_points,
+                    double *magnitude, double *phase_deg, pt_diag *diag)
+{
+    if (input < 0 || input >= PT_DL_INPUT_COUNT_ || output < 0 || output >= PT_DL_OUTPUT_COUNT_)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "frf", "unknown input or output", NULL);
+    return pt_bg_frf(dl->ns, PT_DL_INPUT_COUNT_, dl->a, dl->b, dl->c, dl->d, (int)input, (int)output, f_hz, n_points,
+                     magnitude, phase_deg, diag);
+}
+
+/* ---- tip-in ------------------------------------------------------------------------------- */
+
+pt_dl_tip_opts pt_dl_tip_opts_default(void)
+{
+    pt_dl_tip_opts o;
+    memset(&o, 0, sizeof o);
+    o.t_end_s = 2.0;
+    o.dt_out_s = 1e-3;
+    o.rel_tol = 1e-8;
+    o.abs_tol = 1e-10;
+    return o;
+}
+
+typedef struct tip_run {
+    const pt_dl *dl;
+    pt_dl_record_fn record;
+    void *user;
+    double *torque, *t_qs; /* per row: the shaft torque and the quasi-static one */
+    long n, cap;
+    double peak_jerk, a_prev, t_prev, dt;
+} tip_run;
+
+/* du/dt of the engine torque signal (a ramp's slope inside it; a step's jump is not counted) */
+static double torque_rate(const pt_signal_def *s, double t_s)
+{
+    if (s->kind == PT_SIGNAL_RAMP && t_s > s->start_s && t_s < s->start_s + s->duration_s)
+        return s->height / s->duration_s;
+    return 0.0;
+}
+
+/* the inputs at t in pt_dl_input order */
+static void dl_inputs(const pt_dl *dl, double t_s, double *u)
+{
+    double ub[8] = {0};
+    pt_bg_model_inputs(dl->bg, t_s, ub);
+    for (int k = 0; k < PT_DL_INPUT_COUNT_; k++) u[k] = ub[dl->in_col[k]];
+}
+
+/* the rigid driveline's shaft torque at engine torque te and vehicle speed v (pt_dl_tip_result) */
+static double quasi_static_nm(const pt_dl *dl, double te_nm, double v_mps)
+{
+    double a = (dl->n * te_nm / dl->radius_m - dl->road_nspm * v_mps) / dl->m_eff_kg;
+    return dl->n * (te_nm - (dl->j[POS_ENGINE] + dl->j[POS_GEARBOX]) * dl->n * a / dl->radius_m);
+}
+
+static int tip_row(tip_run *r, double t_s, const double *y, double jerk)
+{
+    if (r->n < r->cap) {
+        double u[PT_DL_INPUT_COUNT_];
+        dl_inputs(r->dl, t_s, u);
+        r->torque[r->n] = y[PT_DL_OUT_SHAFT_TORQUE];
+        r->t_qs[r->n] = quasi_static_nm(r->dl, u[PT_DL_IN_ENGINE_TORQUE], y[PT_DL_OUT_VEHICLE_SPEED]);
+        r->n++;
+    }
+    if (fabs(jerk) > r->peak_jerk) r->peak_jerk = fabs(jerk);
+    return r->record ? r->record(r->user, t_s, y, jerk) : 0;
+}
+
+static int bg_row(void *user, double t_s, const double *x)
+{
+    tip_run *r = user;
+    const pt_dl *dl = r->dl;
+    size_t n = (size_t)dl->ns;
+    double u[PT_DL_INPUT_COUNT_], y[PT_DL_OUTPUT_COUNT_];
+    dl_inputs(dl, t_s, u);
+    for (int o = 0; o < PT_DL_OUTPUT_COUNT_; o++) {
+        double v = 0.0;
+        for (size_t i = 0; i < n; i++) v += dl->c[(size_t)o * n + i] * x[i];
+        for (int k = 0; k < PT_DL_INPUT_COUNT_; k++) v += dl->d[o * PT_DL_INPUT_COUNT_ + k] * u[k];
+        y[o] = v;
+    }
+    /* jerk = c_a (A x + B u) + d_a du/dt */
+    const double *ca = dl->c + (size_t)PT_DL_OUT_VEHICLE_ACCEL * n;
+    double jerk = dl->d[PT_DL_OUT_VEHICLE_ACCEL * PT_DL_INPUT_COUNT_ + PT_DL_IN_ENGINE_TORQUE] * torque_rate(&dl->torque, t_s);
+    for (size_t i = 0; i < n; i++) {
+        if (ca[i] == 0.0) continue;
+        double xd = 0.0;
+        for (size_t j = 0; j < n; j++) xd += dl->a[i * n + j] * x[j];
+        for (int k = 0; k < PT_DL_INPUT_COUNT_; k++) xd += dl->b[i * PT_DL_INPUT_COUNT_ + (size_t)k] * u[k];
+        jerk += ca[i] * xd;
+    }
+    return tip_row(r, t_s, y, jerk);
+}
+
+static int mech_row(void *user, double t_s, const double *v, int side)
+{
+    tip_run *r = user;
+    /* the grid rows only: an event's right-limit row (+1) stands for a grid row at a break */
+    double k = t_s / r->dt;
+    if (side < 0 || (side > 0 && fabs(k - floor(k + 0.5)) > 1e-9 * (1.0 + k))) return 0;
+    /* v: the shaft's element torque (acting on its upstream flange: minus the torque passed on),
+     * the body's acceleration, the first inertia's speed, the body's speed */
+    double y[PT_DL_OUTPUT_COUNT_] = {-v[0], v[1], v[2] / r->dl->sec[0].ratio, v[3]};
+    double jerk = r->n > 0 && t_s > r->t_prev ? (v[1] - r->a_prev) / (t_s - r->t_prev) : 0.0;
+    r->a_prev = v[1], r->t_prev = t_s;
+    return tip_row(r, t_s, y, jerk);
+}
+
+static pt_status mech_simulate(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run *r, pt_diag *diag)
+{
+    pt_mech_net *net = NULL;
+    pt_mech_model *mm = NULL;
+    pt_status st = pt_dl_mech_net(dl, o->backlash_rad, &net, diag);
+    if (st == PT_OK) st = pt_mech_model_create(net, &mm, diag);
+    pt_mech_net_destroy(net);
+    pt_mech_output outs[4];
+    char body[32], first[32], speed[32];
+    snprintf(body, sizeof body, "%s.a", dl->sec[dl->n_sec - 1].name);
+    snprintf(speed, sizeof speed, "%s.w", dl->sec[dl->n_sec - 1].name);
+    snprintf(first, sizeof first, "%s.w", dl->sec[0].name);
+    if (st == PT_OK) st = pt_mech_model_output(mm, "shaft.tau", &outs[0], diag);
+    if (st == PT_OK) st = pt_mech_model_output(mm, body, &outs[1], diag);
+    if (st == PT_OK) st = pt_mech_model_output(mm, first, &outs[2], diag);
+    if (st == PT_OK) st = pt_mech_model_output(mm, speed, &outs[3], diag);
+    if (st == PT_OK) {
+        pt_mech_sim_opts so = pt_mech_sim_opts_default();
+        so.t_end_s = o->t_end_s;
+        so.dt_out_s = o->dt_out_s;
+        so.rel_tol = o->rel_tol;
+        so.abs_tol = o->abs_tol;
+        pt_mech_result res;
+        st = pt_mech_simulate(mm, &so, outs, 4, mech_row, NULL, r, NULL, &res, diag);
+    }
+    pt_mech_model_destroy(mm);
+    return st;
+}
+
+pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
+                       pt_dl_tip_result *result, pt_diag *diag)
+{
+    if (!o || !result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
+    if (!(o->t_end_s > 0.0) || !isfinite(o->t_end_s))
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "t_end_s", "must be positive", o->t_end_s, "> 0");
+    if (!(o->dt_out_s > 0.0) || !(o->t_end_s / o->dt_out_s < 1e7))
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "dt_out_s", "must be positive, at most 1e7 rows",
+                                  o->dt_out_s, "> t_end / 1e7");
+    if (!(o->backlash_rad >= 0.0) || !isfinite(o->backlash_rad))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", o->backlash_rad, ">= 0");
+    memset(result, 0, sizeof *result);
+    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o->dt_out_s};
+    r.cap = (long)floor(o->t_end_s / o->dt_out_s + 1e-9) + 2;
+    r.torque = pt_malloc(2 * (size_t)r.cap * sizeof *r.torque);
+    if (!r.torque) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    r.t_qs = r.torque + r.cap;
+    pt_status st;
+    if (o->mechanics || o->backlash_rad > 0.0) {
+        st = mech_simulate(dl, o, &r, diag);
+    } else {
+        pt_bg_sim_opts so = pt_bg_sim_opts_default();
+        so.t_end_s = o->t_end_s;
+        so.dt_out_s = o->dt_out_s;
+        so.rel_tol = o->rel_tol;
+        so.abs_tol = o->abs_tol;
+        st = pt_bg_simulate(dl->bg, &so, dl->xout, dl->ns, bg_row, &r, NULL, diag);
+    }
+    if (st == PT_OK && r.n > 0) {
+        double fin = r.t_qs[r.n - 1], dir = fin < 0.0 ? -1.0 : 1.0, peak = fin, band = 0.02 * fabs(fin);
+        long last_out = -1;
+        for (long i = 0; i < r.n; i++) {
+            if (dir * r.torque[i] > dir * peak) peak = r.torque[i];
+            if (fabs(r.torque[i] - r.t_qs[i]) > band) last_out = i;
+        }
+        result->peak_shaft_torque_nm = peak;
+        result->final_shaft_torque_nm = fin;
+        result->overshoot_pct = fin != 0.0 ? 100.0 * (peak - fin) / fin : 0.0;
+        /* rows are at i dt (the last at t_end): the first row back inside the band for good */
+        result->settled = last_out < r.n - 1;
+        result->settling_time_s = last_out < 0 ? 0.0 : fmin((double)(last_out + 1) * o->dt_out_s, o->t_end_s);
+        result->peak_jerk_mps3 = r.peak_jerk;
+        result->rows = r.n;
+    }
+    pt_free(r.torque);
+    return st;
+}
+
+/* ---- the mechanics export ----------------------------------------------------------------- */
+
+typedef struct mbuild {
+    pt_mech_net *net;
+    pt_diag *diag;
+    pt_status st;
+} mbuild;
+
+static int mel(mbuild *mb, const pt_mech_element_def *d)
+{
+    int k = -1;
+    if (mb->st == PT_OK) mb->st = pt_mech_add_element(mb->net, d, &k, mb->diag);
+    return k;
+}
+
+static void mconnect(mbuild *mb, int a, int fa, int b, int fb)
+{
+    if (mb->st == PT_OK) mb->st = pt_mech_connect(mb->net, a, fa, b, fb, mb->diag);
+}
+
+/* flange (el, fl) at speed ratio k_from -> an ideal gear to k_to when they differ; returns the
+ * element whose flange B is at k_to (el itself when no gear) */
+static int mech_ratio(mbuild *mb, int el_a, int fl_a, double k_from, double k_to, const char *name, int *fl_out)
+{
+    if (k_from == k_to) {
+        *fl_out = fl_a;
+        return el_a;
+    }
+    pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_IDEAL_GEAR);
+    d.name = name;
+    d.ratio = k_from / k_to; /* phi_a = ratio phi_b */
+    int g = mel(mb, &d);
+    mconnect(mb, el_a, fl_a, g, PT_MECH_FLANGE_A);
+    *fl_out = PT_MECH_FLANGE_B;
+    return g;
+}
+
+pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag)
+{
+    *out = NULL;
+    if (!dl->coupled[POS_WHEELS])
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "backlash_rad",
+                            "the mechanics export needs a compliant drive shaft (model shaft or full)", NULL);
+    if (!(backlash_rad >= 0.0) || !isfinite(backlash_rad))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", backlash_rad, ">= 0");
+    mbuild mb = {NULL, diag, PT_OK};
+    mb.st = pt_mech_net_create(&mb.net, diag);
+    char name[64];
+    int body[DL_POS];
+    for (int s = 0; s < dl->n_sec; s++) {
+        pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_INERTIA);
+        d.name = dl->sec[s].name;
+        d.inertia_kgm2 = dl->sec[s].value;
+        body[s] = mel(&mb, &d);
+    }
+    /* the engine torque: the first section turns at engine speed (a compliant shaft follows) */
+    int sig = -1;
+    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &dl->torque, &sig, diag);
+    pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+    src.name = input_names[PT_DL_IN_ENGINE_TORQUE];
+    src.signal = sig;
+    int fl = 0;
+    int te = mel(&mb, &src);
+    int at = mech_ratio(&mb, te, PT_MECH_FLANGE_A, 1.0, dl->sec[0].ratio, "engine_ratio", &fl);
+    mconnect(&mb, at, fl, body[0], PT_MECH_FLANGE_A);
+    for (int s = 1; s < dl->n_sec; s++) {
+        int p = dl->sec[s].first;
+        const char *cn = coupling_names[p];
+        pt_mech_element_def c;
+        if (dl->stiffness[p] > 0.0) {
+            int lash = p == POS_WHEELS && backlash_rad > 0.0;
+            c = pt_mech_element_def_default(lash ? PT_MECH_ELASTO_BACKLASH : PT_MECH_SPRING_DAMPER);
+            c.stiffness = dl->stiffness[p];
+            c.backlash = lash ? backlash_rad : 0.0;
+        } else {
+            c = pt_mech_element_def_default(PT_MECH_DAMPER);
+        }
+        c.name = cn;
+        c.damping = dl->damping[p];
+        int ce = mel(&mb, &c);
+        snprintf(name, sizeof name, "%s_in", cn);
+        at = mech_ratio(&mb, body[s - 1], PT_MECH_FLANGE_B, dl->sec[s - 1].ratio, dl->k[p], name, &fl);
+        mconnect(&mb, at, fl, ce, PT_MECH_FLANGE_A);
+        snprintf(name, sizeof name, "%s_out", cn);
+        at = mech_ratio(&mb, ce, PT_MECH_FLANGE_B, dl->k[p], dl->sec[s].ratio, name, &fl);
+        mconnect(&mb, at, fl, body[s], PT_MECH_FLANGE_A);
+    }
+    if (dl->road_nspm > 0.0) {
+        pt_mech_element_def r = pt_mech_element_def_default(PT_MECH_DAMPER);
+        r.name = "road";
+        r.damping = dl->road_nspm;
+        pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_FIXED);
+        g.name = "ground";
+        int re = mel(&mb, &r), ge = mel(&mb, &g);
+        mconnect(&mb, body[dl->n_sec - 1], PT_MECH_FLANGE_B, re, PT_MECH_FLANGE_A);
+        mconnect(&mb, re, PT_MECH_FLANGE_B, ge, PT_MECH_FLANGE_A);
+    }
+    if (mb.st != PT_OK) {
+        pt_mech_net_destroy(mb.net);
+        return mb.st;
+    }
+    *out = mb.net;
+    return PT_OK;
+}
