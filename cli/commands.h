@@ -20,6 +20,7 @@ int cmd_gears(int argc, char **argv);
 int cmd_clutch(int argc, char **argv);
 int cmd_shift(int argc, char **argv);
 int cmd_bondgraph(int argc, char **argv);
+int cmd_driveline(int argc, char **argv);
 
 #define PT_CLI_COMMANDS                                                                         \
     PT_CLI_COMMAND("check", cmd_check, "validate a vehicle file and describe the vehicle")      \
@@ -38,6 +39,7 @@ int cmd_bondgraph(int argc, char **argv);
     PT_CLI_COMMAND("gears", cmd_gears, "gear-ratio design, tooth numbers, planetary and compound gear sets") \
     PT_CLI_COMMAND("clutch", cmd_clutch, "dry clutch: torque capacity, diaphragm spring, engagement at a launch") \
     PT_CLI_COMMAND("shift", cmd_shift, "one gear shift of an AT, AMT or DCT: duration, torque hole, clutch energy, jerk") \
-    PT_CLI_COMMAND("bondgraph", cmd_bondgraph, "bond graphs: causality, state equations, eigenvalues, frequency response")
+    PT_CLI_COMMAND("bondgraph", cmd_bondgraph, "bond graphs: causality, state equations, eigenvalues, frequency response") \
+    PT_CLI_COMMAND("driveline", cmd_driveline, "driveline dynamics of a vehicle: torsional modes, frequency response, tip-in")
 
 #endif

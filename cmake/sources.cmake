@@ -110,3 +110,5 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/common.c
   ${PROJECT_SOURCE_DIR}/cli/main.c
   ${PROJECT_SOURCE_DIR}/cli/run_fastsim.c)
+# ptsim driveline (chapter 6)
+list(APPEND PT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_driveline.c)

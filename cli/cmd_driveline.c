@@ -1,0 +1,461 @@
+/* cmd_driveline.c - `ptsim driveline VEHICLE.yaml`: the driveline of a vehicle in one gear as a
+ * bond graph (docs/driveline.md): its modes (natural frequencies, damping ratios, mode shapes),
+ * a frequency response between a named input and output, and the response to a tip-in (an
+ * engine torque step or ramp; a negative torque is a tip-out), on the bond graph or, with
+ * backlash in the drive shaft, on its mechanics export. --out writes summary.json, modes.csv
+ * and the mode-shape plot, frf.csv and the Bode plot, tip_in.csv and its plot.
+ */
+#include "cli.h"
+#include "commands.h"
+#include "pt/pt_driveline.h"
+#include "pt/pt_plot.h"
+#include "pt/pt_units.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DL_MAX_STATES 16
+
+typedef struct dl_run {
+    const pt_dl *dl;
+    int ns, ni;
+    pt_dl_mode modes[DL_MAX_STATES];
+    double shapes[DL_MAX_STATES * 4];
+    pt_dl_input frf_in;
+    pt_dl_output frf_out;
+    int n_f;
+    double *f_hz, *mag, *phase;
+    /* tip-in rows: time, the four outputs, jerk */
+    double *rows;
+    long n_rows, cap_rows;
+    pt_dl_tip_result tip;
+    double tip_nm, ramp_s, backlash_rad;
+} dl_run;
+
+#define ROW_WIDTH 6
+
+/* "ptsim driveline: --opt: what is wrong" on stderr; returns CLI_BAD_INPUT */
+static int dl_usage(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+static int dl_usage(const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "ptsim driveline: %s\n", buf);
+    return CLI_BAD_INPUT;
+}
+
+static int on_row(void *user, double t_s, const double *y, double jerk)
+{
+    dl_run *r = user;
+    if (r->n_rows == r->cap_rows) return 1; /* sized for every row up front: cannot happen */
+    double *row = r->rows + (size_t)r->n_rows * ROW_WIDTH;
+    row[0] = t_s;
+    memcpy(row + 1, y, PT_DL_OUTPUT_COUNT_ * sizeof *y);
+    row[5] = jerk;
+    r->n_rows++;
+    return 0;
+}
+
+/* ---- files -------------------------------------------------------------------------------- */
+
+static int write_modes(const dl_run *r, const char *dir)
+{
+    int ni = r->ni;
+    pt_strbuf sb;
+    pt_strbuf_init(&sb);
+    pt_strbuf_append(&sb, "mode,re_per_s,im_per_s,freq_hz,damping_ratio,time_constant_s");
+    for (int i = 0; i < ni; i++) pt_strbuf_printf(&sb, ",shape_%s", pt_dl_inertia_name(r->dl, i));
+    pt_strbuf_append(&sb, "\n");
+    for (int k = 0; k < r->ns; k++) {
+        const pt_dl_mode *m = &r->modes[k];
+        pt_strbuf_printf(&sb, "%d,%.17g,%.17g,%.17g,%.17g,%.17g", k, m->re, m->im, m->freq_hz, m->damping_ratio,
+                         m->time_constant_s);
+        for (int i = 0; i < ni; i++) pt_strbuf_printf(&sb, ",%.17g", r->shapes[k * ni + i]);
+        pt_strbuf_append(&sb, "\n");
+    }
+    int rc = cli_write_output(dir, "modes.csv", &sb);
+    pt_strbuf_free(&sb);
+    if (rc != CLI_OK) return rc;
+    /* the shapes of the oscillating modes (one per pair) over the inertias, engine first */
+    static double x[4] = {1, 2, 3, 4};
+    pt_plot_series s[DL_MAX_STATES];
+    char labels[DL_MAX_STATES][48];
+    const char *cats[4];
+    int n = 0;
+    for (int i = 0; i < ni; i++) cats[i] = pt_dl_inertia_name(r->dl, i);
+    for (int k = 0; k < r->ns; k++) {
+        const pt_dl_mode *m = &r->modes[k];
+        int real_mode = m->im == 0.0;
+        if (!(m->im > 0.0) && !(real_mode && m->re != 0.0)) continue;
+        if (real_mode)
+            snprintf(labels[n], sizeof labels[n], "real mode, tau %.3g s", m->time_constant_s);
+        else
+            snprintf(labels[n], sizeof labels[n], "%.3g Hz, zeta %.3f", m->freq_hz, m->damping_ratio);
+        s[n] = (pt_plot_series){x, r->shapes + (size_t)k * (size_t)ni, ni, labels[n], PT_PLOT_LINE, 0};
+        n++;
+    }
+    if (n == 0 || ni < 2) return CLI_OK; /* one inertia: no shape to draw */
+    pt_plot_spec sp = {0};
+    sp.title = "Mode shapes (speeds referred to the engine)";
+    sp.x_label = "inertia";
+    sp.y_label = "relative speed";
+    sp.series = s;
+    sp.n_series = n;
+    sp.x_categories = cats;
+    sp.n_categories = ni;
+    sp.x_min = 0.5;
+    sp.x_max = ni + 0.5;
+    return cli_write_plot(dir, "mode_shapes", &sp);
+}
+
+static int write_frf(const dl_run *r, const char *dir)
+{
+    pt_strbuf sb;
+    pt_strbuf_init(&sb);
+    pt_strbuf_append(&sb, "f_hz,magnitude,phase_deg\n");
+    for (int p = 0; p < r->n_f; p++) pt_strbuf_printf(&sb, "%.17g,%.17g,%.17g\n", r->f_hz[p], r->mag[p], r->phase[p]);
+    int rc = cli_write_output(dir, "frf.csv", &sb);
+    pt_strbuf_free(&sb);
+    if (rc != CLI_OK) return rc;
+    /* Bode: the magnitude in dB and the phase over log10 of the frequency */
+    double *lf = pt_malloc(2 * (size_t)r->n_f * sizeof *lf);
+    if (!lf) return cli_out_of_memory();
+    double *db = lf + r->n_f;
+    for (int p = 0; p < r->n_f; p++) {
+        lf[p] = log10(r->f_hz[p]);
+        db[p] = r->mag[p] > 0.0 ? 20.0 * log10(r->mag[p]) : -400.0;
+    }
+    char title[160];
+    snprintf(title, sizeof title, "Bode plot: %s to %s", pt_dl_input_name(r->frf_in), pt_dl_output_name(r->frf_out));
+    pt_plot_series s[2] = {{lf, db, r->n_f, NULL, PT_PLOT_LINE, 0}, {lf, r->phase, r->n_f, NULL, PT_PLOT_LINE, 0}};
+    const int panel[2] = {0, 1};
+    const char *const labels[2] = {"magnitude [dB]", "phase [deg]"};
+    pt_plot_spec sp = {0};
+    sp.title = title;
+    sp.x_label = "log10 frequency [Hz]";
+    sp.series = s;
+    sp.n_series = 2;
+    sp.n_panels = 2;
+    sp.series_panel = panel;
+    sp.panel_labels = labels;
+    rc = cli_write_plot(dir, "bode", &sp);
+    pt_free(lf);
+    return rc;
+}
+
+static int write_tip(const dl_run *r, const char *dir)
+{
+    pt_strbuf sb;
+    pt_strbuf_init(&sb);
+    pt_strbuf_append(&sb, "time_s,shaft_torque_nm,vehicle_accel_mps2,engine_speed_radps,vehicle_speed_mps,jerk_mps3\n");
+    for (long i = 0; i < r->n_rows; i++) {
+        const double *row = r->rows + (size_t)i * ROW_WIDTH;
+        pt_strbuf_printf(&sb, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", row[0], row[1], row[2], row[3], row[4], row[5]);
+    }
+    int rc = cli_write_output(dir, "tip_in.csv", &sb);
+    pt_strbuf_free(&sb);
+    if (rc != CLI_OK || r->n_rows < 2) return rc;
+    int n = (int)r->n_rows;
+    double *cols = pt_malloc(4 * (size_t)n * sizeof *cols);
+    if (!cols) return cli_out_of_memory();
+    for (int k = 0; k < 4; k++)
+        for (int i = 0; i < n; i++) cols[(size_t)k * (size_t)n + (size_t)i] = r->rows[(size_t)i * ROW_WIDTH + (size_t)k];
+    pt_plot_series s[3] = {{cols, cols + n, n, NULL, PT_PLOT_LINE, 0},
+                           {cols, cols + 2 * (size_t)n, n, NULL, PT_PLOT_LINE, 0},
+                           {cols, cols + 3 * (size_t)n, n, NULL, PT_PLOT_LINE, 0}};
+    const int panel[3] = {0, 1, 2};
+    const char *const labels[3] = {"shaft torque [N m]", "acceleration [m/s^2]", "engine speed [rad/s]"};
+    char title[128];
+    snprintf(title, sizeof title, "Tip-in: %.4g N m %s%s", r->tip_nm, r->ramp_s > 0.0 ? "ramp" : "step",
+             r->backlash_rad > 0.0 ? ", shaft backlash" : "");
+    pt_plot_spec sp = {0};
+    sp.title = title;
+    sp.x_label = "time [s]";
+    sp.series = s;
+    sp.n_series = 3;
+    sp.n_panels = 3;
+    sp.series_panel = panel;
+    sp.panel_labels = labels;
+    rc = cli_write_plot(dir, "tip_in", &sp);
+    pt_free(cols);
+    return rc;
+}
+
+/* ---- the summary -------------------------------------------------------------------------- */
+
+static int print_json(const dl_run *r, const cli_common *c, const char *model_name, double speed_kmh)
+{
+    const pt_bg_model *bg = pt_dl_bg_model(r->dl);
+    int ni = r->ni;
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "model", model_name);
+    cJSON_AddNumberToObject(o, "gear", pt_dl_gear(r->dl) + 1);
+    cli_json_number(o, "overall_ratio", pt_dl_overall_ratio(r->dl));
+    cli_json_number(o, "speed_kmh", speed_kmh);
+    cli_json_number(o, "road_resistance_nspm", pt_dl_road_resistance_nspm(r->dl));
+    cJSON *st = cJSON_AddArrayToObject(o, "states");
+    for (int i = 0; i < r->ns && st; i++) cJSON_AddItemToArray(st, cJSON_CreateString(pt_bg_model_state_name(bg, i)));
+    cJSON *in = cJSON_AddArrayToObject(o, "inertias");
+    for (int i = 0; i < ni && in; i++) {
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddStringToObject(e, "name", pt_dl_inertia_name(r->dl, i));
+        cli_json_number(e, "value", pt_dl_inertia_value(r->dl, i));
+        cli_json_number(e, "speed_ratio", pt_dl_inertia_speed_ratio(r->dl, i));
+        cJSON_AddItemToArray(in, e);
+    }
+    cJSON *fn = cJSON_AddArrayToObject(o, "natural_frequencies_hz");
+    cJSON *zr = cJSON_AddArrayToObject(o, "damping_ratios");
+    cJSON *ms = cJSON_AddArrayToObject(o, "mode_shapes");
+    cJSON *ev = cJSON_AddArrayToObject(o, "eigenvalues");
+    for (int k = 0; k < r->ns && fn && zr && ms && ev; k++) {
+        const pt_dl_mode *m = &r->modes[k];
+        cJSON *e = cJSON_CreateObject();
+        cli_json_number(e, "re", m->re);
+        cli_json_number(e, "im", m->im);
+        if (m->im == 0.0) cli_json_number(e, "time_constant_s", m->time_constant_s);
+        cJSON_AddItemToArray(ev, e);
+        if (!(m->im > 0.0)) continue; /* one entry per oscillating pair */
+        cJSON_AddItemToArray(fn, cli_json_value(m->freq_hz));
+        cJSON_AddItemToArray(zr, cli_json_value(m->damping_ratio));
+        cJSON *shape = cJSON_CreateObject();
+        cli_json_number(shape, "freq_hz", m->freq_hz);
+        cli_json_number(shape, "damping_ratio", m->damping_ratio);
+        cJSON *sh = cJSON_AddObjectToObject(shape, "shape");
+        for (int i = 0; i < ni && sh; i++) cli_json_number(sh, pt_dl_inertia_name(r->dl, i), r->shapes[k * ni + i]);
+        cJSON_AddItemToArray(ms, shape);
+    }
+    cJSON *f = cJSON_AddObjectToObject(o, "frf");
+    cJSON_AddStringToObject(f, "input", pt_dl_input_name(r->frf_in));
+    cJSON_AddStringToObject(f, "output", pt_dl_output_name(r->frf_out));
+    cJSON_AddItemToObject(f, "f_hz", cli_json_array(r->f_hz, r->n_f));
+    cJSON_AddItemToObject(f, "magnitude", cli_json_array(r->mag, r->n_f));
+    cJSON_AddItemToObject(f, "phase_deg", cli_json_array(r->phase, r->n_f));
+    cli_json_number(o, "tip_in_nm", r->tip_nm);
+    cli_json_number(o, "ramp_s", r->ramp_s);
+    cli_json_number(o, "backlash_rad", r->backlash_rad);
+    cli_json_number(o, "peak_shaft_torque_nm", r->tip.peak_shaft_torque_nm);
+    cli_json_number(o, "final_shaft_torque_nm", r->tip.final_shaft_torque_nm);
+    cli_json_number(o, "overshoot_pct", r->tip.overshoot_pct);
+    if (r->tip.settled)
+        cli_json_number(o, "settling_time_s", r->tip.settling_time_s);
+    else
+        cJSON_AddNullToObject(o, "settling_time_s");
+    cJSON_AddBoolToObject(o, "settled", r->tip.settled);
+    cli_json_number(o, "peak_jerk_mps3", r->tip.peak_jerk_mps3);
+    return cli_emit_json(o, c);
+}
+
+static void print_text(const dl_run *r, const char *path, const char *model_name, double speed_kmh, int modes)
+{
+    const pt_bg_model *bg = pt_dl_bg_model(r->dl);
+    int ni = r->ni;
+    printf("%s: driveline model %s, gear %d (overall ratio %.4g), linearised at %.4g km/h (road %.4g N s/m)\n",
+           cli_esc(path), model_name, pt_dl_gear(r->dl) + 1, pt_dl_overall_ratio(r->dl), speed_kmh,
+           pt_dl_road_resistance_nspm(r->dl));
+    printf("inertias:");
+    for (int i = 0; i < ni; i++)
+        printf(" %s %.5g %s%s", pt_dl_inertia_name(r->dl, i), pt_dl_inertia_value(r->dl, i),
+               i == ni - 1 ? "kg" : "kg m^2", i + 1 < ni ? "," : "");
+    printf("\nstates (%d):", r->ns);
+    for (int i = 0; i < r->ns; i++) printf(" %s", pt_bg_model_state_name(bg, i));
+    printf("\nmodes:\n");
+    for (int k = 0; k < r->ns; k++) {
+        const pt_dl_mode *m = &r->modes[k];
+        if (m->im < 0.0) continue;
+        if (m->im == 0.0)
+            printf("  real   %.6g 1/s%s", m->re, m->re != 0.0 ? "" : " (free rigid-body motion)");
+        else
+            printf("  %8.4f Hz  zeta %.4f", m->freq_hz, m->damping_ratio);
+        if (m->im == 0.0 && m->re != 0.0) printf("  time constant %.5g s", m->time_constant_s);
+        if (modes && ni > 1) {
+            printf("  shape:");
+            for (int i = 0; i < ni; i++) printf(" %s %+.4f", pt_dl_inertia_name(r->dl, i), r->shapes[k * ni + i]);
+        }
+        printf("\n");
+    }
+    /* the FRF at a handful of its points */
+    printf("frf %s -> %s (%d points, %.4g to %.4g Hz):\n", pt_dl_input_name(r->frf_in), pt_dl_output_name(r->frf_out),
+           r->n_f, r->f_hz[0], r->f_hz[r->n_f - 1]);
+    int step = r->n_f > 8 ? (r->n_f - 1) / 8 : 1;
+    for (int p = 0; p < r->n_f; p += step) printf("  %10.4g Hz  |H| %-12.6g phase %8.2f deg\n", r->f_hz[p], r->mag[p], r->phase[p]);
+    printf("tip-in %.4g N m %s%s:\n", r->tip_nm, r->ramp_s > 0.0 ? "ramp" : "step",
+           r->backlash_rad > 0.0 ? " (mechanics engine, shaft backlash)" : "");
+    printf("  peak shaft torque %.6g N m, final (quasi-static) %.6g N m, overshoot %.4g %%\n",
+           r->tip.peak_shaft_torque_nm, r->tip.final_shaft_torque_nm, r->tip.overshoot_pct);
+    if (r->tip.settled)
+        printf("  settling time (2 %%) %.4g s, peak jerk %.5g m/s^3\n", r->tip.settling_time_s, r->tip.peak_jerk_mps3);
+    else
+        printf("  not settled within 2 %% by %.4g s (a longer --t-end-s), peak jerk %.5g m/s^3\n",
+               r->tip.settling_time_s, r->tip.peak_jerk_mps3);
+}
+
+static int resolve_frf(dl_run *r, const char *spec)
+{
+    const char *colon = strchr(spec, ':');
+    if (!colon) return dl_usage("--frf: expected INPUT:OUTPUT (got '%s')", cli_esc(spec));
+    char in[64];
+    size_t len = (size_t)(colon - spec);
+    snprintf(in, sizeof in, "%.*s", (int)(len < sizeof in ? len : sizeof in - 1), spec);
+    if (pt_dl_input_from_name(in, &r->frf_in) != PT_OK)
+        return dl_usage("--frf: unknown input '%s' (expected engine_torque or road_load)", cli_esc(in));
+    if (pt_dl_output_from_name(colon + 1, &r->frf_out) != PT_OK)
+        return dl_usage("--frf: unknown output '%s' (expected shaft_torque, vehicle_accel, engine_speed or "
+                               "vehicle_speed)",
+                               cli_esc(colon + 1));
+    return CLI_OK;
+}
+
+int cmd_driveline(int argc, char **argv)
+{
+    const char *model_name = "full", *frf = "engine_torque:shaft_torque";
+    int gear = 1, points = 200, modes = 0, tyre = 0;
+    double speed_kmh = 20.0, f_min = 0.1, f_max = 100.0, tip_nm = 50.0, ramp_s = 0.1, t_end = 2.0, backlash = 0.0;
+    cli_option opts[] = {
+        {"--model", OPT_STRING, &model_name, "rigid|clutch|shaft|full", "the driveline model (default full)", NULL},
+        {"--gear", OPT_INT, &gear, "N", "the gear in use, 1 = first (default 1)", NULL},
+        {"--speed-kmh", OPT_DOUBLE, &speed_kmh, "V", "operating speed where the road load is linearised (default 20)",
+         NULL},
+        {"--tyre", OPT_FLAG, &tyre, NULL, "the tyre's longitudinal slip as a resistance between wheels and body", NULL},
+        {"--modes", OPT_FLAG, &modes, NULL, "print each mode's shape (the JSON always has them)", NULL},
+        {"--frf", OPT_STRING, &frf, "IN:OUT",
+         "frequency response, IN engine_torque|road_load, OUT shaft_torque|vehicle_accel|engine_speed|vehicle_speed "
+         "(default engine_torque:shaft_torque)",
+         NULL},
+        {"--f-min-hz", OPT_DOUBLE, &f_min, "F", "lowest frequency of the response (default 0.1)", NULL},
+        {"--f-max-hz", OPT_DOUBLE, &f_max, "F", "highest frequency of the response (default 100)", NULL},
+        {"--points", OPT_INT, &points, "N", "frequencies, logarithmically spaced (default 200)", NULL},
+        {"--tip-in-nm", OPT_DOUBLE, &tip_nm, "T", "engine torque change of the tip-in, negative for a tip-out (default 50)",
+         NULL},
+        {"--ramp-s", OPT_DOUBLE, &ramp_s, "R", "the torque rises over R seconds; 0 is a step (default 0.1)", NULL},
+        {"--t-end-s", OPT_DOUBLE, &t_end, "T", "length of the tip-in simulation (default 2)", NULL},
+        {"--backlash-rad", OPT_DOUBLE, &backlash, "B",
+         "total backlash of the drive shaft: the tip-in runs on the mechanics engine (shaft or full model)", NULL},
+    };
+    static const cli_command_info info = {
+        "driveline",
+        "VEHICLE.yaml [--model rigid|clutch|shaft|full] [--gear N] [--speed-kmh V] [--tyre] [--modes] "
+        "[--frf IN:OUT --f-min-hz A --f-max-hz B --points N] [--tip-in-nm T [--ramp-s R] [--t-end-s T]] "
+        "[--backlash-rad B] [--json] [--out DIR]",
+        "Driveline dynamics: torsional modes, frequency response and tip-in of the vehicle's driveline in one gear.",
+        "The driveline is built from the vehicle file as a bond graph (docs/driveline.md): rigid\n"
+        "(one inertia: the vehicle with the mass factor), clutch (the clutch torsional damper\n"
+        "between engine and gearbox), shaft (the drive-shaft compliance) or full (both), with the\n"
+        "road load linearised at --speed-kmh. Every quantity is a deviation from that steady state.\n"
+        "The text gives the modes (natural frequency, damping ratio; real modes with their time\n"
+        "constant), the frequency response and the tip-in figures: the peak shaft torque, its\n"
+        "overshoot over the quasi-static one, the 2 % settling time and the peak jerk. --out writes\n"
+        "summary.json, modes.csv and mode_shapes (.svg, .png), frf.csv and bode (.svg, .png),\n"
+        "tip_in.csv and tip_in (.svg, .png).",
+        1, 1};
+    cli_common c;
+    int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
+    if (rc) return rc;
+    pt_dl_opts o = pt_dl_opts_default();
+    if (pt_dl_kind_from_name(model_name, &o.kind) != PT_OK)
+        return dl_usage("--model: unknown model '%s' (expected rigid, clutch, shaft or full)", cli_esc(model_name));
+    if (!(speed_kmh >= 0.0) || !isfinite(speed_kmh) || speed_kmh > 500.0)
+        return dl_usage("--speed-kmh: out of range (got %g, expected 0 to 500)", speed_kmh);
+    if (tyre && !(speed_kmh > 0.0))
+        return dl_usage("--speed-kmh: --tyre needs a moving vehicle (got %g, expected > 0)", speed_kmh);
+    if (!(f_min > 0.0) || !isfinite(f_min)) return dl_usage("--f-min-hz: must be positive (got %g, expected > 0)", f_min);
+    if (!(f_max > f_min) || !isfinite(f_max))
+        return dl_usage("--f-max-hz: must exceed --f-min-hz (got %g, expected > %g)", f_max, f_min);
+    if (points < 2 || points > 100000) return dl_usage("--points: out of range (got %d, expected 2..100000)", points);
+    if (!isfinite(tip_nm)) return dl_usage("--tip-in-nm: must be finite (got %g)", tip_nm);
+    if (!(ramp_s >= 0.0) || !isfinite(ramp_s)) return dl_usage("--ramp-s: must be >= 0 (got %g, expected >= 0)", ramp_s);
+    if (!(t_end > 0.0) || !(t_end <= 1000.0))
+        return dl_usage("--t-end-s: out of range (got %g, expected > 0 and <= 1000)", t_end);
+    if (!(backlash >= 0.0) || !isfinite(backlash) || backlash > 1.0)
+        return dl_usage("--backlash-rad: out of range (got %g, expected 0 to 1)", backlash);
+    if (backlash > 0.0 && o.kind != PT_DL_SHAFT && o.kind != PT_DL_FULL)
+        return dl_usage("--backlash-rad: the backlash sits in the drive shaft: use --model shaft or full");
+    dl_run r;
+    memset(&r, 0, sizeof r);
+    if ((rc = resolve_frf(&r, frf)) != CLI_OK) return rc;
+
+    pt_vehicle_doc *doc = NULL;
+    pt_model *model = NULL;
+    pt_dl *dl = NULL;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    if ((rc = cli_load_model(c.positional[0], &c, &doc, &model)) != CLI_OK) return rc;
+    int n_gears = pt_model_gear_count(model);
+    if (n_gears > 0 && (gear < 1 || gear > n_gears)) {
+        rc = dl_usage("--gear: out of range (got %d, expected 1 to %d)", gear, n_gears);
+        goto done;
+    }
+    o.gear = gear - 1;
+    o.speed_mps = speed_kmh * PT_MPS_PER_KMH;
+    o.tyre_slip = tyre;
+    o.engine_torque = pt_signal_def_default(ramp_s > 0.0 ? PT_SIGNAL_RAMP : PT_SIGNAL_STEP);
+    o.engine_torque.height = tip_nm;
+    if (ramp_s > 0.0) o.engine_torque.duration_s = ramp_s;
+    r.tip_nm = tip_nm, r.ramp_s = ramp_s, r.backlash_rad = backlash;
+
+    if (pt_dl_create(model, &o, &dl, &diag) != PT_OK) {
+        pt_vehicle_doc_locate(doc, &diag);
+        rc = cli_fail(&diag, CLI_BAD_INPUT);
+        goto done;
+    }
+    r.dl = dl;
+    r.ns = pt_dl_state_count(dl);
+    r.ni = pt_dl_inertia_count(dl);
+    if (r.ns > DL_MAX_STATES) {
+        rc = dl_usage("%d states exceed the command's %d", r.ns, DL_MAX_STATES);
+        goto done_dl;
+    }
+    if (pt_dl_modes(dl, r.modes, r.shapes, &diag) != PT_OK) {
+        rc = cli_fail(&diag, CLI_RUN_FAILED);
+        goto done_dl;
+    }
+    r.n_f = points;
+    r.f_hz = pt_malloc(3 * (size_t)points * sizeof *r.f_hz);
+    pt_dl_tip_opts to = pt_dl_tip_opts_default();
+    to.t_end_s = t_end;
+    to.dt_out_s = t_end / 2000.0;
+    to.backlash_rad = backlash;
+    r.cap_rows = (long)floor(to.t_end_s / to.dt_out_s + 1e-9) + 2;
+    r.rows = pt_malloc((size_t)r.cap_rows * ROW_WIDTH * sizeof *r.rows);
+    if (!r.f_hz || !r.rows) {
+        rc = cli_out_of_memory();
+        goto done_dl;
+    }
+    r.mag = r.f_hz + points, r.phase = r.mag + points;
+    for (int p = 0; p < points; p++) r.f_hz[p] = f_min * pow(f_max / f_min, (double)p / (double)(points - 1));
+    if (pt_dl_frf(dl, r.frf_in, r.frf_out, r.f_hz, points, r.mag, r.phase, &diag) != PT_OK ||
+        pt_dl_tip_in(dl, &to, on_row, &r, &r.tip, &diag) != PT_OK) {
+        rc = cli_fail(&diag, CLI_RUN_FAILED);
+        goto done_dl;
+    }
+    if (c.out_dir) {
+        rc = write_modes(&r, c.out_dir);
+        if (rc == CLI_OK) rc = write_frf(&r, c.out_dir);
+        if (rc == CLI_OK) rc = write_tip(&r, c.out_dir);
+    }
+    if (rc == CLI_OK && (c.json || c.out_dir)) rc = print_json(&r, &c, model_name, speed_kmh);
+    if (rc == CLI_OK && !c.json && c.out_dir) rc = cli_outputs_commit();
+    if (rc == CLI_OK && !c.json) {
+        print_text(&r, c.positional[0], model_name, speed_kmh, modes);
+        if (c.out_dir)
+            printf("wrote %s/summary.json, modes.csv, %sfrf.csv, bode (.svg, .png), tip_in.csv, tip_in (.svg, .png)\n",
+                   cli_esc(c.out_dir), r.ni > 1 ? "mode_shapes (.svg, .png), " : "");
+    }
+done_dl:
+    pt_free(r.f_hz);
+    pt_free(r.rows);
+    pt_dl_destroy(dl);
+done:
+    pt_model_destroy(model);
+    pt_vehicle_doc_destroy(doc);
+    return rc;
+}
