@@ -107,7 +107,6 @@ static int write_modes(const dl_run *r, const char *dir)
     if (n == 0 || ni < 2) return CLI_OK; /* one inertia: no shape to draw */
     pt_plot_spec sp = {0};
     sp.title = "Mode shapes (speeds referred to the engine)";
-    sp.x_label = "inertia";
     sp.y_label = "relative speed";
     sp.series = s;
     sp.n_series = n;

@@ -134,7 +134,8 @@ pt_dl_opts pt_dl_opts_default(void)
 static pt_status need_positive(double v, const char *field, const char *why, pt_diag *diag)
 {
     if (v > 0.0 && isfinite(v)) return PT_OK;
-    return pt_diag_fail_value(diag, PT_ERR_MISSING, field, why, v, "> 0");
+    /* no offending value: the file may simply not give the key (the reason says what needs it) */
+    return pt_diag_fail(diag, PT_ERR_MISSING, field, why, "> 0");
 }
 
 static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *o, pt_diag *diag)
