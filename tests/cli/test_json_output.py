@@ -78,6 +78,7 @@ OUT_CASES = [
     ("clutch engage", ["clutch", "engage", COMPACT, "--gear", "1"]),
     ("shift", ["shift", COMPACT, "--type", "dct", "--from", "1", "--to", "2"]),
     ("bondgraph", ["bondgraph", os.path.join(SRC, "examples", "bondgraph", "two_inertia_shaft.yaml"), "--linear"]),
+    ("driveline", ["driveline", COMPACT, "--model", "full", "--t-end-s", "0.5"]),
 ]
 with tempfile.TemporaryDirectory(prefix="ptsim_summary_") as tmp:
     for i, (name, args) in enumerate(OUT_CASES):
