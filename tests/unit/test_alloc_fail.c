@@ -27,6 +27,7 @@
 #include "pt/pt.h"
 #include "pt/pt_shift.h"
 #include "pt/pt_bondgraph_io.h"
+#include "pt/pt_driveline.h"
 
 /* ---- the counting allocator ---------------------------------------------------------- */
 
@@ -741,6 +742,31 @@ static pt_status seq_bondgraph(pt_diag *diag)
     return st;
 }
 
+/* ptsim driveline: the full driveline with the tyre's slip, its modes, an FRF, a short tip-in on
+ * the bond graph and one with backlash on the mechanics export */
+static pt_status seq_driveline(pt_diag *diag)
+{
+    pt_dl_opts o = pt_dl_opts_default();
+    o.kind = PT_DL_FULL;
+    o.tyre_slip = 1;
+    o.engine_torque = pt_signal_def_default(PT_SIGNAL_STEP);
+    o.engine_torque.height = 50.0;
+    pt_dl *dl = NULL;
+    pt_status st = pt_dl_create(gasoline_model, &o, &dl, diag);
+    pt_dl_mode modes[6];
+    double shapes[24], f[3] = {0.5, 5, 50}, mag[3], ph[3];
+    if (st == PT_OK) st = pt_dl_modes(dl, modes, shapes, diag);
+    if (st == PT_OK) st = pt_dl_frf(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_SHAFT_TORQUE, f, 3, mag, ph, diag);
+    pt_dl_tip_opts t = pt_dl_tip_opts_default();
+    t.t_end_s = 0.02;
+    pt_dl_tip_result r;
+    if (st == PT_OK) st = pt_dl_tip_in(dl, &t, NULL, NULL, &r, diag);
+    t.backlash_rad = 0.01;
+    if (st == PT_OK) st = pt_dl_tip_in(dl, &t, NULL, NULL, &r, diag);
+    pt_dl_destroy(dl);
+    return st;
+}
+
 /* ---- tests ---------------------------------------------------------------------------- */
 
 #define SWEEP_TEST(fn)                                                                                                 \
@@ -761,6 +787,7 @@ SWEEP_TEST(mech_parse)
 SWEEP_TEST(mech_run)
 SWEEP_TEST(clutch_engage)
 SWEEP_TEST(bondgraph)
+SWEEP_TEST(driveline)
 SWEEP_TEST(fastsim_db_parse)
 SWEEP_TEST(model_create)
 SWEEP_TEST(drive_create)
@@ -823,6 +850,7 @@ int main(void)
         cmocka_unit_test(test_mech_run),
         cmocka_unit_test(test_clutch_engage),
         cmocka_unit_test(test_bondgraph),
+        cmocka_unit_test(test_driveline),
         cmocka_unit_test(test_fastsim_db_parse),
         cmocka_unit_test(test_model_create),
         cmocka_unit_test(test_drive_create),
