@@ -2,7 +2,8 @@
  * in first gear, full model (engine | clutch damper | gearbox | drive shaft | vehicle: 5
  * states): the modal analysis (pt_dl_modes: eigenvalues, eigenvectors, mode shapes), a
  * 200-point frequency response (pt_dl_frf, engine torque to shaft torque, 0.1 to 100 Hz) and a
- * 2 s tip-in (pt_dl_tip_in: a 50 N m ramp over 0.1 s, rows every 1 ms, with its figures).
+ * 2 s tip-in (pt_dl_tip_in: a 50 N m ramp over 0.1 s, rows every 1 ms, with its figures) by
+ * the exact discrete-time route (the default) and, for comparison, through pt_bg_simulate.
  * Medians of repeated calls; the targets are 100 us, 200 us and 2 ms. */
 #include <math.h>
 #include <stdio.h>
@@ -35,6 +36,16 @@ static void frf(void *p)
     c->sum = c->mag[0] + c->mag[199] + c->phase[100];
 }
 
+static void tip_in_bg(void *p)
+{
+    ctx *c = p;
+    pt_dl_tip_opts o = pt_dl_tip_opts_default();
+    o.method = PT_DL_SIM_BONDGRAPH;
+    pt_dl_tip_result r;
+    if (pt_dl_tip_in(c->dl, &o, NULL, NULL, &r, NULL) != PT_OK) abort();
+    c->sum = r.peak_shaft_torque_nm + r.peak_jerk_mps3;
+}
+
 static void tip_in(void *p)
 {
     ctx *c = p;
@@ -63,7 +74,9 @@ int main(void)
     med = bench_time(frf, &c, 20, 31, &lo, &hi);
     bench_report("driveline full: 200-point FRF", med, lo, hi, "us", 1e6, c.sum);
     med = bench_time(tip_in, &c, 1, 21, &lo, &hi);
-    bench_report("driveline full: 2 s tip-in (2001 rows, figures)", med, lo, hi, "ms", 1e3, c.sum);
+    bench_report("driveline full: 2 s tip-in (2001 rows, figures), exact", med, lo, hi, "ms", 1e3, c.sum);
+    med = bench_time(tip_in_bg, &c, 1, 5, &lo, &hi);
+    bench_report("driveline full: 2 s tip-in through pt_bg_simulate (DP5)", med, lo, hi, "ms", 1e3, c.sum);
     pt_dl_destroy(c.dl);
     pt_model_destroy(m);
     pt_vehicle_doc_destroy(doc);

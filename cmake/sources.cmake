@@ -73,6 +73,7 @@ set(PT_CORE_SOURCES ${PT_CORE_BASE_SOURCES} ${PT_CORE_BONDGRAPH_SOURCES} ${PT_CO
 # chapter 6: driveline dynamics from the vehicle file (bond graphs), mode shapes
 list(APPEND PT_CORE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/driveline.c
+  ${PROJECT_SOURCE_DIR}/src/core/bondgraph/lsim.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/modes.c)
 
 set(PT_IO_SOURCES

@@ -141,6 +141,14 @@ PT_API pt_status pt_bg_eigenvectors(int n, const double *a, double *re, double *
  * be NULL. Errors: as pt_bg_eigenvectors. */
 PT_API pt_status pt_dl_modes(const pt_dl *dl, pt_dl_mode *modes, double *shapes, pt_diag *diag);
 
+/* The exact discrete-time step of dx/dt = A x + B u over h_s for an input linear over the step,
+ * u(t + tau) = u(t) + tau du/dt: x(t + h) = phi x(t) + gamma0 u(t) + gamma1 du/dt (the matrix
+ * exponential of the augmented system; a step or ramp input is linear between its breaks). a
+ * n x n, b n x m, phi n x n, gamma0 and gamma1 n x m, row-major. Errors: PT_ERR_INVALID_ARG,
+ * PT_ERR_NO_MEMORY. */
+PT_API pt_status pt_bg_discretize(int n, int m, const double *a, const double *b, double h_s, double *phi,
+                                  double *gamma0, double *gamma1, pt_diag *diag);
+
 /* ---- frequency response ------------------------------------------------------------------- */
 
 /* |H| and phase (degrees) from input to output at the n_points frequencies f_hz (pt_bg_frf). */
@@ -149,16 +157,21 @@ PT_API pt_status pt_dl_frf(const pt_dl *dl, pt_dl_input input, pt_dl_output outp
 
 /* ---- tip-in / tip-out --------------------------------------------------------------------- */
 
+/* How the tip-in is computed: the exact discrete-time solution of the bond graph's linear
+ * equations (pt_bg_discretize; exact for a step or ramp of engine torque), the bond graph's own
+ * simulation (pt_bg_simulate, DP5), or the mechanics export (pt_dl_mech_net, pt_mech_simulate;
+ * the only route with backlash). */
+typedef enum pt_dl_sim_method { PT_DL_SIM_EXACT = 0, PT_DL_SIM_BONDGRAPH, PT_DL_SIM_MECHANICS } pt_dl_sim_method;
+
 typedef struct pt_dl_tip_opts {
     double t_end_s;      /* > 0 */
     double dt_out_s;     /* > 0: rows at 0, dt, 2 dt, ... and t_end */
-    double backlash_rad; /* >= 0: total backlash of the drive shaft (mechanics engine only) */
-    int mechanics;       /* 1: simulate the mechanics export (pt_dl_mech_net) instead of the bond
-                          * graph; forced by backlash_rad > 0 */
-    double rel_tol, abs_tol;
+    double backlash_rad; /* >= 0: total backlash of the drive shaft (forces PT_DL_SIM_MECHANICS) */
+    pt_dl_sim_method method;
+    double rel_tol, abs_tol; /* the integrators' (bond graph, mechanics) */
 } pt_dl_tip_opts;
 
-/* 2 s, rows every 1 ms, no backlash, the bond graph, rel_tol 1e-8, abs_tol 1e-10. */
+/* 2 s, rows every 1 ms, no backlash, exact, rel_tol 1e-8, abs_tol 1e-10. */
 PT_API pt_dl_tip_opts pt_dl_tip_opts_default(void);
 
 /* The tip-in figures. The steady shaft torque a compliant driveline settles to is the one the
@@ -183,7 +196,7 @@ typedef struct pt_dl_tip_result {
 typedef int (*pt_dl_record_fn)(void *user, double t_s, const double *outputs, double jerk_mps3);
 
 /* Simulates the response to the engine torque signal of the options from rest (all deviations
- * 0). Jerk: the bond graph's exact C_a (A x + B u) + D_a du/dt (the jump of a step itself, an
+ * 0). Jerk: C_a (A x + B u) + D_a du/dt from the linear model (the jump of a step itself, an
  * infinite jerk of a rigid model, is not counted); the mechanics route's the difference of the
  * acceleration between rows. record may be NULL. Errors: PT_ERR_INVALID_ARG (opts),
  * PT_ERR_UNSUPPORTED (mechanics or backlash without a compliant shaft: field "backlash_rad"),

@@ -390,13 +390,14 @@ static void test_bond_graph_vs_mechanics(void **state)
         pt_dl_tip_opts t = pt_dl_tip_opts_default();
         t.dt_out_s = 1e-3;
         t.rel_tol = 1e-10;
+        t.method = PT_DL_SIM_BONDGRAPH;
         static rows a, b;
         a.n = b.n = 0;
         pt_dl_tip_result ra, rb;
         pt_diag diag;
         pt_diag_clear(&diag);
         assert_int_equal(pt_dl_tip_in(dl, &t, keep_row, &a, &ra, &diag), PT_OK);
-        t.mechanics = 1;
+        t.method = PT_DL_SIM_MECHANICS;
         pt_status st = pt_dl_tip_in(dl, &t, keep_row, &b, &rb, &diag);
         if (st != PT_OK) fail_msg("mechanics: %s: %s", diag.field, diag.reason ? diag.reason : "");
         assert_int_equal(a.n, b.n);
@@ -416,6 +417,66 @@ static void test_bond_graph_vs_mechanics(void **state)
         pt_dl_destroy(dl);
     }
     pt_test_vehicle_free(&v);
+}
+
+/* the exact discrete-time solution and the bond graph's simulation agree, with a step and with a
+ * ramp whose end falls between two rows (a cut step); rows, outputs and figures */
+static void test_exact_vs_simulation(void **state)
+{
+    (void)state;
+    pt_test_vehicle v;
+    pt_test_vehicle_load("data/vehicles/compact_gasoline.yaml", NULL, 0, &v);
+    for (int kind = 0; kind < PT_DL_KIND_COUNT_; kind++)
+        for (int ramp = 0; ramp < 2; ramp++) {
+            pt_dl_opts o = pt_dl_opts_default();
+            o.kind = (pt_dl_kind)kind;
+            o.engine_torque = pt_signal_def_default(ramp ? PT_SIGNAL_RAMP : PT_SIGNAL_STEP);
+            o.engine_torque.height = -45.0;
+            o.engine_torque.start_s = 0.0104;
+            o.engine_torque.duration_s = 0.0833;
+            pt_dl *dl = NULL;
+            assert_int_equal(pt_dl_create(v.model, &o, &dl, NULL), PT_OK);
+            pt_dl_tip_opts t = pt_dl_tip_opts_default();
+            t.t_end_s = 1.0005; /* a last row off the grid */
+            t.dt_out_s = 1e-3;
+            t.rel_tol = 1e-11;
+            t.abs_tol = 1e-12;
+            static rows a, b;
+            a.n = b.n = 0;
+            pt_dl_tip_result ra, rb;
+            assert_int_equal(pt_dl_tip_in(dl, &t, keep_row, &a, &ra, NULL), PT_OK);
+            t.method = PT_DL_SIM_BONDGRAPH;
+            assert_int_equal(pt_dl_tip_in(dl, &t, keep_row, &b, &rb, NULL), PT_OK);
+            assert_int_equal(a.n, 1002);
+            assert_int_equal(b.n, 1002);
+            /* the integrator at rel_tol 1e-11 (its error about 1e-9 of the response, scaled from
+             * the 1e-8 -> 1e-3 N m of test_bond_graph_vs_mechanics); the exact route's error is
+             * rounding: bound 1e-7 of the peak */
+            double tpk = fabs(ra.peak_shaft_torque_nm), apk = 0.0;
+            for (int i = 0; i < a.n; i++) apk = fmax(apk, fabs(a.y[i][1]));
+            for (int i = 0; i < a.n; i++) {
+                assert_near(a.t[i], b.t[i], 1e-12);
+                assert_near(a.y[i][0], b.y[i][0], 1e-7 * tpk);
+                assert_near(a.y[i][1], b.y[i][1], 1e-7 * apk);
+                assert_near(a.y[i][2], b.y[i][2], 1e-7 * fabs(a.y[a.n - 1][2]));
+            }
+            assert_rel(ra.peak_shaft_torque_nm, rb.peak_shaft_torque_nm, 1e-7);
+            assert_rel(ra.peak_jerk_mps3, rb.peak_jerk_mps3, 1e-6);
+            pt_dl_destroy(dl);
+        }
+    pt_test_vehicle_free(&v);
+}
+
+/* pt_bg_discretize: e^(A h) of a scalar, and the integrals of a first-order lag */
+static void test_discretize(void **state)
+{
+    (void)state;
+    double a = -3.0, b = 2.0, h = 0.7, phi, g0, g1;
+    assert_int_equal(pt_bg_discretize(1, 1, &a, &b, h, &phi, &g0, &g1, NULL), PT_OK);
+    assert_rel(phi, exp(a * h), 1e-14);
+    /* g0 = (e^(a h) - 1) b / a; g1 = int_0^h e^(a (h - s)) s ds b = b (e^(a h) - 1 - a h) / a^2 */
+    assert_rel(g0, (exp(a * h) - 1.0) * b / a, 1e-14);
+    assert_rel(g1, b * (exp(a * h) - 1.0 - a * h) / (a * a), 1e-13);
 }
 
 /* tip-in figures: a step through a lightly damped shaft overshoots; the final shaft torque is the
@@ -536,7 +597,8 @@ int main(void)
         cmocka_unit_test(test_passive),               cmocka_unit_test(test_eigenvectors),
         cmocka_unit_test(test_energy_balance),        cmocka_unit_test(test_bond_graph_vs_mechanics),
         cmocka_unit_test(test_tip_in_figures),        cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_backlash),
+        cmocka_unit_test(test_backlash),             cmocka_unit_test(test_exact_vs_simulation),
+        cmocka_unit_test(test_discretize),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -25,6 +25,7 @@
 #include "pt/pt_driveline.h"
 
 #include "../components/components_inline.h"
+#include "lsim_internal.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_component.h"
 #include "pt/pt_perf.h"
@@ -569,9 +570,9 @@ static int tip_row(tip_run *r, double t_s, const double *y, double jerk)
     return r->record ? r->record(r->user, t_s, y, jerk) : 0;
 }
 
-static int bg_row(void *user, double t_s, const double *x)
+/* the outputs y = C x + D u and the jerk C_a (A x + B u) + D_a du/dt at state x and time t */
+static int linear_row(tip_run *r, double t_s, const double *x)
 {
-    tip_run *r = user;
     const pt_dl *dl = r->dl;
     size_t n = (size_t)dl->ns;
     double u[PT_DL_INPUT_COUNT_], y[PT_DL_OUTPUT_COUNT_];
@@ -582,7 +583,6 @@ static int bg_row(void *user, double t_s, const double *x)
         for (int k = 0; k < PT_DL_INPUT_COUNT_; k++) v += dl->d[o * PT_DL_INPUT_COUNT_ + k] * u[k];
         y[o] = v;
     }
-    /* jerk = c_a (A x + B u) + d_a du/dt */
     const double *ca = dl->c + (size_t)PT_DL_OUT_VEHICLE_ACCEL * n;
     double jerk = dl->d[PT_DL_OUT_VEHICLE_ACCEL * PT_DL_INPUT_COUNT_ + PT_DL_IN_ENGINE_TORQUE] * torque_rate(&dl->torque, t_s);
     for (size_t i = 0; i < n; i++) {
@@ -593,6 +593,77 @@ static int bg_row(void *user, double t_s, const double *x)
         jerk += ca[i] * xd;
     }
     return tip_row(r, t_s, y, jerk);
+}
+
+/* the bond graph's simulation hands over the states (p, q) as its outputs */
+static int bg_row(void *user, double t_s, const double *x) { return linear_row(user, t_s, x); }
+
+/* the breaks of the engine torque signal (a step's start, a ramp's start and end) */
+static int torque_breaks(const pt_signal_def *s, double *breaks)
+{
+    int n = 0;
+    if (s->kind == PT_SIGNAL_STEP || s->kind == PT_SIGNAL_RAMP) breaks[n++] = s->start_s;
+    if (s->kind == PT_SIGNAL_RAMP) breaks[n++] = s->start_s + s->duration_s;
+    return n;
+}
+
+/* x over [t0, t1] with the input linear on it: one exact step (phi of this length) */
+static void exact_step(const pt_dl *dl, double t0, double t1, double *x, const double *phi, const double *g0,
+                       const double *g1, double *xn)
+{
+    size_t n = (size_t)dl->ns, m = PT_DL_INPUT_COUNT_;
+    double u0[PT_DL_INPUT_COUNT_], um[PT_DL_INPUT_COUNT_];
+    dl_inputs(dl, t0, u0);
+    dl_inputs(dl, 0.5 * (t0 + t1), um); /* the slope from the midpoint: the end may be a step's jump */
+    for (size_t i = 0; i < n; i++) {
+        double v = 0.0;
+        for (size_t j = 0; j < n; j++) v += phi[i * n + j] * x[j];
+        for (size_t k = 0; k < m; k++) v += g0[i * m + k] * u0[k] + g1[i * m + k] * 2.0 * (um[k] - u0[k]) / (t1 - t0);
+        xn[i] = v;
+    }
+    memcpy(x, xn, n * sizeof *x);
+}
+
+/* the exact solution at the rows 0, dt, 2 dt, ... and t_end: one phi for dt, others for the
+ * pieces a break of the signal cuts a step into (computed then, in the preallocated workspace) */
+static pt_status exact_simulate(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run *r, pt_diag *diag)
+{
+    size_t n = (size_t)dl->ns, m = PT_DL_INPUT_COUNT_;
+    size_t need = 2 * (n * n + 2 * n * m) + 2 * n + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_);
+    double *w = pt_malloc(need * sizeof *w);
+    if (!w) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    double *phi = w, *g0 = phi + n * n, *g1 = g0 + n * m, *phi2 = g1 + n * m, *h0 = phi2 + n * n, *h1 = h0 + n * m;
+    double *x = h1 + n * m, *xn = x + n, *ws = xn + n;
+    double dt = o->dt_out_s, breaks[2];
+    int nb = torque_breaks(&dl->torque, breaks);
+    pti_bg_discretize_ws(dl->ns, PT_DL_INPUT_COUNT_, dl->a, dl->b, dt, phi, g0, g1, ws);
+    memset(x, 0, n * sizeof *x);
+    long k_last = (long)floor(o->t_end_s / dt + 1e-9);
+    int with_end = (double)k_last * dt < o->t_end_s * (1.0 - 1e-12);
+    pt_status st = PT_OK;
+    if (linear_row(r, 0.0, x) != 0) st = pt_diag_fail(diag, PT_ERR_INFEASIBLE, "record", "stopped by the caller", NULL);
+    for (long k = 1; st == PT_OK && k <= k_last + with_end; k++) {
+        double t0 = (double)(k - 1) * dt, t1 = k <= k_last ? (double)k * dt : o->t_end_s;
+        double a = t0;
+        /* the breaks strictly inside the step cut it into pieces */
+        for (int q = 0; q < nb; q++) {
+            double tb = breaks[q];
+            if (!(tb > a && tb < t1)) continue;
+            pti_bg_discretize_ws(dl->ns, PT_DL_INPUT_COUNT_, dl->a, dl->b, tb - a, phi2, h0, h1, ws);
+            exact_step(dl, a, tb, x, phi2, h0, h1, xn);
+            a = tb;
+        }
+        if (a == t0 && k <= k_last) { /* a whole step of dt (t1 - t0 = dt to rounding) */
+            exact_step(dl, t0, t1, x, phi, g0, g1, xn);
+        } else {
+            pti_bg_discretize_ws(dl->ns, PT_DL_INPUT_COUNT_, dl->a, dl->b, t1 - a, phi2, h0, h1, ws);
+            exact_step(dl, a, t1, x, phi2, h0, h1, xn);
+        }
+        if (linear_row(r, t1, x) != 0)
+            st = pt_diag_fail(diag, PT_ERR_INFEASIBLE, "record", "stopped by the caller", NULL);
+    }
+    pt_free(w);
+    return st;
 }
 
 static int mech_row(void *user, double t_s, const double *v, int side)
@@ -656,8 +727,10 @@ pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn
     if (!r.torque) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     r.t_qs = r.torque + r.cap;
     pt_status st;
-    if (o->mechanics || o->backlash_rad > 0.0) {
+    if (o->method == PT_DL_SIM_MECHANICS || o->backlash_rad > 0.0) {
         st = mech_simulate(dl, o, &r, diag);
+    } else if (o->method == PT_DL_SIM_EXACT) {
+        st = exact_simulate(dl, o, &r, diag);
     } else {
         pt_bg_sim_opts so = pt_bg_sim_opts_default();
         so.t_end_s = o->t_end_s;
