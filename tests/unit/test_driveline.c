@@ -132,6 +132,58 @@ static void test_rigid_one_inertia(void **state)
     pt_model_destroy(m);
 }
 
+/* the rigid model's shaft torque: n (T - J_up dw_e/dt) with dw_e/dt = (n / r) a, so
+ * H = n (1 - J_up (n / r)^2 j w / (m_eff j w + R)) */
+static void test_rigid_shaft_torque(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    double v0 = 15.0, a, b, c;
+    pt_model_road_load_coefficients(m, &a, &b, &c);
+    double res = b + 2.0 * c * v0, n = pt_model_overall_ratio(m, 2), r = d.tyres.rolling_radius_m;
+    double meff = d.body.mass_kg * pt_model_mass_factor(m, 2);
+    double jup = d.engine.inertia_kgm2 + d.transmission.gearbox_inertia_kgm2 + d.transmission.clutch_inertia_kgm2;
+    pt_dl *dl = make(m, PT_DL_RIGID, 2, v0);
+    for (double f = 0.01; f < 50.0; f *= 3.1) {
+        double w = 2.0 * PT_PI * f, q = jup * (n / r) * (n / r);
+        /* 1 - q j w / (R + j w m) = (R + j w (m - q)) / (R + j w m) */
+        double h = n * hypot(res, w * (meff - q)) / hypot(res, w * meff);
+        assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_SHAFT_TORQUE, f, NULL), h, 1e-9);
+    }
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+/* the tyre's slip between the wheels (m1 = wheel-side and upstream inertia / r^2) and the body
+ * (m2): a resistance R_t = C_x / v0, C_x = slip_stiffness F_z; the two real modes solve
+ * l^2 + (R_t / m1 + (R_t + R) / m2) l + R_t R / (m1 m2) = 0 */
+static void test_tyre_two_masses(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    double v0 = 12.0, a, b, c, aero = 0.0;
+    pt_model_road_load_coefficients(m, &a, &b, &c);
+    pt_model_road_load(m, v0, 0.0, NULL, &aero, NULL);
+    pt_dl_opts o = pt_dl_opts_default();
+    o.kind = PT_DL_RIGID, o.gear = 1, o.speed_mps = v0, o.tyre_slip = 1;
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    double n = pt_model_overall_ratio(m, 1), r = d.tyres.rolling_radius_m, res = b + 2.0 * c * v0;
+    double jin = d.engine.inertia_kgm2 + d.transmission.gearbox_inertia_kgm2 + d.transmission.clutch_inertia_kgm2;
+    double m1 = (d.tyres.wheels_inertia_kgm2 + d.driveline.axle_inertia_kgm2 + jin * n * n) / (r * r), m2 = d.body.mass_kg;
+    double rt = d.tyres.slip_stiffness * pt_driven_axle_load(m, 0.0, 0.0, aero) / v0;
+    double p = rt / m1 + (rt + res) / m2, q = rt * res / (m1 * m2), disc = sqrt(p * p - 4.0 * q);
+    pt_dl_mode md[3];
+    assert_int_equal(pt_dl_state_count(dl), 2);
+    assert_int_equal(pt_dl_modes(dl, md, NULL, NULL), PT_OK);
+    assert_rel(md[0].re, -0.5 * (p - disc), 1e-7); /* the slow root loses digits to cancellation */
+    assert_rel(md[1].re, -0.5 * (p + disc), 1e-9);
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
 /* two inertias (shaft model, parked, undamped shaft): the free-free frequency and the shaft
  * torque response of MODELS 6.3 referred to the engine (times n at the wheels) */
 static void test_shaft_two_inertias(void **state)
@@ -598,7 +650,8 @@ int main(void)
         cmocka_unit_test(test_energy_balance),        cmocka_unit_test(test_bond_graph_vs_mechanics),
         cmocka_unit_test(test_tip_in_figures),        cmocka_unit_test(test_errors),
         cmocka_unit_test(test_backlash),             cmocka_unit_test(test_exact_vs_simulation),
-        cmocka_unit_test(test_discretize),
+        cmocka_unit_test(test_discretize),           cmocka_unit_test(test_rigid_shaft_torque),
+        cmocka_unit_test(test_tyre_two_masses),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
