@@ -566,6 +566,18 @@ static void test_tip_in_figures(void **state)
     assert_true(r.peak_jerk_mps3 > 0.0);
     assert_int_equal(r.rows, 10001);
     pt_dl_destroy(dl);
+    /* a slow ramp (5 s): the band follows the quasi-static torque, so the response settles on it
+     * long before the ramp ends (its tracking lag 2 zeta / w_n x 194 N m/s, about 2.5 N m, is
+     * inside 2 % of 972 N m) */
+    o.engine_torque = pt_signal_def_default(PT_SIGNAL_RAMP);
+    o.engine_torque.height = 100.0;
+    o.engine_torque.duration_s = 5.0;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    assert_int_equal(pt_dl_tip_in(dl, &t, NULL, NULL, &r, NULL), PT_OK);
+    assert_rel(r.final_shaft_torque_nm, fin, 1e-12);
+    assert_true(r.settled);
+    assert_true(r.settling_time_s < 4.0);
+    pt_dl_destroy(dl);
     pt_model_destroy(m);
 }
 
