@@ -121,6 +121,10 @@ static void test_rigid_one_inertia(void **state)
         double w = 2.0 * PT_PI * f;
         double mag = frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_VEHICLE_ACCEL, f, NULL);
         assert_rel(mag, (n / r) * w / hypot(meff * w, res), 1e-9);
+        /* speeds: v = (n / r) T / (m_eff j w + R), the engine n / r times faster */
+        double mv = frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_VEHICLE_SPEED, f, NULL);
+        assert_rel(mv, (n / r) / hypot(meff * w, res), 1e-9);
+        assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_ENGINE_SPEED, f, NULL), (n / r) * mv, 1e-9);
         /* the road load resists: -1 / (m_eff j w + R) in velocity, times j w */
         double ph = 0.0, mr = frf_at(dl, PT_DL_IN_ROAD_LOAD, PT_DL_OUT_VEHICLE_ACCEL, f, &ph);
         assert_rel(mr, w / hypot(meff * w, res), 1e-9);
