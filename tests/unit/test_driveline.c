@@ -428,6 +428,21 @@ static int keep_row(void *user, double t_s, const double *y, double jerk)
     return 0;
 }
 
+/* two runs of one tip-in agree at every row: the times, and each output within tol of its
+ * largest magnitude over the run; the peak shaft torque within tol */
+static void same_rows(const rows *a, const rows *b, const pt_dl_tip_result *ra, const pt_dl_tip_result *rb, double tol)
+{
+    assert_int_equal(a->n, b->n);
+    double big[4] = {0};
+    for (int i = 0; i < a->n; i++)
+        for (int k = 0; k < 4; k++) big[k] = fmax(big[k], fabs(a->y[i][k]));
+    for (int i = 0; i < a->n; i++) {
+        assert_near(a->t[i], b->t[i], 1e-12);
+        for (int k = 0; k < 4; k++) assert_near(a->y[i][k], b->y[i][k], tol * big[k]);
+    }
+    assert_rel(ra->peak_shaft_torque_nm, rb->peak_shaft_torque_nm, tol);
+}
+
 /* the bond-graph driveline and its mechanics export (no backlash) give the same tip-in */
 static void test_bond_graph_vs_mechanics(void **state)
 {
@@ -456,20 +471,11 @@ static void test_bond_graph_vs_mechanics(void **state)
         t.method = PT_DL_SIM_MECHANICS;
         pt_status st = pt_dl_tip_in(dl, &t, keep_row, &b, &rb, &diag);
         if (st != PT_OK) fail_msg("mechanics: %s: %s", diag.field, diag.reason ? diag.reason : "");
-        assert_int_equal(a.n, b.n);
         /* both integrate by DP5; their difference is the integration error: it shrinks with
          * rel_tol (max 1.2e-3 N m at 1e-8, 1.4e-5 at 1e-10, 1.8e-6 at 1e-11 of a 1165 N m peak),
          * so at 1e-10 it is about 1.2e-8 of the peak: bound 1e-7 */
-        double tpk = fabs(ra.peak_shaft_torque_nm), apk = 0.0;
-        for (int i = 0; i < a.n; i++) apk = fmax(apk, fabs(a.y[i][1]));
-        for (int i = 0; i < a.n; i++) {
-            assert_near(a.t[i], b.t[i], 1e-12);
-            assert_near(a.y[i][0], b.y[i][0], 1e-7 * tpk);
-            assert_near(a.y[i][1], b.y[i][1], 1e-7 * apk);
-            assert_near(a.y[i][3], b.y[i][3], 1e-7 * fabs(a.y[a.n - 1][3]));
-        }
+        same_rows(&a, &b, &ra, &rb, 1e-7);
         assert_rel(ra.final_shaft_torque_nm, rb.final_shaft_torque_nm, 1e-7);
-        assert_rel(ra.peak_shaft_torque_nm, rb.peak_shaft_torque_nm, 1e-7);
         pt_dl_destroy(dl);
     }
     pt_test_vehicle_free(&v);
@@ -508,15 +514,7 @@ static void test_exact_vs_simulation(void **state)
             /* the integrator at rel_tol 1e-11 (its error about 1e-9 of the response, scaled from
              * the 1e-8 -> 1e-3 N m of test_bond_graph_vs_mechanics); the exact route's error is
              * rounding: bound 1e-7 of the peak */
-            double tpk = fabs(ra.peak_shaft_torque_nm), apk = 0.0;
-            for (int i = 0; i < a.n; i++) apk = fmax(apk, fabs(a.y[i][1]));
-            for (int i = 0; i < a.n; i++) {
-                assert_near(a.t[i], b.t[i], 1e-12);
-                assert_near(a.y[i][0], b.y[i][0], 1e-7 * tpk);
-                assert_near(a.y[i][1], b.y[i][1], 1e-7 * apk);
-                assert_near(a.y[i][2], b.y[i][2], 1e-7 * fabs(a.y[a.n - 1][2]));
-            }
-            assert_rel(ra.peak_shaft_torque_nm, rb.peak_shaft_torque_nm, 1e-7);
+            same_rows(&a, &b, &ra, &rb, 1e-7);
             assert_rel(ra.peak_jerk_mps3, rb.peak_jerk_mps3, 1e-6);
             pt_dl_destroy(dl);
         }

@@ -4,32 +4,16 @@
  * whose right eigenvectors would be A's left ones). dgeev stores a complex pair lambda_j,
  * lambda_j+1 = conj(lambda_j) (positive imaginary part first) as the columns v_j = vr[:, j] +
  * i vr[:, j+1] and v_j+1 = conj(v_j), each of unit 2-norm with its largest component real. The
- * pairs (value, vector) are then sorted with the key of pt_bg_eigenvalues (modulus, then
- * imaginary part, then real part), so an index means the same eigenvalue in both.
+ * order is pt_bg_eigenvalues' own (one definition of it): its sorted eigenvalues, each matched to
+ * the nearest unused one of this dgeev call (the two calls agree to rounding), whose vector goes
+ * to that column.
  */
 #include "pt/pt_alloc.h"
 #include "pt/pt_driveline.h"
 
 #include <lapacke.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
-
-typedef struct eigv {
-    double re, im;
-    int col;  /* dgeev's column of the vector's real part */
-    int sign; /* +1: imaginary part in col + 1; -1: its negative in col (the conjugate) */
-} eigv;
-
-static int by_modulus(const void *pa, const void *pb)
-{
-    const eigv *a = pa, *b = pb;
-    double ma = hypot(a->re, a->im), mb = hypot(b->re, b->im);
-    if (ma != mb) return ma < mb ? -1 : 1;
-    if (a->im != b->im) return a->im < b->im ? -1 : 1;
-    if (a->re != b->re) return a->re < b->re ? -1 : 1;
-    return 0;
-}
 
 pt_status pt_bg_eigenvectors(int n, const double *a, double *re, double *im, double *vr_re, double *vr_im,
                              pt_diag *diag)
@@ -42,37 +26,42 @@ pt_status pt_bg_eigenvectors(int n, const double *a, double *re, double *im, dou
     lapack_int info =
         LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, &dummy, n, re, im, &dummy, 1, &dummy, n, &q, -1);
     int lwork = info == 0 && q >= 4.0 * n ? (int)q : 4 * n;
-    double *work = pt_malloc((2 * nn * nn + (size_t)lwork) * sizeof *work);
-    eigv *sorted = pt_malloc(nn * sizeof *sorted);
-    if (!work || !sorted) {
+    double *work = pt_malloc((2 * nn * nn + 2 * nn + (size_t)lwork) * sizeof *work);
+    unsigned char *used = pt_calloc(nn, 1);
+    if (!work || !used) {
         pt_free(work);
-        pt_free(sorted);
+        pt_free(used);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
-    double *ac = work + lwork, *vr = ac + nn * nn;
+    double *ac = work + lwork, *vr = ac + nn * nn, *sre = vr + nn * nn, *sim = sre + nn;
     for (size_t i = 0; i < nn; i++)
         for (size_t j = 0; j < nn; j++) ac[i + j * nn] = a[i * nn + j];
     info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, ac, n, re, im, &dummy, 1, vr, n, work, lwork);
-    if (info == 0) {
-        for (int j = 0; j < n; j++) {
-            sorted[j] = (eigv){re[j], im[j], j, 0};
-            if (im[j] > 0.0 && j + 1 < n) {
-                sorted[j].sign = 1;
-                sorted[j + 1] = (eigv){re[j + 1], im[j + 1], j, -1};
-                j++;
-            }
-        }
-        qsort(sorted, nn, sizeof *sorted, by_modulus);
+    pt_status st = info == 0 ? pt_bg_eigenvalues(n, a, sre, sim, diag)
+                             : pt_diag_fail(diag, PT_ERR_SOLVER, "a", "the eigenvalue iteration did not converge", NULL);
+    if (st == PT_OK) {
+        /* each sorted eigenvalue takes the nearest unused one of this call, with its vector */
         for (size_t k = 0; k < nn; k++) {
-            const eigv *e = &sorted[k];
-            re[k] = e->re, im[k] = e->im;
+            size_t best = nn;
+            double dist = 0.0;
+            for (size_t j = 0; j < nn; j++) {
+                if (used[j]) continue;
+                double dj = hypot(re[j] - sre[k], im[j] - sim[k]);
+                if (best == nn || dj < dist) best = j, dist = dj;
+            }
+            used[best] = 1;
+            /* a pair's columns: the real part at its first index, the imaginary part after it; the
+             * second of the pair (negative imaginary part) is the conjugate */
+            size_t col = im[best] < 0.0 ? best - 1 : best;
+            double sign = im[best] > 0.0 ? 1.0 : (im[best] < 0.0 ? -1.0 : 0.0);
             for (size_t i = 0; i < nn; i++) {
-                vr_re[i * nn + k] = vr[i + (size_t)e->col * nn];
-                vr_im[i * nn + k] = e->sign ? e->sign * vr[i + (size_t)(e->col + 1) * nn] : 0.0;
+                vr_re[i * nn + k] = vr[i + col * nn];
+                vr_im[i * nn + k] = sign != 0.0 ? sign * vr[i + (col + 1) * nn] : 0.0;
             }
         }
+        for (size_t k = 0; k < nn; k++) re[k] = sre[k], im[k] = sim[k];
     }
-    pt_free(sorted);
+    pt_free(used);
     pt_free(work);
-    return info == 0 ? PT_OK : pt_diag_fail(diag, PT_ERR_SOLVER, "a", "the eigenvalue iteration did not converge", NULL);
+    return st;
 }
