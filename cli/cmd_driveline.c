@@ -192,6 +192,13 @@ static int write_tip(const dl_run *r, const char *dir)
 
 /* ---- the summary -------------------------------------------------------------------------- */
 
+/* obj[key] = the list v[n]; the list freed when obj is NULL or cannot take it (out of memory) */
+static void add_array(cJSON *obj, const char *key, const double *v, int n)
+{
+    cJSON *item = cli_json_array(v, n);
+    if (item && !(obj && cJSON_AddItemToObject(obj, key, item))) cJSON_Delete(item);
+}
+
 static int print_json(const dl_run *r, const cli_common *c, const char *model_name, double speed_kmh)
 {
     const pt_bg_model *bg = pt_dl_bg_model(r->dl);
@@ -236,9 +243,9 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
     cJSON *f = cJSON_AddObjectToObject(o, "frf");
     cJSON_AddStringToObject(f, "input", pt_dl_input_name(r->frf_in));
     cJSON_AddStringToObject(f, "output", pt_dl_output_name(r->frf_out));
-    cJSON_AddItemToObject(f, "f_hz", cli_json_array(r->f_hz, r->n_f));
-    cJSON_AddItemToObject(f, "magnitude", cli_json_array(r->mag, r->n_f));
-    cJSON_AddItemToObject(f, "phase_deg", cli_json_array(r->phase, r->n_f));
+    add_array(f, "f_hz", r->f_hz, r->n_f);
+    add_array(f, "magnitude", r->mag, r->n_f);
+    add_array(f, "phase_deg", r->phase, r->n_f);
     cli_json_number(o, "tip_in_nm", r->tip_nm);
     cli_json_number(o, "ramp_s", r->ramp_s);
     cli_json_number(o, "backlash_rad", r->backlash_rad);
