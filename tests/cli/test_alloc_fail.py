@@ -74,6 +74,8 @@ if "ASAN_OPTIONS" not in os.environ:
         ["mechanics", mech, "--json", "--out", os.path.join(tmp, "mech_out")],
         ["clutch", "engage", small, "--set", "engine.inertia_kgm2=0.15", "--t-end-s", "1", "--json", "--out",
          os.path.join(tmp, "clutch_out")],
+        ["driveline", small, "--model", "shaft", "--set", "driveline.shaft_stiffness_nm_per_rad=12000", "--set",
+         "engine.inertia_kgm2=0.15", "--t-end-s", "0.05", "--points", "5", "--json"],
         ["clutch", "spring", "--outer-diameter-mm", "220", "--inner-diameter-mm", "160", "--thickness-mm", "2.2",
          "--cone-height-mm", "3.5", "--installed-deflection-mm", "4.5", "--json", "--out", os.path.join(tmp, "spring_out")],
     ]
