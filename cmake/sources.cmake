@@ -19,6 +19,7 @@ set(PT_CORE_BONDGRAPH_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/analysis.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/causality.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/graph.c
+  ${PROJECT_SOURCE_DIR}/src/core/bondgraph/law.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/model.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/sim.c)
 set(PT_CORE_COMPONENTS_SOURCES

@@ -46,6 +46,38 @@ typedef enum pt_bg_kind {
 
 #define PT_BG_NAME_MAX 64
 
+/* The constitutive law of an R (effort from flow, e = phi(f)) or a C (effort from displacement,
+ * e = phi(q)), in the element's own power-in sense; k is the linear coefficient (R: the
+ * parameter, C: 1 / the parameter). The nonlinear laws are for simulation; the linear analyses
+ * linearise them at an operating point (pt_bg_model_linear_at). */
+typedef enum pt_bg_law_kind {
+    PT_BG_LAW_LINEAR = 0, /* e = k v */
+    PT_BG_LAW_COULOMB,    /* R: e = a tanh(f / b) + k f (a friction effort >= 0, b the regularising flow > 0) */
+    PT_BG_LAW_QUADRATIC,  /* R: e = a f |f| + k f (a >= 0) */
+    PT_BG_LAW_CUBIC,      /* C: e = k q + a q^3 (a >= 0 hardens, a < 0 softens) */
+    PT_BG_LAW_TABLE,      /* R or C: e by linear interpolation of n_points (v, e), end segments continued */
+    PT_BG_LAW_COUNT_
+} pt_bg_law_kind;
+
+#define PT_BG_LAW_POINTS_MAX 4096
+
+typedef struct pt_bg_law {
+    pt_bg_law_kind kind;
+    double a, b;       /* the coefficients named above */
+    const double *v;   /* table: n_points strictly increasing flows (R) or displacements (C); copied */
+    const double *e;   /* table: n_points efforts; copied */
+    int n_points;      /* table: 2 .. PT_BG_LAW_POINTS_MAX */
+} pt_bg_law;
+
+/* The name of a law ("linear", "coulomb", "quadratic", "cubic", "table") and back;
+ * PT_ERR_UNKNOWN_KEY for any other name. */
+PT_API pt_status pt_bg_law_from_name(const char *name, pt_bg_law_kind *kind);
+PT_API const char *pt_bg_law_name(pt_bg_law_kind kind);
+
+/* The law's effort at v (a flow for an R, a displacement for a C) and its slope de/dv (may be
+ * NULL); k is the linear coefficient. The one evaluation every analysis uses. */
+PT_API double pt_bg_law_effort(const pt_bg_law *law, double k, double v, double *slope);
+
 typedef struct pt_bg_element_def {
     pt_bg_kind kind;
     const char *name;       /* required, unique, [A-Za-z_][A-Za-z0-9_]*, < 64 characters; copied */
@@ -55,9 +87,12 @@ typedef struct pt_bg_element_def {
     pt_signal_def input;    /* Se, Sf: the input over time for simulation (constant, step, ramp,
                              * sine or pulse; pt_signal_def_default) */
     const char *input_name; /* Se, Sf: the input's name (copied); NULL: the element's name */
+    pt_bg_law law;          /* R, C: the constitutive law (default linear) */
+    int modulated;          /* TF, GY: 1 when the modulus is the signal below (MTF, MGY), 0 the parameter */
+    pt_signal_def modulus;  /* MTF, MGY: the modulus over time (any signal kind but sum and product) */
 } pt_bg_element_def;
 
-/* parameter 1, initial 0, a constant input 0, no input name. */
+/* parameter 1, initial 0, a constant input 0, no input name, a linear law, not modulated. */
 PT_API pt_bg_element_def pt_bg_element_def_default(pt_bg_kind kind);
 
 /* The kind of a file type name ("Se", "Sf", "I", "C", "R", "TF", "GY", "0", "1") and back;
@@ -161,14 +196,45 @@ PT_API pt_status pt_bg_model_output(const pt_bg_model *model, const char *name, 
  * allocation. Requires pt_bg_model_has_equations. */
 PT_API void pt_bg_model_eval(const pt_bg_model *model, const double *x, const double *u, double *xdot, double *z);
 
+/* The state function at time t_s: as pt_bg_model_eval (which is this at t = 0), with the moduli
+ * of the MTF and MGY at t_s and the nonlinear R laws solved (Newton on their flows, together with
+ * the structure equations; no allocation). When the laws have no solution (a Coulomb R in
+ * conductance causality driven beyond its friction effort) xdot and z are NaN. */
+PT_API void pt_bg_model_eval_at(const pt_bg_model *model, double t_s, const double *x, const double *u, double *xdot,
+                                double *z);
+
+/* 1 when every law is linear and no TF or GY is modulated: the matrices are then exact at any
+ * point; 0 when pt_bg_model_linear linearises. */
+PT_API int pt_bg_model_is_linear(const pt_bg_model *model);
+/* The energy stored at the states x: p^2 / 2I for each I, the integral of the law from 0 to q
+ * for each C (q^2 / 2C when linear). */
+PT_API double pt_bg_model_stored_energy(const pt_bg_model *model, const double *x);
+/* The law of element k (linear for all but R and C). */
+PT_API const pt_bg_law *pt_bg_model_element_law(const pt_bg_model *model, int element);
+/* 1 when element k is a TF or GY whose modulus is a signal. */
+PT_API int pt_bg_model_element_modulated(const pt_bg_model *model, int element);
+/* The initial states (n_states values: the elements' `initial`). */
+PT_API const double *pt_bg_model_initial_states(const pt_bg_model *model);
+
 /* The value of an output from (x, z) of pt_bg_model_eval. */
 PT_API double pt_bg_output_value(const pt_bg_model *model, pt_bg_output out, const double *x, const double *z);
 
 /* The linear model dx/dt = A x + B u, y = C x + D u, row-major: a (n x n), b (n x m), c
  * (n_outputs x n), d (n_outputs x m); c and d may be NULL when n_outputs is 0. Exact: from the
- * structure equations. Errors: PT_ERR_UNSUPPORTED (no equations: derivative causality). */
+ * structure equations; for a nonlinear graph the linearisation at t = 0, the initial states and
+ * the inputs at 0 (pt_bg_model_linear_at). Errors: PT_ERR_UNSUPPORTED (no equations: derivative causality). */
 PT_API pt_status pt_bg_model_linear(const pt_bg_model *model, const pt_bg_output *outputs, int n_outputs, double *a,
                                     double *b, double *c, double *d, pt_diag *diag);
+
+/* The matrices of the equations linearised at the operating point (t_s, x_op, u_op): the exact
+ * Jacobians of the state function and the outputs there (the laws' slopes at the point, the
+ * moduli at t_s). x_op and u_op may be NULL for a linear graph (pt_bg_model_is_linear), whose
+ * matrices do not depend on the point. pt_bg_model_linear is this at t = 0, the initial states
+ * and the inputs at 0. Errors: PT_ERR_UNSUPPORTED (no equations), PT_ERR_SOLVER (the laws have
+ * no solution at the point, field "linearised_at"), PT_ERR_NO_MEMORY. */
+PT_API pt_status pt_bg_model_linear_at(const pt_bg_model *model, double t_s, const double *x_op, const double *u_op,
+                                       const pt_bg_output *outputs, int n_outputs, double *a, double *b, double *c,
+                                       double *d, pt_diag *diag);
 
 /* ---- analyses (on a linear model's matrices) -------------------------------------------- */
 

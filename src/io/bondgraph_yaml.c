@@ -14,6 +14,7 @@
 #include "pt/pt_bondgraph_io.h"
 #include "pt/pt_io.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,7 @@ typedef struct place {
 struct pt_bg_doc {
     pt_bg_graph *graph;
     char file[PT_DIAG_FILE_MAX];
+    char base_dir[PT_DIAG_FILE_MAX]; /* the file's directory: CSV tables are relative to it */
     char name[128];
     pt_bg_sim_opts sim;
     int dt_given;
@@ -141,40 +143,155 @@ static int find_el(const pt_bg_doc *d, const char *name) { return pt_bg_graph_fi
 
 /* ---- elements --------------------------------------------------------------------------- */
 
-static const char *const type_names[] = {"Se", "Sf", "I", "C", "R", "TF", "GY", "0", "1"};
+static const char *const type_names[] = {"Se", "Sf", "I", "C", "R", "TF", "GY", "MTF", "MGY", "0", "1"};
 #define N_TYPES ((int)(sizeof type_names / sizeof type_names[0]))
 
 /* the keys of each kind besides type */
 static const char *const source_keys[] = {"type", "input", "value", "signal"};
 static const char *const i_keys[] = {"type", "inertia", "initial"};
-static const char *const c_keys[] = {"type", "compliance", "stiffness", "initial"};
-static const char *const r_keys[] = {"type", "resistance"};
+static const char *const r_keys[] = {"type", "resistance", "law", "friction", "v_reg", "coefficient", "points", "file"};
+static const char *const c_keys[] = {"type", "compliance", "stiffness", "initial", "law", "cubic", "points", "file"};
 static const char *const tf_keys[] = {"type", "modulus"};
 static const char *const j_keys[] = {"type"};
 
 static const char *const signal_keys[] = {"type",      "offset",   "start_s",   "height",    "duration_s",
-                                          "amplitude", "freq_hz",  "phase_rad", "width_pct", "period_s"};
-static const char *const signal_types[] = {"constant", "step", "ramp", "sine", "pulse"};
+                                          "amplitude", "freq_hz",  "phase_rad", "width_pct", "period_s",
+                                          "points",    "file",     "extrapolation"};
+static const char *const signal_types[] = {"constant", "step", "ramp", "sine", "pulse", "table"};
 static const pt_signal_kind signal_kinds[] = {PT_SIGNAL_CONSTANT, PT_SIGNAL_STEP, PT_SIGNAL_RAMP, PT_SIGNAL_SINE,
-                                              PT_SIGNAL_PULSE};
+                                              PT_SIGNAL_PULSE,    PT_SIGNAL_TABLE};
+#define N_SIGNAL_TYPES ((int)(sizeof signal_types / sizeof signal_types[0]))
 
-static pt_status read_signal(const reader *r, const yaml_node_t *n, const char *field, pt_signal_def *sig)
+/* ---- tables: [[x, y], ...] in the file or a two-column CSV beside it --------------------- */
+
+/* a table's points: *block (allocated, x then y) and *count; xname names the first column in
+ * messages ("times", "flows"), checked finite and strictly increasing */
+static pt_status read_points(const reader *r, const yaml_node_t *n, const char *field, const char *xname,
+                             double **block, int *count)
 {
-    pt_status st = want(r, n, YAML_MAPPING_NODE, field, "{type: constant|step|ramp|sine|pulse, ...}");
+    pt_status st = want(r, n, YAML_SEQUENCE_NODE, field, "a list of [x, y] rows");
+    if (st != PT_OK) return st;
+    int rows = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
+    if (rows < 2 || rows > PT_BG_LAW_POINTS_MAX) {
+        st = bad(r, n, PT_ERR_SIZE, field, "a table has 2 to 4096 rows", NULL, "2..4096 rows");
+        if (r->diag) r->diag->has_got = 1, r->diag->got_value = rows;
+        return st;
+    }
+    double *b = pt_malloc(2 * (size_t)rows * sizeof *b);
+    if (!b) return pt_diag_fail(r->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    for (int i = 0; i < rows && st == PT_OK; i++) {
+        yaml_node_t *row = node_at(r, n->data.sequence.items.start[i]);
+        char path[PATH_LEN + 16];
+        snprintf(path, sizeof path, "%s[%d]", field, i);
+        if (row->type != YAML_SEQUENCE_NODE || row->data.sequence.items.top - row->data.sequence.items.start != 2) {
+            st = bad(r, row, PT_ERR_TYPE, path, "expected a row of two numbers", NULL, "[x, y]");
+            break;
+        }
+        yaml_node_t *xn = node_at(r, row->data.sequence.items.start[0]);
+        st = pti_yaml_number(r->doc->file, xn, path, &b[i], r->diag);
+        if (st == PT_OK)
+            st = pti_yaml_number(r->doc->file, node_at(r, row->data.sequence.items.start[1]), path, &b[rows + i], r->diag);
+        if (st == PT_OK && i > 0 && !(b[i] > b[i - 1])) {
+            char why[64];
+            snprintf(why, sizeof why, "%s must increase from row to row", xname);
+            st = bad(r, xn, PT_ERR_NOT_MONOTONIC, path, why, text_of(xn), "> the previous row's");
+        }
+    }
+    if (st != PT_OK) {
+        pt_free(b);
+        return st;
+    }
+    *block = b;
+    *count = rows;
+    return PT_OK;
+}
+
+/* a table from a CSV file (a header row, two numeric columns), relative to the graph file */
+static pt_status read_table_csv(const reader *r, const yaml_node_t *n, const char *field, const char *xname,
+                                double **block, int *count)
+{
+    char rel[PT_DIAG_FILE_MAX], path[2 * PT_DIAG_FILE_MAX + 2];
+    pt_status st = copy_text(r, n, field, rel, sizeof rel);
+    if (st != PT_OK) return st;
+    pti_path_join(path, sizeof path, r->doc->base_dir, rel);
+    pt_csv *csv = NULL;
+    pt_diag sub;
+    pt_diag_clear(&sub);
+    if ((st = pt_csv_load(path, &csv, &sub)) != PT_OK) {
+        if (st == PT_ERR_NO_MEMORY) return pt_diag_fail(r->diag, st, "", NULL, NULL);
+        return bad(r, n, st, field, "cannot use the table file", rel, "a CSV with two columns");
+    }
+    const char *why = csv->ncols != 2 ? "a table file has two columns" : csv->nrows < 2 ? "a table file needs 2 rows" : NULL;
+    int at = -1;
+    for (int i = 0; !why && i < csv->nrows; i++) {
+        if (!isfinite(pt_csv_at(csv, i, 0)) || !isfinite(pt_csv_at(csv, i, 1))) why = "expected finite numbers", at = i;
+        else if (i > 0 && !(pt_csv_at(csv, i, 0) > pt_csv_at(csv, i - 1, 0))) why = xname, at = i;
+    }
+    double *b = NULL;
+    if (!why && !(b = pt_malloc(2 * (size_t)csv->nrows * sizeof *b))) {
+        pt_csv_destroy(csv);
+        return pt_diag_fail(r->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    if (why) {
+        char reason[96];
+        snprintf(reason, sizeof reason, "%s%s", why, why == xname ? " must increase from row to row" : "");
+        pt_diag_fail(r->diag, why == xname ? PT_ERR_NOT_MONOTONIC : PT_ERR_PARSE, field, reason, NULL);
+        if (r->diag) {
+            snprintf(r->diag->file, sizeof r->diag->file, "%s", path);
+            r->diag->line = at >= 0 ? csv->row_line[at] : csv->header_line;
+            r->diag->column = at >= 0 ? pt_csv_cell_column(csv, at, 0) : 1;
+        }
+        pt_csv_destroy(csv);
+        return why == xname ? PT_ERR_NOT_MONOTONIC : PT_ERR_PARSE;
+    }
+    for (int i = 0; i < csv->nrows; i++) b[i] = pt_csv_at(csv, i, 0), b[csv->nrows + i] = pt_csv_at(csv, i, 1);
+    *count = csv->nrows;
+    *block = b;
+    pt_csv_destroy(csv);
+    return PT_OK;
+}
+
+/* the table of map (key points or file, one of them) into *block and *count */
+static pt_status read_table(const reader *r, const yaml_node_t *map, const yaml_node_t *at, const char *field,
+                            const char *xname, double **block, int *count)
+{
+    yaml_node_t *pk = NULL, *fk = NULL;
+    yaml_node_t *pv = value_of(r, map, "points", &pk), *fv = value_of(r, map, "file", &fk);
+    char path[PATH_LEN + 8];
+    if (pv && fv) {
+        snprintf(path, sizeof path, "%s.file", field);
+        return bad(r, fk, PT_ERR_INVALID_ARG, path, "a table takes points or a file, not both", NULL, "points or file");
+    }
+    if (!pv && !fv) {
+        snprintf(path, sizeof path, "%s.points", field);
+        pt_status st = bad(r, at, PT_ERR_MISSING, path, "a table needs points or a file", NULL, NULL);
+        if (r->diag) pt_diag_set_hint(r->diag, "add 'points: [[x0, y0], [x1, y1], ...]' or 'file: NAME.csv'");
+        return st;
+    }
+    snprintf(path, sizeof path, "%s.%s", field, pv ? "points" : "file");
+    return pv ? read_points(r, pv, path, xname, block, count) : read_table_csv(r, fv, path, xname, block, count);
+}
+
+/* a signal; a table's points go to *block (the caller frees it once the element is added) */
+static pt_status read_signal(const reader *r, const yaml_node_t *n, const char *field, pt_signal_def *sig,
+                             double **block)
+{
+    pt_status st = want(r, n, YAML_MAPPING_NODE, field, "{type: constant|step|ramp|sine|pulse|table, ...}");
     if (st == PT_OK) st = only_keys(r, n, field, signal_keys, (int)(sizeof signal_keys / sizeof signal_keys[0]));
     if (st != PT_OK) return st;
     char path[PATH_LEN];
     snprintf(path, sizeof path, "%s.type", field);
     yaml_node_t *tv = value_of(r, n, "type", NULL);
-    if (!tv) return bad(r, n, PT_ERR_MISSING, path, "a signal needs a type", NULL, "constant|step|ramp|sine|pulse");
+    if (!tv)
+        return bad(r, n, PT_ERR_MISSING, path, "a signal needs a type", NULL, "constant|step|ramp|sine|pulse|table");
     char type[16];
     if ((st = copy_text(r, tv, path, type, sizeof type)) != PT_OK) return st;
     int t = -1;
-    for (int i = 0; i < 5; i++)
+    for (int i = 0; i < N_SIGNAL_TYPES; i++)
         if (strcmp(signal_types[i], type) == 0) t = i;
     if (t < 0) {
         st = bad(r, tv, PT_ERR_UNKNOWN_KEY, path, "unknown signal type", type, NULL);
-        hint_closest(r, type, signal_types, 5, "the types are constant, step, ramp, sine, pulse");
+        hint_closest(r, type, signal_types, N_SIGNAL_TYPES, "the types are constant, step, ramp, sine, pulse, table");
         return st;
     }
     *sig = pt_signal_def_default(signal_kinds[t]);
@@ -185,6 +302,34 @@ static pt_status read_signal(const reader *r, const yaml_node_t *n, const char *
         if (!v) continue;
         snprintf(path, sizeof path, "%s.%s", field, signal_keys[i]);
         if ((st = pti_yaml_number(r->doc->file, v, path, targets[i - 1], r->diag)) != PT_OK) return st;
+    }
+    int is_table = signal_kinds[t] == PT_SIGNAL_TABLE;
+    for (int i = 10; i < 13; i++) {
+        yaml_node_t *kn = NULL;
+        if (!is_table && value_of(r, n, signal_keys[i], &kn)) {
+            snprintf(path, sizeof path, "%s.%s", field, signal_keys[i]);
+            return bad(r, kn, PT_ERR_INVALID_ARG, path, "only a table signal has this key", type, "type: table");
+        }
+    }
+    if (!is_table) return PT_OK;
+    if ((st = read_table(r, n, n, field, "times", block, &sig->n_points)) != PT_OK) return st;
+    sig->table_t_s = *block;
+    sig->table_y = *block + sig->n_points;
+    yaml_node_t *ev = value_of(r, n, "extrapolation", NULL);
+    if (ev) {
+        static const char *const extrap[] = {"hold", "linear", "periodic"};
+        char word[16];
+        snprintf(path, sizeof path, "%s.extrapolation", field);
+        if ((st = copy_text(r, ev, path, word, sizeof word)) != PT_OK) return st;
+        int e = -1;
+        for (int i = 0; i < 3; i++)
+            if (strcmp(extrap[i], word) == 0) e = i;
+        if (e < 0) {
+            st = bad(r, ev, PT_ERR_UNKNOWN_KEY, path, "unknown extrapolation", word, NULL);
+            hint_closest(r, word, extrap, 3, "hold, linear or periodic");
+            return st;
+        }
+        sig->extrapolation = (pt_signal_extrap)e;
     }
     return PT_OK;
 }
@@ -210,9 +355,13 @@ static pt_status place_core_error(const reader *r, pt_status st, const yaml_node
     return st;
 }
 
+static pt_status read_law_and_modulus(reader *r, const yaml_node_t *kn, const yaml_node_t *n, const char *field,
+                                      int mtype, pt_bg_element_def *def, double **law_block, double **mod_block);
+static pt_status read_element_rest(reader *r, const yaml_node_t *kn, const yaml_node_t *n, const char *field,
+                                   const char *name, pt_bg_element_def *dp, double **sig_block);
+
 static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_t *n)
 {
-    pt_bg_doc *d = r->doc;
     char name[PT_BG_NAME_MAX], field[PATH_LEN], path[PATH_LEN];
     pt_status st = copy_text(r, kn, "elements", name, sizeof name);
     if (st != PT_OK) return st;
@@ -228,30 +377,141 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
     char type[16];
     if ((st = copy_text(r, tv, path, type, sizeof type)) != PT_OK) return st;
     pt_bg_kind kind;
-    if (pt_bg_kind_from_name(type, &kind) != PT_OK) {
+    int mtype = strcmp(type, "MTF") == 0 ? 1 : strcmp(type, "MGY") == 0 ? 2 : 0; /* modulated by type */
+    if (mtype) {
+        kind = mtype == 1 ? PT_BG_TF : PT_BG_GY;
+    } else if (pt_bg_kind_from_name(type, &kind) != PT_OK) {
         st = bad(r, tv, PT_ERR_UNKNOWN_KEY, path, "unknown element type", type, NULL);
-        hint_closest(r, type, type_names, N_TYPES, "the types are Se, Sf, I, C, R, TF, GY, 0, 1");
+        hint_closest(r, type, type_names, N_TYPES, "the types are Se, Sf, I, C, R, TF, GY, MTF, MGY, 0, 1");
         return st;
     }
     static const struct {
         const char *const *keys;
         int n;
-    } keysets[PT_BG_KIND_COUNT_] = {{source_keys, 4}, {source_keys, 4}, {i_keys, 3}, {c_keys, 4}, {r_keys, 2},
+    } keysets[PT_BG_KIND_COUNT_] = {{source_keys, 4}, {source_keys, 4}, {i_keys, 3}, {c_keys, 8}, {r_keys, 8},
                                     {tf_keys, 2},     {tf_keys, 2},     {j_keys, 1}, {j_keys, 1}};
     if ((st = only_keys(r, n, field, keysets[kind].keys, keysets[kind].n)) != PT_OK) return st;
     pt_bg_element_def def = pt_bg_element_def_default(kind);
     def.name = name;
+    double *law_block = NULL, *sig_block = NULL, *mod_block = NULL;
+    st = read_law_and_modulus(r, kn, n, field, mtype, &def, &law_block, &mod_block);
+    if (st == PT_OK) st = read_element_rest(r, kn, n, field, name, &def, &sig_block);
+    pt_free(law_block);
+    pt_free(sig_block);
+    pt_free(mod_block);
+    return st;
+}
+
+/* the keys of each law besides law (and resistance / compliance) */
+static const struct {
+    const char *key;
+    pt_bg_law_kind law;
+} law_keys[] = {{"friction", PT_BG_LAW_COULOMB}, {"v_reg", PT_BG_LAW_COULOMB}, {"coefficient", PT_BG_LAW_QUADRATIC},
+                {"cubic", PT_BG_LAW_CUBIC},      {"points", PT_BG_LAW_TABLE}, {"file", PT_BG_LAW_TABLE}};
+
+/* an R's or C's law (law: NAME and its keys) and a TF's or GY's modulus when it is a signal */
+static pt_status read_law_and_modulus(reader *r, const yaml_node_t *kn, const yaml_node_t *n, const char *field,
+                                      int mtype, pt_bg_element_def *def, double **law_block, double **mod_block)
+{
+    char path[PATH_LEN];
+    pt_status st = PT_OK;
+    if (def->kind == PT_BG_TF || def->kind == PT_BG_GY) {
+        yaml_node_t *mv = value_of(r, n, "modulus", NULL);
+        snprintf(path, sizeof path, "%s.modulus", field);
+        if (mtype && (!mv || mv->type != YAML_MAPPING_NODE)) {
+            st = bad(r, mv ? mv : kn, mv ? PT_ERR_TYPE : PT_ERR_MISSING, path,
+                     mtype == 1 ? "an MTF's modulus is a signal" : "an MGY's modulus is a signal",
+                     mv ? pti_yaml_node_kind(mv) : NULL, "{type: step|ramp|sine|pulse|table, ...}");
+            if (r->diag) pt_diag_set_hint(r->diag, "give 'modulus: {type: ramp, ...}', or use a TF/GY for a constant modulus");
+            return st;
+        }
+        if (mv && mv->type == YAML_MAPPING_NODE) {
+            def->modulated = 1;
+            if ((st = read_signal(r, mv, path, &def->modulus, mod_block)) != PT_OK) return st;
+        }
+        return PT_OK;
+    }
+    if (def->kind != PT_BG_R && def->kind != PT_BG_C) return PT_OK;
+    yaml_node_t *lk = NULL, *lv = value_of(r, n, "law", &lk);
+    if (lv) {
+        char word[16];
+        snprintf(path, sizeof path, "%s.law", field);
+        if ((st = copy_text(r, lv, path, word, sizeof word)) != PT_OK) return st;
+        static const char *const r_laws[] = {"linear", "coulomb", "quadratic", "table"};
+        static const char *const c_laws[] = {"linear", "cubic", "table"};
+        int is_r = def->kind == PT_BG_R;
+        int known = pt_bg_law_from_name(word, &def->law.kind) == PT_OK;
+        for (int i = 0; known && i < (is_r ? 4 : 3); i++) known += strcmp(word, is_r ? r_laws[i] : c_laws[i]) == 0;
+        if (known < 2) {
+            st = bad(r, lv, PT_ERR_UNKNOWN_KEY, path, is_r ? "unknown law of an R" : "unknown law of a C", word, NULL);
+            hint_closest(r, word, is_r ? r_laws : c_laws, is_r ? 4 : 3,
+                         is_r ? "the laws of an R are linear, coulomb, quadratic, table"
+                              : "the laws of a C are linear, cubic, table");
+            return st;
+        }
+    }
+    pt_bg_law *law = &def->law;
+    for (size_t i = 0; i < sizeof law_keys / sizeof law_keys[0]; i++) {
+        yaml_node_t *k = NULL, *v = value_of(r, n, law_keys[i].key, &k);
+        if (!v) continue;
+        snprintf(path, sizeof path, "%s.%s", field, law_keys[i].key);
+        if (law->kind != law_keys[i].law) {
+            char why[64];
+            snprintf(why, sizeof why, "only a %s law has this key", pt_bg_law_name(law_keys[i].law));
+            st = bad(r, k, PT_ERR_INVALID_ARG, path, why, NULL, NULL);
+            if (r->diag) {
+                char hint[64];
+                snprintf(hint, sizeof hint, "add 'law: %s'", pt_bg_law_name(law_keys[i].law));
+                pt_diag_set_hint(r->diag, hint);
+            }
+            return st;
+        }
+        if (law->kind == PT_BG_LAW_TABLE) continue;
+        double *target = strcmp(law_keys[i].key, "v_reg") == 0 ? &law->b : &law->a;
+        if ((st = pti_yaml_number(r->doc->file, v, path, target, r->diag)) != PT_OK) return st;
+    }
+    static const char *const needed[PT_BG_LAW_COUNT_] = {NULL, "friction", "coefficient", "cubic", NULL};
+    if (needed[law->kind] && !value_of(r, n, needed[law->kind], NULL)) {
+        snprintf(path, sizeof path, "%s.%s", field, needed[law->kind]);
+        return bad(r, lv, PT_ERR_MISSING, path, "required key of this law missing", NULL, NULL);
+    }
+    if (law->kind == PT_BG_LAW_COULOMB && !value_of(r, n, "v_reg", NULL)) law->b = 1e-3;
+    if (law->kind == PT_BG_LAW_TABLE) {
+        if ((st = read_table(r, n, lv, field, def->kind == PT_BG_R ? "flows" : "displacements", law_block,
+                             &law->n_points)) != PT_OK)
+            return st;
+        law->v = *law_block;
+        law->e = *law_block + law->n_points;
+    }
+    if (def->kind == PT_BG_R && law->kind != PT_BG_LAW_LINEAR) def->parameter = 0.0; /* resistance: optional */
+    return PT_OK;
+}
+
+/* the parameter, the initial value and a source's input of an element, then adds it */
+static pt_status read_element_rest(reader *r, const yaml_node_t *kn, const yaml_node_t *n, const char *field,
+                                   const char *name, pt_bg_element_def *dp, double **sig_block)
+{
+    pt_bg_doc *d = r->doc;
+    pt_bg_element_def def = *dp;
+    pt_bg_kind kind = def.kind;
+    char path[PATH_LEN];
+    pt_status st;
     /* the parameter: one key per kind (C: compliance or stiffness) */
     static const char *const param_keys[PT_BG_KIND_COUNT_] = {NULL, NULL, "inertia", "compliance", "resistance",
                                                               "modulus", "modulus", NULL, NULL};
-    if (param_keys[kind]) {
+    /* optional: a nonlinear R's linear part, a table C's compliance, a modulated TF's modulus */
+    int optional = (kind == PT_BG_R && def.law.kind != PT_BG_LAW_LINEAR) ||
+                   (kind == PT_BG_C && def.law.kind == PT_BG_LAW_TABLE) || def.modulated;
+    if (param_keys[kind] && !(def.modulated)) {
         yaml_node_t *sk = NULL, *pk = NULL;
         yaml_node_t *pv = value_of(r, n, param_keys[kind], &pk);
         yaml_node_t *sv = kind == PT_BG_C ? value_of(r, n, "stiffness", &sk) : NULL;
         if (pv && sv)
             return bad(r, sk, PT_ERR_INVALID_ARG, field, "give compliance or stiffness, not both", NULL,
                        "one of them");
-        if (!pv && !sv) {
+        if (!pv && !sv && optional) {
+            /* keep the default */
+        } else if (!pv && !sv) {
             snprintf(path, sizeof path, "%s.%s", field, param_keys[kind]);
             st = bad(r, kn, PT_ERR_MISSING, path, "required key missing", NULL, NULL);
             if (r->diag) {
@@ -263,7 +523,8 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
             return st;
         }
         snprintf(path, sizeof path, "%s.%s", field, pv ? param_keys[kind] : "stiffness");
-        if ((st = pti_yaml_number(d->file, pv ? pv : sv, path, &def.parameter, r->diag)) != PT_OK) return st;
+        if ((pv || sv) && (st = pti_yaml_number(d->file, pv ? pv : sv, path, &def.parameter, r->diag)) != PT_OK)
+            return st;
         if (sv) {
             if (!(def.parameter > 0.0))
                 return bad(r, sv, PT_ERR_OUT_OF_RANGE, path, "must be positive", text_of(sv), "> 0");
@@ -290,7 +551,7 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
     }
     if (sv) {
         snprintf(path, sizeof path, "%s.signal", field);
-        if ((st = read_signal(r, sv, path, &def.input)) != PT_OK) return st;
+        if ((st = read_signal(r, sv, path, &def.input, sig_block)) != PT_OK) return st;
     }
     if (find_el(d, name) >= 0) return bad(r, kn, PT_ERR_INVALID_ARG, field, "duplicate element name", name, NULL);
     st = pt_bg_add_element(d->graph, &def, NULL, r->diag);
@@ -444,12 +705,15 @@ static pt_status read_root(reader *r, const yaml_node_t *root)
 
 /* ---- the doc ---------------------------------------------------------------------------- */
 
-pt_status pt_io_bg_parse(const char *data, size_t size, const char *source, pt_bg_doc **out, pt_diag *diag)
+/* parses with CSV tables relative to dir ("" the current directory) */
+static pt_status bg_parse_in(const char *data, size_t size, const char *source, const char *dir, pt_bg_doc **out,
+                             pt_diag *diag)
 {
     *out = NULL;
     pt_bg_doc *d = pt_calloc(1, sizeof *d);
     if (!d) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     snprintf(d->file, sizeof d->file, "%s", source ? source : "<memory>");
+    snprintf(d->base_dir, sizeof d->base_dir, "%s", dir ? dir : "");
     d->sim = pt_bg_sim_opts_default();
     pt_status st = pt_bg_graph_create(&d->graph, diag);
     yaml_document_t ydoc;
@@ -480,6 +744,11 @@ pt_status pt_io_bg_parse(const char *data, size_t size, const char *source, pt_b
     return PT_OK;
 }
 
+pt_status pt_io_bg_parse(const char *data, size_t size, const char *source, pt_bg_doc **out, pt_diag *diag)
+{
+    return bg_parse_in(data, size, source, "", out, diag);
+}
+
 pt_status pt_io_bg_load(const char *path, pt_bg_doc **out, pt_diag *diag)
 {
     *out = NULL;
@@ -487,7 +756,7 @@ pt_status pt_io_bg_load(const char *path, pt_bg_doc **out, pt_diag *diag)
     size_t size;
     pt_status st = pti_yaml_read(path, &data, &size, dir, sizeof dir, diag);
     if (st != PT_OK) return st;
-    st = pt_io_bg_parse(data, size, path, out, diag);
+    st = bg_parse_in(data, size, path, dir, out, diag);
     pt_free(data);
     return st;
 }

@@ -14,6 +14,9 @@ typedef struct pti_bg_el {
     pt_bg_element_def def; /* def.name and def.input_name point at the buffers below */
     char name[PT_BG_NAME_MAX];
     char input_name[PT_BG_NAME_MAX];
+    /* the tables (law points, an input or modulus table signal) copied into the owner's pool:
+     * offsets of their first value, -1 for none (v then e, t then y) */
+    int law_off, input_off, mod_off;
 } pti_bg_el;
 
 struct pt_bg_graph {
@@ -21,7 +24,22 @@ struct pt_bg_graph {
     int n_el, cap_el;
     int *from, *to; /* bonds */
     int n_bonds, cap_bonds;
+    double *pool; /* the tables of the elements */
+    int n_pool, cap_pool;
 };
+
+/* the most nonlinear terms a model solves together (nonlinear R laws, two per MTF or MGY): the
+ * Newton iteration of the state function works in fixed arrays of this size, no allocation */
+#define PTI_BG_NL_MAX 24
+
+/* a term of the structure equations M z = Nx x + Nu u + sum_j E_j c_j(z[var_j]): row `row`
+ * holds c(v) = phi(v) - slope0 v for an R law (v the bond's flow), or (n(t) - n0) v for one
+ * port law of an MTF or MGY (v the bond variable the modulus multiplies) */
+typedef struct pti_bg_nl {
+    int row, var, element;
+    int mod;       /* index of the modulus signal (MTF, MGY), -1 for an R law */
+    double slope0; /* R: the slope in M; MTF/MGY: n0, the modulus in M */
+} pti_bg_nl;
 
 struct pt_bg_model {
     pti_bg_el *el;
@@ -46,7 +64,29 @@ struct pt_bg_model {
     double *nx;  /* nz x n_states, row-major */
     double *nu;  /* nz x n_inputs, row-major */
     double *x0;  /* initial states */
+    double *pool; /* the elements' tables (el[k].def.law.v, signals[i].t point into it) */
+    /* nonlinear terms (pti_bg_nl); h: the nz x n_nl columns M^-1 E_j; g: n_nl x n_nl,
+     * g[i + j n_nl] = h_j[var_i] (column-major) */
+    pti_bg_nl *nl;
+    int n_nl;
+    double *nl_h, *nl_g;
+    int *nlc_el; /* nonlinear C elements: their law gives the effort from the state q */
+    int *nlc_row;
+    int n_nlc;
+    int n_mod;   /* modulus signals: signals[n_inputs .. n_inputs + n_mod) */
+    double *mod0; /* their values at t = 0 (the moduli in M; inside the x0 block) */
+    int nonlinear; /* any of the above */
 };
+
+/* graph.c: points the element's table pointers into pool (its offsets) */
+void pti_bg_repoint(pti_bg_el *e, double *pool);
+/* law.c: the integral of a law from 0 to q (the energy of a C) */
+double pti_bg_law_energy(const pt_bg_law *law, double k, double q);
+/* the linear coefficient k of an R or C element's law (R: R, C: 1 / C) */
+static inline double pti_bg_law_k(const pt_bg_element_def *d)
+{
+    return d->kind == PT_BG_C ? 1.0 / d->parameter : d->parameter;
+}
 
 /* +1 when bond b points into element k, -1 when out of it */
 static inline double pti_bg_sign(const pt_bg_model *m, int b, int k) { return m->to[b] == k ? 1.0 : -1.0; }

@@ -17,6 +17,8 @@ pt_bg_element_def pt_bg_element_def_default(pt_bg_kind kind)
     d.kind = kind;
     d.parameter = 1.0;
     d.input = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    d.law.kind = PT_BG_LAW_LINEAR;
+    d.modulus = pt_signal_def_default(PT_SIGNAL_CONSTANT);
     return d;
 }
 
@@ -48,6 +50,7 @@ void pt_bg_graph_destroy(pt_bg_graph *g)
     pt_free(g->el);
     pt_free(g->from);
     pt_free(g->to);
+    pt_free(g->pool);
     pt_free(g);
 }
 
@@ -91,6 +94,111 @@ static const char *param_key(pt_bg_kind k)
     }
 }
 
+static pt_status law_fail(pt_diag *diag, const pt_bg_element_def *d, pt_status st, const char *key, const char *reason,
+                          double got, const char *expected)
+{
+    pt_diag_fail_value(diag, st, key, reason, got, expected);
+    pt_diag_prefix_field(diag, d->name);
+    return st;
+}
+
+/* the law of an R or C (the keys named as in the file) */
+static pt_status check_law(const pt_bg_element_def *d, pt_diag *diag)
+{
+    const pt_bg_law *l = &d->law;
+    int r = d->kind == PT_BG_R, c = d->kind == PT_BG_C;
+    if (l->kind == PT_BG_LAW_LINEAR) return PT_OK;
+    int fits = (r && (l->kind == PT_BG_LAW_COULOMB || l->kind == PT_BG_LAW_QUADRATIC || l->kind == PT_BG_LAW_TABLE)) ||
+               (c && (l->kind == PT_BG_LAW_CUBIC || l->kind == PT_BG_LAW_TABLE));
+    if (l->kind < 0 || l->kind >= PT_BG_LAW_COUNT_ || !fits) {
+        pt_diag_fail(diag, PT_ERR_INVALID_ARG, "law",
+                     r   ? "not a law of an R (linear, coulomb, quadratic, table)"
+                     : c ? "not a law of a C (linear, cubic, table)"
+                         : "only R and C elements have a law",
+                     NULL);
+        pt_diag_prefix_field(diag, d->name);
+        if (l->kind >= 0 && l->kind < PT_BG_LAW_COUNT_) pt_diag_set_got_text(diag, pt_bg_law_name(l->kind));
+        return PT_ERR_INVALID_ARG;
+    }
+    switch (l->kind) {
+    case PT_BG_LAW_COULOMB:
+        if (!isfinite(l->a) || l->a < 0.0)
+            return law_fail(diag, d, PT_ERR_OUT_OF_RANGE, "friction", "must be a finite effort >= 0", l->a, ">= 0");
+        if (!isfinite(l->b) || !(l->b > 0.0))
+            return law_fail(diag, d, PT_ERR_OUT_OF_RANGE, "v_reg", "the regularising flow must be positive", l->b, "> 0");
+        break;
+    case PT_BG_LAW_QUADRATIC:
+        if (!isfinite(l->a) || l->a < 0.0)
+            return law_fail(diag, d, PT_ERR_OUT_OF_RANGE, "coefficient", "must be finite and >= 0", l->a, ">= 0");
+        break;
+    case PT_BG_LAW_CUBIC:
+        if (!isfinite(l->a)) return law_fail(diag, d, PT_ERR_NOT_FINITE, "cubic", "must be finite", l->a, "finite");
+        break;
+    default: /* table */
+        if (l->n_points < 2 || l->n_points > PT_BG_LAW_POINTS_MAX || !l->v || !l->e)
+            return law_fail(diag, d, PT_ERR_SIZE, "points", "a table law has 2 to 4096 points", (double)l->n_points,
+                            "2..4096");
+        for (int i = 0; i < l->n_points; i++) {
+            if (!isfinite(l->v[i]) || !isfinite(l->e[i])) {
+                pt_diag_fail(diag, PT_ERR_NOT_FINITE, "", "must be finite", "finite");
+                pt_diag_set_field_index(diag, "points", i, "");
+                pt_diag_prefix_field(diag, d->name);
+                return PT_ERR_NOT_FINITE;
+            }
+            if (i > 0 && !(l->v[i] > l->v[i - 1])) {
+                pt_diag_fail_value(diag, PT_ERR_NOT_MONOTONIC, "", r ? "flows must increase from point to point"
+                                                                   : "displacements must increase from point to point",
+                                   l->v[i], "> the previous point's");
+                pt_diag_set_field_index(diag, "points", i, "");
+                pt_diag_prefix_field(diag, d->name);
+                return PT_ERR_NOT_MONOTONIC;
+            }
+        }
+    }
+    return PT_OK;
+}
+
+/* a signal the element uses (a source's input, a modulus): checked; sum and product need
+ * other signals, which a graph has not */
+static pt_status check_signal(const pt_bg_element_def *d, const pt_signal_def *sig, const char *key, pt_diag *diag)
+{
+    if (sig->kind == PT_SIGNAL_SUM || sig->kind == PT_SIGNAL_PRODUCT) {
+        pt_diag_fail(diag, PT_ERR_UNSUPPORTED, key,
+                     "a graph's signal is constant, step, ramp, sine, pulse or table", NULL);
+        pt_diag_prefix_field(diag, d->name);
+        return PT_ERR_UNSUPPORTED;
+    }
+    return pti_signal_check(sig, 0, d->name, diag);
+}
+
+/* appends n (a, b) pairs to the pool (a then b); *off their offset. Errors: PT_ERR_NO_MEMORY. */
+static pt_status pool_add(pt_bg_graph *g, const double *a, const double *b, int n, int *off, pt_diag *diag)
+{
+    if (g->n_pool + 2 * n > g->cap_pool) {
+        int cap = g->cap_pool ? g->cap_pool : 64;
+        while (cap < g->n_pool + 2 * n) cap *= 2;
+        double *p = pt_realloc(g->pool, (size_t)cap * sizeof *p);
+        if (!p) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+        g->pool = p;
+        g->cap_pool = cap;
+    }
+    *off = g->n_pool;
+    memcpy(g->pool + g->n_pool, a, (size_t)n * sizeof *a);
+    memcpy(g->pool + g->n_pool + n, b, (size_t)n * sizeof *b);
+    g->n_pool += 2 * n;
+    return PT_OK;
+}
+
+void pti_bg_repoint(pti_bg_el *e, double *pool)
+{
+    if (e->law_off >= 0) e->def.law.v = pool + e->law_off, e->def.law.e = pool + e->law_off + e->def.law.n_points;
+    if (e->input_off >= 0)
+        e->def.input.table_t_s = pool + e->input_off, e->def.input.table_y = pool + e->input_off + e->def.input.n_points;
+    if (e->mod_off >= 0)
+        e->def.modulus.table_t_s = pool + e->mod_off,
+        e->def.modulus.table_y = pool + e->mod_off + e->def.modulus.n_points;
+}
+
 pt_status pt_bg_add_element(pt_bg_graph *g, const pt_bg_element_def *d, int *index, pt_diag *diag)
 {
     if (!g || !d) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "def", "must not be NULL", NULL);
@@ -129,15 +237,22 @@ pt_status pt_bg_add_element(pt_bg_graph *g, const pt_bg_element_def *d, int *ind
         pt_diag_prefix_field(diag, d->name);
         return PT_ERR_NOT_FINITE;
     }
-    if (d->kind == PT_BG_SE || d->kind == PT_BG_SF) {
-        pt_signal_kind sk = d->input.kind;
-        if (sk == PT_SIGNAL_TABLE || sk == PT_SIGNAL_SUM || sk == PT_SIGNAL_PRODUCT) {
-            pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "input", "a source's signal is constant, step, ramp, sine or pulse",
-                         NULL);
+    int is_source = d->kind == PT_BG_SE || d->kind == PT_BG_SF;
+    if (d->kind == PT_BG_R || d->kind == PT_BG_C || d->law.kind != PT_BG_LAW_LINEAR) {
+        pt_status st = check_law(d, diag);
+        if (st != PT_OK) return st;
+    }
+    if (d->modulated) {
+        if (d->kind != PT_BG_TF && d->kind != PT_BG_GY) {
+            pt_diag_fail(diag, PT_ERR_INVALID_ARG, "modulus", "only a TF or GY is modulated", NULL);
             pt_diag_prefix_field(diag, d->name);
-            return PT_ERR_UNSUPPORTED;
+            return PT_ERR_INVALID_ARG;
         }
-        pt_status st = pti_signal_check(&d->input, 0, d->name, diag);
+        pt_status st = check_signal(d, &d->modulus, "modulus", diag);
+        if (st != PT_OK) return st;
+    }
+    if (is_source) {
+        pt_status st = check_signal(d, &d->input, "input", diag);
         if (st != PT_OK) return st;
         if (d->input_name && !valid_name(d->input_name)) {
             pt_diag_fail(diag, PT_ERR_INVALID_ARG, "input", "must be an identifier of at most 63 characters",
@@ -154,9 +269,28 @@ pt_status pt_bg_add_element(pt_bg_graph *g, const pt_bg_element_def *d, int *ind
         g->el = p;
         g->cap_el = cap;
     }
+    int law_off = -1, input_off = -1, mod_off = -1, pool_mark = g->n_pool;
+    pt_status st = PT_OK;
+    if ((d->kind == PT_BG_R || d->kind == PT_BG_C) && d->law.kind == PT_BG_LAW_TABLE)
+        st = pool_add(g, d->law.v, d->law.e, d->law.n_points, &law_off, diag);
+    if (st == PT_OK && is_source && d->input.kind == PT_SIGNAL_TABLE)
+        st = pool_add(g, d->input.table_t_s, d->input.table_y, d->input.n_points, &input_off, diag);
+    if (st == PT_OK && d->modulated && d->modulus.kind == PT_SIGNAL_TABLE)
+        st = pool_add(g, d->modulus.table_t_s, d->modulus.table_y, d->modulus.n_points, &mod_off, diag);
+    if (st != PT_OK) {
+        g->n_pool = pool_mark;
+        return st;
+    }
     pti_bg_el *e = &g->el[g->n_el];
     memset(e, 0, sizeof *e);
     e->def = *d;
+    if (d->kind != PT_BG_R && d->kind != PT_BG_C) e->def.law = pt_bg_element_def_default(d->kind).law;
+    if (d->kind != PT_BG_TF && d->kind != PT_BG_GY) e->def.modulated = 0;
+    e->law_off = law_off, e->input_off = input_off, e->mod_off = mod_off;
+    /* the tables live in the pool (which may move): pointers are set in the model */
+    e->def.law.v = e->def.law.e = NULL;
+    e->def.input.table_t_s = e->def.input.table_y = NULL;
+    e->def.modulus.table_t_s = e->def.modulus.table_y = NULL;
     strcpy(e->name, d->name);
     strcpy(e->input_name, d->input_name ? d->input_name : d->name);
     e->def.name = NULL; /* re-pointed when the array is copied into a model */

@@ -22,7 +22,8 @@ void pt_bg_model_destroy(pt_bg_model *m)
     void *blocks[] = {m->el,    m->from,     m->to,      m->adj_start, m->adj,        m->effort_from,
                       m->deriv, m->loop_start, m->loop_el, m->state_el,  m->input_el,   m->el_state,
                       m->state_name, m->signals, m->lu,   m->ipiv,      m->nx,         m->nu,
-                      m->x0};
+                      m->x0,    m->pool,     m->nl,      m->nl_h,      m->nl_g,       m->nlc_el,
+                      m->nlc_row};
     for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) pt_free(blocks[i]);
     pt_free(m);
 }
@@ -84,15 +85,58 @@ static void put_z(rows *w, int col, double v) { w->m->lu[w->r + (size_t)col * (s
 static void put_x(rows *w, int state, double v) { w->m->nx[(size_t)w->r * (size_t)w->m->n_states + (size_t)state] += v; }
 static void put_u(rows *w, int input, double v) { w->m->nu[(size_t)w->r * (size_t)w->m->n_inputs + (size_t)input] += v; }
 
+/* records a nonlinear term at the current row */
+static void add_nl(rows *w, int var, int element, int mod, double slope0)
+{
+    pti_bg_nl *t = &w->m->nl[w->m->n_nl++];
+    t->row = w->r, t->var = var, t->element = element, t->mod = mod, t->slope0 = slope0;
+}
+
+/* the slope a nonlinear R law takes in M: its slope at zero flow when positive, else 1 (any
+ * positive value keeps M regular; the term c = phi - slope0 f carries the rest) */
+static double r_slope0(const pt_bg_element_def *d)
+{
+    double slope;
+    pt_bg_law_effort(&d->law, d->parameter, 0.0, &slope);
+    return slope > 0.0 && isfinite(slope) ? slope : 1.0;
+}
+
 static void build_equations(pt_bg_model *m, const int *el_input)
 {
     rows w = {m, 0};
-    int nb = m->n_bonds;
+    int nb = m->n_bonds, mod = 0;
+    const double *n0 = m->mod0;
+    m->n_nl = m->n_nlc = 0;
     for (int k = 0; k < m->n_el; k++) {
         const pt_bg_element_def *d = &m->el[k].def;
         int a0 = m->adj_start[k], a1 = m->adj_start[k + 1];
         int b = m->adj[a0];
         double s = pti_bg_sign(m, b, k), p = d->parameter;
+        int nonlinear = (d->kind == PT_BG_R || d->kind == PT_BG_C) && d->law.kind != PT_BG_LAW_LINEAR;
+        int modulated = (d->kind == PT_BG_TF || d->kind == PT_BG_GY) && d->modulated;
+        if (nonlinear && d->kind == PT_BG_R) { /* s e - slope0 f = phi(f) - slope0 f */
+            double r0 = r_slope0(d);
+            put_z(&w, b, s), put_z(&w, nb + b, -r0), add_nl(&w, nb + b, k, -1, r0), w.r++;
+            continue;
+        }
+        if (nonlinear) { /* C: s e = phi(q), added to the row by the state function */
+            put_z(&w, b, s), m->nlc_el[m->n_nlc] = k, m->nlc_row[m->n_nlc++] = w.r, w.r++;
+            continue;
+        }
+        if (modulated) {
+            /* the rows with the modulus n0 at t = 0; (n(t) - n0) times the variable it multiplies */
+            p = n0[mod] != 0.0 ? n0[mod] : 1.0;
+            int b2 = m->adj[a0 + 1];
+            if (d->kind == PT_BG_TF) {
+                put_z(&w, b, 1.0), put_z(&w, b2, -p), add_nl(&w, b2, k, mod, p), w.r++;
+                put_z(&w, nb + b2, 1.0), put_z(&w, nb + b, -p), add_nl(&w, nb + b, k, mod, p), w.r++;
+            } else {
+                put_z(&w, b, 1.0), put_z(&w, nb + b2, -p), add_nl(&w, nb + b2, k, mod, p), w.r++;
+                put_z(&w, b2, 1.0), put_z(&w, nb + b, -p), add_nl(&w, nb + b, k, mod, p), w.r++;
+            }
+            mod++;
+            continue;
+        }
         switch (d->kind) {
         case PT_BG_SE: /* e = -s u */
             put_z(&w, b, 1.0), put_u(&w, el_input[k], -s), w.r++;
@@ -167,7 +211,31 @@ pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *d
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
     memcpy(m->el, g->el, (size_t)ne * sizeof *m->el);
-    for (int k = 0; k < ne; k++) m->el[k].def.name = m->el[k].name, m->el[k].def.input_name = m->el[k].input_name;
+    m->pool = pt_malloc((size_t)(g->n_pool > 0 ? g->n_pool : 1) * sizeof *m->pool);
+    if (!m->pool) {
+        pt_free(scratch);
+        pt_bg_model_destroy(m);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    if (g->n_pool) memcpy(m->pool, g->pool, (size_t)g->n_pool * sizeof *m->pool);
+    int n_nl = 0, n_nlc = 0;
+    for (int k = 0; k < ne; k++) {
+        pti_bg_el *e = &m->el[k];
+        e->def.name = e->name, e->def.input_name = e->input_name;
+        pti_bg_repoint(e, m->pool);
+        int nonlinear = (e->def.kind == PT_BG_R || e->def.kind == PT_BG_C) && e->def.law.kind != PT_BG_LAW_LINEAR;
+        if (nonlinear && e->def.kind == PT_BG_C) n_nlc++;
+        if (nonlinear && e->def.kind == PT_BG_R) n_nl++;
+        if ((e->def.kind == PT_BG_TF || e->def.kind == PT_BG_GY) && e->def.modulated) n_nl += 2, m->n_mod++;
+    }
+    if (n_nl > PTI_BG_NL_MAX) {
+        pt_free(scratch);
+        pt_bg_model_destroy(m);
+        return pt_diag_fail_value(diag, PT_ERR_UNSUPPORTED, "elements",
+                                  "too many nonlinear terms (nonlinear R laws and two per MTF or MGY)", (double)n_nl,
+                                  "<= 24");
+    }
+    m->nonlinear = n_nl > 0 || n_nlc > 0;
     if (g->n_bonds) {
         memcpy(m->from, g->from, (size_t)g->n_bonds * sizeof *m->from);
         memcpy(m->to, g->to, (size_t)g->n_bonds * sizeof *m->to);
@@ -208,13 +276,20 @@ pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *d
     size_t ns = (size_t)(m->n_states > 0 ? m->n_states : 1), ni = (size_t)(m->n_inputs > 0 ? m->n_inputs : 1);
     m->nz = 2 * m->n_bonds;
     size_t nz = (size_t)(m->nz > 0 ? m->nz : 1);
-    m->signals = pt_calloc(ni, sizeof *m->signals);
-    m->x0 = pt_calloc(ns, sizeof *m->x0);
+    size_t nsig = ni + (size_t)m->n_mod, nnl = (size_t)(n_nl > 0 ? n_nl : 1);
+    m->signals = pt_calloc(nsig, sizeof *m->signals);
+    m->x0 = pt_calloc(ns + nsig, sizeof *m->x0); /* then the moduli at 0, scratch for the equations */
+    m->nl = pt_calloc(nnl, sizeof *m->nl);
+    m->nl_h = pt_calloc(nz * nnl, sizeof *m->nl_h);
+    m->nl_g = pt_calloc(nnl * nnl, sizeof *m->nl_g);
+    m->nlc_el = pt_calloc((size_t)(n_nlc > 0 ? n_nlc : 1), sizeof *m->nlc_el);
+    m->nlc_row = pt_calloc((size_t)(n_nlc > 0 ? n_nlc : 1), sizeof *m->nlc_row);
     m->lu = pt_calloc(nz * nz, sizeof *m->lu);
     m->ipiv = pt_calloc(nz, sizeof *m->ipiv);
     m->nx = pt_calloc(nz * ns, sizeof *m->nx);
     m->nu = pt_calloc(nz * ni, sizeof *m->nu);
-    if (!m->signals || !m->x0 || !m->lu || !m->ipiv || !m->nx || !m->nu) {
+    if (!m->signals || !m->x0 || !m->lu || !m->ipiv || !m->nx || !m->nu || !m->nl || !m->nl_h || !m->nl_g ||
+        !m->nlc_el || !m->nlc_row) {
         pt_free(scratch);
         pt_bg_model_destroy(m);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -222,8 +297,21 @@ pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *d
     for (int i = 0; i < m->n_inputs; i++) {
         const pti_bg_el *e = &m->el[m->input_el[i]];
         m->signals[i].def = e->def.input;
+        if (e->input_off >= 0)
+            m->signals[i].t = m->pool + e->input_off, m->signals[i].y = m->signals[i].t + e->def.input.n_points;
         snprintf(m->signals[i].name, sizeof m->signals[i].name, "%s", e->name);
     }
+    for (int k = 0, j = m->n_inputs; k < ne; k++) {
+        const pti_bg_el *e = &m->el[k];
+        if (!((e->def.kind == PT_BG_TF || e->def.kind == PT_BG_GY) && e->def.modulated)) continue;
+        m->signals[j].def = e->def.modulus;
+        if (e->mod_off >= 0)
+            m->signals[j].t = m->pool + e->mod_off, m->signals[j].y = m->signals[j].t + e->def.modulus.n_points;
+        snprintf(m->signals[j].name, sizeof m->signals[j].name, "%s", e->name);
+        j++;
+    }
+    m->mod0 = m->x0 + ns;
+    pti_signals_eval(m->signals + m->n_inputs, m->n_mod, 0.0, 0, m->mod0, NULL);
     for (int k = 0; k < m->n_states; k++) m->x0[k] = m->el[m->state_el[k]].def.initial;
     if (m->n_deriv == 0) {
         build_equations(m, el_input);
@@ -234,6 +322,13 @@ pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *d
             return pt_diag_fail(diag, PT_ERR_SOLVER, "bonds", "the junction structure equations are singular", NULL);
         }
         m->has_equations = 1;
+        /* the columns M^-1 E_j of the nonlinear terms and their coupling g */
+        for (int j = 0; j < m->n_nl; j++) {
+            double *h = m->nl_h + (size_t)j * nz;
+            h[m->nl[j].row] = 1.0;
+            pti_mech_lu_solve(m->nz, m->lu, m->ipiv, h);
+            for (int i = 0; i < m->n_nl; i++) m->nl_g[(size_t)i + (size_t)j * (size_t)m->n_nl] = h[m->nl[i].var];
+        }
     }
     pt_free(scratch);
     *out = m;
@@ -314,9 +409,10 @@ pt_status pt_bg_model_output(const pt_bg_model *m, const char *name, pt_bg_outpu
 
 /* ---- the equations ---------------------------------------------------------------------- */
 
-void pt_bg_model_eval(const pt_bg_model *m, const double *x, const double *u, double *xdot, double *z)
+/* z = M^-1 (Nx x + Nu u + the nonlinear C laws' efforts) */
+static void solve_structure(const pt_bg_model *m, const double *x, const double *u, double *z)
 {
-    int nz = m->nz, ns = m->n_states, ni = m->n_inputs, nb = m->n_bonds;
+    int nz = m->nz, ns = m->n_states, ni = m->n_inputs;
     for (int r = 0; r < nz; r++) {
         double acc = 0.0;
         const double *rx = m->nx + (size_t)r * (size_t)ns, *ru = m->nu + (size_t)r * (size_t)ni;
@@ -324,12 +420,125 @@ void pt_bg_model_eval(const pt_bg_model *m, const double *x, const double *u, do
         for (int i = 0; i < ni; i++) acc += ru[i] * u[i];
         z[r] = acc;
     }
-    pti_mech_lu_solve(nz, m->lu, m->ipiv, z);
-    for (int k = 0; k < ns; k++) {
-        int el = m->state_el[k], b = m->adj[m->adj_start[el]];
-        /* I: dp/dt = s e; C: dq/dt = f */
-        xdot[k] = m->el[el].def.kind == PT_BG_I ? pti_bg_sign(m, b, el) * z[b] : z[nb + b];
+    for (int c = 0; c < m->n_nlc; c++) {
+        const pt_bg_element_def *d = &m->el[m->nlc_el[c]].def;
+        z[m->nlc_row[c]] += pt_bg_law_effort(&d->law, pti_bg_law_k(d), x[m->el_state[m->nlc_el[c]]], NULL);
     }
+    pti_mech_lu_solve(nz, m->lu, m->ipiv, z);
+}
+
+/* the state derivatives from the bond variables: I dp/dt = s e; C dq/dt = f */
+static void state_rates(const pt_bg_model *m, const double *z, double *xdot)
+{
+    for (int k = 0; k < m->n_states; k++) {
+        int el = m->state_el[k], b = m->adj[m->adj_start[el]];
+        xdot[k] = m->el[el].def.kind == PT_BG_I ? pti_bg_sign(m, b, el) * z[b] : z[m->n_bonds + b];
+    }
+}
+
+/* term i's value c(v) and slope at v; mod: the moduli at t */
+static double nl_term(const pt_bg_model *m, int i, double v, const double *mod, double *slope)
+{
+    const pti_bg_nl *t = &m->nl[i];
+    if (t->mod >= 0) {
+        *slope = mod[t->mod] - t->slope0;
+        return *slope * v;
+    }
+    const pt_bg_element_def *d = &m->el[t->element].def;
+    double e = pt_bg_law_effort(&d->law, d->parameter, v, slope);
+    *slope -= t->slope0;
+    return e - t->slope0 * v;
+}
+
+/* the largest |F_i| of F(v) = v - v0 - G c(v); c and slopes dc at v */
+static double nl_residual(const pt_bg_model *m, const double *v, const double *v0, const double *mod, double *c,
+                          double *dc, double *f)
+{
+    int n = m->n_nl;
+    double worst = 0.0;
+    for (int j = 0; j < n; j++) c[j] = nl_term(m, j, v[j], mod, &dc[j]);
+    for (int i = 0; i < n; i++) {
+        double acc = v[i] - v0[i];
+        for (int j = 0; j < n; j++) acc -= m->nl_g[(size_t)i + (size_t)j * (size_t)n] * c[j];
+        f[i] = acc;
+        worst = fmax(worst, fabs(acc));
+    }
+    return worst;
+}
+
+/* Solves the nonlinear terms on top of z = the linear solution (Newton on their variables v,
+ * halving the step while the residual does not fall), then z += sum_j h_j c_j(v_j). dc (may be
+ * NULL) receives the terms' slopes at the solution. Returns 0, or -1 when it did not converge
+ * (z then NaN). Fixed arrays: no allocation. */
+static int solve_nonlinear(const pt_bg_model *m, double t_s, double *z, double *dc_out)
+{
+    int n = m->n_nl, nz = m->nz;
+    if (n == 0) return 0;
+    double mod[PTI_BG_NL_MAX], v0[PTI_BG_NL_MAX], v[PTI_BG_NL_MAX], c[PTI_BG_NL_MAX], dc[PTI_BG_NL_MAX];
+    double f[PTI_BG_NL_MAX], step[PTI_BG_NL_MAX], trial[PTI_BG_NL_MAX], ct[PTI_BG_NL_MAX], dct[PTI_BG_NL_MAX];
+    double ft[PTI_BG_NL_MAX], jac[PTI_BG_NL_MAX * PTI_BG_NL_MAX];
+    int piv[PTI_BG_NL_MAX];
+    pti_signals_eval(m->signals + m->n_inputs, m->n_mod, t_s, 0, mod, NULL);
+    double scale = 0.0;
+    for (int i = 0; i < n; i++) v0[i] = v[i] = z[m->nl[i].var], scale = fmax(scale, fabs(v0[i]));
+    double res = nl_residual(m, v, v0, mod, c, dc, f);
+    int ok = 0;
+    for (int it = 0; it < 100; it++) {
+        for (int i = 0; i < n; i++) scale = fmax(scale, fabs(v[i]));
+        /* converged: the residual at the rounding level of the variables */
+        if (res <= 1e-13 * scale || res == 0.0) {
+            ok = 1;
+            break;
+        }
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                jac[(size_t)i + (size_t)j * (size_t)n] =
+                    (i == j ? 1.0 : 0.0) - m->nl_g[(size_t)i + (size_t)j * (size_t)n] * dc[j];
+        if (pti_mech_lu(n, jac, piv) != 0) break;
+        for (int i = 0; i < n; i++) step[i] = -f[i];
+        pti_mech_lu_solve(n, jac, piv, step);
+        double lambda = 1.0, res_t = res;
+        for (int half = 0; half < 40; half++, lambda *= 0.5) {
+            for (int i = 0; i < n; i++) trial[i] = v[i] + lambda * step[i];
+            res_t = nl_residual(m, trial, v0, mod, ct, dct, ft);
+            if (res_t < res) break;
+        }
+        if (!(res_t < res)) {
+            /* no decrease: accept when already at the rounding level of the iteration */
+            ok = res <= 1e-9 * (1.0 + scale);
+            break;
+        }
+        memcpy(v, trial, (size_t)n * sizeof *v);
+        memcpy(c, ct, (size_t)n * sizeof *c);
+        memcpy(dc, dct, (size_t)n * sizeof *dc);
+        memcpy(f, ft, (size_t)n * sizeof *f);
+        res = res_t;
+    }
+    if (!ok) {
+        for (int r = 0; r < nz; r++) z[r] = NAN;
+        return -1;
+    }
+    for (int j = 0; j < n; j++) {
+        const double *h = m->nl_h + (size_t)j * (size_t)nz;
+        for (int r = 0; r < nz; r++) z[r] += h[r] * c[j];
+    }
+    if (dc_out) memcpy(dc_out, dc, (size_t)n * sizeof *dc);
+    return 0;
+}
+
+void pt_bg_model_eval_at(const pt_bg_model *m, double t_s, const double *x, const double *u, double *xdot, double *z)
+{
+    solve_structure(m, x, u, z);
+    if (m->n_nl > 0 && solve_nonlinear(m, t_s, z, NULL) != 0) {
+        for (int k = 0; k < m->n_states; k++) xdot[k] = NAN;
+        return;
+    }
+    state_rates(m, z, xdot);
+}
+
+void pt_bg_model_eval(const pt_bg_model *m, const double *x, const double *u, double *xdot, double *z)
+{
+    pt_bg_model_eval_at(m, 0.0, x, u, xdot, z);
 }
 
 double pt_bg_output_value(const pt_bg_model *m, pt_bg_output out, const double *x, const double *z)
@@ -342,25 +551,72 @@ double pt_bg_output_value(const pt_bg_model *m, pt_bg_output out, const double *
     }
 }
 
-pt_status pt_bg_model_linear(const pt_bg_model *m, const pt_bg_output *outputs, int n_outputs, double *a, double *b,
-                             double *c, double *d, pt_diag *diag)
+pt_status pt_bg_model_linear_at(const pt_bg_model *m, double t_s, const double *x_op, const double *u_op,
+                                const pt_bg_output *outputs, int n_outputs, double *a, double *b, double *c, double *d,
+                                pt_diag *diag)
 {
     if (!m->has_equations)
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, m->n_deriv ? m->el[m->deriv[0]].name : "graph",
                             "storage in derivative causality: no state equations", NULL);
-    int ns = m->n_states, ni = m->n_inputs;
+    int ns = m->n_states, ni = m->n_inputs, n = m->n_nl;
     size_t scratch_n = (size_t)m->nz + 2 * (size_t)(ns + ni) + 2;
     double *z = pt_malloc(scratch_n * sizeof *z);
     if (!z) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     double *x = z + m->nz, *u = x + ns + 1, *xdot = u + ni + 1;
-    /* the system is linear: column j of [A B] and [C D] is the response to the unit vector j */
+    /* the slopes of the nonlinear terms at the operating point, and K = I - G diag(dc) factored */
+    double dc[PTI_BG_NL_MAX], kmat[PTI_BG_NL_MAX * PTI_BG_NL_MAX], dv[PTI_BG_NL_MAX];
+    int piv[PTI_BG_NL_MAX];
+    if (m->nonlinear) {
+        solve_structure(m, x_op, u_op, z);
+        if (solve_nonlinear(m, t_s, z, dc) != 0) {
+            pt_free(z);
+            return pt_diag_fail(diag, PT_ERR_SOLVER, "linearised_at",
+                                "the nonlinear laws have no solution at the operating point", NULL);
+        }
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                kmat[(size_t)i + (size_t)j * (size_t)n] =
+                    (i == j ? 1.0 : 0.0) - m->nl_g[(size_t)i + (size_t)j * (size_t)n] * dc[j];
+        if (n > 0 && pti_mech_lu(n, kmat, piv) != 0) {
+            pt_free(z);
+            return pt_diag_fail(diag, PT_ERR_SOLVER, "linearised_at",
+                                "the nonlinear laws are singular at the operating point", NULL);
+        }
+    }
+    /* column j of [A B] and [C D]: the response to the unit vector j of the equations linear in
+     * the deviations (the C laws' slopes at the point, dv = K^-1 dz[var], dz += sum h_j dc_j dv_j) */
     for (int j = 0; j < ns + ni; j++) {
         memset(x, 0, (size_t)(ns + ni + 2) * sizeof *x);
         if (j < ns)
             x[j] = 1.0;
         else
             u[j - ns] = 1.0;
-        pt_bg_model_eval(m, x, u, xdot, z);
+        if (!m->nonlinear) {
+            pt_bg_model_eval(m, x, u, xdot, z);
+        } else {
+            int nz = m->nz;
+            for (int r = 0; r < nz; r++) {
+                const double *rx = m->nx + (size_t)r * (size_t)ns, *ru = m->nu + (size_t)r * (size_t)ni;
+                z[r] = j < ns ? rx[j] : ru[j - ns];
+            }
+            for (int q = 0; q < m->n_nlc; q++) {
+                const pt_bg_element_def *e = &m->el[m->nlc_el[q]].def;
+                int st = m->el_state[m->nlc_el[q]];
+                double slope = 0.0;
+                pt_bg_law_effort(&e->law, pti_bg_law_k(e), x_op[st], &slope);
+                if (j == st) z[m->nlc_row[q]] += slope;
+            }
+            pti_mech_lu_solve(nz, m->lu, m->ipiv, z);
+            if (n > 0) {
+                for (int i = 0; i < n; i++) dv[i] = z[m->nl[i].var];
+                pti_mech_lu_solve(n, kmat, piv, dv);
+                for (int q = 0; q < n; q++) {
+                    const double *h = m->nl_h + (size_t)q * (size_t)nz;
+                    for (int r = 0; r < nz; r++) z[r] += h[r] * dc[q] * dv[q];
+                }
+            }
+            state_rates(m, z, xdot);
+        }
         for (int i = 0; i < ns; i++) {
             if (j < ns)
                 a[(size_t)i * (size_t)ns + (size_t)j] = xdot[i];
@@ -378,6 +634,34 @@ pt_status pt_bg_model_linear(const pt_bg_model *m, const pt_bg_output *outputs, 
     pt_free(z);
     return PT_OK;
 }
+
+pt_status pt_bg_model_linear(const pt_bg_model *m, const pt_bg_output *outputs, int n_outputs, double *a, double *b,
+                             double *c, double *d, pt_diag *diag)
+{
+    if (!m->nonlinear) return pt_bg_model_linear_at(m, 0.0, NULL, NULL, outputs, n_outputs, a, b, c, d, diag);
+    double u0[PTI_BG_NL_MAX];
+    double *u = m->n_inputs <= PTI_BG_NL_MAX ? u0 : pt_malloc((size_t)m->n_inputs * sizeof *u);
+    if (!u) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    pt_bg_model_inputs(m, 0.0, u);
+    pt_status st = pt_bg_model_linear_at(m, 0.0, m->x0, u, outputs, n_outputs, a, b, c, d, diag);
+    if (u != u0) pt_free(u);
+    return st;
+}
+
+int pt_bg_model_is_linear(const pt_bg_model *m) { return !m->nonlinear; }
+const pt_bg_law *pt_bg_model_element_law(const pt_bg_model *m, int k) { return &m->el[k].def.law; }
+int pt_bg_model_element_modulated(const pt_bg_model *m, int k) { return m->el[k].def.modulated; }
+
+double pt_bg_model_stored_energy(const pt_bg_model *m, const double *x)
+{
+    double e = 0.0;
+    for (int i = 0; i < m->n_states; i++) {
+        const pt_bg_element_def *d = &m->el[m->state_el[i]].def;
+        e += d->kind == PT_BG_I ? x[i] * x[i] / (2.0 * d->parameter) : pti_bg_law_energy(&d->law, pti_bg_law_k(d), x[i]);
+    }
+    return e;
+}
+const double *pt_bg_model_initial_states(const pt_bg_model *m) { return m->x0; }
 
 void pt_bg_model_inputs(const pt_bg_model *m, double t_s, double *u)
 {

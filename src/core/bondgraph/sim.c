@@ -30,8 +30,8 @@ static int rhs(double t_s, const double *y, double *ydot, void *user)
 {
     sim *s = user;
     pt_bg_model_inputs(s->m, t_s, s->u);
-    pt_bg_model_eval(s->m, y, s->u, ydot, s->z);
-    return 0;
+    pt_bg_model_eval_at(s->m, t_s, y, s->u, ydot, s->z);
+    return isfinite(ydot[0]) || s->m->n_states == 0 ? 0 : -1;
 }
 
 /* the outputs at (t, y) */
@@ -55,7 +55,7 @@ pt_status pt_bg_simulate(const pt_bg_model *m, const pt_bg_sim_opts *opts, const
     if (!m->has_equations)
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, m->n_deriv ? m->el[m->deriv[0]].name : "graph",
                             "storage in derivative causality: no state equations", NULL);
-    int ns = m->n_states;
+    int ns = m->n_states, n_sig = m->n_inputs + m->n_mod; /* the inputs' and the moduli's signals */
     size_t n_y = (size_t)(ns > 0 ? ns : 1);
     double *buf = pt_malloc((2 * n_y + (size_t)m->nz + (size_t)m->n_inputs + (size_t)n_outputs + 1) * sizeof *buf);
     if (!buf) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -71,7 +71,7 @@ pt_status pt_bg_simulate(const pt_bg_model *m, const pt_bg_sim_opts *opts, const
         oo.rel_tol = opts->rel_tol > 0.0 ? opts->rel_tol : 1e-8;
         oo.abs_tol = opts->abs_tol > 0.0 ? opts->abs_tol : 1e-10;
         oo.max_steps = 1000000;
-        oo.max_step_s = fmin(pti_signals_time_scale(m->signals, m->n_inputs), opts->t_end_s / 50.0);
+        oo.max_step_s = fmin(pti_signals_time_scale(m->signals, n_sig), opts->t_end_s / 50.0);
         st = pt_ode_create(ns, 0.0, y, rhs, 0, NULL, &s, &oo, &ode, diag);
         if (st != PT_OK) {
             pt_free(buf);
@@ -81,7 +81,7 @@ pt_status pt_bg_simulate(const pt_bg_model *m, const pt_bg_sim_opts *opts, const
     double t = 0.0, t_end = opts->t_end_s, dt = opts->dt_out_s;
     long k_last = (long)floor(t_end / dt + 1e-9);
     long k_end = t_end - (double)k_last * dt > 1e-12 * (1.0 + t_end) ? k_last + 1 : k_last;
-    double t_break = pti_signals_next_break(m->signals, m->n_inputs, 0.0);
+    double t_break = pti_signals_next_break(m->signals, n_sig, 0.0);
     outputs_at(&s, 0.0, y, ydot, outputs, n_outputs, vals);
     if (record && record(user, 0.0, vals) != 0) st = pt_diag_fail(diag, PT_ERR_INFEASIBLE, "record", "stopped", NULL);
     for (long k = 1; k <= k_end && st == PT_OK; k++) {
@@ -90,7 +90,7 @@ pt_status pt_bg_simulate(const pt_bg_model *m, const pt_bg_sim_opts *opts, const
         while (ode && t_break < tg - 1e-12 * (1.0 + tg) && st == PT_OK) {
             st = pt_ode_advance(ode, t_break, &t, y, NULL, NULL, diag);
             if (st == PT_OK) st = pt_ode_reset(ode, t, y, diag);
-            t_break = pti_signals_next_break(m->signals, m->n_inputs, t_break);
+            t_break = pti_signals_next_break(m->signals, n_sig, t_break);
         }
         if (st != PT_OK) break;
         if (ode)
@@ -98,7 +98,7 @@ pt_status pt_bg_simulate(const pt_bg_model *m, const pt_bg_sim_opts *opts, const
         else
             t = tg;
         if (st != PT_OK) break;
-        if (t_break <= tg + 1e-12 * (1.0 + tg)) t_break = pti_signals_next_break(m->signals, m->n_inputs, tg);
+        if (t_break <= tg + 1e-12 * (1.0 + tg)) t_break = pti_signals_next_break(m->signals, n_sig, tg);
         outputs_at(&s, t, y, ydot, outputs, n_outputs, vals);
         if (record && record(user, t, vals) != 0)
             st = pt_diag_fail(diag, PT_ERR_INFEASIBLE, "record", "the caller stopped the simulation", NULL);
