@@ -2,8 +2,9 @@
  * its causality (SCAP), states, derivative causality and algebraic loops, the state equations
  * (text or LaTeX), the linear matrices A, B, C, D with eigenvalues, natural frequencies and
  * damping ratios, a frequency response between a named input and output, and a simulation.
- * --out writes graph.dot (the graph with its causal strokes), frf.csv and simulation.csv with
- * their plots, and summary.json.
+ * --out writes graph.dot and graph.svg (the graph with its causal strokes, drawn by Graphviz),
+ * frf.csv and simulation.csv with their plots, and summary.json. Nonlinear laws and modulated
+ * TF/GY are linearised at an operating point (--at; default the initial states at t = 0).
  */
 #include "cli.h"
 #include "commands.h"
@@ -26,6 +27,9 @@ typedef struct bg_run {
     /* FRF */
     int frf_in, frf_out, n_f;
     double *f_hz, *mag, *phase;
+    int svg;          /* graph.svg written */
+    const double *x_op, *u_op; /* the operating point of the linear analyses */
+    double *op;                /* their storage */
     /* simulation rows: time then the no outputs */
     double *rows;
     long n_rows, cap_rows;
@@ -89,10 +93,68 @@ static void equation_rhs(const bg_run *r, const double *x, const double *u, int 
     if (first) pt_strbuf_append(sb, "0");
 }
 
-/* "dp_m/dt = -2.5 p_m - 1000 q_k + force" per state, then "m.f = 0.5 p_m" per output */
+/* a variable of element k ('e', 'f' or 'q') as text (e_k) or LaTeX (e_{k}) */
+static void var_name(char *buf, size_t cap, char v, const char *element, int latex)
+{
+    char tmp[PT_BG_NAME_MAX + 4];
+    snprintf(tmp, sizeof tmp, "%c_%s", v, element);
+    if (latex)
+        latex_name(buf, cap, tmp);
+    else
+        snprintf(buf, cap, "%s", tmp);
+}
+
+/* the nonlinear laws and modulated elements, one line each ("e_b = 3 tanh(f_b / 0.05) + 0.5 f_b") */
+static void laws_text(const bg_run *r, int latex, pt_strbuf *sb)
+{
+    const pt_bg_model *m = r->model;
+    for (int k = 0; k < pt_bg_model_element_count(m); k++) {
+        const pt_bg_law *l = pt_bg_model_element_law(m, k);
+        const char *name = el_name(r, k);
+        pt_bg_kind kind = pt_bg_model_element_kind(m, k);
+        char e[160], v[160];
+        var_name(e, sizeof e, 'e', name, latex);
+        var_name(v, sizeof v, kind == PT_BG_C ? 'q' : 'f', name, latex);
+        const char *eq = latex ? " &= " : " = ", *mul = latex ? "\\," : " ";
+        double k_lin = kind == PT_BG_C ? 1.0 / pt_bg_model_element_parameter(m, k) : pt_bg_model_element_parameter(m, k);
+        switch (l->kind) {
+        case PT_BG_LAW_COULOMB:
+            pt_strbuf_printf(sb, latex ? "%s%s%.6g\\tanh(%s / %.6g)" : "%s%s%.6g tanh(%s / %.6g)", e, eq, l->a, v, l->b);
+            if (k_lin != 0.0) pt_strbuf_printf(sb, " + %.6g%s%s", k_lin, mul, v);
+            break;
+        case PT_BG_LAW_QUADRATIC:
+            pt_strbuf_printf(sb, latex ? "%s%s%.6g\\,%s \\lvert %s \\rvert" : "%s%s%.6g %s |%s|", e, eq, l->a, v, v);
+            if (k_lin != 0.0) pt_strbuf_printf(sb, " + %.6g%s%s", k_lin, mul, v);
+            break;
+        case PT_BG_LAW_CUBIC:
+            pt_strbuf_printf(sb, latex ? "%s%s%.6g\\,%s + %.6g\\,%s^{3}" : "%s%s%.6g %s + %.6g %s^3", e, eq, k_lin, v, l->a, v);
+            break;
+        case PT_BG_LAW_TABLE:
+            pt_strbuf_printf(sb, latex ? "%s%s\\mathrm{table}(%s)" : "%s%stable(%s)", e, eq, v);
+            pt_strbuf_printf(sb, latex ? "\\quad\\text{%d points from (%.6g, %.6g) to (%.6g, %.6g)}" : "  [%d points from (%.6g, %.6g) to (%.6g, %.6g)]",
+                             l->n_points, l->v[0], l->e[0], l->v[l->n_points - 1], l->e[l->n_points - 1]);
+            break;
+        default:
+            if (!pt_bg_model_element_modulated(m, k)) continue;
+            pt_strbuf_printf(sb, latex ? "%s_{%s}(t) &= \\text{its modulus signal}" : "%s %s: modulus %s(t) from its signal",
+                             latex ? "n" : (kind == PT_BG_TF ? "MTF" : "MGY"), name, latex ? "" : name);
+            break;
+        }
+        pt_strbuf_append(sb, latex ? " \\\\\n" : "\n");
+    }
+}
+
+/* "dp_m/dt = -2.5 p_m - 1000 q_k + force" per state, then "m.f = 0.5 p_m" per output; for a
+ * nonlinear graph the laws, then the equations linearised at the operating point */
 static void equations_text(const bg_run *r, int latex, pt_strbuf *sb)
 {
     char name[160];
+    if (!pt_bg_model_is_linear(r->model)) {
+        pt_strbuf_append(sb, latex ? "% the nonlinear laws\n" : "laws:\n");
+        laws_text(r, latex, sb);
+        pt_strbuf_append(sb, latex ? "% linearised at the operating point (linearised_at), deviations from it\n"
+                                   : "linearised at the operating point (deviations from it):\n");
+    }
     for (int i = 0; i < r->ns + r->no; i++) {
         int state = i < r->ns, o = i - r->ns;
         const char *lhs = state ? pt_bg_model_state_name(r->model, i) : pt_bg_doc_output_name(r->doc, o);
@@ -113,29 +175,6 @@ static void equations_text(const bg_run *r, int latex, pt_strbuf *sb)
     }
 }
 
-/* ---- Graphviz ---------------------------------------------------------------------------- */
-
-/* The graph with its causal strokes: each bond an edge from -> to with a half arrow at its
- * head (power direction) and a bar (tee) at the end that receives the effort. */
-static void graph_dot(const bg_run *r, pt_strbuf *sb)
-{
-    const pt_bg_model *m = r->model;
-    pt_strbuf_printf(sb, "digraph bondgraph {\n  label=\"%s\";\n  node [shape=plaintext];\n",
-                     pt_bg_doc_name(r->doc));
-    for (int k = 0; k < pt_bg_model_element_count(m); k++)
-        pt_strbuf_printf(sb, "  %s [label=\"%s: %s\"];\n", el_name(r, k), pt_bg_kind_name(pt_bg_model_element_kind(m, k)),
-                         el_name(r, k));
-    for (int b = 0; b < pt_bg_model_bond_count(m); b++) {
-        int from, to;
-        pt_bg_model_bond_ends(m, b, &from, &to);
-        int setter = pt_bg_model_bond_effort_from(m, b);
-        /* the stroke is at the end away from the setter */
-        pt_strbuf_printf(sb, "  %s -> %s [dir=both, arrowhead=%s, arrowtail=%s, label=\"%d\"];\n", el_name(r, from),
-                         el_name(r, to), setter == from ? "teelhalfopen" : "lhalfopen", setter == to ? "tee" : "none", b);
-    }
-    pt_strbuf_append(sb, "}\n");
-}
-
 /* ---- outputs ---------------------------------------------------------------------------- */
 
 static int on_row(void *user, double t_s, const double *values)
@@ -149,12 +188,29 @@ static int on_row(void *user, double t_s, const double *values)
     return 0;
 }
 
-static int write_files(const bg_run *r, const char *dir, int simulate)
+static int write_files(bg_run *r, const char *dir, int simulate)
 {
     pt_strbuf sb;
     pt_strbuf_init(&sb);
-    graph_dot(r, &sb);
+    pt_io_bg_dot(r->model, pt_bg_doc_name(r->doc), &sb);
     int rc = cli_write_output(dir, "graph.dot", &sb);
+    if (rc == CLI_OK && !sb.failed) {
+        /* graph.svg by Graphviz; without the program a warning, not an error */
+        pt_strbuf svg;
+        pt_strbuf_init(&svg);
+        pt_diag diag;
+        pt_diag_clear(&diag);
+        pt_status st = pt_io_dot_render_svg(sb.data, sb.len, &svg, &diag);
+        if (st == PT_OK)
+            rc = cli_write_output(dir, "graph.svg", &svg);
+        else if (st == PT_ERR_NO_MEMORY)
+            rc = cli_out_of_memory();
+        else
+            fprintf(stderr, "ptsim: warning: graph.svg not written (%s); graph.dot was\n",
+                    diag.reason ? diag.reason : "dot failed");
+        r->svg = st == PT_OK;
+        pt_strbuf_free(&svg);
+    }
     pt_strbuf_free(&sb);
     if (rc == CLI_OK && r->n_f > 0) {
         pt_strbuf_init(&sb);
@@ -250,6 +306,23 @@ static int print_json(const bg_run *r, const cli_common *c, int simulate, const 
     cJSON *der = cJSON_AddArrayToObject(o, "derivative_causality");
     for (int k = 0; k < pt_bg_model_derivative_count(m) && der; k++)
         cJSON_AddItemToArray(der, cJSON_CreateString(el_name(r, pt_bg_model_derivative_element(m, k))));
+    cJSON_AddBoolToObject(o, "simplified", pt_bg_model_simplified(m));
+    if (pt_bg_model_derivative_note(m)[0]) cJSON_AddStringToObject(o, "derivative_note", pt_bg_model_derivative_note(m));
+    if (pt_bg_model_simplified(m)) {
+        cJSON *mm = cJSON_AddArrayToObject(o, "mass_matrix");
+        for (int i = 0; i < r->ns && mm; i++)
+            for (int k = 0; k < r->ns; k++) cJSON_AddItemToArray(mm, cli_json_value(pt_bg_model_mass_matrix(m, i, k)));
+    }
+    cJSON_AddBoolToObject(o, "linear_graph", pt_bg_model_is_linear(m));
+    if (r->linear && !pt_bg_model_is_linear(m)) {
+        cJSON *at = cJSON_AddObjectToObject(o, "linearised_at");
+        cli_json_number(at, "t_s", 0.0);
+        cJSON *xs = cJSON_AddObjectToObject(at, "states");
+        for (int i = 0; i < r->ns && xs; i++) cli_json_number(xs, pt_bg_model_state_name(m, i), r->x_op[i]);
+        cJSON *us = cJSON_AddObjectToObject(at, "inputs");
+        for (int i = 0; i < r->ni && us; i++) cli_json_number(us, pt_bg_model_input_name(m, i), r->u_op[i]);
+        cJSON_AddStringToObject(at, "note", "nonlinear laws at their slopes there; MTF/MGY moduli at t = 0");
+    }
     cJSON *loops = cJSON_AddArrayToObject(o, "algebraic_loops");
     for (int l = 0; l < pt_bg_model_loop_count(m) && loops; l++) {
         cJSON *lp = cJSON_CreateArray();
@@ -317,13 +390,19 @@ static void print_text(const bg_run *r, const char *path, int causality, int mat
         }
     }
     for (int k = 0; k < pt_bg_model_derivative_count(m); k++)
-        printf("derivative causality: %s (no state)\n", cli_esc(el_name(r, pt_bg_model_derivative_element(m, k))));
+        printf("derivative causality: %s (no state%s)\n", cli_esc(el_name(r, pt_bg_model_derivative_element(m, k))),
+               pt_bg_model_simplified(m) ? "; folded into the inertia it is tied to" : "");
     for (int l = 0; l < pt_bg_model_loop_count(m); l++) {
         printf("algebraic loop:");
         for (int k = 0; k < pt_bg_model_loop_size(m, l); k++) printf(" %s", cli_esc(el_name(r, pt_bg_model_loop_element(m, l, k))));
         printf(" (solved with the junction equations)\n");
     }
+    if (pt_bg_model_simplified(m))
+        printf("derivative causality folded in (equivalent inertia): the inertias' states are generalised momenta\n");
+    if (pt_bg_model_derivative_note(m)[0]) printf("%s\n", cli_esc(pt_bg_model_derivative_note(m)));
     if (!pt_bg_model_has_equations(m)) printf("no state equations: storage in derivative causality\n");
+    if (r->linear && !pt_bg_model_is_linear(m))
+        printf("nonlinear graph: the matrices and eigenvalues are linearised at the operating point (--at)\n");
     if (eq_text) printf("equations:\n%s", eq_text);
     if (r->linear && matrices) {
         const char *names[4] = {"A", "B", "C", "D"};
@@ -364,8 +443,33 @@ static void print_text(const bg_run *r, const char *path, int causality, int mat
 
 static void run_free(bg_run *r)
 {
-    void *blocks[] = {r->outs, r->a, r->re, r->f_hz, r->rows};
+    void *blocks[] = {r->outs, r->a, r->re, r->f_hz, r->rows, r->op};
     for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) pt_free(blocks[i]);
+}
+
+/* --at NAME=V,...: a state (p_m, q_k) or an input by name */
+static int parse_at(const bg_run *r, const char *spec, double *op)
+{
+    const char *p = spec;
+    while (*p) {
+        const char *end = strchr(p, ','), *eq = strchr(p, '=');
+        size_t len = end ? (size_t)(end - p) : strlen(p);
+        if (!eq || eq >= p + len) return cli_usage_error("--at: expected NAME=VALUE[,...] (got '%s')", spec);
+        char name[96], num[64];
+        snprintf(name, sizeof name, "%.*s", (int)((size_t)(eq - p) < sizeof name ? eq - p : 95), p);
+        snprintf(num, sizeof num, "%.*s", (int)(p + len - eq - 1 < 63 ? p + len - eq - 1 : 63), eq + 1);
+        char *stop = NULL;
+        double v = strtod(num, &stop);
+        if (!num[0] || *stop || !isfinite(v)) return cli_usage_error("--at: %s: not a finite number (got '%s')", name, num);
+        int k = -1;
+        for (int i = 0; i < r->ns; i++)
+            if (strcmp(pt_bg_model_state_name(r->model, i), name) == 0) k = i;
+        int in = pt_bg_model_find_input(r->model, name);
+        if (k < 0 && in < 0) return cli_usage_error("--at: '%s' is neither a state (p_NAME, q_NAME) nor an input", name);
+        op[k >= 0 ? k : r->ns + in] = v;
+        p += len + (end ? 1 : 0);
+    }
+    return CLI_OK;
 }
 
 /* the parts of --frf IN:OUT resolved: the input and the output (appended to outs) */
@@ -397,7 +501,7 @@ int cmd_bondgraph(int argc, char **argv)
     int causality = 0, linear = 0, simulate = 0, points = 200;
     double f_min = 0.01, f_max = 100.0, t_end = 0.0;
     int t_end_given = 0;
-    const char *equations = NULL, *frf = NULL;
+    const char *equations = NULL, *frf = NULL, *at = NULL;
     cli_option opts[] = {
         {"--causality", OPT_FLAG, &causality, NULL, "list every bond's causality (who sets the effort, where the stroke is)", NULL},
         {"--equations", OPT_STRING, &equations, "text|latex", "print the state and output equations", NULL},
@@ -406,6 +510,7 @@ int cmd_bondgraph(int argc, char **argv)
         {"--f-min-hz", OPT_DOUBLE, &f_min, "F", "lowest frequency of the response (default 0.01)", NULL},
         {"--f-max-hz", OPT_DOUBLE, &f_max, "F", "highest frequency of the response (default 100)", NULL},
         {"--points", OPT_INT, &points, "N", "frequencies, logarithmically spaced (default 200)", NULL},
+        {"--at", OPT_STRING, &at, "NAME=V,...", "operating point of the linear analyses: states (p_m) and inputs (default: initial states, inputs at 0)", NULL},
         {"--simulate", OPT_FLAG, &simulate, NULL, "simulate from the initial states with the sources' signals", NULL},
         {"--t-end-s", OPT_DOUBLE, &t_end, "T", "simulate to T seconds (default: the file's simulation.t_end_s, or 1)", &t_end_given},
     };
@@ -417,7 +522,8 @@ int cmd_bondgraph(int argc, char **argv)
         "The file lists elements (Se, Sf, I, C, R, TF, GY, 0, 1) and bonds [from, to]\n"
         "(docs/bondgraph.md). The text output gives the states, the storage elements in derivative\n"
         "causality, the algebraic loops and the eigenvalues with their natural frequencies and\n"
-        "damping ratios. --out writes graph.dot (Graphviz; draw it with `dot -Tsvg graph.dot`),\n"
+        "damping ratios; nonlinear laws are linearised at --at (default the initial states).\n"
+        "--out writes graph.dot and graph.svg (drawn by Graphviz `dot`; without it a warning),\n"
         "frf.csv and frf (.svg, .png) with --frf, simulation.csv and simulation (.svg, .png) with\n"
         "--simulate, and summary.json. A causality conflict or a bad file exits 2.",
         1, 1};
@@ -465,7 +571,10 @@ int cmd_bondgraph(int argc, char **argv)
     if (rc == CLI_OK && (frf || simulate) && !has_eq) {
         diag.status = PT_ERR_UNSUPPORTED;
         snprintf(diag.field, sizeof diag.field, "%s", el_name(&r, pt_bg_model_derivative_element(model, 0)));
-        diag.reason = "storage in derivative causality: no state equations to simulate or to analyse";
+        static char why[PT_DIAG_TEXT_MAX + 64];
+        snprintf(why, sizeof why, "storage in derivative causality: no state equations to simulate or to analyse (%s)",
+                 pt_bg_model_derivative_note(model));
+        diag.reason = why;
         pt_bg_doc_locate(doc, &diag);
         rc = cli_fail(&diag, CLI_BAD_INPUT);
     }
@@ -479,7 +588,20 @@ int cmd_bondgraph(int argc, char **argv)
         } else {
             r.b = r.a + ns * ns, r.c = r.b + ns * ni, r.d = r.c + no * ns, r.im = r.re + ns;
             int n_lin = r.no + (frf ? 1 : 0);
-            if (pt_bg_model_linear(model, r.outs, n_lin, r.a, r.b, r.c, r.d, &diag) != PT_OK ||
+            double *op = pt_calloc(ns + ni + 1, sizeof *op);
+            if (!op) {
+                run_free(&r);
+                pt_bg_model_destroy(model);
+                pt_bg_doc_destroy(doc);
+                return cli_out_of_memory();
+            }
+            r.op = op, r.x_op = op, r.u_op = op + ns;
+            if (ns) memcpy(op, pt_bg_model_initial_states(model), ns * sizeof *op);
+            pt_bg_model_inputs(model, 0.0, op + ns);
+            if (at) rc = parse_at(&r, at, op);
+            if (rc != CLI_OK) {
+                /* reported */
+            } else if (pt_bg_model_linear_at(model, 0.0, r.x_op, r.u_op, r.outs, n_lin, r.a, r.b, r.c, r.d, &diag) != PT_OK ||
                 pt_bg_eigenvalues(r.ns, r.a, r.re, r.im, &diag) != PT_OK)
                 rc = cli_fail(&diag, CLI_RUN_FAILED);
             r.linear = 1;
@@ -521,6 +643,13 @@ int cmd_bondgraph(int argc, char **argv)
     pt_strbuf_init(&eq);
     if (rc == CLI_OK && equations && has_eq) equations_text(&r, latex, &eq);
     const char *eq_text = equations && has_eq ? (eq.data ? eq.data : "") : NULL;
+    if (rc == CLI_OK && equations && has_eq && !eq.failed && !pt_bg_model_is_linear(model)) {
+        /* the operating point the printed linearisation is at */
+        pt_strbuf_append(&eq, latex ? "% at:" : "at:");
+        for (int i = 0; i < r.ns; i++) pt_strbuf_printf(&eq, " %s=%.6g", pt_bg_model_state_name(model, i), r.x_op[i]);
+        for (int i = 0; i < r.ni; i++) pt_strbuf_printf(&eq, " %s=%.6g", pt_bg_model_input_name(model, i), r.u_op[i]);
+        pt_strbuf_append(&eq, ", t=0\n");
+    }
     if (rc == CLI_OK && c.out_dir) rc = write_files(&r, c.out_dir, simulate);
     if (rc == CLI_OK) {
         if (c.json || c.out_dir) rc = print_json(&r, &c, simulate, eq_text);
@@ -528,8 +657,8 @@ int cmd_bondgraph(int argc, char **argv)
         if (rc == CLI_OK && !c.json) {
             print_text(&r, path, causality, linear, simulate, eq_text);
             if (c.out_dir)
-                printf("wrote %s/graph.dot%s%s, summary.json (render the graph with: dot -Tsvg graph.dot)\n",
-                       cli_esc(c.out_dir), r.n_f ? ", frf.csv, frf (.svg, .png)" : "",
+                printf("wrote %s/graph.dot%s%s%s, summary.json\n", cli_esc(c.out_dir), r.svg ? ", graph.svg" : "",
+                       r.n_f ? ", frf.csv, frf (.svg, .png)" : "",
                        simulate ? ", simulation.csv, simulation (.svg, .png)" : "");
         }
     }

@@ -151,9 +151,22 @@ PT_API void pt_bg_model_bond_ends(const pt_bg_model *model, int bond, int *from,
 /* The element that sets the bond's effort (the other end carries the causal stroke). */
 PT_API int pt_bg_model_bond_effort_from(const pt_bg_model *model, int bond);
 
-/* Storage elements in derivative causality, in element order. */
+/* Storage elements in derivative causality, in element order. An I whose flow is a constant
+ * combination of the integrally causal inertias' flows (rigidly tied through junctions and
+ * constant TF/GY, no nonlinear law seeing its effort) is folded into them (the equivalent-inertia
+ * simplification): the model then has equations (pt_bg_model_simplified returns 1), the states
+ * of the inertias are the generalised momenta p~ = Mm f (Mm the mass matrix, the folded inertias
+ * included; an I's `initial` is still its own momentum, p~0 = Mm p0 / I) and every bond variable
+ * is the physical one (the dependent inertia's effort I_d df_d/dt included). Otherwise
+ * pt_bg_model_derivative_note says why there are no equations. */
 PT_API int pt_bg_model_derivative_count(const pt_bg_model *model);
 PT_API int pt_bg_model_derivative_element(const pt_bg_model *model, int k);
+PT_API int pt_bg_model_simplified(const pt_bg_model *model);
+/* "" when there is nothing to say; else one line naming the elements */
+PT_API const char *pt_bg_model_derivative_note(const pt_bg_model *model);
+/* Entry (i, j) of the mass matrix over the states (Mm on the inertias' states, the identity on
+ * the others; diagonal I without derivative causality). */
+PT_API double pt_bg_model_mass_matrix(const pt_bg_model *model, int i, int j);
 /* Algebraic loops: each the R elements whose causality one arbitrary choice fixed. */
 PT_API int pt_bg_model_loop_count(const pt_bg_model *model);
 PT_API int pt_bg_model_loop_size(const pt_bg_model *model, int loop);

@@ -12,6 +12,7 @@
 
 #include "pt/pt_bondgraph.h"
 #include "pt/pt_export.h"
+#include "pt/pt_io.h"
 #include "pt/pt_status.h"
 
 #ifdef __cplusplus
@@ -47,6 +48,18 @@ PT_API pt_status pt_bg_doc_model(const pt_bg_doc *doc, pt_bg_model **out, pt_dia
 PT_API pt_status pt_bg_doc_outputs(const pt_bg_doc *doc, const pt_bg_model *model, pt_bg_output *outs, pt_diag *diag);
 /* Places an error whose field starts with an element name or "bonds[i]" at it in the file. */
 PT_API void pt_bg_doc_locate(const pt_bg_doc *doc, pt_diag *diag);
+
+/* ---- drawing (src/io/bondgraph_dot.c) ----------------------------------------------------- */
+
+/* The graph in Graphviz DOT: one node per element ("TYPE: NAME", an MTF/MGY so named, a
+ * nonlinear law in brackets), one edge per bond from -> to with a half arrow at the head and the
+ * causal stroke (a bar) at the end that receives the effort: arrowhead=teelhalfopen when the
+ * head does, arrowtail=tee when the tail does. Appends to sb. */
+PT_API void pt_io_bg_dot(const pt_bg_model *model, const char *title, pt_strbuf *sb);
+
+/* Renders DOT text as SVG (appended to svg) with the Graphviz program `dot` found on PATH.
+ * Errors: PT_ERR_UNSUPPORTED (no `dot` program), PT_ERR_IO (it failed), PT_ERR_NO_MEMORY. */
+PT_API pt_status pt_io_dot_render_svg(const char *dot, size_t len, pt_strbuf *svg, pt_diag *diag);
 
 #ifdef __cplusplus
 }

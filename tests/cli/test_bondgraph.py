@@ -105,7 +105,12 @@ t.check(rc == 0 and "A =" in out and "bond 0 [F, j1]: effort from F, stroke at j
 rc, j, err = run_json(os.path.join(ex, "rigid_gear_derivative.yaml"))
 t.check(rc == 0 and j and j.get("derivative_causality") == ["J2"], "derivative causality names J2 (%r)" % (j or {}).get(
     "derivative_causality"))
-t.check(j is not None and "a" not in j, "no matrices with derivative causality")
+t.check(j is not None and j.get("simplified") is True and len(j.get("a", [])) == 1
+        and abs(j["a"][0] + 0.2 * 9.0 / (0.1 + 9.0 * 0.9)) < 1e-12,
+        "rigid gear: derivative causality folded in, A = -b n^2 / (J1 + n^2 J2) (%r)" % (j or {}).get("a"))
+rc, j, err = run_json(os.path.join(ex, "flow_driven_inertia.yaml"))
+t.check(rc == 0 and j and j.get("derivative_causality") == ["J"] and j.get("simplified") is False and "a" not in j
+        and "depends on V" in j.get("derivative_note", ""), "flow-driven inertia: reported, not simplified (%r)" % j)
 rc, j, err = run_json(os.path.join(ex, "resistor_loop.yaml"))
 t.check(rc == 0 and j and j.get("algebraic_loops") == [["R1", "R2"]], "algebraic loop names R1, R2 (%r)" % (j or {}).get(
     "algebraic_loops"))
@@ -169,8 +174,11 @@ rc, out, err = run("nosource.yaml", "--frf", "u:m.f")
 t.check(rc == 2 and out == "" and "no source" in err and err.count("\n") == 1, "--frf with no source: exit 2 (%r)" % err)
 rc, out, err = run("msd.yaml", "--frf", "nosuch:m.f")
 t.check(rc == 2 and "'nosuch' is not an input" in err and "force" in err, "--frf unknown input names the inputs (%r)" % err)
+rc, out, err = run(os.path.join(ex, "flow_driven_inertia.yaml"), "--simulate")
+t.check(rc == 2 and "elements.J" in err and "derivative causality" in err and "depends on V" in err
+        and err.count("\n") == 1, "--simulate with derivative causality: exit 2 (%r)" % err)
 rc, out, err = run(os.path.join(ex, "rigid_gear_derivative.yaml"), "--simulate")
-t.check(rc == 2 and "J2" in err and "derivative causality" in err, "--simulate with derivative causality: exit 2 (%r)" % err)
+t.check(rc == 0, "--simulate of the folded rigid gear (%r)" % err)
 rc, out, err = run("msd.yaml", "--out", os.path.join(tmp, "conflict_out"), "--equations", "rtf")
 t.check(rc == 2 and not os.path.exists(os.path.join(tmp, "conflict_out")), "bad option: exit 2, no output folder")
 

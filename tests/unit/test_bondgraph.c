@@ -387,8 +387,36 @@ static void test_derivative_causality_named(void **state)
     assert_int_equal(pt_bg_model_derivative_count(m), 1);
     assert_string_equal(pt_bg_model_element_name(m, pt_bg_model_derivative_element(m, 0)), "J2");
     assert_int_equal(pt_bg_model_state_count(m), 1);
+    /* rigidly tied through the gear: folded in, J = J1 + n^2 J2 (f2 = n f1, TF modulus n = 3) */
+    assert_true(pt_bg_model_has_equations(m));
+    assert_true(pt_bg_model_simplified(m));
+    const double n = 3.0, j1 = 0.1, j2 = 0.9, b = 0.2, jeq = j1 + n * n * j2;
+    assert_near(pt_bg_model_mass_matrix(m, 0, 0), jeq, 1e-14);
+    pt_bg_output outs[3] = {output(m, "J2.f"), output(m, "J2.e"), output(m, "J1.f")};
+    double a[1], bb[1], c[3], d[3];
+    assert_int_equal(pt_bg_model_linear(m, outs, 3, a, bb, c, d, NULL), PT_OK);
+    assert_near(a[0], -b * n * n / jeq, 1e-14); /* dp/dt = T - b n^2 f1, f1 = p / Jeq */
+    assert_near(bb[0], 1.0, 1e-14);
+    assert_near(c[0], n / jeq, 1e-14);          /* J2.f = n f1 */
+    assert_near(c[2], 1.0 / jeq, 1e-14);
+    /* J2's own effort is J2 df2/dt = J2 n (T - b n^2 f1) / Jeq: per unit torque J2 n / Jeq */
+    assert_near(d[1], j2 * n / jeq, 1e-14);
+    /* simulated: the steady speed T / (b n^2) and the energy of both inertias */
+    pt_bg_sim_opts so = pt_bg_sim_opts_default();
+    so.t_end_s = 400.0, so.dt_out_s = 10.0;
+    double fin[3];
+    assert_int_equal(pt_bg_simulate(m, &so, outs, 3, NULL, NULL, fin, NULL), PT_OK);
+    assert_near(fin[2], 10.0 / (b * n * n), 1e-6); /* 400 s is 90 time constants of Jeq / (b n^2) */
+    assert_near(fin[0], n * fin[2], 1e-9);
+    double p = jeq * fin[2];
+    assert_near(pt_bg_model_stored_energy(m, &p), 0.5 * j1 * fin[2] * fin[2] + 0.5 * j2 * fin[0] * fin[0], 1e-9);
+    pt_bg_model_destroy(m);
+    /* an inertia driven by a flow source: its flow depends on the input, not simplified */
+    m = load_example("flow_driven_inertia.yaml", NULL);
+    assert_int_equal(pt_bg_model_derivative_count(m), 1);
     assert_false(pt_bg_model_has_equations(m));
-    double a[1];
+    assert_false(pt_bg_model_simplified(m));
+    assert_non_null(strstr(pt_bg_model_derivative_note(m), "depends on V"));
     assert_int_equal(pt_bg_model_linear(m, NULL, 0, a, a, NULL, NULL, NULL), PT_ERR_UNSUPPORTED);
     pt_bg_model_destroy(m);
 }

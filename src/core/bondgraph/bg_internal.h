@@ -76,6 +76,15 @@ struct pt_bg_model {
     int n_mod;   /* modulus signals: signals[n_inputs .. n_inputs + n_mod) */
     double *mod0; /* their values at t = 0 (the moduli in M; inside the x0 block) */
     int nonlinear; /* any of the above */
+    /* derivative causality folded in (the equivalent-inertia simplification): the dependent
+     * inertias' rows are s e = E_d in M; E_d = I_d sum_k K_dk df_k/dt is added after the solve
+     * through the columns dep_h (nz x n_dep, M^-1 of the row); the integrally causal inertias'
+     * states are generalised momenta p~ = Mm f with Mm = diag(I) - L diag(I_d) K */
+    int *el_row;   /* per element: its first row in M */
+    int simplified; /* 1 when the derivative causality was folded in */
+    double *dep_h, *dep_k; /* dep_k: n_dep x n_states, row-major (K_dk) */
+    double *mm, *mm_inv;   /* n_states x n_states, row-major (identity on the C states) */
+    char deriv_note[PT_DIAG_TEXT_MAX]; /* why a derivative causality was not folded in */
 };
 
 /* graph.c: points the element's table pointers into pool (its offsets) */

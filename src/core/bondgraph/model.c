@@ -23,7 +23,7 @@ void pt_bg_model_destroy(pt_bg_model *m)
                       m->deriv, m->loop_start, m->loop_el, m->state_el,  m->input_el,   m->el_state,
                       m->state_name, m->signals, m->lu,   m->ipiv,      m->nx,         m->nu,
                       m->x0,    m->pool,     m->nl,      m->nl_h,      m->nl_g,       m->nlc_el,
-                      m->nlc_row};
+                      m->nlc_row, m->el_row,   m->dep_h,   m->dep_k,     m->mm,         m->mm_inv};
     for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) pt_free(blocks[i]);
     pt_free(m);
 }
@@ -112,6 +112,11 @@ static void build_equations(pt_bg_model *m, const int *el_input)
         int a0 = m->adj_start[k], a1 = m->adj_start[k + 1];
         int b = m->adj[a0];
         double s = pti_bg_sign(m, b, k), p = d->parameter;
+        m->el_row[k] = w.r;
+        if (d->kind == PT_BG_I && m->el_state[k] < 0) { /* derivative causality: s e = E_d, set after the solve */
+            put_z(&w, b, s), w.r++;
+            continue;
+        }
         int nonlinear = (d->kind == PT_BG_R || d->kind == PT_BG_C) && d->law.kind != PT_BG_LAW_LINEAR;
         int modulated = (d->kind == PT_BG_TF || d->kind == PT_BG_GY) && d->modulated;
         if (nonlinear && d->kind == PT_BG_R) { /* s e - slope0 f = phi(f) - slope0 f */
@@ -180,6 +185,140 @@ static void build_equations(pt_bg_model *m, const int *el_input)
     }
 }
 
+/* the element that owns row r of M */
+static int row_owner(const pt_bg_model *m, int r)
+{
+    int k = 0;
+    while (k + 1 < m->n_el && m->el_row[k + 1] <= r) k++;
+    return k;
+}
+
+/* 1 when row r of M can carry a right-hand side (a source, a storage element, a nonlinear term) */
+static int row_has_rhs(const pt_bg_model *m, int r)
+{
+    const pt_bg_element_def *d = &m->el[row_owner(m, r)].def;
+    switch (d->kind) {
+    case PT_BG_SE:
+    case PT_BG_SF:
+    case PT_BG_I:
+    case PT_BG_C: return 1;
+    case PT_BG_R: return d->law.kind != PT_BG_LAW_LINEAR;
+    case PT_BG_TF:
+    case PT_BG_GY: return d->modulated;
+    default: return 0;
+    }
+}
+
+/* Folds the inertias in derivative causality into the integrally causal ones they are rigidly
+ * tied to (the equivalent-inertia simplification, docs/bondgraph.md): each dependent flow f_d
+ * must be a constant combination K_d f of the integral inertias' flows only (through junctions
+ * and constant TF/GY), and no nonlinear law may see its effort. Then Mm df/dt = E0 (the efforts
+ * on the integral inertias with E_d = 0), Mm = diag(I) - L diag(I_d) K with L the response of
+ * those efforts to E_d; the states become p~ = Mm f. Returns PT_OK, PT_ERR_UNSUPPORTED (not
+ * rigid: m->deriv_note says why) or PT_ERR_NO_MEMORY. */
+static pt_status fold_derivative(pt_bg_model *m)
+{
+    int nz = m->nz, ns = m->n_states, nd = m->n_deriv, nb = m->n_bonds;
+    size_t nzz = (size_t)nz;
+    double *minv = pt_calloc(nzz * nzz, sizeof *minv); /* column r: M^-1 e_r */
+    m->dep_h = pt_calloc(nzz * (size_t)nd, sizeof *m->dep_h);
+    m->dep_k = pt_calloc((size_t)nd * (size_t)(ns > 0 ? ns : 1), sizeof *m->dep_k);
+    m->mm = pt_calloc((size_t)(ns > 0 ? ns * ns : 1), sizeof *m->mm);
+    m->mm_inv = pt_calloc((size_t)(ns > 0 ? ns * ns : 1), sizeof *m->mm_inv);
+    int *piv = pt_calloc((size_t)(ns > 0 ? ns : 1), sizeof *piv);
+    double *lu = pt_calloc((size_t)(ns > 0 ? ns * ns + ns : 1), sizeof *lu), *f0 = lu ? lu + ns * ns : NULL;
+    pt_status st = PT_OK;
+    if (!minv || !m->dep_h || !m->dep_k || !m->mm || !m->mm_inv || !piv || !lu) st = PT_ERR_NO_MEMORY;
+    for (int r = 0; st == PT_OK && r < nz; r++) {
+        minv[(size_t)r * nzz + (size_t)r] = 1.0;
+        pti_mech_lu_solve(nz, m->lu, m->ipiv, minv + (size_t)r * nzz);
+    }
+#define MINV(i, r) minv[(size_t)(r) * nzz + (size_t)(i)]
+    for (int d = 0; st == PT_OK && d < nd; d++) {
+        int ed = m->deriv[d], fd = nb + m->adj[m->adj_start[ed]];
+        double scale = 0.0;
+        for (int r = 0; r < nz; r++) scale = fmax(scale, fabs(MINV(fd, r)));
+        double tol = 1e-10 * scale;
+        for (int r = 0; r < nz && st == PT_OK; r++) {
+            int k = row_owner(m, r);
+            double c = MINV(fd, r);
+            if (m->el[k].def.kind == PT_BG_I && m->el_state[k] >= 0) {
+                m->dep_k[(size_t)d * (size_t)ns + (size_t)m->el_state[k]] = c; /* rhs f_k = p_k / I_k */
+            } else if (row_has_rhs(m, r) && fabs(c) > tol) {
+                snprintf(m->deriv_note, sizeof m->deriv_note,
+                         "%s: in derivative causality, its flow depends on %s (not only on inertias in integral "
+                         "causality through junctions and constant transformers): not simplified",
+                         m->el[ed].name, m->el[k].name);
+                st = PT_ERR_UNSUPPORTED;
+            }
+        }
+        for (int i = 0; i < m->n_nl && st == PT_OK; i++) {
+            int row_d = m->el_row[ed];
+            double hs = 0.0;
+            for (int r = 0; r < nz; r++) hs = fmax(hs, fabs(MINV(r, row_d)));
+            if (fabs(MINV(m->nl[i].var, row_d)) > 1e-10 * hs) {
+                snprintf(m->deriv_note, sizeof m->deriv_note,
+                         "%s: in derivative causality, its effort reaches the nonlinear law of %s: not simplified",
+                         m->el[ed].name, m->el[m->nl[i].element].name);
+                st = PT_ERR_UNSUPPORTED;
+            }
+        }
+        if (st == PT_OK) memcpy(m->dep_h + (size_t)d * nzz, minv + (size_t)m->el_row[ed] * nzz, nzz * sizeof *minv);
+    }
+    if (st == PT_OK) {
+        /* Mm = diag(I) - L diag(I_d) K on the inertia states, identity on the others */
+        for (int j = 0; j < ns; j++) {
+            int ej = m->state_el[j];
+            int is_i = m->el[ej].def.kind == PT_BG_I, bj = m->adj[m->adj_start[ej]];
+            m->mm[(size_t)j * (size_t)ns + (size_t)j] = is_i ? m->el[ej].def.parameter : 1.0;
+            if (!is_i) continue;
+            for (int d = 0; d < nd; d++) {
+                int ed = m->deriv[d];
+                double l = pti_bg_sign(m, bj, ej) * MINV(bj, m->el_row[ed]), id = m->el[ed].def.parameter;
+                for (int k = 0; k < ns; k++)
+                    m->mm[(size_t)j * (size_t)ns + (size_t)k] -= l * id * m->dep_k[(size_t)d * (size_t)ns + (size_t)k];
+            }
+        }
+        /* its inverse (column-major LU of the row-major matrix: solves with the transpose, so
+         * column k of the result is row k of the inverse) */
+        memcpy(lu, m->mm, (size_t)ns * (size_t)ns * sizeof *lu);
+        if (ns > 0 && pti_mech_lu(ns, lu, piv) != 0) {
+            snprintf(m->deriv_note, sizeof m->deriv_note, "the equivalent inertia matrix is singular: not simplified");
+            st = PT_ERR_UNSUPPORTED;
+        }
+        for (int k = 0; st == PT_OK && k < ns; k++) {
+            double *col = m->mm_inv + (size_t)k * (size_t)ns;
+            col[k] = 1.0;
+            pti_mech_lu_solve(ns, lu, piv, col);
+        }
+    }
+    if (st == PT_OK) {
+        /* the integral inertias' rows f_j = (Mm^-1 p~)_j; the initial states p~0 = Mm p0 / I */
+        for (int j = 0; j < ns; j++) {
+            int ej = m->state_el[j];
+            if (m->el[ej].def.kind != PT_BG_I) continue;
+            double *row = m->nx + (size_t)m->el_row[ej] * (size_t)ns;
+            for (int k = 0; k < ns; k++)
+                row[k] = m->el[m->state_el[k]].def.kind == PT_BG_I ? m->mm_inv[(size_t)j * (size_t)ns + (size_t)k] : 0.0;
+        }
+        for (int j = 0; j < ns; j++) {
+            int ej = m->state_el[j];
+            f0[j] = m->el[ej].def.kind == PT_BG_I ? m->x0[j] / m->el[ej].def.parameter : m->x0[j];
+        }
+        for (int j = 0; j < ns; j++) {
+            if (m->el[m->state_el[j]].def.kind != PT_BG_I) continue;
+            double acc = 0.0;
+            for (int k = 0; k < ns; k++) acc += m->mm[(size_t)j * (size_t)ns + (size_t)k] * f0[k];
+            m->x0[j] = acc;
+        }
+    }
+#undef MINV
+    pt_free(minv);
+    pt_free(piv);
+    pt_free(lu);
+    return st;
+}
+
 pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *diag)
 {
     if (!g || !out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "graph", "must not be NULL", NULL);
@@ -203,9 +342,10 @@ pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *d
     m->input_el = pt_malloc((size_t)ne * sizeof *m->input_el);
     m->el_state = pt_malloc((size_t)ne * sizeof *m->el_state);
     m->state_name = pt_malloc((size_t)ne * sizeof *m->state_name);
+    m->el_row = pt_malloc((size_t)(ne + 1) * sizeof *m->el_row);
     int *scratch = pt_malloc((3 * (size_t)nb + (size_t)ne) * sizeof *scratch);
     if (!m->el || !m->from || !m->to || !m->adj_start || !m->adj || !m->effort_from || !m->deriv || !m->loop_start ||
-        !m->loop_el || !m->state_el || !m->input_el || !m->el_state || !m->state_name || !scratch) {
+        !m->loop_el || !m->state_el || !m->input_el || !m->el_state || !m->state_name || !m->el_row || !scratch) {
         pt_free(scratch);
         pt_bg_model_destroy(m);
         return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -313,15 +453,32 @@ pt_status pt_bg_model_create(const pt_bg_graph *g, pt_bg_model **out, pt_diag *d
     m->mod0 = m->x0 + ns;
     pti_signals_eval(m->signals + m->n_inputs, m->n_mod, 0.0, 0, m->mod0, NULL);
     for (int k = 0; k < m->n_states; k++) m->x0[k] = m->el[m->state_el[k]].def.initial;
-    if (m->n_deriv == 0) {
+    int deriv_c = -1;
+    for (int j = 0; j < m->n_deriv; j++)
+        if (m->el[m->deriv[j]].def.kind == PT_BG_C && deriv_c < 0) deriv_c = m->deriv[j];
+    if (deriv_c >= 0)
+        snprintf(m->deriv_note, sizeof m->deriv_note,
+                 "%s: a C in derivative causality (its displacement is fixed by the other storage): not simplified",
+                 m->el[deriv_c].name);
+    if (deriv_c < 0) {
         build_equations(m, el_input);
+        m->el_row[ne] = m->nz;
         int rc = pti_mech_lu(m->nz, m->lu, m->ipiv);
         if (rc != 0) {
             pt_free(scratch);
             pt_bg_model_destroy(m);
             return pt_diag_fail(diag, PT_ERR_SOLVER, "bonds", "the junction structure equations are singular", NULL);
         }
-        m->has_equations = 1;
+        if (m->n_deriv > 0) {
+            pt_status fs = fold_derivative(m);
+            if (fs == PT_ERR_NO_MEMORY) {
+                pt_free(scratch);
+                pt_bg_model_destroy(m);
+                return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+            }
+            m->simplified = fs == PT_OK;
+        }
+        m->has_equations = m->n_deriv == 0 || m->simplified;
         /* the columns M^-1 E_j of the nonlinear terms and their coupling g */
         for (int j = 0; j < m->n_nl; j++) {
             double *h = m->nl_h + (size_t)j * nz;
@@ -362,6 +519,15 @@ int pt_bg_model_input_count(const pt_bg_model *m) { return m->n_inputs; }
 int pt_bg_model_input_element(const pt_bg_model *m, int i) { return m->input_el[i]; }
 const char *pt_bg_model_input_name(const pt_bg_model *m, int i) { return m->el[m->input_el[i]].input_name; }
 int pt_bg_model_has_equations(const pt_bg_model *m) { return m->has_equations; }
+int pt_bg_model_simplified(const pt_bg_model *m) { return m->simplified; }
+const char *pt_bg_model_derivative_note(const pt_bg_model *m) { return m->deriv_note; }
+
+double pt_bg_model_mass_matrix(const pt_bg_model *m, int i, int j)
+{
+    if (m->simplified) return m->mm[(size_t)i * (size_t)m->n_states + (size_t)j];
+    const pt_bg_element_def *d = &m->el[m->state_el[i]].def;
+    return i != j ? 0.0 : d->kind == PT_BG_I ? d->parameter : 1.0;
+}
 
 int pt_bg_model_find_input(const pt_bg_model *m, const char *name)
 {
@@ -526,6 +692,27 @@ static int solve_nonlinear(const pt_bg_model *m, double t_s, double *z, double *
     return 0;
 }
 
+/* the dependent inertias' efforts E_d = I_d K_d Mm^-1 xdot added to z (linear in xdot: the same
+ * for a deviation in the linearisation) */
+static void dependent_efforts(const pt_bg_model *m, const double *xdot, double *z)
+{
+    int ns = m->n_states, nz = m->nz;
+    for (int d = 0; m->simplified && d < m->n_deriv; d++) {
+        const double *kd = m->dep_k + (size_t)d * (size_t)ns;
+        double acc = 0.0;
+        for (int k = 0; k < ns; k++) {
+            if (kd[k] == 0.0) continue;
+            const double *row = m->mm_inv + (size_t)k * (size_t)ns;
+            double dfk = 0.0;
+            for (int j = 0; j < ns; j++) dfk += row[j] * xdot[j];
+            acc += kd[k] * dfk;
+        }
+        double e_d = m->el[m->deriv[d]].def.parameter * acc;
+        const double *h = m->dep_h + (size_t)d * (size_t)nz;
+        for (int r = 0; r < nz; r++) z[r] += h[r] * e_d;
+    }
+}
+
 void pt_bg_model_eval_at(const pt_bg_model *m, double t_s, const double *x, const double *u, double *xdot, double *z)
 {
     solve_structure(m, x, u, z);
@@ -534,6 +721,7 @@ void pt_bg_model_eval_at(const pt_bg_model *m, double t_s, const double *x, cons
         return;
     }
     state_rates(m, z, xdot);
+    if (m->simplified) dependent_efforts(m, xdot, z);
 }
 
 void pt_bg_model_eval(const pt_bg_model *m, const double *x, const double *u, double *xdot, double *z)
@@ -616,6 +804,7 @@ pt_status pt_bg_model_linear_at(const pt_bg_model *m, double t_s, const double *
                 }
             }
             state_rates(m, z, xdot);
+            if (m->simplified) dependent_efforts(m, xdot, z);
         }
         for (int i = 0; i < ns; i++) {
             if (j < ns)
@@ -655,9 +844,17 @@ int pt_bg_model_element_modulated(const pt_bg_model *m, int k) { return m->el[k]
 double pt_bg_model_stored_energy(const pt_bg_model *m, const double *x)
 {
     double e = 0.0;
-    for (int i = 0; i < m->n_states; i++) {
+    int ns = m->n_states;
+    for (int i = 0; i < ns; i++) {
         const pt_bg_element_def *d = &m->el[m->state_el[i]].def;
-        e += d->kind == PT_BG_I ? x[i] * x[i] / (2.0 * d->parameter) : pti_bg_law_energy(&d->law, pti_bg_law_k(d), x[i]);
+        if (d->kind != PT_BG_I) {
+            e += pti_bg_law_energy(&d->law, pti_bg_law_k(d), x[i]);
+        } else if (!m->simplified) {
+            e += x[i] * x[i] / (2.0 * d->parameter);
+        } else { /* p~ Mm^-1 p~ / 2: the folded inertias included */
+            for (int k = 0; k < ns; k++)
+                if (m->el[m->state_el[k]].def.kind == PT_BG_I) e += 0.5 * x[i] * m->mm_inv[(size_t)i * (size_t)ns + (size_t)k] * x[k];
+        }
     }
     return e;
 }
