@@ -164,8 +164,8 @@ static const pt_signal_kind signal_kinds[] = {PT_SIGNAL_CONSTANT, PT_SIGNAL_STEP
 
 /* ---- tables: [[x, y], ...] in the file or a two-column CSV beside it --------------------- */
 
-/* a table's points: *block (allocated, x then y) and *count; xname names the first column in
- * messages ("times", "flows"), checked finite and strictly increasing */
+/* a table's points: *block (allocated, x then y) and *count, checked finite and strictly
+ * increasing; xname is the message when they do not ("times must increase from row to row") */
 static pt_status read_points(const reader *r, const yaml_node_t *n, const char *field, const char *xname,
                              double **block, int *count)
 {
@@ -191,11 +191,8 @@ static pt_status read_points(const reader *r, const yaml_node_t *n, const char *
         st = pti_yaml_number(r->doc->file, xn, path, &b[i], r->diag);
         if (st == PT_OK)
             st = pti_yaml_number(r->doc->file, node_at(r, row->data.sequence.items.start[1]), path, &b[rows + i], r->diag);
-        if (st == PT_OK && i > 0 && !(b[i] > b[i - 1])) {
-            char why[64];
-            snprintf(why, sizeof why, "%s must increase from row to row", xname);
-            st = bad(r, xn, PT_ERR_NOT_MONOTONIC, path, why, text_of(xn), "> the previous row's");
-        }
+        if (st == PT_OK && i > 0 && !(b[i] > b[i - 1]))
+            st = bad(r, xn, PT_ERR_NOT_MONOTONIC, path, xname, text_of(xn), "> the previous row's");
     }
     if (st != PT_OK) {
         pt_free(b);
@@ -233,9 +230,7 @@ static pt_status read_table_csv(const reader *r, const yaml_node_t *n, const cha
         return pt_diag_fail(r->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     }
     if (why) {
-        char reason[96];
-        snprintf(reason, sizeof reason, "%s%s", why, why == xname ? " must increase from row to row" : "");
-        pt_diag_fail(r->diag, why == xname ? PT_ERR_NOT_MONOTONIC : PT_ERR_PARSE, field, reason, NULL);
+        pt_diag_fail(r->diag, why == xname ? PT_ERR_NOT_MONOTONIC : PT_ERR_PARSE, field, why, NULL);
         if (r->diag) {
             snprintf(r->diag->file, sizeof r->diag->file, "%s", path);
             r->diag->line = at >= 0 ? csv->row_line[at] : csv->header_line;
@@ -312,7 +307,7 @@ static pt_status read_signal(const reader *r, const yaml_node_t *n, const char *
         }
     }
     if (!is_table) return PT_OK;
-    if ((st = read_table(r, n, n, field, "times", block, &sig->n_points)) != PT_OK) return st;
+    if ((st = read_table(r, n, n, field, "times must increase from row to row", block, &sig->n_points)) != PT_OK) return st;
     sig->table_t_s = *block;
     sig->table_y = *block + sig->n_points;
     yaml_node_t *ev = value_of(r, n, "extrapolation", NULL);
@@ -421,7 +416,8 @@ static pt_status read_law_and_modulus(reader *r, const yaml_node_t *kn, const ya
         if (mtype && (!mv || mv->type != YAML_MAPPING_NODE)) {
             st = bad(r, mv ? mv : kn, mv ? PT_ERR_TYPE : PT_ERR_MISSING, path,
                      mtype == 1 ? "an MTF's modulus is a signal" : "an MGY's modulus is a signal",
-                     mv ? pti_yaml_node_kind(mv) : NULL, "{type: step|ramp|sine|pulse|table, ...}");
+                     mv ? (mv->type == YAML_SCALAR_NODE ? text_of(mv) : pti_yaml_node_kind(mv)) : NULL,
+                     "{type: step|ramp|sine|pulse|table, ...}");
             if (r->diag) pt_diag_set_hint(r->diag, "give 'modulus: {type: ramp, ...}', or use a TF/GY for a constant modulus");
             return st;
         }
@@ -477,7 +473,7 @@ static pt_status read_law_and_modulus(reader *r, const yaml_node_t *kn, const ya
     }
     if (law->kind == PT_BG_LAW_COULOMB && !value_of(r, n, "v_reg", NULL)) law->b = 1e-3;
     if (law->kind == PT_BG_LAW_TABLE) {
-        if ((st = read_table(r, n, lv, field, def->kind == PT_BG_R ? "flows" : "displacements", law_block,
+        if ((st = read_table(r, n, lv, field, def->kind == PT_BG_R ? "flows must increase from row to row" : "displacements must increase from row to row", law_block,
                              &law->n_points)) != PT_OK)
             return st;
         law->v = *law_block;

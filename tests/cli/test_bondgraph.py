@@ -130,6 +130,55 @@ for name in ("graph.dot", "frf.csv", "frf.svg", "frf.png", "simulation.csv", "si
 if os.path.isfile(os.path.join(out_dir, "graph.dot")):
     dot = open(os.path.join(out_dir, "graph.dot"), encoding="utf-8").read()
     t.check(dot.startswith("digraph") and dot.count("->") == 4, "graph.dot: a digraph with the four bonds")
+    # the causal strokes: one edge per bond, the stroke marker at the end the JSON causality names
+    rc2, jc, _ = run_json("msd.yaml")
+    for c in (jc or {}).get("causality", []):
+        edge = re.search(r"^  %s -> %s \[dir=both, arrowhead=(\w+), arrowtail=(\w+)" % (c["from"], c["to"]), dot, re.M)
+        head_stroke = c["stroke"] == c["to"]
+        t.check(edge is not None and (edge.group(1) == "teelhalfopen") == head_stroke
+                and (edge.group(2) == "tee") == (not head_stroke),
+                "graph.dot: bond %d has its stroke at %s" % (c["bond"], c["stroke"]))
+t.check(os.path.isfile(os.path.join(out_dir, "graph.svg")) and
+        open(os.path.join(out_dir, "graph.svg"), encoding="utf-8").read().lstrip().startswith("<?xml"),
+        "--out writes graph.svg (Graphviz dot)")
+# without the dot program: graph.dot, one warning line, exit 0
+no_dot_env = dict(env)
+no_dot_env["PATH"] = os.path.join(tmp, "empty_path")
+os.makedirs(no_dot_env["PATH"], exist_ok=True)
+nd_dir = os.path.join(tmp, "out_nodot")
+rc, out, err = run_ptsim(exe, no_dot_env, "bondgraph", "msd.yaml", "--out", nd_dir, cwd=tmp)
+t.check(rc == 0 and os.path.isfile(os.path.join(nd_dir, "graph.dot")) and not os.path.exists(os.path.join(nd_dir, "graph.svg"))
+        and err.count("\n") == 1 and "warning" in err and "dot" in err, "no dot program: graph.dot and a warning (%r)" % err)
+# a nonlinear graph: linearised at the initial states, and at --at
+rc, j, err = run_json(os.path.join(ex, "friction_oscillator.yaml"))
+la = (j or {}).get("linearised_at", {})
+t.check(rc == 0 and j.get("linear_graph") is False and la.get("states") == {"p_m": 0.4, "q_k": 0.02}
+        and abs(j["a"][1] + (400 + 3 * 2e5 * 0.02 ** 2)) < 1e-9, "friction oscillator: linearised_at the initial states (%r)" % la)
+rc, j, err = run_json(os.path.join(ex, "friction_oscillator.yaml"), "--at", "q_k=0,p_m=0")
+t.check(rc == 0 and abs(j["a"][1] + 400) < 1e-12 and j["linearised_at"]["states"]["q_k"] == 0,
+        "--at q_k=0: the spring's slope at zero (%r)" % (j or {}).get("a"))
+rc, out, err = run(os.path.join(ex, "friction_oscillator.yaml"), "--at", "q_x=1")
+t.check(rc == 2 and "q_x" in err, "--at an unknown name: exit 2 (%r)" % err)
+rc, out, err = run(os.path.join(ex, "friction_oscillator.yaml"), "--equations", "text")
+t.check(rc == 0 and "e_fr = 3 tanh(f_fr / 0.05) + 0.5 f_fr" in out and "e_k = 400 q_k + 200000 q_k^3" in out
+        and "e_dr = 4 f_dr |f_dr|" in out, "--equations prints the nonlinear laws (%r)" % out[:600])
+rc, out, err = run(os.path.join(ex, "friction_oscillator.yaml"), "--equations", "latex")
+t.check(rc == 0 and "e_{fr} &= 3\\tanh(f_{fr} / 0.05)" in out and "\\lvert f_{dr} \\rvert" in out,
+        "--equations latex prints the laws (%r)" % out[:600])
+# a table law from a CSV beside the file: a straight line is the linear law (same final speed)
+write("line.csv", "flow,effort\n-10,-50\n10,50\n")
+write("bad_rows.csv", "flow,effort\n-1,-5\n1,5\n0.5,6\n")
+write("csv_law.yaml", MSD.replace("{type: R, resistance: 5.0}", "{type: R, law: table, file: line.csv}"))
+write("csv_bad.yaml", MSD.replace("{type: R, resistance: 5.0}", "{type: R, law: table, file: bad_rows.csv}"))
+rc1, j1, _ = run_json("csv_law.yaml", "--simulate")
+rc2, j2, _ = run_json("msd.yaml", "--simulate")
+t.check(rc1 == 0 and rc2 == 0 and abs(j1["final"]["m.f"] - j2["final"]["m.f"]) <= 1e-9 * abs(j2["final"]["m.f"]),
+        "a CSV table law on a line equals the linear R")
+rc, out, err = run("csv_bad.yaml")
+t.check(rc == 2 and err.startswith("bad_rows.csv:4:1: elements.b.file: flows must increase") and err.count("\n") == 1,
+        "a CSV table not increasing: one line at the CSV row (%r)" % err)
+rc, j, err = run_json(os.path.join(ex, "variable_gear.yaml"), "--simulate")
+t.check(rc == 0 and j.get("linear_graph") is False and "linearised_at" in j, "variable gear (MTF): runs (%r)" % err)
 if os.path.isfile(os.path.join(out_dir, "simulation.csv")):
     lines = open(os.path.join(out_dir, "simulation.csv"), encoding="utf-8").read().splitlines()
     t.check(lines[0] == "time_s,m.f,k.e" and len(lines) == 402, "simulation.csv header and 401 rows (%r, %d)"

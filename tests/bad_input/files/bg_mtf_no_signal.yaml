@@ -1,0 +1,13 @@
+name: msd
+elements:
+  F:  {type: Se, input: force, value: 10}
+  m:  {type: I, inertia: 2.0}
+  k:  {type: C, compliance: 1e-3}
+  b:  {type: R, resistance: 5.0}
+  j1: {type: "1"}
+  n:  {type: MTF, modulus: 2.0}
+bonds:
+  - [F, j1]
+  - [j1, m]
+  - [j1, k]
+  - [j1, b]

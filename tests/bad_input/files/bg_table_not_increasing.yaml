@@ -1,0 +1,12 @@
+name: msd
+elements:
+  F:  {type: Se, input: force, value: 10}
+  m:  {type: I, inertia: 2.0}
+  k:  {type: C, compliance: 1e-3}
+  b:  {type: R, law: table, points: [[-1, -5], [1, 5], [0.5, 6]]}
+  j1: {type: "1"}
+bonds:
+  - [F, j1]
+  - [j1, m]
+  - [j1, k]
+  - [j1, b]
