@@ -10,6 +10,8 @@
 #include "../mechanics/mech_internal.h"
 #include "pt/pt_bondgraph.h"
 
+#include <string.h>
+
 typedef struct pti_bg_el {
     pt_bg_element_def def; /* def.name and def.input_name point at the buffers below */
     char name[PT_BG_NAME_MAX];
@@ -86,6 +88,14 @@ struct pt_bg_model {
     double *mm, *mm_inv;   /* n_states x n_states, row-major (identity on the C states) */
     char deriv_note[PT_DIAG_TEXT_MAX]; /* why a derivative causality was not folded in */
 };
+
+/* the index of name in names[0 .. n), -1 when absent (the kind and law names) */
+static inline int pti_bg_name_index(const char *const *names, int n, const char *name)
+{
+    for (int k = 0; name && k < n; k++)
+        if (strcmp(names[k], name) == 0) return k;
+    return -1;
+}
 
 /* graph.c: points the element's table pointers into pool (its offsets) */
 void pti_bg_repoint(pti_bg_el *e, double *pool);

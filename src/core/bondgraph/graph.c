@@ -24,12 +24,10 @@ pt_bg_element_def pt_bg_element_def_default(pt_bg_kind kind)
 
 pt_status pt_bg_kind_from_name(const char *name, pt_bg_kind *kind)
 {
-    for (int k = 0; name && k < PT_BG_KIND_COUNT_; k++)
-        if (strcmp(kind_names[k], name) == 0) {
-            *kind = (pt_bg_kind)k;
-            return PT_OK;
-        }
-    return PT_ERR_UNKNOWN_KEY;
+    int k = pti_bg_name_index(kind_names, PT_BG_KIND_COUNT_, name);
+    if (k < 0) return PT_ERR_UNKNOWN_KEY;
+    *kind = (pt_bg_kind)k;
+    return PT_OK;
 }
 
 const char *pt_bg_kind_name(pt_bg_kind kind)

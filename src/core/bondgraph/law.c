@@ -11,12 +11,10 @@ static const char *const law_names[PT_BG_LAW_COUNT_] = {"linear", "coulomb", "qu
 
 pt_status pt_bg_law_from_name(const char *name, pt_bg_law_kind *kind)
 {
-    for (int k = 0; name && k < PT_BG_LAW_COUNT_; k++)
-        if (strcmp(law_names[k], name) == 0) {
-            *kind = (pt_bg_law_kind)k;
-            return PT_OK;
-        }
-    return PT_ERR_UNKNOWN_KEY;
+    int k = pti_bg_name_index(law_names, PT_BG_LAW_COUNT_, name);
+    if (k < 0) return PT_ERR_UNKNOWN_KEY;
+    *kind = (pt_bg_law_kind)k;
+    return PT_OK;
 }
 
 const char *pt_bg_law_name(pt_bg_law_kind kind)
