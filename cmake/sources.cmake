@@ -20,6 +20,7 @@ set(PT_CORE_BONDGRAPH_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/analysis.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/causality.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/graph.c
+  ${PROJECT_SOURCE_DIR}/src/core/bondgraph/law.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/model.c
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/sim.c)
 set(PT_CORE_COMPONENTS_SOURCES
@@ -86,6 +87,7 @@ list(APPEND PT_CORE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/bondgraph/modes.c)
 
 set(PT_IO_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/io/bondgraph_dot.c
   ${PROJECT_SOURCE_DIR}/src/io/bondgraph_yaml.c
   ${PROJECT_SOURCE_DIR}/src/io/csv.c
   ${PROJECT_SOURCE_DIR}/src/io/cycles.c
