@@ -114,12 +114,28 @@ target_link_libraries(pt_io PUBLIC pt_core PRIVATE PkgConfig::YAML PkgConfig::CJ
 target_link_libraries(pt_io_internal PUBLIC pt_core_internal PRIVATE PkgConfig::YAML PkgConfig::CJSON
   PkgConfig::PLPLOT ${CSV_LIB})
 
+# ---- pt_app: design studies (sweeps into SQLite over threads, designs from GSL, NLopt) -----
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+find_package(Threads REQUIRED)
+add_library(pt_app_objects OBJECT ${PT_APP_SOURCES})
+target_include_directories(pt_app_objects PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src/app)
+target_compile_options(pt_app_objects PRIVATE ${PT_WARNINGS})
+target_compile_definitions(pt_app_objects PRIVATE PT_BUILDING_LIBRARY)
+set_target_properties(pt_app_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_link_libraries(pt_app_objects PRIVATE PkgConfig::SQLITE3 PkgConfig::GSL PkgConfig::NLOPT)
+pt_library(pt_app ptsim_app pt_app_objects)
+foreach(t pt_app pt_app_internal)
+  target_link_libraries(${t} PUBLIC pt_io PRIVATE PkgConfig::SQLITE3 PkgConfig::GSL PkgConfig::NLOPT Threads::Threads)
+endforeach()
+target_link_libraries(pt_app_internal PUBLIC pt_io_internal)
+
 # ---- ptsim: the command line -----------------------------------------------------------
 add_executable(ptsim ${PT_CLI_SOURCES})
 target_include_directories(ptsim PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_options(ptsim PRIVATE ${PT_WARNINGS})
 target_compile_definitions(ptsim PRIVATE PTSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ptsim PRIVATE pt_io pt_core PkgConfig::CJSON)
+target_link_libraries(ptsim PRIVATE pt_app pt_io pt_core PkgConfig::CJSON)
 
 # ---- tests, fuzzers, benchmarks, examples (only when ptsim is the top-level project) ------
 if(PROJECT_IS_TOP_LEVEL AND BUILD_TESTING)
@@ -130,7 +146,7 @@ if(PROJECT_IS_TOP_LEVEL AND PTSIM_BENCH)
 endif()
 
 # ---- install: library, headers, pkg-config, CMake package ------------------------------
-install(TARGETS pt_core pt_io EXPORT ptsimTargets
+install(TARGETS pt_core pt_io pt_app EXPORT ptsimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ptsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/pt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -20,6 +20,12 @@ int cmd_gears(int argc, char **argv);
 int cmd_clutch(int argc, char **argv);
 int cmd_shift(int argc, char **argv);
 int cmd_bondgraph(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_optimize(int argc, char **argv);
+/* loads a sweep spec and its base (cli/cmd_sweep.c); reports and returns CLI_BAD_INPUT */
+struct pt_sweep_spec;
+struct pt_sweep_base;
+int cli_sweep_load(const char *spec_path, struct pt_sweep_spec **spec, struct pt_sweep_base **base);
 
 #define PT_CLI_COMMANDS                                                                         \
     PT_CLI_COMMAND("check", cmd_check, "validate a vehicle file and describe the vehicle")      \
@@ -38,6 +44,8 @@ int cmd_bondgraph(int argc, char **argv);
     PT_CLI_COMMAND("gears", cmd_gears, "gear-ratio design, tooth numbers, planetary and compound gear sets") \
     PT_CLI_COMMAND("clutch", cmd_clutch, "dry clutch: torque capacity, diaphragm spring, engagement at a launch") \
     PT_CLI_COMMAND("shift", cmd_shift, "one gear shift of an AT, AMT or DCT: duration, torque hole, clutch energy, jerk") \
-    PT_CLI_COMMAND("bondgraph", cmd_bondgraph, "bond graphs: causality, state equations, eigenvalues, frequency response")
+    PT_CLI_COMMAND("bondgraph", cmd_bondgraph, "bond graphs: causality, state equations, eigenvalues, frequency response") \
+    PT_CLI_COMMAND("sweep", cmd_sweep, "design sweeps into SQLite: full factorial, Latin hypercube, Sobol; threads, MPI; Pareto") \
+    PT_CLI_COMMAND("optimize", cmd_optimize, "minimise an output over parameters (NLopt) subject to constraints on others")
 
 #endif

@@ -82,7 +82,9 @@ set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/maps.c
   ${PROJECT_SOURCE_DIR}/src/io/outset.c
   ${PROJECT_SOURCE_DIR}/src/io/plot.c
+  ${PROJECT_SOURCE_DIR}/src/io/sweep_spec.c
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_schema.c
+  ${PROJECT_SOURCE_DIR}/src/io/vehicle_set.c
   ${PROJECT_SOURCE_DIR}/src/io/vehicle_yaml.c)
 
 set(PT_CLI_SOURCES
@@ -98,11 +100,19 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/cmd_gears.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_import.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_mechanics.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_optimize.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_perf.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_roadload.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_shift.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_sweep.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_run.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_tyre.c
   ${PROJECT_SOURCE_DIR}/cli/common.c
   ${PROJECT_SOURCE_DIR}/cli/main.c
   ${PROJECT_SOURCE_DIR}/cli/run_fastsim.c)
+
+# design studies (src/app): threads, SQLite, GSL designs, NLopt - kept out of the pure core
+set(PT_APP_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/app/optimize.c
+  ${PROJECT_SOURCE_DIR}/src/app/sweep.c
+  ${PROJECT_SOURCE_DIR}/src/app/sweep_db.c)

@@ -14,7 +14,7 @@ endif()
 
 add_library(pt_testutil STATIC testutil/testutil.c)
 target_include_directories(pt_testutil PUBLIC ${PROJECT_SOURCE_DIR}/tests/testutil ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(pt_testutil PUBLIC PkgConfig::CMOCKA pt_io_internal)
+target_link_libraries(pt_testutil PUBLIC PkgConfig::CMOCKA pt_app_internal pt_io_internal)
 target_compile_definitions(pt_testutil PUBLIC PT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB PT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
@@ -59,8 +59,8 @@ add_test(NAME build.sources COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
 set_tests_properties(build.sources PROPERTIES LABELS build)
 if(BUILD_SHARED_LIBS)
   add_test(NAME build.exports COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_exports.py
-    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:pt_core> $<TARGET_FILE:pt_io>
-    --internal $<TARGET_FILE:pt_core_internal> $<TARGET_FILE:pt_io_internal>)
+    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:pt_core> $<TARGET_FILE:pt_io> $<TARGET_FILE:pt_app>
+    --internal $<TARGET_FILE:pt_core_internal> $<TARGET_FILE:pt_io_internal> $<TARGET_FILE:pt_app_internal>)
   set_tests_properties(build.exports PROPERTIES LABELS build)
 endif()
 if(NOT PTSIM_SANITIZE AND NOT PTSIM_FUZZ)
