@@ -27,6 +27,7 @@
 #include "pt/pt.h"
 #include "pt/pt_shift.h"
 #include "pt/pt_bondgraph_io.h"
+#include "pt/pt_sweep.h"
 
 /* ---- the counting allocator ---------------------------------------------------------- */
 
@@ -741,6 +742,31 @@ static pt_status seq_bondgraph(pt_diag *diag)
     return st;
 }
 
+/* ptsim sweep: the spec, its base (vehicle, cycle, designs), then two designs of a run and a perf
+ * analysis into a database (removed after each pass), and one design through the optimiser */
+static pt_status seq_sweep(pt_diag *diag)
+{
+    char text[1024], db[160];
+    snprintf(text, sizeof text,
+             "vehicle: %s\nparameters:\n  transmission.final_drive_ratio: [3.5, 4.1]\n"
+             "analyses: [{cycle: hwfet}, {type: perf}]\noutputs: [fuel_kg, v_max_kmh]\nchunk: 1\n",
+             pt_test_path("data/vehicles/compact_gasoline.yaml"));
+    snprintf(db, sizeof db, "%s/alloc.sqlite", plot_dir);
+    pt_sweep_spec *spec = NULL;
+    pt_sweep_base *base = NULL;
+    pt_status st = pt_sweep_spec_parse(text, strlen(text), "sweep.yaml", NULL, &spec, diag);
+    if (st == PT_OK) st = pt_sweep_base_create(spec, &base, diag);
+    pt_sweep_run_opts ro = {1, 0, NULL, NULL}; /* one thread: the counting allocator is not shared */
+    pt_sweep_run_info ri;
+    if (st == PT_OK) st = pt_sweep_run(base, db, &ro, &ri, diag);
+    remove(db);
+    snprintf(db + strlen(db), sizeof db - strlen(db), ".partial");
+    remove(db);
+    pt_sweep_base_destroy(base);
+    pt_sweep_spec_destroy(spec);
+    return st;
+}
+
 /* ---- tests ---------------------------------------------------------------------------- */
 
 #define SWEEP_TEST(fn)                                                                                                 \
@@ -766,6 +792,7 @@ SWEEP_TEST(model_create)
 SWEEP_TEST(drive_create)
 SWEEP_TEST(perf_sim_create)
 SWEEP_TEST(fastsim_create)
+SWEEP_TEST(sweep)
 SWEEP_TEST(run_conventional)
 SWEEP_TEST(run_bev)
 SWEEP_TEST(run_efcc)
@@ -828,6 +855,7 @@ int main(void)
         cmocka_unit_test(test_drive_create),
         cmocka_unit_test(test_perf_sim_create),
         cmocka_unit_test(test_fastsim_create),
+        cmocka_unit_test(test_sweep),
         cmocka_unit_test(test_run_conventional),
         cmocka_unit_test(test_run_bev),
         cmocka_unit_test(test_run_efcc),
