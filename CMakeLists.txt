@@ -129,13 +129,22 @@ foreach(t pt_app pt_app_internal)
   target_link_libraries(${t} PUBLIC pt_io PRIVATE PkgConfig::SQLITE3 PkgConfig::GSL PkgConfig::NLOPT Threads::Threads)
 endforeach()
 target_link_libraries(pt_app_internal PUBLIC pt_io_internal)
+# the MPI module: a plugin ptsim dlopens only when started by mpirun or srun, so that the
+# ordinary start-up does not load Open MPI (src/app/sweep_mpi.c)
+find_package(MPI REQUIRED COMPONENTS C)
+add_library(ptsim_mpi MODULE ${PT_MPI_MODULE_SOURCES})
+target_include_directories(ptsim_mpi PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(ptsim_mpi PRIVATE ${PT_WARNINGS})
+set_target_properties(ptsim_mpi PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(ptsim_mpi PRIVATE MPI::MPI_C)
 
 # ---- ptsim: the command line -----------------------------------------------------------
 add_executable(ptsim ${PT_CLI_SOURCES})
 target_include_directories(ptsim PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_options(ptsim PRIVATE ${PT_WARNINGS})
 target_compile_definitions(ptsim PRIVATE PTSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ptsim PRIVATE pt_app pt_io pt_core PkgConfig::CJSON)
+target_link_libraries(ptsim PRIVATE pt_app pt_io pt_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
+add_dependencies(ptsim ptsim_mpi)
 
 # ---- tests, fuzzers, benchmarks, examples (only when ptsim is the top-level project) ------
 if(PROJECT_IS_TOP_LEVEL AND BUILD_TESTING)
@@ -149,6 +158,7 @@ endif()
 install(TARGETS pt_core pt_io pt_app EXPORT ptsimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ptsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ptsim_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/pt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ptsim)
 install(EXPORT ptsimTargets NAMESPACE ptsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ptsim)

@@ -2,11 +2,12 @@
  * SQLite database over threads (and over MPI ranks, cli/sweep_mpi.c), resumable chunk by chunk,
  * and the Pareto front of two outputs. The work is in the pt_app library (src/app); this file
  * checks the arguments, reports progress on a terminal and prints the summary. */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* dladdr */
 #include "cli.h"
 #include "commands.h"
 #include "pt/pt_sweep.h"
 
+#include <dlfcn.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +19,58 @@ static void progress(void *ctx, int done, int n)
     (void)ctx;
     fprintf(stderr, "\rsweep: %d / %d designs", done, n);
     if (done == n) fprintf(stderr, "\n");
+}
+
+/* ---- MPI: the module is loaded only when mpirun or srun started this process ---------------- */
+
+typedef int (*mpi_init_fn)(pt_sweep_comm *comm);
+typedef void (*mpi_finish_fn)(int failed);
+
+typedef struct mpi_module {
+    void *handle;
+    mpi_finish_fn finish;
+    pt_sweep_comm comm;
+} mpi_module;
+
+static int launched_by_mpi(void)
+{
+    return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK");
+}
+
+/* loads ptsim_mpi.so from the folder of libptsim_app (the build tree, or the installed libdir)
+ * and starts MPI; 0, or CLI_BAD_INPUT with the message */
+static int mpi_start(mpi_module *m)
+{
+    memset(m, 0, sizeof m[0]);
+    Dl_info dl;
+    void *self = NULL;
+    int (*probe)(void) = pt_sweep_output_count;
+    memcpy(&self, &probe, sizeof self < sizeof probe ? sizeof self : sizeof probe);
+    char path[PT_DIAG_FILE_MAX + 32];
+    if (!dladdr(self, &dl) || !dl.dli_fname) return cli_usage_error("sweep: started by mpirun, but the MPI module cannot be found");
+    const char *slash = strrchr(dl.dli_fname, '/');
+    snprintf(path, sizeof path, "%.*s/ptsim_mpi.so", slash ? (int)(slash - dl.dli_fname) : 1, slash ? dl.dli_fname : ".");
+    m->handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!m->handle) return cli_usage_error("sweep: started by mpirun, but the MPI module does not load (%s)", dlerror());
+    void *pi = dlsym(m->handle, "ptsim_mpi_init"), *pf = dlsym(m->handle, "ptsim_mpi_finish");
+    mpi_init_fn init = NULL;
+    if (pi) memcpy(&init, &pi, sizeof init);
+    if (pf) memcpy(&m->finish, &pf, sizeof m->finish);
+    if (!init || !m->finish || init(&m->comm) != 0) {
+        dlclose(m->handle);
+        m->handle = NULL;
+        return cli_usage_error("sweep: started by mpirun, but MPI did not start");
+    }
+    /* one voice: rank 0 prints, the others compute */
+    if (m->comm.rank != 0 && (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))) return CLI_RUN_FAILED;
+    return CLI_OK;
+}
+
+static void mpi_stop(mpi_module *m)
+{
+    if (!m->handle) return;
+    m->finish(0);
+    /* the module stays loaded: Open MPI's atexit handlers live in it */
 }
 
 /* the folder of path ("." for a bare name) into dir */
@@ -125,10 +178,20 @@ int cmd_sweep(int argc, char **argv)
     char p1[PT_SWEEP_NAME_MAX + 1], p2[PT_SWEEP_NAME_MAX + 1];
     if (pareto && split_pair(pareto, p1, p2, sizeof p1)) return CLI_BAD_INPUT;
 
+    mpi_module mpi;
+    memset(&mpi, 0, sizeof mpi);
+    if (launched_by_mpi()) {
+        rc = mpi_start(&mpi);
+        if (rc) return rc;
+    }
+    int root = !mpi.handle || mpi.comm.rank == 0;
     pt_sweep_spec *spec;
     pt_sweep_base *base;
     rc = cli_sweep_load(c.positional[0], &spec, &base);
-    if (rc) return rc;
+    if (rc) {
+        mpi_stop(&mpi);
+        return rc;
+    }
     pt_diag diag;
     pt_diag_clear(&diag);
     if (pareto) {
@@ -150,7 +213,7 @@ int cmd_sweep(int argc, char **argv)
     pt_sweep_run_info ri;
     memset(&ri, 0, sizeof ri);
     if (rc == CLI_OK) {
-        pt_sweep_run_opts ro = {jobs, 0, cli_stderr_is_tty() ? progress : NULL, NULL};
+        pt_sweep_run_opts ro = {jobs, 0, cli_stderr_is_tty() ? progress : NULL, NULL, mpi.handle ? &mpi.comm : NULL};
         const char *stop = getenv("PTSIM_SWEEP_STOP_AFTER"); /* test hook (docs/sweeps.md) */
         if (stop) ro.stop_after_chunks = atoi(stop);
         pt_status st = pt_sweep_run(base, out, &ro, &ri, &diag);
@@ -158,6 +221,12 @@ int cmd_sweep(int argc, char **argv)
     }
     double *px = NULL, *py = NULL;
     int *front = NULL, npts = 0, nfront = 0;
+    if (rc == CLI_OK && !root) { /* a worker rank: rank 0 reports */
+        pt_sweep_base_destroy(base);
+        pt_sweep_spec_destroy(spec);
+        mpi_stop(&mpi);
+        return CLI_OK;
+    }
     if (rc == CLI_OK && pareto && !ri.stopped) {
         if (pt_sweep_pareto(spec, out, p1, p2, &px, &py, &front, &npts, &diag) != PT_OK) {
             rc = cli_fail(&diag, CLI_RUN_FAILED);
@@ -177,6 +246,8 @@ int cmd_sweep(int argc, char **argv)
             cli_json_number(o, "chunks_before", ri.chunks_before);
             cli_json_number(o, "chunks_written", ri.chunks_written);
             cli_json_number(o, "rows_failed", ri.rows_failed);
+            cli_json_number(o, "ranks", mpi.handle ? mpi.comm.size : 1);
+            cli_json_number(o, "jobs", jobs);
             cJSON_AddBoolToObject(o, "stopped", ri.stopped);
             if (pareto && !ri.stopped) {
                 cJSON *p = cJSON_AddObjectToObject(o, "pareto");
@@ -205,5 +276,6 @@ int cmd_sweep(int argc, char **argv)
     pt_free(front);
     pt_sweep_base_destroy(base);
     pt_sweep_spec_destroy(spec);
+    mpi_stop(&mpi);
     return rc;
 }

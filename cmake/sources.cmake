@@ -116,3 +116,5 @@ set(PT_APP_SOURCES
   ${PROJECT_SOURCE_DIR}/src/app/optimize.c
   ${PROJECT_SOURCE_DIR}/src/app/sweep.c
   ${PROJECT_SOURCE_DIR}/src/app/sweep_db.c)
+# the MPI module ptsim loads only under mpirun / srun (docs/sweeps.md, "Clusters")
+set(PT_MPI_MODULE_SOURCES ${PROJECT_SOURCE_DIR}/src/app/sweep_mpi.c)

@@ -169,11 +169,28 @@ PT_API pt_status pt_sweep_eval_design(pt_sweep_eval *ev, const double *values, d
 
 typedef void (*pt_sweep_progress_fn)(void *ctx, int designs_done, int n_designs);
 
+/* A communicator between processes (the MPI module of ptsim fills one; the library itself does
+ * not link MPI): this process's rank among size, and blocking transfers of n bytes that return 0
+ * on success. bcast sends rank 0's buffer to every rank. */
+typedef struct pt_sweep_comm {
+    int rank, size;
+    void *ctx;
+    int (*send)(void *ctx, int dest, const void *buf, size_t n);
+    int (*recv)(void *ctx, int src, void *buf, size_t n);
+    int (*bcast)(void *ctx, void *buf, size_t n);
+} pt_sweep_comm;
+
 typedef struct pt_sweep_run_opts {
     int jobs;                 /* threads (>= 1) */
     int stop_after_chunks;    /* test hook: stop (as if killed) after this many new chunks; 0 = off */
     pt_sweep_progress_fn progress; /* called after each chunk, may be NULL */
     void *progress_ctx;
+    const pt_sweep_comm *comm;  /* NULL (or size 1): this process alone. Else every rank calls
+                                   pt_sweep_run with the same spec: the chunks still to do are
+                                   dealt round robin (the j-th to rank j mod size), computed with
+                                   jobs threads each, and sent to rank 0, which alone opens and
+                                   writes the database, in chunk order: the same rows as one
+                                   process. info is complete on rank 0 only. */
 } pt_sweep_run_opts;
 
 typedef struct pt_sweep_run_info {

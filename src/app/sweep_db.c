@@ -208,6 +208,11 @@ static pt_status write_chunk(sqlite3 *db, sqlite3_stmt *ins, const chunk_work *c
     return PT_OK;
 }
 
+static pt_status mpi_fail(pt_diag *diag)
+{
+    return pt_diag_fail(diag, PT_ERR_IO, "", "an MPI transfer between ranks failed", NULL);
+}
+
 static int file_exists(const char *path)
 {
     struct stat sb;
@@ -230,14 +235,26 @@ pt_status pt_sweep_run(const pt_sweep_base *b, const char *path, const pt_sweep_
     const char *open_path = finished ? path : work_path;
     int fresh = !finished && !file_exists(work_path);
 
+    const pt_sweep_comm *comm = opts && opts->comm && opts->comm->size > 1 ? opts->comm : NULL;
+    int root = !comm || comm->rank == 0;
     unsigned char *done = pt_calloc((size_t)(nch > 0 ? nch : 1), 1);
     if (!done) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     sqlite3 *db = NULL;
     pt_status st = PT_OK;
-    if (sqlite3_open_v2(open_path, &db, SQLITE_OPEN_READWRITE | (fresh ? SQLITE_OPEN_CREATE : 0), NULL) != SQLITE_OK)
-        st = db_fail(db, open_path, "cannot open the database", diag);
-    if (st == PT_OK && fresh) st = create_tables(db, b, open_path, diag);
-    if (st == PT_OK && !fresh) st = read_done(db, b, open_path, done, &info->chunks_before, diag);
+    if (root) {
+        if (sqlite3_open_v2(open_path, &db, SQLITE_OPEN_READWRITE | (fresh ? SQLITE_OPEN_CREATE : 0), NULL) != SQLITE_OK)
+            st = db_fail(db, open_path, "cannot open the database", diag);
+        if (st == PT_OK && fresh) st = create_tables(db, b, open_path, diag);
+        if (st == PT_OK && !fresh) st = read_done(db, b, open_path, done, &info->chunks_before, diag);
+    }
+    if (comm) {
+        /* every rank learns whether the database opened, and which chunks it holds */
+        int code = (int)st;
+        if (comm->bcast(comm->ctx, &code, sizeof code) || comm->bcast(comm->ctx, done, (size_t)(nch > 0 ? nch : 1)))
+            st = mpi_fail(diag);
+        else if (!root && code != PT_OK)
+            st = pt_diag_fail(diag, (pt_status)code, "", "rank 0 could not open the database", NULL);
+    }
 
     chunk_work c;
     memset(&c, 0, sizeof c);
@@ -256,7 +273,7 @@ pt_status pt_sweep_run(const pt_sweep_base *b, const char *path, const pt_sweep_
             st = pt_sweep_eval_create(b, &workers[t].ev, diag);
         }
     }
-    if (st == PT_OK) {
+    if (st == PT_OK && root) {
         char sql[1024] = "INSERT INTO results VALUES (?, ?";
         for (int i = 0; i < s->n_params + 2 + s->n_outputs; i++) strcat(sql, ", ?"); /* at most 50 columns */
         strcat(sql, ")");
@@ -267,19 +284,34 @@ pt_status pt_sweep_run(const pt_sweep_base *b, const char *path, const pt_sweep_
     int designs_done = 0;
     for (int k = 0; k < nch; k++)
         if (done[k]) designs_done += (k == nch - 1) ? b->n_designs - k * s->chunk : s->chunk;
+    /* the j-th chunk still to do belongs to rank j mod size; rank 0 writes them in order */
+    int pending = 0;
     for (int k = 0; st == PT_OK && k < nch; k++) {
         if (done[k]) continue;
-        if (opts && opts->stop_after_chunks > 0 && info->chunks_written == opts->stop_after_chunks) {
+        int j = pending++;
+        if (opts && opts->stop_after_chunks > 0 && j == opts->stop_after_chunks) {
             info->stopped = 1;
             break;
         }
+        int owner = comm ? j % comm->size : 0, mine = !comm || owner == comm->rank;
+        if (!mine && !root) continue;
         c.first = k * s->chunk;
         c.count = c.first + s->chunk <= b->n_designs ? s->chunk : b->n_designs - c.first;
-        if (run_chunk(&c, workers, jobs) != 0) {
+        size_t rows = (size_t)c.count * (size_t)s->n_analyses;
+        size_t sizes[3] = {rows * (size_t)s->n_outputs * sizeof *c.outputs, rows * sizeof *c.status, rows * MSG_CAP};
+        void *bufs[3] = {c.outputs, c.status, c.messages};
+        if (mine && run_chunk(&c, workers, jobs) != 0) {
             st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
             break;
         }
-        st = write_chunk(db, ins, &c, open_path, &info->rows_failed, diag);
+        if (!root) { /* a worker rank: the rows go to rank 0 */
+            for (int i = 0; i < 3 && st == PT_OK; i++)
+                if (comm->send(comm->ctx, 0, bufs[i], sizes[i])) st = mpi_fail(diag);
+            continue;
+        }
+        for (int i = 0; !mine && i < 3 && st == PT_OK; i++)
+            if (comm->recv(comm->ctx, owner, bufs[i], sizes[i])) st = mpi_fail(diag);
+        if (st == PT_OK) st = write_chunk(db, ins, &c, open_path, &info->rows_failed, diag);
         if (st != PT_OK) break;
         info->chunks_written++;
         designs_done += c.count;
@@ -294,7 +326,7 @@ pt_status pt_sweep_run(const pt_sweep_base *b, const char *path, const pt_sweep_
     pt_free(done);
     if (db && sqlite3_close(db) != SQLITE_OK && st == PT_OK) st = db_fail(NULL, open_path, "cannot close the database", diag);
     /* the whole sweep is in: the database gets its name */
-    if (st == PT_OK && !finished && !info->stopped && rename(work_path, path) != 0) {
+    if (st == PT_OK && root && !finished && !info->stopped && rename(work_path, path) != 0) {
         pt_diag_fail(diag, PT_ERR_IO, "", "cannot rename the finished database", NULL);
         if (diag) {
             snprintf(diag->file, sizeof diag->file, "%s", path);
@@ -302,7 +334,7 @@ pt_status pt_sweep_run(const pt_sweep_base *b, const char *path, const pt_sweep_
         }
         st = PT_ERR_IO;
     }
-    if (st != PT_OK && fresh && info->chunks_written == 0) unlink(work_path); /* nothing of value: no file left */
+    if (st != PT_OK && root && fresh && info->chunks_written == 0) unlink(work_path); /* nothing of value: no file left */
     return st;
 }
 

@@ -756,7 +756,7 @@ static pt_status seq_sweep(pt_diag *diag)
     pt_sweep_base *base = NULL;
     pt_status st = pt_sweep_spec_parse(text, strlen(text), "sweep.yaml", NULL, &spec, diag);
     if (st == PT_OK) st = pt_sweep_base_create(spec, &base, diag);
-    pt_sweep_run_opts ro = {1, 0, NULL, NULL}; /* one thread: the counting allocator is not shared */
+    pt_sweep_run_opts ro = {1, 0, NULL, NULL, NULL}; /* one thread: the counting allocator is not shared */
     pt_sweep_run_info ri;
     if (st == PT_OK) st = pt_sweep_run(base, db, &ro, &ri, diag);
     remove(db);
