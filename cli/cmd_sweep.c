@@ -194,6 +194,17 @@ int cmd_sweep(int argc, char **argv)
     }
     pt_diag diag;
     pt_diag_clear(&diag);
+    /* an optimize spec may have continuous ranges; a full-factorial sweep of them has no points */
+    for (int j = 0; rc == CLI_OK && spec->design == PT_SWEEP_FULL_FACTORIAL && j < spec->n_params; j++) {
+        const pt_sweep_param *p = &spec->params[j];
+        if (!p->continuous) continue;
+        pt_diag_fail(&diag, PT_ERR_MISSING, "", "a full factorial design needs steps or step in a range", "{from: a, to: b, steps: n}");
+        snprintf(diag.field, sizeof diag.field, "parameters.%s", p->path);
+        snprintf(diag.file, sizeof diag.file, "%s", spec->source);
+        diag.line = p->line;
+        diag.column = p->column;
+        rc = cli_fail(&diag, CLI_BAD_INPUT);
+    }
     if (pareto) {
         for (int i = 0; i < 2 && rc == CLI_OK; i++) {
             const char *ref = i ? p2 : p1;

@@ -280,6 +280,9 @@ for name, text, want, want2 in cases:
     ok = rc == 2 and want in err and err.count("\n") == 1 and err.startswith(p) and (want2 is None or want2 in err)
     check(ok, "%s: exit 2 and one line with %r: rc %d %r" % (name, want, rc, err))
     check(not os.path.exists(dbx) and not os.path.exists(dbx + ".partial"), name + ": no database created")
+rc, out, err = run("sweep", opt, "--out", os.path.join(tmp, "opt.sqlite"))
+check(rc == 2 and ":4:3: parameters.transmission.final_drive_ratio: a full factorial design needs steps" in err
+      and not os.path.exists(os.path.join(tmp, "opt.sqlite.partial")), "a sweep of an optimize spec's continuous range: %r" % err)
 ro = os.path.join(tmp, "ro")
 os.mkdir(ro)
 os.chmod(ro, 0o555)
