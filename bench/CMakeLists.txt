@@ -8,7 +8,7 @@ foreach(src IN LISTS PT_BENCHES)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/core ${PROJECT_SOURCE_DIR}/src/io)
   target_compile_options(${name} PRIVATE ${PT_WARNINGS})
   target_compile_definitions(${name} PRIVATE PT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE pt_io pt_core)
+  target_link_libraries(${name} PRIVATE pt_app pt_io pt_core)
   add_dependencies(benchmarks ${name})
 endforeach()
 # the start-up benchmark times the ptsim built beside it

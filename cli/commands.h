@@ -22,6 +22,12 @@ int cmd_shift(int argc, char **argv);
 int cmd_bondgraph(int argc, char **argv);
 int cmd_hybrid(int argc, char **argv);
 int cmd_driveline(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_optimize(int argc, char **argv);
+/* loads a sweep spec and its base (cli/cmd_sweep.c); reports and returns CLI_BAD_INPUT */
+struct pt_sweep_spec;
+struct pt_sweep_base;
+int cli_sweep_load(const char *spec_path, struct pt_sweep_spec **spec, struct pt_sweep_base **base);
 
 #define PT_CLI_COMMANDS                                                                         \
     PT_CLI_COMMAND("check", cmd_check, "validate a vehicle file and describe the vehicle")      \
@@ -42,6 +48,8 @@ int cmd_driveline(int argc, char **argv);
     PT_CLI_COMMAND("shift", cmd_shift, "one gear shift of an AT, AMT or DCT: duration, torque hole, clutch energy, jerk") \
     PT_CLI_COMMAND("bondgraph", cmd_bondgraph, "bond graphs: causality, state equations, eigenvalues, frequency response") \
     PT_CLI_COMMAND("hybrid", cmd_hybrid, "hybrids: DP optimum of reference problems, power-split device") \
-    PT_CLI_COMMAND("driveline", cmd_driveline, "driveline dynamics of a vehicle: torsional modes, frequency response, tip-in")
+    PT_CLI_COMMAND("driveline", cmd_driveline, "driveline dynamics of a vehicle: torsional modes, frequency response, tip-in") \
+    PT_CLI_COMMAND("sweep", cmd_sweep, "design sweeps into SQLite: full factorial, Latin hypercube, Sobol; threads, MPI; Pareto") \
+    PT_CLI_COMMAND("optimize", cmd_optimize, "minimise an output over parameters (NLopt) subject to constraints on others")
 
 #endif
