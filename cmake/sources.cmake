@@ -134,6 +134,7 @@ list(APPEND PT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_driveline.c)
 
 # design studies (src/app): threads, SQLite, GSL designs, NLopt - kept out of the pure core
 set(PT_APP_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/app/app_lazy.c
   ${PROJECT_SOURCE_DIR}/src/app/optimize.c
   ${PROJECT_SOURCE_DIR}/src/app/sweep.c
   ${PROJECT_SOURCE_DIR}/src/app/sweep_db.c)

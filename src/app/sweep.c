@@ -20,6 +20,7 @@
 #include "pt/pt_perf.h"
 #include "pt/pt_sweep.h"
 #include "pt/pt_units.h"
+#include "app_lazy.h"
 #include "sweep_internal.h"
 
 #include <gsl/gsl_qrng.h>
@@ -342,6 +343,8 @@ pt_status pt_sweep_designs(const pt_sweep_spec *spec, double **values, int *n_de
 {
     *values = NULL;
     *n_designs = 0;
+    const char *gsl_error = spec->design != PT_SWEEP_FULL_FACTORIAL ? pti_app_gsl_load() : NULL;
+    if (gsl_error) return pt_diag_fail(diag, PT_ERR_IO, "design", "the GSL library cannot be loaded", gsl_error);
     int np = spec->n_params;
     double count = 1.0;
     if (spec->design == PT_SWEEP_FULL_FACTORIAL) {
@@ -377,7 +380,7 @@ pt_status pt_sweep_designs(const pt_sweep_spec *spec, double **values, int *n_de
     } else if (spec->design == PT_SWEEP_LATIN_HYPERCUBE) {
         /* one stratum per point in each parameter: a random permutation of the strata per
          * parameter, a uniform position inside each (McKay, Beckman and Conover 1979) */
-        gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng *rng = gsl_rng_alloc(pti_gsl_rng_mt19937());
         size_t *perm = pt_malloc((size_t)n * sizeof *perm);
         if (!rng || !perm) {
             st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -395,7 +398,7 @@ pt_status pt_sweep_designs(const pt_sweep_spec *spec, double **values, int *n_de
         pt_free(perm);
         if (rng) gsl_rng_free(rng);
     } else {
-        gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)np);
+        gsl_qrng *q = gsl_qrng_alloc(pti_gsl_qrng_sobol(), (unsigned)np);
         if (!q) {
             st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
         } else {

@@ -224,6 +224,8 @@ pt_status pt_sweep_run(const pt_sweep_base *b, const char *path, const pt_sweep_
 {
     const pt_sweep_spec *s = b->spec;
     memset(info, 0, sizeof *info);
+    const char *sqlite_error = pti_app_sqlite_load();
+    if (sqlite_error) return pt_diag_fail(diag, PT_ERR_IO, "database", "the SQLite library cannot be loaded", sqlite_error);
     int jobs = opts && opts->jobs > 0 ? opts->jobs : 1;
     if (jobs > 64) jobs = 64;
     int nch = (b->n_designs + s->chunk - 1) / s->chunk;
@@ -383,6 +385,8 @@ int pt_pareto_front(const double *x, const double *y, int n, int *on_front)
 pt_status pt_sweep_pareto(const pt_sweep_spec *spec, const char *path, const char *out1, const char *out2, double **px,
                           double **py, int **pfront, int *pn, pt_diag *diag)
 {
+    const char *sqlite_error = pti_app_sqlite_load();
+    if (sqlite_error) return pt_diag_fail(diag, PT_ERR_IO, "database", "the SQLite library cannot be loaded", sqlite_error);
     const char *refs[2] = {out1, out2};
     int col[2], an[2], sign[2];
     for (int i = 0; i < 2; i++) {

@@ -15,4 +15,9 @@ struct pt_sweep_base {
     int n_designs;
 };
 
+/* app_lazy.c: SQLite and GSL are loaded on first use (once per process); NULL when their
+ * functions are bound, else the loader's message (GSL's generator types: app_lazy.h) */
+const char *pti_app_sqlite_load(void);
+const char *pti_app_gsl_load(void);
+
 #endif
