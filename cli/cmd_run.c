@@ -250,7 +250,10 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
         flx[i] = pt_radps_to_rpm(fl->x[i]);
         fly[i] = fl->y[i];
     }
+    /* the drive's EFCC when its run used one, else computed here for the figure */
     const pt_efcc *e = pt_drive_efcc(d);
+    pt_efcc own;
+    if (e->n == 0 && pt_drive_efcc_compute(d, &own, NULL) == PT_OK) e = &own;
     double ex[PT_EFCC_MAX], ey[PT_EFCC_MAX];
     for (int i = 0; i < e->n; i++) {
         ex[i] = pt_radps_to_rpm(e->speed_radps[i]);

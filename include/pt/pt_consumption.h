@@ -264,8 +264,14 @@ typedef struct pt_drive pt_drive;
 PT_API pt_status pt_drive_create(const pt_model *model, const pt_run_opts *opts, pt_drive **out, pt_diag *diag);
 PT_API void pt_drive_destroy(pt_drive *drive);
 
-/* The EFCC the set-up computed (n = 0 for a BEV or without a map and Willans). */
+/* The EFCC the set-up computed, for the runs whose steps use it (EFCC shifting, a CVT's ratio
+ * target, a hybrid); n = 0 otherwise, and for a BEV or without a map and Willans
+ * (pt_efcc_compute gives it for any model). */
 PT_API const pt_efcc *pt_drive_efcc(const pt_drive *drive);
+
+/* The EFCC of the drive's model and options, 48 powers: the one its set-up computes when a run
+ * uses it. Does not allocate. Errors as pt_efcc_compute. */
+PT_API pt_status pt_drive_efcc_compute(const pt_drive *drive, pt_efcc *out, pt_diag *diag);
 /* 1 for a battery-electric set-up. */
 PT_API int pt_drive_is_electric(const pt_drive *drive);
 

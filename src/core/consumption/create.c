@@ -340,8 +340,13 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
         d->cvt_eta = t->efficiency;
         d->cvt_eta_o = t->overrun_efficiency > 0.0 ? t->overrun_efficiency : t->efficiency;
     }
-    pt_run_opts eo = d->opts;
-    pt_status st = pt_efcc_compute(m, &eo, 48, &d->efcc, diag);
+    /* the EFCC (48 powers, the costliest part of the set-up) only where a step uses it: EFCC
+     * shifting, a CVT's ratio target (every strategy but the speed schedules), a hybrid's
+     * engine operating line; n = 0 otherwise (pt_drive_efcc) */
+    pt_shift_strategy ss = d->opts.shift;
+    int need_efcc = ss == PT_SHIFT_EFCC || ptr == PT_POWERTRAIN_HYBRID ||
+                    (d->cvt && ss != PT_SHIFT_SPEED && ss != PT_SHIFT_ENGINE_SPEED && ss != PT_SHIFT_LOAD);
+    pt_status st = need_efcc ? pt_drive_efcc_compute(d, &d->efcc, diag) : PT_OK;
     if (st != PT_OK) {
         pt_free(d);
         return st;
@@ -374,4 +379,10 @@ void pt_drive_destroy(pt_drive *d)
     pt_free(d);
 }
 const pt_efcc *pt_drive_efcc(const pt_drive *d) { return &d->efcc; }
+
+pt_status pt_drive_efcc_compute(const pt_drive *d, pt_efcc *out, pt_diag *diag)
+{
+    pt_run_opts eo = d->opts;
+    return pt_efcc_compute(d->model, &eo, 48, out, diag);
+}
 int pt_drive_is_electric(const pt_drive *d) { return d->electric; }
