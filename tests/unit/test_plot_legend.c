@@ -21,6 +21,17 @@
 
 static char dir[256];
 
+/* the translation of the <text> element that holds the character at hit (its opening tag
+ * before it has transform="matrix(a b c d tx ty)"); 0 when found */
+static int text_translation(const char *data, const char *hit, double *x, double *y)
+{
+    const char *tag = hit;
+    while (tag > data && strncmp(tag, "<text", 5) != 0) tag--;
+    const char *m = strstr(tag, "matrix(");
+    double a, b, c, d;
+    return m && m < hit && sscanf(m, "matrix(%lf %lf %lf %lf %lf %lf", &a, &b, &c, &d, x, y) == 6 ? 0 : -1;
+}
+
 /* the translation of the text whose content is PROBE; 0 when found */
 static int probe_position(const char *svg_path, double *x, double *y)
 {
@@ -30,15 +41,7 @@ static int probe_position(const char *svg_path, double *x, double *y)
     char ref[256] = "";
     for (const char *c = PROBE; *c; c++) snprintf(ref + strlen(ref), sizeof ref - strlen(ref), "&#x%x;", *c);
     const char *hit = strstr(data, ref);
-    int rc = -1;
-    if (hit) {
-        /* the opening tag before it holds transform="matrix(a b c d tx ty)" */
-        const char *tag = hit;
-        while (tag > data && strncmp(tag, "<text", 5) != 0) tag--;
-        const char *m = strstr(tag, "matrix(");
-        double a, b, cc, d;
-        if (m && m < hit && sscanf(m, "matrix(%lf %lf %lf %lf %lf %lf", &a, &b, &cc, &d, x, y) == 6) rc = 0;
-    }
+    int rc = hit ? text_translation(data, hit, x, y) : -1;
     pt_free(data);
     return rc;
 }
@@ -93,11 +96,8 @@ static double top_point_y(const char *svg_path)
     assert_int_equal(pt_io_read_file(svg_path, 1 << 26, &data, &size, NULL), PT_OK);
     double top = -1.0;
     for (const char *hit = strstr(data, "&#x2022;"); hit; hit = strstr(hit + 1, "&#x2022;")) {
-        const char *tag = hit;
-        while (tag > data && strncmp(tag, "<text", 5) != 0) tag--;
-        const char *m = strstr(tag, "matrix(");
-        double a, b, c, d, x, y;
-        if (m && m < hit && sscanf(m, "matrix(%lf %lf %lf %lf %lf %lf", &a, &b, &c, &d, &x, &y) == 6 && y > top) top = y;
+        double x, y;
+        if (text_translation(data, hit, &x, &y) == 0 && y > top) top = y;
     }
     pt_free(data);
     return top;

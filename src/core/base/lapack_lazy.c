@@ -24,7 +24,9 @@
 #include <pthread.h>
 #include <string.h>
 
-#include "lapack_lazy.h"
+/* the info value every forwarder returns when the LAPACKE library cannot be loaded (below
+ * LAPACKE's own codes, -1010 and -1011) */
+#define PTI_LAPACK_UNAVAILABLE (-1100)
 
 #ifndef PTI_LAPACKE_SONAME
 #define PTI_LAPACKE_SONAME "liblapacke.so.3"
@@ -62,11 +64,6 @@ static const lapacke_table *bound(void)
 {
     pthread_once(&table_once, bind_table);
     return &table;
-}
-
-int pti_lapack_available(void)
-{
-    return bound()->LAPACKE_dgesvd != NULL;
 }
 
 /* one forwarder per function: the parameter list of <lapacke.h>, then the call */
