@@ -1,9 +1,11 @@
 /* bench_base.c - the foundation's hot pieces: 2-D table look-up (sequential and random queries,
  * with and without the hint), 1-D look-up, cycle loading (parse of an embedded cycle) and the
  * vehicle file load. Prints medians over repeated samples and a checksum of the results. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "benchutil.h"
 #include "pt/pt_io.h"
@@ -116,6 +118,20 @@ int main(void)
     c.cycle = PT_SOURCE_DIR "/data/cycles/udds.csv";
     med = bench_time(load_cycle, &c, 20, 31, &mn, &mx);
     bench_report("cycle load udds.csv from a file", med, mn, mx, "us", 1e6, c.sum);
+    /* a user's long cycle: 1 million rows "t,speed" written to a temporary file */
+    char big[] = "/tmp/ptsim-bench-cycle-XXXXXX";
+    int fd = mkstemp(big);
+    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!f) return 1;
+    enum { BIG_ROWS = 1000000 };
+    fputs("time_s,speed_kmh\n", f);
+    for (int i = 0; i < BIG_ROWS; i++) fprintf(f, "%d,%.2f\n", i, 50.0 + 40.0 * sin(i / 100.0));
+    if (fclose(f) != 0) return 1;
+    c.cycle = big;
+    med = bench_time(load_cycle, &c, 1, 7, &mn, &mx);
+    remove(big);
+    bench_report("cycle load 1 M rows from a file (per load)", med, mn, mx, "ms", 1e3, c.sum);
+    printf("  = %.2f million rows per second (median)\n", BIG_ROWS / med / 1e6);
     c.vehicle = PT_SOURCE_DIR "/data/vehicles/compact_gasoline.yaml";
     med = bench_time(load_vehicle, &c, 5, 21, &mn, &mx);
     bench_report("vehicle load compact_gasoline.yaml + maps", med, mn, mx, "us", 1e6, c.sum);

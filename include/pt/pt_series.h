@@ -30,6 +30,10 @@ typedef struct pt_series {
  * The diag field is "time_s[i]", "speed_mps[i]" or "grade[i]" (0-based sample index). */
 PT_API pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
                                   const double *grade, pt_series **out, pt_diag *diag);
+/* As pt_series_create, but takes the arrays (allocated with pt_malloc) instead of copying them:
+ * on success the series owns them, on any error they are freed. A NULL grade is zero grade. */
+PT_API pt_status pt_series_adopt(int n, double *time_s, double *speed_mps, double *grade, pt_series **out,
+                                 pt_diag *diag);
 PT_API void pt_series_destroy(pt_series *series);
 
 /* Duration (last minus first time), in s. */

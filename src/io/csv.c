@@ -32,7 +32,10 @@ typedef struct parse_state {
     int nfields;
     char fields[MAX_COLS][MAX_FIELD];
     int too_many, too_long;
+    int cols_known;     /* the fast path filled cols[] while splitting the line */
+    int cols[MAX_COLS];
     size_t cap_rows;
+    size_t est_rows;    /* lines in the text: the first allocation of rows holds them all */
 } parse_state;
 
 static char *dup_text(const char *s, size_t n)
@@ -97,6 +100,63 @@ static void on_field(void *data, size_t len, void *user)
     memcpy(ps->fields[ps->nfields], data, len);
     ps->fields[ps->nfields][len] = '\0';
     ps->nfields++;
+}
+
+/* Powers of ten that a double holds exactly (10^22 < 2^53 * 2^22 is the last). */
+static const double exact_pow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+/* A decimal number as strtod reads it. The common case of a cycle or map cell - an optional
+ * sign, at most 19 digits with an optional point and exponent, a significand w <= 2^53 and a
+ * decimal exponent e with |e| <= 22 - is w * 10^e or w / 10^-e: both operands are exact
+ * doubles, so the one IEEE operation rounds correctly and gives strtod's own result (Clinger,
+ * "How to read floating point numbers accurately", PLDI 1990, the fast path). Everything
+ * else (more digits, large exponents, hexadecimal, inf, nan, stray characters) goes to strtod,
+ * with errno as strtod sets it. *end is left where strtod would leave it for an accepted number. */
+static double parse_number(char *s, char **end)
+{
+    char *p = s;
+    int neg = 0;
+    if (*p == '-' || *p == '+') neg = *p++ == '-';
+    uint64_t w = 0;
+    int digits = 0, frac = 0, any = 0;
+    while (*p >= '0' && *p <= '9') {
+        if (w || *p != '0') digits++;
+        w = w * 10u + (uint64_t)(*p++ - '0');
+        any = 1;
+        if (digits > 19) goto slow;
+    }
+    if (*p == '.') {
+        p++;
+        while (*p >= '0' && *p <= '9') {
+            if (w || *p != '0') digits++;
+            w = w * 10u + (uint64_t)(*p++ - '0');
+            frac++;
+            any = 1;
+            if (digits > 19) goto slow;
+        }
+    }
+    if (!any) goto slow;
+    int e = -frac;
+    if (*p == 'e' || *p == 'E') {
+        char *q = p + 1;
+        int eneg = 0, ev = 0;
+        if (*q == '-' || *q == '+') eneg = *q++ == '-';
+        if (!(*q >= '0' && *q <= '9')) goto slow;
+        while (*q >= '0' && *q <= '9') {
+            ev = ev * 10 + (*q++ - '0');
+            if (ev > 400) goto slow;
+        }
+        e += eneg ? -ev : ev;
+        p = q;
+    }
+    if (*p != '\0' || w > (UINT64_C(1) << 53) || e < -22 || e > 22) goto slow;
+    double v = (double)w;
+    v = e < 0 ? v / exact_pow10[-e] : v * exact_pow10[e];
+    *end = p;
+    return neg ? -v : v;
+slow:
+    return strtod(s, end);
 }
 
 static void trim(char *s)
@@ -195,7 +255,7 @@ static void on_row(int term, void *user)
         return;
     }
     if ((size_t)c->nrows == ps->cap_rows) {
-        size_t cap = ps->cap_rows ? ps->cap_rows * 2 : 1024;
+        size_t cap = ps->cap_rows ? ps->cap_rows * 2 : ps->est_rows > 1024 ? ps->est_rows : 1024;
         double *v = pt_realloc(c->values, cap * (size_t)c->ncols * sizeof *v);
         if (!v) {
             ps->status = pt_diag_fail(ps->diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -214,11 +274,17 @@ static void on_row(int term, void *user)
             return;
         }
         c->cell_col = cc;
+        if (!ps->cap_rows) { /* the first, text-sized block: nothing written into it yet */
+            pti_io_advise_huge(v, cap * (size_t)c->ncols * sizeof *v);
+            pti_io_advise_huge(l, cap * sizeof *l);
+            pti_io_advise_huge(cc, cap * (size_t)c->ncols * sizeof *cc);
+        }
         ps->cap_rows = cap;
     }
     double *row = c->values + (size_t)c->nrows * (size_t)c->ncols;
     int *cols = c->cell_col + (size_t)c->nrows * (size_t)c->ncols;
-    field_columns(ps, cols, nf);
+    if (ps->cols_known) memcpy(cols, ps->cols, (size_t)nf * sizeof *cols);
+    else field_columns(ps, cols, nf);
     for (int k = 0; k < nf; k++) {
         char *s = ps->fields[k];
         trim(s);
@@ -228,7 +294,7 @@ static void on_row(int term, void *user)
         }
         char *end = NULL;
         errno = 0;
-        double v = strtod(s, &end);
+        double v = parse_number(s, &end);
         if (end == s || *end != '\0') {
             fail_at(ps, ps->row_line, cols[k], c->names[k], "not a number", s, "a decimal number");
             return;
@@ -245,6 +311,42 @@ static void on_row(int term, void *user)
     }
     c->row_line[c->nrows] = ps->row_line;
     c->nrows++;
+}
+
+/* A data line without quotes needs no RFC 4180 state machine: it is split at its commas here
+ * and handed to on_row as libcsv would hand it (the spaces and tabs libcsv strips from the ends
+ * of an unquoted field, on_row trims anyway), with the columns found on the way. s is the line
+ * without its terminator. Returns 0 to leave the line to libcsv: a line with a quote, a blank
+ * line (libcsv skips those), or a line past the column or cell-length limits (whose errors the
+ * libcsv path reports). */
+static int split_plain_line(parse_state *ps, const char *s, size_t n)
+{
+    if (n && s[n - 1] == '\r') n--;
+    if (memchr(s, '"', n)) return 0;
+    size_t i = 0;
+    while (i < n && (s[i] == ' ' || s[i] == '\t')) i++;
+    if (i == n) return 0;
+    int nf = 0;
+    size_t start = 0;
+    for (;;) {
+        const char *comma = memchr(s + start, ',', n - start);
+        size_t j = comma ? (size_t)(comma - s) : n;
+        if (nf >= MAX_COLS || j - start >= MAX_FIELD) {
+            ps->nfields = 0;
+            return 0;
+        }
+        memcpy(ps->fields[nf], s + start, j - start);
+        ps->fields[nf][j - start] = '\0';
+        ps->cols[nf] = start + 1 > (size_t)INT32_MAX ? INT32_MAX : (int)start + 1;
+        nf++;
+        if (j == n) break;
+        start = j + 1;
+    }
+    ps->nfields = nf;
+    ps->cols_known = 1;
+    on_row(0, ps);
+    ps->cols_known = 0;
+    return 1;
 }
 
 static int add_meta(pt_csv *c, const char *line, size_t len)
@@ -320,6 +422,7 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
             goto done;
         }
     }
+    for (const char *q = data + pos; (q = memchr(q, '\n', size - (size_t)(q - data))) != NULL; q++) ps->est_rows++;
     struct csv_parser p;
     if (csv_init(&p, CSV_APPEND_NULL) != 0) {
         ps->status = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
@@ -352,6 +455,10 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
             ps->row_line = line;
             ps->line_text = data + pos;
             ps->line_len = end - pos;
+            if (c->names && split_plain_line(ps, data + pos, end - pos)) {
+                pos += len;
+                continue;
+            }
         }
         if (csv_parse(&p, data + pos, len, on_field, on_row, ps) != len) {
             if (csv_error(&p) == CSV_ENOMEM) ps->status = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);

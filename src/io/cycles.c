@@ -9,6 +9,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "embedded.h"
+#include "io_internal.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_io.h"
 #include "pt/pt_units.h"
@@ -79,6 +80,9 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
     int n = c->nrows;
     double *t = pt_malloc((size_t)n * sizeof *t), *v = pt_malloc((size_t)n * sizeof *v);
     double *g = cg >= 0 ? pt_malloc((size_t)n * sizeof *g) : NULL;
+    pti_io_advise_huge(t, (size_t)n * sizeof *t);
+    pti_io_advise_huge(v, (size_t)n * sizeof *v);
+    pti_io_advise_huge(g, (size_t)n * sizeof *g);
     if (!t || !v || (cg >= 0 && !g)) {
         pt_free(t);
         pt_free(v);
@@ -104,7 +108,8 @@ pt_status pt_io_cycle_parse(const char *data, size_t size, const char *source, p
     if (st == PT_OK) {
         pt_diag tmp;
         pt_diag_clear(&tmp);
-        st = pt_series_create(n, t, v, g, out, &tmp);
+        st = pt_series_adopt(n, t, v, g, out, &tmp); /* owns or frees t, v, g */
+        t = v = g = NULL;
         if (st != PT_OK && diag) *diag = tmp;
         if (st != PT_OK && st != PT_ERR_NO_MEMORY && diag) {
             /* the core names the sample index; point at the CSV line and the column name */

@@ -1,6 +1,7 @@
 /* fileio.c - whole-file reads, directories, text buffers and the error line. Files are written
  * by output sets (outset.c). */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* madvise advice values */
 #include "io_internal.h"
 #include "pt/pt_io.h"
 #include "pt/pt_alloc.h"
@@ -11,6 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -33,6 +36,19 @@ static pt_status io_fail(pt_diag *diag, const char *path, const char *reason, co
     return PT_ERR_IO;
 }
 
+void pti_io_advise_huge(void *p, size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    if (!p || bytes < 2 * huge) return;
+    uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1), e = ((uintptr_t)p + bytes) & ~(huge - 1);
+    if (e > a) (void)madvise((void *)a, e - a, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
 pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_t *size, pt_diag *diag)
 {
     *data = NULL;
@@ -51,6 +67,7 @@ pt_status pt_io_read_file(const char *path, size_t max_bytes, char **data, size_
     if (!f) return io_fail(diag, path, "cannot open file", strerror(errno));
     size_t cap = (size_t)sb.st_size + 1;
     char *buf = pt_malloc(cap);
+    pti_io_advise_huge(buf, cap);
     if (!buf) {
         fclose(f);
         pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);

@@ -24,6 +24,12 @@ pt_status pti_map_battery_csv(const pt_csv *c, double temperature_c, pt_battery_
  * their error instead of "binary data". */
 const char *pti_utf16_kind(const char *data, size_t size);
 
+/* Advises the kernel to back a large block (>= 4 MiB, freshly allocated, not yet written) with
+ * transparent huge pages where the system allows them: a 1-million-row cycle otherwise pays a
+ * page fault per 4 KiB of its arrays, most of its load time on a virtual machine. Only advice:
+ * the contents and the allocator are untouched, and smaller blocks or NULL are ignored. */
+void pti_io_advise_huge(void *p, size_t bytes);
+
 /* Index of the first column among the candidate names (NULL-terminated), or -1. */
 int pti_csv_find(const pt_csv *csv, const char *const *names);
 

@@ -8,6 +8,8 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "pt/pt_io.h"
@@ -203,6 +205,67 @@ static void test_cycle_columns(void **state)
     assert_int_equal(cycle("time_s,speed_kmh\n0,0\n", &s, &diag), PT_ERR_SIZE);
 }
 
+/* Every cell must read back as strtod reads its text, bit for bit (the sign of zero too): the
+ * parser's fast path (short decimals, |exponent| <= 22) and its fall-back to strtod (long
+ * significands, large exponents, hexadecimal) both. The cells are drawn from a fixed-seed
+ * generator over those forms, one per row, with quoted rows mixed in (libcsv's path). */
+static unsigned next_rand(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return (*s >> 16) & 0x7FFFu;
+}
+
+static void random_number_text(unsigned *seed, char *out, size_t cap)
+{
+    char digits[40];
+    int nd = 1 + (int)(next_rand(seed) % 24); /* 1..24 digits: some past 19, some past 2^53 */
+    for (int i = 0; i < nd; i++) digits[i] = (char)('0' + next_rand(seed) % 10);
+    digits[nd] = '\0';
+    int point = (int)(next_rand(seed) % (unsigned)(nd + 2)) - 1; /* -1: none; nd: trailing point */
+    const char *sign = (const char *[]){"", "-", "+", ""}[next_rand(seed) % 4];
+    char mant[48];
+    if (point < 0) snprintf(mant, sizeof mant, "%s%s", sign, digits);
+    else snprintf(mant, sizeof mant, "%s%.*s.%s", sign, point, digits, digits + point);
+    int ekind = (int)(next_rand(seed) % 4);
+    if (ekind == 0) {
+        snprintf(out, cap, "%s", mant);
+    } else {
+        int e = (int)(next_rand(seed) % 70) - 35; /* inside and outside |e| <= 22 */
+        snprintf(out, cap, "%s%c%s%d", mant, ekind == 1 ? 'e' : 'E', ekind == 3 && e >= 0 ? "+" : "", e);
+    }
+}
+
+static void test_numbers_read_as_strtod(void **state)
+{
+    (void)state;
+    enum { N = 20000 };
+    static char text[N * 64 + 64];
+    static char cells[N][48];
+    size_t pos = (size_t)snprintf(text, sizeof text, "a,b\n");
+    unsigned seed = 20261218u;
+    const char *fixed[] = {"-0", "0", "0.0", "-0.0", "9007199254740992", "9007199254740993", "1e22", "1e23",
+                           "123456789012345678e-22", "0x1p3", "4.9e-324", "1.7976931348623157e308",
+                           ".5", "5.", "-.25e1", "00000000000000000000001", "1e-22"};
+    int nfixed = (int)(sizeof fixed / sizeof *fixed);
+    for (int i = 0; i < N; i++) {
+        if (i < nfixed) snprintf(cells[i], sizeof cells[i], "%s", fixed[i]);
+        else random_number_text(&seed, cells[i], sizeof cells[i]);
+        /* every 7th row quoted: those rows go through libcsv */
+        pos += (size_t)snprintf(text + pos, sizeof text - pos, i % 7 == 3 ? "%d,\"%s\"\n" : "%d, %s\n", i, cells[i]);
+    }
+    pt_csv *csv;
+    pt_diag diag;
+    assert_int_equal(parse(text, &csv, &diag), PT_OK);
+    assert_int_equal(csv->nrows, N);
+    for (int i = 0; i < N; i++) {
+        double want = strtod(cells[i], NULL), got = pt_csv_at(csv, i, 1);
+        if (memcmp(&want, &got, sizeof want) != 0)
+            fail_msg("row %d: '%s' read as %.17g, strtod gives %.17g", i, cells[i], got, want);
+        assert_int_equal(pt_csv_cell_column(csv, i, 1), (int)snprintf(NULL, 0, "%d,", i) + 1);
+    }
+    pt_csv_destroy(csv);
+}
+
 static void test_builtin_cycles(void **state)
 {
     (void)state;
@@ -238,7 +301,7 @@ int main(void)
         cmocka_unit_test(test_metadata_and_comments), cmocka_unit_test(test_quoting_bom_crlf_empty),
         cmocka_unit_test(test_errors_with_position),  cmocka_unit_test(test_cr_line_endings),
         cmocka_unit_test(test_cycle_columns),
-        cmocka_unit_test(test_builtin_cycles),
+        cmocka_unit_test(test_builtin_cycles),        cmocka_unit_test(test_numbers_read_as_strtod),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -30,11 +30,10 @@ static pt_status fail_at(pt_diag *diag, pt_status st, const char *name, int i, c
     return st;
 }
 
-pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
-                           const double *grade, pt_series **out, pt_diag *diag)
+/* The checks pt_series_create documents, on the caller's arrays. */
+static pt_status series_check(int n, const double *time_s, const double *speed_mps, const double *grade,
+                              pt_diag *diag)
 {
-    if (!out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "output pointer is NULL", NULL);
-    *out = NULL;
     if (n < 2)
         return pt_diag_fail_value(diag, PT_ERR_SIZE, "time_s", "a cycle needs at least two samples",
                                   (double)n, ">= 2 samples");
@@ -64,25 +63,56 @@ pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
                            "grade steeper than 100 % (the rise exceeds the run)", grade[i],
                            "-1 <= grade <= 1");
     }
-    pt_series *s = pt_calloc(1, sizeof *s);
-    if (!s) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-    size_t bytes = (size_t)n * sizeof(double);
+    return PT_OK;
+}
+
+pt_status pt_series_adopt(int n, double *time_s, double *speed_mps, double *grade, pt_series **out,
+                          pt_diag *diag)
+{
+    pt_status st = out ? PT_OK : pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "output pointer is NULL", NULL);
+    if (st == PT_OK) {
+        *out = NULL;
+        st = series_check(n, time_s, speed_mps, grade, diag);
+    }
+    pt_series *s = st == PT_OK ? pt_calloc(1, sizeof *s) : NULL;
+    double *g = st == PT_OK && !grade ? pt_calloc((size_t)n, sizeof *g) : grade;
+    if (st == PT_OK && (!s || !g)) st = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    if (st != PT_OK) {
+        pt_free(s);
+        if (g != grade) pt_free(g);
+        pt_free(time_s);
+        pt_free(speed_mps);
+        pt_free(grade);
+        return st;
+    }
     s->n = n;
-    s->time_s = pt_malloc(bytes);
-    s->speed_mps = pt_malloc(bytes);
-    s->grade = pt_calloc((size_t)n, sizeof(double));
-    if (!s->time_s || !s->speed_mps || !s->grade) {
-        pt_series_destroy(s);
-        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-    }
-    memcpy(s->time_s, time_s, bytes);
-    memcpy(s->speed_mps, speed_mps, bytes);
-    if (grade) {
-        memcpy(s->grade, grade, bytes);
-        s->has_grade = 1;
-    }
+    s->time_s = time_s;
+    s->speed_mps = speed_mps;
+    s->grade = g;
+    s->has_grade = grade != NULL;
     *out = s;
     return PT_OK;
+}
+
+pt_status pt_series_create(int n, const double *time_s, const double *speed_mps,
+                           const double *grade, pt_series **out, pt_diag *diag)
+{
+    if (!out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "output pointer is NULL", NULL);
+    *out = NULL;
+    pt_status st = series_check(n, time_s, speed_mps, grade, diag);
+    if (st != PT_OK) return st;
+    size_t bytes = (size_t)n * sizeof(double);
+    double *t = pt_malloc(bytes), *v = pt_malloc(bytes), *g = grade ? pt_malloc(bytes) : NULL;
+    if (!t || !v || (grade && !g)) {
+        pt_free(t);
+        pt_free(v);
+        pt_free(g);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    }
+    memcpy(t, time_s, bytes);
+    memcpy(v, speed_mps, bytes);
+    if (grade) memcpy(g, grade, bytes);
+    return pt_series_adopt(n, t, v, g, out, diag);
 }
 
 void pt_series_destroy(pt_series *s)
