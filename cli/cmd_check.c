@@ -100,6 +100,7 @@ int cmd_check(int argc, char **argv)
             cli_json_number(o, "engine_peak_power_w", es.peak_power_w);
             cli_json_number(o, "engine_peak_power_speed_rpm", pt_radps_to_rpm(es.peak_power_speed_radps));
             cJSON_AddBoolToObject(o, "engine_fuel_map", pt_model_fuel_map(m) != NULL);
+            cJSON_AddBoolToObject(o, "engine_fuel_map_synthesised", pt_model_fuel_map_synthesised(m));
             if (es.min_bsfc_kg_per_j > 0.0) cli_json_number(o, "engine_min_bsfc_g_per_kwh", pt_kgpj_to_gpkwh(es.min_bsfc_kg_per_j));
         }
         cJSON_AddItemToObject(o, "gear_ratios", cli_json_array(d->transmission.gear_ratios, ng));
@@ -148,8 +149,10 @@ int cmd_check(int argc, char **argv)
                 printf("                 fuel map %d x %d, best BSFC %.1f g/kWh at %.0f rpm, %.0f N m\n",
                        pt_model_fuel_map(m)->nx, pt_model_fuel_map(m)->ny, pt_kgpj_to_gpkwh(es.min_bsfc_kg_per_j),
                        pt_radps_to_rpm(es.min_bsfc_speed_radps), es.min_bsfc_torque_nm);
-            else
-                printf("                 no fuel map\n");
+            if (pt_model_fuel_map_synthesised(m))
+                printf("                 (synthesised from fastsim.fc_eff_map: efficiency against power alone)\n");
+            if (!pt_model_fuel_map(m))
+                printf("                 no fuel map (ptsim run --fuel-model willans runs without one)\n");
         }
         if (ng) {
             printf("  transmission   %s, %d gears, final drive %.3f, efficiency %.3f\n",

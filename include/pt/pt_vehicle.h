@@ -535,6 +535,9 @@ PT_API const pt_vehicle_def *pt_model_def(const pt_model *model);
 PT_API const pt_table1d *pt_model_full_load(const pt_model *model);     /* torque_nm(speed_radps) */
 PT_API const pt_table1d *pt_model_closed_throttle(const pt_model *model); /* torque_nm(speed_radps) */
 PT_API const pt_table2d *pt_model_fuel_map(const pt_model *model);      /* fuel_rate_kgps(speed, torque) */
+/* 1 when the fuel map was synthesised from the fastsim: section's engine efficiency curve (an
+ * imported FASTSim file without engine.fuel_map_file), 0 for a map from a file or no map. */
+PT_API int pt_model_fuel_map_synthesised(const pt_model *model);
 
 typedef struct pt_engine_summary {
            int present;

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "pt/pt_fastsim.h"
+#include "pt/pt_consumption.h"
 #include "pt/pt_io.h"
 
 static pt_fastsim_db *load_db(const char *rel)
@@ -132,6 +133,82 @@ static void test_round_trip_all_rows(void **state)
     pt_fastsim_db_destroy(db2);
 }
 
+/* The native map-based model runs an imported file on a fuel map synthesised from the fastsim:
+ * section. Row 1 (the Corolla) carries FASTSim's SI curve (parameters.py: efficiency
+ * 0.10 ... 0.30 at output fractions 0, 0.005, ..., 1 of fc_max_kw = 98 kW) and idle_fc_kw = 1.96.
+ * Expected values are that curve evaluated here by hand: at a grid node (w, T) the fuel rate is
+ * T w / (eta(T w / P_max) LHV) with eta linear between the breakpoints, and at zero torque the
+ * idle fuel power 1.96 kW / LHV. Tolerance: round-off of the interpolations (1e-12 relative). */
+static double eta_si(double x)
+{
+    static const double xf[12] = {0, 0.005, 0.015, 0.04, 0.06, 0.10, 0.14, 0.20, 0.40, 0.60, 0.80, 1.00};
+    static const double ef[12] = {0.10, 0.12, 0.16, 0.22, 0.28, 0.33, 0.35, 0.36, 0.35, 0.34, 0.32, 0.30};
+    if (x >= 1.0) return ef[11];
+    int k = 1;
+    while (xf[k] < x) k++;
+    return ef[k - 1] + (ef[k] - ef[k - 1]) * (x - xf[k - 1]) / (xf[k] - xf[k - 1]);
+}
+
+static void test_synthesised_fuel_map(void **state)
+{
+    (void)state;
+    pt_fastsim_db *db = load_db("data/vehicles/fastsim/FASTSim_py_veh_db.csv");
+    pt_vehicle_def d;
+    pt_fastsim_import_info inf;
+    assert_int_equal(pt_io_fastsim_db_vehicle(db, pt_fastsim_db_find(db, 1), &d, &inf, NULL), PT_OK);
+    pt_strbuf sb;
+    pt_strbuf_init(&sb);
+    assert_int_equal(pt_io_fastsim_vehicle_yaml(&d, &inf, "db.csv", &sb), PT_OK);
+    pt_vehicle_doc *doc = NULL;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_io_vehicle_parse(sb.data, sb.len, "imported.yaml", NULL, NULL, &doc, &diag), PT_OK);
+    pt_model *m = NULL;
+    assert_int_equal(pt_vehicle_doc_model(doc, &m, &diag), PT_OK);
+    const pt_table2d *map = pt_model_fuel_map(m);
+    assert_non_null(map);
+    double lhv = pt_model_fuel_properties(m).lhv_j_per_kg, pmax = 98e3;
+    int checked_above = 0; /* nodes above the first breakpoint (every node but T = 0 on this grid) */
+    for (int i = 0; i < map->nx; i++)
+        for (int j = 0; j < map->ny; j++) {
+            double p = map->x[i] * map->y[j], got = map->z[i * map->ny + j];
+            if (j == 0) {
+                assert_rel(got, 1960.0 / lhv, 1e-12);
+            } else if (p / pmax >= 0.005) {
+                assert_rel(got, p / (eta_si(p / pmax) * lhv), 1e-12);
+                checked_above++;
+            } else {
+                double f1 = 0.005 * pmax / 0.12; /* the fuel power at the first breakpoint */
+                assert_rel(got, (1960.0 + (f1 - 1960.0) * (p / pmax) / 0.005) / lhv, 1e-12);
+            }
+        }
+    assert_true(checked_above > 100);
+    /* the native map-based run of the imported file works, with a fuel use of the right size
+     * (the FASTSim model of the same file, 6.35 l/100 km on udds, is not the native model: the
+     * check is only that the synthesised map gives a plausible, finite figure) */
+    pt_series *udds;
+    assert_int_equal(pt_io_cycle_load("udds", &udds, NULL), PT_OK);
+    pt_run_opts o = pt_run_opts_default();
+    pt_drive *drv = NULL;
+    pt_run_summary r;
+    pt_diag_clear(&diag);
+    pt_status st = pt_drive_create(m, &o, &drv, &diag);
+    if (st == PT_OK) st = pt_drive_run(drv, udds, NULL, NULL, &r, &diag);
+    if (st != PT_OK) {
+        char line[512];
+        pt_io_format_diag(&diag, line, sizeof line);
+        fail_msg("native run: %s", line);
+    }
+    double l_per_100km = r.fuel_m3 * 1e3 / (r.distance_m / 1e5);
+    assert_true(l_per_100km > 3.0 && l_per_100km < 12.0);
+    pt_drive_destroy(drv);
+    pt_series_destroy(udds);
+    pt_model_destroy(m);
+    pt_vehicle_doc_destroy(doc);
+    pt_strbuf_free(&sb);
+    pt_fastsim_db_destroy(db);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -178,6 +255,6 @@ static void test_bad_input(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_mass_rollup), cmocka_unit_test(test_round_trip_all_rows),
-                                       cmocka_unit_test(test_bad_input)};
+                                       cmocka_unit_test(test_synthesised_fuel_map), cmocka_unit_test(test_bad_input)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

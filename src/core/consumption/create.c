@@ -198,7 +198,7 @@ pt_status pt_drive_create(const pt_model *m, const pt_run_opts *o, pt_drive **ou
                             "a battery section");
     if (!electric && o->fuel_model == PT_FUEL_MODEL_MAP && !m->fuel_map)
         return pt_diag_fail(diag, PT_ERR_MISSING, "engine.fuel_map_file",
-                            "the native map-based fuel model needs a fuel map (or use the Willans model)",
+                            "the native map-based fuel model needs a fuel map (or the Willans model: --fuel-model willans)",
                             "a fuel_map_file");
     /* options */
     if (o->method != PT_METHOD_BACKWARD && o->method != PT_METHOD_FORWARD)

@@ -21,6 +21,7 @@
 #include "pt/pt_vehicle.h"
 
 #include "../base/def_check.h"
+#include "fastsim_curve.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -35,6 +36,13 @@ static const double fc_eff_builtin[5][PT_FASTSIM_FC_POINTS] = {
     {0.10, 0.14, 0.20, 0.26, 0.32, 0.39, 0.41, 0.42, 0.41, 0.38, 0.36, 0.34},   /* Diesel */
     {0.10, 0.30, 0.36, 0.45, 0.50, 0.56, 0.58, 0.60, 0.58, 0.57, 0.55, 0.54},   /* H2 fuel cell */
     {0.10, 0.14, 0.20, 0.26, 0.32, 0.39, 0.41, 0.42, 0.41, 0.38, 0.36, 0.34}};  /* HD diesel */
+
+void pti_fastsim_fc_curve(const pt_fastsim_def *d, const double **frac, const double **eff)
+{
+    *frac = d->n_fc_pwr_out_frac ? d->fc_pwr_out_frac : fc_pwr_out_perc_default;
+    *eff = d->n_fc_eff ? d->fc_eff : fc_eff_builtin[d->fc_eff_type];
+}
+
 static const double mc_pwr_out_perc_default[PT_FASTSIM_MC_POINTS] = {0.00, 0.02, 0.04, 0.06, 0.08, 0.10,
                                                                      0.20, 0.40, 0.60, 0.80, 1.00};
 static const double mc_large_baseline[PT_FASTSIM_MC_POINTS] = {0.83, 0.85, 0.87, 0.89, 0.90, 0.91,
@@ -291,8 +299,8 @@ pt_status pt_fastsim_create(const pt_fastsim_def *d, const pt_fastsim_body *b, p
     m->no_elec_aux = m->no_elec_sys || m->mc_max_kw <= m->aux_kw || m->force_aux_on_fc;
 
     /* engine table on the fixed grid */
-    const double *fxp = d->n_fc_pwr_out_frac ? d->fc_pwr_out_frac : fc_pwr_out_perc_default;
-    const double *ffp = d->n_fc_eff ? d->fc_eff : fc_eff_builtin[d->fc_eff_type];
+    const double *fxp, *ffp;
+    pti_fastsim_fc_curve(d, &fxp, &ffp);
     double grid[PT_FASTSIM_FC_GRID];
     fc_grid(grid);
     int best = 0;

@@ -21,8 +21,10 @@
  * efficiency the driveline component's (components/driveline.c).
  */
 #include "model_internal.h"
+#include "../fastsim/fastsim_curve.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_component.h"
+#include "pt/pt_consumption.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -150,6 +152,62 @@ static pt_status resolve_forms(pt_vehicle_def *d, pt_diag *diag)
     return PT_OK;
 }
 
+/* An imported FASTSim file (a `fastsim:` section with an engine, no engine.fuel_map_file) gets
+ * a fuel map synthesised from FASTSim's own engine description, so the native map-based model
+ * runs it. FASTSim gives efficiency against output power alone, eta(P / P_max), on 12
+ * breakpoints (pti_fastsim_fc_curve); the map holds the fuel rate
+ *     m_f(w, T) = F(T w) / LHV,  F(P) = P / eta(P / P_max) with eta linear between breakpoints,
+ * held at eta(1) above P_max. Below the first non-zero breakpoint x1 the fuel power runs
+ * linearly from F(0) = fastsim.idle_fc_kw (FASTSim's idle fuel power) to F(x1 P_max), instead of
+ * falling to zero with the output. The grid spans the full-load curve's speeds and torques from
+ * 0 to its peak, SYNTH_N points each (the product T w varies smoothly on it). Returns PT_OK
+ * without a map when the section cannot give one (no engine power, a curve with a non-positive
+ * efficiency): the run's own check then names the missing map. */
+#define SYNTH_N 25
+static pt_status fuel_map_from_fastsim(pt_model *m, pt_diag *diag)
+{
+    const pt_fastsim_def *f = &m->def.fastsim;
+    const pt_curve *fl = &m->def.engine.full_load_torque;
+    if (f->powertrain == PT_FASTSIM_NONE || f->powertrain == PT_FASTSIM_BEV || !(f->fc_max_w > 0.0) || fl->n < 2)
+        return PT_OK;
+    if ((f->n_fc_eff && f->n_fc_eff != PT_FASTSIM_FC_POINTS) ||
+        (f->n_fc_pwr_out_frac && f->n_fc_pwr_out_frac != PT_FASTSIM_FC_POINTS))
+        return PT_OK;
+    const double *xf, *ef;
+    pti_fastsim_fc_curve(f, &xf, &ef);
+    for (int k = 1; k < PT_FASTSIM_FC_POINTS; k++)
+        if (!(ef[k] > 0.0) || !(xf[k] > xf[k - 1])) return PT_OK;
+    double lhv = pt_model_fuel_properties(m).lhv_j_per_kg, pmax = f->fc_max_w;
+    double idle_w = f->idle_fc_w > 0.0 ? f->idle_fc_w : 0.0;
+    double w0 = fl->x[0], w1 = fl->x[fl->n - 1], tmax = 0.0;
+    for (int i = 0; i < fl->n; i++) tmax = fl->y[i] > tmax ? fl->y[i] : tmax;
+    if (!(lhv > 0.0) || !(w1 > w0) || !(tmax > 0.0)) return PT_OK;
+    pt_table1d *eta;
+    pt_status st = pt_table1d_create(PT_FASTSIM_FC_POINTS, xf, ef, PT_OOR_CLAMP, &eta, diag);
+    if (st != PT_OK) {
+        pt_diag_prefix_field(diag, "fastsim.fc_eff_map");
+        return st;
+    }
+    double x[SYNTH_N], y[SYNTH_N], z[SYNTH_N * SYNTH_N];
+    double x1 = xf[1], f1 = x1 * pmax / pt_table1d_eval(eta, x1, NULL);
+    for (int i = 0; i < SYNTH_N; i++) {
+        x[i] = w0 + (w1 - w0) * i / (SYNTH_N - 1);
+        y[i] = tmax * i / (SYNTH_N - 1);
+    }
+    for (int i = 0; i < SYNTH_N; i++)
+        for (int j = 0; j < SYNTH_N; j++) {
+            double p = x[i] * y[j], frac = p / pmax, fuel_w;
+            if (frac < x1) fuel_w = idle_w + (f1 - idle_w) * frac / x1;
+            else fuel_w = p / pt_table1d_eval(eta, frac, NULL); /* held at eta(1) above P_max */
+            z[i * SYNTH_N + j] = fuel_w / lhv;
+        }
+    pt_table1d_destroy(eta);
+    st = pt_table2d_create(SYNTH_N, x, SYNTH_N, y, z, PT_OOR_CLAMP, &m->fuel_map, diag);
+    if (st == PT_OK) m->fuel_map_synthesised = 1;
+    else pt_diag_prefix_field(diag, "fastsim.fc_eff_map");
+    return st;
+}
+
 static pt_status model_create(const pt_vehicle_def *def, int road_only, pt_model **out, pt_diag *diag)
 {
     if (!out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "output pointer is NULL", NULL);
@@ -169,6 +227,8 @@ static pt_status model_create(const pt_vehicle_def *def, int road_only, pt_model
                               "engine.closed_throttle_torque", diag);
     if (st == PT_OK && e->fuel_map.nx)
         st = table_from_grid(&e->fuel_map, PT_OOR_CLAMP, &m->fuel_map, "engine.fuel_map_file", diag);
+    else if (st == PT_OK && !road_only)
+        st = fuel_map_from_fastsim(m, diag);
     if (st == PT_OK && def->motor.efficiency_map.nx)
         st = table_from_grid(&def->motor.efficiency_map, PT_OOR_CLAMP, &m->motor_eff, "motor.map_file", diag);
     if (st == PT_OK && def->motor.envelope_torque.n)
@@ -243,6 +303,7 @@ const pt_vehicle_def *pt_model_def(const pt_model *m) { return &m->def; }
 const pt_table1d *pt_model_full_load(const pt_model *m) { return m->full_load; }
 const pt_table1d *pt_model_closed_throttle(const pt_model *m) { return m->closed_throttle; }
 const pt_table2d *pt_model_fuel_map(const pt_model *m) { return m->fuel_map; }
+int pt_model_fuel_map_synthesised(const pt_model *m) { return m->fuel_map_synthesised; }
 int pt_model_has_engine(const pt_model *m) { return m->full_load != NULL; }
 int pt_model_has_motor(const pt_model *m)
 {

@@ -15,6 +15,7 @@ struct pt_model {
     pt_table1d *full_load;        /* engine torque_nm(speed_radps) */
     pt_table1d *closed_throttle;  /* motoring torque_nm(speed_radps), <= 0 */
     pt_table2d *fuel_map;         /* fuel_rate_kgps(speed_radps, torque_nm) */
+    int fuel_map_synthesised;     /* 1: fuel_map made from the fastsim: section's efficiency curve */
     pt_table2d *motor_eff;        /* efficiency(speed_radps, torque_nm) */
     pt_table1d *motor_envelope;   /* max torque_nm(speed_radps) */
     pt_table1d *motor_regen_envelope;
