@@ -159,10 +159,9 @@ target_include_directories(pt_app_objects PRIVATE ${SQLITE3_INCLUDE_DIRS} ${GSL_
 set_target_properties(pt_app_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_link_libraries(pt_app_objects PRIVATE PkgConfig::NLOPT)
 pt_library(pt_app ptsim_app pt_app_objects)
-foreach(t pt_app pt_app_internal)
-  target_link_libraries(${t} PUBLIC pt_io PRIVATE PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
-endforeach()
-target_link_libraries(pt_app_internal PUBLIC pt_io_internal)
+target_link_libraries(pt_app PUBLIC pt_io PRIVATE PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(pt_app_internal PUBLIC pt_io_internal PRIVATE PkgConfig::NLOPT Threads::Threads
+  ${CMAKE_DL_LIBS})
 # the MPI module: a plugin ptsim dlopens only when started by mpirun or srun, so that the
 # ordinary start-up does not load Open MPI (src/app/sweep_mpi.c)
 find_package(MPI REQUIRED COMPONENTS C)
@@ -176,8 +175,19 @@ target_link_libraries(ptsim_mpi PRIVATE MPI::MPI_C)
 add_executable(ptsim ${PT_CLI_SOURCES})
 target_include_directories(ptsim PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 target_compile_options(ptsim PRIVATE ${PT_WARNINGS})
-target_compile_definitions(ptsim PRIVATE PTSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ptsim PRIVATE pt_app pt_io pt_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
+target_compile_definitions(ptsim PRIVATE PTSIM_VERSION="${PROJECT_VERSION}"
+  PTSIM_INSTALL_LIBDIR="${CMAKE_INSTALL_FULL_LIBDIR}")
+# The command line takes the libraries' code from the static archives (the same objects as the
+# shared libraries): a start then maps no libptsim_*.so and resolves no symbol across them, about
+# 1.5 ms of every start on the reference machine (bench/RESULTS.md). Programs of users link the
+# shared libraries as before; PTSIM_CLI_SHARED=ON links ptsim against them too.
+option(PTSIM_CLI_SHARED "Link the ptsim executable against the shared libptsim_* libraries" OFF)
+if(PTSIM_CLI_SHARED)
+  target_link_libraries(ptsim PRIVATE pt_app pt_io pt_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
+else()
+  target_link_libraries(ptsim PRIVATE pt_app_internal pt_io_internal pt_core_internal PkgConfig::CJSON
+    ${CMAKE_DL_LIBS})
+endif()
 add_dependencies(ptsim ptsim_mpi)
 
 # ---- tests, fuzzers, benchmarks, examples (only when ptsim is the top-level project) ------

@@ -37,8 +37,9 @@ static int launched_by_mpi(void)
     return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK");
 }
 
-/* loads ptsim_mpi.so from the folder of libptsim_app (the build tree, or the installed libdir)
- * and starts MPI; 0, or CLI_BAD_INPUT with the message */
+/* loads ptsim_mpi.so and starts MPI; 0, or CLI_BAD_INPUT with the message. The module lies
+ * beside the code of the sweep (the build tree: ptsim, or libptsim_app when ptsim links the
+ * shared libraries) or in the installed libdir. */
 static int mpi_start(mpi_module *m)
 {
     memset(m, 0, sizeof m[0]);
@@ -50,6 +51,7 @@ static int mpi_start(mpi_module *m)
     if (!dladdr(self, &dl) || !dl.dli_fname) return cli_usage_error("sweep: started by mpirun, but the MPI module cannot be found");
     const char *slash = strrchr(dl.dli_fname, '/');
     snprintf(path, sizeof path, "%.*s/ptsim_mpi.so", slash ? (int)(slash - dl.dli_fname) : 1, slash ? dl.dli_fname : ".");
+    if (access(path, R_OK) != 0) snprintf(path, sizeof path, "%s/ptsim_mpi.so", PTSIM_INSTALL_LIBDIR);
     m->handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (!m->handle) return cli_usage_error("sweep: started by mpirun, but the MPI module does not load (%s)", dlerror());
     void *pi = dlsym(m->handle, "ptsim_mpi_init"), *pf = dlsym(m->handle, "ptsim_mpi_finish");
