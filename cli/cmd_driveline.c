@@ -7,6 +7,7 @@
  */
 #include "cli.h"
 #include "commands.h"
+#include "pt/pt_clutch.h"
 #include "pt/pt_driveline.h"
 #include "pt/pt_plot.h"
 #include "pt/pt_units.h"
@@ -33,6 +34,12 @@ typedef struct dl_run {
     long n_rows, cap_rows;
     pt_dl_tip_result tip;
     double tip_nm, ramp_s, backlash_rad;
+    /* the engagement (--engage): rows of time and the six outputs */
+    int engage;
+    pt_dl_engage_opts eng;
+    pt_dl_engage_result er;
+    double *erows;
+    long n_erows, cap_erows;
 } dl_run;
 
 #define ROW_WIDTH 6
@@ -63,6 +70,20 @@ static int on_row(void *user, double t_s, const double *y, double jerk)
     memcpy(row + 1, y, PT_DL_OUTPUT_COUNT_ * sizeof *y);
     row[5] = jerk;
     r->n_rows++;
+    return 0;
+}
+
+#define EROW_WIDTH (1 + PT_DL_ENGAGE_OUTPUTS)
+
+static int on_engage_row(void *user, double t_s, const double *y, double jerk)
+{
+    dl_run *r = user;
+    (void)jerk;
+    if (r->n_erows == r->cap_erows) return 1; /* sized for every row up front: cannot happen */
+    double *row = r->erows + (size_t)r->n_erows * EROW_WIDTH;
+    row[0] = t_s;
+    memcpy(row + 1, y, PT_DL_ENGAGE_OUTPUTS * sizeof *y);
+    r->n_erows++;
     return 0;
 }
 
@@ -190,6 +211,49 @@ static int write_tip(const dl_run *r, const char *dir)
     return rc;
 }
 
+static int write_engage(const dl_run *r, const char *dir)
+{
+    pt_strbuf sb;
+    pt_strbuf_init(&sb);
+    pt_strbuf_append(&sb, "time_s,shaft_torque_nm,vehicle_accel_mps2,engine_speed_radps,vehicle_speed_mps,"
+                          "clutch_slip_radps,clutch_torque_nm\n");
+    for (long i = 0; i < r->n_erows; i++) {
+        const double *row = r->erows + (size_t)i * EROW_WIDTH;
+        pt_strbuf_printf(&sb, "%.17g", row[0]);
+        for (int k = 1; k < EROW_WIDTH; k++) pt_strbuf_printf(&sb, ",%.17g", row[k]);
+        pt_strbuf_append(&sb, "\n");
+    }
+    int rc = cli_write_output(dir, "engage.csv", &sb);
+    pt_strbuf_free(&sb);
+    if (rc != CLI_OK || r->n_erows < 2) return rc;
+    int n = (int)r->n_erows;
+    double *cols = pt_malloc(5 * (size_t)n * sizeof *cols);
+    if (!cols) return cli_out_of_memory();
+    static const int pick[5] = {0, 1, 2, 5, 6}; /* time, shaft torque, accel, slip, clutch torque */
+    for (int k = 0; k < 5; k++)
+        for (int i = 0; i < n; i++) cols[(size_t)k * (size_t)n + (size_t)i] = r->erows[(size_t)i * EROW_WIDTH + (size_t)pick[k]];
+    pt_plot_series s[4] = {{cols, cols + n, n, "shaft", PT_PLOT_LINE, 0},
+                           {cols, cols + 4 * (size_t)n, n, "clutch", PT_PLOT_LINE, 0},
+                           {cols, cols + 2 * (size_t)n, n, NULL, PT_PLOT_LINE, 0},
+                           {cols, cols + 3 * (size_t)n, n, NULL, PT_PLOT_LINE, 0}};
+    const int panel[4] = {0, 0, 1, 2};
+    const char *const labels[3] = {"torque [N m]", "acceleration [m/s^2]", "clutch slip [rad/s]"};
+    char title[160];
+    snprintf(title, sizeof title, "Clutch engagement: %.4g N m clutch%s, lock-up %.3g s", r->eng.clutch_torque_nm,
+             r->eng.ramp_s > 0.0 ? " (ramped)" : "", r->er.lockup_time_s);
+    pt_plot_spec sp = {0};
+    sp.title = title;
+    sp.x_label = "time [s]";
+    sp.series = s;
+    sp.n_series = 4;
+    sp.n_panels = 3;
+    sp.series_panel = panel;
+    sp.panel_labels = labels;
+    rc = cli_write_plot(dir, "engage", &sp);
+    pt_free(cols);
+    return rc;
+}
+
 /* ---- the summary -------------------------------------------------------------------------- */
 
 /* obj[key] = the list v[n]; the list freed when obj is NULL or cannot take it (out of memory) */
@@ -258,6 +322,21 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
         cJSON_AddNullToObject(o, "settling_time_s");
     cJSON_AddBoolToObject(o, "settled", r->tip.settled);
     cli_json_number(o, "peak_jerk_mps3", r->tip.peak_jerk_mps3);
+    if (r->engage) {
+        cJSON *e = cJSON_AddObjectToObject(o, "engage");
+        cli_json_number(e, "slip_speed_radps", r->eng.slip_speed_radps);
+        cli_json_number(e, "engine_torque_nm", r->eng.engine_torque_nm);
+        cli_json_number(e, "clutch_torque_nm", r->eng.clutch_torque_nm);
+        cli_json_number(e, "clutch_ramp_s", r->eng.ramp_s);
+        cJSON_AddBoolToObject(e, "locked", r->er.locked);
+        if (r->er.locked)
+            cli_json_number(e, "lockup_time_s", r->er.lockup_time_s);
+        else
+            cJSON_AddNullToObject(e, "lockup_time_s");
+        cli_json_number(e, "slip_energy_j", r->er.slip_energy_j);
+        cli_json_number(e, "peak_shaft_torque_nm", r->er.peak_shaft_torque_nm);
+        cli_json_number(e, "peak_jerk_mps3", r->er.peak_jerk_mps3);
+    }
     return cli_emit_json(o, c);
 }
 
@@ -303,6 +382,16 @@ static void print_text(const dl_run *r, const char *path, const char *model_name
     else
         printf("  not settled within 2 %% by %.4g s (a longer --t-end-s), peak jerk %.5g m/s^3\n",
                r->tip.settling_time_s, r->tip.peak_jerk_mps3);
+    if (r->engage) {
+        printf("clutch engagement (mechanics engine): %.4g rad/s of slip, clutch %.4g N m%s, engine %.4g N m:\n",
+               r->eng.slip_speed_radps, r->eng.clutch_torque_nm, r->eng.ramp_s > 0.0 ? " (ramped)" : "",
+               r->eng.engine_torque_nm);
+        if (r->er.locked)
+            printf("  lock-up at %.5g s, slip energy %.6g J", r->er.lockup_time_s, r->er.slip_energy_j);
+        else
+            printf("  not locked by the end, slip energy %.6g J", r->er.slip_energy_j);
+        printf(", peak shaft torque %.6g N m, peak jerk %.5g m/s^3\n", r->er.peak_shaft_torque_nm, r->er.peak_jerk_mps3);
+    }
 }
 
 static int resolve_frf(dl_run *r, const char *spec)
@@ -326,6 +415,8 @@ int cmd_driveline(int argc, char **argv)
     const char *model_name = "full", *frf = "engine_torque:shaft_torque";
     int gear = 1, points = 200, modes = 0, tyre = 0;
     double speed_kmh = 20.0, f_min = 0.1, f_max = 100.0, tip_nm = 50.0, ramp_s = 0.1, t_end = 2.0, backlash = 0.0;
+    int engage = 0;
+    double engine_rpm = 1500.0, engage_torque = 50.0, clutch_nm = 0.0, clutch_ramp = 0.0;
     cli_option opts[] = {
         {"--model", OPT_STRING, &model_name, "rigid|clutch|shaft|full", "the driveline model (default full)", NULL},
         {"--gear", OPT_INT, &gear, "N", "the gear in use, 1 = first (default 1)", NULL},
@@ -346,12 +437,22 @@ int cmd_driveline(int argc, char **argv)
         {"--t-end-s", OPT_DOUBLE, &t_end, "T", "length of the tip-in simulation (default 2)", NULL},
         {"--backlash-rad", OPT_DOUBLE, &backlash, "B",
          "total backlash of the drive shaft: the tip-in runs on the mechanics engine (shaft or full model)", NULL},
+        {"--engage", OPT_FLAG, &engage, NULL,
+         "also simulate a clutch engagement (friction clutch, stick-slip) on the mechanics engine", NULL},
+        {"--engine-rpm", OPT_DOUBLE, &engine_rpm, "N", "engine speed at the start of the engagement (default 1500)", NULL},
+        {"--engine-torque-nm", OPT_DOUBLE, &engage_torque, "T",
+         "engine torque during the engagement, above the steady drive's (default 50)", NULL},
+        {"--clutch-torque-nm", OPT_DOUBLE, &clutch_nm, "T",
+         "the clutch's sliding torque (default: the vehicle's clutch capacity)", NULL},
+        {"--clutch-ramp-s", OPT_DOUBLE, &clutch_ramp, "R",
+         "the clutch's normal force rises over R seconds; 0 engages at once (default 0)", NULL},
     };
     static const cli_command_info info = {
         "driveline",
         "VEHICLE.yaml [--model rigid|clutch|shaft|full] [--gear N] [--speed-kmh V] [--tyre] [--modes] "
         "[--frf IN:OUT --f-min-hz A --f-max-hz B --points N] [--tip-in-nm T [--ramp-s R] [--t-end-s T]] "
-        "[--backlash-rad B] [--json] [--out DIR]",
+        "[--backlash-rad B] [--engage [--engine-rpm N] [--engine-torque-nm T] [--clutch-torque-nm T] "
+        "[--clutch-ramp-s R]] [--json] [--out DIR]",
         "Driveline dynamics: torsional modes, frequency response and tip-in of the vehicle's driveline in one gear.",
         "The driveline is built from the vehicle file as a bond graph (docs/driveline.md): rigid\n"
         "(one inertia: the vehicle with the mass factor), clutch (the clutch torsional damper\n"
@@ -361,7 +462,9 @@ int cmd_driveline(int argc, char **argv)
         "constant), the frequency response and the tip-in figures: the peak shaft torque, its\n"
         "overshoot over the quasi-static one, the 2 % settling time and the peak jerk. --out writes\n"
         "summary.json, modes.csv and mode_shapes (.svg, .png), frf.csv and bode (.svg, .png),\n"
-        "tip_in.csv and tip_in (.svg, .png).",
+        "tip_in.csv and tip_in (.svg, .png). --engage adds a clutch engagement simulated with\n"
+        "friction on the mechanics engine (lock-up time, slip energy, peak shaft torque and jerk;\n"
+        "engage.csv and engage (.svg, .png)).",
         1, 1};
     cli_common c;
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
@@ -385,6 +488,13 @@ int cmd_driveline(int argc, char **argv)
         return dl_usage("--backlash-rad: out of range (got %g, expected 0 to 1)", backlash);
     if (backlash > 0.0 && o.kind != PT_DL_SHAFT && o.kind != PT_DL_FULL)
         return dl_usage("--backlash-rad: the backlash sits in the drive shaft: use --model shaft or full");
+    if (!(engine_rpm > 0.0) || !(engine_rpm <= 20000.0))
+        return dl_usage("--engine-rpm: out of range (got %g, expected > 0 and <= 20000)", engine_rpm);
+    if (!isfinite(engage_torque)) return dl_usage("--engine-torque-nm: must be finite (got %g)", engage_torque);
+    if (!(clutch_nm >= 0.0) || !isfinite(clutch_nm))
+        return dl_usage("--clutch-torque-nm: must be positive (got %g, expected > 0)", clutch_nm);
+    if (!(clutch_ramp >= 0.0) || !(clutch_ramp <= 100.0))
+        return dl_usage("--clutch-ramp-s: out of range (got %g, expected 0 to 100)", clutch_ramp);
     dl_run r;
     memset(&r, 0, sizeof r);
     if ((rc = resolve_frf(&r, frf)) != CLI_OK) return rc;
@@ -407,6 +517,39 @@ int cmd_driveline(int argc, char **argv)
     o.engine_torque.height = tip_nm;
     if (ramp_s > 0.0) o.engine_torque.duration_s = ramp_s;
     r.tip_nm = tip_nm, r.ramp_s = ramp_s, r.backlash_rad = backlash;
+    r.engage = engage;
+    if (engage) {
+        r.eng = pt_dl_engage_opts_default();
+        /* the gearbox input turns at n v / r at the operating speed: the engine's slip above it */
+        double n_all = pt_model_overall_ratio(model, o.gear), radius = pt_model_def(model)->tyres.rolling_radius_m;
+        double w_in = radius > 0.0 ? n_all * o.speed_mps / radius : 0.0;
+        r.eng.slip_speed_radps = pt_rpm_to_radps(engine_rpm) - w_in;
+        if (!(r.eng.slip_speed_radps > 0.0)) {
+            rc = dl_usage("--engine-rpm: the engine must turn faster than the gearbox input (got %g, expected > %.5g "
+                          "at %g km/h in gear %d)",
+                          engine_rpm, pt_radps_to_rpm(w_in), speed_kmh, gear);
+            goto done;
+        }
+        r.eng.engine_torque_nm = engage_torque;
+        r.eng.ramp_s = clutch_ramp;
+        r.eng.backlash_rad = backlash;
+        r.eng.t_end_s = t_end;
+        r.eng.dt_out_s = t_end / 2000.0;
+        if (clutch_nm > 0.0) {
+            r.eng.clutch_torque_nm = clutch_nm;
+        } else {
+            /* the vehicle's clutch (sized from the engine when the file gives none) */
+            pt_clutch_engage_opts co = pt_clutch_engage_opts_default();
+            co.gear = o.gear;
+            pt_clutch_network cn;
+            if (pt_clutch_network_setup(model, &co, &cn, &diag) != PT_OK) {
+                pt_vehicle_doc_locate(doc, &diag);
+                rc = cli_fail(&diag, CLI_BAD_INPUT);
+                goto done;
+            }
+            r.eng.clutch_torque_nm = cn.capacity_nm;
+        }
+    }
 
     if (pt_dl_create(model, &o, &dl, &diag) != PT_OK) {
         pt_vehicle_doc_locate(doc, &diag);
@@ -432,7 +575,11 @@ int cmd_driveline(int argc, char **argv)
     to.backlash_rad = backlash;
     r.cap_rows = (long)floor(to.t_end_s / to.dt_out_s + 1e-9) + 2;
     r.rows = pt_malloc((size_t)r.cap_rows * ROW_WIDTH * sizeof *r.rows);
-    if (!r.f_hz || !r.rows) {
+    if (engage) {
+        r.cap_erows = (long)floor(r.eng.t_end_s / r.eng.dt_out_s + 1e-9) + 2;
+        r.erows = pt_malloc((size_t)r.cap_erows * EROW_WIDTH * sizeof *r.erows);
+    }
+    if (!r.f_hz || !r.rows || (engage && !r.erows)) {
         rc = cli_out_of_memory();
         goto done_dl;
     }
@@ -443,22 +590,30 @@ int cmd_driveline(int argc, char **argv)
         rc = cli_fail(&diag, CLI_RUN_FAILED);
         goto done_dl;
     }
+    if (engage && pt_dl_engage(dl, &r.eng, on_engage_row, &r, &r.er, &diag) != PT_OK) {
+        pt_vehicle_doc_locate(doc, &diag);
+        rc = cli_fail(&diag, diag.status == PT_ERR_SOLVER || diag.status == PT_ERR_NO_MEMORY ? CLI_RUN_FAILED : CLI_BAD_INPUT);
+        goto done_dl;
+    }
     if (c.out_dir) {
         rc = write_modes(&r, c.out_dir);
         if (rc == CLI_OK) rc = write_frf(&r, c.out_dir);
         if (rc == CLI_OK) rc = write_tip(&r, c.out_dir);
+        if (rc == CLI_OK && engage) rc = write_engage(&r, c.out_dir);
     }
     if (rc == CLI_OK && (c.json || c.out_dir)) rc = print_json(&r, &c, model_name, speed_kmh);
     if (rc == CLI_OK && !c.json && c.out_dir) rc = cli_outputs_commit();
     if (rc == CLI_OK && !c.json) {
         print_text(&r, c.positional[0], model_name, speed_kmh, modes);
         if (c.out_dir)
-            printf("wrote %s/summary.json, modes.csv, %sfrf.csv, bode (.svg, .png), tip_in.csv, tip_in (.svg, .png)\n",
-                   cli_esc(c.out_dir), r.ni > 1 ? "mode_shapes (.svg, .png), " : "");
+            printf("wrote %s/summary.json, modes.csv, %sfrf.csv, bode (.svg, .png), tip_in.csv, tip_in (.svg, .png)%s\n",
+                   cli_esc(c.out_dir), r.ni > 1 ? "mode_shapes (.svg, .png), " : "",
+                   engage ? ", engage.csv, engage (.svg, .png)" : "");
     }
 done_dl:
     pt_free(r.f_hz);
     pt_free(r.rows);
+    pt_free(r.erows);
     pt_dl_destroy(dl);
 done:
     pt_model_destroy(model);

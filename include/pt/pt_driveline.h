@@ -214,6 +214,57 @@ PT_API pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *opts, pt_dl
  * errors. */
 PT_API pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag);
 
+/* ---- clutch engagement -------------------------------------------------------------------- */
+
+/* An engagement on the mechanics engine: the engine, turning slip_speed_radps faster than the
+ * gearbox input (every other speed a deviation 0 from the operating point), is joined to the
+ * rest through a friction clutch (stick-slip, mu 1 and cgeo 1: its sliding torque is
+ * clutch_torque_nm times the normal-force fraction, which is 1 from t = 0 or rises linearly
+ * from 0 over ramp_s) while a constant engine_torque_nm drives it. The clutch sits between the
+ * engine and the gearbox; in the clutch and full models the clutch disc
+ * (transmission.clutch_inertia_kgm2, taken out of the gearbox side) lies between the friction
+ * and the clutch damper. The shaft may have backlash (shaft and full models). */
+typedef struct pt_dl_engage_opts {
+    double slip_speed_radps; /* > 0: the engine's speed above the gearbox input's at t = 0 */
+    double engine_torque_nm; /* the engine torque (a deviation: above the steady drive's) */
+    double clutch_torque_nm; /* > 0: the clutch's sliding torque at full normal force */
+    double ramp_s;           /* >= 0: the normal force rises over ramp_s (0: at once) */
+    double backlash_rad;     /* >= 0: the drive shaft's total backlash */
+    double t_end_s, dt_out_s;
+    double rel_tol, abs_tol; /* the mechanics integrator's */
+} pt_dl_engage_opts;
+
+/* 1500 rpm of slip, 50 N m engine, 150 N m clutch at once, no backlash, 2 s, rows every 1 ms,
+ * rel_tol 1e-8, abs_tol 1e-10. */
+PT_API pt_dl_engage_opts pt_dl_engage_opts_default(void);
+
+typedef struct pt_dl_engage_result {
+    int locked;                  /* the clutch is stuck at the end */
+    double lockup_time_s;        /* the last time it stuck (-1: it does not stay stuck) */
+    double slip_energy_j;        /* the integral of T_c |w_e - w_disc| (trapezoid over every row,
+                                  * an event's two limits included) */
+    double peak_shaft_torque_nm; /* of the largest modulus, with its sign */
+    double peak_jerk_mps3;       /* the largest |a_i - a_(i-1)| / dt over the grid rows */
+    int n_clutch_events;         /* the clutch's mode changes */
+    long rows;
+} pt_dl_engage_result;
+
+/* The record of pt_dl_engage gets PT_DL_ENGAGE_OUTPUTS values: the four of pt_dl_output, then
+ * the clutch slip w_e - w_disc (rad/s) and the torque it passes on (N m). */
+#define PT_DL_ENGAGE_OUTPUTS 6
+
+/* The engagement's mechanics network (elements "engine", "clutch", ["disc", "damper"], the
+ * sections, "shaft", "road", "engine_torque"; the initial engine speed set). Errors: the
+ * options' (PT_ERR_OUT_OF_RANGE, PT_ERR_INVALID_ARG with the field), PT_ERR_MISSING
+ * ("transmission.clutch_inertia_kgm2": a clutch damper without a disc), PT_ERR_UNSUPPORTED
+ * (backlash without a compliant shaft), the mechanics engine's. */
+PT_API pt_status pt_dl_engage_net(const pt_dl *dl, const pt_dl_engage_opts *opts, pt_mech_net **out, pt_diag *diag);
+
+/* Simulates the engagement (pt_dl_engage_net) and its figures; record (may be NULL) gets the
+ * grid rows. Errors: as pt_dl_engage_net, the mechanics engine's. */
+PT_API pt_status pt_dl_engage(const pt_dl *dl, const pt_dl_engage_opts *opts, pt_dl_record_fn record, void *user,
+                              pt_dl_engage_result *result, pt_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

@@ -60,3 +60,13 @@ void pt_test_vehicle_free(pt_test_vehicle *v)
     pt_model_destroy(v->model);
     pt_vehicle_doc_destroy(v->doc);
 }
+
+pt_test_engage_closed pt_test_engage_closed_form(double je, double jv, double te, double tc, double tl, double w_e0)
+{
+    pt_test_engage_closed c;
+    c.lockup_time_s = w_e0 / ((tc - te) / je + (tc - tl) / jv);
+    c.slip_energy_j = tc * w_e0 * c.lockup_time_s / 2.0;
+    c.engine_speed_change_radps = (te - tc) / je * c.lockup_time_s;
+    c.lockup_torque_nm = (jv * te + je * tl) / (je + jv);
+    return c;
+}

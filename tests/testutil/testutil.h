@@ -37,4 +37,16 @@ void pt_test_vehicle_free(pt_test_vehicle *v);
 /* One performance run of m with o (a fresh simulator, no trace); fails the test on an error. */
 pt_perf_result pt_test_perf_run(const pt_model *m, const pt_perf_opts *o);
 
+/* The engagement of two inertias through a clutch that slides at a constant torque T_c: the
+ * engine J_e, driven by a constant T_e, starts w_e0 faster than the load J_v, which a constant
+ * T_L resists. J_e dw_e/dt = T_e - T_c, J_v dw_v/dt = T_c - T_L: the slip falls at
+ * (T_c - T_e)/J_e + (T_c - T_L)/J_v, so it ends at t* = w_e0 / that; the slip energy is
+ * T_c w_e0 t* / 2 (the slip falls linearly); the engine's speed change by then (T_e - T_c) t* / J_e;
+ * the torque the locked clutch then carries T_lock = (J_v T_e + J_e T_L) / (J_e + J_v). The
+ * closed form the clutch and driveline engagement tests check against. */
+typedef struct pt_test_engage_closed {
+    double lockup_time_s, slip_energy_j, engine_speed_change_radps, lockup_torque_nm;
+} pt_test_engage_closed;
+pt_test_engage_closed pt_test_engage_closed_form(double je, double jv, double te, double tc, double tl, double w_e0);
+
 #endif

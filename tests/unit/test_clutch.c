@@ -234,10 +234,7 @@ static int count_rows(void *user, const pt_clutch_sample *s)
     return 0;
 }
 
-/* J_e dw_e/dt = T_e - T_c, J_v dw_c/dt = T_c - T_L from w_e0 and rest: the slip falls at
- * (T_c - T_e)/J_e + (T_c - T_L)/J_v, so it ends at t* = w_e0 / that, the slip energy is
- * T_c w_e0 t* / 2 (the slip falls linearly), and the torque the locked clutch then carries is
- * T_lock = (J_v T_e + J_e T_L) / (J_e + J_v). */
+/* constant engine, clutch and load torques from w_e0 and rest: pt_test_engage_closed_form */
 static void test_engage_constant_torques(void **state)
 {
     (void)state;
@@ -257,12 +254,12 @@ static void test_engage_constant_torques(void **state)
     if (st != PT_OK) fail_msg("engage: %s %s", pt_status_name(st), dg.field);
     double N = 3.5 * 4.0, rr = 0.3, je = 0.2, jv = 1200.0 * rr * rr / (N * N);
     double tl = a_n * rr / (N * eta);
-    double t_star = 200.0 / ((tc - te) / je + (tc - tl) / jv);
+    pt_test_engage_closed cf = pt_test_engage_closed_form(je, jv, te, tc, tl, 200.0);
     assert_int_equal(r.locked, 1);
-    assert_near(r.lockup_time_s, t_star, 1e-7);
-    assert_rel(r.lockup_speed_radps, 200.0 + (te - tc) / je * t_star, 1e-7);
-    assert_rel(r.slip_energy_j, tc * 200.0 * t_star / 2.0, 1e-7);
-    assert_rel(r.lockup_torque_nm, (jv * te + je * tl) / (je + jv), 1e-7);
+    assert_near(r.lockup_time_s, cf.lockup_time_s, 1e-7);
+    assert_rel(r.lockup_speed_radps, 200.0 + cf.engine_speed_change_radps, 1e-7);
+    assert_rel(r.slip_energy_j, cf.slip_energy_j, 1e-7);
+    assert_rel(r.lockup_torque_nm, cf.lockup_torque_nm, 1e-7);
     assert_int_equal(r.stalled, 0);
     assert_true(tr.n > 2000);
     assert_near(tr.t_last, 2.0, 1e-12);

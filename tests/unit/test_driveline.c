@@ -14,6 +14,8 @@
  */
 #include "testutil.h"
 
+#include "components/components_inline.h"
+
 #include "pt/pt.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_component.h"
@@ -655,6 +657,78 @@ static void test_backlash(void **state)
     pt_test_vehicle_free(&v);
 }
 
+/* engagement of the rigid driveline parked (no road resistance at rest: the car has no B term)
+ * against the closed form of two inertias and a constant clutch torque (the one the clutch
+ * tests use); the tolerance is the event location's and the integrator's at rel_tol 1e-10 */
+static void test_engage_rigid_closed_form(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    pt_dl *dl = make(m, PT_DL_RIGID, 0, 0.0);
+    assert_true(pt_dl_road_resistance_nspm(dl) == 0.0);
+    pt_dl_engage_opts o = pt_dl_engage_opts_default();
+    o.slip_speed_radps = 150.0;
+    o.engine_torque_nm = 60.0;
+    o.clutch_torque_nm = 140.0;
+    o.t_end_s = 1.5;
+    o.rel_tol = 1e-10;
+    pt_dl_engage_result r;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_status st = pt_dl_engage(dl, &o, NULL, NULL, &r, &diag);
+    if (st != PT_OK) fail_msg("engage: %s: %s", diag.field, diag.reason ? diag.reason : "");
+    double k = pt_dl_inertia_speed_ratio(dl, 0), je = d.engine.inertia_kgm2;
+    double jv = pt_dl_inertia_value(dl, 0) * k * k - je; /* the rest at engine speed */
+    pt_test_engage_closed cf = pt_test_engage_closed_form(je, jv, o.engine_torque_nm, o.clutch_torque_nm, 0.0, 150.0);
+    assert_int_equal(r.locked, 1);
+    assert_near(r.lockup_time_s, cf.lockup_time_s, 1e-7);
+    assert_rel(r.slip_energy_j, cf.slip_energy_j, 1e-7);
+    /* slipping, the shaft carries n (T_c - J_g dw_g/dt) with dw_g/dt = (T_c - 0) / J_v; locked,
+     * n (T_lock - J_g T_lock / J_v); the peak is the slipping value */
+    double n = pt_dl_overall_ratio(dl), jg = pti_gear_inertia_kgm2(&d.transmission, 0);
+    assert_rel(r.peak_shaft_torque_nm, n * (o.clutch_torque_nm - jg * o.clutch_torque_nm / jv), 1e-7);
+    /* a ramp of the normal force locks later, with more slip energy */
+    pt_dl_engage_result rr;
+    o.ramp_s = 0.3;
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &rr, NULL), PT_OK);
+    assert_true(rr.locked && rr.lockup_time_s > r.lockup_time_s && rr.slip_energy_j > r.slip_energy_j);
+    /* bad options name their field */
+    o.clutch_torque_nm = 0.0;
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &rr, &diag), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(diag.field, "clutch_torque_nm");
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+/* the full model engages too (the disc between the friction and the damper); without the
+ * disc's inertia it cannot */
+static void test_engage_full(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    pt_dl *dl = make(m, PT_DL_FULL, 0, 0.0);
+    pt_dl_engage_opts o = pt_dl_engage_opts_default();
+    o.slip_speed_radps = 150.0;
+    pt_dl_engage_result r;
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &r, NULL), PT_OK);
+    assert_int_equal(r.locked, 1);
+    assert_true(r.lockup_time_s > 0.0 && r.slip_energy_j > 0.0 && r.peak_jerk_mps3 > 0.0);
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+    d.transmission.clutch_inertia_kgm2 = 0.0;
+    d.transmission.gearbox_inertia_kgm2 = 0.05;
+    m = pt_test_model(&d);
+    dl = make(m, PT_DL_FULL, 0, 0.0);
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &r, &diag), PT_ERR_MISSING);
+    assert_string_equal(diag.field, "transmission.clutch_inertia_kgm2");
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -665,7 +739,8 @@ int main(void)
         cmocka_unit_test(test_tip_in_figures),        cmocka_unit_test(test_errors),
         cmocka_unit_test(test_backlash),             cmocka_unit_test(test_exact_vs_simulation),
         cmocka_unit_test(test_discretize),           cmocka_unit_test(test_rigid_shaft_torque),
-        cmocka_unit_test(test_tyre_two_masses),
+        cmocka_unit_test(test_tyre_two_masses),      cmocka_unit_test(test_engage_rigid_closed_form),
+        cmocka_unit_test(test_engage_full),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -59,6 +59,7 @@ struct pt_dl {
     double speed_mps, n, radius_m, road_nspm;
     double m_eff_kg; /* mass times the mass factor (the rigid model's inertia) */
     double j[DL_POS], k[DL_POS];
+    double j_disc; /* the clutch disc's inertia (part of j[POS_GEARBOX]; the engagement's disc) */
     int coupled[DL_POS];        /* 1: a coupling between p-1 and p */
     double stiffness[DL_POS];   /* N m/rad (0 for the tyre) */
     double damping[DL_POS];     /* N m s/rad; the tyre's N s/m */
@@ -162,6 +163,7 @@ static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *
     dl->radius_m = d->tyres.rolling_radius_m;
     dl->j[POS_ENGINE] = d->engine.inertia_kgm2;
     dl->j[POS_GEARBOX] = pti_gear_inertia_kgm2(t, o->gear);
+    dl->j_disc = t->clutch_inertia_kgm2;
     dl->j[POS_WHEELS] = pti_wheel_side_inertia_kgm2(d, t->final_drive_ratio);
     dl->j[POS_BODY] = d->body.mass_kg;
     dl->k[POS_ENGINE] = 1.0;
@@ -761,6 +763,29 @@ pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn
 
 /* ---- the mechanics export ----------------------------------------------------------------- */
 
+/* The chain the mechanics network is built from: bodies (inertias at a speed ratio) joined by
+ * couplings (at their own speed ratio). The tip-in export is the bond graph's sections and
+ * couplings one to one; the engagement's splits the engine from what the clutch drives (and,
+ * with the clutch damper, puts the clutch disc between the friction and the damper). */
+#define MECH_MAX_BODIES (DL_POS + 1)
+enum { MC_SPRING, MC_DAMPER, MC_FRICTION };
+typedef struct mchain_body {
+    char name[16];
+    double value, ratio;
+} mchain_body;
+typedef struct mchain_coupling {
+    char name[16];
+    int kind;
+    double stiffness, damping, ratio;
+} mchain_coupling;
+typedef struct mchain {
+    int n;                                 /* bodies; coupling i joins body i - 1 and body i */
+    mchain_body body[MECH_MAX_BODIES];
+    mchain_coupling coup[MECH_MAX_BODIES]; /* [0] unused */
+    int wheel_body;                        /* the body that holds the wheels */
+    double j_up_kgm2;                      /* its inertia up to the gearbox (engine coordinate) */
+} mchain;
+
 typedef struct mbuild {
     pt_mech_net *net;
     pt_diag *diag;
@@ -796,54 +821,123 @@ static int mech_ratio(mbuild *mb, int el_a, int fl_a, double k_from, double k_to
     return g;
 }
 
-pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag)
+static void chain_body(mchain *c, const char *name, double value, double ratio)
+{
+    mchain_body *b = &c->body[c->n++];
+    snprintf(b->name, sizeof b->name, "%s", name);
+    b->value = value, b->ratio = ratio;
+}
+
+static void chain_coupling(mchain *c, const char *name, int kind, double k, double d, double ratio)
+{
+    mchain_coupling *q = &c->coup[c->n]; /* the coupling before the next body */
+    snprintf(q->name, sizeof q->name, "%s", name);
+    q->kind = kind, q->stiffness = k, q->damping = d, q->ratio = ratio;
+}
+
+/* the sections as bodies; engage: the engine on its own behind a friction clutch */
+static pt_status make_chain(const pt_dl *dl, int engage, mchain *c, pt_diag *diag)
+{
+    memset(c, 0, sizeof *c);
+    for (int s = 0; s < dl->n_sec; s++) {
+        const dl_section *sc = &dl->sec[s];
+        if (s > 0) {
+            int p = sc->first;
+            int kind = dl->stiffness[p] > 0.0 ? MC_SPRING : MC_DAMPER;
+            if (engage && p == POS_GEARBOX) {
+                /* the friction, the disc, then the damper */
+                double disc = dl->j_disc;
+                if (!(disc > 0.0 && disc < sc->value * sc->ratio * sc->ratio))
+                    return pt_diag_fail(diag, PT_ERR_MISSING, "transmission.clutch_inertia_kgm2",
+                                        "an engagement with the clutch damper needs the clutch disc's inertia (less "
+                                        "than the gearbox side's)",
+                                        "> 0");
+                chain_coupling(c, "clutch", MC_FRICTION, 0.0, 0.0, 1.0);
+                chain_body(c, "disc", disc, 1.0);
+                chain_coupling(c, "damper", kind, dl->stiffness[p], dl->damping[p], dl->k[p]);
+                chain_body(c, sc->name, sc->value - disc / (sc->ratio * sc->ratio), sc->ratio);
+            } else {
+                chain_coupling(c, coupling_names[p], kind, dl->stiffness[p], dl->damping[p], dl->k[p]);
+                chain_body(c, sc->name, sc->value, sc->ratio);
+            }
+        } else if (engage && sc->last > POS_ENGINE) {
+            double je = dl->j[POS_ENGINE];
+            chain_body(c, pos_names[POS_ENGINE], je, 1.0);
+            chain_coupling(c, "clutch", MC_FRICTION, 0.0, 0.0, 1.0);
+            chain_body(c, sc->last == POS_BODY ? pos_names[POS_BODY] : pos_names[POS_GEARBOX],
+                       sc->value - je / (sc->ratio * sc->ratio), sc->ratio);
+        } else {
+            chain_body(c, sc->name, sc->value, sc->ratio);
+        }
+        if (sc->first <= POS_WHEELS && sc->last >= POS_WHEELS) {
+            c->wheel_body = c->n - 1;
+            c->j_up_kgm2 = 0.0;
+            for (int p = sc->first; p <= POS_GEARBOX; p++) c->j_up_kgm2 += dl->j[p];
+            if (engage && sc->first == POS_ENGINE) c->j_up_kgm2 -= dl->j[POS_ENGINE];
+            if (engage && sc->first == POS_GEARBOX && dl->coupled[POS_GEARBOX]) c->j_up_kgm2 -= dl->j_disc;
+        }
+    }
+    return PT_OK;
+}
+
+/* The network of a chain: the engine torque (signal torque) on body 0, the couplings (the
+ * shaft an elasto-backlash when backlash_rad > 0; the friction clutch of capacity fn_max_n
+ * with the normal-force signal engage_signal), the road damper to ground. */
+typedef struct mech_spec {
+    double backlash_rad;
+    const pt_signal_def *torque;
+    double capacity_nm;           /* the friction clutch's sliding torque at full normal force */
+    const pt_signal_def *normal;  /* the clutch's normal-force fraction (0..1); NULL: 1 */
+    double slip0_radps;           /* the engine's initial speed (the rest at 0) */
+} mech_spec;
+
+static pt_status build_mech(const pt_dl *dl, const mchain *c, const mech_spec *sp, pt_mech_net **out, pt_diag *diag)
 {
     *out = NULL;
-    if (!dl->coupled[POS_WHEELS])
-        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "backlash_rad",
-                            "the mechanics export needs a compliant drive shaft (model shaft or full)", NULL);
-    if (!(backlash_rad >= 0.0) || !isfinite(backlash_rad))
-        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", backlash_rad, ">= 0");
     mbuild mb = {NULL, diag, PT_OK};
     mb.st = pt_mech_net_create(&mb.net, diag);
     char name[64];
-    int body[DL_POS];
-    for (int s = 0; s < dl->n_sec; s++) {
+    int body[MECH_MAX_BODIES];
+    for (int s = 0; s < c->n; s++) {
         pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_INERTIA);
-        d.name = dl->sec[s].name;
-        d.inertia_kgm2 = dl->sec[s].value;
+        d.name = c->body[s].name;
+        d.inertia_kgm2 = c->body[s].value;
         body[s] = mel(&mb, &d);
     }
-    /* the engine torque: the first section turns at engine speed (a compliant shaft follows) */
-    int sig = -1;
-    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &dl->torque, &sig, diag);
+    int sig = -1, nsig = -1;
+    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, sp->torque, &sig, diag);
+    if (mb.st == PT_OK && sp->normal) mb.st = pt_mech_add_signal(mb.net, sp->normal, &nsig, diag);
     pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
     src.name = input_names[PT_DL_IN_ENGINE_TORQUE];
     src.signal = sig;
     int fl = 0;
     int te = mel(&mb, &src);
-    int at = mech_ratio(&mb, te, PT_MECH_FLANGE_A, 1.0, dl->sec[0].ratio, "engine_ratio", &fl);
+    int at = mech_ratio(&mb, te, PT_MECH_FLANGE_A, 1.0, c->body[0].ratio, "engine_ratio", &fl);
     mconnect(&mb, at, fl, body[0], PT_MECH_FLANGE_A);
-    for (int s = 1; s < dl->n_sec; s++) {
-        int p = dl->sec[s].first;
-        const char *cn = coupling_names[p];
-        pt_mech_element_def c;
-        if (dl->stiffness[p] > 0.0) {
-            int lash = p == POS_WHEELS && backlash_rad > 0.0;
-            c = pt_mech_element_def_default(lash ? PT_MECH_ELASTO_BACKLASH : PT_MECH_SPRING_DAMPER);
-            c.stiffness = dl->stiffness[p];
-            c.backlash = lash ? backlash_rad : 0.0;
+    for (int s = 1; s < c->n; s++) {
+        const mchain_coupling *q = &c->coup[s];
+        pt_mech_element_def d;
+        if (q->kind == MC_FRICTION) {
+            d = pt_mech_element_def_default(PT_MECH_CLUTCH);
+            d.fn_max_n = sp->capacity_nm; /* cgeo 1, mu 1: the capacity itself */
+            d.signal = nsig;
+        } else if (q->kind == MC_SPRING) {
+            int lash = strcmp(q->name, "shaft") == 0 && sp->backlash_rad > 0.0;
+            d = pt_mech_element_def_default(lash ? PT_MECH_ELASTO_BACKLASH : PT_MECH_SPRING_DAMPER);
+            d.stiffness = q->stiffness;
+            d.backlash = lash ? sp->backlash_rad : 0.0;
+            d.damping = q->damping;
         } else {
-            c = pt_mech_element_def_default(PT_MECH_DAMPER);
+            d = pt_mech_element_def_default(PT_MECH_DAMPER);
+            d.damping = q->damping;
         }
-        c.name = cn;
-        c.damping = dl->damping[p];
-        int ce = mel(&mb, &c);
-        snprintf(name, sizeof name, "%s_in", cn);
-        at = mech_ratio(&mb, body[s - 1], PT_MECH_FLANGE_B, dl->sec[s - 1].ratio, dl->k[p], name, &fl);
+        d.name = q->name;
+        int ce = mel(&mb, &d);
+        snprintf(name, sizeof name, "%s_in", q->name);
+        at = mech_ratio(&mb, body[s - 1], PT_MECH_FLANGE_B, c->body[s - 1].ratio, q->ratio, name, &fl);
         mconnect(&mb, at, fl, ce, PT_MECH_FLANGE_A);
-        snprintf(name, sizeof name, "%s_out", cn);
-        at = mech_ratio(&mb, ce, PT_MECH_FLANGE_B, dl->k[p], dl->sec[s].ratio, name, &fl);
+        snprintf(name, sizeof name, "%s_out", q->name);
+        at = mech_ratio(&mb, ce, PT_MECH_FLANGE_B, q->ratio, c->body[s].ratio, name, &fl);
         mconnect(&mb, at, fl, body[s], PT_MECH_FLANGE_A);
     }
     if (dl->road_nspm > 0.0) {
@@ -853,13 +947,193 @@ pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out
         pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_FIXED);
         g.name = "ground";
         int re = mel(&mb, &r), ge = mel(&mb, &g);
-        mconnect(&mb, body[dl->n_sec - 1], PT_MECH_FLANGE_B, re, PT_MECH_FLANGE_A);
+        mconnect(&mb, body[c->n - 1], PT_MECH_FLANGE_B, re, PT_MECH_FLANGE_A);
         mconnect(&mb, re, PT_MECH_FLANGE_B, ge, PT_MECH_FLANGE_A);
     }
+    if (mb.st == PT_OK && sp->slip0_radps != 0.0)
+        mb.st = pt_mech_set_initial(mb.net, body[0], PT_MECH_Q_W, sp->slip0_radps, diag);
     if (mb.st != PT_OK) {
         pt_mech_net_destroy(mb.net);
         return mb.st;
     }
     *out = mb.net;
     return PT_OK;
+}
+
+pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag)
+{
+    *out = NULL;
+    if (!dl->coupled[POS_WHEELS])
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "backlash_rad",
+                            "the mechanics export needs a compliant drive shaft (model shaft or full)", NULL);
+    if (!(backlash_rad >= 0.0) || !isfinite(backlash_rad))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", backlash_rad, ">= 0");
+    mchain c;
+    pt_status st = make_chain(dl, 0, &c, diag);
+    mech_spec sp = {backlash_rad, &dl->torque, 0.0, NULL, 0.0};
+    return st == PT_OK ? build_mech(dl, &c, &sp, out, diag) : st;
+}
+
+/* ---- clutch engagement -------------------------------------------------------------------- */
+
+pt_dl_engage_opts pt_dl_engage_opts_default(void)
+{
+    pt_dl_engage_opts o;
+    memset(&o, 0, sizeof o);
+    o.slip_speed_radps = pt_rpm_to_radps(1500.0);
+    o.engine_torque_nm = 50.0;
+    o.clutch_torque_nm = 150.0;
+    o.ramp_s = 0.0;
+    o.backlash_rad = 0.0;
+    o.t_end_s = 2.0;
+    o.dt_out_s = 1e-3;
+    o.rel_tol = 1e-8;
+    o.abs_tol = 1e-10;
+    return o;
+}
+
+static pt_status engage_check(const pt_dl_engage_opts *o, pt_diag *diag)
+{
+    if (!(o->slip_speed_radps > 0.0) || !isfinite(o->slip_speed_radps))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "slip_speed_radps",
+                                  "the engine must turn faster than the gearbox input", o->slip_speed_radps, "> 0");
+    if (!isfinite(o->engine_torque_nm))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine_torque_nm", "must be finite", o->engine_torque_nm,
+                                  "finite");
+    if (!(o->clutch_torque_nm > 0.0) || !isfinite(o->clutch_torque_nm))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "clutch_torque_nm", "must be positive",
+                                  o->clutch_torque_nm, "> 0");
+    if (!(o->ramp_s >= 0.0) || !isfinite(o->ramp_s))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "ramp_s", "must be >= 0", o->ramp_s, ">= 0");
+    if (!(o->backlash_rad >= 0.0) || !isfinite(o->backlash_rad))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", o->backlash_rad, ">= 0");
+    if (!(o->t_end_s > 0.0) || !isfinite(o->t_end_s))
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "t_end_s", "must be positive", o->t_end_s, "> 0");
+    if (!(o->dt_out_s > 0.0) || !(o->t_end_s / o->dt_out_s < 1e7))
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "dt_out_s", "must be positive, at most 1e7 rows",
+                                  o->dt_out_s, "> t_end / 1e7");
+    return PT_OK;
+}
+
+pt_status pt_dl_engage_net(const pt_dl *dl, const pt_dl_engage_opts *o, pt_mech_net **out, pt_diag *diag)
+{
+    *out = NULL;
+    pt_status st = engage_check(o, diag);
+    if (st != PT_OK) return st;
+    if (o->backlash_rad > 0.0 && !dl->coupled[POS_WHEELS])
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "backlash_rad",
+                            "the backlash sits in the drive shaft (model shaft or full)", NULL);
+    mchain c;
+    if ((st = make_chain(dl, 1, &c, diag)) != PT_OK) return st;
+    pt_signal_def torque = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    torque.offset = o->engine_torque_nm;
+    pt_signal_def normal = pt_signal_def_default(o->ramp_s > 0.0 ? PT_SIGNAL_RAMP : PT_SIGNAL_CONSTANT);
+    if (o->ramp_s > 0.0)
+        normal.height = 1.0, normal.duration_s = o->ramp_s;
+    else
+        normal.offset = 1.0;
+    mech_spec sp = {o->backlash_rad, &torque, o->clutch_torque_nm, &normal, o->slip_speed_radps};
+    return build_mech(dl, &c, &sp, out, diag);
+}
+
+enum { EO_CLUTCH_TAU, EO_SLIP, EO_SHAFT, EO_ACCEL, EO_ENGINE_W, EO_SPEED, EO_WHEEL_A, EO_COUNT };
+
+typedef struct engage_run {
+    const pt_dl *dl;
+    const mchain *c;
+    const pt_dl_engage_opts *o;
+    pt_dl_record_fn record;
+    void *user;
+    pt_dl_engage_result *res;
+    double t_prev, p_prev, a_prev;
+    int have_prev, have_row;
+    double t_row, a_row;
+    int clutch_el;
+} engage_run;
+
+/* the shaft torque: the shaft element's, or inside a rigid section n (T_in - J_up dw_g/dt) */
+static double engage_shaft_nm(const engage_run *r, const double *v)
+{
+    if (r->dl->coupled[POS_WHEELS]) return -v[EO_SHAFT];
+    const mchain_body *b = &r->c->body[r->c->wheel_body];
+    /* the coupling before the wheel body passes -tau onto it (at engine speed: the clutch) */
+    return r->dl->n * (-v[EO_SHAFT] - r->c->j_up_kgm2 * v[EO_WHEEL_A] / b->ratio);
+}
+
+static int engage_row(void *user, double t_s, const double *v, int side)
+{
+    engage_run *r = user;
+    pt_dl_engage_result *res = r->res;
+    /* the slip power T_c |w_rel| by the trapezoid over every row (an event's two limits too) */
+    double p = fabs(v[EO_CLUTCH_TAU] * v[EO_SLIP]);
+    if (r->have_prev && t_s > r->t_prev) res->slip_energy_j += 0.5 * (p + r->p_prev) * (t_s - r->t_prev);
+    r->t_prev = t_s, r->p_prev = p, r->have_prev = 1;
+    double ts = engage_shaft_nm(r, v);
+    if (fabs(ts) > fabs(res->peak_shaft_torque_nm)) res->peak_shaft_torque_nm = ts;
+    if (side != 0) return 0; /* the grid rows only from here */
+    double jerk = r->have_row && t_s > r->t_row ? (v[EO_ACCEL] - r->a_row) / (t_s - r->t_row) : 0.0;
+    if (fabs(jerk) > res->peak_jerk_mps3) res->peak_jerk_mps3 = fabs(jerk);
+    r->t_row = t_s, r->a_row = v[EO_ACCEL], r->have_row = 1;
+    res->rows++;
+    if (!r->record) return 0;
+    double y[PT_DL_ENGAGE_OUTPUTS] = {ts, v[EO_ACCEL], v[EO_ENGINE_W], v[EO_SPEED], -v[EO_SLIP], -v[EO_CLUTCH_TAU]};
+    return r->record(r->user, t_s, y, jerk);
+}
+
+static int engage_event(void *user, double t_s, int element, const char *from, const char *to)
+{
+    engage_run *r = user;
+    (void)from;
+    if (element != r->clutch_el) return 0;
+    r->res->n_clutch_events++;
+    if (strcmp(to, "stuck") == 0) {
+        r->res->lockup_time_s = t_s;
+        r->res->locked = 1;
+    } else {
+        r->res->locked = 0;
+    }
+    return 0;
+}
+
+pt_status pt_dl_engage(const pt_dl *dl, const pt_dl_engage_opts *o, pt_dl_record_fn record, void *user,
+                       pt_dl_engage_result *res, pt_diag *diag)
+{
+    if (!dl || !o || !res) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs a driveline, options and a result", NULL);
+    memset(res, 0, sizeof *res);
+    res->lockup_time_s = -1.0;
+    pt_mech_net *net = NULL;
+    pt_mech_model *mm = NULL;
+    mchain c;
+    pt_status st = make_chain(dl, 1, &c, diag);
+    if (st == PT_OK) st = pt_dl_engage_net(dl, o, &net, diag);
+    if (st == PT_OK) st = pt_mech_model_create(net, &mm, diag);
+    pt_mech_net_destroy(net);
+    pt_mech_output outs[EO_COUNT];
+    char name[EO_COUNT][40];
+    const mchain_body *last = &c.body[c.n - 1], *wheel = &c.body[c.wheel_body];
+    snprintf(name[EO_CLUTCH_TAU], sizeof name[0], "clutch.tau");
+    snprintf(name[EO_SLIP], sizeof name[0], "clutch.w_rel");
+    /* the shaft's torque, or the torque into the wheels' body */
+    if (dl->coupled[POS_WHEELS])
+        snprintf(name[EO_SHAFT], sizeof name[0], "shaft.tau");
+    else
+        snprintf(name[EO_SHAFT], sizeof name[0], "%s.tau", c.coup[c.wheel_body].name);
+    snprintf(name[EO_ACCEL], sizeof name[0], "%s.a", last->name);
+    snprintf(name[EO_ENGINE_W], sizeof name[0], "%s.w", c.body[0].name);
+    snprintf(name[EO_SPEED], sizeof name[0], "%s.w", last->name);
+    snprintf(name[EO_WHEEL_A], sizeof name[0], "%s.a", wheel->name);
+    for (int k = 0; st == PT_OK && k < EO_COUNT; k++) st = pt_mech_model_output(mm, name[k], &outs[k], diag);
+    if (st == PT_OK) {
+        engage_run r = {dl, &c, o, record, user, res, 0.0, 0.0, 0.0, 0, 0, 0.0, 0.0, outs[EO_CLUTCH_TAU].element};
+        pt_mech_sim_opts so = pt_mech_sim_opts_default();
+        so.t_end_s = o->t_end_s;
+        so.dt_out_s = o->dt_out_s;
+        so.rel_tol = o->rel_tol;
+        so.abs_tol = o->abs_tol;
+        pt_mech_result mr;
+        st = pt_mech_simulate(mm, &so, outs, EO_COUNT, engage_row, engage_event, &r, NULL, &mr, diag);
+        if (!res->locked) res->lockup_time_s = -1.0;
+    }
+    pt_mech_model_destroy(mm);
+    return st;
 }
