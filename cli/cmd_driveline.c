@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "pt/pt_clutch.h"
 #include "pt/pt_driveline.h"
+#include "pt/pt_mechanics_write.h"
 #include "pt/pt_plot.h"
 #include "pt/pt_units.h"
 
@@ -254,6 +255,67 @@ static int write_engage(const dl_run *r, const char *dir)
     return rc;
 }
 
+/* --export-mechanics: the tip-in network (or with --engage the engagement's) as a model file of
+ * `ptsim mechanics`, checked to load back before it is written */
+static int export_mechanics(const dl_run *r, const char *path, double t_end_s)
+{
+    pt_mech_net *net = NULL;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_status st =
+        r->engage ? pt_dl_engage_net(r->dl, &r->eng, &net, &diag) : pt_dl_mech_net(r->dl, r->backlash_rad, &net, &diag);
+    if (st != PT_OK) return cli_fail(&diag, st == PT_ERR_NO_MEMORY ? CLI_RUN_FAILED : CLI_BAD_INPUT);
+    char names[6][PT_BG_NAME_MAX + 8];
+    const char *outs[6];
+    int n = 0;
+    const char *first = r->engage ? "engine" : pt_dl_inertia_name(r->dl, 0), *last = pt_dl_inertia_name(r->dl, r->ni - 1);
+    if (pt_dl_get_kind(r->dl) == PT_DL_SHAFT || pt_dl_get_kind(r->dl) == PT_DL_FULL) snprintf(names[n++], sizeof names[0], "shaft.tau");
+    snprintf(names[n++], sizeof names[0], "%s.a", last);
+    snprintf(names[n++], sizeof names[0], "%s.w", first);
+    snprintf(names[n++], sizeof names[0], "%s.w", last);
+    if (r->engage) {
+        snprintf(names[n++], sizeof names[0], "clutch.w_rel");
+        snprintf(names[n++], sizeof names[0], "clutch.tau");
+    }
+    for (int i = 0; i < n; i++) outs[i] = names[i];
+    char title[160];
+    snprintf(title, sizeof title, "driveline %s, gear %d: %s", pt_dl_kind_name(pt_dl_get_kind(r->dl)), pt_dl_gear(r->dl) + 1,
+             r->engage ? "clutch engagement" : (r->backlash_rad > 0.0 ? "tip-in with shaft backlash" : "tip-in"));
+    pt_mech_write_opts wo = pt_mech_write_opts_default();
+    wo.name = title;
+    wo.description = "written by ptsim driveline --export-mechanics; deviations from the operating point";
+    wo.t_end_s = t_end_s;
+    wo.dt_out_s = t_end_s / 2000.0;
+    wo.rel_tol = r->engage ? r->eng.rel_tol : 1e-8;
+    wo.abs_tol = r->engage ? r->eng.abs_tol : 1e-10;
+    wo.outputs = outs;
+    wo.n_outputs = n;
+    char *text = NULL;
+    size_t len = 0;
+    st = pt_mech_write(net, &wo, &text, &len, &diag);
+    pt_mech_net_destroy(net);
+    if (st != PT_OK) return cli_fail(&diag, CLI_RUN_FAILED);
+    /* it must load back: parse and compile it */
+    pt_mech_doc *doc = NULL;
+    pt_mech_model *mm = NULL;
+    st = pt_io_mech_parse(text, len, path, ".", &doc, &diag);
+    if (st == PT_OK) st = pt_mech_doc_model(doc, &mm, &diag);
+    pt_mech_model_destroy(mm);
+    pt_mech_doc_destroy(doc);
+    int rc = CLI_OK;
+    if (st != PT_OK) {
+        rc = st == PT_ERR_NO_MEMORY ? cli_out_of_memory() : cli_fail(&diag, CLI_RUN_FAILED);
+    } else {
+        char dir[4096];
+        const char *slash = strrchr(path, '/');
+        snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
+        if (slash && slash == path) snprintf(dir, sizeof dir, "/");
+        if (pt_io_write_file(dir, slash ? slash + 1 : path, text, len, &diag) != PT_OK) rc = cli_fail(&diag, CLI_RUN_FAILED);
+    }
+    pt_free(text);
+    return rc;
+}
+
 /* ---- the summary -------------------------------------------------------------------------- */
 
 /* obj[key] = the list v[n]; the list freed when obj is NULL or cannot take it (out of memory) */
@@ -417,6 +479,7 @@ int cmd_driveline(int argc, char **argv)
     double speed_kmh = 20.0, f_min = 0.1, f_max = 100.0, tip_nm = 50.0, ramp_s = 0.1, t_end = 2.0, backlash = 0.0;
     int engage = 0;
     double engine_rpm = 1500.0, engage_torque = 50.0, clutch_nm = 0.0, clutch_ramp = 0.0;
+    const char *export_path = NULL;
     cli_option opts[] = {
         {"--model", OPT_STRING, &model_name, "rigid|clutch|shaft|full", "the driveline model (default full)", NULL},
         {"--gear", OPT_INT, &gear, "N", "the gear in use, 1 = first (default 1)", NULL},
@@ -446,13 +509,15 @@ int cmd_driveline(int argc, char **argv)
          "the clutch's sliding torque (default: the vehicle's clutch capacity)", NULL},
         {"--clutch-ramp-s", OPT_DOUBLE, &clutch_ramp, "R",
          "the clutch's normal force rises over R seconds; 0 engages at once (default 0)", NULL},
+        {"--export-mechanics", OPT_STRING, &export_path, "FILE.yaml",
+         "write the tip-in network (with --engage the engagement's) as a model file of ptsim mechanics", NULL},
     };
     static const cli_command_info info = {
         "driveline",
         "VEHICLE.yaml [--model rigid|clutch|shaft|full] [--gear N] [--speed-kmh V] [--tyre] [--modes] "
         "[--frf IN:OUT --f-min-hz A --f-max-hz B --points N] [--tip-in-nm T [--ramp-s R] [--t-end-s T]] "
         "[--backlash-rad B] [--engage [--engine-rpm N] [--engine-torque-nm T] [--clutch-torque-nm T] "
-        "[--clutch-ramp-s R]] [--json] [--out DIR]",
+        "[--clutch-ramp-s R]] [--export-mechanics FILE.yaml] [--json] [--out DIR]",
         "Driveline dynamics: torsional modes, frequency response and tip-in of the vehicle's driveline in one gear.",
         "The driveline is built from the vehicle file as a bond graph (docs/driveline.md): rigid\n"
         "(one inertia: the vehicle with the mass factor), clutch (the clutch torsional damper\n"
@@ -488,6 +553,10 @@ int cmd_driveline(int argc, char **argv)
         return dl_usage("--backlash-rad: out of range (got %g, expected 0 to 1)", backlash);
     if (backlash > 0.0 && o.kind != PT_DL_SHAFT && o.kind != PT_DL_FULL)
         return dl_usage("--backlash-rad: the backlash sits in the drive shaft: use --model shaft or full");
+    if (export_path && !engage && o.kind != PT_DL_SHAFT && o.kind != PT_DL_FULL)
+        return dl_usage("--export-mechanics: the tip-in network needs a compliant drive shaft: use --model shaft or "
+                        "full, or --engage");
+    if (export_path && !*export_path) return dl_usage("--export-mechanics: needs a file name");
     if (!(engine_rpm > 0.0) || !(engine_rpm <= 20000.0))
         return dl_usage("--engine-rpm: out of range (got %g, expected > 0 and <= 20000)", engine_rpm);
     if (!isfinite(engage_torque)) return dl_usage("--engine-torque-nm: must be finite (got %g)", engage_torque);
@@ -595,6 +664,7 @@ int cmd_driveline(int argc, char **argv)
         rc = cli_fail(&diag, diag.status == PT_ERR_SOLVER || diag.status == PT_ERR_NO_MEMORY ? CLI_RUN_FAILED : CLI_BAD_INPUT);
         goto done_dl;
     }
+    if (export_path && (rc = export_mechanics(&r, export_path, t_end)) != CLI_OK) goto done_dl;
     if (c.out_dir) {
         rc = write_modes(&r, c.out_dir);
         if (rc == CLI_OK) rc = write_frf(&r, c.out_dir);

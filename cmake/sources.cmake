@@ -96,6 +96,7 @@ set(PT_IO_SOURCES
   ${PROJECT_SOURCE_DIR}/src/io/fileio.c
   ${PROJECT_SOURCE_DIR}/src/io/gearset_yaml.c
   ${PROJECT_SOURCE_DIR}/src/io/mechanics_yaml.c
+  ${PROJECT_SOURCE_DIR}/src/io/mechanics_write.c
   ${PROJECT_SOURCE_DIR}/src/io/maps.c
   ${PROJECT_SOURCE_DIR}/src/io/outset.c
   ${PROJECT_SOURCE_DIR}/src/io/plot.c

@@ -905,8 +905,14 @@ static pt_status build_mech(const pt_dl *dl, const mchain *c, const mech_spec *s
         body[s] = mel(&mb, &d);
     }
     int sig = -1, nsig = -1;
-    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, sp->torque, &sig, diag);
-    if (mb.st == PT_OK && sp->normal) mb.st = pt_mech_add_signal(mb.net, sp->normal, &nsig, diag);
+    pt_signal_def ts = *sp->torque;
+    ts.name = "engine_torque_in";
+    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &ts, &sig, diag);
+    if (mb.st == PT_OK && sp->normal) {
+        pt_signal_def ns = *sp->normal;
+        ns.name = "clutch_normal";
+        mb.st = pt_mech_add_signal(mb.net, &ns, &nsig, diag);
+    }
     pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
     src.name = input_names[PT_DL_IN_ENGINE_TORQUE];
     src.signal = sig;
