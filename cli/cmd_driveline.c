@@ -41,6 +41,13 @@ typedef struct dl_run {
     pt_dl_engage_result er;
     double *erows;
     long n_erows, cap_erows;
+    /* the road bump (--bump-n): its own driveline and rows (ROW_WIDTH) */
+    int bump;
+    double bump_n, bump_s;
+    const char *bump_shape;
+    pt_dl_bump_result br;
+    double *brows;
+    long n_brows;
 } dl_run;
 
 #define ROW_WIDTH 6
@@ -62,16 +69,27 @@ static int dl_usage(const char *fmt, ...)
     return CLI_BAD_INPUT;
 }
 
-static int on_row(void *user, double t_s, const double *y, double jerk)
+static int put_row(double *rows, long *n, long cap, double t_s, const double *y, double jerk)
 {
-    dl_run *r = user;
-    if (r->n_rows == r->cap_rows) return 1; /* sized for every row up front: cannot happen */
-    double *row = r->rows + (size_t)r->n_rows * ROW_WIDTH;
+    if (*n == cap) return 1; /* sized for every row up front: cannot happen */
+    double *row = rows + (size_t)*n * ROW_WIDTH;
     row[0] = t_s;
     memcpy(row + 1, y, PT_DL_OUTPUT_COUNT_ * sizeof *y);
     row[5] = jerk;
-    r->n_rows++;
+    (*n)++;
     return 0;
+}
+
+static int on_row(void *user, double t_s, const double *y, double jerk)
+{
+    dl_run *r = user;
+    return put_row(r->rows, &r->n_rows, r->cap_rows, t_s, y, jerk);
+}
+
+static int on_bump_row(void *user, double t_s, const double *y, double jerk)
+{
+    dl_run *r = user;
+    return put_row(r->brows, &r->n_brows, r->cap_rows, t_s, y, jerk);
 }
 
 #define EROW_WIDTH (1 + PT_DL_ENGAGE_OUTPUTS)
@@ -174,31 +192,31 @@ static int write_frf(const dl_run *r, const char *dir)
     return rc;
 }
 
-static int write_tip(const dl_run *r, const char *dir)
+/* a response's rows (ROW_WIDTH) as STEM.csv and the plot STEM */
+static int write_response(const double *rows, long n_rows, const char *dir, const char *stem, const char *title)
 {
     pt_strbuf sb;
     pt_strbuf_init(&sb);
     pt_strbuf_append(&sb, "time_s,shaft_torque_nm,vehicle_accel_mps2,engine_speed_radps,vehicle_speed_mps,jerk_mps3\n");
-    for (long i = 0; i < r->n_rows; i++) {
-        const double *row = r->rows + (size_t)i * ROW_WIDTH;
+    for (long i = 0; i < n_rows; i++) {
+        const double *row = rows + (size_t)i * ROW_WIDTH;
         pt_strbuf_printf(&sb, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", row[0], row[1], row[2], row[3], row[4], row[5]);
     }
-    int rc = cli_write_output(dir, "tip_in.csv", &sb);
+    char csv[64];
+    snprintf(csv, sizeof csv, "%s.csv", stem);
+    int rc = cli_write_output(dir, csv, &sb);
     pt_strbuf_free(&sb);
-    if (rc != CLI_OK || r->n_rows < 2) return rc;
-    int n = (int)r->n_rows;
+    if (rc != CLI_OK || n_rows < 2) return rc;
+    int n = (int)n_rows;
     double *cols = pt_malloc(4 * (size_t)n * sizeof *cols);
     if (!cols) return cli_out_of_memory();
     for (int k = 0; k < 4; k++)
-        for (int i = 0; i < n; i++) cols[(size_t)k * (size_t)n + (size_t)i] = r->rows[(size_t)i * ROW_WIDTH + (size_t)k];
+        for (int i = 0; i < n; i++) cols[(size_t)k * (size_t)n + (size_t)i] = rows[(size_t)i * ROW_WIDTH + (size_t)k];
     pt_plot_series s[3] = {{cols, cols + n, n, NULL, PT_PLOT_LINE, 0},
                            {cols, cols + 2 * (size_t)n, n, NULL, PT_PLOT_LINE, 0},
                            {cols, cols + 3 * (size_t)n, n, NULL, PT_PLOT_LINE, 0}};
     const int panel[3] = {0, 1, 2};
     const char *const labels[3] = {"shaft torque [N m]", "acceleration [m/s^2]", "engine speed [rad/s]"};
-    char title[128];
-    snprintf(title, sizeof title, "Tip-in: %.4g N m %s%s", r->tip_nm, r->ramp_s > 0.0 ? "ramp" : "step",
-             r->backlash_rad > 0.0 ? ", shaft backlash" : "");
     pt_plot_spec sp = {0};
     sp.title = title;
     sp.x_label = "time [s]";
@@ -207,9 +225,21 @@ static int write_tip(const dl_run *r, const char *dir)
     sp.n_panels = 3;
     sp.series_panel = panel;
     sp.panel_labels = labels;
-    rc = cli_write_plot(dir, "tip_in", &sp);
+    rc = cli_write_plot(dir, stem, &sp);
     pt_free(cols);
     return rc;
+}
+
+static int write_tip(const dl_run *r, const char *dir)
+{
+    char title[128];
+    snprintf(title, sizeof title, "Tip-in: %.4g N m %s%s", r->tip_nm, r->ramp_s > 0.0 ? "ramp" : "step",
+             r->backlash_rad > 0.0 ? ", shaft backlash" : "");
+    int rc = write_response(r->rows, r->n_rows, dir, "tip_in", title);
+    if (rc != CLI_OK || !r->bump) return rc;
+    snprintf(title, sizeof title, "Road bump: %.4g N %s over %.4g s%s", r->bump_n, r->bump_shape, r->bump_s,
+             r->backlash_rad > 0.0 ? ", shaft backlash" : "");
+    return write_response(r->brows, r->n_brows, dir, "bump", title);
 }
 
 static int write_engage(const dl_run *r, const char *dir)
@@ -384,6 +414,21 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
         cJSON_AddNullToObject(o, "settling_time_s");
     cJSON_AddBoolToObject(o, "settled", r->tip.settled);
     cli_json_number(o, "peak_jerk_mps3", r->tip.peak_jerk_mps3);
+    if (r->bump) {
+        cJSON *b = cJSON_AddObjectToObject(o, "bump");
+        cJSON_AddStringToObject(b, "shape", r->bump_shape);
+        cli_json_number(b, "force_n", r->bump_n);
+        cli_json_number(b, "duration_s", r->bump_s);
+        cli_json_number(b, "peak_shaft_torque_nm", r->br.peak_shaft_torque_nm);
+        cli_json_number(b, "peak_dynamic_torque_nm", r->br.peak_dynamic_torque_nm);
+        if (r->br.settled)
+            cli_json_number(b, "settling_time_s", r->br.settling_time_s);
+        else
+            cJSON_AddNullToObject(b, "settling_time_s");
+        cJSON_AddBoolToObject(b, "settled", r->br.settled);
+        cli_json_number(b, "peak_accel_mps2", r->br.peak_accel_mps2);
+        cli_json_number(b, "peak_jerk_mps3", r->br.peak_jerk_mps3);
+    }
     if (r->engage) {
         cJSON *e = cJSON_AddObjectToObject(o, "engage");
         cli_json_number(e, "slip_speed_radps", r->eng.slip_speed_radps);
@@ -444,6 +489,16 @@ static void print_text(const dl_run *r, const char *path, const char *model_name
     else
         printf("  not settled within 2 %% by %.4g s (a longer --t-end-s), peak jerk %.5g m/s^3\n",
                r->tip.settling_time_s, r->tip.peak_jerk_mps3);
+    if (r->bump) {
+        printf("road bump %.4g N %s over %.4g s:\n  peak shaft torque %.6g N m (dynamic part %.6g N m), peak "
+               "acceleration %.5g m/s^2, peak jerk %.5g m/s^3\n",
+               r->bump_n, r->bump_shape, r->bump_s, r->br.peak_shaft_torque_nm, r->br.peak_dynamic_torque_nm,
+               r->br.peak_accel_mps2, r->br.peak_jerk_mps3);
+        if (r->br.settled)
+            printf("  settling time (2 %% of the dynamic peak) %.4g s\n", r->br.settling_time_s);
+        else
+            printf("  not settled within 2 %% of the dynamic peak by %.4g s (a longer --t-end-s)\n", r->br.settling_time_s);
+    }
     if (r->engage) {
         printf("clutch engagement (mechanics engine): %.4g rad/s of slip, clutch %.4g N m%s, engine %.4g N m:\n",
                r->eng.slip_speed_radps, r->eng.clutch_torque_nm, r->eng.ramp_s > 0.0 ? " (ramped)" : "",
@@ -479,7 +534,8 @@ int cmd_driveline(int argc, char **argv)
     double speed_kmh = 20.0, f_min = 0.1, f_max = 100.0, tip_nm = 50.0, ramp_s = 0.1, t_end = 2.0, backlash = 0.0;
     int engage = 0;
     double engine_rpm = 1500.0, engage_torque = 50.0, clutch_nm = 0.0, clutch_ramp = 0.0;
-    const char *export_path = NULL;
+    const char *export_path = NULL, *bump_shape = "half-sine";
+    double bump_n = 0.0, bump_s = 0.1;
     cli_option opts[] = {
         {"--model", OPT_STRING, &model_name, "rigid|clutch|shaft|full", "the driveline model (default full)", NULL},
         {"--gear", OPT_INT, &gear, "N", "the gear in use, 1 = first (default 1)", NULL},
@@ -509,6 +565,10 @@ int cmd_driveline(int argc, char **argv)
          "the clutch's sliding torque (default: the vehicle's clutch capacity)", NULL},
         {"--clutch-ramp-s", OPT_DOUBLE, &clutch_ramp, "R",
          "the clutch's normal force rises over R seconds; 0 engages at once (default 0)", NULL},
+        {"--bump-n", OPT_DOUBLE, &bump_n, "F",
+         "also simulate a road bump: a force F at the tyres resisting the motion (0: none; default 0)", NULL},
+        {"--bump-s", OPT_DOUBLE, &bump_s, "D", "the bump's duration (default 0.1)", NULL},
+        {"--bump-shape", OPT_STRING, &bump_shape, "half-sine|pulse", "the bump's shape (default half-sine)", NULL},
         {"--export-mechanics", OPT_STRING, &export_path, "FILE.yaml",
          "write the tip-in network (with --engage the engagement's) as a model file of ptsim mechanics", NULL},
     };
@@ -517,7 +577,7 @@ int cmd_driveline(int argc, char **argv)
         "VEHICLE.yaml [--model rigid|clutch|shaft|full] [--gear N] [--speed-kmh V] [--tyre] [--modes] "
         "[--frf IN:OUT --f-min-hz A --f-max-hz B --points N] [--tip-in-nm T [--ramp-s R] [--t-end-s T]] "
         "[--backlash-rad B] [--engage [--engine-rpm N] [--engine-torque-nm T] [--clutch-torque-nm T] "
-        "[--clutch-ramp-s R]] [--export-mechanics FILE.yaml] [--json] [--out DIR]",
+        "[--clutch-ramp-s R]] [--bump-n F [--bump-s D] [--bump-shape half-sine|pulse]] [--export-mechanics FILE.yaml] [--json] [--out DIR]",
         "Driveline dynamics: torsional modes, frequency response and tip-in of the vehicle's driveline in one gear.",
         "The driveline is built from the vehicle file as a bond graph (docs/driveline.md): rigid\n"
         "(one inertia: the vehicle with the mass factor), clutch (the clutch torsional damper\n"
@@ -529,7 +589,8 @@ int cmd_driveline(int argc, char **argv)
         "summary.json, modes.csv and mode_shapes (.svg, .png), frf.csv and bode (.svg, .png),\n"
         "tip_in.csv and tip_in (.svg, .png). --engage adds a clutch engagement simulated with\n"
         "friction on the mechanics engine (lock-up time, slip energy, peak shaft torque and jerk;\n"
-        "engage.csv and engage (.svg, .png)).",
+        "engage.csv and engage (.svg, .png)). --bump-n adds the response to a road bump through the\n"
+        "linear model (bump.csv and bump (.svg, .png)).",
         1, 1};
     cli_common c;
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
@@ -557,6 +618,14 @@ int cmd_driveline(int argc, char **argv)
         return dl_usage("--export-mechanics: the tip-in network needs a compliant drive shaft: use --model shaft or "
                         "full, or --engage");
     if (export_path && !*export_path) return dl_usage("--export-mechanics: needs a file name");
+    pt_dl_bump_shape shape = PT_DL_BUMP_HALF_SINE;
+    if (strcmp(bump_shape, "pulse") == 0)
+        shape = PT_DL_BUMP_PULSE;
+    else if (strcmp(bump_shape, "half-sine") != 0)
+        return dl_usage("--bump-shape: unknown shape '%s' (expected half-sine or pulse)", cli_esc(bump_shape));
+    if (!isfinite(bump_n) || fabs(bump_n) > 1e7) return dl_usage("--bump-n: out of range (got %g, expected |F| <= 1e7)", bump_n);
+    if (!(bump_s > 0.0) || !(bump_s <= 100.0))
+        return dl_usage("--bump-s: out of range (got %g, expected > 0 and <= 100)", bump_s);
     if (!(engine_rpm > 0.0) || !(engine_rpm <= 20000.0))
         return dl_usage("--engine-rpm: out of range (got %g, expected > 0 and <= 20000)", engine_rpm);
     if (!isfinite(engage_torque)) return dl_usage("--engine-torque-nm: must be finite (got %g)", engage_torque);
@@ -587,6 +656,7 @@ int cmd_driveline(int argc, char **argv)
     if (ramp_s > 0.0) o.engine_torque.duration_s = ramp_s;
     r.tip_nm = tip_nm, r.ramp_s = ramp_s, r.backlash_rad = backlash;
     r.engage = engage;
+    r.bump = bump_n != 0.0, r.bump_n = bump_n, r.bump_s = bump_s, r.bump_shape = bump_shape;
     if (engage) {
         r.eng = pt_dl_engage_opts_default();
         /* the gearbox input turns at n v / r at the operating speed: the engine's slip above it */
@@ -644,11 +714,12 @@ int cmd_driveline(int argc, char **argv)
     to.backlash_rad = backlash;
     r.cap_rows = (long)floor(to.t_end_s / to.dt_out_s + 1e-9) + 2;
     r.rows = pt_malloc((size_t)r.cap_rows * ROW_WIDTH * sizeof *r.rows);
+    if (r.bump) r.brows = pt_malloc((size_t)r.cap_rows * ROW_WIDTH * sizeof *r.brows);
     if (engage) {
         r.cap_erows = (long)floor(r.eng.t_end_s / r.eng.dt_out_s + 1e-9) + 2;
         r.erows = pt_malloc((size_t)r.cap_erows * EROW_WIDTH * sizeof *r.erows);
     }
-    if (!r.f_hz || !r.rows || (engage && !r.erows)) {
+    if (!r.f_hz || !r.rows || (engage && !r.erows) || (r.bump && !r.brows)) {
         rc = cli_out_of_memory();
         goto done_dl;
     }
@@ -658,6 +729,21 @@ int cmd_driveline(int argc, char **argv)
         pt_dl_tip_in(dl, &to, on_row, &r, &r.tip, &diag) != PT_OK) {
         rc = cli_fail(&diag, CLI_RUN_FAILED);
         goto done_dl;
+    }
+    if (r.bump) {
+        /* the same driveline with the engine torque held and the bump in the road load */
+        double bt[PT_DL_BUMP_POINTS], by[PT_DL_BUMP_POINTS];
+        pt_dl_opts bo = o;
+        bo.engine_torque = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+        bo.road_load = pt_dl_bump_signal(shape, bump_n, bump_s, 0.0, bt, by);
+        pt_dl *bdl = NULL;
+        pt_status bst = pt_dl_create(model, &bo, &bdl, &diag);
+        if (bst == PT_OK) bst = pt_dl_bump(bdl, &to, on_bump_row, &r, &r.br, &diag);
+        pt_dl_destroy(bdl);
+        if (bst != PT_OK) {
+            rc = cli_fail(&diag, CLI_RUN_FAILED);
+            goto done_dl;
+        }
     }
     if (engage && pt_dl_engage(dl, &r.eng, on_engage_row, &r, &r.er, &diag) != PT_OK) {
         pt_vehicle_doc_locate(doc, &diag);
@@ -679,11 +765,13 @@ int cmd_driveline(int argc, char **argv)
             printf("wrote %s/summary.json, modes.csv, %sfrf.csv, bode (.svg, .png), tip_in.csv, tip_in (.svg, .png)%s\n",
                    cli_esc(c.out_dir), r.ni > 1 ? "mode_shapes (.svg, .png), " : "",
                    engage ? ", engage.csv, engage (.svg, .png)" : "");
+        if (c.out_dir && r.bump) printf("wrote %s/bump.csv, bump (.svg, .png)\n", cli_esc(c.out_dir));
     }
 done_dl:
     pt_free(r.f_hz);
     pt_free(r.rows);
     pt_free(r.erows);
+    pt_free(r.brows);
     pt_dl_destroy(dl);
 done:
     pt_model_destroy(model);

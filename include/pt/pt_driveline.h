@@ -75,9 +75,11 @@ typedef struct pt_dl_opts {
                                   * wheels and the body (needs speed_mps > 0) */
     pt_signal_def engine_torque; /* the engine torque over time for pt_dl_tip_in (constant 0 by
                                   * default: a step or ramp of the tip-in torque) */
+    pt_signal_def road_load;     /* the road-load input over time, N resisting at the body (constant
+                                  * 0 by default; a bump: pt_dl_bump_signal). Tables are copied */
 } pt_dl_opts;
 
-/* rigid, gear 0, 20 km/h, no tyre slip, engine torque constant 0. */
+/* rigid, gear 0, 20 km/h, no tyre slip, engine torque and road load constant 0. */
 PT_API pt_dl_opts pt_dl_opts_default(void);
 
 typedef struct pt_dl pt_dl;
@@ -213,6 +215,37 @@ PT_API pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *opts, pt_dl
  * field "backlash_rad"), PT_ERR_OUT_OF_RANGE (backlash_rad < 0), the mechanics engine's
  * errors. */
 PT_API pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag);
+
+/* ---- road bump ---------------------------------------------------------------------------- */
+
+/* A bump: a force at the tyres resisting the motion, a half-sine F sin(pi (t - t0) / D) over
+ * D (sampled at PT_DL_BUMP_POINTS points and linear between them, a table the exact route
+ * follows exactly; the sampling departs from the sine by at most F (pi / 40)^2 / 8 = 0.08 % of
+ * F) or a rectangular pulse of F over D (PT_SIGNAL_PULSE with one period). */
+typedef enum pt_dl_bump_shape { PT_DL_BUMP_HALF_SINE = 0, PT_DL_BUMP_PULSE } pt_dl_bump_shape;
+#define PT_DL_BUMP_POINTS 41
+
+/* The road-load signal of a bump starting at start_s; table_t_s and table_y (PT_DL_BUMP_POINTS
+ * each) hold the half-sine's points until pt_dl_create has copied them. */
+PT_API pt_signal_def pt_dl_bump_signal(pt_dl_bump_shape shape, double force_n, double duration_s, double start_s,
+                                       double *table_t_s, double *table_y);
+
+typedef struct pt_dl_bump_result {
+    double peak_shaft_torque_nm;   /* the shaft torque (a deviation) of the largest modulus, signed */
+    double peak_dynamic_torque_nm; /* the largest T_s - T_qs (the quasi-static torque of
+                                    * pt_dl_tip_result with the road force in a_qs), signed */
+    double settling_time_s;        /* the first row time after which |T_s - T_qs| stays within
+                                    * 2 % of |peak_dynamic_torque_nm| */
+    int settled;                   /* 1 when the last row is inside that band */
+    double peak_accel_mps2;        /* the body's acceleration of the largest modulus, signed */
+    double peak_jerk_mps3;
+    long rows;
+} pt_dl_bump_result;
+
+/* The response to the driveline's input signals (a bump in road_load, usually with a constant
+ * engine torque) by the route of opts, as pt_dl_tip_in, with the bump's figures. */
+PT_API pt_status pt_dl_bump(const pt_dl *dl, const pt_dl_tip_opts *opts, pt_dl_record_fn record, void *user,
+                            pt_dl_bump_result *result, pt_diag *diag);
 
 /* ---- clutch engagement -------------------------------------------------------------------- */
 

@@ -729,6 +729,106 @@ static void test_engage_full(void **state)
     pt_model_destroy(m);
 }
 
+/* a rectangular road-force pulse F over D on the rigid driveline parked (no road resistance):
+ * the body decelerates at F / (m gamma) during it and ends F D / (m gamma) slower, and the shaft
+ * carries the torque that decelerates the engine and gearbox, n (0 - J_up n a / r) =
+ * n^2 J_up F / (r m gamma); the pulse's edges lie between the rows (the exact route cuts its
+ * steps there), and the route is exact for the steps (to rounding: 1e-12) */
+static int last_speed(void *user, double t_s, const double *y, double jerk)
+{
+    (void)t_s, (void)jerk;
+    *(double *)user = y[PT_DL_OUT_VEHICLE_SPEED];
+    return 0;
+}
+
+static void test_bump_rigid_pulse(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    double f = 800.0, dur = 0.05043;
+    pt_dl_opts o = pt_dl_opts_default();
+    o.speed_mps = 0.0;
+    o.road_load = pt_dl_bump_signal(PT_DL_BUMP_PULSE, f, dur, 0.10031, NULL, NULL);
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    pt_dl_tip_opts t = pt_dl_tip_opts_default();
+    t.t_end_s = 0.5;
+    pt_dl_bump_result r;
+    double v_end = 0.0;
+    assert_int_equal(pt_dl_bump(dl, &t, last_speed, &v_end, &r, NULL), PT_OK);
+    double meff = pt_dl_inertia_value(dl, 0), n = pt_dl_overall_ratio(dl);
+    double jup = d.engine.inertia_kgm2 + pti_gear_inertia_kgm2(&d.transmission, 0);
+    assert_rel(r.peak_accel_mps2, -f / meff, 1e-12);
+    assert_rel(v_end, -f * dur / meff, 1e-12);
+    assert_rel(r.peak_shaft_torque_nm, n * n * jup * f / (d.tyres.rolling_radius_m * meff), 1e-12);
+    /* rigid: the shaft follows its quasi-static torque exactly, nothing dynamic to settle */
+    assert_true(fabs(r.peak_dynamic_torque_nm) < 1e-9 * fabs(r.peak_shaft_torque_nm));
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+typedef struct bump_rows {
+    int n;
+    double t[3100], ts[3100];
+} bump_rows;
+
+static int bump_row(void *user, double t_s, const double *y, double jerk)
+{
+    (void)jerk;
+    bump_rows *b = user;
+    if (b->n < 3100) b->t[b->n] = t_s, b->ts[b->n] = y[PT_DL_OUT_SHAFT_TORQUE], b->n++;
+    return 0;
+}
+
+/* a half-sine bump on the full model at 40 km/h: the exact route, the bond graph's DP5 and the
+ * mechanics engine (the road force a source through a gear of -1) give the same shaft torque,
+ * to 1e-6 of its peak (the two integrators at rel_tol 1e-10); the bump excites the shuffle, so
+ * the shaft swings well past its quasi-static torque */
+static void test_bump_three_routes(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    double tt[PT_DL_BUMP_POINTS], ty[PT_DL_BUMP_POINTS];
+    pt_dl_opts o = pt_dl_opts_default();
+    o.kind = PT_DL_FULL;
+    o.speed_mps = 40.0 / 3.6;
+    o.road_load = pt_dl_bump_signal(PT_DL_BUMP_HALF_SINE, 1500.0, 0.08, 0.05, tt, ty);
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    memset(tt, 0, sizeof tt); /* the driveline holds its own copy */
+    static bump_rows b[3];
+    pt_dl_bump_result r[3];
+    pt_dl_sim_method how[3] = {PT_DL_SIM_EXACT, PT_DL_SIM_BONDGRAPH, PT_DL_SIM_MECHANICS};
+    for (int k = 0; k < 3; k++) {
+        pt_dl_tip_opts t = pt_dl_tip_opts_default();
+        t.t_end_s = 3.0;
+        t.method = how[k];
+        t.rel_tol = 1e-10;
+        t.abs_tol = 1e-12;
+        b[k].n = 0;
+        pt_diag diag;
+        pt_diag_clear(&diag);
+        pt_status st = pt_dl_bump(dl, &t, bump_row, &b[k], &r[k], &diag);
+        if (st != PT_OK) fail_msg("bump %d: %s: %s", k, diag.field, diag.reason ? diag.reason : "");
+    }
+    double peak = fabs(r[0].peak_shaft_torque_nm);
+    assert_true(peak > 1.0);
+    for (int k = 1; k < 3; k++) {
+        assert_int_equal(b[k].n, b[0].n);
+        for (int i = 0; i < b[0].n; i++) {
+            assert_near(b[k].t[i], b[0].t[i], 1e-12);
+            assert_near(b[k].ts[i], b[0].ts[i], 1e-6 * peak);
+        }
+    }
+    /* the light shuffle damping of this car (4 and 25 N m s/rad) rings beyond 3 s: not settled */
+    assert_true(!r[0].settled && r[0].settling_time_s == 3.0);
+    assert_true(fabs(r[0].peak_dynamic_torque_nm) > 0.1 * peak);
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -740,7 +840,8 @@ int main(void)
         cmocka_unit_test(test_backlash),             cmocka_unit_test(test_exact_vs_simulation),
         cmocka_unit_test(test_discretize),           cmocka_unit_test(test_rigid_shaft_torque),
         cmocka_unit_test(test_tyre_two_masses),      cmocka_unit_test(test_engage_rigid_closed_form),
-        cmocka_unit_test(test_engage_full),
+        cmocka_unit_test(test_engage_full),          cmocka_unit_test(test_bump_rigid_pulse),
+        cmocka_unit_test(test_bump_three_routes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -65,7 +65,8 @@ struct pt_dl {
     double damping[DL_POS];     /* N m s/rad; the tyre's N s/m */
     int n_sec;
     dl_section sec[DL_POS];
-    pt_signal_def torque;
+    pt_signal_def torque, road; /* the two inputs' signals (tables: copies in tables) */
+    double *tables;
     pt_bg_model *bg;
     int ns;
     int in_col[PT_DL_INPUT_COUNT_]; /* the bond graph's input index of each input */
@@ -128,6 +129,7 @@ pt_dl_opts pt_dl_opts_default(void)
     o.speed_mps = 20.0 * PT_MPS_PER_KMH;
     o.tyre_slip = 0;
     o.engine_torque = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    o.road_load = pt_signal_def_default(PT_SIGNAL_CONSTANT);
     return o;
 }
 
@@ -260,13 +262,14 @@ static int el(builder *bl, pt_bg_kind kind, const char *name, double parameter)
 
 static int el_source(builder *bl, const char *name, const pt_signal_def *signal)
 {
+    /* the field of a bad signal: the option that gave it */
     if (bl->st != PT_OK) return -1;
     pt_bg_element_def d = pt_bg_element_def_default(PT_BG_SE);
     d.name = name;
     d.input = *signal;
     int k = -1;
     bl->st = pt_bg_add_element(bl->g, &d, &k, bl->diag);
-    if (bl->st != PT_OK) pt_diag_prefix_field(bl->diag, "engine_torque");
+    if (bl->st != PT_OK) pt_diag_prefix_field(bl->diag, name);
     return k;
 }
 
@@ -322,8 +325,7 @@ static void build_graph(const pt_dl *dl, builder *bl)
     }
     int last = w[dl->n_sec - 1];
     bond(bl, last, el(bl, PT_BG_R, "road", dl->road_nspm));
-    pt_signal_def zero = pt_signal_def_default(PT_SIGNAL_CONSTANT);
-    int rl = el_source(bl, input_names[PT_DL_IN_ROAD_LOAD], &zero);
+    int rl = el_source(bl, input_names[PT_DL_IN_ROAD_LOAD], &dl->road);
     bond_ratio(bl, rl, last, -1.0, "road_sign");
 }
 
@@ -407,6 +409,30 @@ pt_status pt_dl_create(const pt_model *model, const pt_dl_opts *opts, pt_dl **ou
     pt_dl *dl = pt_calloc(1, sizeof *dl);
     if (!dl) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     dl->torque = opts->engine_torque;
+    dl->road = opts->road_load;
+    /* the tables of the signals: copies the driveline owns (the breaks of the exact route) */
+    size_t nt = (dl->torque.kind == PT_SIGNAL_TABLE && dl->torque.n_points > 0 ? (size_t)dl->torque.n_points : 0);
+    size_t nr = (dl->road.kind == PT_SIGNAL_TABLE && dl->road.n_points > 0 ? (size_t)dl->road.n_points : 0);
+    if (nt + nr > 0) {
+        if ((nt && (!dl->torque.table_t_s || !dl->torque.table_y)) || (nr && (!dl->road.table_t_s || !dl->road.table_y))) {
+            pt_free(dl);
+            return pt_diag_fail(diag, PT_ERR_INVALID_ARG, nt ? "engine_torque" : "road_load", "a table needs its points", NULL);
+        }
+        dl->tables = pt_malloc(2 * (nt + nr) * sizeof *dl->tables);
+        if (!dl->tables) {
+            pt_free(dl);
+            return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+        }
+        double *q = dl->tables;
+        if (nt) {
+            memcpy(q, dl->torque.table_t_s, nt * sizeof *q), memcpy(q + nt, dl->torque.table_y, nt * sizeof *q);
+            dl->torque.table_t_s = q, dl->torque.table_y = q + nt, q += 2 * nt;
+        }
+        if (nr) {
+            memcpy(q, dl->road.table_t_s, nr * sizeof *q), memcpy(q + nr, dl->road.table_y, nr * sizeof *q);
+            dl->road.table_t_s = q, dl->road.table_y = q + nr;
+        }
+    }
     pt_status st = parameters(dl, model, opts, diag);
     builder bl = {NULL, diag, PT_OK};
     if (st == PT_OK) st = pt_bg_graph_create(&bl.g, diag);
@@ -446,6 +472,7 @@ void pt_dl_destroy(pt_dl *dl)
     pt_bg_model_destroy(dl->bg);
     pt_free(dl->a);
     pt_free(dl->xout);
+    pt_free(dl->tables);
     pt_free(dl);
 }
 
@@ -534,13 +561,18 @@ typedef struct tip_run {
     double *torque, *t_qs; /* per row: the shaft torque and the quasi-static one */
     long n, cap;
     double peak_jerk, a_prev, t_prev, dt;
+    double peak_accel; /* of the largest modulus, with its sign */
 } tip_run;
 
 /* du/dt of the engine torque signal (a ramp's slope inside it; a step's jump is not counted) */
-static double torque_rate(const pt_signal_def *s, double t_s)
+static double signal_rate(const pt_signal_def *s, double t_s)
 {
     if (s->kind == PT_SIGNAL_RAMP && t_s > s->start_s && t_s < s->start_s + s->duration_s)
         return s->height / s->duration_s;
+    if (s->kind == PT_SIGNAL_TABLE)
+        for (int i = 0; i + 1 < s->n_points; i++)
+            if (t_s > s->table_t_s[i] && t_s < s->table_t_s[i + 1])
+                return (s->table_y[i + 1] - s->table_y[i]) / (s->table_t_s[i + 1] - s->table_t_s[i]);
     return 0.0;
 }
 
@@ -553,9 +585,9 @@ static void dl_inputs(const pt_dl *dl, double t_s, double *u)
 }
 
 /* the rigid driveline's shaft torque at engine torque te and vehicle speed v (pt_dl_tip_result) */
-static double quasi_static_nm(const pt_dl *dl, double te_nm, double v_mps)
+static double quasi_static_nm(const pt_dl *dl, double te_nm, double f_road_n, double v_mps)
 {
-    double a = (dl->n * te_nm / dl->radius_m - dl->road_nspm * v_mps) / dl->m_eff_kg;
+    double a = (dl->n * te_nm / dl->radius_m - f_road_n - dl->road_nspm * v_mps) / dl->m_eff_kg;
     return dl->n * (te_nm - (dl->j[POS_ENGINE] + dl->j[POS_GEARBOX]) * dl->n * a / dl->radius_m);
 }
 
@@ -565,10 +597,11 @@ static int tip_row(tip_run *r, double t_s, const double *y, double jerk)
         double u[PT_DL_INPUT_COUNT_];
         dl_inputs(r->dl, t_s, u);
         r->torque[r->n] = y[PT_DL_OUT_SHAFT_TORQUE];
-        r->t_qs[r->n] = quasi_static_nm(r->dl, u[PT_DL_IN_ENGINE_TORQUE], y[PT_DL_OUT_VEHICLE_SPEED]);
+        r->t_qs[r->n] = quasi_static_nm(r->dl, u[PT_DL_IN_ENGINE_TORQUE], u[PT_DL_IN_ROAD_LOAD], y[PT_DL_OUT_VEHICLE_SPEED]);
         r->n++;
     }
     if (fabs(jerk) > r->peak_jerk) r->peak_jerk = fabs(jerk);
+    if (fabs(y[PT_DL_OUT_VEHICLE_ACCEL]) > fabs(r->peak_accel)) r->peak_accel = y[PT_DL_OUT_VEHICLE_ACCEL];
     return r->record ? r->record(r->user, t_s, y, jerk) : 0;
 }
 
@@ -586,7 +619,8 @@ static int linear_row(tip_run *r, double t_s, const double *x)
         y[o] = v;
     }
     const double *ca = dl->c + (size_t)PT_DL_OUT_VEHICLE_ACCEL * n;
-    double jerk = dl->d[PT_DL_OUT_VEHICLE_ACCEL * PT_DL_INPUT_COUNT_ + PT_DL_IN_ENGINE_TORQUE] * torque_rate(&dl->torque, t_s);
+    const double *da = dl->d + PT_DL_OUT_VEHICLE_ACCEL * PT_DL_INPUT_COUNT_;
+    double jerk = da[PT_DL_IN_ENGINE_TORQUE] * signal_rate(&dl->torque, t_s) + da[PT_DL_IN_ROAD_LOAD] * signal_rate(&dl->road, t_s);
     for (size_t i = 0; i < n; i++) {
         if (ca[i] == 0.0) continue;
         double xd = 0.0;
@@ -600,12 +634,41 @@ static int linear_row(tip_run *r, double t_s, const double *x)
 /* the bond graph's simulation hands over the states (p, q) as its outputs */
 static int bg_row(void *user, double t_s, const double *x) { return linear_row(user, t_s, x); }
 
-/* the breaks of the engine torque signal (a step's start, a ramp's start and end) */
-static int torque_breaks(const pt_signal_def *s, double *breaks)
+/* the most breaks signal_breaks gives a signal before t_end */
+static size_t signal_break_cap(const pt_signal_def *s, double t_end_s)
+{
+    if (s->kind == PT_SIGNAL_TABLE) return (size_t)(s->n_points > 0 ? s->n_points : 0);
+    if (s->kind == PT_SIGNAL_PULSE && s->period_s > 0.0) return 2 * (size_t)(fmax(0.0, (t_end_s - s->start_s) / s->period_s) + 2.0);
+    return 2;
+}
+
+/* the breaks of a signal before t_end, where it stops being linear: a step's start, a ramp's
+ * start and end, a pulse's edges, a table's points */
+static int signal_breaks(const pt_signal_def *s, double t_end_s, double *breaks)
 {
     int n = 0;
     if (s->kind == PT_SIGNAL_STEP || s->kind == PT_SIGNAL_RAMP) breaks[n++] = s->start_s;
     if (s->kind == PT_SIGNAL_RAMP) breaks[n++] = s->start_s + s->duration_s;
+    if (s->kind == PT_SIGNAL_TABLE)
+        for (int i = 0; i < s->n_points; i++) breaks[n++] = s->table_t_s[i];
+    if (s->kind == PT_SIGNAL_PULSE && s->period_s > 0.0)
+        for (double t0 = s->start_s; t0 < t_end_s; t0 += s->period_s) {
+            breaks[n++] = t0;
+            breaks[n++] = t0 + s->period_s * s->width_pct / 100.0;
+        }
+    return n;
+}
+
+/* the breaks of both inputs, sorted */
+static int input_breaks(const pt_dl *dl, double t_end_s, double *breaks)
+{
+    int n = signal_breaks(&dl->torque, t_end_s, breaks);
+    n += signal_breaks(&dl->road, t_end_s, breaks + n);
+    for (int i = 1; i < n; i++) /* insertion sort: a handful, or a table's already sorted points */
+        for (int j = i; j > 0 && breaks[j - 1] > breaks[j]; j--) {
+            double x = breaks[j];
+            breaks[j] = breaks[j - 1], breaks[j - 1] = x;
+        }
     return n;
 }
 
@@ -631,13 +694,14 @@ static void exact_step(const pt_dl *dl, double t0, double t1, double *x, const d
 static pt_status exact_simulate(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run *r, pt_diag *diag)
 {
     size_t n = (size_t)dl->ns, m = PT_DL_INPUT_COUNT_;
-    size_t need = 2 * (n * n + 2 * n * m) + 2 * n + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_);
+    size_t nbc = signal_break_cap(&dl->torque, o->t_end_s) + signal_break_cap(&dl->road, o->t_end_s);
+    size_t need = 2 * (n * n + 2 * n * m) + 2 * n + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_) + nbc;
     double *w = pt_malloc(need * sizeof *w);
     if (!w) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     double *phi = w, *g0 = phi + n * n, *g1 = g0 + n * m, *phi2 = g1 + n * m, *h0 = phi2 + n * n, *h1 = h0 + n * m;
     double *x = h1 + n * m, *xn = x + n, *ws = xn + n;
-    double dt = o->dt_out_s, breaks[2];
-    int nb = torque_breaks(&dl->torque, breaks);
+    double dt = o->dt_out_s, *breaks = ws + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_);
+    int nb = input_breaks(dl, o->t_end_s, breaks);
     pti_bg_discretize_ws(dl->ns, PT_DL_INPUT_COUNT_, dl->a, dl->b, dt, phi, g0, g1, ws);
     memset(x, 0, n * sizeof *x);
     long k_last = (long)floor(o->t_end_s / dt + 1e-9);
@@ -711,10 +775,11 @@ static pt_status mech_simulate(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run
     return st;
 }
 
-pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
-                       pt_dl_tip_result *result, pt_diag *diag)
+/* the response to the driveline's input signals by the route the options choose: the rows'
+ * shaft torque and its quasi-static value in r (allocated here, freed by the caller) */
+static pt_status run_response(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run *r, pt_diag *diag)
 {
-    if (!o || !result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
+    if (!o) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
     if (!(o->t_end_s > 0.0) || !isfinite(o->t_end_s))
         return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "t_end_s", "must be positive", o->t_end_s, "> 0");
     if (!(o->dt_out_s > 0.0) || !(o->t_end_s / o->dt_out_s < 1e7))
@@ -722,38 +787,100 @@ pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn
                                   o->dt_out_s, "> t_end / 1e7");
     if (!(o->backlash_rad >= 0.0) || !isfinite(o->backlash_rad))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", o->backlash_rad, ">= 0");
+    r->cap = (long)floor(o->t_end_s / o->dt_out_s + 1e-9) + 2;
+    r->torque = pt_malloc(2 * (size_t)r->cap * sizeof *r->torque);
+    if (!r->torque) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    r->t_qs = r->torque + r->cap;
+    if (o->method == PT_DL_SIM_MECHANICS || o->backlash_rad > 0.0) return mech_simulate(dl, o, r, diag);
+    if (o->method == PT_DL_SIM_EXACT) return exact_simulate(dl, o, r, diag);
+    pt_bg_sim_opts so = pt_bg_sim_opts_default();
+    so.t_end_s = o->t_end_s;
+    so.dt_out_s = o->dt_out_s;
+    so.rel_tol = o->rel_tol;
+    so.abs_tol = o->abs_tol;
+    return pt_bg_simulate(dl->bg, &so, dl->xout, dl->ns, bg_row, r, NULL, diag);
+}
+
+/* the settling of the rows onto their quasi-static torque: the first row time after which
+ * |T_s - T_qs| stays within band (0 when always; *settled 0 when the last row is outside) */
+static double settling_s(const tip_run *r, double band, double dt_s, double t_end_s, int *settled)
+{
+    long last_out = -1;
+    for (long i = 0; i < r->n; i++)
+        if (fabs(r->torque[i] - r->t_qs[i]) > band) last_out = i;
+    *settled = last_out < r->n - 1;
+    /* rows are at i dt (the last at t_end): the first row back inside the band for good */
+    return last_out < 0 ? 0.0 : fmin((double)(last_out + 1) * dt_s, t_end_s);
+}
+
+pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
+                       pt_dl_tip_result *result, pt_diag *diag)
+{
+    if (!result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
     memset(result, 0, sizeof *result);
-    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o->dt_out_s};
-    r.cap = (long)floor(o->t_end_s / o->dt_out_s + 1e-9) + 2;
-    r.torque = pt_malloc(2 * (size_t)r.cap * sizeof *r.torque);
-    if (!r.torque) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-    r.t_qs = r.torque + r.cap;
-    pt_status st;
-    if (o->method == PT_DL_SIM_MECHANICS || o->backlash_rad > 0.0) {
-        st = mech_simulate(dl, o, &r, diag);
-    } else if (o->method == PT_DL_SIM_EXACT) {
-        st = exact_simulate(dl, o, &r, diag);
-    } else {
-        pt_bg_sim_opts so = pt_bg_sim_opts_default();
-        so.t_end_s = o->t_end_s;
-        so.dt_out_s = o->dt_out_s;
-        so.rel_tol = o->rel_tol;
-        so.abs_tol = o->abs_tol;
-        st = pt_bg_simulate(dl->bg, &so, dl->xout, dl->ns, bg_row, &r, NULL, diag);
-    }
+    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o ? o->dt_out_s : 0.0, 0.0};
+    pt_status st = run_response(dl, o, &r, diag);
     if (st == PT_OK && r.n > 0) {
-        double fin = r.t_qs[r.n - 1], dir = fin < 0.0 ? -1.0 : 1.0, peak = fin, band = 0.02 * fabs(fin);
-        long last_out = -1;
-        for (long i = 0; i < r.n; i++) {
+        double fin = r.t_qs[r.n - 1], dir = fin < 0.0 ? -1.0 : 1.0, peak = fin;
+        for (long i = 0; i < r.n; i++)
             if (dir * r.torque[i] > dir * peak) peak = r.torque[i];
-            if (fabs(r.torque[i] - r.t_qs[i]) > band) last_out = i;
-        }
         result->peak_shaft_torque_nm = peak;
         result->final_shaft_torque_nm = fin;
         result->overshoot_pct = fin != 0.0 ? 100.0 * (peak - fin) / fin : 0.0;
-        /* rows are at i dt (the last at t_end): the first row back inside the band for good */
-        result->settled = last_out < r.n - 1;
-        result->settling_time_s = last_out < 0 ? 0.0 : fmin((double)(last_out + 1) * o->dt_out_s, o->t_end_s);
+        result->settling_time_s = settling_s(&r, 0.02 * fabs(fin), o->dt_out_s, o->t_end_s, &result->settled);
+        result->peak_jerk_mps3 = r.peak_jerk;
+        result->rows = r.n;
+    }
+    pt_free(r.torque);
+    return st;
+}
+
+pt_signal_def pt_dl_bump_signal(pt_dl_bump_shape shape, double force_n, double duration_s, double start_s,
+                                double *table_t_s, double *table_y)
+{
+    pt_signal_def s;
+    if (shape == PT_DL_BUMP_PULSE) {
+        /* one pulse: a period far beyond any simulation */
+        s = pt_signal_def_default(PT_SIGNAL_PULSE);
+        s.amplitude = force_n;
+        s.period_s = 1e6 * duration_s;
+        s.width_pct = 100.0 * duration_s / s.period_s;
+    } else {
+        s = pt_signal_def_default(PT_SIGNAL_TABLE);
+        for (int i = 0; i < PT_DL_BUMP_POINTS; i++) {
+            double f = (double)i / (PT_DL_BUMP_POINTS - 1);
+            table_t_s[i] = f * duration_s;
+            table_y[i] = force_n * sin(PT_PI * f);
+        }
+        table_y[0] = table_y[PT_DL_BUMP_POINTS - 1] = 0.0;
+        s.table_t_s = table_t_s;
+        s.table_y = table_y;
+        s.n_points = PT_DL_BUMP_POINTS;
+        s.extrapolation = PT_EXTRAP_HOLD;
+    }
+    s.start_s = start_s;
+    if (shape != PT_DL_BUMP_PULSE)
+        for (int i = 0; i < PT_DL_BUMP_POINTS; i++) table_t_s[i] += start_s;
+    return s;
+}
+
+pt_status pt_dl_bump(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
+                     pt_dl_bump_result *result, pt_diag *diag)
+{
+    if (!result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
+    memset(result, 0, sizeof *result);
+    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o ? o->dt_out_s : 0.0, 0.0};
+    pt_status st = run_response(dl, o, &r, diag);
+    if (st == PT_OK && r.n > 0) {
+        double peak = 0.0, dev = 0.0;
+        for (long i = 0; i < r.n; i++) {
+            if (fabs(r.torque[i]) > fabs(peak)) peak = r.torque[i];
+            if (fabs(r.torque[i] - r.t_qs[i]) > fabs(dev)) dev = r.torque[i] - r.t_qs[i];
+        }
+        result->peak_shaft_torque_nm = peak;
+        result->peak_dynamic_torque_nm = dev;
+        result->settling_time_s = settling_s(&r, 0.02 * fabs(dev), o->dt_out_s, o->t_end_s, &result->settled);
+        result->peak_accel_mps2 = r.peak_accel;
         result->peak_jerk_mps3 = r.peak_jerk;
         result->rows = r.n;
     }
@@ -945,6 +1072,19 @@ static pt_status build_mech(const pt_dl *dl, const mchain *c, const mech_spec *s
         snprintf(name, sizeof name, "%s_out", q->name);
         at = mech_ratio(&mb, ce, PT_MECH_FLANGE_B, q->ratio, c->body[s].ratio, name, &fl);
         mconnect(&mb, at, fl, body[s], PT_MECH_FLANGE_A);
+    }
+    if (!(dl->road.kind == PT_SIGNAL_CONSTANT && dl->road.offset == 0.0)) {
+        /* the road-load input resists: its force through a gear of -1 onto the last body */
+        int rs = -1;
+        pt_signal_def rsig = dl->road;
+        rsig.name = "road_load_in";
+        if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &rsig, &rs, diag);
+        pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+        d.name = input_names[PT_DL_IN_ROAD_LOAD];
+        d.signal = rs;
+        int re = mel(&mb, &d);
+        at = mech_ratio(&mb, re, PT_MECH_FLANGE_A, 1.0, -1.0, "road_load_sign", &fl);
+        mconnect(&mb, at, fl, body[c->n - 1], PT_MECH_FLANGE_B);
     }
     if (dl->road_nspm > 0.0) {
         pt_mech_element_def r = pt_mech_element_def_default(PT_MECH_DAMPER);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CLI tests of `ptsim driveline --engage` and `--export-mechanics`.
+"""CLI tests of `ptsim driveline --engage`, `--bump-n` and `--export-mechanics`.
 
 Engagement: the JSON's `engage` object (locked, lockup_time_s, slip_energy_j,
 peak_shaft_torque_nm, peak_jerk_mps3), engage.csv and the plot; a slower clutch ramp locks later
@@ -12,10 +12,14 @@ Export: the file `--export-mechanics` writes is a model `ptsim mechanics` runs; 
 matches `ptsim driveline --backlash-rad 0`'s tip-in (the exact discrete solution) to 2e-5 of the
 peak (the mechanics engine's DP5 at rel_tol 1e-8 over 2 s; measured 4.4e-6), and with backlash
 the driveline's own run on the same network (the C export) to 1e-9 of the peak (the same
-network and integrator: the file's 17 digits make it the same bits). Bad input exits 2 with one
-line.
+network and integrator: the file's 17 digits make it the same bits).
 
-usage: test_driveline_engage.py PATH/TO/ptsim   (PTSIM_SOURCE_DIR in the environment)
+Bump: the JSON's `bump` object and bump.csv / the plot; a rectangular pulse F on the rigid car
+parked (no road resistance) decelerates it at F / (m gamma) and loads the shaft with
+n^2 J_up F / (r m gamma) (the exact route: to 1e-9 relative, the JSON's 17 digits). Bad input
+exits 2 with one line.
+
+usage: test_driveline_responses.py PATH/TO/ptsim   (PTSIM_SOURCE_DIR in the environment)
 """
 import csv, json, math, os, sys, tempfile
 
@@ -125,6 +129,28 @@ if t.check(rc == 0 and rc2 == 0, "engagement export runs (%s %s)" % (e.strip()[:
     t.check(any(ev["element"] == "clutch" and ev["to"] == "stuck" for ev in mj["events"]),
             "the exported clutch sticks in ptsim mechanics")
 
+# ---- road bump -----------------------------------------------------------------------------
+out = os.path.join(tmp, "bump")
+rc, o, e = run("driveline", CAR, "--model", "full", "--bump-n", "1000", "--bump-s", "0.1", "--out", out)
+t.check(rc == 0 and "road bump 1000 N half-sine" in o, "full --bump-n: exit 0 and reported (%s)" % e.strip()[:200])
+for f in ("bump.csv", "bump.svg", "bump.png"):
+    t.check(os.path.exists(os.path.join(out, f)), "--bump-n --out writes %s" % f)
+if os.path.exists(os.path.join(out, "summary.json")):
+    with open(os.path.join(out, "summary.json")) as f:
+        b = json.load(f).get("bump", {})
+    for k in ("shape", "force_n", "duration_s", "peak_shaft_torque_nm", "peak_dynamic_torque_nm", "settling_time_s",
+              "settled", "peak_accel_mps2", "peak_jerk_mps3"):
+        t.check(k in b, "bump JSON key %s" % k)
+rc, j, e = run_json(CAR, "--model", "rigid", "--speed-kmh", "0", "--bump-n", "800", "--bump-s", "0.05", "--bump-shape", "pulse")
+if t.check(rc == 0 and j is not None, "rigid pulse bump: exit 0 (%s)" % e.strip()[:200]):
+    meff, n = j["inertias"][0]["value"], j["overall_ratio"]
+    b = j["bump"]
+    t.check(abs(b["peak_accel_mps2"] + 800 / meff) <= 1e-9 * 800 / meff,
+            "pulse: deceleration F / (m gamma) = %.9g (got %.9g)" % (800 / meff, -b["peak_accel_mps2"]))
+    ts = n * n * (0.15 + 0.02 + 0.02) * 800 / (0.30 * meff)
+    t.check(abs(b["peak_shaft_torque_nm"] - ts) <= 1e-9 * ts, "pulse: shaft torque n^2 J_up F / (r m gamma) = %.9g (got %.9g)"
+            % (ts, b["peak_shaft_torque_nm"]))
+
 # ---- bad input -----------------------------------------------------------------------------
 cases = [
     (["--model", "rigid", "--export-mechanics", "x.yaml"], "ptsim driveline: --export-mechanics: the tip-in network needs a compliant drive shaft"),
@@ -132,6 +158,8 @@ cases = [
     (["--engage", "--clutch-torque-nm", "-1"], "ptsim driveline: --clutch-torque-nm: must be positive"),
     (["--engage", "--clutch-ramp-s", "-1"], "ptsim driveline: --clutch-ramp-s: out of range"),
     (["--engage", "--engine-rpm", "0"], "ptsim driveline: --engine-rpm: out of range"),
+    (["--bump-n", "100", "--bump-s", "0"], "ptsim driveline: --bump-s: out of range"),
+    (["--bump-n", "100", "--bump-shape", "square"], "ptsim driveline: --bump-shape: unknown shape 'square'"),
 ]
 for args, msg in cases:
     d = os.path.join(tmp, "bad")
