@@ -365,6 +365,7 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
     cli_json_number(o, "overall_ratio", pt_dl_overall_ratio(r->dl));
     cli_json_number(o, "speed_kmh", speed_kmh);
     cli_json_number(o, "road_resistance_nspm", pt_dl_road_resistance_nspm(r->dl));
+    cli_json_number(o, "gear_efficiency", pt_dl_efficiency(r->dl));
     cJSON *st = cJSON_AddArrayToObject(o, "states");
     for (int i = 0; i < r->ns && st; i++) cJSON_AddItemToArray(st, cJSON_CreateString(pt_bg_model_state_name(bg, i)));
     cJSON *in = cJSON_AddArrayToObject(o, "inertias");
@@ -454,6 +455,9 @@ static void print_text(const dl_run *r, const char *path, const char *model_name
     printf("%s: driveline model %s, gear %d (overall ratio %.4g), linearised at %.4g km/h (road %.4g N s/m)\n",
            cli_esc(path), model_name, pt_dl_gear(r->dl) + 1, pt_dl_overall_ratio(r->dl), speed_kmh,
            pt_dl_road_resistance_nspm(r->dl));
+    if (pt_dl_efficiency(r->dl) != 1.0)
+        printf("gear efficiency %.5g (linearised in drive; the inertias behind the gear are their equivalents / eta)\n",
+               pt_dl_efficiency(r->dl));
     printf("inertias:");
     for (int i = 0; i < ni; i++)
         printf(" %s %.5g %s%s", pt_dl_inertia_name(r->dl, i), pt_dl_inertia_value(r->dl, i),
@@ -530,7 +534,7 @@ static int resolve_frf(dl_run *r, const char *spec)
 int cmd_driveline(int argc, char **argv)
 {
     const char *model_name = "full", *frf = "engine_torque:shaft_torque";
-    int gear = 1, points = 200, modes = 0, tyre = 0;
+    int gear = 1, points = 200, modes = 0, tyre = 0, efficiency = 0;
     double speed_kmh = 20.0, f_min = 0.1, f_max = 100.0, tip_nm = 50.0, ramp_s = 0.1, t_end = 2.0, backlash = 0.0;
     int engage = 0;
     double engine_rpm = 1500.0, engage_torque = 50.0, clutch_nm = 0.0, clutch_ramp = 0.0;
@@ -542,6 +546,8 @@ int cmd_driveline(int argc, char **argv)
         {"--speed-kmh", OPT_DOUBLE, &speed_kmh, "V", "operating speed where the road load is linearised (default 20)",
          NULL},
         {"--tyre", OPT_FLAG, &tyre, NULL, "the tyre's longitudinal slip as a resistance between wheels and body", NULL},
+        {"--efficiency", OPT_FLAG, &efficiency, NULL,
+         "the gears' efficiency from the vehicle file, linearised in drive (default: lossless gears)", NULL},
         {"--modes", OPT_FLAG, &modes, NULL, "print each mode's shape (the JSON always has them)", NULL},
         {"--frf", OPT_STRING, &frf, "IN:OUT",
          "frequency response, IN engine_torque|road_load, OUT shaft_torque|vehicle_accel|engine_speed|vehicle_speed "
@@ -574,7 +580,7 @@ int cmd_driveline(int argc, char **argv)
     };
     static const cli_command_info info = {
         "driveline",
-        "VEHICLE.yaml [--model rigid|clutch|shaft|full] [--gear N] [--speed-kmh V] [--tyre] [--modes] "
+        "VEHICLE.yaml [--model rigid|clutch|shaft|full] [--gear N] [--speed-kmh V] [--tyre] [--efficiency] [--modes] "
         "[--frf IN:OUT --f-min-hz A --f-max-hz B --points N] [--tip-in-nm T [--ramp-s R] [--t-end-s T]] "
         "[--backlash-rad B] [--engage [--engine-rpm N] [--engine-torque-nm T] [--clutch-torque-nm T] "
         "[--clutch-ramp-s R]] [--bump-n F [--bump-s D] [--bump-shape half-sine|pulse]] [--export-mechanics FILE.yaml] [--json] [--out DIR]",
@@ -651,6 +657,7 @@ int cmd_driveline(int argc, char **argv)
     o.gear = gear - 1;
     o.speed_mps = speed_kmh * PT_MPS_PER_KMH;
     o.tyre_slip = tyre;
+    o.efficiency = efficiency;
     o.engine_torque = pt_signal_def_default(ramp_s > 0.0 ? PT_SIGNAL_RAMP : PT_SIGNAL_STEP);
     o.engine_torque.height = tip_nm;
     if (ramp_s > 0.0) o.engine_torque.duration_s = ramp_s;

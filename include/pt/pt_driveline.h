@@ -18,7 +18,8 @@
  * (lumped at the speed of its last position), so the rigid model is the vehicle's mass times
  * the mass factor. Every quantity is a deviation from the steady state at the operating speed:
  * the road load is linearised there as a resistance dF/dv = B + 2 C v. Gears are ideal
- * (lossless) transformers. SI units; the driveline is immutable after create.
+ * (lossless) transformers unless opts.efficiency (pt_dl_efficiency). SI units; the driveline is
+ * immutable after create.
  */
 #ifndef PT_DRIVELINE_H
 #define PT_DRIVELINE_H
@@ -75,11 +76,13 @@ typedef struct pt_dl_opts {
                                   * wheels and the body (needs speed_mps > 0) */
     pt_signal_def engine_torque; /* the engine torque over time for pt_dl_tip_in (constant 0 by
                                   * default: a step or ramp of the tip-in torque) */
+    int efficiency;              /* 1: the gears' efficiency (the vehicle's transmission efficiency
+                                  * keys, linearised in the drive direction; pt_dl_efficiency) */
     pt_signal_def road_load;     /* the road-load input over time, N resisting at the body (constant
                                   * 0 by default; a bump: pt_dl_bump_signal). Tables are copied */
 } pt_dl_opts;
 
-/* rigid, gear 0, 20 km/h, no tyre slip, engine torque and road load constant 0. */
+/* rigid, gear 0, 20 km/h, no tyre slip, lossless gears, engine torque and road load constant 0. */
 PT_API pt_dl_opts pt_dl_opts_default(void);
 
 typedef struct pt_dl pt_dl;
@@ -112,6 +115,14 @@ PT_API double pt_dl_inertia_value(const pt_dl *dl, int k);
 PT_API double pt_dl_inertia_speed_ratio(const pt_dl *dl, int k);
 /* The road load's linearised resistance dF/dv at the operating speed, N s/m. */
 PT_API double pt_dl_road_resistance_nspm(const pt_dl *dl);
+/* The gears' efficiency the model uses: 1 for lossless gears (the default); with opts.efficiency
+ * the slope dT_out/dT_in of the component layer's driveline transfer (pt_driveline_output_nm) at
+ * the operating point's steady driving torque. Everything behind the gear (wheels, body, drive
+ * shaft, tyre, road) then enters as its equivalent seen from the engine, its impedance / eta:
+ * the inertia values above are those; the outputs are physical. Valid while the driveline
+ * drives (the steady torque plus its deviation stays >= 0); in overrun the factor would be the
+ * overrun efficiency. */
+PT_API double pt_dl_efficiency(const pt_dl *dl);
 
 /* The linear model: a (n x n), b (n x 2: the inputs), c (4 x n: the outputs), d (4 x 2),
  * row-major, owned by dl. */

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CLI tests of `ptsim driveline --engage`, `--bump-n` and `--export-mechanics`.
+"""CLI tests of `ptsim driveline --engage`, `--bump-n`, `--efficiency` and `--export-mechanics`.
 
 Engagement: the JSON's `engage` object (locked, lockup_time_s, slip_energy_j,
 peak_shaft_torque_nm, peak_jerk_mps3), engage.csv and the plot; a slower clutch ramp locks later
@@ -150,6 +150,14 @@ if t.check(rc == 0 and j is not None, "rigid pulse bump: exit 0 (%s)" % e.strip(
     ts = n * n * (0.15 + 0.02 + 0.02) * 800 / (0.30 * meff)
     t.check(abs(b["peak_shaft_torque_nm"] - ts) <= 1e-9 * ts, "pulse: shaft torque n^2 J_up F / (r m gamma) = %.9g (got %.9g)"
             % (ts, b["peak_shaft_torque_nm"]))
+
+# ---- gear efficiency -----------------------------------------------------------------------
+rc0, j0, _ = run_json(CAR, "--model", "full")
+rc1, j1, _ = run_json(CAR, "--model", "full", "--efficiency")
+if t.check(rc0 == 0 and rc1 == 0 and j0 and j1, "--efficiency: exit 0"):
+    t.check(j0["gear_efficiency"] == 1.0 and abs(j1["gear_efficiency"] - 0.95) < 1e-12,
+            "lossless by default, the file's 0.95 with --efficiency (got %g, %g)" % (j0["gear_efficiency"], j1["gear_efficiency"]))
+    t.check(j1["final_shaft_torque_nm"] < j0["final_shaft_torque_nm"], "the lossy gears pass less torque on")
 
 # ---- bad input -----------------------------------------------------------------------------
 cases = [

@@ -829,6 +829,71 @@ static void test_bump_three_routes(void **state)
     pt_model_destroy(m);
 }
 
+/* the gears' efficiency: the drive shaft model parked and undamped is the two-inertia chain
+ * J1 (engine side, at n times the wheel speed) passing eta of its torque through the gear onto
+ * the shaft k and the wheel side J2: w_n^2 = k (1 / (eta n^2 J1) + 1 / J2); the static shaft-torque
+ * gain is eta n J2 / (eta n^2 J1 + J2) (the engine's torque passed on through the gear at eta);
+ * the rigid model accelerates at eta n T / (r (eta J_up n^2 / r^2 + m + J_w / r^2)); eta is the
+ * vehicle's transmission efficiency (0.95 here; the loss-torque model's 1 - f otherwise).
+ * Without the option the model stays lossless (the tests above). */
+static void test_efficiency(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    d.driveline.shaft_damping_nms_per_rad = 0.0;
+    d.transmission.efficiency = 0.95;
+    d.transmission.overrun_efficiency = 0.9;
+    pt_model *m = pt_test_model(&d);
+    pt_dl_opts o = pt_dl_opts_default();
+    o.kind = PT_DL_SHAFT;
+    o.speed_mps = 0.0;
+    o.efficiency = 1;
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    double eta = 0.95;
+    assert_rel(pt_dl_efficiency(dl), eta, 1e-12);
+    double n = pt_model_overall_ratio(m, 0), r = d.tyres.rolling_radius_m;
+    double j1 = d.engine.inertia_kgm2 + d.transmission.gearbox_inertia_kgm2 + d.transmission.clutch_inertia_kgm2;
+    double j2 = d.body.mass_kg * r * r + d.tyres.wheels_inertia_kgm2 + d.driveline.axle_inertia_kgm2; /* at the wheels */
+    double k = d.driveline.shaft_stiffness_nm_per_rad;
+    double wn = sqrt(k * (1.0 / (eta * n * n * j1) + 1.0 / j2));
+    pt_dl_mode md[3];
+    assert_int_equal(pt_dl_modes(dl, md, NULL, NULL), PT_OK);
+    assert_rel(md[2].im, wn, 1e-9);
+    assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_SHAFT_TORQUE, 1e-6, NULL), eta * n * j2 / (eta * n * n * j1 + j2),
+               1e-9);
+    pt_dl_destroy(dl);
+    o.kind = PT_DL_RIGID;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    double jup = j1, mw = d.body.mass_kg + (d.tyres.wheels_inertia_kgm2 + d.driveline.axle_inertia_kgm2) / (r * r);
+    double acc = eta * n / (r * (eta * jup * n * n / (r * r) + mw));
+    assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_VEHICLE_ACCEL, 1.0, NULL), acc, 1e-9);
+    /* the shaft torque of the rigid model: eta n (T - J_up n a / r) */
+    assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_SHAFT_TORQUE, 1.0, NULL), eta * n * (1.0 - jup * n * acc / r),
+               1e-9);
+    pt_dl_destroy(dl);
+    /* the tip-in's quasi-static torque is the same rigid value (a step of 100 N m) */
+    o.kind = PT_DL_SHAFT;
+    o.engine_torque = pt_signal_def_default(PT_SIGNAL_STEP);
+    o.engine_torque.height = 100.0;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    pt_dl_tip_opts t = pt_dl_tip_opts_default();
+    pt_dl_tip_result tr;
+    assert_int_equal(pt_dl_tip_in(dl, &t, NULL, NULL, &tr, NULL), PT_OK);
+    assert_rel(tr.final_shaft_torque_nm, 100.0 * eta * n * (1.0 - jup * n * acc / r), 1e-9);
+    pt_dl_destroy(dl);
+    o.kind = PT_DL_RIGID;
+    pt_model_destroy(m);
+    /* a speed-dependent loss has no place in the linear model */
+    d.transmission.loss_nms_per_rad = 0.01;
+    m = pt_test_model(&d);
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_dl_create(m, &o, &dl, &diag), PT_ERR_UNSUPPORTED);
+    assert_string_equal(diag.field, "transmission.loss_nms_per_rad");
+    pt_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -841,7 +906,7 @@ int main(void)
         cmocka_unit_test(test_discretize),           cmocka_unit_test(test_rigid_shaft_torque),
         cmocka_unit_test(test_tyre_two_masses),      cmocka_unit_test(test_engage_rigid_closed_form),
         cmocka_unit_test(test_engage_full),          cmocka_unit_test(test_bump_rigid_pulse),
-        cmocka_unit_test(test_bump_three_routes),
+        cmocka_unit_test(test_bump_three_routes),    cmocka_unit_test(test_efficiency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,7 +57,9 @@ struct pt_dl {
     pt_dl_kind kind;
     int gear, tyre_slip;
     double speed_mps, n, radius_m, road_nspm;
-    double m_eff_kg; /* mass times the mass factor (the rigid model's inertia) */
+    double m_eff_kg; /* mass times the mass factor (the rigid model's inertia; the equivalent one
+                      * with a gear efficiency) */
+    double eta;      /* the gears' linearised efficiency (1: lossless) */
     double j[DL_POS], k[DL_POS];
     double j_disc; /* the clutch disc's inertia (part of j[POS_GEARBOX]; the engagement's disc) */
     int coupled[DL_POS];        /* 1: a coupling between p-1 and p */
@@ -142,6 +144,32 @@ static pt_status need_positive(double v, const char *field, const char *why, pt_
     return pt_diag_fail(diag, PT_ERR_MISSING, field, why, "> 0");
 }
 
+/* The gears' efficiency linearised at the operating point, from the component layer's
+ * transfer (pt_driveline_output_nm): the slope dT_out/dT_in at the steady input torque T0 (the
+ * road load's at the operating speed, driving: T0 >= 0) by a secant inside the drive branch,
+ * exact for its piecewise-linear laws (efficiency: eta_d; loss torque: 1 - f). A loss that
+ * depends on speed (the loss model's c w_in) would be a resistance the linear model leaves out:
+ * refused. */
+static pt_status linear_efficiency(const pt_model *model, const pt_dl_opts *o, double n, double radius_m,
+                                   double *eta, pt_diag *diag)
+{
+    double roll = 0.0, aero = 0.0, grade = 0.0;
+    pt_model_road_load(model, o->speed_mps, 0.0, &roll, &aero, &grade);
+    double t0 = fmax(0.0, (roll + aero + grade) * radius_m / n), w0 = n * o->speed_mps / radius_m;
+    double h = fmax(1.0, t0) * 1e-3;
+    double y0 = pt_driveline_output_nm(model, o->gear, t0, w0), y1 = pt_driveline_output_nm(model, o->gear, t0 + h, w0);
+    double yw = pt_driveline_output_nm(model, o->gear, t0, w0 + 1.0);
+    if (yw != y0)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "transmission.loss_nms_per_rad",
+                            "the linear model takes a torque-proportional gear loss, not a speed-dependent one", "0");
+    *eta = (y1 - y0) / h;
+    if (!(*eta > 0.0 && *eta <= 1.0 + 1e-12))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.efficiency",
+                                  "the linearised gear efficiency must lie in (0, 1]", *eta, "(0, 1]");
+    if (*eta > 1.0) *eta = 1.0;
+    return PT_OK;
+}
+
 static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *o, pt_diag *diag)
 {
     const pt_vehicle_def *d = pt_model_def(model);
@@ -178,6 +206,11 @@ static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *
     pt_model_road_load_coefficients(model, &ra, &rb, &rc);
     dl->road_nspm = rb + 2.0 * rc * o->speed_mps;
     if (dl->road_nspm < 0.0) dl->road_nspm = 0.0; /* a falling road load is not a source here */
+    dl->eta = 1.0;
+    if (o->efficiency) {
+        pt_status se = linear_efficiency(model, o, dl->n, dl->radius_m, &dl->eta, diag);
+        if (se != PT_OK) return se;
+    }
 
     int clutch = o->kind == PT_DL_CLUTCH || o->kind == PT_DL_FULL;
     int shaft = o->kind == PT_DL_SHAFT || o->kind == PT_DL_FULL;
@@ -217,6 +250,15 @@ static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *
     if (st != PT_OK) return st;
     if (o->kind == PT_DL_SHAFT && !(dl->j[POS_ENGINE] + dl->j[POS_GEARBOX] > 0.0))
         return need_positive(0.0, "engine.inertia_kgm2", "a compliant shaft needs an inertia before it", diag);
+    if (dl->eta != 1.0) {
+        /* a gear of efficiency eta passes eta of the torque on: seen from the engine every
+         * impedance behind it (inertias, stiffnesses, dampings, the road) is 1 / eta larger, the
+         * speeds unchanged; the equivalent lossless network carries those, and the torques behind
+         * the gear are eta times its efforts (docs/driveline.md, "Gear efficiency") */
+        double s = 1.0 / dl->eta;
+        dl->m_eff_kg += (s - 1.0) * (dl->j[POS_BODY] + dl->j[POS_WHEELS] / (dl->radius_m * dl->radius_m));
+        for (int p = POS_WHEELS; p < DL_POS; p++) dl->j[p] *= s, dl->stiffness[p] *= s, dl->damping[p] *= s;
+    }
 
     /* the sections */
     dl->n_sec = 0;
@@ -324,9 +366,9 @@ static void build_graph(const pt_dl *dl, builder *bl)
         bond_ratio(bl, t, w[s], dl->sec[s].ratio / dl->k[p], name);
     }
     int last = w[dl->n_sec - 1];
-    bond(bl, last, el(bl, PT_BG_R, "road", dl->road_nspm));
+    bond(bl, last, el(bl, PT_BG_R, "road", dl->road_nspm / dl->eta));
     int rl = el_source(bl, input_names[PT_DL_IN_ROAD_LOAD], &dl->road);
-    bond_ratio(bl, rl, last, -1.0, "road_sign");
+    bond_ratio(bl, rl, last, -dl->eta, "road_sign"); /* the force / eta behind the gear */
 }
 
 /* the bond-graph outputs and the weights that combine them into the three outputs */
@@ -347,7 +389,7 @@ static pt_status output_rows(const pt_dl *dl, pt_bg_output *base, double w[PT_DL
     w[PT_DL_OUT_VEHICLE_SPEED][4] = 1.0;
     if (dl->coupled[POS_WHEELS]) {
         if (st == PT_OK) st = pt_bg_model_output(dl->bg, "t_shaft.e", &base[2], diag);
-        w[PT_DL_OUT_SHAFT_TORQUE][2] = 1.0;
+        w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->eta;
         base[3] = base[2];
         return st;
     }
@@ -361,8 +403,8 @@ static pt_status output_rows(const pt_dl *dl, pt_bg_output *base, double w[PT_DL
     if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[2], diag);
     snprintf(name, sizeof name, "%s.e", sc->name);
     if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[3], diag);
-    w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->n;
-    w[PT_DL_OUT_SHAFT_TORQUE][3] = -dl->n * j_up * (dl->k[POS_GEARBOX] / sc->ratio) / sc->value;
+    w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->eta * dl->n;
+    w[PT_DL_OUT_SHAFT_TORQUE][3] = -dl->eta * dl->n * j_up * (dl->k[POS_GEARBOX] / sc->ratio) / sc->value;
     return st;
 }
 
@@ -488,6 +530,7 @@ const char *pt_dl_inertia_name(const pt_dl *dl, int k) { return k >= 0 && k < dl
 double pt_dl_inertia_value(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].value : 0.0; }
 double pt_dl_inertia_speed_ratio(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].ratio : 0.0; }
 double pt_dl_road_resistance_nspm(const pt_dl *dl) { return dl->road_nspm; }
+double pt_dl_efficiency(const pt_dl *dl) { return dl->eta; }
 const double *pt_dl_a(const pt_dl *dl) { return dl->a; }
 const double *pt_dl_b(const pt_dl *dl) { return dl->b; }
 const double *pt_dl_c(const pt_dl *dl) { return dl->c; }
@@ -587,8 +630,8 @@ static void dl_inputs(const pt_dl *dl, double t_s, double *u)
 /* the rigid driveline's shaft torque at engine torque te and vehicle speed v (pt_dl_tip_result) */
 static double quasi_static_nm(const pt_dl *dl, double te_nm, double f_road_n, double v_mps)
 {
-    double a = (dl->n * te_nm / dl->radius_m - f_road_n - dl->road_nspm * v_mps) / dl->m_eff_kg;
-    return dl->n * (te_nm - (dl->j[POS_ENGINE] + dl->j[POS_GEARBOX]) * dl->n * a / dl->radius_m);
+    double a = (dl->n * te_nm / dl->radius_m - (f_road_n + dl->road_nspm * v_mps) / dl->eta) / dl->m_eff_kg;
+    return dl->eta * dl->n * (te_nm - (dl->j[POS_ENGINE] + dl->j[POS_GEARBOX]) * dl->n * a / dl->radius_m);
 }
 
 static int tip_row(tip_run *r, double t_s, const double *y, double jerk)
@@ -740,7 +783,7 @@ static int mech_row(void *user, double t_s, const double *v, int side)
     if (side < 0 || (side > 0 && fabs(k - floor(k + 0.5)) > 1e-9 * (1.0 + k))) return 0;
     /* v: the shaft's element torque (acting on its upstream flange: minus the torque passed on),
      * the body's acceleration, the first inertia's speed, the body's speed */
-    double y[PT_DL_OUTPUT_COUNT_] = {-v[0], v[1], v[2] / r->dl->sec[0].ratio, v[3]};
+    double y[PT_DL_OUTPUT_COUNT_] = {-v[0] * r->dl->eta, v[1], v[2] / r->dl->sec[0].ratio, v[3]};
     double jerk = r->n > 0 && t_s > r->t_prev ? (v[1] - r->a_prev) / (t_s - r->t_prev) : 0.0;
     r->a_prev = v[1], r->t_prev = t_s;
     return tip_row(r, t_s, y, jerk);
@@ -1083,13 +1126,13 @@ static pt_status build_mech(const pt_dl *dl, const mchain *c, const mech_spec *s
         d.name = input_names[PT_DL_IN_ROAD_LOAD];
         d.signal = rs;
         int re = mel(&mb, &d);
-        at = mech_ratio(&mb, re, PT_MECH_FLANGE_A, 1.0, -1.0, "road_load_sign", &fl);
+        at = mech_ratio(&mb, re, PT_MECH_FLANGE_A, 1.0, -1.0 / dl->eta, "road_load_sign", &fl);
         mconnect(&mb, at, fl, body[c->n - 1], PT_MECH_FLANGE_B);
     }
     if (dl->road_nspm > 0.0) {
         pt_mech_element_def r = pt_mech_element_def_default(PT_MECH_DAMPER);
         r.name = "road";
-        r.damping = dl->road_nspm;
+        r.damping = dl->road_nspm / dl->eta;
         pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_FIXED);
         g.name = "ground";
         int re = mel(&mb, &r), ge = mel(&mb, &g);
@@ -1200,10 +1243,10 @@ typedef struct engage_run {
 /* the shaft torque: the shaft element's, or inside a rigid section n (T_in - J_up dw_g/dt) */
 static double engage_shaft_nm(const engage_run *r, const double *v)
 {
-    if (r->dl->coupled[POS_WHEELS]) return -v[EO_SHAFT];
+    if (r->dl->coupled[POS_WHEELS]) return -v[EO_SHAFT] * r->dl->eta;
     const mchain_body *b = &r->c->body[r->c->wheel_body];
     /* the coupling before the wheel body passes -tau onto it (at engine speed: the clutch) */
-    return r->dl->n * (-v[EO_SHAFT] - r->c->j_up_kgm2 * v[EO_WHEEL_A] / b->ratio);
+    return r->dl->eta * r->dl->n * (-v[EO_SHAFT] - r->c->j_up_kgm2 * v[EO_WHEEL_A] / b->ratio);
 }
 
 static int engage_row(void *user, double t_s, const double *v, int side)
