@@ -159,6 +159,20 @@ if t.check(rc0 == 0 and rc1 == 0 and j0 and j1, "--efficiency: exit 0"):
             "lossless by default, the file's 0.95 with --efficiency (got %g, %g)" % (j0["gear_efficiency"], j1["gear_efficiency"]))
     t.check(j1["final_shaft_torque_nm"] < j0["final_shaft_torque_nm"], "the lossy gears pass less torque on")
 
+# ---- the shipped driveline graphs are the command's models ---------------------------------
+# examples/bondgraph/driveline_*.yaml write the compact car's four models (first gear, 20 km/h)
+# by hand; their eigenvalues equal the command's to 1e-9 relative (the files carry 17 digits)
+for m in ("rigid", "clutch", "shaft", "full"):
+    rc1, j1, _ = run_json(CAR, "--model", m)
+    rc2, o2, e2 = run("bondgraph", os.path.join(src, "examples", "bondgraph", "driveline_%s.yaml" % m), "--linear", "--json")
+    if t.check(rc1 == 0 and rc2 == 0, "driveline_%s.yaml: runs (%s)" % (m, e2.strip()[:120])):
+        a = sorted((e["re"], e["im"]) for e in j1["eigenvalues"])
+        b = sorted((e["re"], e["im"]) for e in json.loads(o2)["eigenvalues"])
+        t.check(len(a) == len(b) and all(abs(complex(*x) - complex(*y)) <= 1e-9 * abs(complex(*x)) for x, y in zip(a, b)),
+                "driveline_%s.yaml: the eigenvalues of ptsim driveline --model %s" % (m, m))
+rc, o, e = run("bondgraph", os.path.join(src, "examples", "bondgraph", "engine_flywheel.yaml"), "--simulate", "--json")
+t.check(rc == 0, "engine_flywheel.yaml simulates (%s)" % e.strip()[:120])
+
 # ---- bad input -----------------------------------------------------------------------------
 cases = [
     (["--model", "rigid", "--export-mechanics", "x.yaml"], "ptsim driveline: --export-mechanics: the tip-in network needs a compliant drive shaft"),
