@@ -355,6 +355,15 @@ static void add_array(cJSON *obj, const char *key, const double *v, int n)
     if (item && !(obj && cJSON_AddItemToObject(obj, key, item))) cJSON_Delete(item);
 }
 
+/* obj[key] = v when known, null otherwise (not settled, not locked) */
+static void number_or_null(cJSON *obj, const char *key, double v, int known)
+{
+    if (known)
+        cli_json_number(obj, key, v);
+    else
+        cJSON_AddNullToObject(obj, key);
+}
+
 static int print_json(const dl_run *r, const cli_common *c, const char *model_name, double speed_kmh)
 {
     const pt_bg_model *bg = pt_dl_bg_model(r->dl);
@@ -409,10 +418,7 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
     cli_json_number(o, "peak_shaft_torque_nm", r->tip.peak_shaft_torque_nm);
     cli_json_number(o, "final_shaft_torque_nm", r->tip.final_shaft_torque_nm);
     cli_json_number(o, "overshoot_pct", r->tip.overshoot_pct);
-    if (r->tip.settled)
-        cli_json_number(o, "settling_time_s", r->tip.settling_time_s);
-    else
-        cJSON_AddNullToObject(o, "settling_time_s");
+    number_or_null(o, "settling_time_s", r->tip.settling_time_s, r->tip.settled);
     cJSON_AddBoolToObject(o, "settled", r->tip.settled);
     cli_json_number(o, "peak_jerk_mps3", r->tip.peak_jerk_mps3);
     if (r->bump) {
@@ -422,10 +428,7 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
         cli_json_number(b, "duration_s", r->bump_s);
         cli_json_number(b, "peak_shaft_torque_nm", r->br.peak_shaft_torque_nm);
         cli_json_number(b, "peak_dynamic_torque_nm", r->br.peak_dynamic_torque_nm);
-        if (r->br.settled)
-            cli_json_number(b, "settling_time_s", r->br.settling_time_s);
-        else
-            cJSON_AddNullToObject(b, "settling_time_s");
+        number_or_null(b, "settling_time_s", r->br.settling_time_s, r->br.settled);
         cJSON_AddBoolToObject(b, "settled", r->br.settled);
         cli_json_number(b, "peak_accel_mps2", r->br.peak_accel_mps2);
         cli_json_number(b, "peak_jerk_mps3", r->br.peak_jerk_mps3);
@@ -437,10 +440,7 @@ static int print_json(const dl_run *r, const cli_common *c, const char *model_na
         cli_json_number(e, "clutch_torque_nm", r->eng.clutch_torque_nm);
         cli_json_number(e, "clutch_ramp_s", r->eng.ramp_s);
         cJSON_AddBoolToObject(e, "locked", r->er.locked);
-        if (r->er.locked)
-            cli_json_number(e, "lockup_time_s", r->er.lockup_time_s);
-        else
-            cJSON_AddNullToObject(e, "lockup_time_s");
+        number_or_null(e, "lockup_time_s", r->er.lockup_time_s, r->er.locked);
         cli_json_number(e, "slip_energy_j", r->er.slip_energy_j);
         cli_json_number(e, "peak_shaft_torque_nm", r->er.peak_shaft_torque_nm);
         cli_json_number(e, "peak_jerk_mps3", r->er.peak_jerk_mps3);
