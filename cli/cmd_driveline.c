@@ -515,6 +515,15 @@ static void print_text(const dl_run *r, const char *path, const char *model_name
     }
 }
 
+/* 1 when the option was given (a value 0 can then be told from the default) */
+static int has_option(int argc, char **argv, const char *name)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], name) == 0 || (strncmp(argv[i], name, strlen(name)) == 0 && argv[i][strlen(name)] == '='))
+            return 1;
+    return 0;
+}
+
 static int resolve_frf(dl_run *r, const char *spec)
 {
     const char *colon = strchr(spec, ':');
@@ -537,7 +546,7 @@ int cmd_driveline(int argc, char **argv)
     int gear = 1, points = 200, modes = 0, tyre = 0, efficiency = 0;
     double speed_kmh = 20.0, f_min = 0.1, f_max = 100.0, tip_nm = 50.0, ramp_s = 0.1, t_end = 2.0, backlash = 0.0;
     int engage = 0;
-    double engine_rpm = 1500.0, engage_torque = 50.0, clutch_nm = 0.0, clutch_ramp = 0.0;
+    double engine_rpm = 0.0, engage_torque = 50.0, clutch_nm = 0.0, clutch_ramp = 0.0;
     const char *export_path = NULL, *bump_shape = "half-sine";
     double bump_n = 0.0, bump_s = 0.1;
     cli_option opts[] = {
@@ -564,7 +573,8 @@ int cmd_driveline(int argc, char **argv)
          "total backlash of the drive shaft: the tip-in runs on the mechanics engine (shaft or full model)", NULL},
         {"--engage", OPT_FLAG, &engage, NULL,
          "also simulate a clutch engagement (friction clutch, stick-slip) on the mechanics engine", NULL},
-        {"--engine-rpm", OPT_DOUBLE, &engine_rpm, "N", "engine speed at the start of the engagement (default 1500)", NULL},
+        {"--engine-rpm", OPT_DOUBLE, &engine_rpm, "N", "engine speed at the start of the engagement (default 1500, or 500 above the gearbox input's "
+         "when that turns faster)", NULL},
         {"--engine-torque-nm", OPT_DOUBLE, &engage_torque, "T",
          "engine torque during the engagement, above the steady drive's (default 50)", NULL},
         {"--clutch-torque-nm", OPT_DOUBLE, &clutch_nm, "T",
@@ -632,7 +642,7 @@ int cmd_driveline(int argc, char **argv)
     if (!isfinite(bump_n) || fabs(bump_n) > 1e7) return dl_usage("--bump-n: out of range (got %g, expected |F| <= 1e7)", bump_n);
     if (!(bump_s > 0.0) || !(bump_s <= 100.0))
         return dl_usage("--bump-s: out of range (got %g, expected > 0 and <= 100)", bump_s);
-    if (!(engine_rpm > 0.0) || !(engine_rpm <= 20000.0))
+    if (!(engine_rpm >= 0.0) || !(engine_rpm <= 20000.0) || (engine_rpm == 0.0 && has_option(argc, argv, "--engine-rpm")))
         return dl_usage("--engine-rpm: out of range (got %g, expected > 0 and <= 20000)", engine_rpm);
     if (!isfinite(engage_torque)) return dl_usage("--engine-torque-nm: must be finite (got %g)", engage_torque);
     if (!(clutch_nm >= 0.0) || !isfinite(clutch_nm))
@@ -669,6 +679,7 @@ int cmd_driveline(int argc, char **argv)
         /* the gearbox input turns at n v / r at the operating speed: the engine's slip above it */
         double n_all = pt_model_overall_ratio(model, o.gear), radius = pt_model_def(model)->tyres.rolling_radius_m;
         double w_in = radius > 0.0 ? n_all * o.speed_mps / radius : 0.0;
+        if (engine_rpm == 0.0) engine_rpm = fmax(1500.0, pt_radps_to_rpm(w_in) + 500.0);
         r.eng.slip_speed_radps = pt_rpm_to_radps(engine_rpm) - w_in;
         if (!(r.eng.slip_speed_radps > 0.0)) {
             rc = dl_usage("--engine-rpm: the engine must turn faster than the gearbox input (got %g, expected > %.5g "
