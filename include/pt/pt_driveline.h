@@ -18,7 +18,8 @@
  * (lumped at the speed of its last position), so the rigid model is the vehicle's mass times
  * the mass factor. Every quantity is a deviation from the steady state at the operating speed:
  * the road load is linearised there as a resistance dF/dv = B + 2 C v. Gears are ideal
- * (lossless) transformers. SI units; the driveline is immutable after create.
+ * (lossless) transformers unless opts.efficiency (pt_dl_efficiency). SI units; the driveline is
+ * immutable after create.
  */
 #ifndef PT_DRIVELINE_H
 #define PT_DRIVELINE_H
@@ -75,9 +76,13 @@ typedef struct pt_dl_opts {
                                   * wheels and the body (needs speed_mps > 0) */
     pt_signal_def engine_torque; /* the engine torque over time for pt_dl_tip_in (constant 0 by
                                   * default: a step or ramp of the tip-in torque) */
+    int efficiency;              /* 1: the gears' efficiency (the vehicle's transmission efficiency
+                                  * keys, linearised in the drive direction; pt_dl_efficiency) */
+    pt_signal_def road_load;     /* the road-load input over time, N resisting at the body (constant
+                                  * 0 by default; a bump: pt_dl_bump_signal). Tables are copied */
 } pt_dl_opts;
 
-/* rigid, gear 0, 20 km/h, no tyre slip, engine torque constant 0. */
+/* rigid, gear 0, 20 km/h, no tyre slip, lossless gears, engine torque and road load constant 0. */
 PT_API pt_dl_opts pt_dl_opts_default(void);
 
 typedef struct pt_dl pt_dl;
@@ -110,6 +115,14 @@ PT_API double pt_dl_inertia_value(const pt_dl *dl, int k);
 PT_API double pt_dl_inertia_speed_ratio(const pt_dl *dl, int k);
 /* The road load's linearised resistance dF/dv at the operating speed, N s/m. */
 PT_API double pt_dl_road_resistance_nspm(const pt_dl *dl);
+/* The gears' efficiency the model uses: 1 for lossless gears (the default); with opts.efficiency
+ * the slope dT_out/dT_in of the component layer's driveline transfer (pt_driveline_output_nm) at
+ * the operating point's steady driving torque. Everything behind the gear (wheels, body, drive
+ * shaft, tyre, road) then enters as its equivalent seen from the engine, its impedance / eta:
+ * the inertia values above are those; the outputs are physical. Valid while the driveline
+ * drives (the steady torque plus its deviation stays >= 0); in overrun the factor would be the
+ * overrun efficiency. */
+PT_API double pt_dl_efficiency(const pt_dl *dl);
 
 /* The linear model: a (n x n), b (n x 2: the inputs), c (4 x n: the outputs), d (4 x 2),
  * row-major, owned by dl. */
@@ -213,6 +226,88 @@ PT_API pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *opts, pt_dl
  * field "backlash_rad"), PT_ERR_OUT_OF_RANGE (backlash_rad < 0), the mechanics engine's
  * errors. */
 PT_API pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag);
+
+/* ---- road bump ---------------------------------------------------------------------------- */
+
+/* A bump: a force at the tyres resisting the motion, a half-sine F sin(pi (t - t0) / D) over
+ * D (sampled at PT_DL_BUMP_POINTS points and linear between them, a table the exact route
+ * follows exactly; the sampling departs from the sine by at most F (pi / 40)^2 / 8 = 0.08 % of
+ * F) or a rectangular pulse of F over D (PT_SIGNAL_PULSE with one period). */
+typedef enum pt_dl_bump_shape { PT_DL_BUMP_HALF_SINE = 0, PT_DL_BUMP_PULSE } pt_dl_bump_shape;
+#define PT_DL_BUMP_POINTS 41
+
+/* The road-load signal of a bump starting at start_s; table_t_s and table_y (PT_DL_BUMP_POINTS
+ * each) hold the half-sine's points until pt_dl_create has copied them. */
+PT_API pt_signal_def pt_dl_bump_signal(pt_dl_bump_shape shape, double force_n, double duration_s, double start_s,
+                                       double *table_t_s, double *table_y);
+
+typedef struct pt_dl_bump_result {
+    double peak_shaft_torque_nm;   /* the shaft torque (a deviation) of the largest modulus, signed */
+    double peak_dynamic_torque_nm; /* the largest T_s - T_qs (the quasi-static torque of
+                                    * pt_dl_tip_result with the road force in a_qs), signed */
+    double settling_time_s;        /* the first row time after which |T_s - T_qs| stays within
+                                    * 2 % of |peak_dynamic_torque_nm| */
+    int settled;                   /* 1 when the last row is inside that band */
+    double peak_accel_mps2;        /* the body's acceleration of the largest modulus, signed */
+    double peak_jerk_mps3;
+    long rows;
+} pt_dl_bump_result;
+
+/* The response to the driveline's input signals (a bump in road_load, usually with a constant
+ * engine torque) by the route of opts, as pt_dl_tip_in, with the bump's figures. */
+PT_API pt_status pt_dl_bump(const pt_dl *dl, const pt_dl_tip_opts *opts, pt_dl_record_fn record, void *user,
+                            pt_dl_bump_result *result, pt_diag *diag);
+
+/* ---- clutch engagement -------------------------------------------------------------------- */
+
+/* An engagement on the mechanics engine: the engine, turning slip_speed_radps faster than the
+ * gearbox input (every other speed a deviation 0 from the operating point), is joined to the
+ * rest through a friction clutch (stick-slip, mu 1 and cgeo 1: its sliding torque is
+ * clutch_torque_nm times the normal-force fraction, which is 1 from t = 0 or rises linearly
+ * from 0 over ramp_s) while a constant engine_torque_nm drives it. The clutch sits between the
+ * engine and the gearbox; in the clutch and full models the clutch disc
+ * (transmission.clutch_inertia_kgm2, taken out of the gearbox side) lies between the friction
+ * and the clutch damper. The shaft may have backlash (shaft and full models). */
+typedef struct pt_dl_engage_opts {
+    double slip_speed_radps; /* > 0: the engine's speed above the gearbox input's at t = 0 */
+    double engine_torque_nm; /* the engine torque (a deviation: above the steady drive's) */
+    double clutch_torque_nm; /* > 0: the clutch's sliding torque at full normal force */
+    double ramp_s;           /* >= 0: the normal force rises over ramp_s (0: at once) */
+    double backlash_rad;     /* >= 0: the drive shaft's total backlash */
+    double t_end_s, dt_out_s;
+    double rel_tol, abs_tol; /* the mechanics integrator's */
+} pt_dl_engage_opts;
+
+/* 1500 rpm of slip, 50 N m engine, 150 N m clutch at once, no backlash, 2 s, rows every 1 ms,
+ * rel_tol 1e-8, abs_tol 1e-10. */
+PT_API pt_dl_engage_opts pt_dl_engage_opts_default(void);
+
+typedef struct pt_dl_engage_result {
+    int locked;                  /* the clutch is stuck at the end */
+    double lockup_time_s;        /* the last time it stuck (-1: it does not stay stuck) */
+    double slip_energy_j;        /* the integral of T_c |w_e - w_disc| (trapezoid over every row,
+                                  * an event's two limits included) */
+    double peak_shaft_torque_nm; /* of the largest modulus, with its sign */
+    double peak_jerk_mps3;       /* the largest |a_i - a_(i-1)| / dt over the grid rows */
+    int n_clutch_events;         /* the clutch's mode changes */
+    long rows;
+} pt_dl_engage_result;
+
+/* The record of pt_dl_engage gets PT_DL_ENGAGE_OUTPUTS values: the four of pt_dl_output, then
+ * the clutch slip w_e - w_disc (rad/s) and the torque it passes on (N m). */
+#define PT_DL_ENGAGE_OUTPUTS 6
+
+/* The engagement's mechanics network (elements "engine", "clutch", ["disc", "damper"], the
+ * sections, "shaft", "road", "engine_torque"; the initial engine speed set). Errors: the
+ * options' (PT_ERR_OUT_OF_RANGE, PT_ERR_INVALID_ARG with the field), PT_ERR_MISSING
+ * ("transmission.clutch_inertia_kgm2": a clutch damper without a disc), PT_ERR_UNSUPPORTED
+ * (backlash without a compliant shaft), the mechanics engine's. */
+PT_API pt_status pt_dl_engage_net(const pt_dl *dl, const pt_dl_engage_opts *opts, pt_mech_net **out, pt_diag *diag);
+
+/* Simulates the engagement (pt_dl_engage_net) and its figures; record (may be NULL) gets the
+ * grid rows. Errors: as pt_dl_engage_net, the mechanics engine's. */
+PT_API pt_status pt_dl_engage(const pt_dl *dl, const pt_dl_engage_opts *opts, pt_dl_record_fn record, void *user,
+                              pt_dl_engage_result *result, pt_diag *diag);
 
 #ifdef __cplusplus
 }

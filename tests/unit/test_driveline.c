@@ -14,6 +14,8 @@
  */
 #include "testutil.h"
 
+#include "components/components_inline.h"
+
 #include "pt/pt.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_component.h"
@@ -655,6 +657,243 @@ static void test_backlash(void **state)
     pt_test_vehicle_free(&v);
 }
 
+/* engagement of the rigid driveline parked (no road resistance at rest: the car has no B term)
+ * against the closed form of two inertias and a constant clutch torque (the one the clutch
+ * tests use); the tolerance is the event location's and the integrator's at rel_tol 1e-10 */
+static void test_engage_rigid_closed_form(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    pt_dl *dl = make(m, PT_DL_RIGID, 0, 0.0);
+    assert_true(pt_dl_road_resistance_nspm(dl) == 0.0);
+    pt_dl_engage_opts o = pt_dl_engage_opts_default();
+    o.slip_speed_radps = 150.0;
+    o.engine_torque_nm = 60.0;
+    o.clutch_torque_nm = 140.0;
+    o.t_end_s = 1.5;
+    o.rel_tol = 1e-10;
+    pt_dl_engage_result r;
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_status st = pt_dl_engage(dl, &o, NULL, NULL, &r, &diag);
+    if (st != PT_OK) fail_msg("engage: %s: %s", diag.field, diag.reason ? diag.reason : "");
+    double k = pt_dl_inertia_speed_ratio(dl, 0), je = d.engine.inertia_kgm2;
+    double jv = pt_dl_inertia_value(dl, 0) * k * k - je; /* the rest at engine speed */
+    pt_test_engage_closed cf = pt_test_engage_closed_form(je, jv, o.engine_torque_nm, o.clutch_torque_nm, 0.0, 150.0);
+    assert_int_equal(r.locked, 1);
+    assert_near(r.lockup_time_s, cf.lockup_time_s, 1e-7);
+    assert_rel(r.slip_energy_j, cf.slip_energy_j, 1e-7);
+    /* slipping, the shaft carries n (T_c - J_g dw_g/dt) with dw_g/dt = (T_c - 0) / J_v; locked,
+     * n (T_lock - J_g T_lock / J_v); the peak is the slipping value */
+    double n = pt_dl_overall_ratio(dl), jg = pti_gear_inertia_kgm2(&d.transmission, 0);
+    assert_rel(r.peak_shaft_torque_nm, n * (o.clutch_torque_nm - jg * o.clutch_torque_nm / jv), 1e-7);
+    /* a ramp of the normal force locks later, with more slip energy */
+    pt_dl_engage_result rr;
+    o.ramp_s = 0.3;
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &rr, NULL), PT_OK);
+    assert_true(rr.locked && rr.lockup_time_s > r.lockup_time_s && rr.slip_energy_j > r.slip_energy_j);
+    /* bad options name their field */
+    o.clutch_torque_nm = 0.0;
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &rr, &diag), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(diag.field, "clutch_torque_nm");
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+/* the full model engages too (the disc between the friction and the damper); without the
+ * disc's inertia it cannot */
+static void test_engage_full(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    pt_dl *dl = make(m, PT_DL_FULL, 0, 0.0);
+    pt_dl_engage_opts o = pt_dl_engage_opts_default();
+    o.slip_speed_radps = 150.0;
+    pt_dl_engage_result r;
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &r, NULL), PT_OK);
+    assert_int_equal(r.locked, 1);
+    assert_true(r.lockup_time_s > 0.0 && r.slip_energy_j > 0.0 && r.peak_jerk_mps3 > 0.0);
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+    d.transmission.clutch_inertia_kgm2 = 0.0;
+    d.transmission.gearbox_inertia_kgm2 = 0.05;
+    m = pt_test_model(&d);
+    dl = make(m, PT_DL_FULL, 0, 0.0);
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_dl_engage(dl, &o, NULL, NULL, &r, &diag), PT_ERR_MISSING);
+    assert_string_equal(diag.field, "transmission.clutch_inertia_kgm2");
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+/* a rectangular road-force pulse F over D on the rigid driveline parked (no road resistance):
+ * the body decelerates at F / (m gamma) during it and ends F D / (m gamma) slower, and the shaft
+ * carries the torque that decelerates the engine and gearbox, n (0 - J_up n a / r) =
+ * n^2 J_up F / (r m gamma); the pulse's edges lie between the rows (the exact route cuts its
+ * steps there), and the route is exact for the steps (to rounding: 1e-12) */
+static int last_speed(void *user, double t_s, const double *y, double jerk)
+{
+    (void)t_s, (void)jerk;
+    *(double *)user = y[PT_DL_OUT_VEHICLE_SPEED];
+    return 0;
+}
+
+static void test_bump_rigid_pulse(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    double f = 800.0, dur = 0.05043;
+    pt_dl_opts o = pt_dl_opts_default();
+    o.speed_mps = 0.0;
+    o.road_load = pt_dl_bump_signal(PT_DL_BUMP_PULSE, f, dur, 0.10031, NULL, NULL);
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    pt_dl_tip_opts t = pt_dl_tip_opts_default();
+    t.t_end_s = 0.5;
+    pt_dl_bump_result r;
+    double v_end = 0.0;
+    assert_int_equal(pt_dl_bump(dl, &t, last_speed, &v_end, &r, NULL), PT_OK);
+    double meff = pt_dl_inertia_value(dl, 0), n = pt_dl_overall_ratio(dl);
+    double jup = d.engine.inertia_kgm2 + pti_gear_inertia_kgm2(&d.transmission, 0);
+    assert_rel(r.peak_accel_mps2, -f / meff, 1e-12);
+    assert_rel(v_end, -f * dur / meff, 1e-12);
+    assert_rel(r.peak_shaft_torque_nm, n * n * jup * f / (d.tyres.rolling_radius_m * meff), 1e-12);
+    /* rigid: the shaft follows its quasi-static torque exactly, nothing dynamic to settle */
+    assert_true(fabs(r.peak_dynamic_torque_nm) < 1e-9 * fabs(r.peak_shaft_torque_nm));
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+typedef struct bump_rows {
+    int n;
+    double t[3100], ts[3100];
+} bump_rows;
+
+static int bump_row(void *user, double t_s, const double *y, double jerk)
+{
+    (void)jerk;
+    bump_rows *b = user;
+    if (b->n < 3100) b->t[b->n] = t_s, b->ts[b->n] = y[PT_DL_OUT_SHAFT_TORQUE], b->n++;
+    return 0;
+}
+
+/* a half-sine bump on the full model at 40 km/h: the exact route, the bond graph's DP5 and the
+ * mechanics engine (the road force a source through a gear of -1) give the same shaft torque,
+ * to 1e-6 of its peak (the two integrators at rel_tol 1e-10); the bump excites the shuffle, so
+ * the shaft swings well past its quasi-static torque */
+static void test_bump_three_routes(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    pt_model *m = pt_test_model(&d);
+    double tt[PT_DL_BUMP_POINTS], ty[PT_DL_BUMP_POINTS];
+    pt_dl_opts o = pt_dl_opts_default();
+    o.kind = PT_DL_FULL;
+    o.speed_mps = 40.0 / 3.6;
+    o.road_load = pt_dl_bump_signal(PT_DL_BUMP_HALF_SINE, 1500.0, 0.08, 0.05, tt, ty);
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    memset(tt, 0, sizeof tt); /* the driveline holds its own copy */
+    static bump_rows b[3];
+    pt_dl_bump_result r[3];
+    pt_dl_sim_method how[3] = {PT_DL_SIM_EXACT, PT_DL_SIM_BONDGRAPH, PT_DL_SIM_MECHANICS};
+    for (int k = 0; k < 3; k++) {
+        pt_dl_tip_opts t = pt_dl_tip_opts_default();
+        t.t_end_s = 3.0;
+        t.method = how[k];
+        t.rel_tol = 1e-10;
+        t.abs_tol = 1e-12;
+        b[k].n = 0;
+        pt_diag diag;
+        pt_diag_clear(&diag);
+        pt_status st = pt_dl_bump(dl, &t, bump_row, &b[k], &r[k], &diag);
+        if (st != PT_OK) fail_msg("bump %d: %s: %s", k, diag.field, diag.reason ? diag.reason : "");
+    }
+    double peak = fabs(r[0].peak_shaft_torque_nm);
+    assert_true(peak > 1.0);
+    for (int k = 1; k < 3; k++) {
+        assert_int_equal(b[k].n, b[0].n);
+        for (int i = 0; i < b[0].n; i++) {
+            assert_near(b[k].t[i], b[0].t[i], 1e-12);
+            assert_near(b[k].ts[i], b[0].ts[i], 1e-6 * peak);
+        }
+    }
+    /* the light shuffle damping of this car (4 and 25 N m s/rad) rings beyond 3 s: not settled */
+    assert_true(!r[0].settled && r[0].settling_time_s == 3.0);
+    assert_true(fabs(r[0].peak_dynamic_torque_nm) > 0.1 * peak);
+    pt_dl_destroy(dl);
+    pt_model_destroy(m);
+}
+
+/* the gears' efficiency: the drive shaft model parked and undamped is the two-inertia chain
+ * J1 (engine side, at n times the wheel speed) passing eta of its torque through the gear onto
+ * the shaft k and the wheel side J2: w_n^2 = k (1 / (eta n^2 J1) + 1 / J2); the static shaft-torque
+ * gain is eta n J2 / (eta n^2 J1 + J2) (the engine's torque passed on through the gear at eta);
+ * the rigid model accelerates at eta n T / (r (eta J_up n^2 / r^2 + m + J_w / r^2)); eta is the
+ * vehicle's transmission efficiency (0.95 here; the loss-torque model's 1 - f otherwise).
+ * Without the option the model stays lossless (the tests above). */
+static void test_efficiency(void **state)
+{
+    (void)state;
+    pt_vehicle_def d = car();
+    d.driveline.shaft_damping_nms_per_rad = 0.0;
+    d.transmission.efficiency = 0.95;
+    d.transmission.overrun_efficiency = 0.9;
+    pt_model *m = pt_test_model(&d);
+    pt_dl_opts o = pt_dl_opts_default();
+    o.kind = PT_DL_SHAFT;
+    o.speed_mps = 0.0;
+    o.efficiency = 1;
+    pt_dl *dl = NULL;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    double eta = 0.95;
+    assert_rel(pt_dl_efficiency(dl), eta, 1e-12);
+    double n = pt_model_overall_ratio(m, 0), r = d.tyres.rolling_radius_m;
+    double j1 = d.engine.inertia_kgm2 + d.transmission.gearbox_inertia_kgm2 + d.transmission.clutch_inertia_kgm2;
+    double j2 = d.body.mass_kg * r * r + d.tyres.wheels_inertia_kgm2 + d.driveline.axle_inertia_kgm2; /* at the wheels */
+    double k = d.driveline.shaft_stiffness_nm_per_rad;
+    double wn = sqrt(k * (1.0 / (eta * n * n * j1) + 1.0 / j2));
+    pt_dl_mode md[3];
+    assert_int_equal(pt_dl_modes(dl, md, NULL, NULL), PT_OK);
+    assert_rel(md[2].im, wn, 1e-9);
+    assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_SHAFT_TORQUE, 1e-6, NULL), eta * n * j2 / (eta * n * n * j1 + j2),
+               1e-9);
+    pt_dl_destroy(dl);
+    o.kind = PT_DL_RIGID;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    double jup = j1, mw = d.body.mass_kg + (d.tyres.wheels_inertia_kgm2 + d.driveline.axle_inertia_kgm2) / (r * r);
+    double acc = eta * n / (r * (eta * jup * n * n / (r * r) + mw));
+    assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_VEHICLE_ACCEL, 1.0, NULL), acc, 1e-9);
+    /* the shaft torque of the rigid model: eta n (T - J_up n a / r) */
+    assert_rel(frf_at(dl, PT_DL_IN_ENGINE_TORQUE, PT_DL_OUT_SHAFT_TORQUE, 1.0, NULL), eta * n * (1.0 - jup * n * acc / r),
+               1e-9);
+    pt_dl_destroy(dl);
+    /* the tip-in's quasi-static torque is the same rigid value (a step of 100 N m) */
+    o.kind = PT_DL_SHAFT;
+    o.engine_torque = pt_signal_def_default(PT_SIGNAL_STEP);
+    o.engine_torque.height = 100.0;
+    assert_int_equal(pt_dl_create(m, &o, &dl, NULL), PT_OK);
+    pt_dl_tip_opts t = pt_dl_tip_opts_default();
+    pt_dl_tip_result tr;
+    assert_int_equal(pt_dl_tip_in(dl, &t, NULL, NULL, &tr, NULL), PT_OK);
+    assert_rel(tr.final_shaft_torque_nm, 100.0 * eta * n * (1.0 - jup * n * acc / r), 1e-9);
+    pt_dl_destroy(dl);
+    o.kind = PT_DL_RIGID;
+    pt_model_destroy(m);
+    /* a speed-dependent loss has no place in the linear model */
+    d.transmission.loss_nms_per_rad = 0.01;
+    m = pt_test_model(&d);
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    assert_int_equal(pt_dl_create(m, &o, &dl, &diag), PT_ERR_UNSUPPORTED);
+    assert_string_equal(diag.field, "transmission.loss_nms_per_rad");
+    pt_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -665,7 +904,9 @@ int main(void)
         cmocka_unit_test(test_tip_in_figures),        cmocka_unit_test(test_errors),
         cmocka_unit_test(test_backlash),             cmocka_unit_test(test_exact_vs_simulation),
         cmocka_unit_test(test_discretize),           cmocka_unit_test(test_rigid_shaft_torque),
-        cmocka_unit_test(test_tyre_two_masses),
+        cmocka_unit_test(test_tyre_two_masses),      cmocka_unit_test(test_engage_rigid_closed_form),
+        cmocka_unit_test(test_engage_full),          cmocka_unit_test(test_bump_rigid_pulse),
+        cmocka_unit_test(test_bump_three_routes),    cmocka_unit_test(test_efficiency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,14 +57,18 @@ struct pt_dl {
     pt_dl_kind kind;
     int gear, tyre_slip;
     double speed_mps, n, radius_m, road_nspm;
-    double m_eff_kg; /* mass times the mass factor (the rigid model's inertia) */
+    double m_eff_kg; /* mass times the mass factor (the rigid model's inertia; the equivalent one
+                      * with a gear efficiency) */
+    double eta;      /* the gears' linearised efficiency (1: lossless) */
     double j[DL_POS], k[DL_POS];
+    double j_disc; /* the clutch disc's inertia (part of j[POS_GEARBOX]; the engagement's disc) */
     int coupled[DL_POS];        /* 1: a coupling between p-1 and p */
     double stiffness[DL_POS];   /* N m/rad (0 for the tyre) */
     double damping[DL_POS];     /* N m s/rad; the tyre's N s/m */
     int n_sec;
     dl_section sec[DL_POS];
-    pt_signal_def torque;
+    pt_signal_def torque, road; /* the two inputs' signals (tables: copies in tables) */
+    double *tables;
     pt_bg_model *bg;
     int ns;
     int in_col[PT_DL_INPUT_COUNT_]; /* the bond graph's input index of each input */
@@ -127,6 +131,7 @@ pt_dl_opts pt_dl_opts_default(void)
     o.speed_mps = 20.0 * PT_MPS_PER_KMH;
     o.tyre_slip = 0;
     o.engine_torque = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    o.road_load = pt_signal_def_default(PT_SIGNAL_CONSTANT);
     return o;
 }
 
@@ -137,6 +142,32 @@ static pt_status need_positive(double v, const char *field, const char *why, pt_
     if (v > 0.0 && isfinite(v)) return PT_OK;
     /* no offending value: the file may simply not give the key (the reason says what needs it) */
     return pt_diag_fail(diag, PT_ERR_MISSING, field, why, "> 0");
+}
+
+/* The gears' efficiency linearised at the operating point, from the component layer's
+ * transfer (pt_driveline_output_nm): the slope dT_out/dT_in at the steady input torque T0 (the
+ * road load's at the operating speed, driving: T0 >= 0) by a secant inside the drive branch,
+ * exact for its piecewise-linear laws (efficiency: eta_d; loss torque: 1 - f). A loss that
+ * depends on speed (the loss model's c w_in) would be a resistance the linear model leaves out:
+ * refused. */
+static pt_status linear_efficiency(const pt_model *model, const pt_dl_opts *o, double n, double radius_m,
+                                   double *eta, pt_diag *diag)
+{
+    double roll = 0.0, aero = 0.0, grade = 0.0;
+    pt_model_road_load(model, o->speed_mps, 0.0, &roll, &aero, &grade);
+    double t0 = fmax(0.0, (roll + aero + grade) * radius_m / n), w0 = n * o->speed_mps / radius_m;
+    double h = fmax(1.0, t0) * 1e-3;
+    double y0 = pt_driveline_output_nm(model, o->gear, t0, w0), y1 = pt_driveline_output_nm(model, o->gear, t0 + h, w0);
+    double yw = pt_driveline_output_nm(model, o->gear, t0, w0 + 1.0);
+    if (yw != y0)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "transmission.loss_nms_per_rad",
+                            "the linear model takes a torque-proportional gear loss, not a speed-dependent one", "0");
+    *eta = (y1 - y0) / h;
+    if (!(*eta > 0.0 && *eta <= 1.0 + 1e-12))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "transmission.efficiency",
+                                  "the linearised gear efficiency must lie in (0, 1]", *eta, "(0, 1]");
+    if (*eta > 1.0) *eta = 1.0;
+    return PT_OK;
 }
 
 static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *o, pt_diag *diag)
@@ -162,6 +193,7 @@ static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *
     dl->radius_m = d->tyres.rolling_radius_m;
     dl->j[POS_ENGINE] = d->engine.inertia_kgm2;
     dl->j[POS_GEARBOX] = pti_gear_inertia_kgm2(t, o->gear);
+    dl->j_disc = t->clutch_inertia_kgm2;
     dl->j[POS_WHEELS] = pti_wheel_side_inertia_kgm2(d, t->final_drive_ratio);
     dl->j[POS_BODY] = d->body.mass_kg;
     dl->k[POS_ENGINE] = 1.0;
@@ -174,6 +206,11 @@ static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *
     pt_model_road_load_coefficients(model, &ra, &rb, &rc);
     dl->road_nspm = rb + 2.0 * rc * o->speed_mps;
     if (dl->road_nspm < 0.0) dl->road_nspm = 0.0; /* a falling road load is not a source here */
+    dl->eta = 1.0;
+    if (o->efficiency) {
+        pt_status se = linear_efficiency(model, o, dl->n, dl->radius_m, &dl->eta, diag);
+        if (se != PT_OK) return se;
+    }
 
     int clutch = o->kind == PT_DL_CLUTCH || o->kind == PT_DL_FULL;
     int shaft = o->kind == PT_DL_SHAFT || o->kind == PT_DL_FULL;
@@ -213,6 +250,15 @@ static pt_status parameters(pt_dl *dl, const pt_model *model, const pt_dl_opts *
     if (st != PT_OK) return st;
     if (o->kind == PT_DL_SHAFT && !(dl->j[POS_ENGINE] + dl->j[POS_GEARBOX] > 0.0))
         return need_positive(0.0, "engine.inertia_kgm2", "a compliant shaft needs an inertia before it", diag);
+    if (dl->eta != 1.0) {
+        /* a gear of efficiency eta passes eta of the torque on: seen from the engine every
+         * impedance behind it (inertias, stiffnesses, dampings, the road) is 1 / eta larger, the
+         * speeds unchanged; the equivalent lossless network carries those, and the torques behind
+         * the gear are eta times its efforts (docs/driveline.md, "Gear efficiency") */
+        double s = 1.0 / dl->eta;
+        dl->m_eff_kg += (s - 1.0) * (dl->j[POS_BODY] + dl->j[POS_WHEELS] / (dl->radius_m * dl->radius_m));
+        for (int p = POS_WHEELS; p < DL_POS; p++) dl->j[p] *= s, dl->stiffness[p] *= s, dl->damping[p] *= s;
+    }
 
     /* the sections */
     dl->n_sec = 0;
@@ -258,13 +304,14 @@ static int el(builder *bl, pt_bg_kind kind, const char *name, double parameter)
 
 static int el_source(builder *bl, const char *name, const pt_signal_def *signal)
 {
+    /* the field of a bad signal: the option that gave it */
     if (bl->st != PT_OK) return -1;
     pt_bg_element_def d = pt_bg_element_def_default(PT_BG_SE);
     d.name = name;
     d.input = *signal;
     int k = -1;
     bl->st = pt_bg_add_element(bl->g, &d, &k, bl->diag);
-    if (bl->st != PT_OK) pt_diag_prefix_field(bl->diag, "engine_torque");
+    if (bl->st != PT_OK) pt_diag_prefix_field(bl->diag, name);
     return k;
 }
 
@@ -319,10 +366,9 @@ static void build_graph(const pt_dl *dl, builder *bl)
         bond_ratio(bl, t, w[s], dl->sec[s].ratio / dl->k[p], name);
     }
     int last = w[dl->n_sec - 1];
-    bond(bl, last, el(bl, PT_BG_R, "road", dl->road_nspm));
-    pt_signal_def zero = pt_signal_def_default(PT_SIGNAL_CONSTANT);
-    int rl = el_source(bl, input_names[PT_DL_IN_ROAD_LOAD], &zero);
-    bond_ratio(bl, rl, last, -1.0, "road_sign");
+    bond(bl, last, el(bl, PT_BG_R, "road", dl->road_nspm / dl->eta));
+    int rl = el_source(bl, input_names[PT_DL_IN_ROAD_LOAD], &dl->road);
+    bond_ratio(bl, rl, last, -dl->eta, "road_sign"); /* the force / eta behind the gear */
 }
 
 /* the bond-graph outputs and the weights that combine them into the three outputs */
@@ -343,7 +389,7 @@ static pt_status output_rows(const pt_dl *dl, pt_bg_output *base, double w[PT_DL
     w[PT_DL_OUT_VEHICLE_SPEED][4] = 1.0;
     if (dl->coupled[POS_WHEELS]) {
         if (st == PT_OK) st = pt_bg_model_output(dl->bg, "t_shaft.e", &base[2], diag);
-        w[PT_DL_OUT_SHAFT_TORQUE][2] = 1.0;
+        w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->eta;
         base[3] = base[2];
         return st;
     }
@@ -357,8 +403,8 @@ static pt_status output_rows(const pt_dl *dl, pt_bg_output *base, double w[PT_DL
     if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[2], diag);
     snprintf(name, sizeof name, "%s.e", sc->name);
     if (st == PT_OK) st = pt_bg_model_output(dl->bg, name, &base[3], diag);
-    w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->n;
-    w[PT_DL_OUT_SHAFT_TORQUE][3] = -dl->n * j_up * (dl->k[POS_GEARBOX] / sc->ratio) / sc->value;
+    w[PT_DL_OUT_SHAFT_TORQUE][2] = dl->eta * dl->n;
+    w[PT_DL_OUT_SHAFT_TORQUE][3] = -dl->eta * dl->n * j_up * (dl->k[POS_GEARBOX] / sc->ratio) / sc->value;
     return st;
 }
 
@@ -405,6 +451,30 @@ pt_status pt_dl_create(const pt_model *model, const pt_dl_opts *opts, pt_dl **ou
     pt_dl *dl = pt_calloc(1, sizeof *dl);
     if (!dl) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     dl->torque = opts->engine_torque;
+    dl->road = opts->road_load;
+    /* the tables of the signals: copies the driveline owns (the breaks of the exact route) */
+    size_t nt = (dl->torque.kind == PT_SIGNAL_TABLE && dl->torque.n_points > 0 ? (size_t)dl->torque.n_points : 0);
+    size_t nr = (dl->road.kind == PT_SIGNAL_TABLE && dl->road.n_points > 0 ? (size_t)dl->road.n_points : 0);
+    if (nt + nr > 0) {
+        if ((nt && (!dl->torque.table_t_s || !dl->torque.table_y)) || (nr && (!dl->road.table_t_s || !dl->road.table_y))) {
+            pt_free(dl);
+            return pt_diag_fail(diag, PT_ERR_INVALID_ARG, nt ? "engine_torque" : "road_load", "a table needs its points", NULL);
+        }
+        dl->tables = pt_malloc(2 * (nt + nr) * sizeof *dl->tables);
+        if (!dl->tables) {
+            pt_free(dl);
+            return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+        }
+        double *q = dl->tables;
+        if (nt) {
+            memcpy(q, dl->torque.table_t_s, nt * sizeof *q), memcpy(q + nt, dl->torque.table_y, nt * sizeof *q);
+            dl->torque.table_t_s = q, dl->torque.table_y = q + nt, q += 2 * nt;
+        }
+        if (nr) {
+            memcpy(q, dl->road.table_t_s, nr * sizeof *q), memcpy(q + nr, dl->road.table_y, nr * sizeof *q);
+            dl->road.table_t_s = q, dl->road.table_y = q + nr;
+        }
+    }
     pt_status st = parameters(dl, model, opts, diag);
     builder bl = {NULL, diag, PT_OK};
     if (st == PT_OK) st = pt_bg_graph_create(&bl.g, diag);
@@ -444,6 +514,7 @@ void pt_dl_destroy(pt_dl *dl)
     pt_bg_model_destroy(dl->bg);
     pt_free(dl->a);
     pt_free(dl->xout);
+    pt_free(dl->tables);
     pt_free(dl);
 }
 
@@ -459,6 +530,7 @@ const char *pt_dl_inertia_name(const pt_dl *dl, int k) { return k >= 0 && k < dl
 double pt_dl_inertia_value(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].value : 0.0; }
 double pt_dl_inertia_speed_ratio(const pt_dl *dl, int k) { return k >= 0 && k < dl->n_sec ? dl->sec[k].ratio : 0.0; }
 double pt_dl_road_resistance_nspm(const pt_dl *dl) { return dl->road_nspm; }
+double pt_dl_efficiency(const pt_dl *dl) { return dl->eta; }
 const double *pt_dl_a(const pt_dl *dl) { return dl->a; }
 const double *pt_dl_b(const pt_dl *dl) { return dl->b; }
 const double *pt_dl_c(const pt_dl *dl) { return dl->c; }
@@ -532,13 +604,18 @@ typedef struct tip_run {
     double *torque, *t_qs; /* per row: the shaft torque and the quasi-static one */
     long n, cap;
     double peak_jerk, a_prev, t_prev, dt;
+    double peak_accel; /* of the largest modulus, with its sign */
 } tip_run;
 
 /* du/dt of the engine torque signal (a ramp's slope inside it; a step's jump is not counted) */
-static double torque_rate(const pt_signal_def *s, double t_s)
+static double signal_rate(const pt_signal_def *s, double t_s)
 {
     if (s->kind == PT_SIGNAL_RAMP && t_s > s->start_s && t_s < s->start_s + s->duration_s)
         return s->height / s->duration_s;
+    if (s->kind == PT_SIGNAL_TABLE)
+        for (int i = 0; i + 1 < s->n_points; i++)
+            if (t_s > s->table_t_s[i] && t_s < s->table_t_s[i + 1])
+                return (s->table_y[i + 1] - s->table_y[i]) / (s->table_t_s[i + 1] - s->table_t_s[i]);
     return 0.0;
 }
 
@@ -551,10 +628,10 @@ static void dl_inputs(const pt_dl *dl, double t_s, double *u)
 }
 
 /* the rigid driveline's shaft torque at engine torque te and vehicle speed v (pt_dl_tip_result) */
-static double quasi_static_nm(const pt_dl *dl, double te_nm, double v_mps)
+static double quasi_static_nm(const pt_dl *dl, double te_nm, double f_road_n, double v_mps)
 {
-    double a = (dl->n * te_nm / dl->radius_m - dl->road_nspm * v_mps) / dl->m_eff_kg;
-    return dl->n * (te_nm - (dl->j[POS_ENGINE] + dl->j[POS_GEARBOX]) * dl->n * a / dl->radius_m);
+    double a = (dl->n * te_nm / dl->radius_m - (f_road_n + dl->road_nspm * v_mps) / dl->eta) / dl->m_eff_kg;
+    return dl->eta * dl->n * (te_nm - (dl->j[POS_ENGINE] + dl->j[POS_GEARBOX]) * dl->n * a / dl->radius_m);
 }
 
 static int tip_row(tip_run *r, double t_s, const double *y, double jerk)
@@ -563,10 +640,11 @@ static int tip_row(tip_run *r, double t_s, const double *y, double jerk)
         double u[PT_DL_INPUT_COUNT_];
         dl_inputs(r->dl, t_s, u);
         r->torque[r->n] = y[PT_DL_OUT_SHAFT_TORQUE];
-        r->t_qs[r->n] = quasi_static_nm(r->dl, u[PT_DL_IN_ENGINE_TORQUE], y[PT_DL_OUT_VEHICLE_SPEED]);
+        r->t_qs[r->n] = quasi_static_nm(r->dl, u[PT_DL_IN_ENGINE_TORQUE], u[PT_DL_IN_ROAD_LOAD], y[PT_DL_OUT_VEHICLE_SPEED]);
         r->n++;
     }
     if (fabs(jerk) > r->peak_jerk) r->peak_jerk = fabs(jerk);
+    if (fabs(y[PT_DL_OUT_VEHICLE_ACCEL]) > fabs(r->peak_accel)) r->peak_accel = y[PT_DL_OUT_VEHICLE_ACCEL];
     return r->record ? r->record(r->user, t_s, y, jerk) : 0;
 }
 
@@ -584,7 +662,8 @@ static int linear_row(tip_run *r, double t_s, const double *x)
         y[o] = v;
     }
     const double *ca = dl->c + (size_t)PT_DL_OUT_VEHICLE_ACCEL * n;
-    double jerk = dl->d[PT_DL_OUT_VEHICLE_ACCEL * PT_DL_INPUT_COUNT_ + PT_DL_IN_ENGINE_TORQUE] * torque_rate(&dl->torque, t_s);
+    const double *da = dl->d + PT_DL_OUT_VEHICLE_ACCEL * PT_DL_INPUT_COUNT_;
+    double jerk = da[PT_DL_IN_ENGINE_TORQUE] * signal_rate(&dl->torque, t_s) + da[PT_DL_IN_ROAD_LOAD] * signal_rate(&dl->road, t_s);
     for (size_t i = 0; i < n; i++) {
         if (ca[i] == 0.0) continue;
         double xd = 0.0;
@@ -598,12 +677,41 @@ static int linear_row(tip_run *r, double t_s, const double *x)
 /* the bond graph's simulation hands over the states (p, q) as its outputs */
 static int bg_row(void *user, double t_s, const double *x) { return linear_row(user, t_s, x); }
 
-/* the breaks of the engine torque signal (a step's start, a ramp's start and end) */
-static int torque_breaks(const pt_signal_def *s, double *breaks)
+/* the most breaks signal_breaks gives a signal before t_end */
+static size_t signal_break_cap(const pt_signal_def *s, double t_end_s)
+{
+    if (s->kind == PT_SIGNAL_TABLE) return (size_t)(s->n_points > 0 ? s->n_points : 0);
+    if (s->kind == PT_SIGNAL_PULSE && s->period_s > 0.0) return 2 * (size_t)(fmax(0.0, (t_end_s - s->start_s) / s->period_s) + 2.0);
+    return 2;
+}
+
+/* the breaks of a signal before t_end, where it stops being linear: a step's start, a ramp's
+ * start and end, a pulse's edges, a table's points */
+static int signal_breaks(const pt_signal_def *s, double t_end_s, double *breaks)
 {
     int n = 0;
     if (s->kind == PT_SIGNAL_STEP || s->kind == PT_SIGNAL_RAMP) breaks[n++] = s->start_s;
     if (s->kind == PT_SIGNAL_RAMP) breaks[n++] = s->start_s + s->duration_s;
+    if (s->kind == PT_SIGNAL_TABLE)
+        for (int i = 0; i < s->n_points; i++) breaks[n++] = s->table_t_s[i];
+    if (s->kind == PT_SIGNAL_PULSE && s->period_s > 0.0)
+        for (double t0 = s->start_s; t0 < t_end_s; t0 += s->period_s) {
+            breaks[n++] = t0;
+            breaks[n++] = t0 + s->period_s * s->width_pct / 100.0;
+        }
+    return n;
+}
+
+/* the breaks of both inputs, sorted */
+static int input_breaks(const pt_dl *dl, double t_end_s, double *breaks)
+{
+    int n = signal_breaks(&dl->torque, t_end_s, breaks);
+    n += signal_breaks(&dl->road, t_end_s, breaks + n);
+    for (int i = 1; i < n; i++) /* insertion sort: a handful, or a table's already sorted points */
+        for (int j = i; j > 0 && breaks[j - 1] > breaks[j]; j--) {
+            double x = breaks[j];
+            breaks[j] = breaks[j - 1], breaks[j - 1] = x;
+        }
     return n;
 }
 
@@ -629,13 +737,14 @@ static void exact_step(const pt_dl *dl, double t0, double t1, double *x, const d
 static pt_status exact_simulate(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run *r, pt_diag *diag)
 {
     size_t n = (size_t)dl->ns, m = PT_DL_INPUT_COUNT_;
-    size_t need = 2 * (n * n + 2 * n * m) + 2 * n + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_);
+    size_t nbc = signal_break_cap(&dl->torque, o->t_end_s) + signal_break_cap(&dl->road, o->t_end_s);
+    size_t need = 2 * (n * n + 2 * n * m) + 2 * n + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_) + nbc;
     double *w = pt_malloc(need * sizeof *w);
     if (!w) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
     double *phi = w, *g0 = phi + n * n, *g1 = g0 + n * m, *phi2 = g1 + n * m, *h0 = phi2 + n * n, *h1 = h0 + n * m;
     double *x = h1 + n * m, *xn = x + n, *ws = xn + n;
-    double dt = o->dt_out_s, breaks[2];
-    int nb = torque_breaks(&dl->torque, breaks);
+    double dt = o->dt_out_s, *breaks = ws + pti_bg_discretize_ws_size(dl->ns, PT_DL_INPUT_COUNT_);
+    int nb = input_breaks(dl, o->t_end_s, breaks);
     pti_bg_discretize_ws(dl->ns, PT_DL_INPUT_COUNT_, dl->a, dl->b, dt, phi, g0, g1, ws);
     memset(x, 0, n * sizeof *x);
     long k_last = (long)floor(o->t_end_s / dt + 1e-9);
@@ -674,7 +783,7 @@ static int mech_row(void *user, double t_s, const double *v, int side)
     if (side < 0 || (side > 0 && fabs(k - floor(k + 0.5)) > 1e-9 * (1.0 + k))) return 0;
     /* v: the shaft's element torque (acting on its upstream flange: minus the torque passed on),
      * the body's acceleration, the first inertia's speed, the body's speed */
-    double y[PT_DL_OUTPUT_COUNT_] = {-v[0], v[1], v[2] / r->dl->sec[0].ratio, v[3]};
+    double y[PT_DL_OUTPUT_COUNT_] = {-v[0] * r->dl->eta, v[1], v[2] / r->dl->sec[0].ratio, v[3]};
     double jerk = r->n > 0 && t_s > r->t_prev ? (v[1] - r->a_prev) / (t_s - r->t_prev) : 0.0;
     r->a_prev = v[1], r->t_prev = t_s;
     return tip_row(r, t_s, y, jerk);
@@ -709,10 +818,11 @@ static pt_status mech_simulate(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run
     return st;
 }
 
-pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
-                       pt_dl_tip_result *result, pt_diag *diag)
+/* the response to the driveline's input signals by the route the options choose: the rows'
+ * shaft torque and its quasi-static value in r (allocated here, freed by the caller) */
+static pt_status run_response(const pt_dl *dl, const pt_dl_tip_opts *o, tip_run *r, pt_diag *diag)
 {
-    if (!o || !result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
+    if (!o) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
     if (!(o->t_end_s > 0.0) || !isfinite(o->t_end_s))
         return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "t_end_s", "must be positive", o->t_end_s, "> 0");
     if (!(o->dt_out_s > 0.0) || !(o->t_end_s / o->dt_out_s < 1e7))
@@ -720,38 +830,100 @@ pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn
                                   o->dt_out_s, "> t_end / 1e7");
     if (!(o->backlash_rad >= 0.0) || !isfinite(o->backlash_rad))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", o->backlash_rad, ">= 0");
+    r->cap = (long)floor(o->t_end_s / o->dt_out_s + 1e-9) + 2;
+    r->torque = pt_malloc(2 * (size_t)r->cap * sizeof *r->torque);
+    if (!r->torque) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
+    r->t_qs = r->torque + r->cap;
+    if (o->method == PT_DL_SIM_MECHANICS || o->backlash_rad > 0.0) return mech_simulate(dl, o, r, diag);
+    if (o->method == PT_DL_SIM_EXACT) return exact_simulate(dl, o, r, diag);
+    pt_bg_sim_opts so = pt_bg_sim_opts_default();
+    so.t_end_s = o->t_end_s;
+    so.dt_out_s = o->dt_out_s;
+    so.rel_tol = o->rel_tol;
+    so.abs_tol = o->abs_tol;
+    return pt_bg_simulate(dl->bg, &so, dl->xout, dl->ns, bg_row, r, NULL, diag);
+}
+
+/* the settling of the rows onto their quasi-static torque: the first row time after which
+ * |T_s - T_qs| stays within band (0 when always; *settled 0 when the last row is outside) */
+static double settling_s(const tip_run *r, double band, double dt_s, double t_end_s, int *settled)
+{
+    long last_out = -1;
+    for (long i = 0; i < r->n; i++)
+        if (fabs(r->torque[i] - r->t_qs[i]) > band) last_out = i;
+    *settled = last_out < r->n - 1;
+    /* rows are at i dt (the last at t_end): the first row back inside the band for good */
+    return last_out < 0 ? 0.0 : fmin((double)(last_out + 1) * dt_s, t_end_s);
+}
+
+pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
+                       pt_dl_tip_result *result, pt_diag *diag)
+{
+    if (!result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
     memset(result, 0, sizeof *result);
-    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o->dt_out_s};
-    r.cap = (long)floor(o->t_end_s / o->dt_out_s + 1e-9) + 2;
-    r.torque = pt_malloc(2 * (size_t)r.cap * sizeof *r.torque);
-    if (!r.torque) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
-    r.t_qs = r.torque + r.cap;
-    pt_status st;
-    if (o->method == PT_DL_SIM_MECHANICS || o->backlash_rad > 0.0) {
-        st = mech_simulate(dl, o, &r, diag);
-    } else if (o->method == PT_DL_SIM_EXACT) {
-        st = exact_simulate(dl, o, &r, diag);
-    } else {
-        pt_bg_sim_opts so = pt_bg_sim_opts_default();
-        so.t_end_s = o->t_end_s;
-        so.dt_out_s = o->dt_out_s;
-        so.rel_tol = o->rel_tol;
-        so.abs_tol = o->abs_tol;
-        st = pt_bg_simulate(dl->bg, &so, dl->xout, dl->ns, bg_row, &r, NULL, diag);
-    }
+    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o ? o->dt_out_s : 0.0, 0.0};
+    pt_status st = run_response(dl, o, &r, diag);
     if (st == PT_OK && r.n > 0) {
-        double fin = r.t_qs[r.n - 1], dir = fin < 0.0 ? -1.0 : 1.0, peak = fin, band = 0.02 * fabs(fin);
-        long last_out = -1;
-        for (long i = 0; i < r.n; i++) {
+        double fin = r.t_qs[r.n - 1], dir = fin < 0.0 ? -1.0 : 1.0, peak = fin;
+        for (long i = 0; i < r.n; i++)
             if (dir * r.torque[i] > dir * peak) peak = r.torque[i];
-            if (fabs(r.torque[i] - r.t_qs[i]) > band) last_out = i;
-        }
         result->peak_shaft_torque_nm = peak;
         result->final_shaft_torque_nm = fin;
         result->overshoot_pct = fin != 0.0 ? 100.0 * (peak - fin) / fin : 0.0;
-        /* rows are at i dt (the last at t_end): the first row back inside the band for good */
-        result->settled = last_out < r.n - 1;
-        result->settling_time_s = last_out < 0 ? 0.0 : fmin((double)(last_out + 1) * o->dt_out_s, o->t_end_s);
+        result->settling_time_s = settling_s(&r, 0.02 * fabs(fin), o->dt_out_s, o->t_end_s, &result->settled);
+        result->peak_jerk_mps3 = r.peak_jerk;
+        result->rows = r.n;
+    }
+    pt_free(r.torque);
+    return st;
+}
+
+pt_signal_def pt_dl_bump_signal(pt_dl_bump_shape shape, double force_n, double duration_s, double start_s,
+                                double *table_t_s, double *table_y)
+{
+    pt_signal_def s;
+    if (shape == PT_DL_BUMP_PULSE) {
+        /* one pulse: a period far beyond any simulation */
+        s = pt_signal_def_default(PT_SIGNAL_PULSE);
+        s.amplitude = force_n;
+        s.period_s = 1e6 * duration_s;
+        s.width_pct = 100.0 * duration_s / s.period_s;
+    } else {
+        s = pt_signal_def_default(PT_SIGNAL_TABLE);
+        for (int i = 0; i < PT_DL_BUMP_POINTS; i++) {
+            double f = (double)i / (PT_DL_BUMP_POINTS - 1);
+            table_t_s[i] = f * duration_s;
+            table_y[i] = force_n * sin(PT_PI * f);
+        }
+        table_y[0] = table_y[PT_DL_BUMP_POINTS - 1] = 0.0;
+        s.table_t_s = table_t_s;
+        s.table_y = table_y;
+        s.n_points = PT_DL_BUMP_POINTS;
+        s.extrapolation = PT_EXTRAP_HOLD;
+    }
+    s.start_s = start_s;
+    if (shape != PT_DL_BUMP_PULSE)
+        for (int i = 0; i < PT_DL_BUMP_POINTS; i++) table_t_s[i] += start_s;
+    return s;
+}
+
+pt_status pt_dl_bump(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn record, void *user,
+                     pt_dl_bump_result *result, pt_diag *diag)
+{
+    if (!result) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs options and a result", NULL);
+    memset(result, 0, sizeof *result);
+    tip_run r = {dl, record, user, NULL, NULL, 0, 0, 0.0, 0.0, 0.0, o ? o->dt_out_s : 0.0, 0.0};
+    pt_status st = run_response(dl, o, &r, diag);
+    if (st == PT_OK && r.n > 0) {
+        double peak = 0.0, dev = 0.0;
+        for (long i = 0; i < r.n; i++) {
+            if (fabs(r.torque[i]) > fabs(peak)) peak = r.torque[i];
+            if (fabs(r.torque[i] - r.t_qs[i]) > fabs(dev)) dev = r.torque[i] - r.t_qs[i];
+        }
+        result->peak_shaft_torque_nm = peak;
+        result->peak_dynamic_torque_nm = dev;
+        result->settling_time_s = settling_s(&r, 0.02 * fabs(dev), o->dt_out_s, o->t_end_s, &result->settled);
+        result->peak_accel_mps2 = r.peak_accel;
         result->peak_jerk_mps3 = r.peak_jerk;
         result->rows = r.n;
     }
@@ -760,6 +932,29 @@ pt_status pt_dl_tip_in(const pt_dl *dl, const pt_dl_tip_opts *o, pt_dl_record_fn
 }
 
 /* ---- the mechanics export ----------------------------------------------------------------- */
+
+/* The chain the mechanics network is built from: bodies (inertias at a speed ratio) joined by
+ * couplings (at their own speed ratio). The tip-in export is the bond graph's sections and
+ * couplings one to one; the engagement's splits the engine from what the clutch drives (and,
+ * with the clutch damper, puts the clutch disc between the friction and the damper). */
+#define MECH_MAX_BODIES (DL_POS + 1)
+enum { MC_SPRING, MC_DAMPER, MC_FRICTION };
+typedef struct mchain_body {
+    char name[16];
+    double value, ratio;
+} mchain_body;
+typedef struct mchain_coupling {
+    char name[16];
+    int kind;
+    double stiffness, damping, ratio;
+} mchain_coupling;
+typedef struct mchain {
+    int n;                                 /* bodies; coupling i joins body i - 1 and body i */
+    mchain_body body[MECH_MAX_BODIES];
+    mchain_coupling coup[MECH_MAX_BODIES]; /* [0] unused */
+    int wheel_body;                        /* the body that holds the wheels */
+    double j_up_kgm2;                      /* its inertia up to the gearbox (engine coordinate) */
+} mchain;
 
 typedef struct mbuild {
     pt_mech_net *net;
@@ -796,6 +991,164 @@ static int mech_ratio(mbuild *mb, int el_a, int fl_a, double k_from, double k_to
     return g;
 }
 
+static void chain_body(mchain *c, const char *name, double value, double ratio)
+{
+    mchain_body *b = &c->body[c->n++];
+    snprintf(b->name, sizeof b->name, "%s", name);
+    b->value = value, b->ratio = ratio;
+}
+
+static void chain_coupling(mchain *c, const char *name, int kind, double k, double d, double ratio)
+{
+    mchain_coupling *q = &c->coup[c->n]; /* the coupling before the next body */
+    snprintf(q->name, sizeof q->name, "%s", name);
+    q->kind = kind, q->stiffness = k, q->damping = d, q->ratio = ratio;
+}
+
+/* the sections as bodies; engage: the engine on its own behind a friction clutch */
+static pt_status make_chain(const pt_dl *dl, int engage, mchain *c, pt_diag *diag)
+{
+    memset(c, 0, sizeof *c);
+    for (int s = 0; s < dl->n_sec; s++) {
+        const dl_section *sc = &dl->sec[s];
+        if (s > 0) {
+            int p = sc->first;
+            int kind = dl->stiffness[p] > 0.0 ? MC_SPRING : MC_DAMPER;
+            if (engage && p == POS_GEARBOX) {
+                /* the friction, the disc, then the damper */
+                double disc = dl->j_disc;
+                if (!(disc > 0.0 && disc < sc->value * sc->ratio * sc->ratio))
+                    return pt_diag_fail(diag, PT_ERR_MISSING, "transmission.clutch_inertia_kgm2",
+                                        "an engagement with the clutch damper needs the clutch disc's inertia (less "
+                                        "than the gearbox side's)",
+                                        "> 0");
+                chain_coupling(c, "clutch", MC_FRICTION, 0.0, 0.0, 1.0);
+                chain_body(c, "disc", disc, 1.0);
+                chain_coupling(c, "damper", kind, dl->stiffness[p], dl->damping[p], dl->k[p]);
+                chain_body(c, sc->name, sc->value - disc / (sc->ratio * sc->ratio), sc->ratio);
+            } else {
+                chain_coupling(c, coupling_names[p], kind, dl->stiffness[p], dl->damping[p], dl->k[p]);
+                chain_body(c, sc->name, sc->value, sc->ratio);
+            }
+        } else if (engage && sc->last > POS_ENGINE) {
+            double je = dl->j[POS_ENGINE];
+            chain_body(c, pos_names[POS_ENGINE], je, 1.0);
+            chain_coupling(c, "clutch", MC_FRICTION, 0.0, 0.0, 1.0);
+            chain_body(c, sc->last == POS_BODY ? pos_names[POS_BODY] : pos_names[POS_GEARBOX],
+                       sc->value - je / (sc->ratio * sc->ratio), sc->ratio);
+        } else {
+            chain_body(c, sc->name, sc->value, sc->ratio);
+        }
+        if (sc->first <= POS_WHEELS && sc->last >= POS_WHEELS) {
+            c->wheel_body = c->n - 1;
+            c->j_up_kgm2 = 0.0;
+            for (int p = sc->first; p <= POS_GEARBOX; p++) c->j_up_kgm2 += dl->j[p];
+            if (engage && sc->first == POS_ENGINE) c->j_up_kgm2 -= dl->j[POS_ENGINE];
+            if (engage && sc->first == POS_GEARBOX && dl->coupled[POS_GEARBOX]) c->j_up_kgm2 -= dl->j_disc;
+        }
+    }
+    return PT_OK;
+}
+
+/* The network of a chain: the engine torque (signal torque) on body 0, the couplings (the
+ * shaft an elasto-backlash when backlash_rad > 0; the friction clutch of capacity fn_max_n
+ * with the normal-force signal engage_signal), the road damper to ground. */
+typedef struct mech_spec {
+    double backlash_rad;
+    const pt_signal_def *torque;
+    double capacity_nm;           /* the friction clutch's sliding torque at full normal force */
+    const pt_signal_def *normal;  /* the clutch's normal-force fraction (0..1); NULL: 1 */
+    double slip0_radps;           /* the engine's initial speed (the rest at 0) */
+} mech_spec;
+
+static pt_status build_mech(const pt_dl *dl, const mchain *c, const mech_spec *sp, pt_mech_net **out, pt_diag *diag)
+{
+    *out = NULL;
+    mbuild mb = {NULL, diag, PT_OK};
+    mb.st = pt_mech_net_create(&mb.net, diag);
+    char name[64];
+    int body[MECH_MAX_BODIES];
+    for (int s = 0; s < c->n; s++) {
+        pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_INERTIA);
+        d.name = c->body[s].name;
+        d.inertia_kgm2 = c->body[s].value;
+        body[s] = mel(&mb, &d);
+    }
+    int sig = -1, nsig = -1;
+    pt_signal_def ts = *sp->torque;
+    ts.name = "engine_torque_in";
+    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &ts, &sig, diag);
+    if (mb.st == PT_OK && sp->normal) {
+        pt_signal_def ns = *sp->normal;
+        ns.name = "clutch_normal";
+        mb.st = pt_mech_add_signal(mb.net, &ns, &nsig, diag);
+    }
+    pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+    src.name = input_names[PT_DL_IN_ENGINE_TORQUE];
+    src.signal = sig;
+    int fl = 0;
+    int te = mel(&mb, &src);
+    int at = mech_ratio(&mb, te, PT_MECH_FLANGE_A, 1.0, c->body[0].ratio, "engine_ratio", &fl);
+    mconnect(&mb, at, fl, body[0], PT_MECH_FLANGE_A);
+    for (int s = 1; s < c->n; s++) {
+        const mchain_coupling *q = &c->coup[s];
+        pt_mech_element_def d;
+        if (q->kind == MC_FRICTION) {
+            d = pt_mech_element_def_default(PT_MECH_CLUTCH);
+            d.fn_max_n = sp->capacity_nm; /* cgeo 1, mu 1: the capacity itself */
+            d.signal = nsig;
+        } else if (q->kind == MC_SPRING) {
+            int lash = strcmp(q->name, "shaft") == 0 && sp->backlash_rad > 0.0;
+            d = pt_mech_element_def_default(lash ? PT_MECH_ELASTO_BACKLASH : PT_MECH_SPRING_DAMPER);
+            d.stiffness = q->stiffness;
+            d.backlash = lash ? sp->backlash_rad : 0.0;
+            d.damping = q->damping;
+        } else {
+            d = pt_mech_element_def_default(PT_MECH_DAMPER);
+            d.damping = q->damping;
+        }
+        d.name = q->name;
+        int ce = mel(&mb, &d);
+        snprintf(name, sizeof name, "%s_in", q->name);
+        at = mech_ratio(&mb, body[s - 1], PT_MECH_FLANGE_B, c->body[s - 1].ratio, q->ratio, name, &fl);
+        mconnect(&mb, at, fl, ce, PT_MECH_FLANGE_A);
+        snprintf(name, sizeof name, "%s_out", q->name);
+        at = mech_ratio(&mb, ce, PT_MECH_FLANGE_B, q->ratio, c->body[s].ratio, name, &fl);
+        mconnect(&mb, at, fl, body[s], PT_MECH_FLANGE_A);
+    }
+    if (!(dl->road.kind == PT_SIGNAL_CONSTANT && dl->road.offset == 0.0)) {
+        /* the road-load input resists: its force through a gear of -1 onto the last body */
+        int rs = -1;
+        pt_signal_def rsig = dl->road;
+        rsig.name = "road_load_in";
+        if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &rsig, &rs, diag);
+        pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
+        d.name = input_names[PT_DL_IN_ROAD_LOAD];
+        d.signal = rs;
+        int re = mel(&mb, &d);
+        at = mech_ratio(&mb, re, PT_MECH_FLANGE_A, 1.0, -1.0 / dl->eta, "road_load_sign", &fl);
+        mconnect(&mb, at, fl, body[c->n - 1], PT_MECH_FLANGE_B);
+    }
+    if (dl->road_nspm > 0.0) {
+        pt_mech_element_def r = pt_mech_element_def_default(PT_MECH_DAMPER);
+        r.name = "road";
+        r.damping = dl->road_nspm / dl->eta;
+        pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_FIXED);
+        g.name = "ground";
+        int re = mel(&mb, &r), ge = mel(&mb, &g);
+        mconnect(&mb, body[c->n - 1], PT_MECH_FLANGE_B, re, PT_MECH_FLANGE_A);
+        mconnect(&mb, re, PT_MECH_FLANGE_B, ge, PT_MECH_FLANGE_A);
+    }
+    if (mb.st == PT_OK && sp->slip0_radps != 0.0)
+        mb.st = pt_mech_set_initial(mb.net, body[0], PT_MECH_Q_W, sp->slip0_radps, diag);
+    if (mb.st != PT_OK) {
+        pt_mech_net_destroy(mb.net);
+        return mb.st;
+    }
+    *out = mb.net;
+    return PT_OK;
+}
+
 pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out, pt_diag *diag)
 {
     *out = NULL;
@@ -804,62 +1157,172 @@ pt_status pt_dl_mech_net(const pt_dl *dl, double backlash_rad, pt_mech_net **out
                             "the mechanics export needs a compliant drive shaft (model shaft or full)", NULL);
     if (!(backlash_rad >= 0.0) || !isfinite(backlash_rad))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", backlash_rad, ">= 0");
-    mbuild mb = {NULL, diag, PT_OK};
-    mb.st = pt_mech_net_create(&mb.net, diag);
-    char name[64];
-    int body[DL_POS];
-    for (int s = 0; s < dl->n_sec; s++) {
-        pt_mech_element_def d = pt_mech_element_def_default(PT_MECH_INERTIA);
-        d.name = dl->sec[s].name;
-        d.inertia_kgm2 = dl->sec[s].value;
-        body[s] = mel(&mb, &d);
-    }
-    /* the engine torque: the first section turns at engine speed (a compliant shaft follows) */
-    int sig = -1;
-    if (mb.st == PT_OK) mb.st = pt_mech_add_signal(mb.net, &dl->torque, &sig, diag);
-    pt_mech_element_def src = pt_mech_element_def_default(PT_MECH_TORQUE_SOURCE);
-    src.name = input_names[PT_DL_IN_ENGINE_TORQUE];
-    src.signal = sig;
-    int fl = 0;
-    int te = mel(&mb, &src);
-    int at = mech_ratio(&mb, te, PT_MECH_FLANGE_A, 1.0, dl->sec[0].ratio, "engine_ratio", &fl);
-    mconnect(&mb, at, fl, body[0], PT_MECH_FLANGE_A);
-    for (int s = 1; s < dl->n_sec; s++) {
-        int p = dl->sec[s].first;
-        const char *cn = coupling_names[p];
-        pt_mech_element_def c;
-        if (dl->stiffness[p] > 0.0) {
-            int lash = p == POS_WHEELS && backlash_rad > 0.0;
-            c = pt_mech_element_def_default(lash ? PT_MECH_ELASTO_BACKLASH : PT_MECH_SPRING_DAMPER);
-            c.stiffness = dl->stiffness[p];
-            c.backlash = lash ? backlash_rad : 0.0;
-        } else {
-            c = pt_mech_element_def_default(PT_MECH_DAMPER);
-        }
-        c.name = cn;
-        c.damping = dl->damping[p];
-        int ce = mel(&mb, &c);
-        snprintf(name, sizeof name, "%s_in", cn);
-        at = mech_ratio(&mb, body[s - 1], PT_MECH_FLANGE_B, dl->sec[s - 1].ratio, dl->k[p], name, &fl);
-        mconnect(&mb, at, fl, ce, PT_MECH_FLANGE_A);
-        snprintf(name, sizeof name, "%s_out", cn);
-        at = mech_ratio(&mb, ce, PT_MECH_FLANGE_B, dl->k[p], dl->sec[s].ratio, name, &fl);
-        mconnect(&mb, at, fl, body[s], PT_MECH_FLANGE_A);
-    }
-    if (dl->road_nspm > 0.0) {
-        pt_mech_element_def r = pt_mech_element_def_default(PT_MECH_DAMPER);
-        r.name = "road";
-        r.damping = dl->road_nspm;
-        pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_FIXED);
-        g.name = "ground";
-        int re = mel(&mb, &r), ge = mel(&mb, &g);
-        mconnect(&mb, body[dl->n_sec - 1], PT_MECH_FLANGE_B, re, PT_MECH_FLANGE_A);
-        mconnect(&mb, re, PT_MECH_FLANGE_B, ge, PT_MECH_FLANGE_A);
-    }
-    if (mb.st != PT_OK) {
-        pt_mech_net_destroy(mb.net);
-        return mb.st;
-    }
-    *out = mb.net;
+    mchain c;
+    pt_status st = make_chain(dl, 0, &c, diag);
+    mech_spec sp = {backlash_rad, &dl->torque, 0.0, NULL, 0.0};
+    return st == PT_OK ? build_mech(dl, &c, &sp, out, diag) : st;
+}
+
+/* ---- clutch engagement -------------------------------------------------------------------- */
+
+pt_dl_engage_opts pt_dl_engage_opts_default(void)
+{
+    pt_dl_engage_opts o;
+    memset(&o, 0, sizeof o);
+    o.slip_speed_radps = pt_rpm_to_radps(1500.0);
+    o.engine_torque_nm = 50.0;
+    o.clutch_torque_nm = 150.0;
+    o.ramp_s = 0.0;
+    o.backlash_rad = 0.0;
+    o.t_end_s = 2.0;
+    o.dt_out_s = 1e-3;
+    o.rel_tol = 1e-8;
+    o.abs_tol = 1e-10;
+    return o;
+}
+
+static pt_status engage_check(const pt_dl_engage_opts *o, pt_diag *diag)
+{
+    if (!(o->slip_speed_radps > 0.0) || !isfinite(o->slip_speed_radps))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "slip_speed_radps",
+                                  "the engine must turn faster than the gearbox input", o->slip_speed_radps, "> 0");
+    if (!isfinite(o->engine_torque_nm))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "engine_torque_nm", "must be finite", o->engine_torque_nm,
+                                  "finite");
+    if (!(o->clutch_torque_nm > 0.0) || !isfinite(o->clutch_torque_nm))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "clutch_torque_nm", "must be positive",
+                                  o->clutch_torque_nm, "> 0");
+    if (!(o->ramp_s >= 0.0) || !isfinite(o->ramp_s))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "ramp_s", "must be >= 0", o->ramp_s, ">= 0");
+    if (!(o->backlash_rad >= 0.0) || !isfinite(o->backlash_rad))
+        return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "backlash_rad", "must be >= 0", o->backlash_rad, ">= 0");
+    if (!(o->t_end_s > 0.0) || !isfinite(o->t_end_s))
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "t_end_s", "must be positive", o->t_end_s, "> 0");
+    if (!(o->dt_out_s > 0.0) || !(o->t_end_s / o->dt_out_s < 1e7))
+        return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "dt_out_s", "must be positive, at most 1e7 rows",
+                                  o->dt_out_s, "> t_end / 1e7");
     return PT_OK;
+}
+
+pt_status pt_dl_engage_net(const pt_dl *dl, const pt_dl_engage_opts *o, pt_mech_net **out, pt_diag *diag)
+{
+    *out = NULL;
+    pt_status st = engage_check(o, diag);
+    if (st != PT_OK) return st;
+    if (o->backlash_rad > 0.0 && !dl->coupled[POS_WHEELS])
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "backlash_rad",
+                            "the backlash sits in the drive shaft (model shaft or full)", NULL);
+    mchain c;
+    if ((st = make_chain(dl, 1, &c, diag)) != PT_OK) return st;
+    pt_signal_def torque = pt_signal_def_default(PT_SIGNAL_CONSTANT);
+    torque.offset = o->engine_torque_nm;
+    pt_signal_def normal = pt_signal_def_default(o->ramp_s > 0.0 ? PT_SIGNAL_RAMP : PT_SIGNAL_CONSTANT);
+    if (o->ramp_s > 0.0)
+        normal.height = 1.0, normal.duration_s = o->ramp_s;
+    else
+        normal.offset = 1.0;
+    mech_spec sp = {o->backlash_rad, &torque, o->clutch_torque_nm, &normal, o->slip_speed_radps};
+    return build_mech(dl, &c, &sp, out, diag);
+}
+
+enum { EO_CLUTCH_TAU, EO_SLIP, EO_SHAFT, EO_ACCEL, EO_ENGINE_W, EO_SPEED, EO_WHEEL_A, EO_COUNT };
+
+typedef struct engage_run {
+    const pt_dl *dl;
+    const mchain *c;
+    const pt_dl_engage_opts *o;
+    pt_dl_record_fn record;
+    void *user;
+    pt_dl_engage_result *res;
+    double t_prev, p_prev, a_prev;
+    int have_prev, have_row;
+    double t_row, a_row;
+    int clutch_el;
+} engage_run;
+
+/* the shaft torque: the shaft element's, or inside a rigid section n (T_in - J_up dw_g/dt) */
+static double engage_shaft_nm(const engage_run *r, const double *v)
+{
+    if (r->dl->coupled[POS_WHEELS]) return -v[EO_SHAFT] * r->dl->eta;
+    const mchain_body *b = &r->c->body[r->c->wheel_body];
+    /* the coupling before the wheel body passes -tau onto it (at engine speed: the clutch) */
+    return r->dl->eta * r->dl->n * (-v[EO_SHAFT] - r->c->j_up_kgm2 * v[EO_WHEEL_A] / b->ratio);
+}
+
+static int engage_row(void *user, double t_s, const double *v, int side)
+{
+    engage_run *r = user;
+    pt_dl_engage_result *res = r->res;
+    /* the slip power T_c |w_rel| by the trapezoid over every row (an event's two limits too) */
+    double p = fabs(v[EO_CLUTCH_TAU] * v[EO_SLIP]);
+    if (r->have_prev && t_s > r->t_prev) res->slip_energy_j += 0.5 * (p + r->p_prev) * (t_s - r->t_prev);
+    r->t_prev = t_s, r->p_prev = p, r->have_prev = 1;
+    double ts = engage_shaft_nm(r, v);
+    if (fabs(ts) > fabs(res->peak_shaft_torque_nm)) res->peak_shaft_torque_nm = ts;
+    if (side != 0) return 0; /* the grid rows only from here */
+    double jerk = r->have_row && t_s > r->t_row ? (v[EO_ACCEL] - r->a_row) / (t_s - r->t_row) : 0.0;
+    if (fabs(jerk) > res->peak_jerk_mps3) res->peak_jerk_mps3 = fabs(jerk);
+    r->t_row = t_s, r->a_row = v[EO_ACCEL], r->have_row = 1;
+    res->rows++;
+    if (!r->record) return 0;
+    double y[PT_DL_ENGAGE_OUTPUTS] = {ts, v[EO_ACCEL], v[EO_ENGINE_W], v[EO_SPEED], -v[EO_SLIP], -v[EO_CLUTCH_TAU]};
+    return r->record(r->user, t_s, y, jerk);
+}
+
+static int engage_event(void *user, double t_s, int element, const char *from, const char *to)
+{
+    engage_run *r = user;
+    (void)from;
+    if (element != r->clutch_el) return 0;
+    r->res->n_clutch_events++;
+    if (strcmp(to, "stuck") == 0) {
+        r->res->lockup_time_s = t_s;
+        r->res->locked = 1;
+    } else {
+        r->res->locked = 0;
+    }
+    return 0;
+}
+
+pt_status pt_dl_engage(const pt_dl *dl, const pt_dl_engage_opts *o, pt_dl_record_fn record, void *user,
+                       pt_dl_engage_result *res, pt_diag *diag)
+{
+    if (!dl || !o || !res) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "needs a driveline, options and a result", NULL);
+    memset(res, 0, sizeof *res);
+    res->lockup_time_s = -1.0;
+    pt_mech_net *net = NULL;
+    pt_mech_model *mm = NULL;
+    mchain c;
+    pt_status st = make_chain(dl, 1, &c, diag);
+    if (st == PT_OK) st = pt_dl_engage_net(dl, o, &net, diag);
+    if (st == PT_OK) st = pt_mech_model_create(net, &mm, diag);
+    pt_mech_net_destroy(net);
+    pt_mech_output outs[EO_COUNT];
+    char name[EO_COUNT][40];
+    const mchain_body *last = &c.body[c.n - 1], *wheel = &c.body[c.wheel_body];
+    snprintf(name[EO_CLUTCH_TAU], sizeof name[0], "clutch.tau");
+    snprintf(name[EO_SLIP], sizeof name[0], "clutch.w_rel");
+    /* the shaft's torque, or the torque into the wheels' body */
+    if (dl->coupled[POS_WHEELS])
+        snprintf(name[EO_SHAFT], sizeof name[0], "shaft.tau");
+    else
+        snprintf(name[EO_SHAFT], sizeof name[0], "%s.tau", c.coup[c.wheel_body].name);
+    snprintf(name[EO_ACCEL], sizeof name[0], "%s.a", last->name);
+    snprintf(name[EO_ENGINE_W], sizeof name[0], "%s.w", c.body[0].name);
+    snprintf(name[EO_SPEED], sizeof name[0], "%s.w", last->name);
+    snprintf(name[EO_WHEEL_A], sizeof name[0], "%s.a", wheel->name);
+    for (int k = 0; st == PT_OK && k < EO_COUNT; k++) st = pt_mech_model_output(mm, name[k], &outs[k], diag);
+    if (st == PT_OK) {
+        engage_run r = {dl, &c, o, record, user, res, 0.0, 0.0, 0.0, 0, 0, 0.0, 0.0, outs[EO_CLUTCH_TAU].element};
+        pt_mech_sim_opts so = pt_mech_sim_opts_default();
+        so.t_end_s = o->t_end_s;
+        so.dt_out_s = o->dt_out_s;
+        so.rel_tol = o->rel_tol;
+        so.abs_tol = o->abs_tol;
+        pt_mech_result mr;
+        st = pt_mech_simulate(mm, &so, outs, EO_COUNT, engage_row, engage_event, &r, NULL, &mr, diag);
+        if (!res->locked) res->lockup_time_s = -1.0;
+    }
+    pt_mech_model_destroy(mm);
+    return st;
 }
