@@ -180,6 +180,11 @@ target_compile_definitions(ptsim PRIVATE PTSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptsim PRIVATE pt_app pt_io pt_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 add_dependencies(ptsim ptsim_mpi)
 
+# ---- the Python package (python/; docs/python.md) ---------------------------------------
+if(PROJECT_IS_TOP_LEVEL)
+  add_subdirectory(python)
+endif()
+
 # ---- tests, fuzzers, benchmarks, examples (only when ptsim is the top-level project) ------
 if(PROJECT_IS_TOP_LEVEL AND BUILD_TESTING)
   add_subdirectory(tests)
