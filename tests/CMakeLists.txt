@@ -97,3 +97,6 @@ add_test(NAME mechanics.examples_cvode COMMAND ${Python3_EXECUTABLE} ${CMAKE_CUR
   $<TARGET_FILE:ptsim> ${PT_MECH_REF_DIR} --method cvode)
 set_tests_properties(mechanics.examples_cvode PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_REQUIRED mechanics_ref
   ENVIRONMENT "PTSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# the Python package (python/): pytest against the CLI
+add_subdirectory(python)

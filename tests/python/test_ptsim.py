@@ -276,3 +276,25 @@ def test_example_script_runs(tmp_path):
                                 PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(ptsim.__file__)))))
     assert p.returncode == 0, p.stderr
     assert "fleet:" in p.stdout and "L/100km" in p.stdout
+
+
+def test_pip_install_offline(tmp_path):
+    """The documented offline install (docs/python.md) builds a working package: pip on a copy
+    of python/ (pip builds in the folder it is given), against this build's library."""
+    import shutil
+    build = os.path.dirname(os.path.abspath(BIN))
+    src = tmp_path / "python"
+    shutil.copytree(os.path.join(SRC, "python"), src, ignore=shutil.ignore_patterns("build", "*.egg-info", "*.so"))
+    target = tmp_path / "site"
+    p = subprocess.run([os.sys.executable, "-m", "pip", "install", "--no-build-isolation", "--no-index", "--no-deps",
+                        "--target", str(target), str(src)], capture_output=True, text=True,
+                       env=dict(os.environ, PTSIM_BUILD_DIR=build))
+    assert p.returncode == 0, p.stdout + p.stderr
+    code = ("import ptsim, sys; assert ptsim.__file__.startswith(sys.argv[1]), ptsim.__file__; "
+            "print(repr(ptsim.Vehicle.load(sys.argv[2]).run('udds').fuel_kg))")
+    car = os.path.join(VEH, "compact_gasoline.yaml")
+    env = dict(os.environ, PYTHONPATH=str(target))
+    p = subprocess.run([os.sys.executable, "-c", code, str(target), car], capture_output=True, text=True, env=env,
+                       cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert float(p.stdout) == cli("run", car, "--cycle", "udds", "--json")["fuel_kg"]
