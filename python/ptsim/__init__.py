@@ -355,6 +355,13 @@ class Vehicle:
         """A vehicle from the text of a vehicle file."""
         return cls(_ptsim.parse(text, source, os.fspath(base_dir), _overrides(set)), source)
 
+    def with_values(self, values):
+        """A new Vehicle with numeric keys changed ({"vehicle.mass_kg": 1500,
+        "transmission.gear_ratios[4]": 0.75}, in the file's units), built from this one's
+        description without reading the file again: the fast form for parameter studies (the
+        same key table as set= and the CLI's --set; text and file keys need set=)."""
+        return Vehicle(self._m.derive(dict(values)), self._source)
+
     @property
     def name(self):
         return self._info["name"]

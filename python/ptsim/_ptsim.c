@@ -27,6 +27,7 @@
 #include "pt/pt_fastsim.h"
 #include "pt/pt_io.h"
 #include "pt/pt_perf.h"
+#include "pt/pt_sweep.h"
 #include "pt/pt_units.h"
 
 #include <math.h>
@@ -341,8 +342,9 @@ static PyObject *cycle_names(PyObject *mod, PyObject *unused)
 
 typedef struct {
     PyObject_HEAD
-    pt_vehicle_doc *doc;
+    pt_vehicle_doc *doc; /* owned, or the parent's (a derived model) */
     pt_model *model;
+    PyObject *parent;    /* the Model whose doc a derived model reads, or NULL */
 } ModelObject;
 
 static PyTypeObject ModelType;
@@ -350,7 +352,8 @@ static PyTypeObject ModelType;
 static void model_dealloc(ModelObject *self)
 {
     pt_model_destroy(self->model);
-    pt_vehicle_doc_destroy(self->doc);
+    if (self->parent) Py_DECREF(self->parent);
+    else pt_vehicle_doc_destroy(self->doc);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -410,6 +413,46 @@ static PyObject *model_build(const char *path, const char *text, Py_ssize_t text
     }
     o->doc = doc;
     o->model = m;
+    o->parent = NULL;
+    return (PyObject *)o;
+}
+
+/* derive({path: value}) -> a Model of this one's def with numeric keys set (in the file's
+ * units, pt_vehicle_def_set_number: the key table of the YAML reader and --set), built without
+ * reading the file again; it shares this model's document (map arrays, key places) */
+static PyObject *model_derive(ModelObject *self, PyObject *values)
+{
+    if (!PyDict_Check(values)) {
+        PyErr_SetString(PyExc_TypeError, "derive: expected a dict of key path -> number");
+        return NULL;
+    }
+    pt_vehicle_def def = *pt_model_def(self->model);
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    PyObject *k, *v;
+    Py_ssize_t pos = 0;
+    while (PyDict_Next(values, &pos, &k, &v)) {
+        const char *path = PyUnicode_AsUTF8(k);
+        double x = PyFloat_AsDouble(v);
+        if (!path || (x == -1.0 && PyErr_Occurred())) return NULL;
+        if (pt_vehicle_def_set_number(&def, path, x, &diag) != PT_OK) return raise_diag(&diag);
+    }
+    pt_model *m = NULL;
+    pt_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = pt_model_create(&def, &m, &diag);
+    if (st != PT_OK) pt_vehicle_doc_locate(self->doc, &diag);
+    Py_END_ALLOW_THREADS
+    if (st != PT_OK) return raise_diag(&diag);
+    ModelObject *o = PyObject_New(ModelObject, &ModelType);
+    if (!o) {
+        pt_model_destroy(m);
+        return NULL;
+    }
+    o->doc = self->doc;
+    o->model = m;
+    o->parent = self->parent ? self->parent : (PyObject *)self;
+    Py_INCREF(o->parent);
     return (PyObject *)o;
 }
 
@@ -585,7 +628,7 @@ static PyObject *fastsim_wrap(pt_fastsim *m);
 static PyObject *model_fastsim(ModelObject *self, PyObject *unused)
 {
     (void)unused;
-    const pt_vehicle_def *def = pt_vehicle_doc_def(self->doc);
+    const pt_vehicle_def *def = pt_model_def(self->model);
     pt_fastsim_body body;
     pt_fastsim_body_from_vehicle(def, &body);
     pt_fastsim *m = NULL;
@@ -599,6 +642,7 @@ static PyObject *model_fastsim(ModelObject *self, PyObject *unused)
 }
 
 static PyMethodDef model_methods[] = {
+    {"derive", (PyCFunction)model_derive, METH_O, "derive({path: value}) -> Model with numeric keys set"},
     {"info", (PyCFunction)model_info, METH_NOARGS, "name, powertrain, road-load coefficients, ..."},
     {"road_forces", (PyCFunction)model_road_forces, METH_VARARGS, "road_forces(speeds_mps, grade)"},
     {"full_load", (PyCFunction)model_full_load, METH_NOARGS, "(speed_radps, torque_nm) or None"},

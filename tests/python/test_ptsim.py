@@ -298,3 +298,24 @@ def test_pip_install_offline(tmp_path):
                        cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert float(p.stdout) == cli("run", car, "--cycle", "udds", "--json")["fuel_kg"]
+
+
+def test_with_values_equals_set():
+    path = os.path.join(VEH, "compact_gasoline.yaml")
+    base = ptsim.Vehicle.load(path)
+    ref = cli("run", path, "--cycle", "udds", "--json", "--set", "vehicle.mass_kg=1450",
+              "--set", "transmission.final_drive_ratio=3.9")
+    v = base.with_values({"vehicle.mass_kg": 1450, "transmission.final_drive_ratio": 3.9})
+    assert same(v.run("udds").to_dict(), ref) > 50
+    assert base.run("udds").fuel_kg != ref["fuel_kg"]  # the base is unchanged
+    # one element of a list key (the CLI's --set takes whole lists)
+    top, ref_perf = base.with_values({"transmission.gear_ratios[4]": 0.6}).perf(), base.perf()
+    assert top.v_max_by_gear_kmh[4] != ref_perf.v_max_by_gear_kmh[4]
+    assert list(top.v_max_by_gear_kmh[:4]) == list(ref_perf.v_max_by_gear_kmh[:4])
+    with pytest.raises(ptsim.Error) as e:
+        base.with_values({"vehicle.mass_kgg": 1})
+    assert e.value.field.startswith("vehicle.mass_kgg")
+    p = cli("run", path, "--cycle", "udds", "--set", "vehicle.mass_kg=-1", ok=False)
+    with pytest.raises(ptsim.Error) as e:
+        base.with_values({"vehicle.mass_kg": -1})
+    assert e.value.field == "vehicle.mass_kg" and p.returncode == 2 and e.value.field in p.stderr
