@@ -22,3 +22,9 @@ for b in "$build"/bench/bench_*; do
   echo "## $(basename "$b")"
   $pin "$b"
 done
+# the Python package's overhead (bench/bench_python.py), with the interpreter it was built for
+py=$(sed -n 's/^PTSIM_PYTHON_EXECUTABLE:INTERNAL=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
+if [ -n "$py" ] && ls "$build"/python/ptsim/_ptsim*.so >/dev/null 2>&1; then
+  echo "## bench_python"
+  $pin "$py" "$(dirname "$0")/bench_python.py" "$build"
+fi

@@ -143,10 +143,18 @@ class Series:
 class Cycle:
     """A driving cycle (speed and grade against time), immutable. Arrays are copies, in SI."""
 
-    __slots__ = ("_c",)
+    __slots__ = ("_c", "_dt")
 
     def __init__(self, handle):
         self._c = handle
+        self._dt = None
+
+    def time_step_max_s(self):
+        """The longest time step (the run's time_step_max_s)."""
+        if self._dt is None:
+            t = self.time_s
+            self._dt = float((t[1:] - t[:-1]).max()) if len(t) > 1 else 0.0
+        return self._dt
 
     @property
     def name(self):
@@ -222,11 +230,6 @@ class _Cycles:
 cycles = _Cycles()
 
 
-def _time_step_max_s(cycle):
-    t = cycle.time_s
-    return float((t[1:] - t[:-1]).max()) if len(t) > 1 else 0.0
-
-
 # ---- the native run's figures (the keys of `ptsim run --json`) -------------------------------
 
 _METHODS = ["backward", "forward"]
@@ -234,6 +237,17 @@ _FUEL_MODELS = ["map", "willans"]
 _POWERTRAINS = ["conventional", "bev", "hybrid"]
 _MEE_REASON = "the engine was asked for more than its full load: the work counted was not supplied"
 _NO_DISTANCE = "no distance covered: the vehicle did not move"
+
+
+_SHIFT_NAMES = {}
+
+
+def _shift_name(shift):
+    """The strategy's name as the library prints it (the run's "shift" key)."""
+    n = _SHIFT_NAMES.get(shift)
+    if n is None:
+        n = _SHIFT_NAMES[shift] = _ptsim.shift_strategy_name(_ptsim.shift_strategy_parse(shift))
+    return n
 
 
 def _ratio(a, b):
@@ -427,14 +441,15 @@ class Vehicle:
         electric = d.is_electric()
 
         def make():
+            s = dict(zip(_ptsim.SUMMARY_KEYS, summary))
             head = {"vehicle": info["name"], "cycle": c.name, "model": "native", "method": method,
                     "powertrain": "hybrid" if hybrid else "bev" if electric else "conventional",
-                    "shift": _ptsim.shift_strategy_name(_ptsim.shift_strategy_parse(shift))}
+                    "shift": _shift_name(shift)}
             if hybrid:
                 head["architecture"] = info["architecture"]
                 head["controller"] = options.get("controller", "rules")
-            o = _run_keys(summary, head, electric, hybrid, info["fuel_density_kg_per_m3"])
-            o["time_step_max_s"] = _time_step_max_s(c)
+            o = _run_keys(s, head, electric, hybrid, info["fuel_density_kg_per_m3"])
+            o["time_step_max_s"] = c.time_step_max_s()
             return o
         return Result(None, make, Series(samples) if samples is not None else None)
 

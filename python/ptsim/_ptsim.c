@@ -16,6 +16,7 @@
  * (pt_io_format_diag: "FILE:LINE:COL: field: what is wrong") and the attributes field, file,
  * line, column and status.
  */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
@@ -33,6 +34,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
+#include <time.h>
 
 static PyObject *pt_error; /* ptsim.Error */
 
@@ -762,19 +764,68 @@ static PyObject *samples_dict(const rec_buf *b)
     return d;
 }
 
-static PyObject *summary_dict(const pt_run_summary *s)
+/* The summary as one flat tuple, in the order of SUMMARY_KEYS (the member names of
+ * pt_run_summary, then "energy." and "tractive." ones): a tuple of numbers is the cheapest
+ * object to hand back per run; the Python layer zips it with the keys when a figure is read. */
+static PyObject *put_tuple(PyObject *t, Py_ssize_t at, const void *base, const field *f, int n)
 {
-    PyObject *d = PyDict_New();
-    if (!d || put_fields(d, s, summary_fields, NF(summary_fields), "") ||
-        put_fields(d, &s->energy, energy_fields, NF(energy_fields), "energy.") ||
-        put_fields(d, &s->tractive, tractive_fields, NF(tractive_fields), "tractive.")) {
-        Py_XDECREF(d);
-        return NULL;
+    for (int i = 0; i < n; i++) {
+        const char *p = (const char *)base + f[i].offset;
+        PyObject *v;
+        if (f[i].kind == FK_DOUBLE) {
+            double d;
+            memcpy(&d, p, sizeof d);
+            v = PyFloat_FromDouble(d);
+        } else if (f[i].kind == FK_INT) {
+            int k;
+            memcpy(&k, p, sizeof k);
+            v = PyLong_FromLong(k);
+        } else {
+            long k;
+            memcpy(&k, p, sizeof k);
+            v = PyLong_FromLong(k);
+        }
+        if (!v) return NULL;
+        PyTuple_SET_ITEM(t, at + i, v);
     }
-    return d;
+    return t;
 }
 
-/* run(cycle, record) -> (summary dict, samples dict or None); the GIL is released during the run */
+#define N_SUMMARY (NF(summary_fields) + NF(energy_fields) + NF(tractive_fields))
+
+static PyObject *summary_tuple(const pt_run_summary *s)
+{
+    PyObject *t = PyTuple_New(N_SUMMARY);
+    if (!t) return NULL;
+    if (!put_tuple(t, 0, s, summary_fields, NF(summary_fields)) ||
+        !put_tuple(t, NF(summary_fields), &s->energy, energy_fields, NF(energy_fields)) ||
+        !put_tuple(t, NF(summary_fields) + NF(energy_fields), &s->tractive, tractive_fields, NF(tractive_fields))) {
+        Py_DECREF(t); /* unset items are NULL: Py_XDECREF'd by the tuple */
+        return NULL;
+    }
+    return t;
+}
+
+static PyObject *summary_keys(void)
+{
+    PyObject *t = PyTuple_New(N_SUMMARY);
+    const field *tab[3] = {summary_fields, energy_fields, tractive_fields};
+    const int n[3] = {NF(summary_fields), NF(energy_fields), NF(tractive_fields)};
+    const char *prefix[3] = {"", "energy.", "tractive."};
+    Py_ssize_t k = 0;
+    for (int j = 0; t && j < 3; j++)
+        for (int i = 0; i < n[j]; i++) {
+            PyObject *s = PyUnicode_FromFormat("%s%s", prefix[j], tab[j][i].name);
+            if (!s) {
+                Py_CLEAR(t);
+                break;
+            }
+            PyTuple_SET_ITEM(t, k++, s);
+        }
+    return t;
+}
+
+/* run(cycle, record) -> (summary tuple, samples dict or None); the GIL is released during the run */
 static PyObject *drive_run(DriveObject *self, PyObject *args)
 {
     CycleObject *c;
@@ -793,7 +844,7 @@ static PyObject *drive_run(DriveObject *self, PyObject *args)
         if (b.failed) return PyErr_NoMemory();
         return raise_diag(&diag);
     }
-    PyObject *sd = summary_dict(&s);
+    PyObject *sd = summary_tuple(&s);
     PyObject *samples = NULL;
     if (sd && rec) {
         samples = samples_dict(&b);
@@ -808,6 +859,36 @@ static PyObject *drive_run(DriveObject *self, PyObject *args)
     return Py_BuildValue("(NN)", sd, samples);
 }
 
+/* _time_runs(cycle, n) -> n durations (s) of pt_drive_run alone, timed in C: the reference
+ * bench/bench_python.py subtracts to get the binding's overhead in the same process */
+static PyObject *drive_time_runs(DriveObject *self, PyObject *args)
+{
+    CycleObject *c;
+    int n;
+    if (!PyArg_ParseTuple(args, "O!i", &CycleType, &c, &n)) return NULL;
+    if (n < 1 || n > 1000000) {
+        PyErr_SetString(PyExc_ValueError, "_time_runs: n out of range");
+        return NULL;
+    }
+    double *t = PyMem_RawMalloc((size_t)n * sizeof *t);
+    if (!t) return PyErr_NoMemory();
+    pt_status st = PT_OK;
+    Py_BEGIN_ALLOW_THREADS
+    for (int i = 0; i < n && st == PT_OK; i++) {
+        struct timespec a, b;
+        pt_run_summary s;
+        clock_gettime(CLOCK_MONOTONIC, &a);
+        st = pt_drive_run(self->drive, c->series, NULL, NULL, &s, NULL);
+        clock_gettime(CLOCK_MONOTONIC, &b);
+        if (st == PT_ERR_INFEASIBLE) st = PT_OK;
+        t[i] = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+    }
+    Py_END_ALLOW_THREADS
+    PyObject *res = st == PT_OK ? array_from(t, n) : PyErr_Format(PyExc_RuntimeError, "_time_runs: the run failed");
+    PyMem_RawFree(t);
+    return res;
+}
+
 static PyObject *drive_is_electric(DriveObject *self, PyObject *unused)
 {
     (void)unused;
@@ -816,6 +897,7 @@ static PyObject *drive_is_electric(DriveObject *self, PyObject *unused)
 
 static PyMethodDef drive_methods[] = {
     {"run", (PyCFunction)drive_run, METH_VARARGS, "run(cycle, record=False) -> (summary, samples)"},
+    {"_time_runs", (PyCFunction)drive_time_runs, METH_VARARGS, "_time_runs(cycle, n): C-timed runs (bench)"},
     {"is_electric", (PyCFunction)drive_is_electric, METH_NOARGS, "1 for a battery-electric set-up"},
     {NULL, NULL, 0, NULL},
 };
@@ -1166,6 +1248,7 @@ PyMODINIT_FUNC PyInit__ptsim(void)
                                          PyExc_ValueError, NULL);
     if (!pt_error || PyModule_AddObjectRef(m, "Error", pt_error) < 0) goto fail;
     if (PyModule_AddObjectRef(m, "Drive", (PyObject *)&DriveType) < 0) goto fail;
+    if (PyModule_AddObject(m, "SUMMARY_KEYS", summary_keys()) < 0) goto fail;
     if (PyModule_AddObjectRef(m, "Cycle", (PyObject *)&CycleType) < 0) goto fail;
     if (PyModule_AddObjectRef(m, "Model", (PyObject *)&ModelType) < 0) goto fail;
     /* the unit constants of pt_units.h, for the figures at the edges (ptsim/__init__.py) */
