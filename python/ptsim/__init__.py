@@ -429,9 +429,10 @@ class Vehicle:
         trace_tolerance_mps, willans_efficiency (the CLI's options, same meaning)."""
         c = cycle if isinstance(cycle, Cycle) else cycles.load(cycle)
         if model == "fastsim":
+            init_soc = options.pop("init_soc", None)
             if options or shift != "default" or method != "backward":
-                raise _usage("model", "fastsim takes no method, shift or native options")
-            return self._fastsim_model().run(c, vehicle=self.name)
+                raise _usage("model", "fastsim takes init_soc and record, and no method, shift or native options")
+            return self._fastsim_model().run(c, init_soc=init_soc, vehicle=self.name, record=record)
         if model != "native":
             raise _usage("model", "unknown model '%s' (expected native or fastsim)" % model)
         d = self.drive(method, shift, **options)
@@ -452,6 +453,12 @@ class Vehicle:
             o["time_step_max_s"] = c.time_step_max_s()
             return o
         return Result(None, make, Series(samples) if samples is not None else None)
+
+    def fastsim_label(self):
+        """FASTSim's label procedure (udds and hwfet, EPA adjustment, 55/45 combined) on the
+        vehicle's fastsim: section: pt_fastsim_label's figures (lab_/adj_ city, highway and
+        combined mpgge and kWh/mi, range_mi, utility_factor, ...)."""
+        return self._fastsim_model().label()
 
     def _fastsim_model(self):
         if self._fastsim is None:
@@ -584,14 +591,15 @@ class _FastsimModel:
         self._f = handle
         self.name = name
 
-    def run(self, cycle, init_soc=None, vehicle=None):
+    def run(self, cycle, init_soc=None, vehicle=None, record=False):
         """Runs a cycle: the keys of `ptsim run --model fastsim --json` that the result gives
-        (docs/python.md), plus .raw, FASTSim's own names (fs_... as pt_fastsim_result)."""
+        (docs/python.md), plus .raw (pt_fastsim_result's names); record=True adds .series, the
+        steps 1..n-1 (pt_fastsim_step: speed_mps, fc_out_w, fc_in_w, mc_elec_w, soc, ...)."""
         c = cycle if isinstance(cycle, Cycle) else cycles.load(cycle)
-        r = self._f.run(c._c, _NAN if init_soc is None else float(init_soc))
+        r, steps = self._f.run(c._c, _NAN if init_soc is None else float(init_soc), bool(record))
         o = _fastsim_keys(r, vehicle if vehicle is not None else self.name, c.name)
         o["raw"] = r
-        return Result(o)
+        return Result(o, series=Series(steps) if steps is not None else None)
 
     def label(self):
         """FASTSim's label procedure over udds and hwfet (pt_fastsim_label's figures)."""
@@ -646,7 +654,7 @@ class _Fastsim:
         def one(item):
             k, j = item
             try:
-                return models[k][2].run(cyc[j])
+                return models[k][2].run(cyc[j])[0]
             except Error:
                 return None
         t0 = time.perf_counter()

@@ -720,6 +720,8 @@ static PyObject *drive_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     return (PyObject *)self;
 }
 
+static PyObject *steps_dict(const void *rows, size_t row_size, int n, const field *f, int nf);
+
 typedef struct rec_buf {
     int n, cap;
     pt_run_sample *s;
@@ -742,26 +744,6 @@ static int record(void *ctx, const pt_run_sample *s)
     }
     b->s[b->n++] = *s;
     return 0;
-}
-
-static PyObject *samples_dict(const rec_buf *b)
-{
-    PyObject *d = PyDict_New();
-    npy_intp n = b->n;
-    for (int k = 0; d && k < NF(sample_fields); k++) {
-        const field *f = &sample_fields[k];
-        PyObject *a = PyArray_SimpleNew(1, &n, f->kind == FK_INT ? NPY_INT32 : NPY_DOUBLE);
-        if (!a) {
-            Py_CLEAR(d);
-            break;
-        }
-        char *dst = PyArray_DATA((PyArrayObject *)a);
-        size_t w = f->kind == FK_INT ? sizeof(int) : sizeof(double);
-        for (int i = 0; i < b->n; i++) memcpy(dst + (size_t)i * w, (const char *)&b->s[i] + f->offset, w);
-        if (PyDict_SetItemString(d, f->name, a)) Py_CLEAR(d);
-        Py_DECREF(a);
-    }
-    return d;
 }
 
 /* The summary as one flat tuple, in the order of SUMMARY_KEYS (the member names of
@@ -847,7 +829,7 @@ static PyObject *drive_run(DriveObject *self, PyObject *args)
     PyObject *sd = summary_tuple(&s);
     PyObject *samples = NULL;
     if (sd && rec) {
-        samples = samples_dict(&b);
+        samples = steps_dict(b.s, sizeof *b.s, b.n, sample_fields, NF(sample_fields));
         if (!samples) Py_CLEAR(sd);
     }
     PyMem_RawFree(b.s);
@@ -953,24 +935,87 @@ static PyObject *fastsim_result_dict(const pt_fastsim_result *r)
     return d;
 }
 
-/* run(cycle, init_soc=nan) -> dict (pt_fastsim_result); the GIL is released during the run */
+static const field fastsim_step_fields[] = {
+    FD(pt_fastsim_step, time_s), FD(pt_fastsim_step, dt_s), FD(pt_fastsim_step, speed_target_mps),
+    FD(pt_fastsim_step, speed_mps), FI(pt_fastsim_step, trace_met), FD(pt_fastsim_step, drag_w),
+    FD(pt_fastsim_step, accel_w), FD(pt_fastsim_step, ascent_w), FD(pt_fastsim_step, rolling_w),
+    FD(pt_fastsim_step, wheel_inertia_w), FD(pt_fastsim_step, wheel_w), FD(pt_fastsim_step, regen_brake_w),
+    FD(pt_fastsim_step, friction_brake_w), FD(pt_fastsim_step, trans_out_w), FD(pt_fastsim_step, trans_in_w),
+    FD(pt_fastsim_step, fc_max_out_w), FD(pt_fastsim_step, trans_max_out_w), FD(pt_fastsim_step, fc_out_w),
+    FD(pt_fastsim_step, fc_in_w), FD(pt_fastsim_step, mc_mech_w), FD(pt_fastsim_step, mc_elec_w),
+    FD(pt_fastsim_step, ess_out_w), FD(pt_fastsim_step, ess_loss_w), FD(pt_fastsim_step, aux_w),
+    FD(pt_fastsim_step, soc),
+};
+
+/* the steps of one FASTSim run, up to the cycle's length (the run reports steps 1..n-1) */
+typedef struct fs_rec {
+    int n, cap;
+    pt_fastsim_step *s;
+} fs_rec;
+
+static void fs_record(void *ctx, const pt_fastsim_step *s)
+{
+    fs_rec *r = ctx;
+    if (r->n < r->cap) r->s[r->n++] = *s;
+}
+
+static PyObject *steps_dict(const void *rows, size_t row_size, int n, const field *f, int nf)
+{
+    PyObject *d = PyDict_New();
+    npy_intp dims = n;
+    for (int k = 0; d && k < nf; k++) {
+        PyObject *a = PyArray_SimpleNew(1, &dims, f[k].kind == FK_INT ? NPY_INT32 : NPY_DOUBLE);
+        if (!a) {
+            Py_CLEAR(d);
+            break;
+        }
+        char *dst = PyArray_DATA((PyArrayObject *)a);
+        size_t w = f[k].kind == FK_INT ? sizeof(int) : sizeof(double);
+        for (int i = 0; i < n; i++) memcpy(dst + (size_t)i * w, (const char *)rows + (size_t)i * row_size + f[k].offset, w);
+        if (PyDict_SetItemString(d, f[k].name, a)) Py_CLEAR(d);
+        Py_DECREF(a);
+    }
+    return d;
+}
+
+/* run(cycle, init_soc=nan, record=False) -> (dict (pt_fastsim_result), steps dict or None); the
+ * GIL is released during the run */
 static PyObject *fastsim_run(FastsimObject *self, PyObject *args)
 {
     CycleObject *c;
     double soc = (double)NAN;
-    if (!PyArg_ParseTuple(args, "O!|d", &CycleType, &c, &soc)) return NULL;
-    pt_fastsim_result r;
+    int rec = 0;
+    if (!PyArg_ParseTuple(args, "O!|dp", &CycleType, &c, &soc, &rec)) return NULL;
+    fs_rec r = {0, 0, NULL};
+    if (rec) {
+        r.cap = c->series->n;
+        r.s = PyMem_Calloc((size_t)r.cap, sizeof *r.s);
+        if (!r.s) return PyErr_NoMemory();
+    }
+    pt_fastsim_result res;
     pt_status st;
     Py_BEGIN_ALLOW_THREADS
-    st = pt_fastsim_run(self->model, c->series, soc, NULL, NULL, &r);
+    st = pt_fastsim_run(self->model, c->series, soc, rec ? fs_record : NULL, &r, &res);
     Py_END_ALLOW_THREADS
     if (st != PT_OK) {
+        PyMem_Free(r.s);
         pt_diag diag;
         pt_diag_clear(&diag);
         pt_diag_fail(&diag, st, "cycle", NULL, NULL);
         return raise_diag(&diag);
     }
-    return fastsim_result_dict(&r);
+    PyObject *d = fastsim_result_dict(&res), *steps = NULL;
+    if (d && rec) {
+        steps = steps_dict(r.s, sizeof *r.s, r.n, fastsim_step_fields, NF(fastsim_step_fields));
+        if (!steps) Py_CLEAR(d);
+    }
+    PyMem_Free(r.s);
+    if (!d) return NULL;
+    if (!rec) {
+        Py_INCREF(Py_None);
+        steps = Py_None;
+    }
+    return Py_BuildValue("(NN)", d, steps);
 }
 
 /* label(udds, hwfet) -> the label figures (pt_fastsim_label's scalars) */

@@ -319,3 +319,21 @@ def test_with_values_equals_set():
     with pytest.raises(ptsim.Error) as e:
         base.with_values({"vehicle.mass_kg": -1})
     assert e.value.field == "vehicle.mass_kg" and p.returncode == 2 and e.value.field in p.stderr
+
+
+def test_fastsim_series_equal_cli(tmp_path):
+    """The FASTSim model's steps equal the CLI's fastsim_timeseries.csv (printed with 9
+    significant digits there: the tolerance is that rounding, 5e-9 relative)."""
+    ref_file = tmp_path / "corolla.yaml"
+    subprocess.run([BIN, "import", "fastsim", DB, "--id", "1", "-o", str(ref_file)], check=True, capture_output=True)
+    subprocess.run([BIN, "fastsim", "run", str(ref_file), "--cycle", "udds", "--out", str(tmp_path / "o")], check=True,
+                   capture_output=True)
+    ref = np.genfromtxt(tmp_path / "o" / "fastsim_timeseries.csv", delimiter=",", names=True)
+    r = ptsim.fastsim.import_vehicle(DB, 1).run("udds", model="fastsim", record=True)
+    s = r.series
+    assert len(s) == len(ref) == len(ptsim.cycles.load("udds")) - 1
+    for mine, theirs in (("speed_mps", "speed_mps"), ("fc_out_w", "engine_out_w"), ("fc_in_w", "fuel_power_w"),
+                         ("friction_brake_w", "friction_brake_w"), ("drag_w", "aero_w")):
+        assert np.allclose(s[mine], ref[theirs], rtol=5e-9, atol=1e-6), mine
+    # the fuel power integrates to the run's fuel energy
+    assert abs(float(np.sum(s.fc_in_w * s.dt_s)) - r.energy.fuel_j) <= 1e-9 * r.energy.fuel_j
