@@ -190,6 +190,11 @@ else()
 endif()
 add_dependencies(ptsim ptsim_mpi)
 
+# ---- the Python package (python/; docs/python.md) ---------------------------------------
+if(PROJECT_IS_TOP_LEVEL)
+  add_subdirectory(python)
+endif()
+
 # ---- tests, fuzzers, benchmarks, examples (only when ptsim is the top-level project) ------
 if(PROJECT_IS_TOP_LEVEL AND BUILD_TESTING)
   add_subdirectory(tests)
