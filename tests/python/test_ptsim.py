@@ -201,11 +201,11 @@ def test_fastsim_run_equals_cli(tmp_path):
     r = v.run("udds", model="fastsim").to_dict()
     r.pop("raw")
     assert same(r, ref) >= 25
-    # the imported file and the CLI's agree on what the native model lacks (no fuel map)
-    p = cli("run", str(ref_file), "--cycle", "hwfet", ok=False)
-    with pytest.raises(ptsim.Error) as e:
-        v.run("hwfet")
-    assert p.returncode == 2 and e.value.field == "engine.fuel_map_file" and e.value.field in p.stderr
+    # the imported file runs on the native model too (its fuel map synthesised from the fastsim:
+    # section), and Python and the CLI agree on it
+    native_ref = cli("run", str(ref_file), "--cycle", "hwfet", "--json")
+    native = v.run("hwfet")
+    assert native.fuel_l_per_100km == native_ref["fuel_l_per_100km"] and native.fuel_kg > 0.0
 
 
 def test_fastsim_batch_equals_cli():
