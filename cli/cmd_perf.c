@@ -2,6 +2,7 @@
  * CPP, CTP, pedal cycle), top speed, gradeability, start-ability and the energy audit. */
 #include "cli.h"
 #include "commands.h"
+#include "pt/pt_component.h"
 #include "pt/pt_perf.h"
 #include "pt/pt_plot.h"
 #include "pt/pt_units.h"
@@ -244,6 +245,39 @@ static void best_shift_note(const pt_perf_static *st, int g, char *buf, size_t s
         snprintf(buf, size, "gear %d accelerates harder from the lowest speed it runs at: shift as soon as it can", g + 2);
 }
 
+/* a hybrid's figures in another mode (pt_hybrid_perf_mode): 0-100 km/h (NaN when not reached
+ * or not asked), top speed and gradeability; PT_ERR_NO_MEMORY is the only failure reported */
+typedef struct hybrid_figures {
+    double t_0_100_s, v_max_mps, gradeability;
+} hybrid_figures;
+
+static pt_status hybrid_mode_figures(const pt_model *m, const pt_perf_opts *po, int mode, int accel,
+                                     hybrid_figures *f, pt_diag *diag)
+{
+    f->t_0_100_s = f->v_max_mps = f->gradeability = NAN;
+    pt_perf_opts o = *po;
+    o.hybrid_mode = mode;
+    o.sample_dt_s = 0.0;
+    o.stop_speed_mps = pt_kmh_to_mps(100.0);
+    pt_perf_sim *sim;
+    pt_status st = pt_perf_sim_create(m, &o, 0, &sim, diag);
+    if (st != PT_OK) return st;
+    pt_perf_result r;
+    pt_perf_static sa;
+    if (accel) {
+        st = pt_perf_run(sim, &r, diag);
+        if (st == PT_OK) f->t_0_100_s = r.t_0_100_kmh_s;
+        else if (st == PT_ERR_INFEASIBLE) st = PT_OK; /* cannot move off in this mode: no figure */
+    }
+    if (st == PT_OK) st = pt_perf_static_analysis(sim, &sa, diag);
+    if (st == PT_OK) {
+        f->v_max_mps = sa.v_max_mps;
+        f->gradeability = sa.gradeability_max;
+    }
+    pt_perf_sim_destroy(sim);
+    return st;
+}
+
 int cmd_perf(int argc, char **argv)
 {
     const char *mode_s = NULL, *pedal = NULL, *shift_s = "max-speed", *grade_file = NULL;
@@ -251,7 +285,8 @@ int cmd_perf(int argc, char **argv)
     double throttle = 1.0, t_max = 120.0, target_s = 0.0, loss_t0 = 0.0, loss_kw = 0.0, loss_kt = 0.0, v0_kmh = 0.0;
     int no_rot = 0, no_tl = 0, no_slip = 0, power_given = 0, torque_given = 0;
     int loss_t0_given = 0, loss_kw_given = 0, loss_kt_given = 0;
-    const char *pt_model_s = NULL;
+    const char *pt_model_s = NULL, *hybrid_mode_s = "boost";
+    double hybrid_soc = 0.0;
     cli_option opts[] = {
         {"--mode", OPT_STRING, &mode_s, "wot|cpp|ctp|pcp", "performance mode (default wot; pcp with --pedal)", NULL},
         {"--power-w", OPT_DOUBLE, &power_w, "P", "cpp: constant power at the engine (default: engine peak)", &power_given},
@@ -278,6 +313,9 @@ int cmd_perf(int argc, char **argv)
          "driveline loss model: loss torque per rad/s (overrides transmission.loss_nms_per_rad)", &loss_kw_given},
         {"--loss-fraction", OPT_DOUBLE, &loss_kt, "KT",
          "driveline loss model: loss torque per unit torque, < 1 (overrides transmission.loss_fraction)", &loss_kt_given},
+        {"--hybrid-mode", OPT_STRING, &hybrid_mode_s, "boost|ev|sustained",
+         "hybrids: engine and battery (default), electric only, or no net battery power", NULL},
+        {"--soc", OPT_DOUBLE, &hybrid_soc, "S", "hybrids: battery SOC for its discharge limit (default battery.soc_initial)", NULL},
     };
     static const cli_command_info info = {
         "perf", "VEHICLE.yaml [--mode wot|cpp|ctp|pcp] [--power-w P] [--torque-nm T] [--pedal FILE.csv]\n"
@@ -289,7 +327,11 @@ int cmd_perf(int argc, char **argv)
         "power; a single-ratio electric drive uses the motor envelope); cpp = constant power with an\n"
         "ideal continuous ratio; ctp = constant engine torque in first gear; pcp = throttle pedal\n"
         "history. The launch slips the clutch at the launch speed until it locks. Gears in the\n"
-        "output are 1-based (0 = neutral or shifting, continuous drives report gear 0).",
+        "output are 1-based (0 = neutral or shifting, continuous drives report gear 0).\n"
+        "Hybrids (series, parallel, power split) run the envelope of their sources: the motor's constant\n"
+        "torque and constant power, the engine where the architecture lets it drive, the battery's\n"
+        "discharge limit at the SOC (--hybrid-mode, --soc); the output adds the electric-only and the\n"
+        "sustained (no net battery power) figures: ev_0_100_s, ev_top_speed_kmh, sustained_top_speed_kmh.",
         1, 1};
     cli_common c;
     int rc = cli_parse(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), &c);
@@ -333,6 +375,13 @@ int cmd_perf(int argc, char **argv)
     if (pt_model_s && strcmp(pt_model_s, "mt") == 0) po.part_throttle = pt_part_throttle_mt;
     else if (pt_model_s && strcmp(pt_model_s, "linear") == 0) po.part_throttle = pt_part_throttle_linear;
     else if (pt_model_s) return cli_usage_error("--part-throttle: unknown model (got '%s', expected mt or linear)", pt_model_s);
+    if (strcmp(hybrid_mode_s, "boost") == 0) po.hybrid_mode = PT_HYBRID_PERF_BOOST;
+    else if (strcmp(hybrid_mode_s, "ev") == 0) po.hybrid_mode = PT_HYBRID_PERF_EV;
+    else if (strcmp(hybrid_mode_s, "sustained") == 0) po.hybrid_mode = PT_HYBRID_PERF_SUSTAINED;
+    else return cli_usage_error("--hybrid-mode: unknown mode (got '%s', expected boost, ev or sustained)", hybrid_mode_s);
+    if (!(hybrid_soc >= 0.0 && hybrid_soc <= 1.0))
+        return cli_usage_error("--soc: out of range (got %g, expected 0 to 1)", hybrid_soc);
+    po.hybrid_soc = hybrid_soc;
     po.power_w = power_w;
     po.torque_nm = torque_nm;
     po.grade = grade_pct / 100.0;
@@ -407,6 +456,18 @@ int cmd_perf(int argc, char **argv)
             pt_perf_sim_destroy(es);
         }
         if (est == PT_ERR_NO_MEMORY) rc = cli_out_of_memory();
+    }
+    /* a hybrid: the electric-only and the sustained figures beside the run's mode */
+    int hybrid = 0;
+    hybrid_figures hf_ev = {NAN, NAN, NAN}, hf_sus = {NAN, NAN, NAN};
+    if (rc == CLI_OK) {
+        pt_powertrain ptr;
+        hybrid = pt_model_powertrain(m, &ptr, NULL) == PT_OK && ptr == PT_POWERTRAIN_HYBRID;
+    }
+    if (rc == CLI_OK && hybrid) {
+        if (hybrid_mode_figures(m, &po, PT_HYBRID_PERF_EV, 1, &hf_ev, &diag) != PT_OK ||
+            hybrid_mode_figures(m, &po, PT_HYBRID_PERF_SUSTAINED, 0, &hf_sus, &diag) != PT_OK)
+            rc = cli_fail(&diag, CLI_RUN_FAILED);
     }
     if (rc == CLI_OK && target_s > 0.0) {
         if (pt_cpp_power_for_time(m, &po, pt_kmh_to_mps(100.0), target_s, &p_target, &diag) != PT_OK) {
@@ -489,6 +550,14 @@ int cmd_perf(int argc, char **argv)
             cli_json_number(o, "v_end_kmh", pt_mps_to_kmh(r.v_end_mps));
             cli_json_number(o, "distance_m", r.x_end_m);
             if (target_s > 0.0) cli_json_number(o, "power_for_target_w", p_target);
+            if (hybrid) {
+                cJSON_AddStringToObject(o, "hybrid_mode", hybrid_mode_s);
+                cli_json_number(o, "ev_0_100_s", hf_ev.t_0_100_s);
+                cli_json_number(o, "ev_top_speed_kmh", pt_mps_to_kmh(hf_ev.v_max_mps));
+                cli_json_number(o, "ev_gradeability_pct", 100.0 * hf_ev.gradeability);
+                cli_json_number(o, "sustained_top_speed_kmh", pt_mps_to_kmh(hf_sus.v_max_mps));
+                cli_json_number(o, "sustained_gradeability_pct", 100.0 * hf_sus.gradeability);
+            }
             audit_json(o, &r.audit);
             cJSON_AddNumberToObject(o, "integrator_steps", (double)r.steps);
             rc = cli_emit_json(o, &c);
@@ -509,6 +578,8 @@ int cmd_perf(int argc, char **argv)
             if (geared) printf(" in gear %d", st.v_max_gear + 1);
             if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_ENGINE_SPEED && geared)
                 printf(" (rev-limited in %s)", ordinal(st.v_max_gear + 1));
+            else if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_ENGINE_SPEED && hybrid)
+                printf(" (limited by the speed range of the engine and machines)");
             else if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_ENGINE_SPEED)
                 printf(" (limited by the maximum speed of the %s)", pt_model_has_engine(m) ? "engine" : "motor");
             else if (st.v_max_limited_by[st.v_max_gear] == PT_VMAX_SEARCH_LIMIT)
@@ -534,6 +605,11 @@ int cmd_perf(int argc, char **argv)
             }
             printf("start-ability     %8.1f %%\n", 100.0 * st.startability);
             if (target_s > 0.0) printf("power for 0-100 in %.2f s: %.1f kW\n", target_s, pt_w_to_kw(p_target));
+            if (hybrid)
+                printf("hybrid (%s): electric only 0-100 km/h %.2f s, top speed %.1f km/h, gradeability %.1f %%;\n"
+                       "  sustained (no net battery power) top speed %.1f km/h, gradeability %.1f %%\n",
+                       hybrid_mode_s, hf_ev.t_0_100_s, pt_mps_to_kmh(hf_ev.v_max_mps), 100.0 * hf_ev.gradeability,
+                       pt_mps_to_kmh(hf_sus.v_max_mps), 100.0 * hf_sus.gradeability);
             const pt_perf_audit *a = &r.audit;
             printf("energy audit [kJ]: engine %.1f = driveline %.1f + clutch %.1f + slip %.1f + shifts %.1f + aero %.1f"
                    " + rolling %.1f + grade %.1f + kinetic %.1f + %.1f rotational (residual %.2g J)\n",

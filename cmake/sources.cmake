@@ -140,3 +140,6 @@ set(PT_APP_SOURCES
   ${PROJECT_SOURCE_DIR}/src/app/sweep_db.c)
 # the MPI module ptsim loads only under mpirun / srun (docs/sweeps.md, "Clusters")
 set(PT_MPI_MODULE_SOURCES ${PROJECT_SOURCE_DIR}/src/app/sweep_mpi.c)
+# chapter 7: performance and sizing of electrified vehicles (ptsim perf on hybrids, ptsim hybrid size)
+list(APPEND PT_CORE_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/core/perf/perf_hybrid.c)

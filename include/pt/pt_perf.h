@@ -177,7 +177,23 @@ typedef struct pt_perf_opts {
     double loss_torque_nm, loss_nms_per_rad, loss_fraction;
     pt_part_throttle_fn part_throttle; /* NULL = pt_part_throttle_default(model) (engine.part_throttle_model) */
     void *part_throttle_user;
+    /* hybrids (series, parallel, power split; docs/hybrids.md "Performance"): which sources drive
+     * (pt_hybrid_perf_mode) and the battery SOC whose discharge limit caps the electric share,
+     * held over the run (0 = battery.soc_initial) */
+    int hybrid_mode;
+    double hybrid_soc;
 } pt_perf_opts;
+
+/* The sources of a hybrid's performance run (pt_perf_opts.hybrid_mode):
+ *   BOOST      engine (full load) and the machines, the battery at its discharge limit at the SOC
+ *              (the short-term figures: 0-100, top speed with the battery's help);
+ *   EV         engine off, the traction motor from the battery alone (electric-only figures);
+ *   SUSTAINED  engine and machines with no net battery power (the battery serves nothing, the
+ *              accessories included: the long-run top speed and gradeability; series: the
+ *              engine-generator set's electrical output feeds the motor). */
+typedef enum pt_hybrid_perf_mode {
+    PT_HYBRID_PERF_BOOST = 0, PT_HYBRID_PERF_EV = 1, PT_HYBRID_PERF_SUSTAINED = 2
+} pt_hybrid_perf_mode;
 
 PT_API pt_perf_opts pt_perf_opts_default(void);
 

@@ -60,13 +60,14 @@ PERF_KEYS = ["t_0_100_kmh_s", "t_0_60_mph_s", "t_0_400_m_s", "t_80_120_kmh_s", "
              "gradeability_pct"]
 PERF_LISTS = ["shift_speeds_kmh", "gradeability_by_gear_pct"]
 
-# a hybrid: the cycle run drives it, perf does not yet and says so in one line naming the key;
-# with the engine path alone perf runs it as a conventional car
+# a hybrid: perf drives the envelope of its sources (wot; tests/cli/test_hybrid_size.py checks the
+# figures); the idealised cpp source is refused in one line naming the key; with the engine path
+# alone perf runs it as a conventional car
 prius = os.path.join(veh_dir, "prius_hybrid.yaml")
-rc_p, out_p, err_p = run("perf", prius)
+rc_p, out_p, err_p = run("perf", prius, "--mode", "cpp")
 rc_r, out_r, err_r = run("run", prius, "--cycle", "udds")
-check("perf hybrid: exit 2", rc_p == 2 and out_p == "", f"rc={rc_p} {err_p}")
-check("perf hybrid: one line naming the key", err_p.count("\n") == 1 and "hybrid.architecture" in err_p, repr(err_p))
+check("perf hybrid cpp: exit 2", rc_p == 2 and out_p == "", f"rc={rc_p} {err_p}")
+check("perf hybrid cpp: one line naming the key", err_p.count("\n") == 1 and "perf.mode" in err_p, repr(err_p))
 check("run drives the hybrid", rc_r == 0 and err_r == "", repr(err_r))
 AS_CONV = {"prius_hybrid": ["--set", "hybrid.architecture=conventional"]}
 

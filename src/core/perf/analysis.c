@@ -41,6 +41,10 @@ static void speed_range(const pt_perf_sim *s, int g, double *v_lo, double *v_hi)
         *v_lo = 0.0;
         *v_hi = s->w_shift * r / s->ratio[0];
         return;
+    case DT_HYBRID:
+        *v_lo = 0.0;
+        *v_hi = s->hy.v_max_mps;
+        return;
     default:
         *v_lo = 0.0;
         *v_hi = 150.0;
@@ -71,7 +75,7 @@ static double top_speed_gear(const pt_perf_sim *s, int g, double grade, int *eng
         /* still accelerating at the top of the range: the prime mover's speed limit where the
          * range ends there (geared, CVT, electric), else the end of the search */
         *engine_limited = 1;
-        *limit = s->kind == DT_GEARED || s->kind == DT_CVT || s->kind == DT_ELECTRIC ? PT_VMAX_ENGINE_SPEED
+        *limit = s->kind == DT_GEARED || s->kind == DT_CVT || s->kind == DT_ELECTRIC || s->kind == DT_HYBRID ? PT_VMAX_ENGINE_SPEED
                                                                                     : PT_VMAX_SEARCH_LIMIT;
         return hi;
     }

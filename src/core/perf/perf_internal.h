@@ -7,7 +7,7 @@
 #include "pt/pt_ode.h"
 #include "pt/pt_perf.h"
 
-enum { DT_GEARED, DT_CVT, DT_ELECTRIC, DT_CPP, DT_CTP };
+enum { DT_GEARED, DT_CVT, DT_ELECTRIC, DT_CPP, DT_CTP, DT_HYBRID };
 /* PH_CONV: an automatic's converter slipping (lock-up clutch open); PH_TORQUE, PH_INERTIA: the
  * two phases of a clutch-to-clutch shift (automatic, dct) */
 enum { PH_LOCKED, PH_LAUNCH, PH_SHIFT, PH_NEUTRAL, PH_CONV, PH_TORQUE, PH_INERTIA };
@@ -16,6 +16,29 @@ enum { NY = 10 }; /* v, x, then the audit's quadratures (y[9]: a clutch-to-clutc
 enum { EV_PHASE, EV_V100, EV_V60MPH, EV_V80, EV_V120, EV_X400, EV_X1000, EV_STOP, EV_DOWN, EV_KINK, EV_LOCKUP, NEV };
 
 #define CPP_V_START_MPS 0.01
+
+/* a hybrid's performance set-up (perf_hybrid.c; DT_HYBRID): the architecture's ratios, the
+ * electric budget of the mode and the speed range */
+typedef struct pti_perf_hybrid {
+    pt_architecture arch;
+    pt_motor_position pos;
+    int input_coupled, engine_decouples; /* parallel P0-P2 on the gearbox input; P2-P4 declutch */
+    int mode;                            /* pt_hybrid_perf_mode */
+    double k, mg2_n, motor_n, motor_ratio, n_final, eta_d, eta_o;
+    double budget_w;                     /* electrical power the machines may draw: battery - accessories */
+    double genset_el_w, genset_speed_radps; /* series: the generator's best electrical output */
+    double v_max_mps;                    /* end of the speed range the powertrain can drive */
+} pti_perf_hybrid;
+
+/* a hybrid's drive at wheel circumferential speed vw and throttle u (perf_hybrid.c) */
+typedef struct pti_hforce {
+    double f_n;       /* tractive force at the wheels */
+    double p_src_w;   /* mechanical power of the engine and the machines at their shafts */
+    double w_e, t_e;  /* engine speed and torque (0 when off) */
+    double t_m;       /* traction motor torque */
+    double ratio;     /* overall ratio from the traction motor (series, split) or the engine's gear (parallel) */
+    int gear;         /* parallel: 0-based gear used; else 0 */
+} pti_hforce;
 
 struct pt_perf_sim {
     const pt_model *m;
@@ -53,6 +76,7 @@ struct pt_perf_sim {
     double kink_lo, kink_hi;     /* torque-curve breakpoints around the engine speed (DP5) */
     pt_perf_sample *trace;
     int n_trace, cap;
+    pti_perf_hybrid hy;          /* DT_HYBRID */
 };
 
 typedef struct ev {
@@ -78,6 +102,10 @@ double pti_perf_ratio_of(const pt_perf_sim *s, int gear, double v);
  * automatic's converter slipping while its lock-up schedule keeps it open, else locked */
 int pti_perf_static_phase(const pt_perf_sim *s, int g, double v);
 /* pt_traction_limit_n with the road angle as cosine and sine */
+/* perf_hybrid.c: the set-up of a hybrid (kind DT_HYBRID, ratios and inertias; PT_ERR_UNSUPPORTED
+ * for a parallel hybrid without gears) and its drive at one speed */
+pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag);
+void pti_perf_hybrid_force(const pt_perf_sim *s, double vw, double u, pti_hforce *out);
 double pti_traction_limit_cs(const pt_model *m, double cos_theta, double sin_theta, double resist_n, double aero_n,
                              double mass_eff_kg);
 

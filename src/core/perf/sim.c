@@ -120,8 +120,19 @@ static double input_inertia(const pt_perf_sim *s, int phase, int gear)
         if (phase == PH_TORQUE) return s->i_gs[gear] + (s->conv_locked ? s->i_e : 0.0);
     } else if (s->kind == DT_ELECTRIC || s->kind == DT_CTP) {
         if (phase == PH_LOCKED) return s->i_gs[0] + s->i_e;
+    } else if (s->kind == DT_HYBRID && gear >= 0) {
+        if (phase == PH_LOCKED) return s->i_gs[gear];
     }
     return 0.0;
+}
+
+/* a hybrid's gear (parallel: the one of the most force; else 0) and overall ratio at speed v */
+static int hybrid_gear(const pt_perf_sim *s, double v, double *n)
+{
+    pti_hforce hf;
+    pti_perf_hybrid_force(s, v, s->o.throttle, &hf);
+    if (n) *n = hf.ratio;
+    return hf.gear;
 }
 
 /* m_eff = m gamma with the mass factor of the inertia component */
@@ -134,6 +145,7 @@ static double mass_eff(const pt_perf_sim *s, int phase, int gear, double n)
 static double kinetic_rot(const pt_perf_sim *s, double v, int phase, int gear, double n)
 {
     if (!s->o.rotating_masses) return 0.0;
+    if (s->kind == DT_HYBRID) gear = hybrid_gear(s, v, &n);
     double ww = v / s->r, wc = ww * n;
     double e = 0.5 * s->i_ws * ww * ww + 0.5 * input_inertia(s, phase, gear) * wc * wc;
     /* a slipping clutch: the engine turns on its own at the launch speed */
@@ -163,6 +175,11 @@ double pti_perf_ratio_of(const pt_perf_sim *s, int gear, double v)
     }
     case DT_ELECTRIC:
     case DT_CTP: return s->ratio[0];
+    case DT_HYBRID: {
+        double n;
+        hybrid_gear(s, v, &n);
+        return n;
+    }
     case DT_CPP: break;
     }
     return 0.0;
@@ -241,6 +258,16 @@ static void drive_at(const pt_perf_sim *s, ev *e, double v, double n, int phase,
         pcl = psrc - tc * wc;
         pdl = tc * wc - fav * vw;
         e->w_in = w_in;
+    } else if (s->kind == DT_HYBRID) {
+        /* the envelope of the hybrid's sources (perf_hybrid.c): force, shaft powers, engine point */
+        pti_hforce hf;
+        pti_perf_hybrid_force(s, vw, e->u, &hf);
+        fav = hf.f_n;
+        psrc = hf.p_src_w;
+        pdl = psrc - fav * vw;
+        tq = hf.t_e;
+        we = hf.w_e;
+        wc = vw * hf.ratio / s->r;
     } else if (phase == PH_LOCKED || phase == PH_LAUNCH) {
         wc = vw * n / s->r;
         we = phase == PH_LAUNCH ? s->w_launch : wc;
@@ -303,7 +330,9 @@ void pti_perf_eval(const pt_perf_sim *s, double t, double v, double x, int phase
     e->resist = e->fr + e->fa + e->fg;
     e->u = throttle_at(s, t);
     e->t = t;
-    double n = pti_perf_ratio_of(s, gear, v);
+    double n;
+    if (s->kind == DT_HYBRID) gear = hybrid_gear(s, v, &n);
+    else n = pti_perf_ratio_of(s, gear, v);
     e->ratio = n;
     e->meff = mass_eff(s, phase, gear, n);
     if (phase == PH_INERTIA && s->o.rotating_masses && gear >= 0) {
@@ -569,11 +598,12 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     /* the one decision of what is simulated (pt_model_powertrain, as the cycle run) */
     pt_powertrain ptr;
     pt_status pst = pt_model_powertrain(m, &ptr, diag);
-    if (pst == PT_OK && ptr == PT_POWERTRAIN_HYBRID)
-        pst = pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "hybrid.architecture",
-                           "the performance simulation does not drive hybrids yet (ptsim run does); "
-                           "--set hybrid.architecture=conventional runs the engine path alone",
-                           "conventional or bev");
+    int hybrid = pst == PT_OK && ptr == PT_POWERTRAIN_HYBRID;
+    if (hybrid && o.mode != PT_PERF_WOT)
+        pst = pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "perf.mode",
+                           "a hybrid's performance run is the envelope of its sources (mode wot); cpp and ctp "
+                           "are idealised single sources",
+                           "wot");
     if (pst != PT_OK) {
         pt_free(s);
         return pst;
@@ -588,7 +618,7 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
         pt_free(s);
         return st;
     }
-    if (!has_e && !has_m && !((o.mode == PT_PERF_CPP && o.power_w > 0.0) || (o.mode == PT_PERF_CTP && o.torque_nm > 0.0))) {
+    if (!hybrid && !has_e && !has_m && !((o.mode == PT_PERF_CPP && o.power_w > 0.0) || (o.mode == PT_PERF_CTP && o.torque_nm > 0.0))) {
         pt_free(s);
         return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "engine", "the vehicle has neither an engine nor a motor",
                             "an engine full-load curve or motor.max_power_w");
@@ -596,7 +626,13 @@ pt_status pt_perf_sim_create(const pt_model *m, const pt_perf_opts *opts, int ma
     setup_speeds(s);
     pt_engine_summary es;
     pt_model_engine_summary(m, &es);
-    if (o.mode == PT_PERF_CPP) {
+    if (hybrid) {
+        st = pti_perf_hybrid_setup(s, diag);
+        if (st != PT_OK) {
+            pt_free(s);
+            return st;
+        }
+    } else if (o.mode == PT_PERF_CPP) {
         s->kind = DT_CPP;
         s->power_w = o.power_w > 0.0 ? o.power_w : (has_e ? es.peak_power_w : d->motor.max_power_w);
         s->n_gears = 0;
