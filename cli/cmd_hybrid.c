@@ -352,6 +352,7 @@ static const struct {
 } hybrid_subs[] = {
     {"dp", hybrid_dp, "the DP optimum of a reference energy-management problem"},
     {"psd", hybrid_psd, "power-split device: speeds, torque shares, power flows"},
+    {"size", hybrid_size, "component sizes for performance targets and an electric range; --optimize for fuel"},
 };
 
 int cmd_hybrid(int argc, char **argv)
@@ -366,5 +367,5 @@ int cmd_hybrid(int argc, char **argv)
     }
     for (int i = 0; i < n; i++)
         if (strcmp(argv[0], hybrid_subs[i].name) == 0) return hybrid_subs[i].fn(argc - 1, argv + 1);
-    return cli_usage_error("hybrid: unknown subcommand '%s' (dp, psd)", cli_esc(argv[0]));
+    return cli_usage_error("hybrid: unknown subcommand '%s' (dp, psd, size)", cli_esc(argv[0]));
 }

@@ -28,6 +28,8 @@ int cmd_optimize(int argc, char **argv);
 struct pt_sweep_spec;
 struct pt_sweep_base;
 int cli_sweep_load(const char *spec_path, struct pt_sweep_spec **spec, struct pt_sweep_base **base);
+/* `ptsim hybrid size` (cli/cmd_hybrid_size.c), a row of cmd_hybrid.c's subcommand table */
+int hybrid_size(int argc, char **argv);
 
 #define PT_CLI_COMMANDS                                                                         \
     PT_CLI_COMMAND("check", cmd_check, "validate a vehicle file and describe the vehicle")      \

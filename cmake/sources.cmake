@@ -142,4 +142,7 @@ set(PT_APP_SOURCES
 set(PT_MPI_MODULE_SOURCES ${PROJECT_SOURCE_DIR}/src/app/sweep_mpi.c)
 # chapter 7: performance and sizing of electrified vehicles (ptsim perf on hybrids, ptsim hybrid size)
 list(APPEND PT_CORE_SOURCES
-  ${PROJECT_SOURCE_DIR}/src/core/perf/perf_hybrid.c)
+  ${PROJECT_SOURCE_DIR}/src/core/perf/perf_hybrid.c
+  ${PROJECT_SOURCE_DIR}/src/core/hybrid/sizing.c)
+list(APPEND PT_APP_SOURCES ${PROJECT_SOURCE_DIR}/src/app/hybrid_size_opt.c)
+list(APPEND PT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_hybrid_size.c)
