@@ -115,7 +115,14 @@ int hybrid_size(int argc, char **argv)
     if (rc == CLI_OK) {
         pt_status st = pt_hybrid_size(m, &so, &r, &diag);
         if (st == PT_OK && optimize) st = pt_hybrid_size_optimize(m, &so, cyc, &r, &orr, &diag);
-        if (st != PT_OK) {
+        if (st != PT_OK && st != PT_ERR_NO_MEMORY && !strchr(diag.field, '.') && diag.field[0]) {
+            /* a target no size reaches: the flag is what is wrong, not the file */
+            char flag[sizeof diag.field];
+            snprintf(flag, sizeof flag, "--%s", diag.field);
+            snprintf(diag.field, sizeof diag.field, "%s", flag);
+            diag.file[0] = '\0';
+            rc = cli_fail(&diag, CLI_BAD_INPUT);
+        } else if (st != PT_OK) {
             pt_vehicle_doc_locate(doc, &diag);
             if (!diag.file[0]) snprintf(diag.file, sizeof diag.file, "%s", c.positional[0]);
             rc = st == PT_ERR_NO_MEMORY ? cli_out_of_memory()

@@ -188,9 +188,9 @@ typedef struct pt_perf_opts {
  *   BOOST      engine (full load) and the machines, the battery at its discharge limit at the SOC
  *              (the short-term figures: 0-100, top speed with the battery's help);
  *   EV         engine off, the traction motor from the battery alone (electric-only figures);
- *   SUSTAINED  engine and machines with no net battery power (the battery serves nothing, the
- *              accessories included: the long-run top speed and gradeability; series: the
- *              engine-generator set's electrical output feeds the motor). */
+ *   SUSTAINED  engine and machines with no battery power for traction (the long-run top speed
+ *              and gradeability; series: the engine-generator set's electrical output feeds the
+ *              motor; the accessories are left to the pack). */
 typedef enum pt_hybrid_perf_mode {
     PT_HYBRID_PERF_BOOST = 0, PT_HYBRID_PERF_EV = 1, PT_HYBRID_PERF_SUSTAINED = 2
 } pt_hybrid_perf_mode;

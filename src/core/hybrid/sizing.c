@@ -377,18 +377,18 @@ static pt_status solve_scale(size_ctx *c, int which, int fig, double target, dou
         for (;;) {
             xb = 2.0 * xa;
             if (xb > SCALE_HI)
-                return pt_diag_fail_value(c->diag, PT_ERR_INFEASIBLE, field,
-                                          "the target is unreachable: not met with the component scaled x20",
-                                          fig == FIG_ACCEL ? -target : target, "a target the architecture can reach");
+                return pt_diag_fail(c->diag, PT_ERR_INFEASIBLE, field,
+                                    "the target is unreachable: not met with the component scaled x20",
+                                    "a target the architecture can reach");
             st = figure_at(c, which, xb, fig, &fb);
             if (st != PT_OK) return st;
             fb -= target;
             if (fb >= 0.0) break;
             if (!(fb > best + 1e-3 * fabs(target)))
-                return pt_diag_fail_value(c->diag, PT_ERR_INFEASIBLE, field,
-                                          "the target is unreachable: a larger component no longer helps (adhesion, "
-                                          "speed range or its own inertia bound the figure)",
-                                          fig == FIG_ACCEL ? -target : target, "a target the architecture can reach");
+                return pt_diag_fail(c->diag, PT_ERR_INFEASIBLE, field,
+                                    "the target is unreachable: a larger component no longer helps (adhesion, speed "
+                                    "range or its own inertia bound the figure)",
+                                    "a target the architecture can reach");
             best = fb;
             xa = xb, fa = fb;
         }

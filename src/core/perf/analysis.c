@@ -104,6 +104,7 @@ static double top_speed_gear(const pt_perf_sim *s, int g, double grade, int *eng
             double vm = fabs(fa_) < fabs(fb) ? a : b;
             if (s->kind == DT_GEARED && s->src == SRC_ENGINE)
                 *engine_limited = vm * s->ratio[g] / s->r > s->m->def.engine.max_speed_radps * (1.0 + 1e-9);
+            if (s->kind == DT_HYBRID) *engine_limited = vm > s->hy.v_limit_mps * (1.0 + 1e-9);
             if (*engine_limited) *limit = PT_VMAX_ENGINE_SPEED;
             return vm;
         }

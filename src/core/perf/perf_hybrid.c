@@ -6,8 +6,9 @@
  * then constant power, or the table), its efficiency map for the electrical power, the battery's
  * discharge limit at the run's SOC, and the planetary's Willis relations (pt_hybrid.h). At wheel
  * speed w_w = v / r and throttle u:
- *   electric budget  B = P_batt,max(SOC) - P_acc (BOOST), -P_acc with no net battery power
- *                    (SUSTAINED), P_batt,max - P_acc with the engine off (EV);
+ *   electric budget  B = P_batt,max(SOC) - P_acc (BOOST), 0: no battery power for traction
+ *                    (SUSTAINED; the accessories left to the pack), P_batt,max - P_acc with the
+ *                    engine off (EV);
  *   a machine's torque is the largest T <= u T_env(w) whose electrical power P_el(w, T) fits the
  *                    budget left for it (bisection; T may go negative: a machine that must
  *                    generate to keep the budget, as a parallel motor does for the accessories
@@ -43,7 +44,9 @@ static double torque_within_budget(const pti_machine *mc, double w, double t_max
     double lo = 0.0;
     if (p_budget < 0.0) {
         lo = -pti_machine_regen_envelope_nm(mc, w, NULL);
-        if (pti_machine_electric_power_w(mc, w, lo, NULL) > p_budget) return lo;
+        double p_lo = pti_machine_electric_power_w(mc, w, lo, NULL);
+        /* the budget out of reach (at standstill no torque generates): the most it can generate */
+        if (p_lo > p_budget) return p_lo < 0.0 ? lo : 0.0;
     }
     double hi = t_max;
     for (int it = 0; it < 48; it++) {
@@ -55,6 +58,24 @@ static double torque_within_budget(const pti_machine *mc, double w, double t_max
 }
 
 static double full_load(const pt_perf_sim *s, double w) { return pt_engine_full_load_nm(s->m, w); }
+
+/* a governor like the engine's (pt_engine_full_load_nm): 1 up to the maximum speed, falling
+ * linearly to 0 over the next 2 %, so the force has no step at a speed limit (a step there makes
+ * the speed chatter about it in the integration) */
+static double governor(double w, double w_max)
+{
+    if (w <= w_max) return 1.0;
+    double f = (1.02 * w_max - w) / (0.02 * w_max);
+    return f > 0.0 ? f : 0.0;
+}
+
+/* the machine's motoring envelope (the component's) at |w|, through the governor above its
+ * maximum speed */
+static double machine_limit(const pti_machine *mc, double w)
+{
+    double w_max = pti_machine_max_speed_radps(mc), aw = fabs(w);
+    return pti_machine_envelope_nm(mc, aw < w_max ? aw : w_max, NULL) * governor(aw, w_max);
+}
 
 static double output_nm(const pti_perf_hybrid *h, double t) { return pti_eff_output_nm(t, h->eta_d, h->eta_o); }
 
@@ -73,7 +94,7 @@ static void force_series(const pt_perf_sim *s, double ww, double u, pti_hforce *
     const pti_perf_hybrid *h = &s->hy;
     double budget = h->budget_w + (h->mode == PT_HYBRID_PERF_EV ? 0.0 : h->genset_el_w);
     double w = ww * h->motor_n;
-    double tm = torque_within_budget(&s->m->motor, w, u * pti_machine_envelope_nm(&s->m->motor, w, NULL), budget);
+    double tm = torque_within_budget(&s->m->motor, w, u * machine_limit(&s->m->motor, w), budget);
     o->t_m = tm;
     o->f_n = output_nm(h, tm) * h->motor_n / s->r;
     o->p_src_w = tm * w;
@@ -95,7 +116,7 @@ static void force_parallel(const pt_perf_sim *s, double ww, double u, pti_hforce
     for (int g = 0; g < s->n_gears; g++) {
         double n = s->ratio[g], w_in = ww * n;
         int engine_turns = !ev_only || !h->engine_decouples;
-        if (engine_turns && w_in > w_max * (1.0 + 1e-9)) continue;
+        if (engine_turns && w_in > 1.02 * w_max) continue; /* beyond the engine's governor */
         double w_e = 0.0, t_e = 0.0;
         if (!ev_only) {
             w_e = w_in > w_idle ? w_in : w_idle;
@@ -113,7 +134,9 @@ static void force_parallel(const pt_perf_sim *s, double ww, double u, pti_hforce
             w_m = ww * h->motor_n;
             n_m = h->motor_n;
         }
-        double tm = torque_within_budget(mc, w_m, u * pti_machine_envelope_nm(mc, w_m, NULL), h->budget_w);
+        /* a motor on the engine's shaft turns with it: the engine's governor limits both */
+        double gov = engine_turns && h->input_coupled ? governor(w_in, w_max) : 1.0;
+        double tm = torque_within_budget(mc, w_m, u * gov * machine_limit(mc, w_m), h->budget_w);
         double f;
         if (h->input_coupled) {
             f = pti_eff_output_nm(t_e + tm * n_m, s->eta_d[g], s->eta_o[g]) * n / s->r;
@@ -155,7 +178,7 @@ static double split_at(const pt_perf_sim *s, double w_ring, double u, double w_e
     }
     double p_g_el = pti_machine_electric_power_w(&m->generator, w_g, t_g, NULL);
     double w = w_ring * h->mg2_n;
-    double tm = torque_within_budget(&m->motor, w, u * pti_machine_envelope_nm(&m->motor, w, NULL), h->budget_w - p_g_el);
+    double tm = torque_within_budget(&m->motor, w, u * machine_limit(&m->motor, w), h->budget_w - p_g_el);
     double t_ring = t_e * ring + tm * h->mg2_n;
     double f = output_nm(h, t_ring) * h->n_final / s->r;
     if (o) {
@@ -256,7 +279,10 @@ pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag)
     double voc, rr;
     pti_battery_state(&d->battery, m->ocv, m->r_dis, m->r_chg, soc, 1, NULL, &voc, &rr);
     double p_batt = h->mode == PT_HYBRID_PERF_SUSTAINED ? 0.0 : pti_battery_discharge_limit_w(&d->battery, voc, rr, soc);
-    h->budget_w = p_batt - d->engine.accessory_power_w;
+    /* sustained: no battery power for traction; the accessories are left to the pack there (a
+     * motor that had to generate them would make the force jump where its envelope can first
+     * carry them, and the speed chatter at that point of the integration) */
+    h->budget_w = h->mode == PT_HYBRID_PERF_SUSTAINED ? 0.0 : p_batt - d->engine.accessory_power_w;
     double motor_inertia = d->motor.inertia_kgm2;
     double w_idle = d->engine.idle_speed_radps, w_max = d->engine.max_speed_radps;
     double w_m_max = pti_machine_max_speed_radps(&m->motor);
@@ -265,7 +291,7 @@ pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag)
         h->motor_n = d->motor.gear_ratio * h->n_final;
         s->ratio[0] = h->motor_n;
         s->i_gs[0] = motor_inertia;
-        h->v_max_mps = w_m_max / h->motor_n * s->r;
+        h->v_limit_mps = w_m_max / h->motor_n * s->r;
         /* the engine-generator set's best electrical output over the engine's speed range */
         enum { NG = 200 };
         for (int i = 0; i <= NG; i++) {
@@ -279,7 +305,7 @@ pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag)
         s->i_gs[0] = motor_inertia;
         double w_ring_mg2 = w_m_max / h->mg2_n;
         double w_ring_mg1 = (pti_machine_max_speed_radps(&m->generator) + (1.0 + h->k) * w_max) / h->k;
-        h->v_max_mps = fmin(w_ring_mg2, w_ring_mg1) / h->n_final * s->r;
+        h->v_limit_mps = fmin(w_ring_mg2, w_ring_mg1) / h->n_final * s->r;
     } else {
         if (s->n_gears == 0)
             return pt_diag_fail(diag, PT_ERR_MISSING, "transmission.gear_ratios",
@@ -294,12 +320,11 @@ pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag)
             if (engine_coupled) s->i_gs[g] += d->engine.inertia_kgm2;
             if (h->input_coupled) s->i_gs[g] += motor_inertia * h->motor_ratio * h->motor_ratio;
         }
-        h->v_max_mps = w_max * 1.02 * s->r / top;
-        if (h->mode == PT_HYBRID_PERF_EV && h->engine_decouples) {
-            double wm = h->input_coupled ? w_m_max / h->motor_ratio * s->r / top : w_m_max / h->motor_n * s->r;
-            h->v_max_mps = wm;
-        }
+        h->v_limit_mps = w_max * s->r / top;
+        if (h->mode == PT_HYBRID_PERF_EV && h->engine_decouples)
+            h->v_limit_mps = h->input_coupled ? w_m_max / h->motor_ratio * s->r / top : w_m_max / h->motor_n * s->r;
     }
+    h->v_max_mps = 1.02 * h->v_limit_mps; /* the governors' end */
     s->kind = DT_HYBRID;
     return PT_OK;
 }

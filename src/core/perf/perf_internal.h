@@ -27,7 +27,8 @@ typedef struct pti_perf_hybrid {
     double k, mg2_n, motor_n, motor_ratio, n_final, eta_d, eta_o;
     double budget_w;                     /* electrical power the machines may draw: battery - accessories */
     double genset_el_w, genset_speed_radps; /* series: the generator's best electrical output */
-    double v_max_mps;                    /* end of the speed range the powertrain can drive */
+    double v_limit_mps;                  /* the speed where an engine or machine reaches its maximum speed */
+    double v_max_mps;                    /* end of the speed range the powertrain can drive (governors' end) */
 } pti_perf_hybrid;
 
 /* a hybrid's drive at wheel circumferential speed vw and throttle u (perf_hybrid.c) */
