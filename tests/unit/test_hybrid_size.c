@@ -148,16 +148,19 @@ static void test_envelope_from_the_machine(void **state)
     assert_rel(pt_perf_tractive_force_n(s, -1, v, NULL), f, 1e-12);
     pt_perf_sim_destroy(s);
     pt_test_vehicle_free(&sr);
-    /* parallel P2: the motor on the gearbox input, first gear (the most force at 5 km/h) */
+    /* parallel P2: the motor on the gearbox input through a coupling ratio of 1.5 (the file has 1,
+     * which would hide the ratio), first gear (the most force at 5 km/h) */
     pt_test_vehicle p2;
-    pt_test_vehicle_load("data/vehicles/parallel_p2.yaml", NULL, 0, &p2);
+    const char *const ratio[] = {"hybrid.motor_ratio=1.5"};
+    pt_test_vehicle_load("data/vehicles/parallel_p2.yaml", ratio, 1, &p2);
     d = pt_model_def(p2.model);
     s = hybrid_sim(p2.model, PT_HYBRID_PERF_EV);
     r = d->tyres.rolling_radius_m;
     n = d->transmission.gear_ratios[0] * d->transmission.final_drive_ratio;
     double k = d->hybrid.motor_ratio;
-    f = pt_motor_max_torque_nm(p2.model, v / r * n * k) * k * n * d->transmission.efficiency / r;
-    assert_rel(pt_perf_tractive_force_n(s, -1, v, NULL), f, 1e-12);
+    double v2 = pt_kmh_to_mps(2.0); /* below the pack's power limit with this motor speed */
+    f = pt_motor_max_torque_nm(p2.model, v2 / r * n * k) * k * n * d->transmission.efficiency / r;
+    assert_rel(pt_perf_tractive_force_n(s, -1, v2, NULL), f, 1e-12);
     pt_perf_sim_destroy(s);
     pt_test_vehicle_free(&p2);
     /* power split with the engine off below MG1's free-wheeling limit: MG2 through its reduction */
