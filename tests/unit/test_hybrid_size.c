@@ -163,15 +163,17 @@ static void test_envelope_from_the_machine(void **state)
     assert_rel(pt_perf_tractive_force_n(s, -1, v2, NULL), f, 1e-12);
     pt_perf_sim_destroy(s);
     pt_test_vehicle_free(&p2);
-    /* power split with the engine off below MG1's free-wheeling limit: MG2 through its reduction */
+    /* power split with the engine off below MG1's free-wheeling limit: MG2 through its reduction
+     * (Gen3's 58/22 = 2.636; the file's Gen2 has none, which would hide it) */
     pt_test_vehicle ps;
-    pt_test_vehicle_load("data/vehicles/prius_hybrid.yaml", NULL, 0, &ps);
+    const char *const gen3[] = {"hybrid.mg2_reduction=2.636"};
+    pt_test_vehicle_load("data/vehicles/prius_hybrid.yaml", gen3, 1, &ps);
     d = pt_model_def(ps.model);
     s = hybrid_sim(ps.model, PT_HYBRID_PERF_EV);
     r = d->tyres.rolling_radius_m;
     n = d->hybrid.mg2_reduction * d->transmission.final_drive_ratio;
-    f = pt_motor_max_torque_nm(ps.model, v / r * n) * n * d->transmission.efficiency / r;
-    assert_rel(pt_perf_tractive_force_n(s, -1, v, NULL), f, 1e-12);
+    f = pt_motor_max_torque_nm(ps.model, v2 / r * n) * n * d->transmission.efficiency / r;
+    assert_rel(pt_perf_tractive_force_n(s, -1, v2, NULL), f, 1e-12);
     pt_perf_sim_destroy(s);
     pt_test_vehicle_free(&ps);
 }
