@@ -180,7 +180,9 @@ static double split_at(const pt_perf_sim *s, double w_ring, double u, double w_e
     double w = w_ring * h->mg2_n;
     double tm = torque_within_budget(&m->motor, w, u * machine_limit(&m->motor, w), h->budget_w - p_g_el);
     double t_ring = t_e * ring + tm * h->mg2_n;
-    double f = output_nm(h, t_ring) * h->n_final / s->r;
+    /* MG2 is fixed to the ring: past its maximum speed (through its governor) nothing drives */
+    double w_mg2_max = pti_machine_max_speed_radps(&m->motor);
+    double f = output_nm(h, t_ring) * h->n_final / s->r * governor(w, w_mg2_max);
     if (o) {
         o->f_n = f;
         o->p_src_w = t_e * w_e + t_g * w_g + tm * w;
