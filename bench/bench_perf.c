@@ -4,8 +4,12 @@
  *   2. a design sweep of 10 000 final-drive x top-gear combinations, each with its 0-100 km/h
  *      time, top speed and gradeability, on one core, target <= 2 s;
  *   3. a fixed part-throttle (70 %) 0-100 km/h run with the MT part-throttle model (the default)
- *      and with the linear one, for the cost of the MT formula in the right-hand side. */
+ *      and with the linear one, for the cost of the MT formula in the right-hand side;
+ *   4. hybrids: a boosted 0-100 km/h run of the power split (prius_hybrid.yaml: the engine speed
+ *      of the most force searched at each evaluation) and a `hybrid size` of the parallel P2 car
+ *      (0-100 km/h in 9 s and 170 km/h sustained: scale searches on perf runs of scaled models). */
 #include "benchutil.h"
+#include "pt/pt_hybrid_size.h"
 #include "pt/pt_io.h"
 #include "pt/pt_perf.h"
 #include "pt/pt_units.h"
@@ -18,6 +22,65 @@ typedef struct ctx {
     pt_perf_sim *sim;
     double checksum;
 } ctx;
+
+static void one_run(void *p);
+
+typedef struct size_ctx {
+    const pt_model *m;
+    pt_hybrid_size_opts o;
+    double checksum;
+} size_ctx;
+
+static void one_size(void *p)
+{
+    size_ctx *c = p;
+    pt_hybrid_size_result r;
+    if (pt_hybrid_size(c->m, &c->o, &r, NULL) == PT_OK) c->checksum += r.motor_power_w;
+}
+
+static int load(const char *path, pt_vehicle_doc **doc, pt_model **m)
+{
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    if (pt_io_vehicle_load(path, NULL, doc, &diag) != PT_OK || pt_vehicle_doc_model(*doc, m, &diag) != PT_OK) {
+        fprintf(stderr, "bench_perf: cannot load %s\n", path);
+        return 1;
+    }
+    return 0;
+}
+
+/* 4. hybrids */
+static int bench_hybrids(void)
+{
+    pt_vehicle_doc *doc;
+    pt_model *m;
+    if (load(PT_SOURCE_DIR "/data/vehicles/prius_hybrid.yaml", &doc, &m)) return 1;
+    pt_perf_opts o = pt_perf_opts_default();
+    o.stop_speed_mps = pt_kmh_to_mps(100.0);
+    o.sample_dt_s = 0.0;
+    ctx c = {NULL, 0.0};
+    if (pt_perf_sim_create(m, &o, 0, &c.sim, NULL) != PT_OK) return 1;
+    double lo, hi;
+    double med = bench_time(one_run, &c, 5, 15, &lo, &hi);
+    pt_perf_result r;
+    pt_perf_run(c.sim, &r, NULL);
+    bench_report("perf power split (prius) 0-100 km/h, boost", med, lo, hi, "ms", 1e3, r.t_0_100_kmh_s);
+    pt_perf_sim_destroy(c.sim);
+    pt_model_destroy(m);
+    pt_vehicle_doc_destroy(doc);
+    if (load(PT_SOURCE_DIR "/data/vehicles/parallel_p2.yaml", &doc, &m)) return 1;
+    size_ctx sc = {m, pt_hybrid_size_opts_default(), 0.0};
+    sc.o.target_0_100_s = 9.0;
+    sc.o.top_speed_mps = pt_kmh_to_mps(170.0);
+    med = bench_time(one_size, &sc, 1, 7, &lo, &hi);
+    pt_hybrid_size_result sr;
+    pt_hybrid_size(m, &sc.o, &sr, NULL);
+    bench_report("hybrid size parallel_p2 (9 s, 170 km/h)", med, lo, hi, "ms", 1e3, sr.motor_power_w);
+    printf("  (%d perf runs)\n", sr.evaluations);
+    pt_model_destroy(m);
+    pt_vehicle_doc_destroy(doc);
+    return 0;
+}
 
 static void one_run(void *p)
 {
@@ -95,5 +158,5 @@ int main(void)
     pt_perf_sim_destroy(c.sim);
     pt_model_destroy(m);
     pt_vehicle_doc_destroy(doc);
-    return 0;
+    return bench_hybrids();
 }
