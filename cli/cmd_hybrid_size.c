@@ -45,6 +45,22 @@ static int write_base_speed(const char *dir, const pt_model *m, double target_s)
     return rc;
 }
 
+/* the component sizes and their scales */
+static void sizes_json(cJSON *o, double motor_w, double engine_w, double generator_w, double battery_j, double battery_w,
+                       const pt_hybrid_scale *s)
+{
+    cli_json_number(o, "motor_power_w", motor_w);
+    cli_json_number(o, "engine_power_w", engine_w);
+    cli_json_number(o, "generator_power_w", generator_w);
+    cli_json_number(o, "battery_energy_kwh", battery_j / 3.6e6);
+    cli_json_number(o, "battery_power_w", battery_w);
+    cJSON *sc = cJSON_AddObjectToObject(o, "scale");
+    cli_json_number(sc, "motor", s->motor);
+    cli_json_number(sc, "engine", s->engine);
+    cli_json_number(sc, "generator", s->generator);
+    cli_json_number(sc, "battery", s->battery);
+}
+
 static void margins_json(cJSON *o, const char *name, double t, double v_mps, double grade, double range_m)
 {
     cJSON *mg = cJSON_AddObjectToObject(o, name);
@@ -133,16 +149,8 @@ int hybrid_size(int argc, char **argv)
     if (rc == CLI_OK && c.out_dir && target_s > 0.0) rc = write_base_speed(c.out_dir, m, target_s);
     if (rc == CLI_OK && (c.json || c.out_dir)) {
         cJSON *o = cJSON_CreateObject();
-        cli_json_number(o, "motor_power_w", r.motor_power_w);
-        cli_json_number(o, "engine_power_w", r.engine_power_w);
-        cli_json_number(o, "generator_power_w", r.generator_power_w);
-        cli_json_number(o, "battery_energy_kwh", r.battery_energy_j / 3.6e6);
-        cli_json_number(o, "battery_power_w", r.battery_power_w);
-        cJSON *sc = cJSON_AddObjectToObject(o, "scale");
-        cli_json_number(sc, "motor", r.scale.motor);
-        cli_json_number(sc, "engine", r.scale.engine);
-        cli_json_number(sc, "generator", r.scale.generator);
-        cli_json_number(sc, "battery", r.scale.battery);
+        sizes_json(o, r.motor_power_w, r.engine_power_w, r.generator_power_w, r.battery_energy_j, r.battery_power_w,
+                   &r.scale);
         cli_json_number(o, "traction_power_closed_form_w", r.traction_power_closed_form_w);
         cli_json_number(o, "engine_power_closed_form_w", r.engine_power_closed_form_w);
         cli_json_number(o, "base_speed_kmh", pt_mps_to_kmh(r.base_speed_mps));
@@ -161,16 +169,8 @@ int hybrid_size(int argc, char **argv)
             for (int i = 0; i < PT_HYBRID_OPT_CONSTRAINTS; i++)
                 if (orr.active[i]) cJSON_AddItemToArray(ac, cJSON_CreateString(pt_hybrid_opt_constraint_name(i)));
             cJSON *os = cJSON_AddObjectToObject(o, "optimum");
-            cli_json_number(os, "motor_power_w", orr.motor_power_w);
-            cli_json_number(os, "engine_power_w", orr.engine_power_w);
-            cli_json_number(os, "generator_power_w", orr.generator_power_w);
-            cli_json_number(os, "battery_energy_kwh", orr.battery_energy_j / 3.6e6);
-            cli_json_number(os, "battery_power_w", orr.battery_power_w);
-            cJSON *osc = cJSON_AddObjectToObject(os, "scale");
-            cli_json_number(osc, "motor", orr.scale.motor);
-            cli_json_number(osc, "engine", orr.scale.engine);
-            cli_json_number(osc, "generator", orr.scale.generator);
-            cli_json_number(osc, "battery", orr.scale.battery);
+            sizes_json(os, orr.motor_power_w, orr.engine_power_w, orr.generator_power_w, orr.battery_energy_j,
+                       orr.battery_power_w, &orr.scale);
             margins_json(os, "margins", orr.margin_t_0_100_s, orr.margin_top_speed_mps, orr.margin_grade,
                          orr.margin_ev_range_m);
         }

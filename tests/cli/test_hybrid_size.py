@@ -5,26 +5,24 @@ read them), its margins (every target met), the re-check (the 0-100 km/h time of
 vehicle within the 0.01 s tolerance of the search), a larger motor for a shorter target, the
 base-speed curve with --out, --optimize's keys and that its optimum uses no more fuel than the
 sized vehicle it starts from; a BEV's perf carries no hybrid keys; bad input in one line, exit 2."""
-import json, math, os, shutil, subprocess, sys, tempfile
+import json, math, os, shutil, sys, tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from clitest import Tally, run_ptsim, test_env  # noqa: E402
 
 ptsim = os.path.abspath(sys.argv[1])
 src = os.environ.get("PTSIM_SOURCE_DIR") or os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 veh = os.path.join(src, "data", "vehicles")
-passed = failed = 0
+env = test_env(src)
+tally = Tally()
 
 
 def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name} {detail}")
+    tally.check(cond, f"{name} {detail}" if not cond else name)
 
 
 def run(*args):
-    p = subprocess.run([ptsim, *args], capture_output=True, text=True, timeout=300)
-    return p.returncode, p.stdout, p.stderr
+    return run_ptsim(ptsim, env, *args)
 
 
 def run_json(name, *args):
@@ -130,5 +128,4 @@ for args, text in BAD:
     check(f"bad {text}: exit 2", rc == 2 and o == "", f"rc={rc}")
     check(f"bad {text}: one line", e.count("\n") == 1 and text in e, repr(e))
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+sys.exit(tally.summary())
