@@ -15,7 +15,7 @@
  */
 #include "pt/pt_hybrid_size.h"
 
-#include "../vehicle/model_internal.h"
+#include "../perf/perf_internal.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_component.h"
 #include "pt/pt_consumption.h"
@@ -271,20 +271,10 @@ static double motor_peak_el_w(const pt_model *m)
     return best;
 }
 
-/* the series genset's best electrical output (engine at full load, generator within its envelope) */
+/* the series genset's best electrical output (the performance envelope's), 0 for the others */
 static double genset_el_w(const pt_model *m)
 {
-    const pt_vehicle_def *d = &m->def;
-    if (d->hybrid.architecture != PT_ARCH_SERIES) return 0.0;
-    double ng = d->hybrid.generator.gear_ratio, best = 0.0;
-    for (int i = 0; i <= 200; i++) {
-        double w = d->engine.idle_speed_radps + (d->engine.max_speed_radps - d->engine.idle_speed_radps) * i / 200.0;
-        double te = pt_engine_full_load_nm(m, w), lim = pti_machine_regen_envelope_nm(&m->generator, w * ng, NULL) * ng;
-        if (te > lim) te = lim;
-        double p = -pti_machine_electric_power_w(&m->generator, w * ng, -te / ng, NULL);
-        if (p > best) best = p;
-    }
-    return best;
+    return m->def.hybrid.architecture == PT_ARCH_SERIES ? pti_genset_best_output_w(m, NULL) : 0.0;
 }
 
 double pt_hybrid_discharge_limit_w(const pt_model *m)

@@ -80,13 +80,26 @@ static double machine_limit(const pti_machine *mc, double w)
 static double output_nm(const pti_perf_hybrid *h, double t) { return pti_eff_output_nm(t, h->eta_d, h->eta_o); }
 
 /* series: the generator's electrical output (W, > 0 supplied) with the engine at full load at w */
-static double genset_output_w(const pt_perf_sim *s, double w)
+static double genset_output_w(const pt_model *m, double w)
 {
-    const pti_machine *g = &s->m->generator;
-    double ng = s->m->def.hybrid.generator.gear_ratio, wg = w * ng;
-    double te = full_load(s, w), lim = pti_machine_regen_envelope_nm(g, wg, NULL) * ng;
+    const pti_machine *g = &m->generator;
+    double ng = m->def.hybrid.generator.gear_ratio, wg = w * ng;
+    double te = pt_engine_full_load_nm(m, w), lim = pti_machine_regen_envelope_nm(g, wg, NULL) * ng;
     if (te > lim) te = lim;
     return -pti_machine_electric_power_w(g, wg, -te / ng, NULL);
+}
+
+double pti_genset_best_output_w(const pt_model *m, double *speed_radps)
+{
+    const pt_vehicle_def *d = &m->def;
+    double w_idle = d->engine.idle_speed_radps, w_max = d->engine.max_speed_radps, best = 0.0, w_best = 0.0;
+    enum { NG = 200 };
+    for (int i = 0; i <= NG; i++) {
+        double w = w_idle + (w_max - w_idle) * i / NG, p = genset_output_w(m, w);
+        if (p > best) best = p, w_best = w;
+    }
+    if (speed_radps) *speed_radps = w_best;
+    return best;
 }
 
 static void force_series(const pt_perf_sim *s, double ww, double u, pti_hforce *o)
@@ -286,7 +299,7 @@ pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag)
      * carry them, and the speed chatter at that point of the integration) */
     h->budget_w = h->mode == PT_HYBRID_PERF_SUSTAINED ? 0.0 : p_batt - d->engine.accessory_power_w;
     double motor_inertia = d->motor.inertia_kgm2;
-    double w_idle = d->engine.idle_speed_radps, w_max = d->engine.max_speed_radps;
+    double w_max = d->engine.max_speed_radps;
     double w_m_max = pti_machine_max_speed_radps(&m->motor);
     s->i_e = 0.0;
     if (h->arch == PT_ARCH_SERIES) {
@@ -294,12 +307,7 @@ pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag)
         s->ratio[0] = h->motor_n;
         s->i_gs[0] = motor_inertia;
         h->v_limit_mps = w_m_max / h->motor_n * s->r;
-        /* the engine-generator set's best electrical output over the engine's speed range */
-        enum { NG = 200 };
-        for (int i = 0; i <= NG; i++) {
-            double w = w_idle + (w_max - w_idle) * i / NG, p = genset_output_w(s, w);
-            if (p > h->genset_el_w) h->genset_el_w = p, h->genset_speed_radps = w;
-        }
+        h->genset_el_w = pti_genset_best_output_w(m, &h->genset_speed_radps);
     } else if (h->arch == PT_ARCH_POWER_SPLIT) {
         h->k = (double)d->hybrid.ring_teeth / (double)d->hybrid.sun_teeth;
         h->mg2_n = d->hybrid.mg2_reduction;

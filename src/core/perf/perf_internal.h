@@ -107,6 +107,10 @@ int pti_perf_static_phase(const pt_perf_sim *s, int g, double v);
  * for a parallel hybrid without gears) and its drive at one speed */
 pt_status pti_perf_hybrid_setup(pt_perf_sim *s, pt_diag *diag);
 void pti_perf_hybrid_force(const pt_perf_sim *s, double vw, double u, pti_hforce *out);
+/* a series genset's best electrical output (W) over the engine's speed range: the engine at full
+ * load, the generator within its envelope (200 speeds); its engine speed in *speed_radps (may be
+ * NULL). The performance envelope and the sizing both use it. */
+double pti_genset_best_output_w(const pt_model *m, double *speed_radps);
 double pti_traction_limit_cs(const pt_model *m, double cos_theta, double sin_theta, double resist_n, double aero_n,
                              double mass_eff_kg);
 
