@@ -180,29 +180,102 @@ static int write_csv(const char *dir, const rec_buf *b)
     return rc;
 }
 
-static int plot_speed(const char *dir, const rec_buf *b, const char *title, int electric, double *work)
+/* The trace as stacked panels over one time axis: target and achieved speed with the misses
+ * (samples beyond the tolerance) marked; the gear; engine and motor speed; and, with a
+ * battery, SOC and battery power. work holds 10 n doubles. */
+static int plot_speed(const char *dir, const rec_buf *b, const char *title, int electric, double tolerance_mps,
+                      double *work)
 {
-    int n = b->n;
-    double *t = work, *vt = work + n, *va = work + 2 * n, *g = work + 3 * n, *we = work + 4 * n;
+    int n = b->n, nm = 0, geared = 0, motor = electric, battery = 0;
+    double *t = work, *vt = work + n, *va = work + 2 * n, *g = work + 3 * n, *we = work + 4 * n, *wm = work + 5 * n;
+    double *soc = work + 6 * n, *pb = work + 7 * n, *mt = work + 8 * n, *mv = work + 9 * n;
     for (int i = 0; i < n; i++) {
-        t[i] = b->s[i].time_s;
-        vt[i] = pt_mps_to_kmh(b->s[i].speed_target_mps);
-        va[i] = pt_mps_to_kmh(b->s[i].speed_mps);
-        g[i] = b->s[i].gear;
-        we[i] = pt_radps_to_rpm(electric ? b->s[i].motor_speed_radps : b->s[i].engine_speed_radps) / 1000.0;
+        const pt_run_sample *r = &b->s[i];
+        t[i] = r->time_s;
+        vt[i] = pt_mps_to_kmh(r->speed_target_mps);
+        va[i] = pt_mps_to_kmh(r->speed_mps);
+        g[i] = r->gear;
+        we[i] = pt_radps_to_rpm(r->engine_speed_radps);
+        wm[i] = pt_radps_to_rpm(r->motor_speed_radps);
+        soc[i] = r->soc;
+        pb[i] = r->battery_power_w / 1000.0;
+        geared |= r->gear > 0;
+        motor |= r->motor_speed_radps != 0.0;
+        battery |= isfinite(r->soc);
+        if (fabs(r->speed_mps - r->speed_target_mps) > tolerance_mps) {
+            mt[nm] = t[i];
+            mv[nm++] = va[i];
+        }
     }
-    pt_plot_series ps[4] = {{t, vt, n, "target speed", PT_PLOT_DASHED, 0},
-                            {t, va, n, "achieved speed", PT_PLOT_LINE, 0},
-                            {t, we, n, electric ? "motor speed [1000 rpm]" : "engine speed [1000 rpm]", PT_PLOT_LINE, 1},
-                            {t, g, n, "gear", PT_PLOT_STEP, 1}};
+    char miss_label[96];
+    snprintf(miss_label, sizeof miss_label, "trace misses: %d samples beyond %.3g km/h", nm,
+             pt_mps_to_kmh(tolerance_mps));
+    enum { P_SPEED, P_GEAR, P_SHAFT, P_SOC, P_BATTERY, N_PANELS };
+    const char *labels[N_PANELS] = {"speed [km/h]", "gear [-]", "shaft speed [rpm]", "SOC [-]", "battery [kW]"};
+    pt_plot_series ps[8];
+    int panel[8], colour[8], used[N_PANELS] = {0}, ns = 0;
+#define ADD_SERIES(p, c, ...) (ps[ns] = (pt_plot_series){__VA_ARGS__}, colour[ns] = (c), panel[ns++] = (p), used[p] = 1)
+    /* achieved under target: the dashed target stays visible where the two agree */
+    ADD_SERIES(P_SPEED, 1, t, va, n, "achieved speed", PT_PLOT_LINE, 0);
+    ADD_SERIES(P_SPEED, 2, t, vt, n, "target speed", PT_PLOT_DASHED, 0);
+    ADD_SERIES(P_SPEED, 5, mt, mv, nm, miss_label, PT_PLOT_MARKS, 0);
+    if (geared) ADD_SERIES(P_GEAR, 3, t, g, n, NULL, PT_PLOT_STEP, 0);
+    if (!electric) ADD_SERIES(P_SHAFT, 1, t, we, n, "engine speed", PT_PLOT_LINE, 0);
+    if (motor) ADD_SERIES(P_SHAFT, 4, t, wm, n, "motor speed", PT_PLOT_LINE, 0);
+    if (battery) {
+        ADD_SERIES(P_SOC, 3, t, soc, n, NULL, PT_PLOT_LINE, 0);
+        ADD_SERIES(P_BATTERY, 6, t, pb, n, NULL, PT_PLOT_LINE, 0);
+    }
+#undef ADD_SERIES
+    /* the panels in use, renumbered from the top */
+    int row[N_PANELS], n_panels = 0;
+    const char *panel_labels[N_PANELS];
+    for (int p = 0; p < N_PANELS; p++) {
+        row[p] = used[p] ? n_panels : -1;
+        if (used[p]) panel_labels[n_panels++] = labels[p];
+    }
+    for (int k = 0; k < ns; k++) panel[k] = row[panel[k]];
     pt_plot_spec spec = {0};
     spec.title = title;
     spec.x_label = "time [s]";
-    spec.y_label = "speed [km/h]";
-    spec.y2_label = electric ? "motor speed [1000 rpm]" : "gear [-], engine speed [1000 rpm]";
     spec.series = ps;
-    spec.n_series = electric ? 3 : 4;
+    spec.n_series = ns;
+    spec.n_panels = n_panels;
+    spec.series_panel = panel;
+    spec.series_colours = colour;
+    spec.panel_labels = panel_labels;
     return cli_write_plot(dir, "run_speed", &spec);
+}
+
+/* the operating points (x, y) off what the map's contour shows, moved to (ox, oy) with the
+ * count returned; the rest stay in x, y (*n_in of them) */
+static int split_off_map(const pt_plot_spec *spec, double *x, double *y, int n, int *n_in, double *ox, double *oy)
+{
+    int k = 0, o = 0;
+    for (int i = 0; i < n; i++) {
+        if (pt_plot_outside_contour(spec, x[i], y[i])) {
+            ox[o] = x[i];
+            oy[o++] = y[i];
+        } else {
+            x[k] = x[i];
+            y[k++] = y[i];
+        }
+    }
+    *n_in = k;
+    return o;
+}
+
+/* "what (best 245 g/kWh; contours 250-700 g/kWh)": the best value on the map where it is
+ * drawn (the least, or with highest the greatest) and the range the contours really show */
+static void map_title(char *title, size_t size, const char *what, const pt_plot_spec *spec, int highest,
+                      const char *unit)
+{
+    double l0, l1, z0, z1;
+    if (pt_plot_contour_levels_drawn(spec, &l0, &l1, &z0, &z1) > 0)
+        snprintf(title, size, "%s (%s %.3g%s; contours %.3g-%.3g%s)", what, highest ? "peak" : "best",
+                 highest ? z1 : z0, unit, l0, l1, unit);
+    else
+        snprintf(title, size, "%s", what);
 }
 
 static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const rec_buf *b, double *work)
@@ -214,22 +287,16 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     double *x = pt_malloc((size_t)(nx + ny + nx * ny) * sizeof *x);
     if (!x) return cli_out_of_memory();
     double *y = x + nx, *z = y + ny;
-    /* BSFC in g/kWh over rpm x N m; points above full load or at T <= 0 get a ceiling value */
+    /* BSFC in g/kWh over rpm x N m, capped at 1000; at T <= 0 (no power) the cap. Above the
+     * full-load curve the map holds fill values: the figure masks them (contour_upper). */
     for (int i = 0; i < nx; i++) x[i] = pt_radps_to_rpm(fm->x[i]);
     for (int j = 0; j < ny; j++) y[j] = fm->y[j];
-    for (int i = 0; i < nx; i++) {
-        double tmax = pt_table1d_eval(fl, fm->x[i], NULL);
-        double last = NAN;
+    for (int i = 0; i < nx; i++)
         for (int j = 0; j < ny; j++) {
             double p = fm->x[i] * fm->y[j];
             double bs = p > 0.0 ? pt_kgpj_to_gpkwh(fm->z[i * ny + j] / p) : 1000.0;
-            if (bs > 1000.0) bs = 1000.0;
-            /* above full load the map holds fill values: continue the last valid BSFC upward */
-            if (fm->y[j] > tmax * 1.02 && isfinite(last)) bs = last;
-            else if (fm->y[j] <= tmax * 1.02) last = bs;
-            z[i * ny + j] = bs;
+            z[i * ny + j] = bs > 1000.0 ? 1000.0 : bs;
         }
-    }
     pt_table2d *bt = NULL;
     pt_diag diag;
     pt_diag_clear(&diag);
@@ -239,11 +306,16 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     }
     pt_free(x);
     int n = b->n, k = 0;
-    double *pw = work, *pt = work + n;
+    double *pw = work, *pt = work + n, *ow = work + 2 * n, *ot = work + 3 * n;
+    double w_lo = pt_radps_to_rpm(fm->x[0]), w_hi = pt_radps_to_rpm(fm->x[nx - 1]);
+    double idle_rpm = pt_radps_to_rpm(pt_model_def(m)->engine.idle_speed_radps);
+    if (idle_rpm > 0.0 && idle_rpm < w_lo) w_lo = idle_rpm;
     for (int i = 0; i < n; i++)
         if (b->s[i].engine_speed_radps > 0.0) {
             pw[k] = pt_radps_to_rpm(b->s[i].engine_speed_radps);
             pt[k++] = b->s[i].engine_torque_nm;
+            w_lo = fmin(w_lo, pw[k - 1]);
+            w_hi = fmax(w_hi, pw[k - 1]);
         }
     double flx[PT_MAX_CURVE], fly[PT_MAX_CURVE];
     for (int i = 0; i < fl->n && i < PT_MAX_CURVE; i++) {
@@ -260,24 +332,35 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
         ey[i] = e->torque_nm[i];
     }
     static const double levels[] = {230, 240, 250, 260, 280, 300, 350, 400, 500, 700};
-    pt_plot_series ps[3] = {{flx, fly, fl->n, "full load", PT_PLOT_LINE, 0},
+    pt_plot_series ps[4] = {{flx, fly, fl->n, "full load", PT_PLOT_LINE, 0},
                             {ex, ey, e->n, "EFCC (least fuel per power)", PT_PLOT_DASHED, 0},
-                            {pw, pt, k, "operating points", PT_PLOT_POINTS, 0}};
+                            {pw, pt, k, "operating points", PT_PLOT_POINTS, 0},
+                            {ow, ot, 0, NULL, PT_PLOT_MARKS, 0}};
+    static const int colours[4] = {1, 2, 3, 5};
     pt_plot_spec spec = {0};
-    spec.title = "Engine operating points on the BSFC map (contours 230-700 g/kWh)";
     spec.x_label = "engine speed [rpm]";
     spec.y_label = "engine torque [N m]";
     spec.series = ps;
-    spec.n_series = 3;
+    spec.n_series = 4;
     spec.contour = bt;
     spec.levels = levels;
     spec.n_levels = (int)(sizeof levels / sizeof levels[0]);
     spec.contour_label = "BSFC [g/kWh]";
+    spec.contour_upper = &ps[0];
+    spec.series_colours = colours;
+    char title[160], off_label[64];
+    map_title(title, sizeof title, "Engine operating points on the BSFC map", &spec, 0, " g/kWh");
+    spec.title = title;
+    int n_off = split_off_map(&spec, pw, pt, k, &ps[2].n, ow, ot);
+    snprintf(off_label, sizeof off_label, "outside the map: %d points", n_off);
+    ps[3].n = n_off;
+    ps[3].label = n_off > 0 ? off_label : NULL;
     double tmin = fm->y[0] < 0.0 ? fm->y[0] : 0.0;
     double tmax = 0.0;
     for (int i = 0; i < fl->n; i++) tmax = fmax(tmax, fl->y[i]);
-    spec.x_min = pt_radps_to_rpm(fm->x[0]);
-    spec.x_max = pt_radps_to_rpm(fm->x[nx - 1]);
+    for (int i = 0; i < n_off; i++) tmin = fmin(tmin, ot[i]), tmax = fmax(tmax, ot[i] / 1.1);
+    spec.x_min = w_lo;
+    spec.x_max = w_hi;
     spec.y_min = tmin;
     spec.y_max = 1.1 * tmax;
     int rc = cli_write_plot(dir, "run_bsfc_map", &spec);
@@ -301,7 +384,7 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
         return cli_fail(&diag, CLI_RUN_FAILED);
     }
     int n = b->n, k = 0;
-    double *pw = work, *pt = work + n;
+    double *pw = work, *pt = work + n, *ow = work + 2 * n, *ot = work + 3 * n;
     for (int i = 0; i < n; i++)
         if (b->s[i].motor_torque_nm != 0.0) {
             pw[k] = pt_radps_to_rpm(b->s[i].motor_speed_radps);
@@ -319,46 +402,66 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
         gy[ne] = -pt_motor_envelope_regen_torque_nm(m, w, NULL);
         ne++;
     }
-    pt_plot_series ps[3] = {{pw, pt, k, "operating points", PT_PLOT_POINTS, 0},
+    int envelope = pt_motor_max_speed_radps(m) > 0.0;
+    pt_plot_series ps[4] = {{pw, pt, k, "operating points", PT_PLOT_POINTS, 0},
+                            {ow, ot, 0, NULL, PT_PLOT_MARKS, 0},
                             {ex, ey, ne, "motoring limit", PT_PLOT_LINE, 0},
                             {gx, gy, ne, "generating limit", PT_PLOT_DASHED, 0}};
+    static const int colours[4] = {3, 5, 1, 2};
     pt_plot_spec spec = {0};
-    spec.title = "Motor operating points on the efficiency map (contours 0.70-0.94)";
     spec.x_label = "motor speed [rpm]";
     spec.y_label = "motor torque [N m] (< 0 generating)";
     spec.series = ps;
-    spec.n_series = pt_motor_max_speed_radps(m) > 0.0 ? 3 : 1;
+    spec.n_series = envelope ? 4 : 2;
     spec.contour = t;
     spec.levels = levels;
     spec.n_levels = (int)(sizeof levels / sizeof levels[0]);
     spec.contour_label = "efficiency [-]";
+    spec.series_colours = colours;
+    if (envelope) {
+        spec.contour_upper = &ps[2];
+        spec.contour_lower = &ps[3];
+    }
+    char title[160], off_label[64];
+    map_title(title, sizeof title, "Motor operating points on the efficiency map", &spec, 1, "");
+    spec.title = title;
+    int n_off = split_off_map(&spec, pw, pt, k, &ps[0].n, ow, ot);
+    snprintf(off_label, sizeof off_label, "outside the map: %d points", n_off);
+    ps[1].n = n_off;
+    ps[1].label = n_off > 0 ? off_label : NULL;
     int rc = cli_write_plot(dir, "run_motor_map", &spec);
     pt_table2d_destroy(t);
     return rc;
 }
 
-static int plot_energy(const char *dir, const pt_energy_audit *e, int electric)
+/* Where the energy went, one bar per sink; with a motor (BEV, hybrid) also the energy
+ * regenerated into the battery, which is not a sink but what the motor gave back. The audit's
+ * residual (what the sinks leave unexplained, round-off size) is in the JSON, not drawn. */
+static int plot_energy(const char *dir, const pt_energy_audit *e, int electric, int hybrid)
 {
-    const char *names[10] = {"aero", "rolling", "grade", "friction brake", "driveline loss",
-                             electric ? "motor loss" : "engine loss", "battery loss", "accessories", "kinetic (net)",
-                             "residual"};
-    double v[10] = {e->aero_j, e->rolling_j, e->grade_j, e->braking_j, e->driveline_loss_j,
-                    electric ? e->motor_loss_j : e->engine_loss_j, e->battery_loss_j, e->accessory_j, e->kinetic_j,
-                    e->residual_j};
-    double bx[10], by[10];
-    const char *labels[10];
+    const char *names[12];
+    double by[12], bx[12];
     int n = 0;
-    for (int i = 0; i < 10; i++) {
-        if (i == 6 && !electric) continue;
-        bx[n] = n + 1;
-        by[n] = pt_j_to_kwh(v[i]);
-        labels[n] = names[i];
-        n++;
+#define ADD_BAR(name, j) (names[n] = (name), by[n] = pt_j_to_kwh(j), bx[n] = n + 1, n++)
+    ADD_BAR("aero", e->aero_j);
+    ADD_BAR("rolling", e->rolling_j);
+    ADD_BAR("grade", e->grade_j);
+    ADD_BAR("friction brake", e->braking_j);
+    ADD_BAR("driveline loss", e->driveline_loss_j);
+    if (!electric) ADD_BAR("engine loss", e->engine_loss_j);
+    if (electric || hybrid) {
+        ADD_BAR("motor loss", e->motor_loss_j);
+        ADD_BAR("battery loss", e->battery_loss_j);
     }
+    if (hybrid) ADD_BAR("generator loss", e->generator_loss_j);
+    ADD_BAR("accessories", e->accessory_j);
+    ADD_BAR("kinetic (net)", e->kinetic_j);
+    if (electric || hybrid) ADD_BAR("regenerated", e->regen_j);
+#undef ADD_BAR
     pt_plot_series ps = {bx, by, n, NULL, PT_PLOT_BARS, 0};
     char title[160];
     snprintf(title, sizeof title, "Energy breakdown: %.3f kWh in (%s)", pt_j_to_kwh(e->fuel_j + e->battery_j),
-             electric ? "battery" : "fuel, LHV");
+             electric ? "battery" : hybrid ? "fuel, LHV, and battery" : "fuel, LHV");
     pt_plot_spec spec = {0};
     spec.title = title;
     spec.y_label = "energy [kWh]";
@@ -366,23 +469,23 @@ static int plot_energy(const char *dir, const pt_energy_audit *e, int electric)
     spec.n_series = 1;
     spec.x_min = 0.4;
     spec.x_max = n + 0.6;
-    spec.x_categories = labels;
+    spec.x_categories = names;
     spec.n_categories = n;
     return cli_write_plot(dir, "run_energy", &spec);
 }
 
 static int write_outputs(const char *dir, const pt_model *m, const pt_drive *d, const rec_buf *b,
-                         const pt_run_summary *s, const char *title)
+                         const pt_run_summary *s, const char *title, double tolerance_mps, int hybrid)
 {
     int rc = write_csv(dir, b);
     if (rc) return rc;
-    double *work = pt_malloc((size_t)(5 * b->n + 1) * sizeof *work);
+    double *work = pt_malloc((size_t)(10 * b->n + 1) * sizeof *work);
     if (!work) return cli_out_of_memory();
     int el = pt_drive_is_electric(d);
-    rc = plot_speed(dir, b, title, el, work);
+    rc = plot_speed(dir, b, title, el, tolerance_mps, work);
     if (!rc && !el) rc = plot_map(dir, m, d, b, work);
     if (!rc && el) rc = plot_motor_map(dir, m, b, work);
-    if (!rc) rc = plot_energy(dir, &s->energy, el);
+    if (!rc) rc = plot_energy(dir, &s->energy, el, hybrid);
     pt_free(work);
     return rc;
 }
@@ -788,7 +891,7 @@ int cmd_run(int argc, char **argv)
         char title[256];
         snprintf(title, sizeof title, "%s over %s (%s)", pt_model_def(m)->name, cycle,
                  o.method == PT_METHOD_FORWARD ? "forward" : "backward");
-        rc = write_outputs(c.out_dir, m, d, &b, &s, title);
+        rc = write_outputs(c.out_dir, m, d, &b, &s, title, o.trace_tolerance_mps, hybrid);
         if (!rc && hybrid) rc = plot_battery(c.out_dir, &b, title);
     }
     if (!rc) {

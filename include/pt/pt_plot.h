@@ -19,9 +19,14 @@ extern "C" {
 #endif
 
 /* PT_PLOT_BARS: one filled bar per point, centred on x, from 0 to y, each point in the next
- * palette colour and labelled with its value; pair it with pt_plot_spec.x_categories. */
+ * palette colour and labelled with its value; pair it with pt_plot_spec.x_categories.
+ * PT_PLOT_POINTS: a filled dot per point; PT_PLOT_MARKS: an open cross per point (points flagged
+ * apart from the rest). Points that fall on the same spot of the figure (within about 2 px) are
+ * drawn once. PT_PLOT_LONG_DASHED and PT_PLOT_DASH_DOT: two more line patterns, for figures
+ * with several families of lines. */
 typedef enum pt_plot_style {
-    PT_PLOT_LINE = 0, PT_PLOT_POINTS = 1, PT_PLOT_DASHED = 2, PT_PLOT_STEP = 3, PT_PLOT_BARS = 4
+    PT_PLOT_LINE = 0, PT_PLOT_POINTS = 1, PT_PLOT_DASHED = 2, PT_PLOT_STEP = 3, PT_PLOT_BARS = 4,
+    PT_PLOT_MARKS = 5, PT_PLOT_LONG_DASHED = 6, PT_PLOT_DASH_DOT = 7
 } pt_plot_style;
 
 typedef struct pt_plot_series {
@@ -44,6 +49,14 @@ typedef struct pt_plot_spec {
     int n_levels;
     const double *levels;     /* NULL: evenly spaced */
     const char *contour_label; /* colour-bar label */
+    /* optional contour mask: grid points above contour_upper (y over x, x ascending) or below
+     * contour_lower, or outside the curve's x range, hold no value, so no contour is drawn
+     * there (a full-load curve, a motor's torque envelope); NULL: no bound */
+    const pt_plot_series *contour_upper, *contour_lower;
+    double x_tick;            /* > 0: the x axis's major tick interval; 0: automatic */
+    /* optional colours: series k in palette colour series_colours[k] (1..7), 0 or NULL: the
+     * palette's k-th colour (k mod 7) */
+    const int *series_colours;
     /* optional category labels: x_categories[i] is written under x = i + 1 instead of numbers */
     const char *const *x_categories;
     int n_categories;
@@ -55,6 +68,19 @@ typedef struct pt_plot_spec {
     const int *series_panel;
     const char *const *panel_labels;
 } pt_plot_spec;
+
+/* What the figure's contours show, for its title: the least and greatest value of the grid
+ * where the mask leaves it (*z_lo, *z_hi) and the least and greatest level between them
+ * (*level_lo, *level_hi). Returns the count of those levels (0 without a contour, when no level
+ * falls inside, or when the scratch cannot be allocated; the values not found are NaN). Any of
+ * the pointers may be NULL. */
+PT_API int pt_plot_contour_levels_drawn(const pt_plot_spec *spec, double *level_lo, double *level_hi, double *z_lo,
+                                        double *z_hi);
+
+/* 1 when the point (x, y) lies outside what spec's contour shows: outside the grid's x or y
+ * range, above contour_upper or below contour_lower (the rule that masks the grid); 0 inside
+ * or without a contour. For flagging operating points off the map. */
+PT_API int pt_plot_outside_contour(const pt_plot_spec *spec, double x, double y);
 
 /* Adds name.svg and name.png to the output set (renamed into place by pt_io_outset_commit).
  * Errors: PT_ERR_IO (PLplot failed, or a temporary cannot be written), PT_ERR_INVALID_ARG (no

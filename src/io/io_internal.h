@@ -38,6 +38,9 @@ struct pt_plot_spec;
 const char *pti_plplot_load(void);
 pt_status pti_plot_render(const struct pt_plot_spec *spec, const char *device, const char *file, char **data,
                          size_t *size, pt_diag *diag);
+/* The contour grid of spec (z[i * ny + j] over x[i], y[j], as pt_table2d holds it) with the
+ * points outside spec's contour_upper / contour_lower set to NaN; returns the count left finite. */
+int pti_plot_contour_grid(const struct pt_plot_spec *spec, double *z);
 
 /* The YAML layer of the vehicle reader (vehicle_yaml.c), shared with the mechanics reader: one
  * loader with one set of bounds and one wording of every message. pti_yaml_load refuses binary

@@ -82,11 +82,84 @@ static void range_of(const pt_plot_spec *s, int right, double *lo, double *hi, i
     }
 }
 
+/* PLplot's built-in line pattern of a style (pllsty: 1 continuous, 2 short dashes, 3 long
+ * dashes, 5 long-short dashes), the same in the figure and its legend */
+static int line_pattern(pt_plot_style style)
+{
+    return style == PT_PLOT_DASHED ? 2 : style == PT_PLOT_LONG_DASHED ? 3 : style == PT_PLOT_DASH_DOT ? 5 : 1;
+}
+
+/* the palette index of series k */
+static int series_colour(const pt_plot_spec *s, int k)
+{
+    int c = s->series_colours ? s->series_colours[k] : 0;
+    return FIRST_SERIES_COLOUR + (c >= 1 && c <= N_SERIES_COLOURS ? c - 1 : k % N_SERIES_COLOURS);
+}
+
+/* Points as small dots (a segment 2 px long and 3 px wide, the smallest element an SVG can
+ * hold: a square in the SVG, rounded by the PNG's line caps) or open crosses (marks), each drawn once per cell of a grid over the window about the
+ * size of the glyph (dots 200 x 200 cells, 3.8 x 2.4 px; crosses 120 x 120, 6.4 x 3.9 px in
+ * the 900 x 600 figure): a long run puts thousands of points on a few spots, every one drawn is
+ * an element of the SVG, and a point inside a glyph already drawn adds nothing to the figure.
+ * Returns -1 when the grid cannot be allocated. */
+static int draw_marks(const pt_plot_series *p)
+{
+    int cross = p->style == PT_PLOT_MARKS, cells = cross ? 120 : 200;
+    unsigned char *seen = pt_calloc((size_t)cells * (size_t)cells, 1);
+    if (!seen) return -1;
+    PLFLT wx0, wx1, wy0, wy1;
+    plgvpw(&wx0, &wx1, &wy0, &wy1);
+    double rx = 0.0045 * (wx1 - wx0), ry = 0.0070 * (wy1 - wy0); /* about 3.4 px each way */
+    plwidth(cross ? 1.5 : 3.0);
+    for (int i = 0; i < p->n; i++) {
+        double x = p->x[i], y = p->y[i];
+        if (!isfinite(x) || !isfinite(y)) continue;
+        double u = (x - wx0) / (wx1 - wx0), w = (y - wy0) / (wy1 - wy0);
+        if (u < 0.0 || u > 1.0 || w < 0.0 || w > 1.0) continue;
+        int cu = (int)(u * (cells - 1)), cw = (int)(w * (cells - 1));
+        if (seen[cu * cells + cw]) continue;
+        seen[cu * cells + cw] = 1;
+        if (cross) {
+            PLFLT cx[5] = {x - rx, x + rx, x, x - rx, x + rx}, cy[5] = {y - ry, y + ry, y, y + ry, y - ry};
+            plline(5, cx, cy);
+        } else {
+            PLFLT dx[2] = {x - 0.3 * rx, x + 0.3 * rx}, dy[2] = {y, y};
+            plline(2, dx, dy);
+        }
+    }
+    plwidth(1.0);
+    pt_free(seen);
+    return 0;
+}
+
 /* Returns 0, or -1 when its scratch cannot be allocated (the series is not drawn). */
 static int draw_series(const pt_plot_series *p, int colour)
 {
     if (p->n <= 0) return 0;
     plcol0(colour);
+    if (p->style == PT_PLOT_POINTS || p->style == PT_PLOT_MARKS) return draw_marks(p);
+    if (p->style == PT_PLOT_BARS) {
+        double top = 0.0;
+        for (int i = 0; i < p->n; i++) top = fmax(top, fabs(p->y[i]));
+        for (int i = 0; i < p->n; i++) {
+            PLFLT bx[4] = {p->x[i] - 0.35, p->x[i] - 0.35, p->x[i] + 0.35, p->x[i] + 0.35};
+            PLFLT by[4] = {0.0, p->y[i], p->y[i], 0.0};
+            plcol0(FIRST_SERIES_COLOUR + i % N_SERIES_COLOURS);
+            plfill(4, bx, by);
+            plcol0(1);
+            plline(4, bx, by);
+            char text[32];
+            /* a sum that cancels (net kinetic energy over a cycle) leaves round-off: shown as 0 */
+            snprintf(text, sizeof text, "%.3g", fabs(p->y[i]) < 1e-9 * top ? 0.0 : p->y[i]);
+            plschr(0.0, 0.7);
+            PLFLT wx0, wx1, wy0, wy1;
+            plgvpw(&wx0, &wx1, &wy0, &wy1);
+            double lift = 0.012 * (wy1 - wy0);
+            plptex(p->x[i], p->y[i] >= 0.0 ? p->y[i] + lift : p->y[i] - 3.0 * lift, 1.0, 0.0, 0.5, text);
+            plschr(0.0, 0.9);
+        }
+        return 0;
+    }
     PLFLT *x = pt_malloc((size_t)p->n * 2 * sizeof *x), *y = pt_malloc((size_t)p->n * 2 * sizeof *y);
     if (!x || !y) {
         pt_free(x);
@@ -102,40 +175,111 @@ static int draw_series(const pt_plot_series *p, int colour)
         x[m] = p->x[i];
         y[m++] = p->y[i];
     }
-    if (p->style == PT_PLOT_BARS) {
-        for (int i = 0; i < p->n; i++) {
-            PLFLT bx[4] = {p->x[i] - 0.35, p->x[i] - 0.35, p->x[i] + 0.35, p->x[i] + 0.35};
-            PLFLT by[4] = {0.0, p->y[i], p->y[i], 0.0};
-            plcol0(FIRST_SERIES_COLOUR + i % N_SERIES_COLOURS);
-            plfill(4, bx, by);
-            plcol0(1);
-            plline(4, bx, by);
-            char text[32];
-            snprintf(text, sizeof text, "%.3g", p->y[i]);
-            plschr(0.0, 0.7);
-            PLFLT wx0, wx1, wy0, wy1;
-            plgvpw(&wx0, &wx1, &wy0, &wy1);
-            double lift = 0.012 * (wy1 - wy0);
-            plptex(p->x[i], p->y[i] >= 0.0 ? p->y[i] + lift : p->y[i] - 3.0 * lift, 1.0, 0.0, 0.5, text);
-            plschr(0.0, 0.9);
-        }
-        pt_free(x);
-        pt_free(y);
-        return 0;
-    }
-    if (p->style == PT_PLOT_POINTS) {
-        plssym(0.0, 0.6);
-        plpoin(m, x, y, 17);
-    } else {
-        pllsty(p->style == PT_PLOT_DASHED ? 2 : 1);
-        plwidth(p->style == PT_PLOT_DASHED ? 1.5 : 2.0);
-        plline(m, x, y);
-        pllsty(1);
-        plwidth(1.0);
-    }
+    pllsty(line_pattern(p->style));
+    plwidth(p->style == PT_PLOT_LINE || p->style == PT_PLOT_STEP ? 2.0 : 1.5);
+    plline(m, x, y);
+    pllsty(1);
+    plwidth(1.0);
     pt_free(x);
     pt_free(y);
     return 0;
+}
+
+/* y of the curve at x (linear between its points); NaN outside its x range */
+static double curve_at(const pt_plot_series *c, double x)
+{
+    if (c->n < 1 || !(x >= c->x[0] - 1e-9 * fabs(c->x[0])) || !(x <= c->x[c->n - 1] + 1e-9 * fabs(c->x[c->n - 1])))
+        return NAN;
+    if (c->n == 1) return c->y[0];
+    int k = 0;
+    while (k < c->n - 2 && x > c->x[k + 1]) k++;
+    double dx = c->x[k + 1] - c->x[k];
+    double f = dx > 0.0 ? (x - c->x[k]) / dx : 0.0;
+    if (f < 0.0) f = 0.0;
+    if (f > 1.0) f = 1.0;
+    return c->y[k] + f * (c->y[k + 1] - c->y[k]);
+}
+
+/* 1 when y at x is above the upper bound or below the lower one (a NaN bound, outside the
+ * curve's x range, masks too) */
+static int masked_at(const pt_plot_spec *s, double x, double y)
+{
+    double hi = s->contour_upper ? curve_at(s->contour_upper, x) : (double)INFINITY;
+    double lo = s->contour_lower ? curve_at(s->contour_lower, x) : -(double)INFINITY;
+    return !(y <= hi) || !(y >= lo);
+}
+
+int pti_plot_contour_grid(const pt_plot_spec *s, double *z)
+{
+    const pt_table2d *t = s->contour;
+    int finite = 0;
+    for (int i = 0; i < t->nx; i++)
+        for (int j = 0; j < t->ny; j++) {
+            double v = masked_at(s, t->x[i], t->y[j]) ? (double)NAN : t->z[i * t->ny + j];
+            z[i * t->ny + j] = v;
+            finite += isfinite(v) != 0;
+        }
+    return finite;
+}
+
+int pt_plot_outside_contour(const pt_plot_spec *spec, double x, double y)
+{
+    if (!spec || !spec->contour) return 0;
+    const pt_table2d *t = spec->contour;
+    if (!(x >= t->x[0] && x <= t->x[t->nx - 1] && y >= t->y[0] && y <= t->y[t->ny - 1])) return 1;
+    /* a point on a bound (full load) is inside: the bound and the point come from the same
+     * curve through different unit conversions, so allow their round-off (1e-9 relative) */
+    double hi = spec->contour_upper ? curve_at(spec->contour_upper, x) : (double)INFINITY;
+    double lo = spec->contour_lower ? curve_at(spec->contour_lower, x) : -(double)INFINITY;
+    return !(y <= hi + 1e-9 * fabs(hi)) || !(y >= lo - 1e-9 * fabs(lo));
+}
+
+/* the least and greatest finite value of the masked grid (NaN when none) */
+static void masked_range(const pt_plot_spec *s, const double *z, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int i = 0; i < s->contour->nx * s->contour->ny; i++)
+        if (isfinite(z[i])) {
+            if (z[i] < *lo) *lo = z[i];
+            if (z[i] > *hi) *hi = z[i];
+        }
+    if (*lo > *hi) *lo = *hi = NAN;
+}
+
+/* contour level k of nl: the spec's own, or evenly spaced inside the grid's range */
+static double contour_level(const pt_plot_spec *s, int k, int nl, double lo, double hi)
+{
+    return s->levels ? s->levels[k] : lo + (hi - lo) * (k + 0.5) / nl;
+}
+
+int pt_plot_contour_levels_drawn(const pt_plot_spec *spec, double *level_lo, double *level_hi, double *z_lo,
+                                 double *z_hi)
+{
+    double l = NAN, h = NAN, zlo = NAN, zhi = NAN;
+    int count = 0;
+    if (spec && spec->contour) {
+        const pt_table2d *t = spec->contour;
+        double *z = pt_malloc((size_t)t->nx * (size_t)t->ny * sizeof *z);
+        if (z) {
+            pti_plot_contour_grid(spec, z);
+            masked_range(spec, z, &zlo, &zhi);
+            int nl = spec->n_levels > 1 ? spec->n_levels : 12;
+            for (int k = 0; isfinite(zlo) && k < nl; k++) {
+                double v = contour_level(spec, k, nl, zlo, zhi);
+                if (v < zlo || v > zhi) continue;
+                if (!count || v < l) l = v;
+                if (!count || v > h) h = v;
+                count++;
+            }
+            pt_free(z);
+        }
+    }
+    if (level_lo) *level_lo = l;
+    if (level_hi) *level_hi = h;
+    if (z_lo) *z_lo = zlo;
+    if (z_hi) *z_hi = zhi;
+    return count;
 }
 
 /* Returns 0, or -1 when its scratch cannot be allocated (the contours are not drawn). */
@@ -154,16 +298,17 @@ static int draw_contour(const pt_plot_spec *s)
     cg.yg = pt_malloc((size_t)ny * sizeof(PLFLT));
     int nl = s->n_levels > 1 ? s->n_levels : 12;
     PLFLT *lev = pt_malloc((size_t)nl * sizeof *lev);
+    double *masked = pt_malloc((size_t)nx * (size_t)ny * sizeof *masked);
     int rc = -1;
-    if (!cg.xg || !cg.yg || !lev) goto done;
+    if (!cg.xg || !cg.yg || !lev || !masked) goto done;
     for (int i = 0; i < nx; i++) cg.xg[i] = t->x[i];
     for (int j = 0; j < ny; j++) cg.yg[j] = t->y[j];
+    pti_plot_contour_grid(s, masked);
     for (int i = 0; i < nx; i++)
-        for (int j = 0; j < ny; j++) z[i][j] = t->z[i * ny + j];
+        for (int j = 0; j < ny; j++) z[i][j] = masked[i * ny + j];
     double lo, hi;
-    pt_table2d_range(t, &lo, &hi);
-    for (int k = 0; k < nl; k++)
-        lev[k] = s->levels ? s->levels[k] : lo + (hi - lo) * (k + 0.5) / nl;
+    masked_range(s, masked, &lo, &hi);
+    for (int k = 0; k < nl; k++) lev[k] = contour_level(s, k, nl, lo, hi);
     plcol0(9);
     pllsty(1);
     plwidth(1.0);
@@ -174,6 +319,7 @@ static int draw_contour(const pt_plot_spec *s)
     pl_setcontlabelparam(0.006, 0.45, 0.35, 0);
     rc = 0;
 done:
+    pt_free(masked);
     pt_free(cg.xg);
     pt_free(cg.yg);
     pt_free(lev);
@@ -216,7 +362,7 @@ static void corner_counts(const pt_plot_spec *s, int right, double x0, double x1
         const pt_plot_series *p = &s->series[k];
         if (p->right_axis != right) continue;
         for (int i = 0; i < p->n; i++)
-            for (int h = 0; h < (i + 1 < p->n && p->style != PT_PLOT_POINTS ? 4 : 1); h++) {
+            for (int h = 0; h < (i + 1 < p->n && p->style != PT_PLOT_POINTS && p->style != PT_PLOT_MARKS ? 4 : 1); h++) {
                 double f = 0.25 * h;
                 double x = h ? p->x[i] + f * (p->x[i + 1] - p->x[i]) : p->x[i];
                 double y = h ? p->y[i] + f * (p->y[i + 1] - p->y[i]) : p->y[i];
@@ -277,9 +423,10 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
     }
     plwind(x0, x1, y0, y1);
     plcol0(10);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plbox("g", s->x_tick > 0.0 ? s->x_tick : 0.0, 0, "g", 0.0, 0);
     plcol0(1);
-    plbox(s->x_categories ? "bc" : x_numbers ? "bcnst" : "bcst", 0.0, 0, has_right ? "bnstv" : "bcnstv", 0.0, 0);
+    plbox(s->x_categories ? "bc" : x_numbers ? "bcnst" : "bcst", s->x_tick > 0.0 ? s->x_tick : 0.0, 0,
+          has_right ? "bnstv" : "bcnstv", 0.0, 0);
     for (int k = 0; s->x_categories && k < s->n_categories; k++) {
         double pos = (k + 1 - x0) / (x1 - x0);
         if (pos < 0.0 || pos > 1.0 || !s->x_categories[k]) continue;
@@ -287,14 +434,13 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
     }
     pllab(s->x_label && x_numbers ? s->x_label : "", s->y_label ? s->y_label : "", s->title && title ? s->title : "");
     if (s->contour) rc |= draw_contour(s);
-    int colour = FIRST_SERIES_COLOUR, n_legend = 0;
+    int n_legend = 0;
     int colours[64];
     for (int k = 0; k < s->n_series && k < 64; k++) {
-        colours[k] = FIRST_SERIES_COLOUR + k % N_SERIES_COLOURS;
+        colours[k] = series_colour(s, k);
         if (!s->series[k].right_axis) rc |= draw_series(&s->series[k], colours[k]);
         if (s->series[k].label) n_legend++;
     }
-    (void)colour;
     if (has_right) {
         plwind(x0, x1, r0, r1);
         plcol0(1);
@@ -310,15 +456,15 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
         int m = 0;
         for (int k = 0; k < s->n_series && k < 64 && m < 32; k++) {
             if (!s->series[k].label) continue;
-            int pts = s->series[k].style == PT_PLOT_POINTS;
+            int pts = s->series[k].style == PT_PLOT_POINTS || s->series[k].style == PT_PLOT_MARKS;
             opt[m] = pts ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
             tcol[m] = 1;
             lcol[m] = scol[m] = colours[k];
-            lsty[m] = s->series[k].style == PT_PLOT_DASHED ? 2 : 1;
+            lsty[m] = line_pattern(s->series[k].style);
             lw[m] = 2.0;
             snum[m] = 1;
-            sscale[m] = 0.6;
-            sym[m] = "#(728)";
+            sscale[m] = s->series[k].style == PT_PLOT_MARKS ? 0.9 : 0.6;
+            sym[m] = s->series[k].style == PT_PLOT_MARKS ? "x" : "#(728)";
             text[m] = s->series[k].label;
             m++;
         }
@@ -341,7 +487,12 @@ static int draw(const pt_plot_spec *s)
     pladv(0);
     if (s->n_panels <= 1 || !s->series_panel) return draw_panel(s, 0.12, 0.90, 1, 1);
     pt_plot_series *sub = pt_malloc((size_t)s->n_series * sizeof *sub);
-    if (!sub) return -1;
+    int *sub_colours = pt_malloc((size_t)s->n_series * sizeof *sub_colours);
+    if (!sub || !sub_colours) {
+        pt_free(sub);
+        pt_free(sub_colours);
+        return -1;
+    }
     double x0, x1;
     range_of(s, 0, &x0, &x1, 1);
     int rc = 0;
@@ -350,9 +501,13 @@ static int draw(const pt_plot_spec *s)
     for (int p = 0; p < s->n_panels; p++) {
         pt_plot_spec one = *s;
         one.series = sub;
+        one.series_colours = s->series_colours ? sub_colours : NULL;
         one.n_series = 0;
         for (int k = 0; k < s->n_series; k++)
-            if (s->series_panel[k] == p) sub[one.n_series++] = s->series[k];
+            if (s->series_panel[k] == p) {
+                if (s->series_colours) sub_colours[one.n_series] = s->series_colours[k];
+                sub[one.n_series++] = s->series[k];
+            }
         if (!one.n_series) continue;
         one.x_min = s->x_min != 0.0 || s->x_max != 0.0 ? s->x_min : x0;
         one.x_max = s->x_min != 0.0 || s->x_max != 0.0 ? s->x_max : x1;
@@ -362,6 +517,7 @@ static int draw(const pt_plot_spec *s)
         rc |= draw_panel(&one, vy1 - h, vy1, p == s->n_panels - 1, p == 0);
     }
     pt_free(sub);
+    pt_free(sub_colours);
     return rc;
 }
 
