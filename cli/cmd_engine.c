@@ -78,6 +78,8 @@ static int plot(const char *dir, const char *name, const char *title, const char
     spec.y2_label = y2l;
     spec.series = s;
     spec.n_series = ns;
+    /* every figure over crank angle: ticks at TDC, BDC and between (90 deg) */
+    spec.x_tick = strncmp(xl, "crank angle", 11) == 0 ? 90.0 : 0.0;
     return cli_write_plot(dir, name, &spec);
 }
 

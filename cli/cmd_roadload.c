@@ -25,7 +25,13 @@ static const double td_grades_pct[TD_GRADES] = {0.0, 5.0, 10.0, 20.0, 30.0};
  * constant-power hyperbola, room for the legend above the curves). */
 int roadload_traction_diagram(const pt_model *m, const pt_perf_sim *sim, const char *dir, const char *name)
 {
-    const roadload_traction_opts o = {td_grades_pct, TD_GRADES, 0.0, 0,
+    /* the ideal hyperbola from the peak power of the engine (else the motor) through the
+     * driveline efficiency of first gear */
+    pt_engine_summary es;
+    pt_model_engine_summary(m, &es);
+    double p_max = pt_model_has_engine(m) ? es.peak_power_w : pt_model_def(m)->motor.max_power_w;
+    const roadload_traction_opts o = {td_grades_pct, TD_GRADES,
+                                      p_max > 0.0 ? p_max * pt_model_driveline_efficiency(m, 0, 1) : 0.0, 0,
                                       "Traction diagram: tractive force per gear and road load at grades"};
     return roadload_traction_diagram_with(m, sim, dir, name, &o);
 }
@@ -41,13 +47,16 @@ int roadload_traction_diagram_with(const pt_model *m, const pt_perf_sim *sim, co
     if (!(v_top > 5.0)) v_top = 60.0;
     int ideal = o->ideal_power_w > 0.0;
     int nser = ncurves + o->n_grades + ideal;
-    double *buf = pt_malloc((size_t)(nser + 1) * TD_N * sizeof *buf);
-    pt_plot_series *ps = pt_calloc((size_t)nser, sizeof *ps);
-    char (*labels)[32] = pt_calloc((size_t)nser, sizeof *labels);
-    if (!buf || !ps || !labels) {
+    /* one more series for the plot only: the adhesion limit (not in the CSV) */
+    double *buf = pt_malloc((size_t)(nser + 2) * TD_N * sizeof *buf);
+    pt_plot_series *ps = pt_calloc((size_t)nser + 1, sizeof *ps);
+    char (*labels)[32] = pt_calloc((size_t)nser + 1, sizeof *labels);
+    int *colours = pt_calloc((size_t)nser + 1, sizeof *colours);
+    if (!buf || !ps || !labels || !colours) {
         pt_free(buf);
         pt_free(ps);
         pt_free(labels);
+        pt_free(colours);
         return cli_out_of_memory();
     }
     double *x = buf;
@@ -77,6 +86,7 @@ int roadload_traction_diagram_with(const pt_model *m, const pt_perf_sim *sim, co
         }
         snprintf(labels[g], sizeof labels[g], ng > 0 ? "gear %d" : "drive", g + 1);
         ps[g] = (pt_plot_series){x, y, TD_N, labels[g], PT_PLOT_LINE, 0};
+        colours[g] = 1 + g % 7;
     }
     for (int k = 0; k < o->n_grades; k++) {
         double *y = buf + (size_t)(ncurves + k + 1) * TD_N;
@@ -86,14 +96,30 @@ int roadload_traction_diagram_with(const pt_model *m, const pt_perf_sim *sim, co
             y[i] = rf.total_n;
         }
         snprintf(labels[ncurves + k], sizeof labels[0], "road load %g %%", o->grades_pct[k]);
-        ps[ncurves + k] = (pt_plot_series){x, y, TD_N, labels[ncurves + k], PT_PLOT_DASHED, 0};
+        /* grey, in three patterns: the grades rise in order, the gears keep the colours */
+        static const pt_plot_style grade_styles[3] = {PT_PLOT_DASHED, PT_PLOT_LONG_DASHED, PT_PLOT_DASH_DOT};
+        ps[ncurves + k] = (pt_plot_series){x, y, TD_N, labels[ncurves + k], grade_styles[k % 3], 0};
+        colours[ncurves + k] = 8;
     }
     if (ideal) {
         double *y = buf + (size_t)nser * TD_N;
         for (int i = 0; i < TD_N; i++) y[i] = o->ideal_power_w / pt_kmh_to_mps(x[i]);
         snprintf(labels[nser - 1], sizeof labels[0], "ideal P_max eta / v");
-        ps[nser - 1] = (pt_plot_series){x, y, TD_N, labels[nser - 1], PT_PLOT_POINTS, 0};
+        ps[nser - 1] = (pt_plot_series){x, y, TD_N, labels[nser - 1], PT_PLOT_LONG_DASHED, 0};
+        colours[nser - 1] = 9;
     }
+    /* the adhesion limit on a level road: mu times the driven axle's load with the load
+     * transfer of the acceleration it allows (pt_traction_limit_n, the bound the perf
+     * simulation applies; mass factor 1, the rotating inertia left out) */
+    double *adh = buf + (size_t)(nser + 1) * TD_N;
+    for (int i = 0; i < TD_N; i++) {
+        pt_road_forces rf;
+        pt_road_forces_eval(m, pt_kmh_to_mps(x[i]), 0.0, &rf);
+        adh[i] = pt_traction_limit_n(m, 0.0, rf.total_n, rf.aero_n, pt_model_def(m)->body.mass_kg);
+    }
+    snprintf(labels[nser], sizeof labels[0], "adhesion limit (mu %g)", pt_model_def(m)->body.tyre_road_friction);
+    ps[nser] = (pt_plot_series){x, adh, TD_N, labels[nser], PT_PLOT_DASH_DOT, 0};
+    colours[nser] = 9;
     for (int i = 0; i < TD_N; i++) {
         pt_strbuf_printf(&sb, "%.6g", x[i]);
         for (int s = 0; s < nser; s++) pt_strbuf_printf(&sb, ",%.6g", buf[(size_t)(s + 1) * TD_N + (size_t)i]);
@@ -132,7 +158,9 @@ int roadload_traction_diagram_with(const pt_model *m, const pt_perf_sim *sim, co
         spec.x_label = "speed [km/h]";
         spec.y_label = "force [N]";
         spec.series = ps;
-        spec.n_series = nser;
+        spec.n_series = nser + 1;
+        spec.series_colours = colours;
+        spec.legend_outside = 1; /* a dozen entries: inside, they would cover curves */
         spec.x_min = 0.0;
         spec.x_max = pt_mps_to_kmh(v_top);
         spec.y_min = 0.0;
@@ -143,6 +171,7 @@ int roadload_traction_diagram_with(const pt_model *m, const pt_perf_sim *sim, co
     pt_free(buf);
     pt_free(ps);
     pt_free(labels);
+    pt_free(colours);
     return rc;
 }
 

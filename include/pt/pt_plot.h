@@ -54,8 +54,11 @@ typedef struct pt_plot_spec {
      * there (a full-load curve, a motor's torque envelope); NULL: no bound */
     const pt_plot_series *contour_upper, *contour_lower;
     double x_tick;            /* > 0: the x axis's major tick interval; 0: automatic */
-    /* optional colours: series k in palette colour series_colours[k] (1..7), 0 or NULL: the
-     * palette's k-th colour (k mod 7) */
+    int legend_outside;       /* 1: the legend right of the plotting area (a long legend), the
+                                 area narrower; 0: inside, in the emptiest corner */
+    /* optional colours: series k in palette colour series_colours[k] (1..7: blue, vermillion,
+     * green, orange, purple, sky blue, yellow; 8: grey; 9: the dark grey of the axes); 0 or
+     * NULL: the palette's k-th colour (k mod 7) */
     const int *series_colours;
     /* optional category labels: x_categories[i] is written under x = i + 1 instead of numbers */
     const char *const *x_categories;

@@ -93,6 +93,8 @@ static int line_pattern(pt_plot_style style)
 static int series_colour(const pt_plot_spec *s, int k)
 {
     int c = s->series_colours ? s->series_colours[k] : 0;
+    if (c == N_SERIES_COLOURS + 1) return 9; /* grey */
+    if (c == N_SERIES_COLOURS + 2) return 1; /* dark grey */
     return FIRST_SERIES_COLOUR + (c >= 1 && c <= N_SERIES_COLOURS ? c - 1 : k % N_SERIES_COLOURS);
 }
 
@@ -382,7 +384,7 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
     int rc = 0;
     int has_right = 0;
     for (int k = 0; k < s->n_series; k++) has_right |= s->series[k].right_axis;
-    double vx0 = 0.10, vx1 = has_right ? 0.88 : 0.95;
+    double vx0 = 0.10, vx1 = (has_right ? 0.88 : 0.95) - (s->legend_outside ? 0.24 : 0.0);
     plvpor(vx0, vx1, vy0, vy1);
     double x0, x1, y0, y1, r0 = 0.0, r1 = 1.0;
     range_of(s, 0, &x0, &x1, 1);
@@ -403,7 +405,9 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
     int n_labels = 0;
     for (int k = 0; k < s->n_series; k++) n_labels += s->series[k].label != NULL;
     PLINT legend_pos = PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
-    if (n_labels > 0) {
+    if (n_labels > 0 && s->legend_outside) {
+        legend_pos = PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
+    } else if (n_labels > 0) {
         double wf, hf;
         legend_extent(s, vx0, vx1, vy0, vy1, &wf, &hf);
         long count[4] = {0, 0, 0, 0};
@@ -470,8 +474,9 @@ static int draw_panel(const pt_plot_spec *s, double vy0, double vy1, int x_numbe
         }
         PLFLT lw_out, lh_out;
         plscol0a(0, 255, 255, 255, 0.85);
-        pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, legend_pos, 0.02, 0.02,
-                 0.1, 0, 1, 1, 0, 0, m, opt, 1.0, 0.8, 1.5, 1.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol,
+        pllegend(&lw_out, &lh_out, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, legend_pos,
+                 s->legend_outside && has_right ? 0.12 : 0.02, s->legend_outside ? 0.0 : 0.02,
+                 s->legend_outside ? 0.05 : 0.1, 0, 1, 1, 0, 0, m, opt, 1.0, 0.8, 1.5, s->legend_outside ? 0.0 : 1.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol,
                  sscale, snum, sym);
     }
     return rc;
