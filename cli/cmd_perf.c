@@ -79,12 +79,16 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *
     pt_strbuf_init(&sb);
     pt_strbuf_append(&sb, "time_s,speed_kmh,accel_mps2,distance_m,gear,engine_speed_rpm,engine_torque_nm,"
                           "tractive_force_n,resist_n,throttle,slip,overall_ratio\n");
-    double *buf = pt_malloc((size_t)n * 5 * sizeof *buf);
+    double *buf = pt_malloc((size_t)n * 7 * sizeof *buf);
     if (!buf) {
         pt_strbuf_free(&sb);
         return cli_out_of_memory();
     }
     double *t = buf, *v = buf + n, *a = buf + 2 * n, *g = buf + 3 * n, *we = buf + 4 * n;
+    /* the clutch's driven side, v N / r, where a gear is engaged: its gap below the engine speed
+     * is the launch slip */
+    double *tc = buf + 5 * n, *wc = buf + 6 * n, r_m = pt_model_def(m)->tyres.rolling_radius_m;
+    int nc = 0;
     for (int i = 0; i < n; i++) {
         const pt_perf_sample *p = &tr[i];
         t[i] = p->time_s;
@@ -92,6 +96,10 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *
         a[i] = p->accel_mps2;
         g[i] = p->gear + 1;
         we[i] = pt_radps_to_rpm(p->engine_speed_radps);
+        if (p->gear >= 0 && p->ratio > 0.0 && r_m > 0.0) {
+            tc[nc] = p->time_s;
+            wc[nc++] = pt_radps_to_rpm(p->speed_mps * p->ratio / r_m);
+        }
         pt_strbuf_printf(&sb, "%.6f,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.4g,%.6g,%.6g\n", p->time_s, v[i], a[i],
                          p->distance_m, p->gear + 1, we[i], p->engine_torque_nm, p->tractive_force_n, p->resist_n,
                          p->throttle, p->slip, p->ratio);
@@ -117,13 +125,14 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_perf_sim *
         sa.series = s2;
         sa.n_series = 1;
         if (rc == CLI_OK) rc = cli_write_plot(dir, "perf_accel", &sa);
-        pt_plot_series s3[1] = {{t, we, n, "engine speed", PT_PLOT_LINE, 0}};
+        pt_plot_series s3[2] = {{t, we, n, "engine speed", PT_PLOT_LINE, 0},
+                                {tc, wc, nc, "clutch speed v N / r (in gear)", PT_PLOT_DASHED, 0}};
         pt_plot_spec se = {0};
-        se.title = "Acceleration run: engine speed";
+        se.title = "Acceleration run: engine speed (launch slip, shift interruptions)";
         se.x_label = "time [s]";
-        se.y_label = "engine speed [rpm]";
+        se.y_label = "speed [rpm]";
         se.series = s3;
-        se.n_series = 1;
+        se.n_series = geared && pt_model_has_engine(m) ? 2 : 1;
         if (rc == CLI_OK) rc = cli_write_plot(dir, "perf_engine_speed", &se);
     }
     pt_free(buf);

@@ -40,6 +40,7 @@ struct pt_perf_sim {
     int conv, c2c;
     int conv_locked;             /* the lock-up clutch is closed (PH_TORQUE, PH_INERTIA) */
     double t_shift_start, w_sync;  /* the shift's start; input speed at its inertia phase's start */
+    double w_shift_from;           /* a synchronised shift: the engine speed when it began */
     int loss_model;              /* torque-loss model instead of efficiencies */
     pti_loss loss;               /* its terms (the driveline component) */
     double cos_grade, sin_grade; /* of the constant grade */

@@ -734,6 +734,20 @@ double pt_perf_tractive_force_n(const pt_perf_sim *s, int gear, double v, double
 
 /* ---- the run -------------------------------------------------------------------------- */
 
+/* The engine's speed during a synchronised shift, for the trace only: decoupled from the
+ * wheels (no torque, its energy accounted at the ends of the shift), it goes from its speed at
+ * the shift's start to the next gear's speed at the road speed v, which it reaches as the gear
+ * engages; taken as linear in time between the two, like the inertia phase of a
+ * clutch-to-clutch shift. */
+static double shift_engine_speed(const pt_perf_sim *s, double t, double v)
+{
+    double span = s->t_shift_end - s->t_shift_start;
+    double g = span > 0.0 ? (t - s->t_shift_start) / span : 1.0;
+    if (g < 0.0) g = 0.0;
+    if (g > 1.0) g = 1.0;
+    return (1.0 - g) * s->w_shift_from + g * v * s->ratio[s->next_gear] / s->r;
+}
+
 static void record(pt_perf_sim *s, double t, const double *y, pt_perf_result *r)
 {
     if (s->n_trace >= s->cap) {
@@ -751,7 +765,7 @@ static void record(pt_perf_sim *s, double t, const double *y, pt_perf_result *r)
     p->gear = (s->kind == DT_GEARED && s->phase != PH_SHIFT && s->phase != PH_NEUTRAL) ? s->gear
               : s->kind == DT_CTP ? s->ctp_gear
                                   : -1;
-    p->engine_speed_radps = e.we;
+    p->engine_speed_radps = s->phase == PH_SHIFT ? shift_engine_speed(s, t, e.v) : e.we;
     p->engine_torque_nm = e.torque;
     p->tractive_force_n = e.fx;
     p->resist_n = e.resist;
@@ -975,6 +989,10 @@ pt_status pt_perf_run(pt_perf_sim *s, pt_perf_result *r, pt_diag *diag)
                         s->t_shift_end = t + s->tdef->shift_inertia_phase_s;
                     }
                 } else if (s->shift_time_s > 0.0) {
+                    ev e0;
+                    pti_perf_eval(s, t, y[0], y[1], s->phase, s->gear, 1, &e0);
+                    s->w_shift_from = e0.we;
+                    s->t_shift_start = t;
                     s->phase = PH_SHIFT;
                     s->t_shift_end = t + s->shift_time_s;
                     r->shift_interruption_s += s->shift_time_s;
