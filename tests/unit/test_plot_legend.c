@@ -88,16 +88,19 @@ static void test_data_along_top(void **state)
     assert_true(py < 300.0); /* lower half (y up from the bottom) */
 }
 
-/* the highest data point drawn: points are drawn as the glyph U+2022 (&#x2022;) */
+/* the highest data point drawn: a point is a short polyline 3 px wide (stroke-width 3, the
+ * only lines that wide) in the same y-up group as the texts */
 static double top_point_y(const char *svg_path)
 {
     char *data;
     size_t size;
     assert_int_equal(pt_io_read_file(svg_path, 1 << 26, &data, &size, NULL), PT_OK);
     double top = -1.0;
-    for (const char *hit = strstr(data, "&#x2022;"); hit; hit = strstr(hit + 1, "&#x2022;")) {
-        double x, y;
-        if (text_translation(data, hit, &x, &y) == 0 && y > top) top = y;
+    for (const char *hit = strstr(data, "stroke-width=\"3.000000e+00\""); hit;
+         hit = strstr(hit + 1, "stroke-width=\"3.000000e+00\"")) {
+        const char *pts = strstr(hit, "points=\"");
+        double x0, y0, x1, y1;
+        if (pts && sscanf(pts, "points=\"%lf,%lf %lf,%lf", &x0, &y0, &x1, &y1) == 4 && y0 > top) top = y0;
     }
     pt_free(data);
     return top;
