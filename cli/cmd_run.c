@@ -247,9 +247,11 @@ static int plot_speed(const char *dir, const rec_buf *b, const char *title, int 
     return cli_write_plot(dir, "run_speed", &spec);
 }
 
-/* the operating points (x, y) off what the map's contour shows, moved to (ox, oy) with the
- * count returned; the rest stay in x, y (*n_in of them) */
-static int split_off_map(const pt_plot_spec *spec, double *x, double *y, int n, int *n_in, double *ox, double *oy)
+/* The operating points (x, y) off what the map's contour shows go to (ox, oy), the series off
+ * (its label, with their count, in label), the rest stay in x, y, the series in; returns the
+ * count off the map. */
+static int flag_off_map(const pt_plot_spec *spec, double *x, double *y, int n, pt_plot_series *in, double *ox,
+                        double *oy, pt_plot_series *off, char *label, size_t size)
 {
     int k = 0, o = 0;
     for (int i = 0; i < n; i++) {
@@ -261,7 +263,10 @@ static int split_off_map(const pt_plot_spec *spec, double *x, double *y, int n, 
             y[k++] = y[i];
         }
     }
-    *n_in = k;
+    in->n = k;
+    off->n = o;
+    snprintf(label, size, "outside the map: %d points", o);
+    off->label = o > 0 ? label : NULL;
     return o;
 }
 
@@ -351,10 +356,7 @@ static int plot_map(const char *dir, const pt_model *m, const pt_drive *d, const
     char title[160], off_label[64];
     map_title(title, sizeof title, "Engine operating points on the BSFC map", &spec, 0, " g/kWh");
     spec.title = title;
-    int n_off = split_off_map(&spec, pw, pt, k, &ps[2].n, ow, ot);
-    snprintf(off_label, sizeof off_label, "outside the map: %d points", n_off);
-    ps[3].n = n_off;
-    ps[3].label = n_off > 0 ? off_label : NULL;
+    int n_off = flag_off_map(&spec, pw, pt, k, &ps[2], ow, ot, &ps[3], off_label, sizeof off_label);
     double tmin = fm->y[0] < 0.0 ? fm->y[0] : 0.0;
     double tmax = 0.0;
     for (int i = 0; i < fl->n; i++) tmax = fmax(tmax, fl->y[i]);
@@ -425,10 +427,7 @@ static int plot_motor_map(const char *dir, const pt_model *m, const rec_buf *b, 
     char title[160], off_label[64];
     map_title(title, sizeof title, "Motor operating points on the efficiency map", &spec, 1, "");
     spec.title = title;
-    int n_off = split_off_map(&spec, pw, pt, k, &ps[0].n, ow, ot);
-    snprintf(off_label, sizeof off_label, "outside the map: %d points", n_off);
-    ps[1].n = n_off;
-    ps[1].label = n_off > 0 ? off_label : NULL;
+    flag_off_map(&spec, pw, pt, k, &ps[0], ow, ot, &ps[1], off_label, sizeof off_label);
     int rc = cli_write_plot(dir, "run_motor_map", &spec);
     pt_table2d_destroy(t);
     return rc;
