@@ -21,8 +21,8 @@ extern "C" {
 /* PT_PLOT_BARS: one filled bar per point, centred on x, from 0 to y, each point in the next
  * palette colour and labelled with its value; pair it with pt_plot_spec.x_categories.
  * PT_PLOT_POINTS: a filled dot per point; PT_PLOT_MARKS: an open cross per point (points flagged
- * apart from the rest). Points that fall on the same spot of the figure (within about 2 px) are
- * drawn once. PT_PLOT_LONG_DASHED and PT_PLOT_DASH_DOT: two more line patterns, for figures
+ * apart from the rest). Points that fall on the same spot of the figure (a cell about the
+ * glyph's size, 2 to 6 px) are drawn once. PT_PLOT_LONG_DASHED and PT_PLOT_DASH_DOT: two more line patterns, for figures
  * with several families of lines. */
 typedef enum pt_plot_style {
     PT_PLOT_LINE = 0, PT_PLOT_POINTS = 1, PT_PLOT_DASHED = 2, PT_PLOT_STEP = 3, PT_PLOT_BARS = 4,
