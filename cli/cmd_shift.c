@@ -34,20 +34,31 @@ static int keep_row(void *u, const pt_shift_row *row)
 
 static const char *const element_names[] = {"offgoing", "oncoming", "main_clutch"};
 
+/* the third friction element: the AMT's main clutch or the open converter's lock-up clutch */
+static const char *element_name(const pt_shift_result *res, int k)
+{
+    return k == 2 && res->type == PT_SHIFT_AT ? "lockup_clutch" : element_names[k];
+}
+
 static int write_outputs(const char *dir, const pt_shift_result *res, const shift_rows *r)
 {
-    int nc = res->type == PT_SHIFT_AMT ? 3 : 2;
+    int nc = res->type == PT_SHIFT_AMT || res->converter_open ? 3 : 2;
     pt_strbuf sb;
     pt_strbuf_init(&sb);
     pt_strbuf_append(&sb, "time_s,engine_speed_rpm,engine_torque_nm,output_torque_nm");
-    for (int k = 0; k < nc; ++k) pt_strbuf_printf(&sb, ",%s_torque_nm", element_names[k]);
-    pt_strbuf_append(&sb, ",vehicle_accel_mps2,jerk_mps3\n");
+    for (int k = 0; k < nc; ++k) pt_strbuf_printf(&sb, ",%s_torque_nm", element_name(res, k));
+    pt_strbuf_append(&sb, ",vehicle_accel_mps2,jerk_mps3");
+    if (res->converter_open) pt_strbuf_append(&sb, ",turbine_speed_rpm,turbine_torque_nm");
+    pt_strbuf_append(&sb, "\n");
     for (int i = 0; i < r->n; ++i) {
         const pt_shift_row *w = &r->rows[i];
         pt_strbuf_printf(&sb, "%.9g,%.9g,%.9g,%.9g", w->t_s, pt_radps_to_rpm(w->engine_speed_radps), w->engine_torque_nm,
                          w->output_torque_nm);
         for (int k = 0; k < nc; ++k) pt_strbuf_printf(&sb, ",%.9g", w->clutch_torque_nm[k]);
-        pt_strbuf_printf(&sb, ",%.9g,%.9g\n", w->vehicle_accel_mps2, w->jerk_mps3);
+        pt_strbuf_printf(&sb, ",%.9g,%.9g", w->vehicle_accel_mps2, w->jerk_mps3);
+        if (res->converter_open)
+            pt_strbuf_printf(&sb, ",%.9g,%.9g", pt_radps_to_rpm(w->input_speed_radps), w->turbine_torque_nm);
+        pt_strbuf_append(&sb, "\n");
     }
     int rc = cli_write_output(dir, "shift.csv", &sb);
     pt_strbuf_free(&sb);
@@ -70,16 +81,22 @@ static int write_outputs(const char *dir, const pt_shift_result *res, const shif
     sp.series = s1;
     sp.n_series = 1;
     rc = cli_write_plot(dir, "shift_output_torque", &sp);
-    pt_plot_series s2[1] = {{t, we, n, "engine speed", PT_PLOT_LINE, 0}};
+    double *wt = NULL;
+    if (res->converter_open && (wt = pt_malloc((size_t)n * sizeof *wt)) == NULL) {
+        pt_free(buf);
+        return cli_out_of_memory();
+    }
+    for (int i = 0; wt && i < n; ++i) wt[i] = pt_radps_to_rpm(r->rows[i].input_speed_radps);
+    pt_plot_series s2[2] = {{t, we, n, "engine speed", PT_PLOT_LINE, 0}, {t, wt, n, "turbine speed", PT_PLOT_LINE, 0}};
     pt_plot_spec se = {0};
     se.title = "Engine speed through the shift";
     se.x_label = "time [s]";
     se.y_label = "engine speed [rpm]";
     se.series = s2;
-    se.n_series = 1;
+    se.n_series = wt ? 2 : 1;
     if (rc == CLI_OK) rc = cli_write_plot(dir, "shift_engine_speed", &se);
     pt_plot_series s3[3];
-    static const char *const labels[] = {"off-going", "on-coming", "main clutch"};
+    static const char *const labels[] = {"off-going", "on-coming", "lock-up clutch"};
     static const char *const amt_labels[] = {"old synchroniser", "new synchroniser", "main clutch"};
     for (int k = 0; k < nc; ++k)
         s3[k] = (pt_plot_series){t, buf + (size_t)(3 + k) * (size_t)n, n,
@@ -91,6 +108,7 @@ static int write_outputs(const char *dir, const pt_shift_result *res, const shif
     sc.series = s3;
     sc.n_series = nc;
     if (rc == CLI_OK) rc = cli_write_plot(dir, "shift_clutch_torques", &sc);
+    pt_free(wt);
     pt_free(buf);
     return rc;
 }
@@ -113,6 +131,12 @@ static cJSON *result_json(const pt_shift_result *res)
         cli_json_number(o, "torque_phase_s", res->torque_phase_s);
         cli_json_number(o, "inertia_phase_s", res->inertia_phase_s);
         cli_json_number(o, "oncoming_capacity_nm", res->oncoming_capacity_nm);
+        cJSON_AddStringToObject(o, "phase_order", res->inertia_phase_first ? "inertia_then_torque" : "torque_then_inertia");
+        if (res->inertia_phase_first) cli_json_number(o, "offgoing_capacity_nm", res->offgoing_capacity_nm);
+    }
+    if (res->type == PT_SHIFT_AT) {
+        cJSON_AddStringToObject(o, "converter", res->converter_open ? "open" : "locked");
+        cli_json_number(o, "converter_energy_j", res->converter_energy_j);
     }
     cli_json_number(o, "min_output_torque_nm", res->min_output_torque_nm);
     cli_json_number(o, "torque_hole_j", res->torque_hole_j);
@@ -129,7 +153,7 @@ static cJSON *result_json(const pt_shift_result *res)
     for (int i = 0; i < res->n_events; ++i) {
         cJSON *e = cJSON_CreateObject();
         cli_json_number(e, "t_s", res->events[i].t_s);
-        cJSON_AddStringToObject(e, "element", element_names[res->events[i].element]);
+        cJSON_AddStringToObject(e, "element", element_name(res, res->events[i].element));
         cJSON_AddStringToObject(e, "to", res->events[i].to);
         cJSON_AddItemToArray(ev, e);
     }
@@ -141,7 +165,7 @@ static cJSON *result_json(const pt_shift_result *res)
 
 int cmd_shift(int argc, char **argv)
 {
-    const char *type_name = NULL;
+    const char *type_name = NULL, *converter_name = NULL;
     int from = 0, to = 0, from_given = 0, to_given = 0, speed_given = 0;
     pt_shift_opts so = pt_shift_opts_default();
     double speed_kmh = 0.0, t_end_s = 0.0, reduction = 0.0;
@@ -152,17 +176,21 @@ int cmd_shift(int argc, char **argv)
         {"--speed-kmh", OPT_DOUBLE, &speed_kmh, "V", "vehicle speed at the shift (default: engine at 85 % of max speed in the lower gear)", &speed_given},
         {"--throttle", OPT_DOUBLE, &so.throttle, "U", "throttle 0..1 through the shift (default 1, full load)", NULL},
         {"--t-end-s", OPT_DOUBLE, &t_end_s, "T", "end of the simulation (default: the planned end + 0.5 s)", NULL},
-        {"--torque-reduction", OPT_DOUBLE, &reduction, "F", "DCT/AT: engine torque reduced by this fraction in the inertia phase (default 0)", NULL},
+        {"--torque-reduction", OPT_DOUBLE, &reduction, "F", "DCT/AT upshift: engine torque reduced by this fraction in the inertia phase (default 0)", NULL},
+        {"--converter", OPT_STRING, &converter_name, "auto|open|locked", "AT: the torque converter in the shift (default auto: the lock-up schedule at the shift's speed)", NULL},
     };
     static const cli_command_info info = {
-        "shift", "VEHICLE.yaml --type at|amt|dct --from G --to G2 [--speed-kmh V] [--throttle U] [--t-end-s T] [--json] [--out DIR]",
+        "shift", "VEHICLE.yaml --type at|amt|dct --from G --to G2 [--speed-kmh V] [--throttle U] [--converter auto|open|locked] [--t-end-s T] [--json] [--out DIR]",
         "One gear shift (up or down) of an automatic (clutch-to-clutch), automated manual or dual-clutch\n"
         "transmission, simulated as a network of the mechanics engine: engine inertia and full-load torque x\n"
         "throttle, two friction elements on the two gear paths (AMT: main clutch and synchronisers), the\n"
-        "vehicle as one inertia at the gearbox output with the road load at that speed.",
+        "vehicle as one inertia at the gearbox output with the road load at that speed. An AT's torque\n"
+        "converter is open or locked as its lock-up schedule has it (or --converter). A power-on upshift is\n"
+        "the torque phase then the inertia phase, a power-on downshift the inertia phase then the torque phase.",
         "The shift starts at 0.1 s. JSON: shift_duration_s (start to the lock of the on-coming element; AMT:\n"
         "of the main clutch), min_output_torque_nm, torque_hole_j (output work of an instant shift minus\n"
         "this one's), clutch_energy_j, max_jerk_mps3 (vehicle acceleration differenced over 10 ms), events,\n"
+        "phase_order, converter and converter_energy_j (AT),\n"
         "assumed (keys the file lacks and the defaults taken), the energy balance. --out: shift.csv and the\n"
         "plots shift_output_torque, shift_engine_speed, shift_clutch_torques. docs/transmissions.md has the\n"
         "profiles and their default times.",
@@ -181,6 +209,8 @@ int cmd_shift(int argc, char **argv)
         return cli_usage_error("--t-end-s: out of range (got %g, expected 0 to 100)", t_end_s);
     if (!(reduction >= 0.0 && reduction < 1.0))
         return cli_usage_error("--torque-reduction: out of range (got %g, expected 0 to < 1)", reduction);
+    if (converter_name && pt_shift_converter_from_name(converter_name, &so.converter) != PT_OK)
+        return cli_usage_error("--converter: unknown value '%s' (expected auto, open or locked)", cli_esc(converter_name));
     pt_vehicle_doc *doc;
     pt_model *m;
     rc = cli_load_model(c.positional[0], &c, &doc, &m);

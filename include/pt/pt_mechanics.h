@@ -96,6 +96,10 @@ typedef enum pt_mech_kind {
     PT_MECH_SPEED_SOURCE,    /* prescribed speed (velocity) of its flange relative to support */
     PT_MECH_QUADRATIC_LOAD,  /* tau = tau_nominal (w / w_nominal)^2 (or w |w| / w_nominal^2) */
     PT_MECH_FIXED,           /* ground at a fixed angle (position) */
+    PT_MECH_TORQUE_CONVERTER,/* hydrodynamic converter, pump flange_a, turbine flange_b, the stator's
+                              * reaction on the housing (ground): the component layer's law from the
+                              * characteristic table_speed (speed ratio) / table_value (capacity
+                              * factor K, rad/s / sqrt(N m)) / table_torque_ratio */
     PT_MECH_KIND_COUNT_
 } pt_mech_kind;
 
@@ -143,7 +147,11 @@ typedef struct pt_mech_element_def {
     int n_table;               /* rows of table_speed / table_value (1..PT_MECH_MAX_TABLE) */
     double table_speed[PT_MECH_MAX_TABLE]; /* rad/s or m/s, strictly increasing, first >= 0 */
     double table_value[PT_MECH_MAX_TABLE]; /* mu (clutch, brake, one-way), torque/force (bearing) or the
-                                            * torque source's speed factor (>= 0) */
+                                            * torque source's speed factor (>= 0); the torque
+                                            * converter's capacity factor (> 0, rad/s / sqrt(N m))
+                                            * against its speed ratios in table_speed (0 <= sr <= 1,
+                                            * at least 2 rows) */
+    double table_torque_ratio[PT_MECH_MAX_TABLE]; /* torque converter: torque ratio (> 0) per row */
     int stribeck;              /* bearing friction: 1 = the Stribeck law below instead of the table */
     double f_coulomb, f_stribeck, fexp, f_prop;
     /* lossy gear (constant over speed) */
@@ -167,7 +175,7 @@ PT_API pt_mech_element_def pt_mech_element_def_default(pt_mech_kind kind);
 /* The kind and domain of a file type name and back. Rotational: "inertia", "spring", "damper",
  * "spring_damper", "elasto_backlash", "clutch", "brake", "bearing_friction", "one_way_clutch",
  * "ideal_gear", "lossy_gear", "planetary", "rolling_wheel", "torque_source", "speed_source",
- * "quadratic_load", "fixed". Translational: "mass", "translational_spring",
+ * "quadratic_load", "fixed", "torque_converter". Translational: "mass", "translational_spring",
  * "translational_damper", "translational_spring_damper", "translational_elasto_backlash",
  * "translational_brake", "friction" (bearing friction of a slide), "force_source",
  * "velocity_source", "quadratic_force", "translational_fixed". PT_ERR_UNKNOWN_KEY otherwise. */

@@ -24,6 +24,20 @@ extern "C" {
 
 typedef enum pt_shift_type { PT_SHIFT_AT = 0, PT_SHIFT_AMT = 1, PT_SHIFT_DCT = 2 } pt_shift_type;
 
+/* The AT's torque converter in the shift: as the lock-up schedule has it at the shift's speed and
+ * gears (auto), or forced open or locked. Open: the converter element of the mechanics engine
+ * (pump on the engine, turbine on the gearbox input; pt_mechanics.h PT_MECH_TORQUE_CONVERTER)
+ * with its lock-up clutch open in parallel; locked: pump and turbine turn with the engine. */
+typedef enum pt_shift_converter {
+    PT_SHIFT_CONVERTER_AUTO = 0,
+    PT_SHIFT_CONVERTER_OPEN = 1,
+    PT_SHIFT_CONVERTER_LOCKED = 2
+} pt_shift_converter;
+
+/* "auto", "open", "locked" and back; PT_ERR_UNKNOWN_KEY for another name. */
+PT_API pt_status pt_shift_converter_from_name(const char *name, pt_shift_converter *out);
+PT_API const char *pt_shift_converter_name(pt_shift_converter c);
+
 /* "at", "amt", "dct" and back; PT_ERR_UNKNOWN_KEY for another name. */
 PT_API pt_status pt_shift_type_from_name(const char *name, pt_shift_type *out);
 PT_API const char *pt_shift_type_name(pt_shift_type type);
@@ -32,7 +46,8 @@ PT_API const char *pt_shift_type_name(pt_shift_type type);
  * pt_shift_result.assumed; pt_shift_assumption_name gives the key of each). */
 #define PT_SHIFT_ASSUMED_INTERRUPTION 1u  /* AMT: transmission.shift_time_s (0.5 s) */
 #define PT_SHIFT_ASSUMED_INPUT_INERTIA 2u /* AMT: gearbox input inertia (0.01 kg m^2) */
-#define PT_SHIFT_ASSUMED_LOCKUP 4u        /* AT: converter lock-up closed during the shift */
+#define PT_SHIFT_ASSUMED_LOCKUP 4u        /* AT: no lock-up schedule (converter.lockup_speed_kmh): the
+                                          * converter taken open (auto) */
 #define PT_SHIFT_ASSUMED_ENGINE_INERTIA 8u /* engine.inertia_kgm2 (0.15 kg m^2) */
 #define PT_SHIFT_ASSUMED_COUNT 4
 PT_API const char *pt_shift_assumption_name(unsigned bit);
@@ -53,6 +68,7 @@ typedef struct pt_shift_opts {
     double inertia_phase_s;       /* <= 0 (default): transmission.shift.inertia_phase_s */
     double interruption_s;        /* AMT; <= 0 (default): transmission.shift_time_s, else 0.5 s */
     double amt_clutch_ramp_s;     /* AMT: main clutch opening and closing ramps, default 0.1 s */
+    pt_shift_converter converter; /* AT: default auto (the lock-up schedule) */
     double rel_tol, abs_tol;      /* solver tolerances, default 1e-9 / 1e-9 */
 } pt_shift_opts;
 
@@ -69,10 +85,13 @@ typedef struct pt_shift_row {
     int side;                     /* 0 interval row, -1 / +1 left / right limit at an event */
     double engine_speed_radps;
     double engine_torque_nm;
+    double input_speed_radps;     /* the shifting clutches' drive side: the engine (DCT, AT with the
+                                   * converter locked), the turbine (AT open), the gearbox input (AMT) */
     double output_speed_radps;    /* gearbox output */
     double output_torque_nm;      /* gearbox output torque into the vehicle side */
-    double clutch_torque_nm[3];   /* off-going, on-coming, main clutch (AMT); torque from the
-                                   * engine side towards the output */
+    double clutch_torque_nm[3];   /* off-going, on-coming, main clutch (AMT) or lock-up clutch (AT
+                                   * open); torque from the engine side towards the output */
+    double turbine_torque_nm;     /* AT open: the converter's torque on the turbine; else 0 */
     double vehicle_accel_mps2;
     double jerk_mps3;             /* interval rows: (a(t) - a(t - window)) / window; else 0 */
 } pt_shift_row;
@@ -83,7 +102,7 @@ typedef int (*pt_shift_row_fn)(void *user, const pt_shift_row *row);
 
 typedef struct pt_shift_event {
     double t_s;
-    int element;                  /* 0 off-going, 1 on-coming, 2 main clutch */
+    int element;                  /* 0 off-going, 1 on-coming, 2 main clutch (AMT) or lock-up clutch */
     char to[24];                  /* mode entered: "stuck", "forward", "backward", "free" */
 } pt_shift_event;
 
@@ -103,9 +122,18 @@ typedef struct pt_shift_result {
     double engine_work_j;         /* integral of T_e w_e */
     double kinetic_energy_change_j;
     double road_work_j;           /* work delivered against the road load */
-    double energy_residual_j;     /* engine work - clutch energy - kinetic change - road work */
-    double oncoming_capacity_nm;  /* DCT/AT: on-coming capacity in the inertia phase */
-    double engine_inertia_kgm2, output_inertia_kgm2, input_inertia_kgm2;
+    double energy_residual_j;     /* engine work - clutch energy - converter energy - kinetic change
+                                   * - road work */
+    double oncoming_capacity_nm;  /* DCT/AT: on-coming capacity in the inertia phase (upshift, and
+                                   * power-off downshift) or after the torque phase (power-on
+                                   * downshift) */
+    int inertia_phase_first;      /* DCT/AT: 1 for a power-on downshift (the inertia phase, then the
+                                   * torque phase), 0 for the torque phase first */
+    double offgoing_capacity_nm;  /* power-on downshift: the off-going capacity in the inertia phase */
+    int converter_open;           /* AT: 1 when the converter was open in the shift */
+    double converter_energy_j;    /* AT open: dissipated in the converter (pump minus turbine work) */
+    double engine_inertia_kgm2, output_inertia_kgm2, input_inertia_kgm2; /* input: AMT gearbox input,
+                                   * AT open: turbine and gearbox */
     double road_torque_nm;        /* road load at the gearbox output (>= 0) */
     unsigned assumed;             /* PT_SHIFT_ASSUMED_* */
     int n_events;

@@ -482,6 +482,40 @@ static pt_status read_points(const reader *r, const yaml_node_t *n, const char *
     return PT_OK;
 }
 
+/* a torque converter's characteristic: 2 to 64 rows [speed_ratio, capacity factor in
+ * rad/s / sqrt(N m), torque_ratio] (their values are checked by the core) */
+static pt_status read_converter_rows(const reader *r, const yaml_node_t *n, const char *field, pt_mech_element_def *def)
+{
+    pt_status st = expect_list(r, n, field, "a list of [speed_ratio, capacity_factor, torque_ratio] rows");
+    if (st != PT_OK) return st;
+    int count = list_len(n);
+    if (count < 2 || count > PT_MECH_MAX_TABLE) {
+        st = fail(r, n, PT_ERR_SIZE, field, count < 2 ? "too few rows" : "too many rows", NULL, "2 to 64 rows");
+        if (r->diag) {
+            r->diag->has_got = 1;
+            r->diag->got_value = count;
+        }
+        return st;
+    }
+    for (int i = 0; i < count; i++) {
+        yaml_node_t *row = list_item(r, n, i);
+        char path[FIELD_LEN];
+        snprintf(path, sizeof path, "%s[%d]", field, i);
+        if (row->type != YAML_SEQUENCE_NODE || list_len(row) != 3)
+            return fail(r, row, PT_ERR_TYPE, path, "expected a row of three numbers",
+                        row->type == YAML_SEQUENCE_NODE ? "a list of another length" : got_of(row),
+                        "[speed_ratio, capacity_factor, torque_ratio]");
+        double *dst[3] = {&def->table_speed[i], &def->table_value[i], &def->table_torque_ratio[i]};
+        for (int c = 0; c < 3; c++) {
+            char ipath[FIELD_LEN + 8];
+            snprintf(ipath, sizeof ipath, "%s[%d]", path, c);
+            if ((st = pti_yaml_number(r->source, list_item(r, row, c), ipath, dst[c], r->diag)) != PT_OK) return st;
+        }
+    }
+    def->n_table = count;
+    return PT_OK;
+}
+
 /* a table signal's CSV file: a header row, two numeric columns (time_s, value) */
 static pt_status read_table_file(reader *r, const yaml_node_t *n, const char *field, pt_signal_def *def, double **block)
 {
@@ -725,7 +759,8 @@ typedef enum ekey_type {
     EK_TABLE1,   /* a number: the one-row table [[0, value]] */
     EK_INPUT,    /* a signal name or a number (a constant signal) into signal */
     EK_BOOL,     /* true / false into an int member */
-    EK_LOCAL     /* a number read by read_element itself (the planetary's teeth) */
+    EK_LOCAL,    /* a number read by read_element itself (the planetary's teeth) */
+    EK_CONVERTER /* [[speed_ratio, K, TR], ...] into table_speed / table_value / table_torque_ratio */
 } ekey_type;
 
 typedef struct ekey {
@@ -791,6 +826,7 @@ static const ekey ekeys[] = {
     {KB(PT_MECH_QUADRATIC_LOAD), -1, "odd", EK_BOOL, OFF(odd_law), 0},
     {KB(PT_MECH_FIXED), ROT, "phi_rad", EK_NUM, OFF(fixed_position), 0},
     {KB(PT_MECH_FIXED), TRA, "s_m", EK_NUM, OFF(fixed_position), 0},
+    {KB(PT_MECH_TORQUE_CONVERTER), -1, "characteristic", EK_CONVERTER, 0, 1},
 };
 #define N_EKEYS ((int)(sizeof ekeys / sizeof ekeys[0]))
 
@@ -961,6 +997,9 @@ static pt_status read_element(reader *r, const yaml_node_t *kn, const yaml_node_
         case EK_TABLE:
             st = read_points(r, v, path, 1, PT_MECH_MAX_TABLE, def.table_speed, def.table_value, &def.n_table, 1);
             if (st != PT_OK) return st;
+            break;
+        case EK_CONVERTER:
+            if ((st = read_converter_rows(r, v, path, &def)) != PT_OK) return st;
             break;
         case EK_INPUT: {
             int sig = -1;

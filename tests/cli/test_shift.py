@@ -80,8 +80,18 @@ if up and down:
     t.check(up["locked"] and down["locked"], "dct: the on-coming clutch locks both ways")
     # the upshift's duration: the torque phase plus about the inertia phase (defaults 0.2 + 0.3 s)
     t.check(0.4 < up["shift_duration_s"] < 0.6, "dct up: duration near 0.5 s (got %r)" % up["shift_duration_s"])
-    t.check(down["min_output_torque_nm"] < 0 < up["min_output_torque_nm"],
-            "dct: the power-on downshift drags the output negative, the upshift does not")
+    # the power-on downshift: the inertia phase first (the off-going clutch slips, the engine runs up),
+    # then the torque phase; the upshift the other way round
+    t.check(up["phase_order"] == "torque_then_inertia" and down["phase_order"] == "inertia_then_torque",
+            "dct: phase orders (got %r, %r)" % (up["phase_order"], down["phase_order"]))
+    t.check(down["events"][0]["element"] == "offgoing" and up["events"][0]["element"] == "oncoming",
+            "dct: the downshift's first event is the off-going clutch's, the upshift's the on-coming's")
+    t.check(all(e["t_s"] >= down["t_shift_s"] + down["inertia_phase_s"] - 1e-9
+                for e in down["events"] if e["element"] == "oncoming"),
+            "dct down: the on-coming clutch moves only after the inertia phase")
+    t.check(down["min_output_torque_nm"] > -1e-6 and up["min_output_torque_nm"] > 0,
+            "dct: neither the downshift nor the upshift drags the output back (got %r, %r)"
+            % (down["min_output_torque_nm"], up["min_output_torque_nm"]))
     for name, r in (("up", up), ("down", down)):
         t.check(abs(r["energy_residual_j"]) < 1e-5 * r["engine_work_j"], "dct %s: the energy balance closes" % name)
     half = shift_json(car, "--type", "dct", "--from", "2", "--to", "3", "--speed-kmh", "60",
@@ -96,9 +106,20 @@ if up and down:
 at = shift_json(at_car, "--from", "2", "--to", "3", "--speed-kmh", "60")
 if at:
     t.check(at["type"] == "at" and at["assumed"] == [], "at: type from transmission.type, lock-up closed by schedule")
+    t.check(at["converter"] == "locked" and at["converter_energy_j"] == 0, "at: converter locked at 60 km/h")
+# below the lock-up speed the converter is open in the shift (the converter element), or forced locked
 at1 = shift_json(at_car, "--from", "1", "--to", "2", "--speed-kmh", "20")
-if at1:
-    t.check(at1["assumed"] == ["transmission.converter.lockup_speed_kmh"], "at: an open converter is assumed closed")
+at1l = shift_json(at_car, "--from", "1", "--to", "2", "--speed-kmh", "20", "--converter", "locked")
+if at1 and at1l:
+    t.check(at1["assumed"] == [] and at1["converter"] == "open" and at1l["converter"] == "locked",
+            "at: open below the lock-up speed, locked when forced (got %r, %r)" % (at1["converter"], at1l["converter"]))
+    t.check(at1["converter_energy_j"] > 0 and abs(at1["energy_residual_j"]) < 1e-5 * at1["engine_work_j"],
+            "at open: the converter dissipates and the balance with its loss closes")
+    t.check(at1["max_jerk_mps3"] < at1l["max_jerk_mps3"], "at: the open converter softens the upshift's jerk")
+    nolock = shift_json(at_car, "--from", "1", "--to", "2", "--speed-kmh", "20", "--set", "transmission.converter.lockup_speed_kmh=0")
+    if nolock:
+        t.check(nolock["assumed"] == ["transmission.converter.lockup_speed_kmh"] and nolock["converter"] == "open",
+                "at: without a lock-up schedule the converter is taken open and that is listed")
 
 # --out: the CSV and the plots
 out = os.path.join(tmp, "out")
@@ -111,6 +132,16 @@ if t.check(rc == 0, "--out: exit 0 (%s)" % err.strip()):
     t.check(rows[0] == ["time_s", "engine_speed_rpm", "engine_torque_nm", "output_torque_nm", "offgoing_torque_nm",
                         "oncoming_torque_nm", "vehicle_accel_mps2", "jerk_mps3"], "--out: shift.csv header (%r)" % rows[0])
     t.check(len(rows) > 1000 and float(rows[1][0]) == 0.0, "--out: a row every millisecond from 0")
+
+# --out of an AT with the converter open: the lock-up clutch and the turbine columns
+out3 = os.path.join(tmp, "out3")
+rc, so, err = run_ptsim(exe, env, "shift", at_car, "--from", "1", "--to", "2", "--speed-kmh", "20", "--out", out3)
+if t.check(rc == 0, "--out at open: exit 0 (%s)" % err.strip()):
+    rows = list(csv.reader(open(os.path.join(out3, "shift.csv"))))
+    t.check(rows[0][4:7] == ["offgoing_torque_nm", "oncoming_torque_nm", "lockup_clutch_torque_nm"]
+            and rows[0][-2:] == ["turbine_speed_rpm", "turbine_torque_nm"], "--out at open: header (%r)" % rows[0])
+    last = rows[-1]
+    t.check(float(last[1]) > float(last[-2]) > 0, "--out at open: the pump (engine) turns faster than the turbine")
 
 # --json --out: summary.json is the printed object
 out2 = os.path.join(tmp, "out2")
@@ -125,6 +156,7 @@ BAD = [
     (["--type", "dct", "--from", "1", "--to", "0"], "--to"),
     (["--type", "cvt", "--from", "1", "--to", "2"], "--type"),
     (["--type", "at", "--from", "1", "--to", "2"], "transmission.converter.speed_ratio"),
+    (["--type", "dct", "--from", "1", "--to", "2", "--converter", "half"], "--converter"),
     (["--from", "1", "--to", "2"], "--type"),
     (["--type", "amt", "--to", "2"], "--from"),
     (["--type", "amt", "--from", "1", "--to", "2", "--throttle", "1.5"], "--throttle"),

@@ -6,7 +6,9 @@
  * ring held (Willis), a speed source driving through a spring (the integrated angle), a mass
  * thrown against an end stop (inelastic impact, holding force), determinism; and the network
  * errors (a disconnected flange, a massless node between springs, dependent and inconsistent
- * gear loops, a loop of locked clutches).
+ * gear loops, a loop of locked clutches); the torque converter element against its
+ * characteristic (stall torque ratio, coupling point, pump power = turbine power + loss with the
+ * efficiency SR TR, no torque at equal speeds, overrun as a coupling, bad tables).
  *
  * Tolerances: the runs use rel_tol 1e-10 / abs_tol 1e-12, so the integration error of these
  * smooth (piecewise polynomial or harmonic) solutions is below 1e-8 relative; event times are
@@ -545,6 +547,119 @@ static void test_network_errors(void **state)
     pt_mech_net_destroy(net);
 }
 
+/* ---- torque converter ---------------------------------------------------------------------- */
+
+/* a characteristic in SI units (K in rad/s / sqrt(N m)): stall torque ratio 2, coupling point at
+ * sr = 0.9 (TR = 1), a padding row at sr = 1 as ADVISOR's tables have */
+static const double conv_sr[] = {0.0, 0.5, 0.9, 1.0}, conv_k[] = {15.0, 17.0, 24.0, 32.0},
+                    conv_tr[] = {2.0, 1.4, 1.0, 1.0};
+
+static pt_mech_element_def converter_def(void)
+{
+    pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_TORQUE_CONVERTER);
+    c.n_table = 4;
+    for (int i = 0; i < 4; i++) c.table_speed[i] = conv_sr[i], c.table_value[i] = conv_k[i], c.table_torque_ratio[i] = conv_tr[i];
+    return c;
+}
+
+typedef struct first_row {
+    int got;
+    double v[4];
+} first_row;
+
+static int keep_first(void *u, double t, const double *v, int side)
+{
+    first_row *f = u;
+    (void)t, (void)side;
+    if (!f->got) {
+        memcpy(f->v, v, sizeof f->v);
+        f->got = 1;
+    }
+    return 0;
+}
+
+/* the pump (an inertia so large that it keeps its speed) at w_p, the turbine (J_t = 0.1) at w_t:
+ * the first row's pump torque T_p = -converter.tau and turbine torque T_t = J_t a_t */
+static void converter_at(double w_p, double w_t, double *t_p, double *t_t)
+{
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    int jp = add(net, inertia(1e12), "pump"), jt = add(net, inertia(0.1), "turbine");
+    int cv = add(net, converter_def(), "conv");
+    link(net, jp, PT_MECH_FLANGE_B, cv, PT_MECH_FLANGE_A);
+    link(net, cv, PT_MECH_FLANGE_B, jt, PT_MECH_FLANGE_A);
+    pt_diag dg = {0};
+    assert_int_equal(pt_mech_set_initial(net, jp, PT_MECH_Q_W, w_p, &dg), PT_OK);
+    assert_int_equal(pt_mech_set_initial(net, jt, PT_MECH_Q_W, w_t, &dg), PT_OK);
+    pt_mech_model *m = compile(net);
+    pt_mech_output outs[2];
+    assert_int_equal(pt_mech_model_output(m, "conv.tau", &outs[0], &dg), PT_OK);
+    assert_int_equal(pt_mech_model_output(m, "turbine.a", &outs[1], &dg), PT_OK);
+    pt_mech_sim_opts o = pt_mech_sim_opts_default();
+    o.t_end_s = 1e-6;
+    o.dt_out_s = 1e-6;
+    first_row f = {0};
+    pt_mech_result res;
+    assert_int_equal(pt_mech_simulate(m, &o, outs, 2, keep_first, NULL, &f, NULL, &res, &dg), PT_OK);
+    assert_true(f.got);
+    *t_p = -f.v[0];
+    *t_t = 0.1 * f.v[1];
+    pt_mech_model_destroy(m);
+}
+
+static void test_torque_converter(void **state)
+{
+    (void)state;
+    double tp, tt, wp = 200.0;
+    /* stall: the turbine held at 0, the stall torque ratio TR(0) = 2, T_p = (w_p / K(0))^2 */
+    converter_at(wp, 0.0, &tp, &tt);
+    assert_rel(tp, (wp / 15.0) * (wp / 15.0), 1e-12);
+    assert_rel(tt / tp, 2.0, 1e-12);
+    /* the coupling point sr = 0.9: TR = 1, T_p = (w_p / K(0.9))^2 */
+    converter_at(wp, 0.9 * wp, &tp, &tt);
+    assert_rel(tp, (wp / 24.0) * (wp / 24.0), 1e-12);
+    assert_rel(tt / tp, 1.0, 1e-12);
+    /* power balance between two points (sr = 0.3: K = 16.2, TR = 1.64 on the lines): pump power =
+     * turbine power + loss, the efficiency sr TR */
+    double sr = 0.3, k = 15.0 + 0.6 * 2.0, tr = 2.0 - 0.6 * 0.6;
+    converter_at(wp, sr * wp, &tp, &tt);
+    assert_rel(tp, (wp / k) * (wp / k), 1e-12);
+    double p_pump = tp * wp, p_turbine = tt * sr * wp;
+    assert_rel(p_turbine / p_pump, sr * tr, 1e-12);
+    assert_true(p_pump - p_turbine > 0.0);
+    /* beyond the coupling point the torque falls linearly to 0 at equal speeds (the padding row
+     * at sr = 1 ends the table): half way from 0.9 to 1, half of (w_p / K)^2 at K(0.95) = 28 */
+    converter_at(wp, 0.95 * wp, &tp, &tt);
+    assert_rel(tp, 0.5 * (wp / 28.0) * (wp / 28.0), 1e-12);
+    converter_at(wp, wp, &tp, &tt);
+    assert_true(tp == 0.0 && tt == 0.0);
+    /* overrun (the turbine faster): a coupling with the roles swapped, |T| = (w_t / K(w_p / w_t))^2
+     * braking the turbine and driving the pump; w_p / w_t = 0.8: K = 17 + 7 * 0.75 = 22.25 */
+    converter_at(wp, 250.0, &tp, &tt);
+    assert_rel(tt, -(250.0 / 22.25) * (250.0 / 22.25), 1e-12);
+    assert_rel(tp, tt, 1e-12);
+    /* bad tables: decreasing speed ratios, a speed ratio above 1, a torque ratio of 0 */
+    pt_mech_net *net;
+    pt_mech_net_create(&net, NULL);
+    pt_mech_element_def c = converter_def();
+    c.name = "conv";
+    c.table_speed[2] = 0.4;
+    pt_diag dg = {0};
+    int id;
+    assert_int_equal(pt_mech_add_element(net, &c, &id, &dg), PT_ERR_NOT_MONOTONIC);
+    assert_string_equal(dg.field, "conv.characteristic[2]");
+    c = converter_def();
+    c.name = "conv";
+    c.table_speed[3] = 1.2;
+    assert_int_equal(pt_mech_add_element(net, &c, &id, &dg), PT_ERR_OUT_OF_RANGE);
+    c = converter_def();
+    c.name = "conv";
+    c.table_torque_ratio[1] = 0.0;
+    assert_int_equal(pt_mech_add_element(net, &c, &id, &dg), PT_ERR_OUT_OF_RANGE);
+    assert_string_equal(dg.field, "conv.characteristic[1]");
+    pt_mech_net_destroy(net);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -554,6 +669,7 @@ int main(void)
         cmocka_unit_test(test_planetary_ring_held), cmocka_unit_test(test_speed_source),
         cmocka_unit_test(test_end_stop),            cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_parallel_clutches),   cmocka_unit_test(test_network_errors),
+        cmocka_unit_test(test_torque_converter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

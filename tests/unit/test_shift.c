@@ -9,6 +9,10 @@
  *     checked at two phase times, first order);
  *   - AMT: the gearbox output carries only the synchroniser's torque while the main clutch is
  *     free, the interruption is the configured time;
+ *   - the AT with its converter open (the mechanics engine's converter element): the balance with
+ *     the converter's loss, the open converter softening the shift against the locked one;
+ *   - the power-on downshift's phase order (inertia phase first: the off-going element slips and
+ *     the engine runs up before the on-coming one carries torque) against the upshift's;
  *   - bad options.
  * Tolerances: the runs use the default solver tolerances (rel 1e-9, abs 1e-9); the energy balance
  * holds to the trapezoidal rule's error over 1 ms rows between events (O(h^2 |P''|), a few 1e-7
@@ -54,12 +58,17 @@ static void test_energy_balance(void **state)
     struct { const pt_model *m; pt_shift_type t; int from, to; } cases[] = {
         {v.model, PT_SHIFT_DCT, 1, 2}, {v.model, PT_SHIFT_DCT, 3, 2}, {v.model, PT_SHIFT_AMT, 2, 3},
         {v.model, PT_SHIFT_AMT, 3, 2}, {a.model, PT_SHIFT_AT, 2, 3},   {a.model, PT_SHIFT_AT, 3, 2},
+        {a.model, PT_SHIFT_AT, 1, 2},  {a.model, PT_SHIFT_AT, 2, 1},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
-        pt_shift_result r = run(cases[k].m, opts(cases[k].t, cases[k].from, cases[k].to));
+        pt_shift_opts o = opts(cases[k].t, cases[k].from, cases[k].to);
+        if (k >= 6) o.speed_mps = 20.0 / 3.6; /* below the lock-up speed: the converter open */
+        pt_shift_result r = run(cases[k].m, o);
         assert_true(r.locked);
+        assert_int_equal(r.converter_open, k >= 6);
         assert_true(r.engine_work_j > 0.0 && r.clutch_energy_j > 0.0);
-        double bal = r.engine_work_j - r.clutch_energy_j - r.kinetic_energy_change_j - r.road_work_j;
+        assert_true(k >= 6 ? r.converter_energy_j > 0.0 : r.converter_energy_j == 0.0);
+        double bal = r.engine_work_j - r.clutch_energy_j - r.converter_energy_j - r.kinetic_energy_change_j - r.road_work_j;
         assert_near(bal, 0.0, 1e-5 * r.engine_work_j);
         assert_near(r.energy_residual_j, bal, 1e-9 * r.engine_work_j);
     }
@@ -191,6 +200,116 @@ static void test_amt_interruption(void **state)
     pt_test_vehicle_free(&v);
 }
 
+/* the open converter against the locked one at the same shift: in the upshift's inertia phase the
+ * on-coming element has to slow the turbine and gearbox alone (the engine slips behind the
+ * fluid) instead of the engine with them, so its capacity and the output's jerk are smaller; and
+ * the converter dissipates, up and down */
+static void test_converter_open_vs_locked(void **state)
+{
+    (void)state;
+    pt_test_vehicle a;
+    pt_test_vehicle_load(FLAT, NULL, 0, &a);
+    for (int up = 0; up < 2; ++up) {
+        pt_shift_opts o = opts(PT_SHIFT_AT, up ? 1 : 2, up ? 2 : 1);
+        o.speed_mps = 20.0 / 3.6;
+        pt_shift_result open = run(a.model, o);
+        o.converter = PT_SHIFT_CONVERTER_LOCKED;
+        pt_shift_result locked = run(a.model, o);
+        print_message("AT %s: jerk open %.1f, locked %.1f m/s^3; converter loss %.0f J\n", up ? "1-2" : "2-1",
+                      open.max_jerk_mps3, locked.max_jerk_mps3, open.converter_energy_j);
+        assert_true(open.converter_open && !locked.converter_open);
+        if (up) {
+            assert_true(open.oncoming_capacity_nm < locked.oncoming_capacity_nm);
+            assert_true(open.max_jerk_mps3 < 0.8 * locked.max_jerk_mps3);
+        }
+        assert_true(open.converter_energy_j > 0.0 && locked.converter_energy_j == 0.0);
+        /* the same engine (flywheel and pump) in both: the locked one adds the turbine and box */
+        assert_true(open.engine_inertia_kgm2 < locked.engine_inertia_kgm2);
+    }
+    pt_test_vehicle_free(&a);
+}
+
+/* the first row at which the on-coming element carries torque, and the engine speed there */
+typedef struct order_probe {
+    double t0, w_e0, t_on, w_on, t_mid, offgoing_mid, te_mid;
+    int got_t0, got_on, got_mid;
+} order_probe;
+
+static int on_order_row(void *u, const pt_shift_row *r)
+{
+    order_probe *p = u;
+    if (!p->got_t0 && r->t_s >= p->t0) {
+        p->got_t0 = 1;
+        p->w_e0 = r->engine_speed_radps;
+    }
+    if (p->got_t0 && !p->got_on && fabs(r->clutch_torque_nm[1]) > 1.0) {
+        p->got_on = 1;
+        p->t_on = r->t_s;
+        p->w_on = r->engine_speed_radps;
+    }
+    if (!p->got_mid && r->side == 0 && r->t_s >= p->t_mid) {
+        p->got_mid = 1;
+        p->offgoing_mid = r->clutch_torque_nm[0];
+        p->te_mid = r->engine_torque_nm;
+    }
+    return 0;
+}
+
+static void test_power_on_downshift_order(void **state)
+{
+    (void)state;
+    pt_test_vehicle v, a;
+    pt_test_vehicle_load("data/vehicles/compact_gasoline.yaml", NULL, 0, &v);
+    pt_test_vehicle_load(FLAT, NULL, 0, &a);
+    struct { const pt_model *m; pt_shift_type t; int from, to; double v_kmh; } cases[] = {
+        {v.model, PT_SHIFT_DCT, 3, 2, 60.0}, {v.model, PT_SHIFT_DCT, 4, 3, 80.0},
+        {a.model, PT_SHIFT_AT, 3, 2, 60.0},  {a.model, PT_SHIFT_AT, 2, 1, 20.0}, /* locked, open */
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        pt_shift_opts o = opts(cases[k].t, cases[k].from, cases[k].to);
+        o.speed_mps = cases[k].v_kmh / 3.6;
+        /* the middle of the run-up: before 3/4 of the default 0.3 s inertia phase (a phase is
+         * only ever made longer) */
+        order_probe p = {o.t_shift_s, 0, 0, 0, o.t_shift_s + 0.15, 0, 0, 0, 0, 0};
+        pt_shift_result r;
+        pt_diag d;
+        pt_diag_clear(&d);
+        assert_int_equal(pt_shift_simulate(cases[k].m, &o, on_order_row, &p, &r, &d), PT_OK);
+        assert_true(r.locked && r.inertia_phase_first && p.got_on);
+        /* events: the off-going element slips or opens first, at the start of the shift; the
+         * on-coming one moves only after the inertia phase */
+        assert_true(r.n_events >= 2);
+        assert_int_equal(r.events[0].element, 0);
+        assert_true(strcmp(r.events[0].to, "stuck") != 0);
+        assert_near(r.events[0].t_s, o.t_shift_s, 1e-9);
+        for (int i = 0; i < r.n_events; ++i)
+            if (r.events[i].element == 1) assert_true(r.events[i].t_s >= o.t_shift_s + r.inertia_phase_s - 1e-9);
+        /* the engine ran up (most of the way to the new gear's speed at the start) before the
+         * on-coming element carried torque, and while it ran up the off-going one passed less than
+         * the engine's torque */
+        const pt_vehicle_def *vd = pt_model_def(cases[k].m);
+        double step = vd->transmission.gear_ratios[cases[k].to - 1] / vd->transmission.gear_ratios[cases[k].from - 1];
+        print_message("%s %d-%d: engine %.0f -> %.0f rad/s (new gear %.0f) when the on-coming takes torque at %.3f s\n",
+                      pt_shift_type_name(cases[k].t), cases[k].from, cases[k].to, p.w_e0, p.w_on, p.w_e0 * step, p.t_on);
+        if (!r.converter_open) {
+            assert_true(p.w_on > p.w_e0 + 0.9 * (step - 1.0) * p.w_e0);
+            assert_true(p.got_mid && p.offgoing_mid < p.te_mid);
+        } else {
+            assert_true(p.w_on > p.w_e0); /* the pump: the converter slips in between */
+        }
+        assert_true(r.min_output_torque_nm > -1e-6 * r.road_torque_nm);
+        /* the upshift back keeps the torque phase first: the on-coming element moves at once */
+        pt_shift_opts u = opts(cases[k].t, cases[k].to, cases[k].from);
+        u.speed_mps = o.speed_mps;
+        pt_shift_result ru = run(cases[k].m, u);
+        assert_true(!ru.inertia_phase_first);
+        assert_int_equal(ru.events[0].element, 1);
+        assert_near(ru.events[0].t_s, u.t_shift_s, 1e-9);
+    }
+    pt_test_vehicle_free(&v);
+    pt_test_vehicle_free(&a);
+}
+
 static void test_bad_options(void **state)
 {
     (void)state;
@@ -224,6 +343,8 @@ int main(void)
         cmocka_unit_test(test_inertia_phase_by_hand),
         cmocka_unit_test(test_fast_dct_reproduces_the_ideal_shift),
         cmocka_unit_test(test_amt_interruption),
+        cmocka_unit_test(test_converter_open_vs_locked),
+        cmocka_unit_test(test_power_on_downshift_order),
         cmocka_unit_test(test_bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -364,20 +364,20 @@ PTI_INLINE pti_clutch_state pti_clutch_state_at(double w_in, double w_idle, doub
 
 /* ---- torque converter (converter.c) ----------------------------------------------------- */
 
-/* The characteristic at speed ratio sr: capacity factor k (rad/s / sqrt(N m)) and torque ratio,
- * linear between the table's points and held beyond its ends. */
-PTI_INLINE void pti_converter_at(const pt_transmission_def *t, double sr, double *k, double *tr)
+/* The characteristic of a table (n speed ratios x, capacity factors kf, torque ratios trt) at
+ * speed ratio sr: capacity factor k (rad/s / sqrt(N m)) and torque ratio, linear between the
+ * table's points and held beyond its ends. */
+PTI_INLINE void pti_converter_at_table(const double *x, const double *kf, const double *trt, int n, double sr,
+                                       double *k, double *tr)
 {
-    const double *x = t->converter_speed_ratio;
-    int n = t->n_converter_speed_ratios;
     if (sr <= x[0]) {
-        *k = t->converter_capacity_factor[0];
-        *tr = t->converter_torque_ratio[0];
+        *k = kf[0];
+        *tr = trt[0];
         return;
     }
     if (sr >= x[n - 1]) {
-        *k = t->converter_capacity_factor[n - 1];
-        *tr = t->converter_torque_ratio[n - 1];
+        *k = kf[n - 1];
+        *tr = trt[n - 1];
         return;
     }
     int lo = 0, hi = n - 1;
@@ -386,8 +386,52 @@ PTI_INLINE void pti_converter_at(const pt_transmission_def *t, double sr, double
         if (x[mid] <= sr) lo = mid; else hi = mid;
     }
     double u = (sr - x[lo]) / (x[hi] - x[lo]);
-    *k = t->converter_capacity_factor[lo] + u * (t->converter_capacity_factor[hi] - t->converter_capacity_factor[lo]);
-    *tr = t->converter_torque_ratio[lo] + u * (t->converter_torque_ratio[hi] - t->converter_torque_ratio[lo]);
+    *k = kf[lo] + u * (kf[hi] - kf[lo]);
+    *tr = trt[lo] + u * (trt[hi] - trt[lo]);
+}
+
+/* The characteristic of the vehicle's converter at speed ratio sr (pti_converter_at_table). */
+PTI_INLINE void pti_converter_at(const pt_transmission_def *t, double sr, double *k, double *tr)
+{
+    pti_converter_at_table(t->converter_speed_ratio, t->converter_capacity_factor, t->converter_torque_ratio,
+                           t->n_converter_speed_ratios, sr, k, tr);
+}
+
+/* The converter's torques at pump speed w_p and turbine speed w_t (the dynamic law of the
+ * mechanics engine's torque_converter element; the same characteristic as every other use):
+ *   drive (w_p >= w_t, w_p > 0): sr = w_t / w_p, the pump absorbs T_p = (w_p / K(sr))^2 and the
+ *     turbine receives T_t = TR(sr) T_p (the stator's reaction goes to the housing);
+ *   overrun (w_t > w_p, w_t > 0): the fluid coupling with the roles swapped (as
+ *     pti_converter_from_turbine): |T| = (w_t / K(w_p / w_t))^2 brakes the turbine and drives
+ *     the pump, TR = 1;
+ *   from the table's last speed ratio below 1, x_c (the last point, or the one before it when
+ *     the table ends at sr = 1), the torque falls linearly in sr to 0 at sr = 1, so the law is
+ *     continuous through the coupling point w_p = w_t, where no fluid circulates (an assumption:
+ *     a table's point at sr = 1 only pads it, as ADVISOR's does, and the steady-state inversion
+ *     of the cycle run never goes beyond the table's end). n >= 2, x[n - 1] <= 1.
+ * t_pump_nm is the torque the pump absorbs (> 0 in drive: it loads the engine), t_turbine_nm the
+ * torque delivered to the turbine (> 0 drives it); loss = T_p w_p - T_t w_t >= 0. Neither speed
+ * turning forward: no torque. */
+PTI_INLINE void pti_converter_torques(const double *x, const double *kf, const double *trt, int n, double w_p,
+                                      double w_t, double *t_pump_nm, double *t_turbine_nm)
+{
+    double fast = w_p >= w_t ? w_p : w_t, slow = w_p >= w_t ? w_t : w_p;
+    if (!(fast > 0.0)) {
+        *t_pump_nm = *t_turbine_nm = 0.0;
+        return;
+    }
+    double sr = slow / fast, k, tr;
+    pti_converter_at_table(x, kf, trt, n, sr, &k, &tr);
+    double q = fast / k, torque = q * q;
+    double x_c = x[n - 1] < 1.0 ? x[n - 1] : x[n - 2];
+    if (sr > x_c) torque *= (1.0 - sr) / (1.0 - x_c);
+    if (w_p >= w_t) {
+        *t_pump_nm = torque;
+        *t_turbine_nm = tr * torque;
+    } else {
+        *t_pump_nm = -torque;
+        *t_turbine_nm = -torque;
+    }
 }
 
 /* The output-side capacity factor w_t / sqrt(T_t) = K sr / sqrt(TR) at speed ratio sr (drive);

@@ -43,6 +43,7 @@ static const kind_info kinds[PT_MECH_KIND_COUNT_] = {
     [PT_MECH_SPEED_SOURCE] = {"speed_source", "velocity_source", PTI_CLASS_CONSTRAINT, F_A | F_S},
     [PT_MECH_QUADRATIC_LOAD] = {"quadratic_load", "quadratic_force", PTI_CLASS_FORCE, F_A | F_S},
     [PT_MECH_FIXED] = {"fixed", "translational_fixed", PTI_CLASS_CONSTRAINT, F_A},
+    [PT_MECH_TORQUE_CONVERTER] = {"torque_converter", NULL, PTI_CLASS_FORCE, F_A | F_B},
 };
 
 pti_mech_class pti_mech_class_of(pt_mech_kind kind) { return kinds[kind].cls; }
@@ -125,6 +126,7 @@ pt_mech_element_def pt_mech_element_def_default(pt_mech_kind kind)
     d.n_table = 1;
     d.table_speed[0] = 0.0;
     d.table_value[0] = 1.0;
+    d.table_torque_ratio[0] = 1.0;
     return d;
 }
 
@@ -346,6 +348,41 @@ static pt_status check_table(const pt_mech_element_def *d, const char *key, pt_d
     return PT_OK;
 }
 
+/* the converter's characteristic: rows "characteristic[i]" (speed ratio, K, TR) */
+static pt_status converter_row_fail(const pt_mech_element_def *d, pt_status st, int i, const char *why, double got,
+                                    const char *exp, pt_diag *diag)
+{
+    pt_diag_fail_value(diag, st, "", why, got, exp);
+    pt_diag_set_field_index(diag, "characteristic", i, "");
+    pt_diag_prefix_field(diag, d->name);
+    return st;
+}
+
+static pt_status check_converter(const pt_mech_element_def *d, pt_diag *diag)
+{
+    if (d->n_table < 2 || d->n_table > PT_MECH_MAX_TABLE)
+        return need(0, diag, d->name, "characteristic", PT_ERR_SIZE, "needs 2 to 64 rows", "2 to 64 rows",
+                    (double)d->n_table);
+    for (int i = 0; i < d->n_table; i++) {
+        double sr = d->table_speed[i], k = d->table_value[i], tr = d->table_torque_ratio[i];
+        if (!isfinite(sr) || !isfinite(k) || !isfinite(tr))
+            return converter_row_fail(d, PT_ERR_NOT_FINITE, i, "must be finite", !isfinite(sr) ? sr : !isfinite(k) ? k : tr,
+                                      "finite", diag);
+        if (i == 0 && sr < 0.0)
+            return converter_row_fail(d, PT_ERR_OUT_OF_RANGE, i, "the first speed ratio must be >= 0", sr, ">= 0", diag);
+        if (i > 0 && !(sr > d->table_speed[i - 1]))
+            return converter_row_fail(d, PT_ERR_NOT_MONOTONIC, i, "speed ratios must be strictly increasing", sr,
+                                      "strictly increasing", diag);
+        if (sr > 1.0)
+            return converter_row_fail(d, PT_ERR_OUT_OF_RANGE, i, "a speed ratio is at most 1", sr, "<= 1", diag);
+        if (!(k > 0.0))
+            return converter_row_fail(d, PT_ERR_OUT_OF_RANGE, i, "the capacity factor must be positive", k, "> 0", diag);
+        if (!(tr > 0.0))
+            return converter_row_fail(d, PT_ERR_OUT_OF_RANGE, i, "the torque ratio must be positive", tr, "> 0", diag);
+    }
+    return PT_OK;
+}
+
 static pt_status check_element(const pt_mech_element_def *d, int n_sig, pt_diag *diag)
 {
     const char *n = d->name;
@@ -402,6 +439,8 @@ static pt_status check_element(const pt_mech_element_def *d, int n_sig, pt_diag 
     case PT_MECH_SPEED_SOURCE:
         return need(d->signal >= 0 && d->signal < n_sig, diag, n, "input", PT_ERR_MISSING,
                     "needs an input signal", "a signal", (double)d->signal);
+    case PT_MECH_TORQUE_CONVERTER:
+        return check_converter(d, diag);
     case PT_MECH_QUADRATIC_LOAD:
         return need(d->w_nominal > 0.0, diag, n, trans ? "v_nominal_mps" : "w_nominal_radps", PT_ERR_OUT_OF_RANGE,
                     "must be positive", "> 0", d->w_nominal);

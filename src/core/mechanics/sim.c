@@ -32,6 +32,7 @@
  * the time loop.
  */
 #include "mech_internal.h"
+#include "../components/components_inline.h"
 #include "pt/pt_alloc.h"
 
 #include <math.h>
@@ -426,6 +427,17 @@ static int solve(sim *S)
             /* acts +value on the flange (pos): input(t) x the speed factor (1 by default) */
             t = -S->sigv[de->signal] * held_table(de, rel(S->v, pos, neg));
             break;
+        case PT_MECH_TORQUE_CONVERTER: {
+            /* the component layer's law: the pump (flange_a, node neg) absorbs T_p, the turbine
+             * (flange_b, node pos) receives T_t, the stator's T_t - T_p goes to the housing */
+            double tp, tt;
+            pti_converter_torques(de->table_speed, de->table_value, de->table_torque_ratio, de->n_table,
+                                  neg >= 0 ? S->v[neg] : 0.0, pos >= 0 ? S->v[pos] : 0.0, &tp, &tt);
+            if (neg >= 0) S->f[neg] -= tp;
+            if (pos >= 0) S->f[pos] += tt;
+            S->tau[e] = -tp;
+            continue;
+        }
         case PT_MECH_QUADRATIC_LOAD: {
             double u = rel(S->v, pos, neg) / de->w_nominal;
             t = -de->tau_nominal * (de->odd_law ? u * fabs(u) : u * u);

@@ -18,8 +18,13 @@
  * for a zero duration) on a constant.
  * J_v = (m r^2 + I_wheel_side) / n_f^2 (the component layer's wheel-side inertia) is the vehicle
  * mass and the wheels seen at the gearbox output; the gear's own inertia goes to the input side.
+ * AT with the converter open: E carries the pump, the converter element (the component layer's
+ * law, pt_mechanics.h) drives the turbine node T (turbine and gearbox inertia), the lock-up
+ * clutch lies open in parallel, and the two paths start from T:
+ *   E -> converter (+ lock-up clutch) -> T -> K_old / K_new -> ...
  * The ideal reference network (the instant shift of the torque hole) is E rigidly through i_new
- * to V, started from the momentum balance of an instant lock-up.
+ * to V (AT open: E through the converter to T, T rigidly through i_new to V), started from the
+ * momentum balance of an instant lock-up.
  */
 #include "shift_internal.h"
 #include "../components/components_inline.h"
@@ -124,6 +129,37 @@ static pt_status add_path(pt_mech_net *net, int el_a, int fl_a, double cap_nm, i
     return pt_mech_connect(net, ig, PT_MECH_FLANGE_B, v, PT_MECH_FLANGE_A, diag);
 }
 
+/* the AT's converter from the engine E to a new input node T (turbine and gearbox), with the open
+ * lock-up clutch in parallel when lockup is not NULL */
+static pt_status add_converter(pt_mech_net *net, const pti_shift_setup *s, int e, int *conv, int *t, int *lockup,
+                               pt_diag *diag)
+{
+    const pt_transmission_def *td = &pt_model_def(s->model)->transmission;
+    pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_TORQUE_CONVERTER);
+    c.n_table = td->n_converter_speed_ratios;
+    for (int i = 0; i < c.n_table; ++i) {
+        c.table_speed[i] = td->converter_speed_ratio[i];
+        c.table_value[i] = td->converter_capacity_factor[i];
+        c.table_torque_ratio[i] = td->converter_torque_ratio[i];
+    }
+    pt_status st = add_el(net, &c, "converter", conv, diag);
+    pt_mech_element_def jt = pt_mech_element_def_default(PT_MECH_INERTIA);
+    jt.inertia_kgm2 = s->j_input_kgm2;
+    if (st == PT_OK) st = add_el(net, &jt, "turbine", t, diag);
+    if (st == PT_OK) st = pt_mech_connect(net, e, PT_MECH_FLANGE_B, *conv, PT_MECH_FLANGE_A, diag);
+    if (st == PT_OK) st = pt_mech_connect(net, *conv, PT_MECH_FLANGE_B, *t, PT_MECH_FLANGE_A, diag);
+    if (st != PT_OK || !lockup) return st;
+    int zero;
+    st = pti_shift_signal(net, 0.0, 0, NULL, NULL, NULL, &zero, diag);
+    pt_mech_element_def l = pt_mech_element_def_default(PT_MECH_CLUTCH);
+    l.fn_max_n = s->main_capacity_nm;
+    l.signal = zero;
+    if (st == PT_OK) st = add_el(net, &l, "lockup_clutch", lockup, diag);
+    if (st == PT_OK) st = pt_mech_connect(net, e, PT_MECH_FLANGE_B, *lockup, PT_MECH_FLANGE_A, diag);
+    if (st == PT_OK) st = pt_mech_connect(net, *lockup, PT_MECH_FLANGE_B, *t, PT_MECH_FLANGE_A, diag);
+    return st;
+}
+
 pt_status pti_shift_build(const pti_shift_setup *s, pt_mech_model **out, pti_shift_ids *ids, pt_diag *diag)
 {
     pt_mech_net *net = NULL;
@@ -145,6 +181,11 @@ pt_status pti_shift_build(const pti_shift_setup *s, pt_mech_model **out, pti_shi
     if (st == PT_OK) st = add_vehicle(net, s, &ids->vehicle, diag);
     int drive_el = ids->engine;
     ids->clutch[2] = -1;
+    ids->converter = -1;
+    if (st == PT_OK && s->converter_open) {
+        st = add_converter(net, s, ids->engine, &ids->converter, &ids->input, &ids->clutch[2], diag);
+        drive_el = ids->input;
+    }
     if (st == PT_OK && s->type == PT_SHIFT_AMT) {
         /* main clutch to the gearbox input shaft */
         pt_mech_element_def c = pt_mech_element_def_default(PT_MECH_CLUTCH);
@@ -166,32 +207,39 @@ pt_status pti_shift_build(const pti_shift_setup *s, pt_mech_model **out, pti_shi
                       "oncoming", "gear_new", &ids->clutch[1], diag);
     /* the old gear engaged at the starting speed */
     if (st == PT_OK) st = pt_mech_set_initial(net, ids->vehicle, PT_MECH_Q_W, s->w_out0_radps, diag);
-    if (st == PT_OK) st = pt_mech_set_initial(net, ids->engine, PT_MECH_Q_W, s->w_out0_radps * s->ratio_old, diag);
-    if (st == PT_OK && s->type == PT_SHIFT_AMT)
+    if (st == PT_OK) st = pt_mech_set_initial(net, ids->engine, PT_MECH_Q_W, s->w_engine0_radps, diag);
+    if (st == PT_OK && (s->type == PT_SHIFT_AMT || s->converter_open))
         st = pt_mech_set_initial(net, ids->input, PT_MECH_Q_W, s->w_out0_radps * s->ratio_old, diag);
     if (st == PT_OK) st = pt_mech_model_create(net, out, diag);
     pt_mech_net_destroy(net);
     return st;
 }
 
-pt_status pti_shift_build_ideal(const pti_shift_setup *s, double w_out_radps, pt_mech_model **out, pti_shift_ids *ids,
-                                pt_diag *diag)
+pt_status pti_shift_build_ideal(const pti_shift_setup *s, double w_out_radps, double w_engine_radps, pt_mech_model **out,
+                                pti_shift_ids *ids, pt_diag *diag)
 {
     pt_mech_net *net = NULL;
     pt_status st = pt_mech_net_create(&net, diag);
     if (st != PT_OK) return st;
     pti_shift_setup r = *s;
     r.j_engine_kgm2 = s->j_engine_kgm2 + (s->type == PT_SHIFT_AMT ? s->j_input_kgm2 : 0.0);
-    int one, ig;
+    int one, ig, drive_el;
     st = pti_shift_signal(net, 1.0, 0, NULL, NULL, NULL, &one, diag);
     if (st == PT_OK) st = add_engine(net, &r, one, &ids->engine, &ids->engine_src, diag);
     if (st == PT_OK) st = add_vehicle(net, &r, &ids->vehicle, diag);
+    drive_el = ids->engine;
+    ids->converter = -1;
+    if (st == PT_OK && s->converter_open) {
+        st = add_converter(net, s, ids->engine, &ids->converter, &ids->input, NULL, diag);
+        drive_el = ids->input;
+    }
     pt_mech_element_def g = pt_mech_element_def_default(PT_MECH_IDEAL_GEAR);
     g.ratio = s->ratio_new;
     if (st == PT_OK) st = add_el(net, &g, "gear_new", &ig, diag);
-    if (st == PT_OK) st = pt_mech_connect(net, ids->engine, PT_MECH_FLANGE_B, ig, PT_MECH_FLANGE_A, diag);
+    if (st == PT_OK) st = pt_mech_connect(net, drive_el, PT_MECH_FLANGE_B, ig, PT_MECH_FLANGE_A, diag);
     if (st == PT_OK) st = pt_mech_connect(net, ig, PT_MECH_FLANGE_B, ids->vehicle, PT_MECH_FLANGE_A, diag);
     if (st == PT_OK) st = pt_mech_set_initial(net, ids->vehicle, PT_MECH_Q_W, w_out_radps, diag);
+    if (st == PT_OK && s->converter_open) st = pt_mech_set_initial(net, ids->engine, PT_MECH_Q_W, w_engine_radps, diag);
     if (st == PT_OK) st = pt_mech_model_create(net, out, diag);
     pt_mech_net_destroy(net);
     return st;

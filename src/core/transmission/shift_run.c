@@ -1,22 +1,43 @@
 /* shift_run.c - one gear shift: its setup from the model, the profiles, the run and its figures
  * (MODELS.md 4.7; the networks are shift_net.c's, the solver the mechanics engine's).
  *
- * Profiles (t0 the start of the shift; docs/transmissions.md draws them):
- *   DCT, AT: torque phase over t_tp: the off-going normal force ramps from its clamp to 0 while
- *     the on-coming capacity ramps from 0 to the engine torque T_e0 at the start (the handover);
+ * Profiles (t0 the start of the shift; docs/transmissions.md draws them). The drive side D of the
+ * shifting elements is the engine (J_D = J_e with what turns with it, T_D0 = T_e0 the engine's
+ * torque at the start), or with an AT's converter open the turbine node (J_D = turbine + gearbox,
+ * T_D0 the turbine torque of the converter matched to the engine at the start).
+ *   DCT, AT upshift (and power-off downshift): torque phase over t_tp: the off-going normal force
+ *     ramps from its clamp to 0 while the on-coming capacity ramps from 0 to T_D0 (the handover);
  *     the inertia phase then steps it to
- *       T_c = (1 - r) T_e0 + J_e |w_e0 - w_sync| / t_ip          (r: the optional torque reduction)
- *     so that with a constant engine torque the engine speed moves at (T_e - T_c) / J_e and reaches
- *     the new gear's speed in t_ip when the vehicle barely moves; after t_ip the on-coming element
- *     closes to its clamp over 0.1 s. The engine torque is reduced by r during [t0 + t_tp, + t_ip].
+ *       T_c = (1 - r) T_D0 + J_D |w_D0 - w_sync| / t_ip          (r: the optional torque reduction)
+ *     so that with a constant drive torque the drive side's speed moves at (T_D - T_c) / J_D and
+ *     reaches the new gear's speed in t_ip when the vehicle barely moves; after t_ip the on-coming
+ *     element closes to its clamp over 0.1 s. The engine torque is reduced by r during
+ *     [t0 + t_tp, + t_ip].
+ *   DCT, AT power-on downshift (T_D0 > 0, to a lower gear): the inertia phase comes first, then the
+ *     torque phase (Goetz, Levesley and Crolla, "Dynamics and control of gearshifts on twin-clutch
+ *     transmissions", Proc. IMechE D 219, 2005): the on-coming element cannot pull the engine up to
+ *     the lower gear's speed without dragging the output back, so the off-going element slips
+ *     first: at t0 its capacity steps down to T_o < T_D0 and the engine runs up, T_o chosen so that
+ *     the drive side meets the new gear's speed at t0 + t_m with the vehicle accelerating under
+ *     T_o through the old ratio (J_v the vehicle side at the output, T_L its road torque):
+ *       T_o = (T_D0 / J_D - (w_sync - w_D0) / t_m + i_new T_L / J_v) / (1 / J_D + i_new i_old / J_v)
+ *     (with the converter open J_D is the engine's and the turbine's: both have to run up), the
+ *     meeting planned at t_m = 3/4 t_ip (DOWN_MEET); when T_o would be negative the off-going
+ *     element opens (T_o = 0) and t_m becomes the time of that free run-up, t_ip = t_m / DOWN_MEET.
+ *     From t0 + t_m to t0 + t_ip the off-going capacity is T_D0 again (the drive side holds its
+ *     speed, near the new gear's, instead of flaring on); then over t_tp it ramps from T_D0 to 0
+ *     while the on-coming one ramps from 0 to T_D at the new speed, and closes to its clamp over
+ *     0.1 s. The torque reduction r is not applied to downshifts.
  *   AMT: the engine torque and the main clutch's normal force ramp to 0 over t_r (0.1 s); the
  *     main clutch is free for the interruption t_int, in which the old synchroniser releases and
  *     the new one's friction phase (capacity J_in |dw_in| / (t_int / 2)) brings the gearbox input
  *     to the new speed, its dog engaged from 3/4 of t_int on; then clutch and engine torque ramp
  *     back over t_r; the shift ends when the main clutch locks.
  * Clamps: a locked clutch holds twice the engine's peak torque (also at least T_c); a dog clutch
- * ten times that. The lock-up clutch of an AT is taken closed in the shift (its engine side then
- * carries the converter's pump and turbine inertias); an open converter is not modelled.
+ * ten times that. The AT's converter follows its lock-up schedule at the shift's speed and gears
+ * (or the converter option): locked, pump and turbine turn with the engine; open, the network
+ * carries the converter element and the engine starts where its torque meets the converter's at
+ * the turbine speed of the old gear (pt_converter_match_engine).
  * Figures: the clutch energy is the integral of tau w_rel over each friction element, the engine
  * work that of T_e w_e (trapezoidal rule over the rows, split at every event); the kinetic energy
  * and the road work (constant road torque times the output angle) come from the state, exact to
@@ -28,6 +49,7 @@
 #include "shift_internal.h"
 
 #include "../components/components_inline.h"
+#include "pt/pt_component.h"
 #include "pt/pt_perf.h"
 
 #include <math.h>
@@ -38,6 +60,12 @@
 /* an engine with its flywheel, 1.5 to 2 L (the shipped compact car's figure) */
 #define DEFAULT_ENGINE_INERTIA_KGM2 0.15
 #define CLAMP_CLOSE_S 0.1
+/* a power-on downshift plans the drive side to meet the new gear's speed at this fraction of the
+ * inertia phase: the margin for the drive torque's change over the phase (the engine's curve, the
+ * converter's torque ratio falling as the turbine runs up), so that the drive side rather
+ * overshoots and the on-coming element catches it from above (pushing the output) than arrives
+ * late and is pulled up by it (dragging the output back) */
+#define DOWN_MEET 0.75
 #define TAIL_S 0.5
 #define JERK_RING 256
 #define SETTLE_S 1e-9
@@ -81,6 +109,35 @@ pt_status pt_shift_type_from_name(const char *name, pt_shift_type *out)
 const char *pt_shift_type_name(pt_shift_type type)
 {
     return (int)type >= 0 && (int)type < 3 ? type_names[type] : "unknown";
+}
+
+static const char *const converter_names[] = {"auto", "open", "locked"};
+
+pt_status pt_shift_converter_from_name(const char *name, pt_shift_converter *out)
+{
+    for (int k = 0; k < 3; ++k)
+        if (name && strcmp(name, converter_names[k]) == 0) {
+            *out = (pt_shift_converter)k;
+            return PT_OK;
+        }
+    return PT_ERR_UNKNOWN_KEY;
+}
+
+const char *pt_shift_converter_name(pt_shift_converter c)
+{
+    return (int)c >= 0 && (int)c < 3 ? converter_names[c] : "unknown";
+}
+
+/* the engine's torque at throttle u (the converter match's callback) */
+typedef struct engine_at {
+    const pt_model *m;
+    double throttle;
+} engine_at;
+
+static double engine_torque_at(double w_radps, void *ctx)
+{
+    const engine_at *e = ctx;
+    return e->throttle * pt_engine_full_load_nm(e->m, w_radps);
 }
 
 const char *pt_shift_assumption_name(unsigned bit)
@@ -174,18 +231,41 @@ static pt_status setup_shift(const pt_model *m, const pt_shift_opts *o, pti_shif
             s->j_input_kgm2 = AMT_DEFAULT_INPUT_INERTIA_KGM2;
             res->assumed |= PT_SHIFT_ASSUMED_INPUT_INERTIA;
         }
+    } else if (o->type == PT_SHIFT_AT) {
+        int locked = o->converter == PT_SHIFT_CONVERTER_LOCKED;
+        if (o->converter == PT_SHIFT_CONVERTER_AUTO) {
+            locked = pti_converter_locked(t, o->from_gear - 1, v0) && pti_converter_locked(t, o->to_gear - 1, v0);
+            if (!(t->converter_lockup_speed_mps > 0.0)) res->assumed |= PT_SHIFT_ASSUMED_LOCKUP;
+        }
+        if (locked) {
+            s->j_engine_kgm2 += j_box + t->converter_pump_inertia_kgm2 + t->converter_turbine_inertia_kgm2;
+        } else {
+            s->converter_open = 1;
+            s->main_capacity_nm = clamp; /* the lock-up clutch, open through the shift */
+            s->j_engine_kgm2 += t->converter_pump_inertia_kgm2;
+            s->j_input_kgm2 = j_box + t->converter_turbine_inertia_kgm2;
+            if (!(s->j_input_kgm2 > 0.0)) {
+                s->j_input_kgm2 = AMT_DEFAULT_INPUT_INERTIA_KGM2;
+                res->assumed |= PT_SHIFT_ASSUMED_INPUT_INERTIA;
+            }
+        }
     } else {
         s->j_engine_kgm2 += j_box;
-        if (o->type == PT_SHIFT_AT) {
-            s->j_engine_kgm2 += t->converter_pump_inertia_kgm2 + t->converter_turbine_inertia_kgm2;
-            int locked = t->converter_lockup_speed_mps > 0.0 && v0 >= t->converter_lockup_speed_mps &&
-                         o->from_gear >= t->converter_lockup_gear && o->to_gear >= t->converter_lockup_gear;
-            if (!locked) res->assumed |= PT_SHIFT_ASSUMED_LOCKUP;
-        }
     }
+    res->converter_open = s->converter_open;
     double t0 = o->t_shift_s;
+    /* the drive side D of the shifting elements at the start: its speed and torque */
     double w_e0 = s->w_out0_radps * s->ratio_old, w_sync = s->w_out0_radps * s->ratio_new;
-    double te0 = o->throttle * pt_engine_full_load_nm(m, w_e0);
+    double te0 = o->throttle * pt_engine_full_load_nm(m, w_e0), j_d = s->j_engine_kgm2;
+    s->w_engine0_radps = w_e0;
+    if (s->converter_open) {
+        engine_at ea = {m, o->throttle};
+        double w_p, t_p, t_t;
+        pt_converter_match_engine(t, w_e0, engine_torque_at, &ea, d->engine.max_speed_radps, &w_p, &t_p, &t_t);
+        s->w_engine0_radps = w_p;
+        te0 = t_t;
+        j_d = s->j_input_kgm2;
+    }
     pti_shift_profiles *p = &s->prof;
     memset(p, 0, sizeof *p);
     res->speed_mps = v0;
@@ -220,25 +300,58 @@ static pt_status setup_shift(const pt_model *m, const pt_shift_opts *o, pti_shif
         double tp = o->torque_phase_s >= 0.0 ? o->torque_phase_s : t->shift_torque_phase_s;
         double ti = o->inertia_phase_s > 0.0 ? o->inertia_phase_s : t->shift_inertia_phase_s;
         if (!(ti > 0.0)) return pt_diag_fail_value(diag, PT_ERR_INVALID_ARG, "inertia_phase_s", "must be > 0", ti, "> 0");
-        double tc = (1.0 - o->torque_reduction) * te0 + s->j_engine_kgm2 * fabs(w_e0 - w_sync) / ti;
-        double hold = fmax(clamp, tc);
-        s->old_capacity_nm = hold;
-        s->new_capacity_nm = hold;
-        p->old.offset = 1.0;
-        ramp(&p->old, t0, -1.0, tp);
-        /* the on-coming element takes over the engine's torque, then rises to T_c */
-        double take = fmin(fmax(te0, 0.0), tc);
-        ramp(&p->onc, t0, take / hold, tp);
-        ramp(&p->onc, t0 + tp + AFTER_FREE_S, (tc - take) / hold, 0.0);
-        if (tc < hold) ramp(&p->onc, t0 + tp + ti, 1.0 - tc / hold, CLAMP_CLOSE_S);
-        if (o->torque_reduction > 0.0) {
-            ramp(&p->eng, t0 + tp + AFTER_FREE_S, -o->torque_reduction, 0.0);
-            ramp(&p->eng, t0 + tp + AFTER_FREE_S + ti, o->torque_reduction, 0.0);
-        }
         res->torque_phase_s = tp;
         res->inertia_phase_s = ti;
-        res->oncoming_capacity_nm = tc;
         t_plan = t0 + tp + ti + CLAMP_CLOSE_S;
+        if (o->to_gear < o->from_gear && te0 > 0.0) {
+            /* power-on downshift: inertia phase (the off-going element slips at T_o), then the
+             * torque phase */
+            double jv = s->j_output_kgm2, ro = s->ratio_old, rn = s->ratio_new, tm = DOWN_MEET * ti;
+            /* with the converter open the engine has to run up with the turbine: both swing */
+            if (s->converter_open) j_d = s->j_engine_kgm2 + s->j_input_kgm2;
+            double to = (te0 / j_d - (w_sync - w_e0) / tm + rn * s->road_torque_nm / jv) / (1.0 / j_d + rn * ro / jv);
+            if (to < 0.0) {
+                /* the drive torque cannot swing the drive side in the planned time: the off-going
+                 * element opens and the inertia phase lasts as long as the free run-up takes */
+                to = 0.0;
+                tm = (w_sync - w_e0) / (te0 / j_d + rn * s->road_torque_nm / jv);
+                ti = tm / DOWN_MEET;
+                res->inertia_phase_s = ti;
+                t_plan = t0 + tp + ti + CLAMP_CLOSE_S;
+            }
+            to = fmin(to, te0);
+            double take = fmax(o->throttle * pt_engine_full_load_nm(m, w_sync), 0.0);
+            if (s->converter_open) take = te0;
+            double hold = fmax(clamp, take);
+            s->old_capacity_nm = hold;
+            s->new_capacity_nm = hold;
+            p->old.offset = 1.0;
+            ramp(&p->old, t0, to / hold - 1.0, 0.0);
+            ramp(&p->old, t0 + tm, (te0 - to) / hold, 0.0);
+            ramp(&p->old, t0 + ti, -te0 / hold, tp);
+            ramp(&p->onc, t0 + ti, take / hold, tp);
+            ramp(&p->onc, t0 + ti + tp, 1.0 - take / hold, CLAMP_CLOSE_S);
+            res->inertia_phase_first = 1;
+            res->offgoing_capacity_nm = to;
+            res->oncoming_capacity_nm = take;
+        } else {
+            double tc = (1.0 - o->torque_reduction) * te0 + j_d * fabs(w_e0 - w_sync) / ti;
+            double hold = fmax(clamp, tc);
+            s->old_capacity_nm = hold;
+            s->new_capacity_nm = hold;
+            p->old.offset = 1.0;
+            ramp(&p->old, t0, -1.0, tp);
+            /* the on-coming element takes over the drive torque, then rises to T_c */
+            double take = fmin(fmax(te0, 0.0), tc);
+            ramp(&p->onc, t0, take / hold, tp);
+            ramp(&p->onc, t0 + tp + AFTER_FREE_S, (tc - take) / hold, 0.0);
+            if (tc < hold) ramp(&p->onc, t0 + tp + ti, 1.0 - tc / hold, CLAMP_CLOSE_S);
+            if (o->torque_reduction > 0.0) {
+                ramp(&p->eng, t0 + tp + AFTER_FREE_S, -o->torque_reduction, 0.0);
+                ramp(&p->eng, t0 + tp + AFTER_FREE_S + ti, o->torque_reduction, 0.0);
+            }
+            res->oncoming_capacity_nm = tc;
+        }
     }
     res->t_end_s = o->t_end_s > 0.0 ? o->t_end_s : t_plan + TAIL_S;
     if (!(res->t_end_s > t0))
@@ -254,6 +367,15 @@ static pt_status setup_shift(const pt_model *m, const pt_shift_opts *o, pti_shif
 
 enum { O_WE, O_TE, O_WV, O_AV, O_PHIV, O_WIN, O_TAU0, O_WREL0, O_COUNT = O_WREL0 + 6 };
 
+/* the converter's torques at pump speed w_p and turbine speed w_t: the law of the mechanics
+ * element (the component layer's) */
+static void converter_torques(const pti_shift_setup *s, double w_p, double w_t, double *t_p, double *t_t)
+{
+    const pt_transmission_def *t = &pt_model_def(s->model)->transmission;
+    pti_converter_torques(t->converter_speed_ratio, t->converter_capacity_factor, t->converter_torque_ratio,
+                          t->n_converter_speed_ratios, w_p, w_t, t_p, t_t);
+}
+
 typedef struct run_ctx {
     const pti_shift_setup *s;
     const pti_shift_ids *ids;
@@ -264,11 +386,11 @@ typedef struct run_ctx {
     int n_clutch, n_out; /* friction elements; outputs in a row (O_TAU0 + 2 n_clutch) */
     /* integration */
     int have_prev;
-    double t_prev, pe_prev, pl_prev, h_prev;
+    double t_prev, pe_prev, pl_prev, pc_prev, h_prev;
     int side_prev;
     /* state at t0 */
     int have_t0;
-    double wv_t0, phiv_t0;
+    double wv_t0, phiv_t0, we_t0;
     /* jerk over the interval rows */
     double ring[JERK_RING];
     int n_ring, ring_k;
@@ -289,6 +411,11 @@ static int process_row(run_ctx *c, double t, const double *v, int side)
     double te = v[O_TE]; /* the source's tau: its torque on the engine */
     double pe = te * v[O_WE], pl = 0.0;
     for (int k = 0; k < c->n_clutch; ++k) pl += v[O_TAU0 + 2 * k] * v[O_WREL0 + 2 * k];
+    double tp = 0.0, tt = 0.0, pc = 0.0; /* converter: pump and turbine torques, its loss */
+    if (s->converter_open) {
+        converter_torques(s, v[O_WE], v[O_WIN], &tp, &tt);
+        pc = tp * v[O_WE] - tt * v[O_WIN];
+    }
     /* trapezoidal rule from the previous row; an interval row that falls on a signal's break
      * carries the right limit, and the event's left-limit row that follows at the same time
      * closes the interval instead */
@@ -297,18 +424,21 @@ static int process_row(run_ctx *c, double t, const double *v, int side)
         if (h == 0.0 && side == -1 && c->side_prev == 0) {
             res->engine_work_j += 0.5 * c->h_prev * (pe - c->pe_prev);
             res->clutch_energy_j += 0.5 * c->h_prev * (pl - c->pl_prev);
+            res->converter_energy_j += 0.5 * c->h_prev * (pc - c->pc_prev);
         } else {
             res->engine_work_j += 0.5 * h * (pe + c->pe_prev);
             res->clutch_energy_j += 0.5 * h * (pl + c->pl_prev);
+            res->converter_energy_j += 0.5 * h * (pc + c->pc_prev);
             c->h_prev = h;
         }
     }
     c->have_prev = 1;
-    c->t_prev = t, c->pe_prev = pe, c->pl_prev = pl, c->side_prev = side;
+    c->t_prev = t, c->pe_prev = pe, c->pl_prev = pl, c->pc_prev = pc, c->side_prev = side;
     if (!c->have_t0 && t >= res->t_shift_s) {
         c->have_t0 = 1;
         c->wv_t0 = v[O_WV];
         c->phiv_t0 = v[O_PHIV];
+        c->we_t0 = v[O_WE];
     }
     pt_shift_row r;
     memset(&r, 0, sizeof r);
@@ -316,6 +446,8 @@ static int process_row(run_ctx *c, double t, const double *v, int side)
     r.side = side;
     r.engine_speed_radps = v[O_WE];
     r.engine_torque_nm = te;
+    r.input_speed_radps = v[O_WIN];
+    r.turbine_torque_nm = tt;
     r.output_speed_radps = v[O_WV];
     r.output_torque_nm = s->j_output_kgm2 * v[O_AV] + s->road_torque_nm;
     for (int k = 0; k < c->n_clutch; ++k) r.clutch_torque_nm[k] = -v[O_TAU0 + 2 * k];
@@ -389,14 +521,16 @@ static int on_event(void *u, double t, int element, const char *from, const char
 /* the output work of the ideal instant shift from t0 to t_end: the lock's momentum balance
  * J_v w_v1 + i_new J_E w_e1 = J_v w_v0 + i_new J_E w_e0 with w_e1 = i_new w_v1, then the new gear */
 static pt_status ideal_work(const pti_shift_setup *s, const pt_shift_opts *o, double t_span, double w_v0, double w_e0,
-                            double *work_j, pt_diag *diag)
+                            double w_engine_radps, double *work_j, pt_diag *diag)
 {
-    double je = s->j_engine_kgm2 + (s->type == PT_SHIFT_AMT ? s->j_input_kgm2 : 0.0), jv = s->j_output_kgm2;
+    /* the side that locks to the vehicle: the engine, or with the converter open the turbine */
+    double je = s->converter_open ? s->j_input_kgm2 : s->j_engine_kgm2 + (s->type == PT_SHIFT_AMT ? s->j_input_kgm2 : 0.0);
+    double jv = s->j_output_kgm2;
     double n = s->ratio_new;
     double w_v1 = (jv * w_v0 + n * je * w_e0) / (jv + n * n * je);
     pt_mech_model *mm = NULL;
     pti_shift_ids ids;
-    pt_status st = pti_shift_build_ideal(s, w_v1, &mm, &ids, diag);
+    pt_status st = pti_shift_build_ideal(s, w_v1, w_engine_radps, &mm, &ids, diag);
     if (st != PT_OK) return st;
     pt_mech_output out[2] = {{ids.vehicle, PT_MECH_Q_W}, {ids.vehicle, PT_MECH_Q_PHI}};
     pt_mech_sim_opts so = pt_mech_sim_opts_default();
@@ -439,7 +573,7 @@ pt_status pt_shift_simulate(const pt_model *m, const pt_shift_opts *o, pt_shift_
     c.user = user;
     const pt_vehicle_def *d = pt_model_def(m);
     c.accel_per_alpha = d->tyres.rolling_radius_m / d->transmission.final_drive_ratio;
-    c.n_clutch = s.type == PT_SHIFT_AMT ? 3 : 2;
+    c.n_clutch = s.type == PT_SHIFT_AMT || s.converter_open ? 3 : 2;
     c.dt_out_s = o->dt_out_s;
     long k = lround(o->jerk_window_s / o->dt_out_s);
     c.n_ring = (int)(k < 1 ? 1 : k > JERK_RING - 1 ? JERK_RING - 1 : k);
@@ -449,7 +583,7 @@ pt_status pt_shift_simulate(const pt_model *m, const pt_shift_opts *o, pt_shift_
     out[O_WV] = (pt_mech_output){ids.vehicle, PT_MECH_Q_W};
     out[O_AV] = (pt_mech_output){ids.vehicle, PT_MECH_Q_A};
     out[O_PHIV] = (pt_mech_output){ids.vehicle, PT_MECH_Q_PHI};
-    out[O_WIN] = (pt_mech_output){s.type == PT_SHIFT_AMT ? ids.input : ids.engine, PT_MECH_Q_W};
+    out[O_WIN] = (pt_mech_output){s.type == PT_SHIFT_AMT || s.converter_open ? ids.input : ids.engine, PT_MECH_Q_W};
     for (int j = 0; j < c.n_clutch; ++j) {
         out[O_TAU0 + 2 * j] = (pt_mech_output){ids.clutch[j], PT_MECH_Q_TAU};
         out[O_WREL0 + 2 * j] = (pt_mech_output){ids.clutch[j], PT_MECH_Q_W_REL};
@@ -471,16 +605,18 @@ pt_status pt_shift_simulate(const pt_model *m, const pt_shift_opts *o, pt_shift_
     if (!res->locked) res->t_lock_s = (double)NAN;
     if (!isfinite(res->min_output_torque_nm)) res->min_output_torque_nm = (double)NAN;
     /* energy: kinetic (engine side, gearbox input, vehicle side) from the state */
-    double w_e0 = s.w_out0_radps * s.ratio_old, w_v0 = s.w_out0_radps;
-    double ke0 = 0.5 * (s.j_engine_kgm2 + s.j_input_kgm2) * w_e0 * w_e0 + 0.5 * s.j_output_kgm2 * w_v0 * w_v0;
+    double w_in0 = s.w_out0_radps * s.ratio_old, w_v0 = s.w_out0_radps, w_eng0 = s.w_engine0_radps;
+    double ke0 = 0.5 * s.j_engine_kgm2 * w_eng0 * w_eng0 + 0.5 * s.j_input_kgm2 * w_in0 * w_in0 +
+                 0.5 * s.j_output_kgm2 * w_v0 * w_v0;
     double ke1 = 0.5 * s.j_engine_kgm2 * fin[O_WE] * fin[O_WE] + 0.5 * s.j_output_kgm2 * fin[O_WV] * fin[O_WV];
-    if (s.type == PT_SHIFT_AMT) ke1 += 0.5 * s.j_input_kgm2 * fin[O_WIN] * fin[O_WIN];
+    if (s.type == PT_SHIFT_AMT || s.converter_open) ke1 += 0.5 * s.j_input_kgm2 * fin[O_WIN] * fin[O_WIN];
     res->kinetic_energy_change_j = ke1 - ke0;
     res->road_work_j = s.road_torque_nm * fin[O_PHIV];
-    res->energy_residual_j = res->engine_work_j - res->clutch_energy_j - res->kinetic_energy_change_j - res->road_work_j;
+    res->energy_residual_j = res->engine_work_j - res->clutch_energy_j - res->converter_energy_j -
+                             res->kinetic_energy_change_j - res->road_work_j;
     /* the torque hole against the ideal instant shift at t0 */
     double w_out = 0.0;
-    st = ideal_work(&s, o, res->t_end_s - res->t_shift_s, c.wv_t0, c.wv_t0 * s.ratio_old, &w_out, diag);
+    st = ideal_work(&s, o, res->t_end_s - res->t_shift_s, c.wv_t0, c.wv_t0 * s.ratio_old, c.we_t0, &w_out, diag);
     if (st != PT_OK) return st;
     double w_real = 0.5 * s.j_output_kgm2 * (fin[O_WV] * fin[O_WV] - c.wv_t0 * c.wv_t0) +
                     s.road_torque_nm * (fin[O_PHIV] - c.phiv_t0);
