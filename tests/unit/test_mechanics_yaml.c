@@ -183,6 +183,72 @@ static void test_error_places(void **state)
     }
 }
 
+/* a torque converter element: its characteristic rows reach the core (the stall torque at the
+ * first row: the pump at 100 rad/s absorbs (100 / 10)^2 = 100 N m), and its errors' places */
+static const char conv_yaml[] = "simulation: {t_end_s: 0.001}\n"                                       /* 1 */
+                                "elements:\n"                                                          /* 2 */
+                                "  P: {type: inertia, inertia_kgm2: 1e12}\n"                           /* 3 */
+                                "  tc: {type: torque_converter, characteristic: [[0, 10, 2], [0.9, 20, 1]]}\n" /* 4 */
+                                "  T: {type: inertia, inertia_kgm2: 0.5}\n"                            /* 5 */
+                                "connections: [[P.flange_b, tc.flange_a], [tc.flange_b, T.flange_a]]\n" /* 6 */
+                                "initial: {P.w: 100}\n"                                               /* 7 */
+                                "outputs: [tc.tau, T.a]\n";                                           /* 8 */
+
+static int first_rows(void *u, double t, const double *v, int side)
+{
+    double *f = u;
+    (void)t, (void)side;
+    if (f[2] == 0.0) f[0] = v[0], f[1] = v[1], f[2] = 1.0;
+    return 0;
+}
+
+static void test_torque_converter_element(void **state)
+{
+    (void)state;
+    pt_mech_doc *doc = parse_ok(conv_yaml, NULL);
+    pt_mech_model *m = NULL;
+    assert_int_equal(pt_mech_model_create(pt_mech_doc_net(doc), &m, NULL), PT_OK);
+    assert_int_equal(pt_mech_model_element_kind(m, 1), PT_MECH_TORQUE_CONVERTER);
+    pt_mech_sim_opts o = pt_mech_doc_sim_opts(doc);
+    double f[3] = {0, 0, 0};
+    pt_mech_result r;
+    assert_int_equal(pt_mech_simulate(m, &o, pt_mech_doc_outputs(doc), 2, first_rows, NULL, f, NULL, &r, NULL), PT_OK);
+    assert_true(f[2] == 1.0);
+    assert_rel(-f[0], 100.0, 1e-12);      /* T_p = (w_p / K(0))^2 */
+    assert_rel(0.5 * f[1], 200.0, 1e-12); /* T_t = TR(0) T_p */
+    pt_mech_model_destroy(m);
+    pt_mech_doc_destroy(doc);
+    static const struct {
+        const char *from, *to;
+        pt_status status;
+        int line, column;
+        const char *field;
+    } cases[] = {
+        {"[0.9, 20, 1]", "[0.9, 20]", PT_ERR_TYPE, 4, 61, "elements.tc.characteristic[1]"},
+        {"[0.9, 20, 1]", "[0, 20, 1]", PT_ERR_NOT_MONOTONIC, 4, 61, "elements.tc.characteristic[1]"},
+        {"[0.9, 20, 1]", "[0.9, -20, 1]", PT_ERR_OUT_OF_RANGE, 4, 61, "elements.tc.characteristic[1]"},
+        {"characteristic: [[0, 10, 2], [0.9, 20, 1]]", "characteristic: [[0, 10, 2]]", PT_ERR_SIZE, 4, 48,
+         "elements.tc.characteristic"},
+        {"type: torque_converter, characteristic: [[0, 10, 2], [0.9, 20, 1]]", "type: torque_converter", PT_ERR_MISSING, 4,
+         3, "elements.tc.characteristic"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[2048];
+        const char *at = strstr(conv_yaml, cases[i].from);
+        assert_non_null(at);
+        snprintf(text, sizeof text, "%.*s%s%s", (int)(at - conv_yaml), conv_yaml, cases[i].to, at + strlen(cases[i].from));
+        pt_diag diag;
+        pt_status st = parse_bad(text, &diag);
+        char line[512];
+        pt_io_format_diag(&diag, line, sizeof line);
+        print_message("converter case %zu: %s\n", i, line);
+        assert_int_equal(st, cases[i].status);
+        assert_int_equal(diag.line, cases[i].line);
+        assert_int_equal(diag.column, cases[i].column);
+        assert_string_equal(diag.field, cases[i].field);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -190,6 +256,7 @@ int main(void)
         cmocka_unit_test(test_given_outputs_and_name_default),
         cmocka_unit_test(test_table_file_relative_to_base),
         cmocka_unit_test(test_error_places),
+        cmocka_unit_test(test_torque_converter_element),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
