@@ -201,7 +201,10 @@ static void test_inversion_exact_per_interval(void **state)
                 /* K dips below K(0) between the first points: two roots in overrun, either is right */
                 if (overrun && target <= t.converter_capacity_factor[0]) continue;
                 if (!overrun && sr_true == 0.0) continue;
-                double sr = pti_converter_invert(&t, target, overrun);
+                int lo;
+                double sr = pti_converter_invert(&t, target, overrun, &lo);
+                /* the interval it reports holds the root (from_turbine evaluates the characteristic there) */
+                assert_true(lo >= 0 && t.converter_speed_ratio[lo] <= sr && sr <= t.converter_speed_ratio[lo + 1]);
                 pt_converter_characteristic(&t, sr, &k, &tr);
                 double f = overrun ? k : k * sr / sqrt(tr);
                 if (fabs(f - target) > 2e-15 * target) print_message("ov %d i %d j %d sr %.17g true %.17g\n", overrun, i, j, sr, sr_true);
@@ -211,7 +214,9 @@ static void test_inversion_exact_per_interval(void **state)
         }
     }
     /* below the first point's value: the first point */
-    assert_true(pti_converter_invert(&t, 1e-3, 1) == 0.0);
+    int lo;
+    assert_true(pti_converter_invert(&t, 1e-3, 1, &lo) == 0.0);
+    assert_int_equal(lo, -1);
 }
 
 int main(void)

@@ -367,6 +367,16 @@ PTI_INLINE pti_clutch_state pti_clutch_state_at(double w_in, double w_idle, doub
 /* The characteristic of a table (n speed ratios x, capacity factors kf, torque ratios trt) at
  * speed ratio sr: capacity factor k (rad/s / sqrt(N m)) and torque ratio, linear between the
  * table's points and held beyond its ends. */
+/* The characteristic inside its interval [x[lo], x[lo + 1]) (x[lo] <= sr < x[lo + 1]). */
+PTI_INLINE void pti_converter_at_interval(const double *x, const double *kf, const double *trt, int lo, double sr,
+                                          double *k, double *tr)
+{
+    int hi = lo + 1;
+    double u = (sr - x[lo]) / (x[hi] - x[lo]);
+    *k = kf[lo] + u * (kf[hi] - kf[lo]);
+    *tr = trt[lo] + u * (trt[hi] - trt[lo]);
+}
+
 PTI_INLINE void pti_converter_at_table(const double *x, const double *kf, const double *trt, int n, double sr,
                                        double *k, double *tr)
 {
@@ -385,9 +395,7 @@ PTI_INLINE void pti_converter_at_table(const double *x, const double *kf, const 
         int mid = (lo + hi) / 2;
         if (x[mid] <= sr) lo = mid; else hi = mid;
     }
-    double u = (sr - x[lo]) / (x[hi] - x[lo]);
-    *k = kf[lo] + u * (kf[hi] - kf[lo]);
-    *tr = trt[lo] + u * (trt[hi] - trt[lo]);
+    pti_converter_at_interval(x, kf, trt, lo, sr, k, tr);
 }
 
 /* The characteristic of the vehicle's converter at speed ratio sr (pti_converter_at_table). */
@@ -461,19 +469,21 @@ PTI_INLINE double pti_converter_kout_at(const pt_transmission_def *t, int i)
  * method from the point where kout, taken linear between the two points, meets the target, kept
  * inside the shrinking bracket (a step leaving it bisects), stopped when a step is
  * below 1e-13 of sr, after which (quadratic convergence) sr is correct to rounding. */
-PTI_INLINE double pti_converter_invert(const pt_transmission_def *t, double target, int overrun)
+PTI_INLINE double pti_converter_invert(const pt_transmission_def *t, double target, int overrun, int *interval)
 {
     const double *x = t->converter_speed_ratio, *kf = t->converter_capacity_factor, *trt = t->converter_torque_ratio;
     int lo = 0, hi = t->n_converter_speed_ratios - 1;
     double t2 = target * target;
     /* drive compares kout^2 = (K x)^2 / TR with target^2 (no root, no division) */
 #define PTI_CONV_BELOW(i) (overrun ? kf[i] < target : (kf[i] * x[i]) * (kf[i] * x[i]) < t2 * trt[i])
+    *interval = -1;
     if (!PTI_CONV_BELOW(0)) return x[0];
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
         if (PTI_CONV_BELOW(mid)) lo = mid; else hi = mid;
     }
 #undef PTI_CONV_BELOW
+    *interval = lo;
     double h = x[hi] - x[lo], kk = (kf[hi] - kf[lo]) / h;
     if (overrun) {
         double u = (target - kf[lo]) / kk;
@@ -515,13 +525,21 @@ PTI_INLINE double pti_converter_from_turbine(const pt_transmission_def *t, doubl
     if (w_t < 0.0) w_t = 0.0;
     if (t_t > 0.0) {
         double sr;
+        int lo = -1;
         if (w_t == 0.0) {
             sr = t->converter_speed_ratio[0];
         } else {
             double target = w_t / sqrt(t_t);
-            sr = target >= pti_converter_kout_at(t, n - 1) ? sr_end : pti_converter_invert(t, target, 0);
+            sr = target >= pti_converter_kout_at(t, n - 1) ? sr_end : pti_converter_invert(t, target, 0, &lo);
         }
-        pti_converter_at(t, sr, &k, &tr);
+        /* the characteristic at the root: in the interval the inversion found when the root lies
+         * inside it (where pti_converter_at's search would find it: the same arithmetic), else
+         * by the search */
+        const double *x = t->converter_speed_ratio;
+        if (lo >= 0 && sr > x[0] && x[lo] <= sr && sr < x[lo + 1])
+            pti_converter_at_interval(x, t->converter_capacity_factor, t->converter_torque_ratio, lo, sr, &k, &tr);
+        else
+            pti_converter_at(t, sr, &k, &tr);
         *t_p = t_t / tr;
         *w_p = sr > 0.0 ? w_t / sr : k * sqrt(*t_p);
         return sr;
@@ -533,7 +551,8 @@ PTI_INLINE double pti_converter_from_turbine(const pt_transmission_def *t, doubl
     }
     double target = w_t / sqrt(-t_t);
     pti_converter_at(t, sr_end, &k, &tr);
-    double sr = target >= k ? sr_end : pti_converter_invert(t, target, 1);
+    int lo;
+    double sr = target >= k ? sr_end : pti_converter_invert(t, target, 1, &lo);
     *t_p = t_t;
     *w_p = w_t * sr;
     return sr;
