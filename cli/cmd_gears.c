@@ -564,14 +564,19 @@ static int gears_teeth(int argc, char **argv)
 
 /* ---- epicyclic ----------------------------------------------------------------------------- */
 
-static int epicyclic_set(const char *path, const char *gear_name, double input_torque, double input_rpm, int json)
+/* eff_all > 0: every stage's basic efficiency (--efficiency), else the file's */
+static int epicyclic_set(const char *path, const char *gear_name, double input_torque, double input_rpm, double eff_all,
+                         int json)
 {
     pt_gearset_doc *doc;
     pt_diag diag;
     pt_diag_clear(&diag);
     cli_note_input(path);
     if (pt_io_gearset_load(path, &doc, &diag) != PT_OK) return cli_fail(&diag, CLI_BAD_INPUT);
-    const pt_gearset_def *d = pt_gearset_doc_def(doc);
+    pt_gearset_def def = *pt_gearset_doc_def(doc);
+    if (eff_all > 0.0)
+        for (int s = 0; s < def.n_stages; s++) def.stages[s].efficiency = eff_all;
+    const pt_gearset_def *d = &def;
     int g0 = 0, g1 = d->n_gears;
     if (gear_name) {
         g0 = pt_gearset_doc_find_gear(doc, gear_name);
@@ -615,6 +620,13 @@ static int epicyclic_set(const char *path, const char *gear_name, double input_t
                 for (int q = 0; q < 3; q++) cli_json_number(st, pt_planet_member_name(q), res[g].member_torque_nm[s][q]);
             }
             cli_json_number(o, "output_torque_nm", res[g].output_torque_nm);
+            cli_json_number(o, "efficiency", res[g].efficiency);
+            cJSON *sd = cJSON_AddObjectToObject(o, "sun_driving");
+            for (int s = 0; s < d->n_stages; s++) {
+                const char *sn = pt_gearset_doc_stage(doc, s);
+                if (res[g].sun_driving[s] < 0) cJSON_AddNullToObject(sd, sn);
+                else cJSON_AddBoolToObject(sd, sn, res[g].sun_driving[s]);
+            }
             cJSON_AddItemToArray(a, o);
         }
         rc = cli_print_json(j);
@@ -630,7 +642,7 @@ static int epicyclic_set(const char *path, const char *gear_name, double input_t
             printf("\n  shaft rpm:");
             for (int s = 0; s < d->n_shafts; s++)
                 printf(" %s %.1f", cli_esc(pt_gearset_doc_shaft(doc, s)), res[g].shaft_speed[s] * input_rpm);
-            printf("\n  output torque %.2f N m\n", res[g].output_torque_nm);
+            printf("\n  output torque %.2f N m, efficiency %.4f\n", res[g].output_torque_nm, res[g].efficiency);
         }
     }
     pt_gearset_doc_destroy(doc);
@@ -663,7 +675,7 @@ static int gears_epicyclic(int argc, char **argv)
         "--sun-teeth ZS --ring-teeth ZR [two of --sun-rpm, --ring-rpm, --carrier-rpm | one and\n"
         "       --fixed sun|ring|carrier] [--input-torque-nm T --input sun|ring|carrier] [--efficiency E]\n"
         "       [--planets N] [--json]\n"
-        "   or: --gear-set FILE.yaml [--gear G] [--input-torque-nm T] [--input-rpm N] [--json]",
+        "   or: --gear-set FILE.yaml [--gear G] [--input-torque-nm T] [--input-rpm N] [--efficiency E] [--json]",
         "A simple planetary set by the Willis equation w_s + k w_r = (1 + k) w_c (k = ZR/ZS): the third\n"
         "speed, the ratio with a member held, the torques 1 : k : -(1 + k), each member's power and the\n"
         "efficiency; or every gear of a compound set (stages, clutches, brakes) from a file.",
@@ -672,18 +684,22 @@ static int gears_epicyclic(int argc, char **argv)
         "efficiency method). The ratio is input speed / output speed of the two members not held (the\n"
         "input: --input, else the member whose speed is given). With --gear-set: the ratio of each gear,\n"
         "the shaft speeds at --input-rpm and the torque of every applied clutch and brake and of each\n"
-        "stage's members for --input-torque-nm (default 100 N m), lossless.",
+        "stage's members for --input-torque-nm (default 100 N m), and each gear's efficiency with every\n"
+        "stage's mesh loss in its own direction of power flow (the stages' efficiency keys, or\n"
+        "--efficiency for all of them; lossless without either).",
         0, 0};
     cli_common c;
     int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_OUT | CLI_NO_SET, &c);
     if (rc) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
     if (set_path) {
-        if (g_zs || g_zr || given[0] || given[1] || given[2] || fixed_s || input_s || g_eff || g_planets)
-            return cli_usage_error("gears epicyclic --gear-set takes --gear, --input-torque-nm and --input-rpm only");
+        if (g_zs || g_zr || given[0] || given[1] || given[2] || fixed_s || input_s || g_planets)
+            return cli_usage_error("gears epicyclic --gear-set takes --gear, --input-torque-nm, --input-rpm and --efficiency only");
+        if (g_eff && !(eff > 0.0 && eff <= 1.0))
+            return cli_usage_error("--efficiency: out of range (got %g, expected > 0 and <= 1)", eff);
         if (!isfinite(torque)) return cli_usage_error("--input-torque-nm: not finite");
         if (!(input_rpm > 0.0 && input_rpm < PT_MAX_SPEED_RPM))
             return cli_usage_error("--input-rpm: out of range (got %g, expected > 0 and < %g)", input_rpm, PT_MAX_SPEED_RPM);
-        return epicyclic_set(set_path, gear_name, g_torque ? torque : 100.0, input_rpm, c.json);
+        return epicyclic_set(set_path, gear_name, g_torque ? torque : 100.0, input_rpm, g_eff ? eff : 0.0, c.json);
     }
     if (gear_name || g_irpm) return cli_usage_error("--gear and --input-rpm need --gear-set FILE.yaml");
     if (!g_zs || !g_zr) return cli_usage_error("gears epicyclic: --sun-teeth and --ring-teeth are required (or --gear-set FILE.yaml)");

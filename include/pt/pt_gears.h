@@ -208,6 +208,8 @@ typedef struct pt_gearset_stage {
     pt_stage_kind kind;
     int sun_teeth, ring_teeth;
     int shaft[3];               /* shaft of the sun, ring and carrier (pt_planet_member order) */
+    double efficiency;          /* basic efficiency eta0 with the carrier held, (0, 1]; 0 is read as 1
+                                 * (lossless) */
 } pt_gearset_stage;
 
 /* A clutch joins two shafts; a brake (shaft_b = -1) holds a shaft to the case. */
@@ -231,7 +233,12 @@ typedef struct pt_gearset_gear {
     double element_torque_nm[PT_GEARSET_MAX_ELEMENTS]; /* on shaft_a from the element (brake: reaction
                                                      of the case); 0 for elements not applied */
     double member_torque_nm[PT_GEARSET_MAX_STAGES][3]; /* on each stage's sun, ring, carrier from outside */
-    double output_torque_nm;                      /* delivered to the load (input torque x ratio) */
+    double output_torque_nm;                      /* delivered to the load (input torque x ratio x
+                                                     efficiency) */
+    double efficiency;                            /* output power / input power; NaN without input
+                                                     torque */
+    int sun_driving[PT_GEARSET_MAX_STAGES];       /* 1 when the stage's sun drives in its carrier
+                                                     frame, 0 when driven, -1 no mesh power */
 } pt_gearset_gear;
 
 /* Checks the shafts, teeth and elements of a set. Errors: PT_ERR_OUT_OF_RANGE / PT_ERR_INVALID_ARG
@@ -242,10 +249,17 @@ PT_API pt_status pt_gearset_validate(const pt_gearset_def *def, pt_diag *diag);
 /* Solves gear g (0-based) of a validated set: one kinematic row per stage (its Willis equation)
  * and per applied element (w_a - w_b = 0, or w_a = 0), A w = 0, with the input speed 1; the
  * torques from the equilibrium of every shaft, A^T lambda + T_in e_in + T_out e_out = 0 (the
- * torques of the rows are their Lagrange multipliers; lossless). Does not allocate.
+ * torques of the rows are their Lagrange multipliers). With a stage's basic efficiency eta0 < 1
+ * its torque column carries the mesh loss in the direction the power flows in its carrier frame
+ * (the basic-efficiency method, Mueller, Epicyclic Drive Trains, 1982; Pennestri and
+ * Freudenstein, ASME J. Mech. Des. 115, 1993): ring torque = eta0^x x the lossless ring torque
+ * for the sun's torque, x = +1 when the sun drives (T_s (w_s - w_c) > 0), -1 when it is driven;
+ * the directions come from the lossless solution and are iterated until they agree with the
+ * torques they give. Does not allocate.
  * Errors (field "gears[g]"): PT_ERR_INFEASIBLE with the reason "under-determined" (more than one
  * free motion: a shaft is left free), "over-determined" (dependent rows: elements that
- * fight each other or lock the set), "the input is held" or "the output is held". */
+ * fight each other or lock the set), "the input is held" or "the output is held", "the power
+ * flow directions do not settle". */
 PT_API pt_status pt_gearset_solve(const pt_gearset_def *def, int gear, double input_torque_nm, pt_gearset_gear *out,
                                   pt_diag *diag);
 

@@ -196,7 +196,7 @@ static pt_status read_shafts(gs_reader *r, const yaml_node_t *root)
 
 static pt_status read_stages(gs_reader *r, const yaml_node_t *root)
 {
-    static const char *const keys[] = {"type", "sun_teeth", "ring_teeth", "sun", "ring", "carrier", NULL};
+    static const char *const keys[] = {"type", "sun_teeth", "ring_teeth", "sun", "ring", "carrier", "efficiency", NULL};
     pt_gearset_doc *d = r->doc;
     yaml_node_t *v;
     pt_status st = gs_required(r, root, "", "stages", &v);
@@ -225,6 +225,16 @@ static pt_status read_stages(gs_reader *r, const yaml_node_t *root)
         }
         if ((st = gs_int(r, sv, field, "sun_teeth", &s->sun_teeth)) != PT_OK) return st;
         if ((st = gs_int(r, sv, field, "ring_teeth", &s->ring_teeth)) != PT_OK) return st;
+        yaml_node_t *ev = gs_value(r, sv, "efficiency");
+        s->efficiency = 1.0;
+        if (ev) {
+            char f2[PT_DIAG_FIELD_MAX + 12];
+            snprintf(f2, sizeof f2, "%s.efficiency", field);
+            if ((st = pti_yaml_number(r->doc->file, ev, f2, &s->efficiency, r->diag)) != PT_OK) return st;
+            if (!(s->efficiency > 0.0 && s->efficiency <= 1.0))
+                return gs_fail(r, ev, PT_ERR_OUT_OF_RANGE, f2, "the basic efficiency is out of range", scalar_text(ev),
+                               "> 0 and <= 1");
+        }
         for (int j = 0; j < 3; j++) {
             yaml_node_t *mv;
             const char *mk = pt_planet_member_name(j);

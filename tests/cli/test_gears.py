@@ -218,6 +218,27 @@ for g, ratio in want.items():
     t.check(isinstance(gg.get("shaft_rpm"), dict) and abs(gg["shaft_rpm"].get("output", 0) - 1000 / ratio) < 1e-7,
             f"simpson gear {g}: output speed")
     t.check(isinstance(gg.get("element_torque_nm"), dict) and len(gg["element_torque_nm"]) == 2, f"simpson gear {g}: element torques")
+    t.check(abs(gg.get("efficiency", 0) - 1) < 1e-12, f"simpson gear {g}: lossless without efficiencies")
+# the lossy set: every stage's mesh loss in its direction of power flow (closed forms in docs/transmissions.md)
+e = 0.97
+want_eff = {"1": (k * (1 + e * e) + e) / (1 + 2 * k), "2": (k + e) / (1 + k), "3": 1.0, "R": e}
+lj = run_json("epicyclic --gear-set simpson --efficiency", "gears", "epicyclic", "--gear-set",
+              os.path.join(src, "examples", "gearsets", "simpson_3speed.yaml"), "--efficiency", str(e))
+lg = {g.get("gear"): g for g in lj.get("gears", [])}
+for g, eff in want_eff.items():
+    t.check(abs(lg.get(g, {}).get("efficiency", 0) - eff) < 1e-12, f"simpson gear {g}: efficiency {eff:.6f}")
+t.check(lg.get("1", {}).get("sun_driving") == {"front": False, "rear": True}, "simpson gear 1: power-flow directions")
+# the same from the file's own stage key
+lossy_file = os.path.join(tmp, "simpson_lossy.yaml")
+open(lossy_file, "w").write(open(os.path.join(src, "examples", "gearsets", "simpson_3speed.yaml")).read()
+                            .replace("ring: front_ring, carrier: output}", "ring: front_ring, carrier: output, efficiency: 0.97}")
+                            .replace("ring: output, carrier: rear_carrier}", "ring: output, carrier: rear_carrier, efficiency: 0.97}"))
+fj = run_json("epicyclic --gear-set with efficiency keys", "gears", "epicyclic", "--gear-set", lossy_file)
+t.check([round(g.get("efficiency", 0), 12) for g in fj.get("gears", [])] == [round(lg[g]["efficiency"], 12) for g in ["1", "2", "3", "R"]],
+        "simpson: the stages' efficiency keys give the --efficiency figures")
+bad_eff = os.path.join(tmp, "simpson_bad_eff.yaml")
+open(bad_eff, "w").write(open(lossy_file).read().replace("efficiency: 0.97}", "efficiency: 1.5}", 1))
+bad("epicyclic: stage efficiency above 1", ["gears", "epicyclic", "--gear-set", bad_eff], "stages.front.efficiency")
 for f in ["ravigneaux_4speed.yaml", "simple_2speed.yaml"]:
     rj = run_json("epicyclic --gear-set " + f, "gears", "epicyclic", "--gear-set", os.path.join(src, "examples", "gearsets", f))
     t.check(len(rj.get("gears", [])) >= 2, f"{f}: gears solved")

@@ -334,6 +334,7 @@ static void check_gear(const pt_gearset_doc *doc, const char *name, double ratio
     assert_int_equal(pt_gearset_solve(d, g, torque, &r, NULL), PT_OK);
     assert_rel(r.ratio, ratio, 1e-10);
     assert_rel(r.output_torque_nm, torque * ratio, 1e-10);
+    assert_rel(r.efficiency, 1.0, 1e-12); /* a lossless set conserves power */
     /* the whole box: input + brake reactions on the shafts = torque delivered */
     double sum = torque - r.output_torque_nm;
     for (int e = 0; e < d->n_elements; e++)
@@ -379,6 +380,75 @@ static void test_ravigneaux(void **state)
     doc = load_set("examples/gearsets/simple_2speed.yaml");
     check_gear(doc, "low", 1.0 + 78.0 / 30.0, 10.0);
     check_gear(doc, "high", 1.0, 10.0);
+    pt_gearset_doc_destroy(doc);
+}
+
+/* gear g of a set with every stage's basic efficiency eta0: its efficiency; the power balance of
+ * the box (input - output = the sum of the stages' mesh losses) and every stage's loss >= 0 */
+static double lossy_gear(const pt_gearset_doc *doc, const char *name, double eta0)
+{
+    pt_gearset_def d = *pt_gearset_doc_def(doc);
+    for (int s = 0; s < d.n_stages; s++) d.stages[s].efficiency = eta0;
+    int g = pt_gearset_doc_find_gear(doc, name);
+    assert_true(g >= 0);
+    pt_gearset_gear r;
+    const double t_in = 100.0;
+    assert_int_equal(pt_gearset_solve(&d, g, t_in, &r, NULL), PT_OK);
+    double p_in = t_in * 1.0, p_out = r.output_torque_nm * r.shaft_speed[d.output_shaft], loss = 0.0;
+    for (int s = 0; s < d.n_stages; s++) {
+        double p = 0.0; /* power into the stage from outside = its mesh loss */
+        for (int q = 0; q < 3; q++) p += r.member_torque_nm[s][q] * r.shaft_speed[d.stages[s].shaft[q]];
+        assert_true(p >= -1e-12 * p_in);
+        loss += p;
+    }
+    assert_near(p_in - p_out, loss, 1e-12 * p_in);
+    assert_rel(r.efficiency, p_out / p_in, 1e-12);
+    return r.efficiency;
+}
+
+/* The lossy compound sets by the basic-efficiency (power-flow) method, each stage's mesh loss in
+ * the direction its power flows in its carrier frame. Closed forms by the same method, worked by
+ * hand (docs/transmissions.md writes them out): the simple set (ring held, sun in) is
+ * (1 + eta0 k)/(1 + k), as pt_epicyclic_solve gives it; the Simpson set's first gear, where the
+ * front stage's ring drives its sun (driven: / eta0) and the rear stage's sun drives its ring
+ * (carrier held: x eta0), is (k (1 + eta0^2) + eta0)/(1 + 2k); its second gear (front stage, sun
+ * held, ring in) (k + eta0)/(1 + k); third gear (the block) 1; reverse (rear stage, carrier held)
+ * eta0. Tolerances: linear algebra on numbers of order 1, 1e-12. */
+static void test_lossy_gearsets(void **state)
+{
+    (void)state;
+    const double e = 0.97;
+    pt_gearset_doc *doc = load_set("examples/gearsets/simple_2speed.yaml");
+    double k = 78.0 / 30.0;
+    double low = lossy_gear(doc, "low", e);
+    assert_rel(low, (1.0 + e * k) / (1.0 + k), 1e-12);
+    pt_epicyclic_opts o = pt_epicyclic_opts_default();
+    o.sun_teeth = 30, o.ring_teeth = 78, o.fixed = PT_RING, o.input = PT_SUN;
+    o.speed_given[PT_SUN] = 1, o.speed_radps[PT_SUN] = 100.0, o.input_torque_nm = 100.0, o.efficiency = e;
+    pt_epicyclic_result er;
+    assert_int_equal(pt_epicyclic_solve(&o, &er, NULL), PT_OK);
+    assert_rel(low, er.efficiency, 1e-12);
+    assert_rel(lossy_gear(doc, "high", e), 1.0, 1e-12);
+    pt_gearset_doc_destroy(doc);
+    doc = load_set("examples/gearsets/simpson_3speed.yaml");
+    k = 73.0 / 33.0;
+    assert_rel(lossy_gear(doc, "1", e), (k * (1.0 + e * e) + e) / (1.0 + 2.0 * k), 1e-12);
+    assert_rel(lossy_gear(doc, "2", e), (k + e) / (1.0 + k), 1e-12);
+    assert_rel(lossy_gear(doc, "3", e), 1.0, 1e-12);
+    assert_rel(lossy_gear(doc, "R", e), e, 1e-12);
+    /* eta0 = 1 in the file's form: lossless */
+    assert_rel(lossy_gear(doc, "1", 1.0), 1.0, 1e-12);
+    pt_gearset_doc_destroy(doc);
+    /* the Ravigneaux set: every gear loses, none more than its meshes allow (at most two stages,
+     * each at most 1 - eta0 of the power it passes: efficiency >= eta0^2), the block none */
+    doc = load_set("examples/gearsets/ravigneaux_4speed.yaml");
+    const char *names[] = {"1", "2", "4", "R"};
+    for (int i = 0; i < 4; i++) {
+        double eff = lossy_gear(doc, names[i], e);
+        print_message("Ravigneaux gear %s: efficiency %.6f\n", names[i], eff);
+        assert_true(eff < 1.0 && eff >= e * e * (1.0 - 1e-12));
+    }
+    assert_rel(lossy_gear(doc, "3", e), 1.0, 1e-12);
     pt_gearset_doc_destroy(doc);
 }
 
@@ -554,6 +624,7 @@ int main(void)
         cmocka_unit_test(test_top_gear),           cmocka_unit_test(test_willis_standard),
         cmocka_unit_test(test_willis_power),       cmocka_unit_test(test_simpson),
         cmocka_unit_test(test_ravigneaux),         cmocka_unit_test(test_gearset_determinacy),
+        cmocka_unit_test(test_lossy_gearsets),
         cmocka_unit_test(test_gearset_file_errors), cmocka_unit_test(test_teeth_brute_force),
         cmocka_unit_test(test_teeth_errors),       cmocka_unit_test(test_replace_ratios),
     };

@@ -59,6 +59,17 @@ static void willis_row(pt_stage_kind kind, double k, double c[3])
     }
 }
 
+/* a stage's torque column: the Willis row (dir 0, lossless) or with the mesh loss in direction dir
+ * (+1 the sun drives in the carrier frame: ring coefficient x eta0; -1: / eta0); the carrier
+ * balances the other two, so the column sums to 0 */
+static void stage_torque_column(const pt_gearset_stage *sg, int dir, double c[3])
+{
+    willis_row(sg->kind, (double)sg->ring_teeth / sg->sun_teeth, c);
+    if (dir == 0) return;
+    c[1] = dir > 0 ? c[1] * sg->efficiency : c[1] / sg->efficiency;
+    c[2] = -(1.0 + c[1]);
+}
+
 pt_status pt_epicyclic_solve(const pt_epicyclic_opts *o, pt_epicyclic_result *out, pt_diag *diag)
 {
     memset(out, 0, sizeof *out);
@@ -163,6 +174,9 @@ pt_status pt_gearset_validate(const pt_gearset_def *d, pt_diag *diag)
         if (s->ring_teeth <= s->sun_teeth)
             return fail_at(diag, PT_ERR_OUT_OF_RANGE, "stages", i, ".ring_teeth", "the ring must have more teeth than the sun",
                            "> sun teeth");
+        if (!(s->efficiency == 0.0 || (s->efficiency > 0.0 && s->efficiency <= 1.0)))
+            return fail_at(diag, PT_ERR_OUT_OF_RANGE, "stages", i, ".efficiency", "the basic efficiency is out of range",
+                           "> 0 and <= 1");
         if (s->kind != PT_STAGE_SIMPLE && s->kind != PT_STAGE_DOUBLE_PINION)
             return fail_at(diag, PT_ERR_INVALID_ARG, "stages", i, ".type", "unknown stage type", "simple or double_pinion");
         for (int j = 0; j < 3; j++) {
@@ -245,27 +259,66 @@ pt_status pt_gearset_solve(const pt_gearset_def *d, int gear, double input_torqu
     double wout = out->shaft_speed[d->output_shaft];
     if (wout == 0.0) return fail_at(diag, PT_ERR_INFEASIBLE, "gears", gear, NULL, "the output is held", "an output that turns");
     out->ratio = 1.0 / wout;
-    /* torques: [A^T | e_out] (n x n) [lambda; T_out] = -T_in e_in */
-    double b[GS_N_MAX * GS_N_MAX], rhs[GS_N_MAX];
-    int ipiv[GS_N_MAX];
-    for (int i = 0; i < n; i++) {
-        for (int j = 0; j < m; j++) b[i + (size_t)j * n] = a[j + (size_t)i * GS_M_MAX];
-        b[i + (size_t)m * n] = i == d->output_shaft ? 1.0 : 0.0;
-        rhs[i] = i == d->input_shaft ? -input_torque_nm : 0.0;
+    /* torques: [B^T | e_out] (n x n) [lambda; T_out] = -T_in e_in, B = A for a lossless set; a
+     * lossy stage's row of B is its torque column c' = (1, c_r eta0^x, -(1 + c_r eta0^x)) (c_r the
+     * Willis row's ring coefficient), the member torques -lambda c'. The directions x start from
+     * the lossless solution and are iterated until they agree with the torques (a stage without
+     * mesh power, w_s = w_c, or an input torque of 0, loses nothing). */
+    int dir[PT_GEARSET_MAX_STAGES];
+    for (int i = 0; i < d->n_stages; i++) dir[i] = 0; /* 0: lossless column */
+    double rhs[GS_N_MAX];
+    int settled = 0;
+    for (int it = 0; it < 2 * PT_GEARSET_MAX_STAGES + 2 && !settled; it++) {
+        double b[GS_N_MAX * GS_N_MAX];
+        int ipiv[GS_N_MAX];
+        for (int i = 0; i < n; i++) {
+            for (int j = 0; j < m; j++) b[i + (size_t)j * n] = a[j + (size_t)i * GS_M_MAX];
+            b[i + (size_t)m * n] = i == d->output_shaft ? 1.0 : 0.0;
+            rhs[i] = i == d->input_shaft ? -input_torque_nm : 0.0;
+        }
+        for (int j = 0; j < m; j++) {
+            if (row_element[j] >= 0) continue;
+            int st = -1 - row_element[j];
+            double c[3];
+            stage_torque_column(&d->stages[st], dir[st], c);
+            for (int q = 0; q < 3; q++) b[d->stages[st].shaft[q] + (size_t)j * n] = c[q];
+        }
+        if (pti_mech_lu(n, b, ipiv) != 0)
+            return fail_at(diag, PT_ERR_INFEASIBLE, "gears", gear, NULL, "the torques are not determined", NULL);
+        pti_mech_lu_solve(n, b, ipiv, rhs);
+        settled = 1;
+        for (int j = 0; j < m; j++) {
+            if (row_element[j] >= 0) continue;
+            int st = -1 - row_element[j];
+            const pt_gearset_stage *sg = &d->stages[st];
+            double w_rel = out->shaft_speed[sg->shaft[PT_SUN]] - out->shaft_speed[sg->shaft[PT_CARRIER]];
+            double p_sun = -rhs[j] * w_rel; /* the sun's torque -lambda times its carrier-frame speed */
+            /* below 1e-12 of the input power (w_in = 1): no mesh power, rounding of a stage that
+             * carries nothing (its sign would flip from one pass to the next) */
+            double p_min = 1e-12 * fabs(input_torque_nm);
+            int want = p_sun > p_min ? 1 : p_sun < -p_min ? -1 : 0;
+            out->sun_driving[st] = want > 0 ? 1 : want < 0 ? 0 : -1;
+            if (!(sg->efficiency > 0.0 && sg->efficiency < 1.0)) want = 0;
+            if (want != dir[st]) {
+                dir[st] = want;
+                settled = 0;
+            }
+        }
     }
-    if (pti_mech_lu(n, b, ipiv) != 0)
-        return fail_at(diag, PT_ERR_INFEASIBLE, "gears", gear, NULL, "the torques are not determined", NULL);
-    pti_mech_lu_solve(n, b, ipiv, rhs);
+    if (!settled)
+        return fail_at(diag, PT_ERR_INFEASIBLE, "gears", gear, NULL, "the power flow directions do not settle", NULL);
     for (int j = 0; j < m; j++) {
         if (row_element[j] >= 0) {
             out->element_torque_nm[row_element[j]] = rhs[j];
         } else {
             int st = -1 - row_element[j];
             double c[3];
-            willis_row(d->stages[st].kind, (double)d->stages[st].ring_teeth / d->stages[st].sun_teeth, c);
+            stage_torque_column(&d->stages[st], dir[st], c);
             for (int q = 0; q < 3; q++) out->member_torque_nm[st][q] = -rhs[j] * c[q];
         }
     }
     out->output_torque_nm = -rhs[m];
+    /* input power T_in (w_in = 1), output power T_out w_out */
+    out->efficiency = input_torque_nm != 0.0 ? out->output_torque_nm * wout / input_torque_nm : (double)NAN;
     return PT_OK;
 }
