@@ -1,6 +1,8 @@
 /* bench_shift.c - one gear shift (pt_shift_simulate): the AT 2 -> 3 upshift of the flat-torque
  * automatic (tests/shift/flat_torque_at.yaml, lock-up closed, 1.2 s with rows every 1 ms, the
- * ideal reference run included), the DCT 1 -> 2 and the AMT 1 -> 2 of the compact gasoline car.
+ * ideal reference run included), the same car's 1 -> 2 at 20 km/h with the converter open (the
+ * mechanics engine's converter element) and its power-on 3 -> 2 downshift (inertia phase first),
+ * the DCT 1 -> 2 and the AMT 1 -> 2 of the compact gasoline car.
  * Each line gives the median time of a whole call (network build, run, ideal run; the vehicle
  * load excluded), the solver's steps and a checksum of the figures. */
 #include <stdio.h>
@@ -41,11 +43,12 @@ static pt_model *load(const char *rel, pt_vehicle_doc **doc)
     return m;
 }
 
-static void bench(const char *name, const pt_model *m, pt_shift_type type, int from, int to)
+static void bench_at(const char *name, const pt_model *m, pt_shift_type type, int from, int to, double speed_mps)
 {
     ctx c;
     c.m = m;
     c.o = pt_shift_opts_default();
+    c.o.speed_mps = speed_mps;
     c.o.type = type;
     c.o.from_gear = from;
     c.o.to_gear = to;
@@ -55,12 +58,19 @@ static void bench(const char *name, const pt_model *m, pt_shift_type type, int f
            c.r.shift_duration_s + c.r.torque_hole_j + c.r.clutch_energy_j + c.r.max_jerk_mps3);
 }
 
+static void bench(const char *name, const pt_model *m, pt_shift_type type, int from, int to)
+{
+    bench_at(name, m, type, from, to, -1.0);
+}
+
 int main(void)
 {
     pt_vehicle_doc *da, *dc;
     pt_model *at = load("tests/shift/flat_torque_at.yaml", &da);
     pt_model *car = load("data/vehicles/compact_gasoline.yaml", &dc);
     bench("bench_shift: AT 2->3 upshift, 1.2 s", at, PT_SHIFT_AT, 2, 3);
+    bench_at("bench_shift: AT 1->2 upshift, converter open, 20 km/h", at, PT_SHIFT_AT, 1, 2, 20.0 / 3.6);
+    bench("bench_shift: AT 3->2 power-on downshift", at, PT_SHIFT_AT, 3, 2);
     bench("bench_shift: DCT 1->2 upshift, 1.2 s", car, PT_SHIFT_DCT, 1, 2);
     bench("bench_shift: AMT 1->2 upshift, 1.3 s", car, PT_SHIFT_AMT, 1, 2);
     pt_model_destroy(at);
