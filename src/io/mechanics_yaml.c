@@ -428,30 +428,49 @@ static pt_status add_signal(reader *r, const pt_signal_def *def, const char *nam
     return PT_OK;
 }
 
+/* the number of rows of a table n (at field): min_rows..max_rows, else PT_ERR_SIZE expecting text */
+static pt_status check_row_count(const reader *r, const yaml_node_t *n, const char *field, int min_rows, int max_rows,
+                                 const char *expected)
+{
+    int count = list_len(n);
+    if (count >= min_rows && count <= max_rows) return PT_OK;
+    pt_status st = fail(r, n, PT_ERR_SIZE, field, count < min_rows ? "too few rows" : "too many rows", NULL, expected);
+    if (r->diag) {
+        r->diag->has_got = 1;
+        r->diag->got_value = count;
+    }
+    return st;
+}
+
+/* row i of table n: a list of width numbers; *row_out the row, path its field */
+static pt_status table_row(const reader *r, const yaml_node_t *n, const char *field, int i, int width, const char *what,
+                           const char *expected, yaml_node_t **row_out, char *path, size_t path_size)
+{
+    yaml_node_t *row = list_item(r, n, i);
+    snprintf(path, path_size, "%s[%d]", field, i);
+    *row_out = row;
+    if (row->type != YAML_SEQUENCE_NODE || list_len(row) != width)
+        return fail(r, row, PT_ERR_TYPE, path, what, row->type == YAML_SEQUENCE_NODE ? "a list of another length" : got_of(row),
+                    expected);
+    return PT_OK;
+}
+
 /* table points from [[t, y], ...] into t and y (n rows, checked: numbers, t increasing) */
 static pt_status read_points(const reader *r, const yaml_node_t *n, const char *field, int min_rows, int max_rows,
                              double *t, double *y, int *rows, int speed_table)
 {
     pt_status st = expect_list(r, n, field, speed_table ? "a list of [speed, value] rows" : "a list of [t, y] rows");
     if (st != PT_OK) return st;
+    st = check_row_count(r, n, field, min_rows, max_rows,
+                         min_rows > 1 ? "at least 2 rows" : max_rows == PT_MECH_MAX_TABLE ? "1 to 64 rows" : "at least 1 row");
+    if (st != PT_OK) return st;
     int count = list_len(n);
-    if (count < min_rows || count > max_rows) {
-        st = fail(r, n, PT_ERR_SIZE, field, count < min_rows ? "too few rows" : "too many rows", NULL,
-                  min_rows > 1 ? "at least 2 rows" : max_rows == PT_MECH_MAX_TABLE ? "1 to 64 rows" : "at least 1 row");
-        if (r->diag) {
-            r->diag->has_got = 1;
-            r->diag->got_value = count;
-        }
-        return st;
-    }
     for (int i = 0; i < count; i++) {
-        yaml_node_t *row = list_item(r, n, i);
+        yaml_node_t *row;
         char path[FIELD_LEN];
-        snprintf(path, sizeof path, "%s[%d]", field, i);
-        if (row->type != YAML_SEQUENCE_NODE || list_len(row) != 2)
-            return fail(r, row, PT_ERR_TYPE, path, "expected a row of two numbers",
-                        row->type == YAML_SEQUENCE_NODE ? "a list of another length" : got_of(row),
-                        speed_table ? "[speed, value]" : "[t, y]");
+        st = table_row(r, n, field, i, 2, "expected a row of two numbers", speed_table ? "[speed, value]" : "[t, y]", &row,
+                       path, sizeof path);
+        if (st != PT_OK) return st;
         char ipath[FIELD_LEN + 8];
         snprintf(ipath, sizeof ipath, "%s[0]", path);
         if ((st = pti_yaml_number(r->source, list_item(r, row, 0), ipath, &t[i], r->diag)) != PT_OK) return st;
@@ -488,23 +507,14 @@ static pt_status read_converter_rows(const reader *r, const yaml_node_t *n, cons
 {
     pt_status st = expect_list(r, n, field, "a list of [speed_ratio, capacity_factor, torque_ratio] rows");
     if (st != PT_OK) return st;
+    if ((st = check_row_count(r, n, field, 2, PT_MECH_MAX_TABLE, "2 to 64 rows")) != PT_OK) return st;
     int count = list_len(n);
-    if (count < 2 || count > PT_MECH_MAX_TABLE) {
-        st = fail(r, n, PT_ERR_SIZE, field, count < 2 ? "too few rows" : "too many rows", NULL, "2 to 64 rows");
-        if (r->diag) {
-            r->diag->has_got = 1;
-            r->diag->got_value = count;
-        }
-        return st;
-    }
     for (int i = 0; i < count; i++) {
-        yaml_node_t *row = list_item(r, n, i);
+        yaml_node_t *row;
         char path[FIELD_LEN];
-        snprintf(path, sizeof path, "%s[%d]", field, i);
-        if (row->type != YAML_SEQUENCE_NODE || list_len(row) != 3)
-            return fail(r, row, PT_ERR_TYPE, path, "expected a row of three numbers",
-                        row->type == YAML_SEQUENCE_NODE ? "a list of another length" : got_of(row),
-                        "[speed_ratio, capacity_factor, torque_ratio]");
+        st = table_row(r, n, field, i, 3, "expected a row of three numbers", "[speed_ratio, capacity_factor, torque_ratio]",
+                       &row, path, sizeof path);
+        if (st != PT_OK) return st;
         double *dst[3] = {&def->table_speed[i], &def->table_value[i], &def->table_torque_ratio[i]};
         for (int c = 0; c < 3; c++) {
             char ipath[FIELD_LEN + 8];

@@ -144,6 +144,27 @@ static void test_table_file_relative_to_base(void **state)
 }
 
 /* the reader's own checks and the core's, each at its node */
+/* base with from replaced by to must fail with status at line:column, field */
+static void check_error_case(const char *base, const char *from, const char *to, pt_status status, int line_no, int column,
+                             const char *field)
+{
+    char text[2048];
+    const char *at = strstr(base, from);
+    assert_non_null(at);
+    snprintf(text, sizeof text, "%.*s%s%s", (int)(at - base), base, to, at + strlen(from));
+    pt_diag diag;
+    pt_status st = parse_bad(text, &diag);
+    char line[512];
+    pt_io_format_diag(&diag, line, sizeof line);
+    print_message("%s\n", line);
+    assert_int_equal(st, status);
+    assert_string_equal(diag.file, "m.yaml");
+    assert_int_equal(diag.line, line_no);
+    assert_int_equal(diag.column, column);
+    assert_string_equal(diag.field, field);
+    assert_null(strchr(line, '\n'));
+}
+
 static void test_error_places(void **state)
 {
     (void)state;
@@ -164,23 +185,9 @@ static void test_error_places(void **state)
         {"terms: [s, r]", "terms: [s, q]", PT_ERR_UNKNOWN_KEY, 6, 33, "signals.p.terms[1]"},
         {"name: pair", "nmae: pair", PT_ERR_UNKNOWN_KEY, 1, 1, "nmae"},
     };
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        char text[2048];
-        const char *at = strstr(model_yaml, cases[i].from);
-        assert_non_null(at);
-        snprintf(text, sizeof text, "%.*s%s%s", (int)(at - model_yaml), model_yaml, cases[i].to, at + strlen(cases[i].from));
-        pt_diag diag;
-        pt_status st = parse_bad(text, &diag);
-        char line[512];
-        pt_io_format_diag(&diag, line, sizeof line);
-        print_message("case %zu: %s\n", i, line);
-        assert_int_equal(st, cases[i].status);
-        assert_string_equal(diag.file, "m.yaml");
-        assert_int_equal(diag.line, cases[i].line);
-        assert_int_equal(diag.column, cases[i].column);
-        assert_string_equal(diag.field, cases[i].field);
-        assert_null(strchr(line, '\n'));
-    }
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        check_error_case(model_yaml, cases[i].from, cases[i].to, cases[i].status, cases[i].line, cases[i].column,
+                         cases[i].field);
 }
 
 /* a torque converter element: its characteristic rows reach the core (the stall torque at the
@@ -232,21 +239,9 @@ static void test_torque_converter_element(void **state)
         {"type: torque_converter, characteristic: [[0, 10, 2], [0.9, 20, 1]]", "type: torque_converter", PT_ERR_MISSING, 4,
          3, "elements.tc.characteristic"},
     };
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        char text[2048];
-        const char *at = strstr(conv_yaml, cases[i].from);
-        assert_non_null(at);
-        snprintf(text, sizeof text, "%.*s%s%s", (int)(at - conv_yaml), conv_yaml, cases[i].to, at + strlen(cases[i].from));
-        pt_diag diag;
-        pt_status st = parse_bad(text, &diag);
-        char line[512];
-        pt_io_format_diag(&diag, line, sizeof line);
-        print_message("converter case %zu: %s\n", i, line);
-        assert_int_equal(st, cases[i].status);
-        assert_int_equal(diag.line, cases[i].line);
-        assert_int_equal(diag.column, cases[i].column);
-        assert_string_equal(diag.field, cases[i].field);
-    }
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        check_error_case(conv_yaml, cases[i].from, cases[i].to, cases[i].status, cases[i].line, cases[i].column,
+                         cases[i].field);
 }
 
 int main(void)

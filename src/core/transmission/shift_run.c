@@ -95,15 +95,22 @@ pt_shift_opts pt_shift_opts_default(void)
 }
 
 static const char *const type_names[] = {"at", "amt", "dct"};
+static const char *const converter_names[] = {"auto", "open", "locked"};
+
+/* the index of name among three names, -1 when it is none of them */
+static int name_index3(const char *const names[3], const char *name)
+{
+    for (int k = 0; k < 3; ++k)
+        if (name && strcmp(name, names[k]) == 0) return k;
+    return -1;
+}
 
 pt_status pt_shift_type_from_name(const char *name, pt_shift_type *out)
 {
-    for (int k = 0; k < 3; ++k)
-        if (name && strcmp(name, type_names[k]) == 0) {
-            *out = (pt_shift_type)k;
-            return PT_OK;
-        }
-    return PT_ERR_UNKNOWN_KEY;
+    int k = name_index3(type_names, name);
+    if (k < 0) return PT_ERR_UNKNOWN_KEY;
+    *out = (pt_shift_type)k;
+    return PT_OK;
 }
 
 const char *pt_shift_type_name(pt_shift_type type)
@@ -111,16 +118,12 @@ const char *pt_shift_type_name(pt_shift_type type)
     return (int)type >= 0 && (int)type < 3 ? type_names[type] : "unknown";
 }
 
-static const char *const converter_names[] = {"auto", "open", "locked"};
-
 pt_status pt_shift_converter_from_name(const char *name, pt_shift_converter *out)
 {
-    for (int k = 0; k < 3; ++k)
-        if (name && strcmp(name, converter_names[k]) == 0) {
-            *out = (pt_shift_converter)k;
-            return PT_OK;
-        }
-    return PT_ERR_UNKNOWN_KEY;
+    int k = name_index3(converter_names, name);
+    if (k < 0) return PT_ERR_UNKNOWN_KEY;
+    *out = (pt_shift_converter)k;
+    return PT_OK;
 }
 
 const char *pt_shift_converter_name(pt_shift_converter c)
