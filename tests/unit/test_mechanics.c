@@ -562,9 +562,10 @@ static pt_mech_element_def converter_def(void)
     return c;
 }
 
+/* the first row of the two outputs of converter_at */
 typedef struct first_row {
     int got;
-    double v[4];
+    double v[2];
 } first_row;
 
 static int keep_first(void *u, double t, const double *v, int side)
@@ -572,7 +573,7 @@ static int keep_first(void *u, double t, const double *v, int side)
     first_row *f = u;
     (void)t, (void)side;
     if (!f->got) {
-        memcpy(f->v, v, sizeof f->v);
+        memcpy(f->v, v, 2 * sizeof *v);
         f->got = 1;
     }
     return 0;
