@@ -364,20 +364,30 @@ PTI_INLINE pti_clutch_state pti_clutch_state_at(double w_in, double w_idle, doub
 
 /* ---- torque converter (converter.c) ----------------------------------------------------- */
 
-/* The characteristic at speed ratio sr: capacity factor k (rad/s / sqrt(N m)) and torque ratio,
- * linear between the table's points and held beyond its ends. */
-PTI_INLINE void pti_converter_at(const pt_transmission_def *t, double sr, double *k, double *tr)
+/* The characteristic of a table (n speed ratios x, capacity factors kf, torque ratios trt) at
+ * speed ratio sr: capacity factor k (rad/s / sqrt(N m)) and torque ratio, linear between the
+ * table's points and held beyond its ends. */
+/* The characteristic inside its interval [x[lo], x[lo + 1]) (x[lo] <= sr < x[lo + 1]). */
+PTI_INLINE void pti_converter_at_interval(const double *x, const double *kf, const double *trt, int lo, double sr,
+                                          double *k, double *tr)
 {
-    const double *x = t->converter_speed_ratio;
-    int n = t->n_converter_speed_ratios;
+    int hi = lo + 1;
+    double u = (sr - x[lo]) / (x[hi] - x[lo]);
+    *k = kf[lo] + u * (kf[hi] - kf[lo]);
+    *tr = trt[lo] + u * (trt[hi] - trt[lo]);
+}
+
+PTI_INLINE void pti_converter_at_table(const double *x, const double *kf, const double *trt, int n, double sr,
+                                       double *k, double *tr)
+{
     if (sr <= x[0]) {
-        *k = t->converter_capacity_factor[0];
-        *tr = t->converter_torque_ratio[0];
+        *k = kf[0];
+        *tr = trt[0];
         return;
     }
     if (sr >= x[n - 1]) {
-        *k = t->converter_capacity_factor[n - 1];
-        *tr = t->converter_torque_ratio[n - 1];
+        *k = kf[n - 1];
+        *tr = trt[n - 1];
         return;
     }
     int lo = 0, hi = n - 1;
@@ -385,9 +395,51 @@ PTI_INLINE void pti_converter_at(const pt_transmission_def *t, double sr, double
         int mid = (lo + hi) / 2;
         if (x[mid] <= sr) lo = mid; else hi = mid;
     }
-    double u = (sr - x[lo]) / (x[hi] - x[lo]);
-    *k = t->converter_capacity_factor[lo] + u * (t->converter_capacity_factor[hi] - t->converter_capacity_factor[lo]);
-    *tr = t->converter_torque_ratio[lo] + u * (t->converter_torque_ratio[hi] - t->converter_torque_ratio[lo]);
+    pti_converter_at_interval(x, kf, trt, lo, sr, k, tr);
+}
+
+/* The characteristic of the vehicle's converter at speed ratio sr (pti_converter_at_table). */
+PTI_INLINE void pti_converter_at(const pt_transmission_def *t, double sr, double *k, double *tr)
+{
+    pti_converter_at_table(t->converter_speed_ratio, t->converter_capacity_factor, t->converter_torque_ratio,
+                           t->n_converter_speed_ratios, sr, k, tr);
+}
+
+/* The converter's torques at pump speed w_p and turbine speed w_t (the dynamic law of the
+ * mechanics engine's torque_converter element; the same characteristic as every other use):
+ *   drive (w_p >= w_t, w_p > 0): sr = w_t / w_p, the pump absorbs T_p = (w_p / K(sr))^2 and the
+ *     turbine receives T_t = TR(sr) T_p (the stator's reaction goes to the housing);
+ *   overrun (w_t > w_p, w_t > 0): the fluid coupling with the roles swapped (as
+ *     pti_converter_from_turbine): |T| = (w_t / K(w_p / w_t))^2 brakes the turbine and drives
+ *     the pump, TR = 1;
+ *   from the table's last speed ratio below 1, x_c (the last point, or the one before it when
+ *     the table ends at sr = 1), the torque falls linearly in sr to 0 at sr = 1, so the law is
+ *     continuous through the coupling point w_p = w_t, where no fluid circulates (an assumption:
+ *     a table's point at sr = 1 only pads it, as ADVISOR's does, and the steady-state inversion
+ *     of the cycle run never goes beyond the table's end). n >= 2, x[n - 1] <= 1.
+ * t_pump_nm is the torque the pump absorbs (> 0 in drive: it loads the engine), t_turbine_nm the
+ * torque delivered to the turbine (> 0 drives it); loss = T_p w_p - T_t w_t >= 0. Neither speed
+ * turning forward: no torque. */
+PTI_INLINE void pti_converter_torques(const double *x, const double *kf, const double *trt, int n, double w_p,
+                                      double w_t, double *t_pump_nm, double *t_turbine_nm)
+{
+    double fast = w_p >= w_t ? w_p : w_t, slow = w_p >= w_t ? w_t : w_p;
+    if (!(fast > 0.0)) {
+        *t_pump_nm = *t_turbine_nm = 0.0;
+        return;
+    }
+    double sr = slow / fast, k, tr;
+    pti_converter_at_table(x, kf, trt, n, sr, &k, &tr);
+    double q = fast / k, torque = q * q;
+    double x_c = x[n - 1] < 1.0 ? x[n - 1] : x[n - 2];
+    if (sr > x_c) torque *= (1.0 - sr) / (1.0 - x_c);
+    if (w_p >= w_t) {
+        *t_pump_nm = torque;
+        *t_turbine_nm = tr * torque;
+    } else {
+        *t_pump_nm = -torque;
+        *t_turbine_nm = -torque;
+    }
 }
 
 /* The output-side capacity factor w_t / sqrt(T_t) = K sr / sqrt(TR) at speed ratio sr (drive);
@@ -417,19 +469,21 @@ PTI_INLINE double pti_converter_kout_at(const pt_transmission_def *t, int i)
  * method from the point where kout, taken linear between the two points, meets the target, kept
  * inside the shrinking bracket (a step leaving it bisects), stopped when a step is
  * below 1e-13 of sr, after which (quadratic convergence) sr is correct to rounding. */
-PTI_INLINE double pti_converter_invert(const pt_transmission_def *t, double target, int overrun)
+PTI_INLINE double pti_converter_invert(const pt_transmission_def *t, double target, int overrun, int *interval)
 {
     const double *x = t->converter_speed_ratio, *kf = t->converter_capacity_factor, *trt = t->converter_torque_ratio;
     int lo = 0, hi = t->n_converter_speed_ratios - 1;
     double t2 = target * target;
     /* drive compares kout^2 = (K x)^2 / TR with target^2 (no root, no division) */
 #define PTI_CONV_BELOW(i) (overrun ? kf[i] < target : (kf[i] * x[i]) * (kf[i] * x[i]) < t2 * trt[i])
+    *interval = -1;
     if (!PTI_CONV_BELOW(0)) return x[0];
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
         if (PTI_CONV_BELOW(mid)) lo = mid; else hi = mid;
     }
 #undef PTI_CONV_BELOW
+    *interval = lo;
     double h = x[hi] - x[lo], kk = (kf[hi] - kf[lo]) / h;
     if (overrun) {
         double u = (target - kf[lo]) / kk;
@@ -471,13 +525,21 @@ PTI_INLINE double pti_converter_from_turbine(const pt_transmission_def *t, doubl
     if (w_t < 0.0) w_t = 0.0;
     if (t_t > 0.0) {
         double sr;
+        int lo = -1;
         if (w_t == 0.0) {
             sr = t->converter_speed_ratio[0];
         } else {
             double target = w_t / sqrt(t_t);
-            sr = target >= pti_converter_kout_at(t, n - 1) ? sr_end : pti_converter_invert(t, target, 0);
+            sr = target >= pti_converter_kout_at(t, n - 1) ? sr_end : pti_converter_invert(t, target, 0, &lo);
         }
-        pti_converter_at(t, sr, &k, &tr);
+        /* the characteristic at the root: in the interval the inversion found when the root lies
+         * inside it (where pti_converter_at's search would find it: the same arithmetic), else
+         * by the search */
+        const double *x = t->converter_speed_ratio;
+        if (lo >= 0 && sr > x[0] && x[lo] <= sr && sr < x[lo + 1])
+            pti_converter_at_interval(x, t->converter_capacity_factor, t->converter_torque_ratio, lo, sr, &k, &tr);
+        else
+            pti_converter_at(t, sr, &k, &tr);
         *t_p = t_t / tr;
         *w_p = sr > 0.0 ? w_t / sr : k * sqrt(*t_p);
         return sr;
@@ -489,7 +551,8 @@ PTI_INLINE double pti_converter_from_turbine(const pt_transmission_def *t, doubl
     }
     double target = w_t / sqrt(-t_t);
     pti_converter_at(t, sr_end, &k, &tr);
-    double sr = target >= k ? sr_end : pti_converter_invert(t, target, 1);
+    int lo;
+    double sr = target >= k ? sr_end : pti_converter_invert(t, target, 1, &lo);
     *t_p = t_t;
     *w_p = w_t * sr;
     return sr;
