@@ -161,4 +161,31 @@ void cli_outputs_fail_at(int k);
 /* 1 when stderr is a terminal (progress output is shown only then). */
 int cli_stderr_is_tty(void);
 
+/* ---- capture: a command run inside another one (ptsim report) -------------------------
+ *
+ * Between cli_capture_begin and cli_capture_end, a command's outputs go to the capture
+ * instead: cli_print_json and cli_emit_json keep the result object (what --json prints),
+ * cli_write_plot keeps each figure as SVG text (pt_plot_svg, the drawing of name.svg), and
+ * cli_write_output drops its text (CSV, summary.json); nothing is printed or written. With
+ * quiet, the messages of cli_report, cli_fail, cli_usage_error and cli_out_of_memory are kept
+ * (the first one) instead of printed, for the caller to print or to show; warnings a command
+ * prints itself still reach stderr. */
+#define CLI_CAPTURE_MAX_FIGS 12
+typedef struct cli_capture {
+    cJSON *result; /* the result object; owned by the capture */
+    int n_figs;
+    char fig_name[CLI_CAPTURE_MAX_FIGS][64];
+    pt_strbuf fig_svg[CLI_CAPTURE_MAX_FIGS];
+    int quiet;
+    char message[2048]; /* the first message reported (quiet), "" when none */
+    int out_of_memory;  /* an allocation failed (reported as such) */
+} cli_capture;
+
+void cli_capture_begin(cli_capture *cap, int quiet);
+void cli_capture_end(void);
+/* The SVG text of the captured figure name; NULL when there is none. */
+const pt_strbuf *cli_capture_figure(const cli_capture *cap, const char *name);
+/* Frees what the capture holds (the result, the figures); cap may be reused after it. */
+void cli_capture_free(cli_capture *cap);
+
 #endif

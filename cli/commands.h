@@ -24,6 +24,7 @@ int cmd_hybrid(int argc, char **argv);
 int cmd_driveline(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_optimize(int argc, char **argv);
+int cmd_report(int argc, char **argv);
 /* loads a sweep spec and its base (cli/cmd_sweep.c); reports and returns CLI_BAD_INPUT */
 struct pt_sweep_spec;
 struct pt_sweep_base;
@@ -50,6 +51,7 @@ int cli_sweep_load(const char *spec_path, struct pt_sweep_spec **spec, struct pt
     PT_CLI_COMMAND("hybrid", cmd_hybrid, "hybrids: DP optimum of reference problems, power-split device") \
     PT_CLI_COMMAND("driveline", cmd_driveline, "driveline dynamics of a vehicle: torsional modes, frequency response, tip-in") \
     PT_CLI_COMMAND("sweep", cmd_sweep, "design sweeps into SQLite: full factorial, Latin hypercube, Sobol; threads, MPI; Pareto") \
-    PT_CLI_COMMAND("optimize", cmd_optimize, "minimise an output over parameters (NLopt) subject to constraints on others")
+    PT_CLI_COMMAND("optimize", cmd_optimize, "minimise an output over parameters (NLopt) subject to constraints on others") \
+    PT_CLI_COMMAND("report", cmd_report, "one self-contained HTML page: vehicle, performance, cycles, maps, traces")
 
 #endif

@@ -13,6 +13,18 @@
  * summary.json beside the CSV and plots. */
 static const char *summary_dir;
 
+/* the capture of a command run inside another one (cli.h), NULL when none */
+static cli_capture *capture;
+
+/* a message line for the capture: kept (the first one) when it is quiet; returns 1 when kept,
+ * 0 when the caller prints it */
+static int capture_message(const char *prefix, const char *line)
+{
+    if (!capture || !capture->quiet) return 0;
+    if (!capture->message[0]) snprintf(capture->message, sizeof capture->message, "%s%s", prefix, line);
+    return 1;
+}
+
 static void print_help(const cli_command_info *info, const cli_option *opts, int n_opts, unsigned not_used)
 {
     printf("usage: ptsim %s %s\n\n%s\n\noptions:\n", info->name, info->synopsis, info->summary);
@@ -55,7 +67,8 @@ int cli_usage_error(const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
-    fprintf(stderr, "ptsim: %s\n", cli_esc(line)); /* the message quotes arguments: one harmless line */
+    if (!capture_message("ptsim: ", cli_esc(line)))
+        fprintf(stderr, "ptsim: %s\n", cli_esc(line)); /* the message quotes arguments: one harmless line */
     return CLI_BAD_INPUT;
 }
 
@@ -207,7 +220,9 @@ void cli_report(const pt_diag *diag)
 {
     char line[2048];
     pt_io_format_diag(diag, line, sizeof line);
-    fprintf(stderr, "%s%s\n", diag->file[0] ? "" : "ptsim: ", line); /* escaped by pt_io_format_diag */
+    if (capture && diag->status == PT_ERR_NO_MEMORY) capture->out_of_memory = 1;
+    if (!capture_message(diag->file[0] ? "" : "ptsim: ", line))
+        fprintf(stderr, "%s%s\n", diag->file[0] ? "" : "ptsim: ", line); /* escaped by pt_io_format_diag */
 }
 
 int cli_fail(const pt_diag *diag, int code)
@@ -218,7 +233,8 @@ int cli_fail(const pt_diag *diag, int code)
 
 int cli_out_of_memory(void)
 {
-    fprintf(stderr, "ptsim: out of memory\n");
+    if (capture) capture->out_of_memory = 1;
+    if (!capture_message("ptsim: ", "out of memory")) fprintf(stderr, "ptsim: out of memory\n");
     return CLI_RUN_FAILED;
 }
 
@@ -316,8 +332,21 @@ static int queue_summary(const char *text)
     return rc;
 }
 
+/* the result object into the capture */
+static int capture_result(cJSON *obj)
+{
+    if (json_alloc_failed || !obj) {
+        cJSON_Delete(obj);
+        return cli_out_of_memory();
+    }
+    cJSON_Delete(capture->result);
+    capture->result = obj;
+    return CLI_OK;
+}
+
 int cli_emit_json(cJSON *obj, const cli_common *c)
 {
+    if (capture) return capture_result(obj);
     if (c->json) return cli_print_json(obj);
     if (!c->out_dir) {
         cJSON_Delete(obj);
@@ -332,6 +361,7 @@ int cli_emit_json(cJSON *obj, const cli_common *c)
 
 int cli_print_json(cJSON *obj)
 {
+    if (capture) return capture_result(obj);
     char *text = json_text(obj);
     if (!text) return CLI_RUN_FAILED;
     int rc0 = queue_summary(text);
@@ -476,9 +506,11 @@ static pt_io_outset *output_set(const char *dir, int *rc)
 int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
 {
     if (text->failed) {
+        if (capture) return cli_out_of_memory();
         fprintf(stderr, "ptsim: out of memory while writing %s/%s\n", cli_esc(dir), cli_esc(name));
         return CLI_RUN_FAILED;
     }
+    if (capture) return CLI_OK; /* a captured command's files are not written */
     int rc;
     pt_io_outset *set = output_set(dir, &rc);
     if (!set) return rc;
@@ -488,8 +520,54 @@ int cli_write_output(const char *dir, const char *name, const pt_strbuf *text)
     return st == PT_OK ? CLI_OK : output_failed(&diag, st);
 }
 
+/* the figure as SVG text into the capture */
+static int capture_plot(const char *name, const pt_plot_spec *spec)
+{
+    if (capture->n_figs == CLI_CAPTURE_MAX_FIGS || strlen(name) >= sizeof capture->fig_name[0]) {
+        fprintf(stderr, "ptsim: internal error: too many figures to capture (%s)\n", cli_esc(name));
+        return CLI_RUN_FAILED;
+    }
+    pt_strbuf *sb = &capture->fig_svg[capture->n_figs];
+    pt_strbuf_init(sb);
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    if (pt_plot_svg(spec, sb, &diag) != PT_OK) {
+        pt_strbuf_free(sb);
+        snprintf(diag.file, sizeof diag.file, "%s.svg", name);
+        return cli_fail(&diag, CLI_RUN_FAILED);
+    }
+    snprintf(capture->fig_name[capture->n_figs], sizeof capture->fig_name[0], "%s", name);
+    capture->n_figs++;
+    return CLI_OK;
+}
+
+void cli_capture_begin(cli_capture *cap, int quiet)
+{
+    memset(cap, 0, sizeof *cap);
+    cap->quiet = quiet;
+    capture = cap;
+}
+
+void cli_capture_end(void) { capture = NULL; }
+
+const pt_strbuf *cli_capture_figure(const cli_capture *cap, const char *name)
+{
+    for (int k = 0; k < cap->n_figs; k++)
+        if (strcmp(cap->fig_name[k], name) == 0) return &cap->fig_svg[k];
+    return NULL;
+}
+
+void cli_capture_free(cli_capture *cap)
+{
+    cJSON_Delete(cap->result);
+    cap->result = NULL;
+    for (int k = 0; k < cap->n_figs; k++) pt_strbuf_free(&cap->fig_svg[k]);
+    cap->n_figs = 0;
+}
+
 int cli_write_plot(const char *dir, const char *name, const pt_plot_spec *spec)
 {
+    if (capture) return capture_plot(name, spec);
     int rc;
     pt_io_outset *set = output_set(dir, &rc);
     if (!set) return rc;

@@ -140,3 +140,6 @@ set(PT_APP_SOURCES
   ${PROJECT_SOURCE_DIR}/src/app/sweep_db.c)
 # the MPI module ptsim loads only under mpirun / srun (docs/sweeps.md, "Clusters")
 set(PT_MPI_MODULE_SOURCES ${PROJECT_SOURCE_DIR}/src/app/sweep_mpi.c)
+# ptsim report: one HTML page of the analyses
+list(APPEND PT_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/io/report_html.c)
+list(APPEND PT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_report.c)

@@ -66,6 +66,11 @@ PT_API pt_status pt_plot_add(pt_io_outset *set, const char *name, const pt_plot_
  * pt_plot_add, and PT_ERR_IO when dir cannot be created or a rename fails. */
 PT_API pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *spec, pt_diag *diag);
 
+/* Appends the figure as SVG text to out (the same drawing pt_plot_add writes to name.svg):
+ * for a page that inlines its figures. Errors as pt_plot_add; PT_ERR_NO_MEMORY also when out
+ * could not grow (out->failed set). */
+PT_API pt_status pt_plot_svg(const pt_plot_spec *spec, pt_strbuf *out, pt_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

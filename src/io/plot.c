@@ -469,3 +469,24 @@ pt_status pt_plot_write(const char *dir, const char *name, const pt_plot_spec *s
     pt_io_outset_destroy(set);
     return st;
 }
+
+/* ---- a second sink: the SVG text in memory (ptsim report inlines it in its page) ---------- */
+
+pt_status pt_plot_svg(const pt_plot_spec *spec, pt_strbuf *out, pt_diag *diag)
+{
+    if (!spec || (spec->n_series <= 0 && !spec->contour))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "plot", "nothing to plot", NULL);
+    char *data;
+    size_t size;
+    pt_status st = pti_plot_render(spec, "svg", NULL, &data, &size, diag);
+    if (st != PT_OK) return st;
+    size_t before = out->len;
+    for (size_t at = 0; at < size && !out->failed; at += 1u << 30) /* %.*s takes an int */
+        pt_strbuf_printf(out, "%.*s", (int)(size - at < (1u << 30) ? size - at : (1u << 30)), data + at);
+    free(data); /* open_memstream's buffer: the C library's free */
+    if (out->failed || out->len != before + size) {
+        out->failed = 1;
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, "plot", NULL, NULL);
+    }
+    return PT_OK;
+}
