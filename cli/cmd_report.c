@@ -207,11 +207,10 @@ static int figure_row(pt_strbuf *sb, report *r, cli_capture *const caps[REPORT_M
             pt_report_figure_missing(sb, text);
             continue;
         }
-        snprintf(text, sizeof text, "%s: %s%s", r->v[i].header,
-                 name                                 ? ""
-                 : strcmp(own, "run_bsfc_map") == 0 ? "engine "
-                                                     : "motor ",
-                 caption);
+        if (!name)
+            caption = strcmp(own, "run_bsfc_map") == 0 ? "engine operating points on the BSFC map"
+                                                       : "motor operating points on the efficiency map";
+        snprintf(text, sizeof text, "%s: %s", r->v[i].header, caption);
         pt_diag diag;
         pt_diag_clear(&diag);
         if (pt_report_figure(sb, r->n_figures++, svg->data, svg->len, text, &diag) != PT_OK) return cli_fail(&diag, CLI_RUN_FAILED);
@@ -352,7 +351,7 @@ static int build_page(pt_strbuf *sb, report *r, cJSON *notes)
     cycle_table(sb, r);
     /* one heading per cycle, the vehicles side by side below it */
     static const char *const run_figs[3][2] = {{"run_energy", "energy breakdown"},
-                                               {NULL, "operating points on the map"}, /* figure_row: either map */
+                                               {NULL, NULL}, /* figure_row: the engine's or the motor's map */
                                                {"run_speed", "target and achieved speed"}};
     for (int s = 0; s < 3 && !rc; s++) {
         pt_report_section(sb, ids[3 + s], titles[3 + s]);

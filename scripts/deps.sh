@@ -8,7 +8,7 @@ what=${1:-build}
 build_pkgs="build-essential cmake pkg-config libyaml-dev libcsv-dev libcjson-dev libsundials-dev \
 liblapacke-dev libopenblas-dev libnlopt-dev libplplot-dev plplot-driver-cairo python3 \
 libsqlite3-dev libgsl-dev libopenmpi-dev openmpi-bin"
-test_pkgs="libcmocka-dev python3 graphviz"
+test_pkgs="libcmocka-dev python3 graphviz chromium"
 fuzz_pkgs="clang libclang-rt-14-dev"
 bench_pkgs=""
 

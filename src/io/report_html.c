@@ -243,8 +243,8 @@ pt_status pt_report_figure(pt_strbuf *sb, int index, const char *svg, size_t n, 
             while (p < end && (*p == '\n' || *p == ' ' || *p == '\t' || *p == '\r')) p++;
             pt_strbuf_append(sb, " ");
             run = p;
-        } else if (at(p, end, " id=\"") || at(p, end, "url(#")) {
-            p += 5; /* both markers are 5 characters long */
+        } else if ((p > svg && (p[-1] == ' ' || p[-1] == '\n') && at(p, end, "id=\"")) || at(p, end, "url(#")) {
+            p += *p == 'i' ? 4 : 5; /* past id=" or url(# */
             pt_strbuf_printf(sb, "%.*sf%d-", (int)(p - run), run, index);
             run = p;
         } else {
