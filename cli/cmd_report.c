@@ -132,14 +132,14 @@ static double json_number(const cJSON *item)
 }
 
 /* the text of item: a number with decimals (times scale, when not 0), a string, numbers of an
- * array joined; REPORT_NONE for null or a missing item */
+ * array joined; REPORT_NONE for null, an empty array or a missing item */
 static void cell_text(const cJSON *item, int decimals, double scale, char *buf, size_t cap)
 {
     if (cJSON_IsString(item)) {
         snprintf(buf, cap, "%s", item->valuestring);
         return;
     }
-    if (cJSON_IsArray(item)) {
+    if (cJSON_IsArray(item) && item->child) {
         size_t used = 0;
         buf[0] = '\0';
         for (const cJSON *e = item->child; e && used + 1 < cap; e = e->next) {

@@ -55,7 +55,7 @@ def tolerance(text):
 
 def shown_matches(text, value, scale):
     """1 when a cell's text shows value (a JSON number, string, list or None) at scale"""
-    if value is None:
+    if value is None or value == []:
         return text == NONE
     if isinstance(value, str):
         return text == value
