@@ -25,27 +25,43 @@
 #include <stdio.h>
 #include <string.h>
 
+/* s with each character that rep replaces written as its replacement */
+static void put_replaced(pt_strbuf *sb, const char *s, const char *(*rep)(char))
+{
+    const char *run = s;
+    for (const char *p = s;; p++) {
+        const char *r = *p ? rep(*p) : NULL;
+        if (!r && *p) continue;
+        if (p > run) pt_strbuf_printf(sb, "%.*s", (int)(p - run), run);
+        if (!*p) return;
+        pt_strbuf_append(sb, r);
+        run = p + 1;
+    }
+}
+
+static const char *html_entity(char c)
+{
+    switch (c) {
+    case '&': return "&amp;";
+    case '<': return "&lt;";
+    case '>': return "&gt;";
+    case '"': return "&quot;";
+    case '\'': return "&#39;";
+    default: return NULL;
+    }
+}
+
+/* in JSON, < > & occur only inside strings, where \u escapes mean the same characters: the HTML
+ * parser then never meets a "</script" or "<!--" in the data block */
+static const char *json_escape(char c)
+{
+    return c == '<' ? "\\u003c" : c == '>' ? "\\u003e" : c == '&' ? "\\u0026" : NULL;
+}
+
 /* text as HTML character data or a quoted attribute value */
 static void put_text(pt_strbuf *sb, const char *s)
 {
-    if (!s) return;
-    const char *run = s;
-    for (const char *p = s;; p++) {
-        const char *rep = NULL;
-        switch (*p) {
-        case '&': rep = "&amp;"; break;
-        case '<': rep = "&lt;"; break;
-        case '>': rep = "&gt;"; break;
-        case '"': rep = "&quot;"; break;
-        case '\'': rep = "&#39;"; break;
-        default: break;
-        }
-        if (!rep && *p) continue;
-        if (p > run) pt_strbuf_printf(sb, "%.*s", (int)(p - run), run);
-        if (!*p) return;
-        pt_strbuf_append(sb, rep);
-        run = p + 1;
-    }
+    if (s) put_replaced(sb, s, html_entity);
 }
 
 static const char style_sheet[] =
@@ -273,17 +289,6 @@ void pt_report_end(pt_strbuf *sb, const char *data_json)
 {
     if (section_open(sb)) pt_strbuf_append(sb, "</section>\n");
     pt_strbuf_append(sb, "</main>\n<script type=\"application/json\" id=\"ptsim-data\">");
-    /* in JSON, < > & occur only inside strings, where \u escapes mean the same characters; the
-     * HTML parser then never sees a "</script" or "<!--" in the block */
-    const char *s = data_json ? data_json : "null";
-    const char *run = s;
-    for (const char *p = s;; p++) {
-        const char *rep = *p == '<' ? "\\u003c" : *p == '>' ? "\\u003e" : *p == '&' ? "\\u0026" : NULL;
-        if (!rep && *p) continue;
-        if (p > run) pt_strbuf_printf(sb, "%.*s", (int)(p - run), run);
-        if (!*p) break;
-        pt_strbuf_append(sb, rep);
-        run = p + 1;
-    }
+    put_replaced(sb, data_json ? data_json : "null", json_escape);
     pt_strbuf_append(sb, "</script>\n<pre id=\"ptsim-selfcheck\" hidden></pre>\n</body>\n</html>\n");
 }

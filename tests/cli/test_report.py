@@ -136,6 +136,18 @@ t.check(rc == 0, f"compare bev and hybrid: exit 0 (got {rc}: {se})")
 if rc == 0:
     check_page("compare bev/hybrid", out, [veh("bev_compact"), veh("prius_hybrid")], ["hwfet"], expect_perf=[True, False])
 
+# 4b. a name with markup in it: shown as text, and the data block still holds it exactly
+out = os.path.join(tmp, "markup")
+name = 'A </script><img src=x> & "q"'
+rc, so, se = run(env, "report", veh("compact_gasoline"), "--cycles", "udds", "--set", "name=" + name, "--out", out)
+t.check(rc == 0, f"markup in the name: exit 0 (got {rc}: {se})")
+if rc == 0:
+    text = check_page("markup", out, [veh("compact_gasoline")], ["udds"], sets=["name=" + name])
+    if text:
+        t.check(rp.page_data(text)["vehicles"][0]["check"]["name"] == name, "markup: the data block holds the name")
+        t.check("<img" not in text and "A &lt;/script&gt;&lt;img src=x&gt; &amp; &quot;q&quot;" in text,
+                "markup: the name is escaped where it is shown")
+
 # 5. bad input: one line on stderr, exit 2, no page; a page already there stays as it was
 bad_yaml = os.path.join(tmp, "bad.yaml")
 with open(bad_yaml, "w") as f:
