@@ -17,9 +17,12 @@ CELL_RE = re.compile(r'<t[hd][^>]*?data-key="([^"]+)"(?: data-scale="([^"]+)")?>
 
 
 def page_data(text):
-    """the page's embedded data block, parsed"""
+    """the page's embedded data block, parsed; None when there is none or it does not parse"""
     m = DATA_RE.search(text)
-    return json.loads(m.group(1)) if m else None
+    try:
+        return json.loads(m.group(1)) if m else None
+    except ValueError:
+        return None
 
 
 # the factor from a JSON number to the number shown (W shown as kW, kWh/km as kWh/100 km); 1 else
