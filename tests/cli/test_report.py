@@ -179,5 +179,26 @@ rc, so, se = run(env, "report", veh("compact_gasoline"), "--cycles", "nosuchcycl
 t.check(rc == 2 and open(os.path.join(out, "index.html")).read() == "old page\n", "a failed report leaves the old page")
 t.check(sorted(os.listdir(out)) == ["index.html"], f"a failed report leaves no temporary ({os.listdir(out)})")
 
+# 6. allocation failures (the PTSIM_FAIL_ALLOC hook, docs/testing.md): the k-th allocation refused,
+# for k growing by about a third each time until the report no longer reaches it. Every failing
+# run exits 1 with one line and writes no page. (tests/cli/test_alloc_fail.py sweeps every k of
+# the commands the report runs; the report's own allocations are few, so a sample suffices.)
+short = os.path.join(tmp, "short.csv")
+with open(short, "w") as f:
+    f.write("time_s,speed_kmh\n" + "".join(f"{i},{v}\n" for i, v in enumerate([0, 8, 20, 30, 35, 30, 18, 6, 0])))
+k, reached, failed_runs = 1, True, []
+while k < 200000:
+    out = os.path.join(tmp, f"alloc_{k}")
+    env_k = dict(env, PTSIM_FAIL_ALLOC=str(k))
+    rc, so, se = run(env_k, "report", veh("compact_gasoline"), "--cycles", short, "--out", out)
+    if rc == 0:
+        break
+    lines = [l for l in se.splitlines() if "warning:" not in l]
+    if not (rc == 1 and len(lines) == 1 and "test hook" not in se and not os.path.exists(os.path.join(out, "index.html"))):
+        failed_runs.append((k, rc, se.strip()[:300]))
+    k = max(k + 1, int(k * 1.35))
+t.check(rc == 0 and k > 100, f"allocation failures: the sweep ends in a report that succeeds (k = {k}, exit {rc})")
+t.check(not failed_runs, f"allocation failures: exit 1, one line, no page (not: {failed_runs[:3]})")
+
 shutil.rmtree(tmp)
 sys.exit(t.summary())
