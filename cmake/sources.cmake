@@ -147,3 +147,6 @@ list(APPEND PT_CORE_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/hybrid/sizing.c)
 list(APPEND PT_APP_SOURCES ${PROJECT_SOURCE_DIR}/src/app/hybrid_size_opt.c)
 list(APPEND PT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_hybrid_size.c)
+# ptsim report: one HTML page of the analyses
+list(APPEND PT_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/io/report_html.c)
+list(APPEND PT_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_report.c)
