@@ -109,11 +109,11 @@ rc, so, se = run(env, "report", veh("prius_hybrid"), "--out", out, "--cycles", "
 t.check(rc == 0, f"hybrid: exit 0 (got {rc}: {se})")
 if rc == 0:
     j = json.loads(so)
-    t.check(len(j["notes"]) == 1 and "performance not computed" in j["notes"][0], f"hybrid: one note ({j['notes']})")
-    text = check_page("hybrid", out, [veh("prius_hybrid")], ["udds"], expect_perf=[False])
+    # ptsim perf drives hybrids (boost mode by default): the page has their performance, no note
+    t.check(len(j["notes"]) == 0, f"hybrid: no note ({j['notes']})")
+    text = check_page("hybrid", out, [veh("prius_hybrid")], ["udds"], expect_perf=[True])
     if text:
         t.check("battery state of charge and power" in text, "hybrid: the SOC trace")
-        t.check('class="note"' in text, "hybrid: a notice in the performance section")
 
 # 4. two vehicles: --set changes the first only
 out = os.path.join(tmp, "cmp")
@@ -134,7 +134,7 @@ out = os.path.join(tmp, "cmp2")
 rc, so, se = run(env, "report", veh("bev_compact"), "--compare", veh("prius_hybrid"), "--cycles", "hwfet", "--out", out)
 t.check(rc == 0, f"compare bev and hybrid: exit 0 (got {rc}: {se})")
 if rc == 0:
-    check_page("compare bev/hybrid", out, [veh("bev_compact"), veh("prius_hybrid")], ["hwfet"], expect_perf=[True, False])
+    check_page("compare bev/hybrid", out, [veh("bev_compact"), veh("prius_hybrid")], ["hwfet"], expect_perf=[True, True])
 
 # 4b. a name with markup in it: shown as text, and the data block still holds it exactly
 out = os.path.join(tmp, "markup")

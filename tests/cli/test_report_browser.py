@@ -58,9 +58,9 @@ if t.check(m is not None and m.group(1).strip(), "the self-check ran on load (it
     t.check(sc["errors"] == [], f"no script error or console.error (got {sc['errors'][:3]})")
     t.check(sc["data"] is True, "the data block parses in the browser")
     figs = sc["figures"]
-    # the car: 3 performance figures, per cycle energy, BSFC map, speed; the hybrid: no performance
-    # figures, per cycle energy, BSFC map, speed, battery
-    t.check(len(figs) == n_svg == 3 + 3 * len(cycles) + 4 * len(cycles), f"every svg element measured ({len(figs)} of {n_svg})")
+    # each vehicle: 3 performance figures; per cycle the car has energy, BSFC map and speed, the
+    # hybrid also its battery
+    t.check(len(figs) == n_svg == 3 + 3 * len(cycles) + 3 + 4 * len(cycles), f"every svg element measured ({len(figs)} of {n_svg})")
     small = [(i, w, h) for i, (w, h) in enumerate(figs) if not (w > 100 and h > 100)]
     t.check(not small, f"every figure rendered with a size (not: {small[:5]})")
     # the numbers shown in the browser are the CLI's
@@ -74,8 +74,8 @@ if t.check(m is not None and m.group(1).strip(), "the self-check ran on load (it
         bad = [(k, shown, rp.cli_value(objs, k, runs)) for k, shown in cells
                if not rp.shown_matches(shown, rp.cli_value(objs, k, runs), scales.get(k, 0.0))]
         t.check(not bad, f"cells shown that are not the CLI's number ({runs}): {bad[:5]}")
-    t.check(objs[1]["perf"] is None and "performance not computed" in r.stdout,
-            "the hybrid's performance section says perf refused it")
+    t.check(objs[1]["perf"] is not None and "performance not computed" not in r.stdout,
+            "the hybrid's performance section has perf's figures")
 
 shot = os.path.join(os.path.dirname(exe), "report-screenshot.png")
 if os.path.exists(shot):
