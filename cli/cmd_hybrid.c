@@ -1,7 +1,9 @@
 /* cmd_hybrid.c - `ptsim hybrid SUBCOMMAND`: hybrid-vehicle tools.
  *
  *   dp   the global optimum of a reference energy-management problem by dynamic programming
- *        (the solver of pt_dp.h, the problems of pt_dp_hev.h read by pt_dp_io.h);
+ *        (the solver of pt_dp.h, the problems of pt_dp_hev.h read by pt_dp_io.h), or of a hybrid
+ *        vehicle of ptsim's own model over a cycle (cmd_hybrid_own.c);
+ *   compare  every controller of a hybrid over a cycle (cmd_hybrid_own.c);
  *   psd  the power-split device: a simple planetary (engine on the carrier, MG1 on the sun,
  *        the ring to the wheels, MG2 on the ring, optionally through a reduction), solved by the
  *        epicyclic Willis solver of pt_gears.h.
@@ -10,6 +12,7 @@
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "cli.h"
+#include "cmd_hybrid_run.h"
 #include "commands.h"
 #include "pt/pt_dp.h"
 #include "pt/pt_dp_io.h"
@@ -99,38 +102,60 @@ static int hybrid_dp(int argc, char **argv)
         {"--problem", OPT_STRING, &problem, "NAME|DIR", "dpm-jn1015, dynaprog-udds, or a problem folder", NULL},
         {"--data-dir", OPT_STRING, &data_dir, "DIR", "where the named problems' folders are (default data/hev_dp)", NULL},
         {"--soc-points", OPT_INT, &soc_points, "N", "SOC grid points (default: the problem's)", NULL},
-        {"--split-points", OPT_INT, &split_points, "M", "torque-split grid points on [-1, 1] (default: the problem's)", NULL},
+        {"--split-points", OPT_INT, &split_points, "M",
+         "torque-split grid points on [-1, 1] (default: the problem's); a vehicle: engine-power levels (default 14)", NULL},
         {"--soc-final-window", OPT_STRING, &window, "A:B", "final SOC window (default: the problem's)", NULL},
         {"--method", OPT_STRING, &method_s, "boundary-line|penalty", "final-state constraint (default boundary-line)", NULL},
         {"--threads", OPT_INT, &threads, "T", "worker threads over the SOC grid (default 1)", NULL},
-        {"--cycle", OPT_STRING, &cycle, "C", "with VEHICLE.yaml (not available yet)", NULL},
+        {"--cycle", OPT_STRING, &cycle, "C", "with VEHICLE.yaml: the driving cycle (a built-in name or a CSV file)", NULL},
     };
     static const cli_command_info info = {
         "hybrid dp",
-        "--problem dpm-jn1015|dynaprog-udds|DIR [--soc-points N] [--split-points M]\n"
-        "       [--soc-final-window A:B] [--method boundary-line|penalty] [--threads T] [--json] [--out DIR]",
-        "The fuel-optimal energy management of a reference parallel hybrid by dynamic programming over\n"
-        "SOC: problem A (DPM's parallel HEV on the Japanese 10-15 mode, control: torque split) or B\n"
-        "(DynaProg's p2 HEV on UDDS, controls: gear x split), each exactly as its toolbox formulates it.",
+        "--problem dpm-jn1015|dynaprog-udds|DIR | VEHICLE.yaml --cycle C [--soc-points N]\n"
+        "       [--split-points M] [--soc-final-window A:B] [--method boundary-line|penalty] [--threads T]\n"
+        "       [--json] [--out DIR]",
+        "The fuel-optimal energy management of a hybrid by dynamic programming over SOC: a reference\n"
+        "problem - A (DPM's parallel HEV on the Japanese 10-15 mode, control: torque split) or B\n"
+        "(DynaProg's p2 HEV on UDDS, controls: gear x split), each exactly as its toolbox formulates it -\n"
+        "or a hybrid vehicle file of ptsim's own model over a cycle.",
         "The SOC grid, the split grid and the final window default to the problem's own. The final SOC\n"
         "constraint is met by the boundary-line method, or by a terminal penalty (the toolbox's MyInf or\n"
         "rift) with plain interpolation. The forward pass re-minimises at the actual SOC. solve_s is the\n"
         "wall time of the solve (control records, boundary lines, backward and forward pass).\n"
-        "--out DIR writes dp_trajectory.csv and the SOC plot dp_soc.svg/.png. A vehicle file of ptsim's\n"
-        "own hybrid model (VEHICLE.yaml --cycle C) is not available yet: give --problem.\n"
+        "--out DIR writes dp_trajectory.csv and the SOC plot dp_soc.svg/.png.\n"
+        "A vehicle: stages are the cycle's intervals, the controls engine off or on at M engine powers from\n"
+        "0 to peak and at the power follower's demand (x the gear for a parallel hybrid), the stage cost\n"
+        "the fuel of the hybrid step the cycle run uses; SOC grid over battery.soc_min .. soc_max (default\n"
+        "61 points); final window within hybrid.controller.soc_tolerance of the start (a plug-in: at least\n"
+        "soc_target). The optimum is replayed through the normal run (JSON 'run': the keys of\n"
+        "'ptsim run --json'; soc_corrected_fuel_l_per_100km is the replay's).\n"
         "See docs/hybrids-dp.md.",
         0, 1};
     cli_common c;
     int rc = cli_parse_using(argc, argv, &info, opts, (int)(sizeof opts / sizeof opts[0]), CLI_NO_SET, &c);
     if (rc) return rc == CLI_HELP_SHOWN ? CLI_OK : rc;
-    if (c.n_positional > 0 || cycle)
-        return cli_usage_error("hybrid dp: ptsim's own hybrid vehicle model is not available to DP yet; give --problem "
-                               "dpm-jn1015 or --problem dynaprog-udds");
-    if (!problem) return cli_usage_error("hybrid dp: --problem is required (dpm-jn1015, dynaprog-udds or a folder)");
+    if (c.n_positional > 0 && problem) return cli_usage_error("hybrid dp: give either VEHICLE.yaml --cycle C or --problem");
+    if (c.n_positional > 0 && !cycle) return cli_usage_error("hybrid dp: VEHICLE.yaml needs --cycle C");
+    if (cycle && c.n_positional == 0) return cli_usage_error("hybrid dp: --cycle needs VEHICLE.yaml");
+    if (!problem && c.n_positional == 0)
+        return cli_usage_error("hybrid dp: --problem (dpm-jn1015, dynaprog-udds or a folder) or VEHICLE.yaml --cycle C "
+                               "is required");
     pt_dp_method method;
     if (strcmp(method_s, "boundary-line") == 0) method = PT_DP_BOUNDARY_LINE;
     else if (strcmp(method_s, "penalty") == 0) method = PT_DP_PENALTY;
     else return cli_usage_error("--method: unknown method (got '%s', expected boundary-line or penalty)", cli_esc(method_s));
+    if (c.n_positional > 0) {
+        double wlo = (double)NAN, whi = (double)NAN;
+        if (window && !parse_window(window, &wlo, &whi))
+            return cli_usage_error("--soc-final-window: expected A:B with A <= B (got '%s')", cli_esc(window));
+        if (soc_points != 0 && (soc_points < 2 || soc_points > 100000))
+            return cli_usage_error("--soc-points: out of range (got %d, expected 2 to 100000)", soc_points);
+        if (split_points != 0 && (split_points < 1 || split_points > 10000))
+            return cli_usage_error("--split-points: out of range (got %d, expected 1 to 10000)", split_points);
+        if (threads < 1 || threads > 64)
+            return cli_usage_error("--threads: out of range (got %d, expected 1 to 64)", threads);
+        return cli_hybrid_dp_vehicle(c.positional[0], cycle, soc_points, split_points, wlo, whi, threads, method, &c);
+    }
     if (soc_points != 0 && (soc_points < 2 || soc_points > 100000))
         return cli_usage_error("--soc-points: out of range (got %d, expected 2 to 100000)", soc_points);
     if (split_points != 0 && (split_points < 2 || split_points > 1001))
@@ -350,7 +375,8 @@ static const struct {
     int (*fn)(int, char **);
     const char *summary;
 } hybrid_subs[] = {
-    {"dp", hybrid_dp, "the DP optimum of a reference energy-management problem"},
+    {"dp", hybrid_dp, "the DP optimum of a reference problem or of a hybrid vehicle over a cycle"},
+    {"compare", cli_hybrid_compare, "every energy-management controller of a hybrid over a cycle"},
     {"psd", hybrid_psd, "power-split device: speeds, torque shares, power flows"},
 };
 
@@ -360,11 +386,11 @@ int cmd_hybrid(int argc, char **argv)
     if (argc < 1 || strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0) {
         FILE *f = argc < 1 ? stderr : stdout;
         fprintf(f, "usage: ptsim hybrid SUBCOMMAND ... [--json]\n\nHybrid-vehicle tools.\n\nsubcommands:\n");
-        for (int i = 0; i < n; i++) fprintf(f, "  %-6s %s\n", hybrid_subs[i].name, hybrid_subs[i].summary);
+        for (int i = 0; i < n; i++) fprintf(f, "  %-8s %s\n", hybrid_subs[i].name, hybrid_subs[i].summary);
         fprintf(f, "'ptsim hybrid SUBCOMMAND --help' describes each.\n");
         return argc < 1 ? CLI_BAD_INPUT : CLI_OK;
     }
     for (int i = 0; i < n; i++)
         if (strcmp(argv[0], hybrid_subs[i].name) == 0) return hybrid_subs[i].fn(argc - 1, argv + 1);
-    return cli_usage_error("hybrid: unknown subcommand '%s' (dp, psd)", cli_esc(argv[0]));
+    return cli_usage_error("hybrid: unknown subcommand '%s' (dp, compare, psd)", cli_esc(argv[0]));
 }

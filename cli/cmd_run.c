@@ -3,6 +3,7 @@
  * Physics lives in src/core/consumption and src/core/electric; this file parses options, prints
  * the summary, and writes the time series and plots. */
 #include "cli.h"
+#include "cmd_hybrid_run.h"
 #include "commands.h"
 #include "run_fastsim.h"
 #include "pt/pt_consumption.h"
@@ -476,6 +477,28 @@ static int drive_create(const pt_model *m, const pt_run_opts *o, pt_vehicle_doc 
     return CLI_OK;
 }
 
+int cli_run_load_cycle(const char *name, pt_series **s)
+{
+    return load_cycle(name, s);
+}
+
+int cli_run_drive_create(const pt_model *m, const pt_run_opts *o, pt_vehicle_doc *doc, pt_drive **d)
+{
+    return drive_create(m, o, doc, d);
+}
+
+void cli_run_hybrid_json(cJSON *o, const pt_run_summary *s, const pt_model *m)
+{
+    summary_json(o, s, 0, 1);
+    hybrid_json(o, s, m);
+}
+
+double cli_run_corrected_l_per_100km(const pt_run_summary *s, const pt_model *m)
+{
+    double km = s->distance_m / 1000.0, rho = pt_model_fuel_properties(m).density_kg_per_m3;
+    return km > 0.0 ? s->soc_corrected_fuel_kg / rho * 1e5 / km : (double)NAN;
+}
+
 static int run_once(const pt_drive *d, const pt_series *c, rec_buf *b, pt_run_summary *s)
 {
     pt_diag diag;
@@ -672,6 +695,9 @@ int cmd_run(int argc, char **argv)
         "Shift strategies: speed, engine_speed (default), load, economy, efcc, agc; 'compare' runs them all.\n"
         "A CVT follows the EFCC (economy strategies) or a load line (speed, engine_speed, load).\n"
         "--label runs UDDS and HWFET and reports unadjusted and adjusted label figures (55/45 combined).\n"
+        "Hybrids: --controller rules (default), ecms (equivalence factor searched for charge balance),\n"
+        "aecms (adaptive ECMS, a PI law on the SOC error) or dp (the DP optimum of the cycle, solved and\n"
+        "replayed; its grid as 'ptsim hybrid dp'); see docs/hybrids.md.\n"
         "See docs/consumption.md for the models and the JSON keys.",
         1, 1};
     const char *cycle = NULL, *method = "backward", *model = "native", *shift = "default", *fuel_model = "map";
@@ -696,7 +722,7 @@ int cmd_run(int argc, char **argv)
         {"--downshift-rpm", OPT_DOUBLE, &down_rpm, "RPM", "engine-speed strategy: downshift speed (default 1300 SI, 1150 CI)", NULL},
         {"--accessory-w", OPT_DOUBLE, &acc_w, "W", "accessory load (default engine.accessory_power_w)", &acc_given},
         {"--trace-tolerance-mps", OPT_DOUBLE, &tol, "V", "trace miss tolerance (default 0.894 m/s = 2 mph)", NULL},
-        {"--controller", OPT_STRING, &controller, "C", "hybrids: energy management rules (default) or ecms", NULL},
+        {"--controller", OPT_STRING, &controller, "C", "hybrids: energy management rules (default), ecms, aecms or dp", NULL},
         {"--ecms-s", OPT_DOUBLE, &ecms_s, "S", "hybrids, ECMS: equivalence factor (default: searched for charge balance)", NULL},
     };
     cli_common c;
@@ -729,7 +755,9 @@ int cmd_run(int argc, char **argv)
         return cli_usage_error("run: --willans-efficiency: must be a fraction (got %g, expected 0 < e <= 1)", willans_e);
     if (tol < 0.0) return cli_usage_error("run: --trace-tolerance-mps: must be positive (got %g)", tol);
     int ctl = pt_energy_control_parse(controller);
-    if (ctl < 0) return cli_usage_error("run: --controller: unknown controller '%s' (expected rules or ecms)", controller);
+    if (ctl < 0)
+        return cli_usage_error("run: --controller: unknown controller '%s' (expected rules, ecms, aecms or dp)",
+                               cli_esc(controller));
     if (ecms_s < 0.0) return cli_usage_error("run: --ecms-s: must not be negative (got %g)", ecms_s);
     o.controller = (pt_energy_control)ctl;
     o.ecms_equivalence = ecms_s;

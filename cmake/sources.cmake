@@ -51,6 +51,7 @@ set(PT_CORE_FASTSIM_SOURCES
 # chapter 7: hybrids (the step, the controllers, the planetary)
 set(PT_CORE_HYBRID_SOURCES
   ${PROJECT_SOURCE_DIR}/src/core/hybrid/hybrid_control.c
+  ${PROJECT_SOURCE_DIR}/src/core/hybrid/hybrid_dp.c
   ${PROJECT_SOURCE_DIR}/src/core/hybrid/hybrid_step.c
   ${PROJECT_SOURCE_DIR}/src/core/hybrid/planetary.c)
 set(PT_CORE_MECHANICS_SOURCES
@@ -117,6 +118,7 @@ set(PT_CLI_SOURCES
   ${PROJECT_SOURCE_DIR}/cli/cmd_format.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_gears.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_hybrid.c
+  ${PROJECT_SOURCE_DIR}/cli/cmd_hybrid_own.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_import.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_mechanics.c
   ${PROJECT_SOURCE_DIR}/cli/cmd_optimize.c

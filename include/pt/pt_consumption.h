@@ -96,11 +96,20 @@ PT_API int pt_shift_strategy_parse(const char *name);
 
 /* The energy management of a hybrid (series, parallel, power split; docs/hybrids.md): rule-based
  * (thermostat for a series hybrid, power follower with electric launch for parallel and power
- * split) or ECMS (least fuel + s x battery power in each step, s found by bisection for charge
- * sustenance over the cycle). Other vehicles ignore it. */
-typedef enum pt_energy_control { PT_CONTROL_RULES = 0, PT_CONTROL_ECMS = 1, PT_CONTROL_COUNT_ = 2 } pt_energy_control;
+ * split), ECMS (least fuel + s x battery power in each step, s found by bisection for charge
+ * sustenance over the cycle), adaptive ECMS (s adapted online by a PI law on the SOC error, no
+ * knowledge of the cycle) or dynamic programming (the global optimum over the known cycle,
+ * pt_dp_hev.h, replayed through the run). Other vehicles ignore it. */
+typedef enum pt_energy_control {
+    PT_CONTROL_RULES = 0,
+    PT_CONTROL_ECMS = 1,
+    PT_CONTROL_AECMS = 2,
+    PT_CONTROL_DP = 3,
+    PT_CONTROL_COUNT_ = 4
+} pt_energy_control;
 
-/* Name of a controller ("rules", "ecms"); pt_energy_control_parse returns -1 for an unknown name. */
+/* Name of a controller ("rules", "ecms", "aecms", "dp"); pt_energy_control_parse returns -1 for
+ * an unknown name. */
 PT_API const char *pt_energy_control_name(pt_energy_control c);
 PT_API int pt_energy_control_parse(const char *name);
 
@@ -129,8 +138,10 @@ typedef struct pt_run_opts {
     double max_brake_decel_mps2;      /* friction brake capacity as a deceleration; default 9 */
     double regen_min_speed_mps;       /* BEV: no regeneration below this speed; default 1.5 */
     int strict;                       /* 1: a run that misses the trace returns PT_ERR_INFEASIBLE */
-    pt_energy_control controller;     /* hybrids: rules (default) or ecms */
+    pt_energy_control controller;     /* hybrids: rules (default), ecms, aecms or dp */
     double ecms_equivalence;          /* ECMS equivalence factor s; 0 (default): searched for charge balance */
+    int dp_soc_points, dp_split_points; /* dp: SOC grid points and engine-power levels; 0: the defaults of
+                                           pt_hev_dp_opts_default (pt_dp_hev.h) */
 } pt_run_opts;
 
 /* Defaults as documented above (method backward, map fuel model, default shifting). The

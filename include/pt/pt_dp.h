@@ -99,10 +99,15 @@ typedef struct pt_dp_opts {
     int boundary_iterations; /* PT_DP_BOUNDARY_LINE: fixed-point iterations per stage (>= 1) */
     double boundary_tol;     /* PT_DP_BOUNDARY_LINE: stop when the step is below this (state units) */
     int thread_count;        /* >= 1 */
+    double infeasible_cost;  /* PT_DP_BOUNDARY_LINE: V_k of a grid point without a feasible continuation
+                                (> 0; default INFINITY). A finite value (DPM's MyInf) keeps a state that is
+                                infeasible for another reason than the final window (a power limit near
+                                the SOC floor) from making its neighbours infeasible through the
+                                interpolation, stage after stage */
 } pt_dp_opts;
 
-/* Boundary line with 5 iterations and tolerance 1e-8 (DPM's defaults), penalty INFINITY,
- * one thread. */
+/* Boundary line with 5 iterations and tolerance 1e-8 (DPM's defaults), penalty and
+ * infeasible_cost INFINITY, one thread. */
 PT_API pt_dp_opts pt_dp_opts_default(void);
 
 /* The optimal trajectory; arrays owned by the solver, valid until the next solve or destroy. */
@@ -135,6 +140,12 @@ PT_API void pt_dp_destroy(pt_dp_solver *solver);
  * Returns PT_OK also when no trajectory reaches the window (then result->feasible = 0);
  * PT_ERR_SOLVER if a worker thread cannot be started. */
 PT_API pt_status pt_dp_solve(pt_dp_solver *solver, pt_dp_result *result, pt_diag *diag);
+
+/* The optimal policy after a solve: the control minimising g_stage(state, c) + V_{stage+1}(f) at
+ * any state (off the grid too; the forward pass's rule, ties to the lowest index), -1 when no
+ * control is feasible there, when stage is outside 0 .. N-1 or before a solve. Uses the solver's
+ * scratch: not to be called concurrently on one solver. */
+PT_API int pt_dp_policy(pt_dp_solver *solver, int stage, double state);
 
 /* The value function V_k at grid point i after a solve (INFINITY where infeasible);
  * 0 <= stage <= N, 0 <= i < points. */

@@ -23,6 +23,7 @@
 
 #include "pt/pt_export.h"
 
+#include "pt/pt_consumption.h"
 #include "pt/pt_dp.h"
 #include "pt/pt_status.h"
 
@@ -122,6 +123,49 @@ typedef struct pt_dp_hev_signals {
     int feasible;
 } pt_dp_hev_signals;
 PT_API void pt_dp_hev_signals_at(const pt_dp_hev *m, int stage, int control, pt_dp_hev_signals *out);
+
+/* ---- DP on ptsim's own hybrid model (src/core/hybrid/hybrid_dp.c; docs/hybrids-dp.md) ----------
+ * The drive of a hybrid vehicle (pt_drive_create) over a cycle: stages = the cycle's intervals,
+ * state = SOC on a uniform grid over [battery.soc_min, battery.soc_max], controls = engine off, on
+ * at split_points engine powers from 0 to peak in equal steps, and on at the power follower's
+ * demand (the candidates of ECMS), times the gear for a parallel hybrid (gears that over-speed the
+ * engine are left out). The stage cost is the fuel of the step and the transition its SOC, both
+ * from the hybrid step the cycle run uses (pti_hybrid_eval) at the grid's SOC. The stages follow
+ * the speeds a rules run achieves (the trace, when the vehicle follows it). Final window, by
+ * default: within hybrid.controller.soc_tolerance of the charge-sustaining SOC (the start); a
+ * plug-in that starts above soc_target: at least soc_target - soc_tolerance (charge depleting).
+ * pt_hev_dp_run replays the optimum through the normal run: the controller slot returns the
+ * solver's policy (pt_dp_policy) at the run's stage and SOC. */
+typedef struct pt_hev_dp_opts {
+    int soc_points;            /* SOC grid points (default 61, >= 2) */
+    int split_points;          /* engine-power levels from 0 to peak (default 14, >= 1) */
+    double final_min, final_max; /* final SOC window; NaN (default): as above */
+    pt_dp_method method;       /* default PT_DP_BOUNDARY_LINE */
+    int thread_count;          /* default 1 */
+} pt_hev_dp_opts;
+
+PT_API pt_hev_dp_opts pt_hev_dp_opts_default(void);
+
+typedef struct pt_hev_dp pt_hev_dp;
+
+/* Sets up the problem and its solver (drive and cycle borrowed; they must outlive it). Errors:
+ * PT_ERR_INVALID_ARG (a NULL pointer, a conventional or electric vehicle, a grid option out of
+ * range, the window outside the SOC range; field names it), PT_ERR_UNSUPPORTED (a method other
+ * than backward), PT_ERR_NO_MEMORY; the solver's own errors. */
+PT_API pt_status pt_hev_dp_create(const pt_drive *drive, const pt_series *cycle, const pt_hev_dp_opts *opts,
+                                  pt_hev_dp **out, pt_diag *diag);
+/* Solves; result arrays owned by h (cost_total: fuel in kg; state: SOC). */
+PT_API pt_status pt_hev_dp_solve(pt_hev_dp *h, pt_dp_result *result, pt_diag *diag);
+/* The run of the cycle with the solved policy in the controller slot (the usual summary). */
+PT_API pt_status pt_hev_dp_run(pt_hev_dp *h, pt_run_recorder recorder, void *ctx, pt_run_summary *sum,
+                               pt_diag *diag);
+/* Grid size: SOC points, controls, stages. */
+PT_API void pt_hev_dp_grid(const pt_hev_dp *h, int *states, int *controls, int *stages);
+/* What control index c means at stage k: engine on, engine power asked (W), gear (1-based, 0:
+ * none); returns 0 when the control does not exist at that stage. */
+PT_API int pt_hev_dp_control(const pt_hev_dp *h, int stage, int control, int *engine_on, double *engine_power_w,
+                             int *gear);
+PT_API void pt_hev_dp_destroy(pt_hev_dp *h);
 
 #ifdef __cplusplus
 }

@@ -441,6 +441,9 @@ typedef struct pt_hybrid_controller_def {
     double genset_power_w;             /* series thermostat: genset power (0: the engine's best efficiency point) */
     double charge_power_w_per_soc;     /* power follower: extra engine power per unit SOC below the target */
     double soc_tolerance;              /* ECMS: |soc_end - soc_start| the equivalence search accepts */
+    double aecms_s0;                   /* adaptive ECMS: initial equivalence factor (0: 1 / best engine efficiency) */
+    double aecms_kp_per_soc;           /* adaptive ECMS: proportional gain on the SOC error */
+    double aecms_ki_per_soc_s;         /* adaptive ECMS: integral gain on the SOC error, 1/s */
 } pt_hybrid_controller_def;
 
 #define PT_HYBRID_CONTROLLER_DEF_FIELDS(X)                                                                      \
@@ -460,7 +463,13 @@ typedef struct pt_hybrid_controller_def {
     X(NUM, charge_power_w_per_soc, "charge_power_kw_per_soc", "kW", 1000, 100, PT_DEFAULT, NULL, ">= 0", _,    \
       "power follower: extra engine power per unit SOC below the target")                                   \
     X(NUM, soc_tolerance, "soc_tolerance", "-", 1, 0.002, PT_DEFAULT, NULL, "> 0", _,                         \
-      "ECMS: accepted |SOC end - SOC start| of the equivalence-factor search")
+      "ECMS: accepted |SOC end - SOC start| of the equivalence-factor search")                               \
+    X(NUM, aecms_s0, "aecms_s0", "-", 1, 0, PT_DEFAULT, "1 / best engine efficiency", ">= 0", _,               \
+      "adaptive ECMS: equivalence factor at zero SOC error")                                                \
+    X(NUM, aecms_kp_per_soc, "aecms_kp", "-", 1, 20, PT_DEFAULT, NULL, ">= 0", _,                           \
+      "adaptive ECMS: proportional gain on the SOC error (per unit SOC)")                                   \
+    X(NUM, aecms_ki_per_soc_s, "aecms_ki", "1/s", 1, 0.05, PT_DEFAULT, NULL, ">= 0", _,                      \
+      "adaptive ECMS: integral gain on the SOC error (per unit SOC and second)")
 
 typedef struct pt_hybrid_def {
     pt_architecture architecture;      /* default: conventional with an engine, BEV without */

@@ -103,7 +103,8 @@ if t.check(j is not None and os.path.isfile(path), "dp --out writes dp_trajector
 # ---- dp: bad input --------------------------------------------------------------------------
 for args, what in ((["--problem", "dpm-jn1015", "--method", "level"], "--method"),
                    (["--problem", os.path.join(tmp, "nowhere")], "not a DP problem folder"),
-                   (["vehicle.yaml", "--cycle", "udds"], "--problem"),
+                   (["vehicle.yaml", "--cycle", "udds"], "vehicle.yaml"),
+                   (["--cycle", "udds"], "--cycle needs VEHICLE.yaml"),
                    (["--problem", "dpm-jn1015", "--soc-final-window", "0.6"], "--soc-final-window"),
                    (["--problem", "dpm-jn1015", "--soc-final-window", "0.3:0.35"], "window")):
     rc, o, e = run_ptsim(ptsim, env, "hybrid", "dp", "--data-dir", data, *args)

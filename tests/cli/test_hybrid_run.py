@@ -66,7 +66,7 @@ with tempfile.TemporaryDirectory() as d:
     check("--out run_battery", os.path.exists(os.path.join(d, "o", "run_battery.svg")))
 
 # bad input: one line, exit 2
-for args, needle in [(["--controller", "dp"], "--controller"), (["--ecms-s", "-1"], "--ecms-s"),
+for args, needle in [(["--controller", "mpc"], "--controller"), (["--ecms-s", "-1"], "--ecms-s"),
                      (["--set", "hybrid.controller.soc_off=0.3"], "hybrid.controller.soc_off"),
                      (["--set", "hybrid.motor_ratio=0"], "hybrid.motor_ratio")]:
     rc, out, err = run(["run", veh("parallel_p2.yaml"), "--cycle", "udds"] + args)

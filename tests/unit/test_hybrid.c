@@ -114,7 +114,7 @@ static void test_step_identities(void **state)
                         run_state s;
                         make_step(d, v, a, &r);
                         fresh_state(d, 0.6, &s);
-                        pti_hcontrol u = {on, p};
+                        pti_hcontrol u = {on, p, 0};
                         pti_hybrid_eval(d, &s, &r, u);
                         double scale = fabs(r.p_wheel) + fabs(r.p_e) + fabs(r.p_m) + fabs(r.p_g) + 1.0;
                         assert_true(r.p_dl_loss >= -1e-9 * scale);

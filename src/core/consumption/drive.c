@@ -70,6 +70,11 @@ static void step_begin(const pt_drive *d, double v0, double v1, double dt, doubl
     road_load(d, r->vm, grade, &r->f_roll, &r->f_aero, &r->f_grade);
 }
 
+void pti_drive_step_begin(const pt_drive *d, double v0, double v1, double dt, double grade, step_out *r)
+{
+    step_begin(d, v0, v1, dt, grade, r);
+}
+
 /* the engine path of a step (the controller gave it the whole wheel demand): gear or CVT ratio,
  * clutch state, engine operating point and fuel, overrun with cut-off, the friction brake */
 static void path_engine(const pt_drive *d, run_state *s, step_out *r)
@@ -1249,20 +1254,20 @@ static pt_status run_cycle(const pt_drive *d, const pt_series *c, pt_run_recorde
 }
 
 /* The ECMS equivalence factor for charge sustenance: the run's SOC change falls as s falls (a
- * cheaper battery is used more), so s is bisected on [ECMS_S_LO, ECMS_S_HI] until the run ends
- * within hybrid.controller.soc_tolerance of its start (or for ECMS_ITER runs, then the s of the
- * smallest SOC change seen). */
+ * cheaper battery is used more), so s is bisected on [ECMS_S_LO, PTI_ECMS_S_HI] until the run ends
+ * within hybrid.controller.soc_tolerance of the charge-sustaining SOC (its start; a plug-in's
+ * soc_target, hybrid_internal.h) (or for ECMS_ITER runs, then the s of the smallest SOC error
+ * seen). */
 #define ECMS_S_LO 0.5
-#define ECMS_S_HI 8.0
 #define ECMS_ITER 24
 static double ecms_search(const pt_drive *d, const pt_series *c, pt_run_summary *sum)
 {
-    double tol = d->hy.ctl->soc_tolerance, lo = ECMS_S_LO, hi = ECMS_S_HI;
+    double tol = d->hy.ctl->soc_tolerance, lo = ECMS_S_LO, hi = PTI_ECMS_S_HI;
     double best_s = lo, best_err = (double)INFINITY;
     for (int it = 0; it < ECMS_ITER; it++) {
         double mid = it == 0 ? lo : it == 1 ? hi : 0.5 * (lo + hi);
         run_cycle(d, c, NULL, NULL, sum, NULL, mid);
-        double err = sum->soc_end - sum->soc_start;
+        double err = sum->soc_end - d->hy.soc_cs;
         if (fabs(err) < best_err) {
             best_err = fabs(err);
             best_s = mid;
@@ -1278,12 +1283,24 @@ static double ecms_search(const pt_drive *d, const pt_series *c, pt_run_summary 
     return best_s;
 }
 
+pt_status pti_drive_run_with(const pt_drive *d, pt_energy_control controller, pti_hybrid_ctl_fn ctl, void *user,
+                             const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum, pt_diag *diag)
+{
+    pt_drive copy = *d; /* shallow: the copy only reads what d owns */
+    copy.opts.controller = controller;
+    copy.controller.hybrid = ctl;
+    copy.controller.user = user;
+    return run_cycle(&copy, c, rec, ctx, sum, diag, (double)NAN);
+}
+
 pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum,
                        pt_diag *diag)
 {
     if (!d || !c || !sum) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
+    int hybrid = d->hy.arch != PT_ARCH_CONVENTIONAL;
+    if (hybrid && d->opts.controller == PT_CONTROL_DP) return pti_hybrid_dp_run(d, c, rec, ctx, sum, diag);
     double ecms_s = (double)NAN;
-    if (d->hy.arch != PT_ARCH_CONVENTIONAL && d->opts.controller == PT_CONTROL_ECMS)
+    if (hybrid && d->opts.controller == PT_CONTROL_ECMS)
         ecms_s = d->opts.ecms_equivalence > 0.0 ? d->opts.ecms_equivalence : ecms_search(d, c, sum);
     return run_cycle(d, c, rec, ctx, sum, diag, ecms_s);
 }

@@ -149,6 +149,7 @@ typedef struct run_state {
      * interval (a DP controller's stage), the ECMS equivalence factor */
     int engine_was_on, thermostat_on, stage;
     double ecms_s;
+    double aecms_int;    /* adaptive ECMS: integral of (SOC_cs - SOC) dt, s */
 } run_state;
 
 /* all that one step computes */
@@ -268,6 +269,27 @@ void pti_hybrid_commit(const pt_drive *d, run_state *s, const step_out *r, pt_ru
 /* hybrid_control.c: the controllers (pt_drive.controller.hybrid) */
 pti_hcontrol pti_hybrid_rules(const pt_drive *d, run_state *s, const step_out *r, void *user);
 pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r, void *user);
+pti_hcontrol pti_hybrid_aecms(const pt_drive *d, run_state *s, const step_out *r, void *user);
+/* adaptive ECMS: the equivalence factor at the state (PI law, within [0, PTI_ECMS_S_HI]); *sat set
+ * to 1 when the law was clamped (the integral then holds: anti-windup) */
+double pti_hybrid_aecms_s(const pt_drive *d, const run_state *s, int *sat);
+/* candidate control p (0: engine off; 1 .. levels: engine on at powers 0 to peak in equal steps;
+ * levels + 1: on at the power follower's demand) of the step r; returns 0 when p does not exist
+ * (the follower's demand not > 0) */
+int pti_hybrid_candidate(const pt_drive *d, const step_out *r, int levels, int p, pti_hcontrol *u);
+#define PTI_ECMS_S_HI 8.0
+/* hybrid_dp.c: a run with the DP controller (the DP solved on the run's cycle with the options'
+ * grid, its policy replayed through run_cycle) */
+pt_status pti_hybrid_dp_run(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx,
+                            pt_run_summary *sum, pt_diag *diag);
+
+/* drive.c: the wheel demand of an interval (speeds, acceleration, road load: the start of every
+ * step); one run over the cycle with the hybrid controller ctl in the drive's slot (a copy of d
+ * is run; controller is reported as the run's) */
+void pti_drive_step_begin(const pt_drive *d, double v0, double v1, double dt, double grade, step_out *r);
+typedef pti_hcontrol (*pti_hybrid_ctl_fn)(const pt_drive *d, run_state *s, const step_out *r, void *user);
+pt_status pti_drive_run_with(const pt_drive *d, pt_energy_control controller, pti_hybrid_ctl_fn ctl, void *user,
+                             const pt_series *c, pt_run_recorder rec, void *ctx, pt_run_summary *sum, pt_diag *diag);
 
 /* create.c */
 /* prepares t (may be NULL) for the lean loops; PT_ERR_NO_MEMORY when out of memory;

@@ -64,6 +64,7 @@ struct pt_dp_solver {
     int nthreads;                      /* threads running this solve (final after the first barrier) */
     int threaded;                      /* workers exist: barriers are needed (fixed while they run) */
     int boundary_failures;
+    int solved;                        /* the value function is complete (pt_dp_policy) */
 };
 
 static void barrier_wait(dp_barrier *b)
@@ -93,6 +94,7 @@ pt_dp_opts pt_dp_opts_default(void)
     o.boundary_iterations = 5;
     o.boundary_tol = 1e-8;
     o.thread_count = 1;
+    o.infeasible_cost = HUGE_VAL;
     return o;
 }
 
@@ -178,6 +180,8 @@ pt_status pt_dp_create(const pt_dp_problem *p, const pt_dp_opts *opts, pt_dp_sol
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "penalty", "must be positive", "> 0");
     if (o.method == PT_DP_BOUNDARY_LINE && (o.boundary_iterations < 1 || !(o.boundary_tol >= 0.0)))
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "boundary_iterations", "must be positive", ">= 1");
+    if (!(o.infeasible_cost > 0.0))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "infeasible_cost", "must be positive", "> 0 (may be INFINITY)");
     if (o.thread_count < 1 || o.thread_count > 256)
         return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "thread_count", "out of range", "1 .. 256");
 
@@ -304,16 +308,24 @@ static void boundary_lines(pt_dp_solver *s, const dp_worker *w)
     s->boundary_failures = 0;
     for (int k = N - 1; k >= 0; k--) {
         double x, g;
-        if (boundary_point(s, w, k, s->low[k + 1], 0, &x, &g)) {
-            s->low[k] = x;
+        /* a line that has left the grid bounds nothing on it any more: -inf / +inf from there on
+         * (the grid's own ends then bound the states; no model is evaluated off the grid) */
+        if (!(s->low[k + 1] >= s->p.state_min)) {
+            s->low[k] = -HUGE_VAL;
+            s->jlow[k] = HUGE_VAL;
+        } else if (boundary_point(s, w, k, s->low[k + 1], 0, &x, &g)) {
+            s->low[k] = x >= s->p.state_min ? x : -HUGE_VAL;
             s->jlow[k] = g + s->jlow[k + 1];
         } else {
             s->low[k] = s->low[k + 1];
             s->jlow[k] = HUGE_VAL;
             if (s->low[k] >= s->p.state_min) s->boundary_failures++;
         }
-        if (boundary_point(s, w, k, s->high[k + 1], 1, &x, &g)) {
-            s->high[k] = x;
+        if (!(s->high[k + 1] <= s->p.state_max)) {
+            s->high[k] = HUGE_VAL;
+            s->jhigh[k] = HUGE_VAL;
+        } else if (boundary_point(s, w, k, s->high[k + 1], 1, &x, &g)) {
+            s->high[k] = x <= s->p.state_max ? x : HUGE_VAL;
             s->jhigh[k] = g + s->jhigh[k + 1];
         } else {
             s->high[k] = s->high[k + 1];
@@ -328,7 +340,8 @@ static void boundary_lines(pt_dp_solver *s, const dp_worker *w)
 static void backward_slice(pt_dp_solver *s, dp_worker *w, int k, int a, int b)
 {
     double *vk = s->value + (size_t)k * (size_t)s->S;
-    double cap = s->low ? HUGE_VAL : s->o.penalty; /* penalty method: V <= penalty (see the file comment) */
+    /* penalty method: V <= penalty (see the file comment); boundary line: V <= infeasible_cost */
+    double cap = s->low ? s->o.infeasible_cost : s->o.penalty;
     int a0 = a, b0 = b;
     if (s->low) {
         while (a < b && s->grid[a] < s->low[k]) a++;
@@ -402,23 +415,31 @@ static void *worker_main(void *arg)
     return NULL;
 }
 
+/* the control minimising g_k + V_{k+1}(f_k) at state x (the lowest index on a tie), -1 when
+ * none is feasible; its cost and next state in the worker's scratch */
+static int policy_at(const pt_dp_solver *s, const dp_worker *w, int k, double x)
+{
+    eval_all_controls(s, w, k, x);
+    int cb = -1;
+    double vb = HUGE_VAL;
+    for (int c = 0; c < s->C; c++) {
+        if (!(w->cost[c] < HUGE_VAL)) continue;
+        double v = w->cost[c] + value_at(s, k + 1, w->next[c]);
+        if (v < vb) {
+            vb = v;
+            cb = c;
+        }
+    }
+    return cb;
+}
+
 static void forward_pass(pt_dp_solver *s, pt_dp_result *r)
 {
     const dp_worker *w = &s->workers[0];
     double x = s->p.state_initial, total = 0.0;
     s->tr_state[0] = x;
     for (int k = 0; k < s->N; k++) {
-        eval_all_controls(s, w, k, x);
-        int cb = -1;
-        double vb = HUGE_VAL;
-        for (int c = 0; c < s->C; c++) {
-            if (!(w->cost[c] < HUGE_VAL)) continue;
-            double v = w->cost[c] + value_at(s, k + 1, w->next[c]);
-            if (v < vb) {
-                vb = v;
-                cb = c;
-            }
-        }
+        int cb = policy_at(s, w, k, x);
         if (cb < 0) { /* no feasible continuation: stop the trajectory here */
             for (int j = k; j < s->N; j++) {
                 s->tr_control[j] = -1;
@@ -440,10 +461,17 @@ static void forward_pass(pt_dp_solver *s, pt_dp_result *r)
     r->final_in_window = r->state_final >= s->p.final_min - tol && r->state_final <= s->p.final_max + tol;
 }
 
+int pt_dp_policy(pt_dp_solver *s, int stage, double state)
+{
+    if (!s || !s->solved || stage < 0 || stage >= s->N || !isfinite(state)) return -1;
+    return policy_at(s, &s->workers[0], stage, state);
+}
+
 pt_status pt_dp_solve(pt_dp_solver *s, pt_dp_result *r, pt_diag *diag)
 {
     if (!s || !r) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "solver", "must not be NULL", NULL);
     memset(r, 0, sizeof *r);
+    s->solved = 0;
     /* terminal values */
     double *vN = s->value + (size_t)s->N * (size_t)s->S;
     double tol = 1e-9 * s->h;
@@ -488,6 +516,7 @@ pt_status pt_dp_solve(pt_dp_solver *s, pt_dp_result *r, pt_diag *diag)
     }
 
     forward_pass(s, r);
+    s->solved = 1;
     r->value_initial = value_at(s, 0, s->p.state_initial);
     r->feasible = r->cost_total < HUGE_VAL && r->final_in_window;
     r->state = s->tr_state;

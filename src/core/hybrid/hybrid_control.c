@@ -13,7 +13,15 @@
  *          on at powers 0 to peak in equal steps and at the power follower's demand), P_fuel the
  *          fuel's LHV power, P_batt the electrochemical battery power V_oc I (> 0 discharging).
  *          s (dimensionless) in run_state.ecms_s: pt_drive_run finds it by bisection so that the
- *          run ends at its starting SOC within hybrid.controller.soc_tolerance.
+ *          run ends at its charge-sustaining SOC (hybrid_internal.h) within
+ *          hybrid.controller.soc_tolerance; while a plug-in is above that SOC, s = 0 (charge
+ *          depleting: the least fuel).
+ *   aecms  the same choice with s adapted online from the SOC error, a PI law (Musardo, Rizzoni,
+ *          Staccia, IEEE CDC-ECC 2005; Onori, Serrao, Rizzoni, "Hybrid Electric Vehicles: Energy
+ *          Management Strategies", Springer 2016, ch. 6): s = s0 + kp (SOC_cs - SOC) +
+ *          ki integral (SOC_cs - SOC) dt within [0, PTI_ECMS_S_HI], the integral held while the law
+ *          is clamped; s0 = hybrid.controller.aecms_s0 (default 1 / the engine's best efficiency).
+ *          It knows nothing of the cycle.
  * The fall-back: a control that is infeasible (a machine or battery limit) is replaced by the
  * feasible candidate closest in engine power (engine off counting as -1 W); when none is, the
  * step stays infeasible and the run lowers its end speed (drive.c, step_take).
@@ -23,7 +31,7 @@
 #include <math.h>
 #include <string.h>
 
-static const char *const control_names[PT_CONTROL_COUNT_] = {"rules", "ecms"};
+static const char *const control_names[PT_CONTROL_COUNT_] = {"rules", "ecms", "aecms", "dp"};
 
 const char *pt_energy_control_name(pt_energy_control c)
 {
@@ -49,22 +57,28 @@ static double follower_w(const pt_drive *d, const step_out *r)
     return demand_w(d, r) / d->hy.eta_d + d->acc_w;
 }
 
+int pti_hybrid_candidate(const pt_drive *d, const step_out *r, int levels, int p, pti_hcontrol *u)
+{
+    u->engine_on = p > 0;
+    u->gear1 = 0;
+    if (p == 0) {
+        u->p_e_w = 0.0;
+    } else if (p <= levels) {
+        u->p_e_w = levels > 1 ? d->hy.p_peak_w * (p - 1) / (levels - 1) : 0.0;
+    } else {
+        double f = follower_w(d, r);
+        if (!(f > 0.0) || p > levels + 1) return 0;
+        u->p_e_w = fmin(f, d->hy.p_peak_w);
+    }
+    return 1;
+}
+
 /* the candidate controls: engine off; on at PTI_HYBRID_CANDIDATES - 2 powers from 0 to peak;
  * on at the follower's power */
 static int candidates(const pt_drive *d, const step_out *r, pti_hcontrol *u)
 {
     int n = 0, levels = PTI_HYBRID_CANDIDATES - 2;
-    u[n].engine_on = 0;
-    u[n++].p_e_w = 0.0;
-    for (int k = 0; k < levels; k++) {
-        u[n].engine_on = 1;
-        u[n++].p_e_w = d->hy.p_peak_w * k / (levels - 1);
-    }
-    double p = follower_w(d, r);
-    if (p > 0.0) {
-        u[n].engine_on = 1;
-        u[n++].p_e_w = fmin(p, d->hy.p_peak_w);
-    }
+    for (int p = 0; p < PTI_HYBRID_CANDIDATES; p++) n += pti_hybrid_candidate(d, r, levels, p, &u[n]);
     return n;
 }
 
@@ -73,7 +87,7 @@ pti_hcontrol pti_hybrid_rules(const pt_drive *d, run_state *s, const step_out *r
     (void)user;
     const pti_hybrid *h = &d->hy;
     const pt_hybrid_controller_def *c = h->ctl;
-    pti_hcontrol u = {0, 0.0};
+    pti_hcontrol u = {0, 0.0, 0};
     if (h->arch == PT_ARCH_SERIES) {
         if (s->thermostat_on || s->soc < c->soc_on) {
             u.engine_on = 1;
@@ -90,7 +104,8 @@ pti_hcontrol pti_hybrid_rules(const pt_drive *d, run_state *s, const step_out *r
     return u;
 }
 
-pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r, void *user)
+/* the candidate of least equivalent power P_fuel + sv P_chem; *found = 0 when none is feasible */
+static pti_hcontrol ecms_least(const pt_drive *d, run_state *s, const step_out *r, double sv, int *found)
 {
     pti_hcontrol u[PTI_HYBRID_CANDIDATES];
     int n = candidates(d, r, u);
@@ -101,13 +116,39 @@ pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r,
         run_state c = *s;
         pti_hybrid_eval(d, &c, &t, u[k]);
         if (!t.feasible) continue;
-        double j = t.fuel_kgps * d->lhv + s->ecms_s * t.p_chem;
+        double j = t.fuel_kgps * d->lhv + sv * t.p_chem;
         if (j < best) {
             best = j;
             kb = k;
         }
     }
-    return kb >= 0 ? u[kb] : pti_hybrid_rules(d, s, r, user);
+    *found = kb >= 0;
+    return kb >= 0 ? u[kb] : u[0];
+}
+
+pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r, void *user)
+{
+    /* charge depleting (a plug-in above its charge-sustaining SOC): the battery's energy is free */
+    double sv = d->hy.depletes && s->soc > d->hy.soc_cs ? 0.0 : s->ecms_s;
+    int found;
+    pti_hcontrol u = ecms_least(d, s, r, sv, &found);
+    return found ? u : pti_hybrid_rules(d, s, r, user);
+}
+
+double pti_hybrid_aecms_s(const pt_drive *d, const run_state *s, int *sat)
+{
+    const pt_hybrid_controller_def *c = d->hy.ctl;
+    double e = d->hy.soc_cs - s->soc;
+    double sv = d->hy.aecms_s0 + c->aecms_kp_per_soc * e + c->aecms_ki_per_soc_s * s->aecms_int;
+    *sat = sv < 0.0 || sv > PTI_ECMS_S_HI;
+    return sv < 0.0 ? 0.0 : sv > PTI_ECMS_S_HI ? PTI_ECMS_S_HI : sv;
+}
+
+pti_hcontrol pti_hybrid_aecms(const pt_drive *d, run_state *s, const step_out *r, void *user)
+{
+    int sat, found;
+    pti_hcontrol u = ecms_least(d, s, r, pti_hybrid_aecms_s(d, s, &sat), &found);
+    return found ? u : pti_hybrid_rules(d, s, r, user);
 }
 
 static double control_power(pti_hcontrol u) { return u.engine_on ? u.p_e_w : -1.0; }

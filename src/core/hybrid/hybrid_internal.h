@@ -12,11 +12,15 @@
  *          power split);
  *   ecms   pti_hybrid_ecms: the least fuel power + s x battery (electrochemical) power over a
  *          candidate set of controls, s in run_state.ecms_s (pt_drive_run searches it);
- *   a DP controller plugs into the same slot (pt_drive.controller.hybrid): a table u[stage][soc] of the
- *          optimal control per stage (the cycle interval run_state.stage) and SOC grid point,
- *          interpolated in SOC at run_state.soc, returned as a pti_hcontrol; the step is then
- *          evaluated by pti_hybrid_eval like the others, so the DP's cost model and the run are
- *          one physics.
+ *   aecms  pti_hybrid_aecms: the same least equivalent power with s adapted online,
+ *          s = s0 + kp (SOC_cs - SOC) + ki integral (SOC_cs - SOC) dt (pti_hybrid_aecms_s);
+ *   dp     hybrid_dp.c: the DP solver's policy at (run_state.stage, run_state.soc) (pt_dp_policy:
+ *          the control minimising stage cost + interpolated cost-to-go), its stage cost the
+ *          step pti_hybrid_eval of the candidate controls (pti_hybrid_candidate), so the DP's cost
+ *          model and the run are one physics.
+ * SOC_cs, the charge-sustaining SOC (pti_hybrid.soc_cs): the starting SOC, or for a pack that
+ * starts above hybrid.controller.soc_target by more than soc_tolerance (a plug-in) the target:
+ * ECMS, adaptive ECMS and the DP then deplete the pack to it before they sustain it.
  */
 #ifndef PT_HYBRID_INTERNAL_H
 #define PT_HYBRID_INTERNAL_H
@@ -27,6 +31,7 @@
 typedef struct pti_hcontrol {
     int engine_on;
     double p_e_w; /* engine power asked (>= 0) when on */
+    int gear1;    /* parallel: the gear (1-based) the control chooses; 0: the engine-speed schedule */
 } pti_hcontrol;
 
 #define PTI_HYBRID_CANDIDATES 16 /* ECMS and the rules' fall-back: engine off + 15 engine powers */
@@ -50,6 +55,9 @@ typedef struct pti_hybrid {
     double p_min_w;            /* power follower's least engine power */
     double p_genset_w;         /* thermostat's genset power */
     double inv_q_c;            /* 1 / (capacity in A s) */
+    double soc_cs;             /* the charge-sustaining SOC (see above) */
+    int depletes;              /* 1: the pack starts above soc_cs (charge-depleting first) */
+    double aecms_s0;           /* adaptive ECMS: s at zero SOC error */
     const pt_hybrid_controller_def *ctl;
 } pti_hybrid;
 

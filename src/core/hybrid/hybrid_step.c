@@ -70,7 +70,10 @@ pt_status pti_hybrid_setup(pt_drive *d, pt_diag *diag)
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "ecms_equivalence", "must not be negative",
                                   d->opts.ecms_equivalence, ">= 0 (0: searched)");
     if (d->opts.controller < 0 || d->opts.controller >= PT_CONTROL_COUNT_)
-        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "controller", "unknown controller", "rules or ecms");
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "controller", "unknown controller", "rules, ecms, aecms or dp");
+    if (d->opts.controller == PT_CONTROL_DP && d->opts.method != PT_METHOD_BACKWARD)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "method",
+                            "the DP controller optimises the cycle's intervals: use the backward method", "backward");
     double motor_inertia = def->motor.inertia_kgm2;
     if (h->arch == PT_ARCH_SERIES) {
         h->motor_n = def->motor.gear_ratio * h->n_final;
@@ -104,7 +107,13 @@ pt_status pti_hybrid_setup(pt_drive *d, pt_diag *diag)
     d->i_max_a = def->battery.max_current_a;
     h->inv_q_c = d->inv_q_c;
     d->usable_j = pt_battery_usable_energy_j(m, def->battery.soc_min, def->battery.soc_max);
-    d->controller.hybrid = d->opts.controller == PT_CONTROL_ECMS ? pti_hybrid_ecms : pti_hybrid_rules;
+    double soc0 = def->battery.soc_initial;
+    h->depletes = soc0 > h->ctl->soc_target + h->ctl->soc_tolerance;
+    h->soc_cs = h->depletes ? h->ctl->soc_target : soc0;
+    h->aecms_s0 = h->ctl->aecms_s0 > 0.0 ? h->ctl->aecms_s0 : h->eta_best > 0.0 ? 1.0 / h->eta_best : 0.5 * PTI_ECMS_S_HI;
+    d->controller.hybrid = d->opts.controller == PT_CONTROL_ECMS    ? pti_hybrid_ecms
+                           : d->opts.controller == PT_CONTROL_AECMS ? pti_hybrid_aecms
+                                                                    : pti_hybrid_rules;
     return PT_OK;
 }
 
@@ -309,7 +318,7 @@ static void step_parallel(const pt_drive *d, run_state *s, step_out *r, pti_hcon
 {
     const pti_hybrid *h = &d->hy;
     const pt_model *m = d->model;
-    int g = parallel_gear(d, s, w_w);
+    int g = u.gear1 > 0 && u.gear1 <= d->n_gears ? u.gear1 - 1 : parallel_gear(d, s, w_w);
     double n = d->ratio[g];
     r->gear = g;
     r->n_overall = n;
@@ -443,6 +452,11 @@ void pti_hybrid_commit(const pt_drive *d, run_state *s, const step_out *r, pt_ru
     if (r->p_wheel > 0.0) sum->traction_s += dt;
     if (r->p_wheel > 0.0 && !r->engine_on) sum->electric_drive_s += dt;
     sum->power_circulation_j += r->p_circ * dt;
+    if (d->opts.controller == PT_CONTROL_AECMS) {
+        int sat;
+        pti_hybrid_aecms_s(d, s, &sat);
+        if (!sat) s->aecms_int += (d->hy.soc_cs - s->soc) * dt; /* anti-windup: held while clamped */
+    }
     s->soc = r->soc_next;
     const pt_hybrid_controller_def *c = d->hy.ctl;
     if (s->soc < c->soc_on) s->thermostat_on = 1;

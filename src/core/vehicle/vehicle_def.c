@@ -331,6 +331,9 @@ static pt_status check_hybrid_controller(const pt_hybrid_controller_def *c, pt_d
     PTI_CHECK(pti_need_nonneg(c->engine_min_power_w, "hybrid.controller.engine_min_power_kw", diag));
     PTI_CHECK(pti_need_nonneg(c->genset_power_w, "hybrid.controller.genset_power_kw", diag));
     PTI_CHECK(pti_need_nonneg(c->charge_power_w_per_soc, "hybrid.controller.charge_power_kw_per_soc", diag));
+    PTI_CHECK(pti_need_nonneg(c->aecms_s0, "hybrid.controller.aecms_s0", diag));
+    PTI_CHECK(pti_need_nonneg(c->aecms_kp_per_soc, "hybrid.controller.aecms_kp", diag));
+    PTI_CHECK(pti_need_nonneg(c->aecms_ki_per_soc_s, "hybrid.controller.aecms_ki", diag));
     if (!(c->soc_tolerance > 0.0 && c->soc_tolerance < 1.0))
         return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, "hybrid.controller.soc_tolerance", "must be a small fraction",
                                   c->soc_tolerance, "0 < tolerance < 1");

@@ -1,0 +1,26 @@
+/* cmd_hybrid_run.h - what `ptsim hybrid dp VEHICLE` and `ptsim hybrid compare` (cmd_hybrid_own.c)
+ * share with `ptsim run` (cmd_run.c): the cycle and drive set-up with its error reporting, and the
+ * run's JSON keys of a hybrid. */
+#ifndef PT_CLI_CMD_HYBRID_RUN_H
+#define PT_CLI_CMD_HYBRID_RUN_H
+
+#include "cli.h"
+#include "pt/pt_consumption.h"
+
+/* a built-in cycle or CSV file; reports and returns CLI_BAD_INPUT */
+int cli_run_load_cycle(const char *name, pt_series **s);
+/* pt_drive_create with the doc's locations in the report */
+int cli_run_drive_create(const pt_model *m, const pt_run_opts *o, pt_vehicle_doc *doc, pt_drive **d);
+/* the run keys of `ptsim run HEV --json` (summary, hybrid figures) into o */
+void cli_run_hybrid_json(cJSON *o, const pt_run_summary *s, const pt_model *m);
+/* SOC-corrected fuel in L/100km (NaN over no distance) */
+double cli_run_corrected_l_per_100km(const pt_run_summary *s, const pt_model *m);
+
+/* cmd_hybrid_own.c: `hybrid dp VEHICLE.yaml --cycle C` (wmin, wmax: the final window, NaN for the
+ * default) and `hybrid compare` */
+#include "pt/pt_dp.h"
+int cli_hybrid_dp_vehicle(const char *vehicle, const char *cycle, int soc_points, int split_points, double wmin,
+                          double wmax, int threads, pt_dp_method method, const cli_common *c);
+int cli_hybrid_compare(int argc, char **argv);
+
+#endif

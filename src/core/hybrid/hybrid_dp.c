@@ -1,0 +1,279 @@
+/* hybrid_dp.c - dynamic programming on ptsim's own hybrid model (pt_dp_hev.h, pt_hev_dp_*;
+ * docs/hybrids-dp.md) and the DP controller of the cycle run (--controller dp).
+ *
+ * Stages: the cycle's intervals, at the speeds a rules run achieves (the trace itself when the
+ * vehicle follows it); state: SOC; control c = gear index x P + candidate p, P = split_points + 2
+ * (pti_hybrid_candidate: engine off, on at split_points powers, on at the follower's demand; one
+ * gear slot for series and power split). The control record of (stage, c) is the resolved control
+ * (engine on, engine power, gear), rejected where the candidate does not exist or the gear
+ * over-speeds the engine; a parallel hybrid at rest ignores its control, so its records are all
+ * the same there (the solver keeps one). The stage's SOC loop evaluates pti_hybrid_eval, the step
+ * of the cycle run, for each SOC of the slice: fuel x dt is the cost, the battery's SOC after the
+ * step the transition, an infeasible step (a machine or battery limit) an infinite cost.
+ * The replay runs the cycle with dp_controller in the drive's slot: at the run's stage and SOC the
+ * solver's policy (pt_dp_policy, the forward pass's re-minimisation), so a run that follows the
+ * trace reproduces the DP's trajectory; where the policy has no feasible control (off the
+ * feasible band, or the speed differs from the DP's stage after a trace miss) the rules decide.
+ */
+#include "../consumption/drive_internal.h"
+#include "pt/pt_alloc.h"
+#include "pt/pt_dp_hev.h"
+
+#include <math.h>
+#include <string.h>
+
+struct pt_hev_dp {
+    const pt_drive *d;
+    const pt_series *cycle;
+    int N, G, P, levels, S;
+    double *v, *dt, *grade; /* N + 1, N, N: the stages (one allocation) */
+    run_state s0;           /* the state template of a stage evaluation */
+    pt_dp_problem prob;
+    pt_dp_solver *solver;
+    int solved;
+};
+
+typedef struct hev_dp_record {
+    double engine_on, p_e_w, gear1;
+} hev_dp_record;
+
+pt_hev_dp_opts pt_hev_dp_opts_default(void)
+{
+    pt_hev_dp_opts o;
+    memset(&o, 0, sizeof o);
+    o.soc_points = 61;
+    o.split_points = PTI_HYBRID_CANDIDATES - 2;
+    o.final_min = o.final_max = (double)NAN;
+    o.method = PT_DP_BOUNDARY_LINE;
+    o.thread_count = 1;
+    return o;
+}
+
+/* the control c of stage k, or 0 when it does not exist there */
+static int stage_control(const pt_hev_dp *h, int k, int c, pti_hcontrol *u)
+{
+    const pt_drive *d = h->d;
+    int g = c / h->P, p = c % h->P;
+    step_out r;
+    pti_drive_step_begin(d, h->v[k], h->v[k + 1], h->dt[k], h->grade[k], &r);
+    if (!pti_hybrid_candidate(d, &r, h->levels, p, u)) return 0;
+    if (d->hy.arch == PT_ARCH_PARALLEL) {
+        if (r.v0 == 0.0 && r.v1 == 0.0) {
+            u->engine_on = 0; /* standstill: the step ignores the control (hybrid_step.c) */
+            u->p_e_w = 0.0;
+            return 1;
+        }
+        if (r.vm * d->inv_r * d->ratio[g] > d->w_max * (1.0 + 1e-9)) return 0;
+        u->gear1 = g + 1;
+    }
+    return 1;
+}
+
+static int dp_control_fn(const void *ctx, int k, int c, void *pre)
+{
+    pti_hcontrol u;
+    if (!stage_control(ctx, k, c, &u)) return 0;
+    hev_dp_record *rec = pre;
+    rec->engine_on = u.engine_on;
+    rec->p_e_w = u.p_e_w;
+    rec->gear1 = u.gear1;
+    return 1;
+}
+
+static void dp_states_fn(const void *ctx, int k, int c, const void *pre, int n, int first, const double *state,
+                         double *next, double *cost)
+{
+    (void)c;
+    (void)first;
+    const pt_hev_dp *h = ctx;
+    const pt_drive *d = h->d;
+    const hev_dp_record *rec = pre;
+    pti_hcontrol u = {(int)rec->engine_on, rec->p_e_w, (int)rec->gear1};
+    step_out base;
+    pti_drive_step_begin(d, h->v[k], h->v[k + 1], h->dt[k], h->grade[k], &base);
+    for (int i = 0; i < n; i++) {
+        run_state s = h->s0;
+        s.soc = state[i];
+        s.stage = k;
+        step_out r = base;
+        pti_hybrid_eval(d, &s, &r, u);
+        cost[i] = r.feasible ? r.fuel_kgps * r.dt : (double)INFINITY;
+        next[i] = r.soc_next;
+    }
+}
+
+/* the recorder of the reference run: the achieved speed at every cycle sample */
+typedef struct speed_rec {
+    double *v;
+    int n, cap;
+} speed_rec;
+
+static int record_speed(void *ctx, const pt_run_sample *smp)
+{
+    speed_rec *r = ctx;
+    if (r->n < r->cap) r->v[r->n++] = smp->speed_mps;
+    return 0;
+}
+
+pt_status pt_hev_dp_create(const pt_drive *d, const pt_series *c, const pt_hev_dp_opts *opts, pt_hev_dp **out,
+                           pt_diag *diag)
+{
+    if (!out) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "out", "must not be NULL", NULL);
+    *out = NULL;
+    if (!d || !c) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "drive", "must not be NULL", NULL);
+    if (d->hy.arch == PT_ARCH_CONVENTIONAL)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "hybrid.architecture", "the DP needs a hybrid vehicle",
+                            "series, parallel or power_split");
+    if (d->opts.method != PT_METHOD_BACKWARD)
+        return pt_diag_fail(diag, PT_ERR_UNSUPPORTED, "method", "the DP optimises the cycle's intervals", "backward");
+    if (c->n < 2) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "cycle", "needs at least two samples", NULL);
+    pt_hev_dp_opts o = opts ? *opts : pt_hev_dp_opts_default();
+    if (o.soc_points < 2 || o.soc_points > 100000)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "soc_points", "out of range", "2 .. 100000");
+    if (o.split_points < 1 || o.split_points > 10000)
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "split_points", "out of range", "1 .. 10000");
+    const pt_battery_def *b = &d->model->def.battery;
+    const pt_hybrid_controller_def *ctl = d->hy.ctl;
+    double fmin_soc = o.final_min, fmax_soc = o.final_max;
+    if (isnan(fmin_soc) || isnan(fmax_soc)) {
+        fmin_soc = fmax(b->soc_min, d->hy.soc_cs - ctl->soc_tolerance);
+        fmax_soc = d->hy.depletes ? b->soc_max : fmin(b->soc_max, d->hy.soc_cs + ctl->soc_tolerance);
+    }
+    if (!(fmin_soc >= b->soc_min && fmax_soc <= b->soc_max && fmin_soc <= fmax_soc))
+        return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "soc_final_window", "outside battery.soc_min .. soc_max",
+                            NULL);
+    pt_hev_dp *h = pt_calloc(1, sizeof *h);
+    if (!h) return pt_diag_fail(diag, PT_ERR_NO_MEMORY, NULL, NULL, NULL);
+    h->d = d;
+    h->cycle = c;
+    h->N = c->n - 1;
+    h->S = o.soc_points;
+    h->levels = o.split_points;
+    h->P = o.split_points + 2;
+    h->G = d->hy.arch == PT_ARCH_PARALLEL ? d->n_gears : 1;
+    size_t N = (size_t)h->N;
+    h->v = pt_malloc((3 * N + 1) * sizeof(double));
+    if (!h->v) {
+        pt_free(h);
+        return pt_diag_fail(diag, PT_ERR_NO_MEMORY, NULL, NULL, NULL);
+    }
+    h->dt = h->v + N + 1;
+    h->grade = h->dt + N;
+    /* the stages: the speeds of a rules run (the trace where the vehicle follows it) */
+    speed_rec sr = {h->v, 0, h->N + 1};
+    pt_run_summary sum;
+    pt_status st = pti_drive_run_with(d, PT_CONTROL_RULES, pti_hybrid_rules, NULL, c, record_speed, &sr, &sum, diag);
+    if (st != PT_OK || sr.n != h->N + 1) {
+        pt_hev_dp_destroy(h);
+        return st != PT_OK ? st : pt_diag_fail(diag, PT_ERR_INVALID_ARG, "cycle", "reference run incomplete", NULL);
+    }
+    for (int i = 0; i < h->N; i++) {
+        h->dt[i] = c->time_s[i + 1] - c->time_s[i];
+        h->grade[i] = 0.5 * (c->grade[i] + c->grade[i + 1]);
+    }
+    memset(&h->s0, 0, sizeof h->s0);
+    h->s0.gear = -1;
+    h->s0.since_shift_s = 1e9;
+    pt_table_hint_init(&h->s0.fuel_hint);
+    pt_table_hint_init(&h->s0.fl_hint);
+    pt_table_hint_init(&h->s0.ct_hint);
+    pt_table_hint_init(&h->s0.mot_hint);
+    pt_table_hint_init(&h->s0.env_hint);
+    pt_table_hint_init(&h->s0.ocv_hint);
+    pt_dp_problem *p = &h->prob;
+    p->stage_count = h->N;
+    p->control_count = h->G * h->P;
+    p->state_dims = 1;
+    p->state_points = h->S;
+    p->state_min = b->soc_min;
+    p->state_max = b->soc_max;
+    p->state_initial = b->soc_initial;
+    p->final_min = fmin_soc;
+    p->final_max = fmax_soc;
+    p->pre_bytes = sizeof(hev_dp_record);
+    p->control_fn = dp_control_fn;
+    p->states_fn = dp_states_fn;
+    p->ctx = h;
+    pt_dp_opts dpo = pt_dp_opts_default();
+    dpo.method = o.method;
+    dpo.thread_count = o.thread_count;
+    dpo.boundary_iterations = 50; /* the lines of a real step model converge slower than the toolboxes' */
+    dpo.boundary_tol = 1e-12;
+    /* DPM's MyInf for a state the step cannot leave (a power limit near soc_min): a fuel mass no
+     * cycle comes near, so the optimum avoids it without the infeasibility spreading */
+    dpo.infeasible_cost = 1000.0;
+    st = pt_dp_create(p, &dpo, &h->solver, diag);
+    if (st != PT_OK) {
+        pt_hev_dp_destroy(h);
+        return st;
+    }
+    *out = h;
+    return PT_OK;
+}
+
+pt_status pt_hev_dp_solve(pt_hev_dp *h, pt_dp_result *r, pt_diag *diag)
+{
+    if (!h || !r) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "dp", "must not be NULL", NULL);
+    pt_status st = pt_dp_solve(h->solver, r, diag);
+    h->solved = st == PT_OK;
+    return st;
+}
+
+/* the DP controller: the policy at the run's stage and SOC; the rules where it has none */
+static pti_hcontrol dp_controller(const pt_drive *d, run_state *s, const step_out *r, void *user)
+{
+    pt_hev_dp *h = user;
+    int k = s->stage;
+    pti_hcontrol u;
+    int c = k < h->N ? pt_dp_policy(h->solver, k, s->soc) : -1;
+    if (c >= 0 && stage_control(h, k, c, &u)) return u;
+    return pti_hybrid_rules(d, s, r, NULL);
+}
+
+pt_status pt_hev_dp_run(pt_hev_dp *h, pt_run_recorder rec, void *ctx, pt_run_summary *sum, pt_diag *diag)
+{
+    if (!h || !sum) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "dp", "must not be NULL", NULL);
+    if (!h->solved) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "dp", "not solved", "pt_hev_dp_solve first");
+    return pti_drive_run_with(h->d, PT_CONTROL_DP, dp_controller, h, h->cycle, rec, ctx, sum, diag);
+}
+
+void pt_hev_dp_grid(const pt_hev_dp *h, int *states, int *controls, int *stages)
+{
+    if (states) *states = h ? h->S : 0;
+    if (controls) *controls = h ? h->G * h->P : 0;
+    if (stages) *stages = h ? h->N : 0;
+}
+
+int pt_hev_dp_control(const pt_hev_dp *h, int stage, int control, int *engine_on, double *engine_power_w, int *gear)
+{
+    pti_hcontrol u = {0, 0.0, 0};
+    int ok = h && stage >= 0 && stage < h->N && control >= 0 && control < h->G * h->P &&
+             stage_control(h, stage, control, &u);
+    if (engine_on) *engine_on = ok ? u.engine_on : 0;
+    if (engine_power_w) *engine_power_w = ok ? u.p_e_w : 0.0;
+    if (gear) *gear = ok ? u.gear1 : 0;
+    return ok;
+}
+
+void pt_hev_dp_destroy(pt_hev_dp *h)
+{
+    if (!h) return;
+    pt_dp_destroy(h->solver);
+    pt_free(h->v);
+    pt_free(h);
+}
+
+pt_status pti_hybrid_dp_run(const pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx,
+                            pt_run_summary *sum, pt_diag *diag)
+{
+    pt_hev_dp_opts o = pt_hev_dp_opts_default();
+    if (d->opts.dp_soc_points > 0) o.soc_points = d->opts.dp_soc_points;
+    if (d->opts.dp_split_points > 0) o.split_points = d->opts.dp_split_points;
+    pt_hev_dp *h = NULL;
+    pt_status st = pt_hev_dp_create(d, c, &o, &h, diag);
+    pt_dp_result r;
+    if (st == PT_OK) st = pt_hev_dp_solve(h, &r, diag);
+    if (st == PT_OK) st = pt_hev_dp_run(h, rec, ctx, sum, diag);
+    pt_hev_dp_destroy(h);
+    return st;
+}
