@@ -97,3 +97,5 @@ add_test(NAME mechanics.examples_cvode COMMAND ${Python3_EXECUTABLE} ${CMAKE_CUR
   $<TARGET_FILE:ptsim> ${PT_MECH_REF_DIR} --method cvode)
 set_tests_properties(mechanics.examples_cvode PROPERTIES LABELS mechanics TIMEOUT 600 FIXTURES_REQUIRED mechanics_ref
   ENVIRONMENT "PTSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# every shipped hybrid x every built-in cycle x every controller (about a minute on a loaded machine)
+set_tests_properties(unit.test_hybrid_cycles PROPERTIES LABELS "unit;slow")
