@@ -3,7 +3,9 @@
  * grids with the boundary-line method, on one thread and on two. Each line is the median of whole
  * pt_dp_solve calls (control records, boundary lines, backward and forward pass; the problem is
  * loaded and the solver allocated once), with ns per (stage, state, control) triple of the grid
- * (feasible, distinct control records x SOC points) and the optimal fuel as checksum. */
+ * (feasible, distinct control records x SOC points) and the optimal fuel as checksum. Then the DP
+ * on ptsim's own model (pt_hev_dp_*): the Prius over UDDS on the default grid (61 SOC points x 16
+ * controls x 1369 stages), one thread, the whole solve (the stage model is the hybrid step). */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,7 +13,9 @@
 
 #include "benchutil.h"
 #include "pt/pt_dp.h"
+#include "pt/pt_dp_hev.h"
 #include "pt/pt_dp_io.h"
+#include "pt/pt_io.h"
 
 typedef struct ctx {
     pt_dp_solver *s;
@@ -60,6 +64,43 @@ static int bench_problem(const char *name, const char *folder, int threads, int 
     return 0;
 }
 
+typedef struct own_ctx {
+    pt_hev_dp *h;
+    pt_dp_result r;
+} own_ctx;
+
+static void own_solve(void *p)
+{
+    own_ctx *c = p;
+    if (pt_hev_dp_solve(c->h, &c->r, NULL) != PT_OK || !c->r.feasible) abort();
+}
+
+static int bench_own(int samples)
+{
+    pt_diag diag;
+    pt_diag_clear(&diag);
+    pt_vehicle_load_opts lo = {NULL, 0, 0};
+    pt_vehicle_doc *doc = NULL;
+    pt_model *m = NULL;
+    pt_series *udds = NULL;
+    pt_drive *d = NULL;
+    if (pt_io_vehicle_load(PT_SOURCE_DIR "/data/vehicles/prius_hybrid.yaml", &lo, &doc, &diag) != PT_OK ||
+        pt_vehicle_doc_model(doc, &m, &diag) != PT_OK || pt_io_cycle_load("udds", &udds, NULL) != PT_OK)
+        return 1;
+    pt_run_opts ro = pt_run_opts_default();
+    own_ctx c;
+    if (pt_drive_create(m, &ro, &d, NULL) != PT_OK || pt_hev_dp_create(d, udds, NULL, &c.h, NULL) != PT_OK) return 1;
+    double mn, mx;
+    double med = bench_time(own_solve, &c, 1, samples, &mn, &mx);
+    bench_report("own model: Prius over UDDS, 61x16x1369, 1 thread", med, mn, mx, "ms", 1e3, c.r.cost_total);
+    pt_hev_dp_destroy(c.h);
+    pt_drive_destroy(d);
+    pt_series_destroy(udds);
+    pt_model_destroy(m);
+    pt_vehicle_doc_destroy(doc);
+    return 0;
+}
+
 int main(void)
 {
     int rc = 0;
@@ -67,5 +108,6 @@ int main(void)
     rc |= bench_problem("problem A (DPM JN10-15)", PT_SOURCE_DIR "/data/hev_dp/dpm_jn1015_parallel", 2, 21);
     rc |= bench_problem("problem B (DynaProg UDDS)", PT_SOURCE_DIR "/data/hev_dp/dynaprog_udds_p2", 1, 7);
     rc |= bench_problem("problem B (DynaProg UDDS)", PT_SOURCE_DIR "/data/hev_dp/dynaprog_udds_p2", 2, 7);
+    rc |= bench_own(3);
     return rc;
 }

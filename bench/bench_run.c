@@ -131,6 +131,8 @@ int main(int argc, char **argv)
     bench("udds power-split HEV, backward, rules", hm, &o, udds);
     o.controller = PT_CONTROL_ECMS;
     bench("udds power-split HEV, backward, ECMS with its equivalence search", hm, &o, udds);
+    o.controller = PT_CONTROL_AECMS;
+    bench("udds power-split HEV, backward, adaptive ECMS", hm, &o, udds);
     pt_model_destroy(hm);
     pt_vehicle_doc_destroy(hdoc);
     pt_model_destroy(m);

@@ -382,7 +382,10 @@ static int write_outputs(const char *dir, const pt_model *m, const pt_drive *d, 
     int el = pt_drive_is_electric(d);
     rc = plot_speed(dir, b, title, el, work);
     if (!rc && !el) rc = plot_map(dir, m, d, b, work);
-    if (!rc && el) rc = plot_motor_map(dir, m, b, work);
+    pt_powertrain ptr = PT_POWERTRAIN_ENGINE;
+    pt_model_powertrain(m, &ptr, NULL);
+    /* a hybrid: the engine on the BSFC map and the traction motor on its efficiency map */
+    if (!rc && (el || ptr == PT_POWERTRAIN_HYBRID)) rc = plot_motor_map(dir, m, b, work);
     if (!rc) rc = plot_energy(dir, &s->energy, el);
     pt_free(work);
     return rc;
@@ -836,7 +839,8 @@ int cmd_run(int argc, char **argv)
             if (const_speed) constant_speed(m, &o, NULL);
             if (c.out_dir)
                 printf("wrote                    %s/run.csv, run_speed, %s, run_energy%s (.svg, .png)\n", cli_esc(c.out_dir),
-                       pt_drive_is_electric(d) ? "run_motor_map" : "run_bsfc_map", hybrid ? ", run_battery" : "");
+                       pt_drive_is_electric(d) ? "run_motor_map" : "run_bsfc_map",
+                       hybrid ? ", run_motor_map, run_battery" : "");
         }
     }
     if (!rc) warn_coarse_step(cycle, dt_max, dt_at_s); /* after the results: a failed run says one line */
