@@ -185,7 +185,7 @@ bad(["run", veh("compact_gasoline.yaml"), "--cycle", "udds", "--method", "sidewa
 bad(["run", veh("compact_gasoline.yaml"), "--cycle", "udds", "--shift", "fast"], "unknown strategy")
 bad(["run", veh("compact_gasoline.yaml"), "--cycle", "udds", "--model", "magic"], "unknown model")
 bad(["run", veh("compact_gasoline.yaml"), "--cycle", "udds", "--torque-reserve", "1.5"], "torque-reserve")
-bad(["run", veh("prius_hybrid.yaml"), "--cycle", "udds", "--controller", "dp"], "--controller")
+bad(["run", veh("prius_hybrid.yaml"), "--cycle", "udds", "--controller", "mpc"], "--controller")
 bad(["run", veh("bev_compact.yaml"), "--cycle", "udds", "--set", "battery.max_current_a=-5"], "battery.max_current_a")
 # a tight current limit is a limit, not an error: the BEV misses the trace a little on UDDS
 rc, d, err = run_json(["run", veh("bev_compact.yaml"), "--cycle", "udds", "--set", "battery.max_current_a=100"])

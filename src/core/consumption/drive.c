@@ -1298,7 +1298,7 @@ pt_status pt_drive_run(const pt_drive *d, const pt_series *c, pt_run_recorder re
 {
     if (!d || !c || !sum) return pt_diag_fail(diag, PT_ERR_INVALID_ARG, "", "NULL argument", NULL);
     int hybrid = d->hy.arch != PT_ARCH_CONVENTIONAL;
-    if (hybrid && d->opts.controller == PT_CONTROL_DP) return pti_hybrid_dp_run(d, c, rec, ctx, sum, diag);
+    if (hybrid && d->opts.controller == PT_CONTROL_DP) return d->hybrid_dp_run(d, c, rec, ctx, sum, diag);
     double ecms_s = (double)NAN;
     if (hybrid && d->opts.controller == PT_CONTROL_ECMS)
         ecms_s = d->opts.ecms_equivalence > 0.0 ? d->opts.ecms_equivalence : ecms_search(d, c, sum);

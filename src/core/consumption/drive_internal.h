@@ -122,6 +122,9 @@ struct pt_drive {
     double inv_q_c;
     double h_over_lg; /* h/(L g) */
     pti_hybrid hy;    /* hybrids (hy.arch series, parallel, power split): src/core/hybrid */
+    /* a hybrid's run under the DP controller (hybrid_dp.c, set by pti_hybrid_setup) */
+    pt_status (*hybrid_dp_run)(const struct pt_drive *d, const pt_series *c, pt_run_recorder rec, void *ctx,
+                               pt_run_summary *sum, pt_diag *diag);
 };
 
 /* one SOC interval's battery line (d->batt_lines): the interval [LO, HI], the OCV V = V0 + VS soc,

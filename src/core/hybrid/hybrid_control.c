@@ -135,15 +135,6 @@ pti_hcontrol pti_hybrid_ecms(const pt_drive *d, run_state *s, const step_out *r,
     return found ? u : pti_hybrid_rules(d, s, r, user);
 }
 
-double pti_hybrid_aecms_s(const pt_drive *d, const run_state *s, int *sat)
-{
-    const pt_hybrid_controller_def *c = d->hy.ctl;
-    double e = d->hy.soc_cs - s->soc;
-    double sv = d->hy.aecms_s0 + c->aecms_kp_per_soc * e + c->aecms_ki_per_soc_s * s->aecms_int;
-    *sat = sv < 0.0 || sv > PTI_ECMS_S_HI;
-    return sv < 0.0 ? 0.0 : sv > PTI_ECMS_S_HI ? PTI_ECMS_S_HI : sv;
-}
-
 pti_hcontrol pti_hybrid_aecms(const pt_drive *d, run_state *s, const step_out *r, void *user)
 {
     int sat, found;

@@ -114,6 +114,7 @@ pt_status pti_hybrid_setup(pt_drive *d, pt_diag *diag)
     d->controller.hybrid = d->opts.controller == PT_CONTROL_ECMS    ? pti_hybrid_ecms
                            : d->opts.controller == PT_CONTROL_AECMS ? pti_hybrid_aecms
                                                                     : pti_hybrid_rules;
+    d->hybrid_dp_run = pti_hybrid_dp_run;
     return PT_OK;
 }
 
@@ -418,6 +419,16 @@ void pti_hybrid_eval(const pt_drive *d, run_state *s, step_out *r, pti_hcontrol 
     if (rest) r->gear = -1;
     if (rest && r->engine_on) r->idle = 1;
     r->p_dl_loss = r->p_e + r->p_m + r->p_g - r->p_wheel - r->p_brake;
+}
+
+/* adaptive ECMS's PI law (hybrid_control.c); here beside the commit that integrates it */
+double pti_hybrid_aecms_s(const pt_drive *d, const run_state *s, int *sat)
+{
+    const pt_hybrid_controller_def *c = d->hy.ctl;
+    double e = d->hy.soc_cs - s->soc;
+    double sv = d->hy.aecms_s0 + c->aecms_kp_per_soc * e + c->aecms_ki_per_soc_s * s->aecms_int;
+    *sat = sv < 0.0 || sv > PTI_ECMS_S_HI;
+    return sv < 0.0 ? 0.0 : sv > PTI_ECMS_S_HI ? PTI_ECMS_S_HI : sv;
 }
 
 void pti_hybrid_commit(const pt_drive *d, run_state *s, const step_out *r, pt_run_summary *sum)
