@@ -73,5 +73,33 @@ for args, needle in [(["--controller", "mpc"], "--controller"), (["--ecms-s", "-
     check(f"bad {args} exit 2", rc == 2, f"rc={rc} {err}")
     check(f"bad {args} one line naming it", err.count("\n") == 1 and needle in err and out == "", repr(err))
 
+# hybrid compare: every controller, the run keys each, the table and the plots
+with tempfile.TemporaryDirectory() as d:
+    rc, out, err = run(["hybrid", "compare", veh("prius_hybrid.yaml"), "--cycle", "ece15", "--dp-soc-points", "21",
+                        "--json", "--out", os.path.join(d, "c")])
+    check("compare exit 0", rc == 0, err)
+    if rc == 0:
+        j = json.loads(out)
+        names = [c["controller"] for c in j["controllers"]]
+        check("compare controllers", names == ["rules", "ecms", "aecms", "dp"], str(names))
+        check("compare run keys", all(k in c for c in j["controllers"] for k in KEYS))
+        for f in ["compare.csv", "compare_soc.svg", "compare_engine_points.svg", "compare_fuel.svg"]:
+            check("compare --out " + f, os.path.exists(os.path.join(d, "c", f)))
+    rc, out, err = run(["hybrid", "compare", veh("parallel_p2.yaml"), "--cycle", "ece15", "--dp-soc-points", "21"])
+    check("compare text", rc == 0 and "aecms" in out and "SOC-corr" in out, err)
+
+# hybrid dp VEHICLE: the DP's fuel and the replay's agree (the replay reproduces the trajectory)
+rc, out, err = run(["hybrid", "dp", veh("parallel_p2.yaml"), "--cycle", "ece15", "--soc-points", "21", "--json"])
+check("dp vehicle exit 0", rc == 0, err)
+if rc == 0:
+    j = json.loads(out)
+    check("dp vehicle grid", j["grid"]["states"] == 21 and j["grid"]["controls"] == 5 * 16 and j["grid"]["stages"] == 195,
+          str(j["grid"]))
+    check("dp vehicle replay", abs(j["run"]["fuel_kg"] - j["fuel_kg"]) <= 1e-12 * j["fuel_kg"] + 1e-15,
+          f'{j["run"]["fuel_kg"]} {j["fuel_kg"]}')
+    check("dp vehicle keys", all(k in j for k in ["soc_end", "solve_s", "soc_corrected_fuel_l_per_100km", "controls"]))
+rc, out, err = run(["hybrid", "dp", veh("parallel_p2.yaml"), "--cycle", "ece15", "--soc-final-window", "0.9:0.95"])
+check("dp vehicle window outside exit 2", rc == 2 and err.count("\n") == 1 and "soc_final_window" in err, err)
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
