@@ -100,3 +100,5 @@ set_tests_properties(mechanics.examples_cvode PROPERTIES LABELS mechanics TIMEOU
 
 # the Python package (python/): pytest against the CLI
 add_subdirectory(python)
+# every shipped hybrid x every built-in cycle x every controller (about a minute on a loaded machine)
+set_tests_properties(unit.test_hybrid_cycles PROPERTIES LABELS "unit;slow")
