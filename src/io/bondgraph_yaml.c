@@ -43,6 +43,7 @@ typedef struct reader {
     pt_bg_doc *doc;
     yaml_document_t *ydoc;
     pt_diag *diag;
+    int drivers; /* sources, and storage elements with a non-zero initial value */
 } reader;
 
 static const char *text_of(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
@@ -553,6 +554,7 @@ static pt_status read_element_rest(reader *r, const yaml_node_t *kn, const yaml_
     st = pt_bg_add_element(d->graph, &def, NULL, r->diag);
     if (st != PT_OK) return place_core_error(r, st, n, kn, name);
     d->el_at[d->n_el_at++] = place_of(kn);
+    if (def.kind == PT_BG_SE || def.kind == PT_BG_SF || def.initial != 0.0) r->drivers++;
     return PT_OK;
 }
 
@@ -674,6 +676,7 @@ static pt_status read_root(reader *r, const yaml_node_t *root)
     }
     d->elements_at = place_of(k);
     if ((st = want(r, v, YAML_MAPPING_NODE, "elements", "NAME: {type: ..., ...}")) != PT_OK) return st;
+    const yaml_node_t *elements_key = k ? k : v;
     if ((st = only_keys(r, v, "elements", NULL, 0)) != PT_OK) return st;
     int count = (int)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
     d->el_at = pt_malloc((size_t)(count > 0 ? count : 1) * sizeof *d->el_at);
@@ -686,6 +689,14 @@ static pt_status read_root(reader *r, const yaml_node_t *root)
         return st;
     }
     if ((st = read_bonds(r, v)) != PT_OK) return st;
+    /* nothing drives a graph without a source and with every storage element at rest: each of its
+     * responses is zero */
+    if (!r->drivers) {
+        st = bad(r, elements_key, PT_ERR_INVALID_ARG, "elements", "the graph has no source (Se or Sf) and no initial state",
+                 NULL, "a source, or an I or C with a non-zero initial value");
+        if (r->diag) pt_diag_set_hint(r->diag, "for the free motion alone (natural frequencies), give one storage element an initial value");
+        return st;
+    }
     if ((v = value_of(r, root, "simulation", NULL)) && (st = read_simulation(r, v)) != PT_OK) return st;
     if ((v = value_of(r, root, "outputs", NULL))) return read_outputs(r, v);
     /* the defaults: the flow of every I, the effort of every C */
@@ -716,7 +727,7 @@ static pt_status bg_parse_in(const char *data, size_t size, const char *source, 
     int loaded = 0;
     if (st == PT_OK) st = pti_yaml_load(data, size, d->file, &ydoc, &loaded, diag);
     if (st == PT_OK) {
-        reader r = {d, &ydoc, diag};
+        reader r = {d, &ydoc, diag, 0};
         yaml_node_t *root = yaml_document_get_root_node(&ydoc);
         if (!root || pti_yaml_is_null(root))
             st = bad(&r, NULL, PT_ERR_PARSE, "", "empty file: no bond graph", NULL, "a mapping with elements and bonds");

@@ -219,7 +219,16 @@ bad("unknown_key.yaml", MSD.replace("inertia: 2.0", "inertai: 2.0"), r"elements\
 bad("bad_output.yaml", MSD.replace("outputs: [m.f, k.e]", "outputs: [m.f, k.p]"), r"outputs\[1\]")
 write("nosource.yaml", "elements:\n  m: {type: I, inertia: 1}\n  k: {type: C, compliance: 1}\n  j: {type: '1'}\n"
       "bonds: [[j, m], [j, k]]\n")
-rc, out, err = run("nosource.yaml", "--frf", "u:m.f")
+# no source and every storage element at rest: nothing drives the graph, refused at load
+rc, out, err = run("nosource.yaml")
+t.check(rc == 2 and out == "" and re.match(r"^nosource\.yaml:1:1: elements: the graph has no source", err)
+        and err.count("\n") == 1, "a graph with no source and no initial state: exit 2 (%r)" % err)
+# a free oscillation (an initial momentum) loads: its modes are an answer, a frequency response is not
+write("free.yaml", "elements:\n  m: {type: I, inertia: 1, initial: 0.5}\n  k: {type: C, compliance: 1}\n  j: {type: '1'}\n"
+      "bonds: [[j, m], [j, k]]\n")
+rc, out, err = run("free.yaml", "--json")
+t.check(rc == 0 and len(json.loads(out)["eigenvalues"]) == 2, "a free oscillator loads and gives its two eigenvalues (%r)" % err)
+rc, out, err = run("free.yaml", "--frf", "u:m.f")
 t.check(rc == 2 and out == "" and "no source" in err and err.count("\n") == 1, "--frf with no source: exit 2 (%r)" % err)
 rc, out, err = run("msd.yaml", "--frf", "nosuch:m.f")
 t.check(rc == 2 and "'nosuch' is not an input" in err and "force" in err, "--frf unknown input names the inputs (%r)" % err)
