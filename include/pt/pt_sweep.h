@@ -49,6 +49,10 @@ typedef struct pt_sweep_param {
     int n_values;                 /* the list (or the stepped range), in the file's unit */
     double values[PT_SWEEP_MAX_VALUES];
     int line, column;             /* of the parameter's key in the spec */
+    /* a key of named choices (engine.fuel, transmission.type, ...): values[i] is the choice's
+     * index in the key's list of names and names[i] its name, which the database stores */
+    int named;
+    char names[PT_SWEEP_MAX_VALUES][32];
 } pt_sweep_param;
 
 typedef enum pt_sweep_analysis_kind { PT_SWEEP_ANALYSIS_RUN = 0, PT_SWEEP_ANALYSIS_PERF = 1 } pt_sweep_analysis_kind;
@@ -112,7 +116,8 @@ PT_API pt_status pt_sweep_spec_load(const char *path, pt_sweep_spec **out, pt_di
 PT_API void pt_sweep_spec_destroy(pt_sweep_spec *spec);
 
 /* Sets the numeric vehicle key path (a number or whole-number key, or one element of a list
- * key: "transmission.gear_ratios[2]") of def to value in the file's unit, through the same key
+ * key: "transmission.gear_ratios[2]"; or a key of named choices, value the index of the choice
+ * in its list of names) of def to value in the file's unit, through the same key
  * table the YAML reader and --set use (pt_io, src/io/vehicle_set.c). Errors: PT_ERR_UNKNOWN_KEY,
  * PT_ERR_TYPE (not a numeric key, or not a whole number for an integer key), PT_ERR_SIZE (a list
  * index beyond the list's length), PT_ERR_NOT_FINITE. */

@@ -55,7 +55,8 @@ static pt_status create_tables(sqlite3 *db, const pt_sweep_base *b, const char *
     pt_strbuf_append(&sql, "BEGIN; CREATE TABLE spec(id INTEGER PRIMARY KEY CHECK (id = 1), text TEXT NOT NULL, "
                            "n_designs INTEGER NOT NULL, chunk INTEGER NOT NULL); "
                            "CREATE TABLE results(design INTEGER NOT NULL, analysis TEXT NOT NULL");
-    for (int j = 0; j < s->n_params; j++) pt_strbuf_printf(&sql, ", \"%s\" REAL", s->params[j].path);
+    for (int j = 0; j < s->n_params; j++)
+        pt_strbuf_printf(&sql, ", \"%s\" %s", s->params[j].path, s->params[j].named ? "TEXT" : "REAL");
     pt_strbuf_append(&sql, ", status TEXT NOT NULL, message TEXT");
     for (int k = 0; k < s->n_outputs; k++) pt_strbuf_printf(&sql, ", \"%s\" REAL", s->outputs[k]);
     pt_strbuf_append(&sql, ", PRIMARY KEY (design, analysis)) WITHOUT ROWID;");
@@ -183,7 +184,13 @@ static pt_status write_chunk(sqlite3 *db, sqlite3_stmt *ins, const chunk_work *c
             sqlite3_reset(ins);
             sqlite3_bind_int(ins, col++, c->first + i);
             sqlite3_bind_text(ins, col++, s->analyses[a].name, -1, SQLITE_STATIC);
-            for (int j = 0; j < np; j++) sqlite3_bind_double(ins, col++, values[j]);
+            for (int j = 0; j < np; j++) {
+                const pt_sweep_param *p = &s->params[j];
+                int k = 0; /* a named choice is stored by its name in the spec */
+                while (p->named && k + 1 < p->n_values && p->values[k] != values[j]) k++;
+                if (p->named) sqlite3_bind_text(ins, col++, p->names[k], -1, SQLITE_STATIC);
+                else sqlite3_bind_double(ins, col++, values[j]);
+            }
             pt_status st = c->status[(size_t)i * na + a];
             sqlite3_bind_text(ins, col++, st == PT_OK ? "ok" : "failed", -1, SQLITE_STATIC);
             if (st == PT_OK)

@@ -10,6 +10,7 @@
  * pt_sweep_base_create, at the line and column this reader records.
  */
 #include "io_internal.h"
+#include "vehicle_schema.h"
 #include "pt/pt_alloc.h"
 #include "pt/pt_consumption.h"
 #include "pt/pt_sweep.h"
@@ -143,12 +144,30 @@ static pt_status read_param(const spec_reader *r, const yaml_node_t *k, const ya
     p->line = line_of(k);
     p->column = col_of(k);
     pt_status st = PT_OK;
+    const key_spec *ks = NULL; /* a key of named choices takes a list of its names */
+    for (int i = 0; i < pti_vehicle_key_count && !ks; i++)
+        if (pti_vehicle_keys[i].type == KT_ENUM && strcmp(pti_vehicle_keys[i].path, p->path) == 0) ks = &pti_vehicle_keys[i];
+    if (ks && v->type != YAML_SEQUENCE_NODE)
+        return fail(r, v, PT_ERR_TYPE, field, "a key of named choices takes a list of names", plain_text(v) ? txt(v) : pti_yaml_node_kind(v),
+                    ks->enum_names);
     if (v->type == YAML_SEQUENCE_NODE) {
         int n = (int)(v->data.sequence.items.top - v->data.sequence.items.start);
         if (n == 0) return fail(r, v, PT_ERR_SIZE, field, "empty list", NULL, "at least one value");
         if (n > PT_SWEEP_MAX_VALUES) return fail(r, v, PT_ERR_SIZE, field, "too many values", NULL, "at most 64");
-        for (int i = 0; i < n && st == PT_OK; i++)
-            st = pti_yaml_number(r->spec->source, node(r, v->data.sequence.items.start[i]), field, &p->values[i], r->diag);
+        p->named = ks != NULL;
+        for (int i = 0; i < n && st == PT_OK; i++) {
+            const yaml_node_t *item = node(r, v->data.sequence.items.start[i]);
+            if (!ks) {
+                st = pti_yaml_number(r->spec->source, item, field, &p->values[i], r->diag);
+                continue;
+            }
+            int idx = 0;
+            st = choice(r, item, field, ks->enum_names, &idx);
+            if (st == PT_OK) {
+                p->values[i] = idx;
+                snprintf(p->names[i], sizeof p->names[i], "%s", txt(item));
+            }
+        }
         p->n_values = n;
         p->from = p->values[0];
         p->to = p->values[n - 1];

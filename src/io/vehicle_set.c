@@ -60,5 +60,14 @@ pt_status pt_vehicle_def_set_number(pt_vehicle_def *def, const char *path, doubl
         memcpy(base + k->offset + (index > 0 ? (size_t)index * sizeof v : 0), &v, sizeof v);
         return PT_OK;
     }
-    return pt_diag_fail(diag, PT_ERR_TYPE, path, "not a numeric key", "a number, whole-number or list key");
+    if (k->type == KT_ENUM) { /* a sweep's named choice: the index into the key's names */
+        int count = 1;
+        for (const char *c = k->enum_names; *c; c++) count += *c == '|';
+        if (value != floor(value) || value < 0 || value >= count)
+            return pt_diag_fail_value(diag, PT_ERR_OUT_OF_RANGE, path, "not the index of a choice", value, k->enum_names);
+        int v = (int)value;
+        memcpy(base + k->offset, &v, sizeof v);
+        return PT_OK;
+    }
+    return pt_diag_fail(diag, PT_ERR_TYPE, path, "not a numeric key", "a number, whole-number, list or choice key");
 }

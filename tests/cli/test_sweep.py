@@ -247,6 +247,31 @@ best_n, best_e = min(fs, key=lambda r: r[1])
 check(rc == 0 and f["objective"] <= best_e * (1 + 1e-6) and abs(f["optimum"]["transmission.final_drive_ratio"] - best_n) <= 0.04,
       "unconstrained optimum %s at %s vs scan %s at %s" % (f.get("objective"), f["optimum"], best_e, best_n))
 
+# ---- a key of named choices: the names in the spec and in the database --------------------------
+named = write("named.yaml", f"""
+vehicle: {veh}
+parameters:
+  engine.fuel: [gasoline, e10]
+  vehicle.mass_kg: [1200, 1300]
+analyses:
+  - cycle: udds
+outputs: [fuel_l_per_100km]
+""")
+dbn = os.path.join(tmp, "named.sqlite")
+rc, out, err = run("sweep", named, "--out", dbn)
+check(rc == 0, "a sweep over engine.fuel runs: " + err)
+if rc == 0:
+    got = sqlite3.connect(dbn).execute(
+        'SELECT "engine.fuel", "vehicle.mass_kg", fuel_l_per_100km FROM results ORDER BY design').fetchall()
+    check([(f, m) for f, m, _ in got] == [("gasoline", 1200.0), ("gasoline", 1300.0), ("e10", 1200.0), ("e10", 1300.0)],
+          "the database stores each design's fuel by name: %s" % got)
+    for f, m, fuel in got:
+        rc2, out2, err2 = run("run", veh, "--cycle", "udds", "--set", "engine.fuel=" + f, "--set", "vehicle.mass_kg=%g" % m,
+                              "--json")
+        check(rc2 == 0 and json.loads(out2)["fuel_l_per_100km"] == fuel,
+              "design %s, %g kg equals ptsim run --set engine.fuel=%s" % (f, m, f))
+    check(got[0][2] != got[2][2], "the two fuels give different results")
+
 # ---- bad input --------------------------------------------------------------------------------
 cases = [
     ("unknown spec key", "vehicle: V\nparameter:\n  vehicle.mass_kg: [1]\nanalyses: [{cycle: udds}]\noutputs: [fuel_kg]\n",
@@ -266,8 +291,10 @@ cases = [
      "optimize.constraints[0].output:", "no analysis produces"),
     ("unknown output", "vehicle: V\nparameters:\n  vehicle.mass_kg: [1000]\nanalyses: [{cycle: udds}]\noutputs: [fuel_l_per_100_km]\n",
      "outputs[0]: unknown output", "did you mean 'fuel_l_per_100km'"),
-    ("text key as a parameter", "vehicle: V\nparameters:\n  engine.fuel: [1]\nanalyses: [{cycle: udds}]\noutputs: [fuel_kg]\n",
-     "parameters.engine.fuel: not a numeric key", None),
+    ("a number for a key of named choices", "vehicle: V\nparameters:\n  engine.fuel: [gasoline, 1]\nanalyses: [{cycle: udds}]\noutputs: [fuel_kg]\n",
+     ":3:27: parameters.engine.fuel: unknown choice (got 1", "gasoline|"),
+    ("a range for a key of named choices", "vehicle: V\nparameters:\n  engine.fuel: {from: 0, to: 1}\nanalyses: [{cycle: udds}]\noutputs: [fuel_kg]\n",
+     "parameters.engine.fuel: a key of named choices takes a list of names", None),
     ("continuous range in a full factorial", "vehicle: V\nparameters:\n  vehicle.mass_kg: {from: 1000, to: 1200}\nanalyses: [{cycle: udds}]\noutputs: [fuel_kg]\n",
      "needs steps or step", None),
 ]
