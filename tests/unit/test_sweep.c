@@ -52,7 +52,12 @@ static void test_set_number_as_the_reader(void **state)
     assert_int_equal(pt_vehicle_def_set_number(&d, "transmission.gear_ratios", 1, NULL), PT_ERR_TYPE);
     assert_int_equal(pt_vehicle_def_set_number(&d, "vehicle.mass_kg[0]", 1, NULL), PT_ERR_TYPE);
     assert_int_equal(pt_vehicle_def_set_number(&d, "engine.cylinders", 4.5, NULL), PT_ERR_TYPE);
-    assert_int_equal(pt_vehicle_def_set_number(&d, "engine.fuel", 1, NULL), PT_ERR_TYPE);
+    /* a key of named choices takes the index of a name ("gasoline|diesel|e10": 1 is diesel) */
+    assert_int_equal(pt_vehicle_def_set_number(&d, "engine.fuel", 1, NULL), PT_OK);
+    assert_int_equal(d.engine.fuel, PT_FUEL_DIESEL);
+    assert_int_equal(pt_vehicle_def_set_number(&d, "engine.fuel", 3, NULL), PT_ERR_OUT_OF_RANGE);
+    assert_int_equal(pt_vehicle_def_set_number(&d, "engine.fuel", 0.5, NULL), PT_ERR_OUT_OF_RANGE);
+    assert_int_equal(pt_vehicle_def_set_number(&d, "name", 1, NULL), PT_ERR_TYPE); /* a text key */
     assert_int_equal(pt_vehicle_def_set_number(&d, "vehicle.mass_kg", NAN, NULL), PT_ERR_NOT_FINITE);
     pt_test_vehicle_free(&a);
     pt_test_vehicle_free(&b);
