@@ -262,24 +262,31 @@ static int compare_plots(const char *dir, const pt_model *m, own_rec *b, const p
         se.n_series = N_CTL + 1;
         rc = cli_write_plot(dir, "compare_engine_points", &se);
     }
-    if (!rc) { /* fuel: raw and SOC-corrected */
-        double *x0 = w, *y0 = w + N_CTL, *x1 = w + 2 * N_CTL, *y1 = w + 3 * N_CTL;
+    if (!rc) { /* fuel: raw and SOC-corrected, one labelled bar each, from zero */
+        static const char *const names[2 * N_CTL] = {"rules", "rules, SOC-corr.", "ecms", "ecms, SOC-corr.",
+                                                      "aecms", "aecms, SOC-corr.", "dp", "dp, SOC-corr."};
+        double *x = w, *y = w + 2 * N_CTL, top = 0.0;
         double rho = pt_model_fuel_properties(m).density_kg_per_m3;
         for (int k = 0; k < N_CTL; k++) {
             double km = s[k].distance_m / 1000.0;
-            x0[k] = k + 0.8;
-            x1[k] = k + 1.2;
-            y0[k] = km > 0.0 ? s[k].fuel_kg / rho * 1e5 / km : 0.0;
-            y1[k] = cli_run_corrected_l_per_100km(&s[k], m);
+            x[2 * k] = 2 * k + 1;
+            x[2 * k + 1] = 2 * k + 2;
+            y[2 * k] = km > 0.0 ? s[k].fuel_kg / rho * 1e5 / km : 0.0;
+            y[2 * k + 1] = cli_run_corrected_l_per_100km(&s[k], m);
+            for (int j = 0; j < 2; j++) top = y[2 * k + j] > top ? y[2 * k + j] : top;
         }
-        pt_plot_series pf[2] = {{x0, y0, N_CTL, "fuel [L/100km]", PT_PLOT_BARS, 0},
-                                {x1, y1, N_CTL, "SOC-corrected fuel [L/100km]", PT_PLOT_BARS, 0}};
+        pt_plot_series pf = {x, y, 2 * N_CTL, NULL, PT_PLOT_BARS, 0};
         pt_plot_spec sf = {0};
-        sf.title = "Fuel by controller: 1 rules, 2 ecms, 3 aecms, 4 dp";
-        sf.x_label = "controller";
+        sf.title = "Fuel by controller: raw and SOC-corrected";
         sf.y_label = "fuel [L/100km]";
-        sf.series = pf;
-        sf.n_series = 2;
+        sf.series = &pf;
+        sf.n_series = 1;
+        sf.x_categories = names;
+        sf.n_categories = 2 * N_CTL;
+        sf.x_min = 0.4;
+        sf.x_max = 2 * N_CTL + 0.6;
+        sf.y_min = 0.0;
+        sf.y_max = top > 0.0 ? 1.15 * top : 1.0;
         rc = cli_write_plot(dir, "compare_fuel", &sf);
     }
     pt_free(w);

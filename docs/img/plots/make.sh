@@ -56,3 +56,13 @@ fig net net_power
 fig cyc cycle_speed
 "$PTSIM" clutch engage $V/compact_gasoline.yaml --gear 1 --out "$TMP/cl" >/dev/null
 fig cl clutch_engage
+"$PTSIM" driveline $V/compact_gasoline.yaml --model full --gear 1 --out "$TMP/dl" >/dev/null
+for f in bode tip_in mode_shapes; do fig dl $f; done
+"$PTSIM" shift $V/compact_automatic.yaml --type at --from 1 --to 2 --out "$TMP/sh" >/dev/null
+for f in shift_output_torque shift_engine_speed shift_clutch_torques; do fig sh $f; done
+"$PTSIM" hybrid compare $V/prius_hybrid.yaml --cycle udds --out "$TMP/hc" >/dev/null
+for f in compare_soc compare_fuel compare_engine_points; do fig hc $f; done
+"$PTSIM" coastdown $V/compact_gasoline.yaml --out "$TMP/cd" >/dev/null
+fig cd coastdown
+"$PTSIM" bondgraph examples/bondgraph/mass_spring_damper.yaml --simulate --out "$TMP/bg" >/dev/null
+fig bg simulation
