@@ -66,3 +66,20 @@ for f in compare_soc compare_fuel compare_engine_points; do fig hc $f; done
 fig cd coastdown
 "$PTSIM" bondgraph examples/bondgraph/mass_spring_damper.yaml --simulate --out "$TMP/bg" >/dev/null
 fig bg simulation
+"$PTSIM" engine efcc $V/compact_gasoline.yaml --out "$TMP/efcc" >/dev/null
+fig efcc efcc
+"$PTSIM" hybrid dp --problem dpm-jn1015 --out "$TMP/dp" >/dev/null
+fig dp dp_soc
+"$PTSIM" hybrid psd --sun-teeth 30 --ring-teeth 78 --engine-rpm 2000 --ring-rpm 1500 --out "$TMP/psd" >/dev/null
+fig psd psd_lever
+"$PTSIM" import fastsim $V/fastsim/FASTSim_py_veh_db.csv --id 1 -o "$TMP/corolla.yaml" >/dev/null
+"$PTSIM" fastsim run "$TMP/corolla.yaml" --cycle udds --out "$TMP/fs" >/dev/null
+fig fs fastsim_power
+"$PTSIM" sweep examples/sweeps/compact_final_drive.yaml --out "$TMP/sw.sqlite" --pareto fuel_l_per_100km,t_0_100_kmh_s \
+    --out-dir "$TMP/sw" >/dev/null
+fig sw pareto
+"$PTSIM" mechanics examples/mechanics/coupled_clutches.yaml --out "$TMP/mech" >/dev/null
+fig mech outputs
+"$PTSIM" bondgraph examples/bondgraph/mass_spring_damper.yaml --frf force:m.f --out "$TMP/bgf" >/dev/null
+fig bgf frf
+fig bgf graph
