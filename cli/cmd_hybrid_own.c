@@ -35,27 +35,7 @@ static const char *controls_text(const pt_model *m)
 }
 
 /* recorded samples of a run (SOC traces, operating points) */
-typedef struct own_rec {
-    int n, cap, failed;
-    pt_run_sample *s;
-} own_rec;
-
-static int own_record(void *ctx, const pt_run_sample *smp)
-{
-    own_rec *b = ctx;
-    if (b->n == b->cap) {
-        int nc = b->cap ? 2 * b->cap : 2048;
-        pt_run_sample *ns = pt_realloc(b->s, (size_t)nc * sizeof *ns);
-        if (!ns) {
-            b->failed = 1;
-            return 1;
-        }
-        b->s = ns;
-        b->cap = nc;
-    }
-    b->s[b->n++] = *smp;
-    return 0;
-}
+typedef cli_run_rec own_rec;
 
 static int load_vehicle(const char *path, const char *cycle, const cli_common *c, pt_vehicle_doc **doc,
                         pt_model **m, pt_series **cyc)
@@ -126,7 +106,7 @@ int cli_hybrid_dp_vehicle(const char *vehicle, const char *cycle, int soc_points
     pt_series *cyc = NULL;
     pt_drive *d = NULL;
     pt_hev_dp *h = NULL;
-    own_rec b = {0, 0, 0, NULL};
+    own_rec b = {0};
     int rc = load_vehicle(vehicle, cycle, c, &doc, &m, &cyc);
     pt_run_opts ro = pt_run_opts_default();
     if (!rc) rc = cli_run_drive_create(m, &ro, doc, &d);
@@ -149,7 +129,7 @@ int cli_hybrid_dp_vehicle(const char *vehicle, const char *cycle, int soc_points
         double t0 = wall_s();
         pt_status st = pt_hev_dp_solve(h, &r, &diag);
         solve_s = wall_s() - t0;
-        if (st == PT_OK) st = pt_hev_dp_run(h, own_record, &b, &s, &diag);
+        if (st == PT_OK) st = pt_hev_dp_run(h, cli_run_record, &b, &s, &diag);
         if (st != PT_OK) rc = b.failed ? cli_out_of_memory() : cli_fail(&diag, CLI_RUN_FAILED);
     }
     int S = 0, C = 0, N = 0;
@@ -337,7 +317,7 @@ int cli_hybrid_compare(int argc, char **argv)
         rc = cli_run_drive_create(m, &o, doc, &d);
         if (rc) break;
         pt_diag diag = {0};
-        pt_status st = pt_drive_run(d, cyc, own_record, &b[k], &s[k], &diag);
+        pt_status st = pt_drive_run(d, cyc, cli_run_record, &b[k], &s[k], &diag);
         if (st != PT_OK) rc = b[k].failed ? cli_out_of_memory() : cli_fail(&diag, CLI_RUN_FAILED);
         pt_drive_destroy(d);
     }

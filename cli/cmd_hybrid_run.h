@@ -1,11 +1,20 @@
 /* cmd_hybrid_run.h - what `ptsim hybrid dp VEHICLE` and `ptsim hybrid compare` (cmd_hybrid_own.c)
- * share with `ptsim run` (cmd_run.c): the cycle and drive set-up with its error reporting, and the
- * run's JSON keys of a hybrid. */
+ * share with `ptsim run` (cmd_run.c): the sample recorder, the cycle and drive set-up with its error
+ * reporting, and the run's JSON keys of a hybrid. */
 #ifndef PT_CLI_CMD_HYBRID_RUN_H
 #define PT_CLI_CMD_HYBRID_RUN_H
 
 #include "cli.h"
 #include "pt/pt_consumption.h"
+
+/* the samples of a recorded run, the buffer grown as they come */
+typedef struct cli_run_rec {
+    int n, cap;
+    pt_run_sample *s;
+    int failed; /* 1: a sample could not be stored (the recorder stopped the run) */
+} cli_run_rec;
+/* the pt_run_recorder that appends to a cli_run_rec (ctx) */
+int cli_run_record(void *ctx, const pt_run_sample *s);
 
 /* a built-in cycle or CSV file; reports and returns CLI_BAD_INPUT */
 int cli_run_load_cycle(const char *name, pt_series **s);

@@ -17,13 +17,9 @@
 #include <string.h>
 
 
-typedef struct rec_buf {
-    int n, cap;
-    pt_run_sample *s;
-    int failed;
-} rec_buf;
+typedef cli_run_rec rec_buf;
 
-static int record(void *ctx, const pt_run_sample *s)
+int cli_run_record(void *ctx, const pt_run_sample *s)
 {
     rec_buf *b = ctx;
     if (b->n == b->cap) {
@@ -606,7 +602,7 @@ static int run_once(const pt_drive *d, const pt_series *c, rec_buf *b, pt_run_su
 {
     pt_diag diag;
     pt_diag_clear(&diag);
-    pt_status st = pt_drive_run(d, c, b ? record : NULL, b, s, &diag);
+    pt_status st = pt_drive_run(d, c, b ? cli_run_record : NULL, b, s, &diag);
     if (st != PT_OK && st != PT_ERR_INFEASIBLE) {
         if (!(b && b->failed)) return cli_fail(&diag, CLI_RUN_FAILED);
         fprintf(stderr, "ptsim: out of memory while recording the run\n");
