@@ -404,9 +404,11 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
         fail_at(ps, 1, 1, "", "the file is UTF-16 text, not UTF-8", utf16, "CSV text in UTF-8 (save it as UTF-8)");
         goto done;
     }
-    /* binary data: NUL or control bytes other than tab, CR, LF */
+    /* binary data: NUL or control bytes other than tab, CR, LF; the same pass counts the lines,
+     * which size the first allocation of rows */
     for (size_t i = pos; i < size; i++) {
         unsigned char ch = (unsigned char)data[i];
+        ps->est_rows += ch == '\n';
         if (ch == 0 || (ch < 0x20 && ch != '\t' && ch != '\r' && ch != '\n')) {
             int line = 1, col = 1;
             for (size_t j = 0; j < i; j++) {
@@ -422,7 +424,6 @@ pt_status pt_csv_parse(const char *data, size_t size, const char *source, pt_csv
             goto done;
         }
     }
-    for (const char *q = data + pos; (q = memchr(q, '\n', size - (size_t)(q - data))) != NULL; q++) ps->est_rows++;
     struct csv_parser p;
     if (csv_init(&p, CSV_APPEND_NULL) != 0) {
         ps->status = pt_diag_fail(diag, PT_ERR_NO_MEMORY, "", NULL, NULL);
